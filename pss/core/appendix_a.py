@@ -1,0 +1,146 @@
+"""The equations of motion of Appendix A, (A1)-(A7), and their gravity-free form.
+
+Each equation is one function, written with the un-hatted derivatives of the airplane file
+(``L_beta = J_x * lhat_beta``), which is (A1)-(A3) multiplied out. All functions broadcast:
+every state or control argument may be a float or a numpy array, so the same code serves a
+single time step, a batch of cases, or a grid of PSS solutions.
+
+State and unit conventions: rates p, q, r in rad/s (principal body axes); ``dalpha`` is
+alpha - alpha0 and ``beta`` is sideslip, both rad; ``phi``, ``theta`` Euler angles, rad;
+controls ``da``, ``de``, ``dr`` rad, measured from trim. ``de > 0`` is pitch-down (trailing edge
+down). ``da > 0`` is the aileron deflection that gives a positive rolling moment (``L_da > 0``)
+for every built-in airplane.
+
+References: Schy & Hannah (1977), Appendix A; reading notes in ``shared/reference``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .airplane import Airplane
+
+#: Order of the seven states of the Appendix A integrator.
+STATE7 = ("p", "q", "r", "dalpha", "beta", "phi", "theta")
+#: Order of the five gravity-free (PSS) states, as used for the residual.
+STATE5 = ("p", "q", "r", "dalpha", "beta")
+
+
+def gravity_alpha(ap: Airplane, phi, theta):
+    """Weight term of (A4): (g/V)(cos theta cos phi - cos theta0)."""
+    return ap.g_over_V * (np.cos(theta) * np.cos(phi) - np.cos(ap.theta0))
+
+
+def gravity_beta(ap: Airplane, phi, theta):
+    """Weight term of (A5): (g/V) cos theta sin phi."""
+    return ap.g_over_V * np.cos(theta) * np.sin(phi)
+
+
+def p_dot(ap: Airplane, p, q, r, beta, da, dr, qr: float = 1.0):
+    """(A1) p-dot = Jx(-qr + lhat_beta beta + lhat_p p + lhat_r r + lhat_da da + lhat_dr dr), plus L_q q.
+
+    ``qr`` multiplies the inertia-coupling term; 0 gives the truncated roll equation of Eq. (16).
+    """
+    d = ap.derivatives
+    return (-qr * ap.Jx * q * r + d.L_beta * beta + d.L_p * p + d.L_q * q + d.L_r * r
+            + d.L_da * da + d.L_dr * dr)
+
+
+def alpha_dot(ap: Airplane, p, q, beta, dalpha, de, gravity=0.0):
+    """(A4) alpha-dot = q - p beta + z_alpha dalpha + z_de de + (g/V)(cos theta cos phi - cos theta0).
+
+    ``gravity`` is the weight term (:func:`gravity_alpha`), or 0 for the gravity-free model.
+    """
+    d = ap.derivatives
+    return q - p * beta + d.z_alpha * dalpha + d.z_de * de + gravity
+
+
+def q_dot(ap: Airplane, p, q, r, dalpha, alphadot, de):
+    """(A2) q-dot = Jy(pr + mhat_alpha dalpha + mhat_alphadot alphadot + mhat_q q + mhat_de de).
+
+    ``alphadot`` is (A4) evaluated at the same state, so M_alphadot is honoured exactly.
+    """
+    d = ap.derivatives
+    return (ap.Jy * p * r + d.M_alpha * dalpha + d.M_alphadot * alphadot + d.M_q * q
+            + d.M_de * de)
+
+
+def r_dot(ap: Airplane, p, q, r, beta, da, dr):
+    """(A3) r-dot = Jz(-pq + nhat_beta beta + nhat_p p + nhat_r r + nhat_da da + nhat_dr dr), plus N_q q."""
+    d = ap.derivatives
+    return (-ap.Jz * p * q + d.N_beta * beta + d.N_p * p + d.N_q * q + d.N_r * r
+            + d.N_da * da + d.N_dr * dr)
+
+
+def beta_dot(ap: Airplane, p, r, beta, dalpha, da, dr, gravity=0.0):
+    """(A5) beta-dot = -r cos alpha0 + p(sin alpha0 + dalpha) + y_beta beta + y_da da + y_dr dr + (g/V) cos theta sin phi."""
+    d = ap.derivatives
+    return (-r * np.cos(ap.alpha0) + p * (np.sin(ap.alpha0) + dalpha) + d.y_beta * beta
+            + d.y_da * da + d.y_dr * dr + gravity)
+
+
+def phi_dot(p, q, r, phi, theta):
+    """(A6) phi-dot = p + q tan theta sin phi + r tan theta cos phi."""
+    return p + np.tan(theta) * (q * np.sin(phi) + r * np.cos(phi))
+
+
+def theta_dot(q, r, phi):
+    """(A7) theta-dot = q cos phi - r sin phi."""
+    return q * np.cos(phi) - r * np.sin(phi)
+
+
+def rates5(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
+    """Gravity-free rotational equations (A1)-(A5): (p-dot, q-dot, r-dot, dalpha-dot, beta-dot).
+
+    Their zeros are the pseudosteady states. ``qr=0`` drops the -Jx q r term (fifth-degree PSS).
+    """
+    ad = alpha_dot(ap, p, q, beta, dalpha, de)
+    return (
+        p_dot(ap, p, q, r, beta, da, dr, qr),
+        q_dot(ap, p, q, r, dalpha, ad, de),
+        r_dot(ap, p, q, r, beta, da, dr),
+        ad,
+        beta_dot(ap, p, r, beta, dalpha, da, dr),
+    )
+
+
+def rhs7(ap: Airplane, x, da, de, dr, gravity: bool = True):
+    """Right-hand side of (A1)-(A7) for the state ``x = (p, q, r, dalpha, beta, phi, theta)``.
+
+    ``x`` has shape (7, ...) and the result has the same shape. With ``gravity=False`` the g/V
+    terms of (A4) and (A5) are dropped (the gravity-free variant); phi and theta are still
+    integrated so that bank angle can be reported.
+    """
+    p, q, r, dalpha, beta, phi, theta = x
+    ga = gravity_alpha(ap, phi, theta) if gravity else 0.0
+    gb = gravity_beta(ap, phi, theta) if gravity else 0.0
+    ad = alpha_dot(ap, p, q, beta, dalpha, de, ga)
+    return np.array([
+        p_dot(ap, p, q, r, beta, da, dr),
+        q_dot(ap, p, q, r, dalpha, ad, de),
+        r_dot(ap, p, q, r, beta, da, dr),
+        ad,
+        beta_dot(ap, p, r, beta, dalpha, da, dr, gb),
+        phi_dot(p, q, r, phi, theta),
+        theta_dot(q, r, phi),
+    ])
+
+
+def residual_scale5(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
+    """Sum of the absolute values of the terms of each of the five PSS equations.
+
+    Dividing :func:`rates5` by this gives a residual that is scale-free (used to check solutions).
+    """
+    d = ap.derivatives
+    a = np.abs
+    sp = (a(qr * ap.Jx * q * r) + a(d.L_beta * beta) + a(d.L_p * p) + a(d.L_q * q)
+          + a(d.L_r * r) + a(d.L_da * da) + a(d.L_dr * dr))
+    sa = a(q) + a(p * beta) + a(d.z_alpha * dalpha) + a(d.z_de * de)
+    sq = (a(ap.Jy * p * r) + a(d.M_alpha * dalpha) + a(d.M_alphadot) * sa + a(d.M_q * q)
+          + a(d.M_de * de))
+    sr = (a(ap.Jz * p * q) + a(d.N_beta * beta) + a(d.N_p * p) + a(d.N_q * q) + a(d.N_r * r)
+          + a(d.N_da * da) + a(d.N_dr * dr))
+    sb = (a(r * np.cos(ap.alpha0)) + a(p * (np.sin(ap.alpha0) + dalpha)) + a(d.y_beta * beta)
+          + a(d.y_da * da) + a(d.y_dr * dr))
+    tiny = 1e-300
+    return (sp + tiny, sq + tiny, sr + tiny, sa + tiny, sb + tiny)
