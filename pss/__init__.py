@@ -9,6 +9,12 @@ Public API (angles in degrees in argument names and columns, rates in rad/s)::
     pss.folds(ap, de_deg=0.0, dr_deg=0.0, da_deg=(-30, 30), degree=5)
 """
 
-from .airplane_file import AirplaneFileError, load_airplane
+from .airplane_file import AirplaneFileError
+from .api import (branch_summary, branches, critical_boundary, critical_controls, folds, hopf,
+                  load_airplane, phillips, solve)
+from .simulation import detect_jump, simulate, simulate_batch
 
-__all__ = ["load_airplane", "AirplaneFileError"]
+
+__all__ = ["load_airplane", "AirplaneFileError", "solve", "branches", "folds", "hopf",
+           "critical_controls", "critical_boundary", "phillips", "branch_summary", "simulate",
+           "simulate_batch", "detect_jump"]

@@ -16,7 +16,7 @@ derivatives:
   L_r: 0.5
   L_da: 14.0
   L_dr: 2.0
-  M_alpha: -4.9
+  M_alpha: -8.0
   M_q: -0.8
   M_alphadot: -0.2
   M_de: -6.0

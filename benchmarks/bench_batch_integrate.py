@@ -1,0 +1,76 @@
+"""Batch path against a loop of solve_ivp calls: 500 cases x 10 s of the Appendix-A model.
+
+Run:  python benchmarks/bench_batch_integrate.py [--n 500] [--airplane A]
+
+Both sides use the same tolerances (rtol 1e-10, atol 1e-12: the defaults). "Equal accuracy" is
+measured, not assumed: on a subset of cases both are compared with a tight reference
+(solve_ivp DOP853, rtol 1e-13, atol 1e-15) and the max state difference of each is printed.
+The loop side is :func:`pss.core.integrate.integrate`, i.e. solve_ivp(DOP853) per case, stopped
+at the input breakpoints. Airplane: the built-in A if it exists, else tests/data/fighter_test.yaml
+with L_p = -1 (so that many cases jump, the hard part for an integrator).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from pss.airplane_file import builtin_names, load_airplane
+from pss.core.inputs import Schedule
+from pss.core.integrate import integrate, integrate_batch
+
+
+def cases(n: int, rng: np.random.Generator) -> list[Schedule]:
+    """Half constant controls, half aileron pulses: da 1-30 deg, de -2..3 deg, dr -2..2 deg."""
+    out = []
+    for k in range(n):
+        da, de, dr = rng.uniform(1, 30), rng.uniform(-2, 3), rng.uniform(-2, 2)
+        pulse = None if k % 2 == 0 else round(float(rng.uniform(0.5, 3.0)), 2)
+        out.append(Schedule.from_deg(da, de, dr, pulse))
+    return out
+
+
+def main() -> None:
+    ap_ = argparse.ArgumentParser()
+    ap_.add_argument("--n", type=int, default=500)
+    ap_.add_argument("--airplane", default=None)
+    ap_.add_argument("--subset", type=int, default=20, help="cases checked against the tight reference")
+    args = ap_.parse_args()
+    if args.airplane:
+        ap = load_airplane(args.airplane)
+    elif "A" in builtin_names():
+        ap = load_airplane("A")
+    else:
+        ap = load_airplane(Path(__file__).parents[1] / "tests/data/fighter_test.yaml").with_derivatives(L_p=-1.0)
+    scheds = cases(args.n, np.random.default_rng(1977))
+    print(f"airplane {ap.name}, {args.n} cases x 10 s, model appendix_a, rtol 1e-10, atol 1e-12")
+
+    t0 = time.perf_counter()
+    bt = integrate_batch(ap, scheds, 10.0)
+    t_batch = time.perf_counter() - t0
+    print(f"batch path (vectorised DOP853):  {t_batch:8.2f} s   ({bt.success.sum()} of {args.n} ok)")
+
+    t0 = time.perf_counter()
+    loop = [integrate(ap, s, 10.0) for s in scheds]
+    t_loop = time.perf_counter() - t0
+    print(f"loop of solve_ivp(DOP853) calls: {t_loop:8.2f} s   ({sum(r.success for r in loop)} of {args.n} ok)")
+
+    sub = np.linspace(0, args.n - 1, min(args.subset, args.n)).astype(int)
+    e_b, e_l, e_bl = 0.0, 0.0, 0.0
+    for j in sub:
+        ref = integrate(ap, scheds[j], 10.0, rtol=1e-13, atol=1e-15)
+        if not (ref.success and loop[j].success and bt.success[j]):
+            continue
+        e_b = max(e_b, float(np.max(np.abs(bt.x[:, :, j] - ref.x))))
+        e_l = max(e_l, float(np.max(np.abs(loop[j].x - ref.x))))
+        e_bl = max(e_bl, float(np.max(np.abs(bt.x[:, :, j] - loop[j].x))))
+    print(f"max |state - tight reference| on {sub.size} cases: batch {e_b:.2e}, loop {e_l:.2e} "
+          f"(batch vs loop {e_bl:.2e}; rad/s and rad)")
+    print(f"speed-up batch / loop: {t_loop / t_batch:.1f}x  (aim: >= 20x)")
+
+
+if __name__ == "__main__":
+    main()

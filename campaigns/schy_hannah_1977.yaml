@@ -1,0 +1,112 @@
+# Schy & Hannah (1977), "Prediction of Jump Phenomena in Roll-Coupled Maneuvers of Airplanes":
+# every figure's cases for airplanes A-D. The default main job: `pss run` (or `pss run this-file`).
+#
+# Sign convention: da > 0 gives a positive rolling moment for every airplane. The paper's airplane C
+# cases use negative aileron for positive roll (Figs. 6-10: -10, -20, -24, -4, -6 deg); the PSS diagram is
+# odd-symmetric in (da, p, beta), so they appear here mirrored to positive da (paper -24 deg = our +24 deg).
+# de > 0 is pitch-down (trailing edge down).
+#
+# Where the paper's text does not fix an input it is stated as an assumption below (the figures
+# themselves are not in our copy of the paper). The same assumptions as pss/validation/paper_cases.py.
+name: schy_hannah_1977
+title: Schy & Hannah (1977) - jump phenomena in roll-coupled manoeuvres, airplanes A-D
+description: >-
+  PSS predictions (fifth degree, Eq. 16) against three time-history checks: the Appendix-A equations
+  with weight, the same without weight (whose equilibria are the PSS states), and a 6-DOF JSBSim model.
+settings:
+  checks: [appendix_a, gravity_free, jsbsim]
+  input: {shape: constant}
+  t_end_s: 10.0
+  window_s: 10.0          # the detector also ends the manoeuvre at 360 deg of bank (the paper's limit)
+  bisection_tol_deg: 0.1  # Issue 4: onset aileron to 0.1 deg
+  degree: 5
+  dt_out_s: 0.02
+  agreement_tol_deg: 2.0  # the paper's own PSS-vs-time-history differences are 1 deg (A) and 2 deg (C, de = 3)
+studies:
+  - name: fig1_A_pulse
+    airplane: A
+    de_deg: 0
+    da_range_deg: [0, 30]
+    input: {shape: pulse, duration_s: 1.0}   # assumption: pulse length not stated in the text
+    cases_da_deg: [5, 10]
+    critical: false
+    paper: >-
+      Fig. 1: rectangular aileron pulses of 5 and 10 deg. "for the 10 deg pulse the roll rate does not
+      even return to zero, but 'jumps' into an autorotational state." Pulse length assumed 1.0 s.
+
+  - name: fig2_3_A
+    airplane: A
+    de_deg: 0
+    da_range_deg: [0, 30]
+    cases_da_deg: [4, 5, 6]   # assumption: the three values are not stated; chosen around the critical ~5 deg
+    critical: true
+    paper: >-
+      Fig. 2 (PSS p, alpha, beta; basic branch I disappears near da = 6 deg, stable branch III beyond) and
+      Fig. 3 (time histories for three constant aileron values: "the critical aileron magnitude is near
+      5 deg, rather than 6 deg").
+
+  - name: fig4_5_B
+    airplane: B
+    de_deg: 2
+    da_range_deg: [0, 30]
+    cases_da_deg: [4, 5]
+    critical: true
+    paper: >-
+      Fig. 4 (PSS, de = 2 deg pitch-down: a jump "can be expected at aileron values above 4 deg or 5 deg",
+      to negative beta and large positive alpha) and Fig. 5 (time histories for 4 and 5 deg confirm it).
+
+  - name: fig6_7_C
+    airplane: C
+    de_deg: 0
+    da_range_deg: [0, 40]
+    cases_da_deg: [10, 20, 24]   # paper: -10, -20, -24 deg (mirrored)
+    critical: true
+    paper: >-
+      Fig. 6 (PSS, fifth vs ninth degree; no autorotation; basic curve saturates beyond 5 deg; new stable
+      branch III at paper da = -24 deg, p jumping from ~60 deg/s to two or three times that) and Fig. 7
+      (time histories at -10, -20, -24 deg: "a violent jump in the response occurs between 3 and 4 sec"
+      at -24 deg). Mirrored to positive da here.
+
+  - name: fig6_C_ninth_degree
+    airplane: C
+    de_deg: 0
+    da_range_deg: [0, 40]
+    degree: 9
+    critical: false
+    paper: >-
+      Fig. 6, ninth-degree curves (Eq. 15, with the qr term): "practically coincident" with the fifth-degree
+      ones, plus four extra roots near Q = 0. PSS diagram only.
+
+  - name: fig8_9_C
+    airplane: C
+    de_deg: 3
+    da_range_deg: [0, 30]
+    cases_da_deg: [2, 4, 6]   # paper: -4 and -6 deg (mirrored); 2 deg added below the predicted critical value
+    critical: true
+    paper: >-
+      Fig. 8 (PSS, de = 3 deg: multiple solutions at da = 0, i.e. autorotation; critical aileron near
+      -4 deg) and Fig. 9 ("the jump occurs for da = -6 deg, rather than at da = -4 deg", between 4 and 6 s,
+      while banking from 180 to 360 deg). Mirrored to positive da here.
+
+  - name: fig10_C_elevator
+    airplane: C
+    de_deg: 0
+    da_range_deg: [0, 30]
+    critical: false
+    elevator_summary_de_deg: [-2, 0, 1, 2, 3, 4]
+    boundary_de_deg: [-4, 6]
+    paper: >-
+      Fig. 10: p solutions against da for several elevator deflections (positive p only). Pitch-down
+      elevator gives multiple solutions at much lower aileron; "autorotational solutions first appear
+      for de between 1 and 2 deg"; pitch-up elevator raises the critical aileron.
+
+  - name: fig11_12_D
+    airplane: D
+    de_deg: 0
+    da_range_deg: [0, 60]
+    cases_da_deg: [10, 20, 30]   # assumption: the values of Fig. 12 are not stated in the text
+    critical: true
+    paper: >-
+      Fig. 11 (PSS) and Fig. 12 (time histories): no multiple solutions in the normal aileron range and no
+      jump; "Multiple PSS solutions actually appear at da = 56 deg". The range is scanned to 60 deg so that
+      the candidate at 56 deg is tested too.

@@ -1,0 +1,182 @@
+"""Public Python API of the predictor: degrees in argument names and columns, rates in rad/s.
+
+Thin wrappers around :mod:`pss.core.predictor` that convert units at the edge and return pandas
+DataFrames. ``ap`` may be an :class:`~pss.core.airplane.Airplane`, a built-in name or a YAML path.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from .airplane_file import load_airplane as _load
+from .core import predictor as _pr
+from .core.airplane import Airplane
+from .core.pss_equations import classical_critical_aileron, phillips_critical_rates
+
+__all__ = ["load_airplane", "solve", "branches", "folds", "hopf", "critical_controls",
+           "critical_boundary", "phillips", "branch_summary"]
+
+rad = math.radians
+deg = np.degrees
+
+
+def load_airplane(ap) -> Airplane:
+    """An :class:`Airplane` from itself, a built-in name (``"A"``) or a YAML path."""
+    return ap if isinstance(ap, Airplane) else _load(ap)
+
+
+def _range(da_deg) -> tuple[float, float]:
+    lo, hi = da_deg
+    if not lo < hi:
+        raise ValueError(f"da_deg range must be (low, high) with low < high, got {da_deg!r}")
+    return rad(lo), rad(hi)
+
+
+def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, degree: int = 5,
+          growth: float = _pr.DEFAULT_ATTRACTOR_GROWTH, jacobian: str = "exact") -> pd.DataFrame:
+    """All real PSS solutions at one control setting, with stability (Eqs. 9, 15/16, 17).
+
+    Columns: p, q, r (rad/s), beta_deg, alpha_deg (absolute), dalpha_deg, stable, attractor,
+    max_real_eig (1/s), basic (on branch I), near_q0 (ninth-degree extra root near Q = 0).
+    """
+    ap = load_airplane(ap)
+    s = _pr.solve(ap, rad(da_deg), rad(de_deg), rad(dr_deg), degree, growth, jacobian)
+    return pd.DataFrame({
+        "p": s.p, "q": s.q, "r": s.r, "beta_deg": deg(s.beta), "alpha_deg": deg(ap.alpha0 + s.dalpha),
+        "dalpha_deg": deg(s.dalpha), "stable": s.stable, "attractor": s.attractor,
+        "max_real_eig": s.max_real_eig, "basic": s.basic, "near_q0": s.near_q0,
+    })
+
+
+def _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch=200, growth=_pr.DEFAULT_ATTRACTOR_GROWTH):
+    ap = load_airplane(ap)
+    return ap, _pr.branches(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree, points_per_branch, growth)
+
+
+def branches(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5,
+             points_per_branch: int = 200, growth: float = _pr.DEFAULT_ATTRACTOR_GROWTH) -> pd.DataFrame:
+    """Every PSS branch over an aileron range, sampled along each branch, with stability.
+
+    Columns: branch (I = basic, II, III, ... by increasing mean |p|; mirror images share a numeral),
+    segment (unique id), basic, da_deg, p, q, r, beta_deg, alpha_deg, dalpha_deg, stable, attractor,
+    max_real_eig (and near_q0 for degree 9). Rows are ordered along each segment.
+    """
+    ap, bs = _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch, growth)
+    pts = bs.points
+    seg = pts["segment"].astype(int)
+    df = pd.DataFrame({
+        "branch": [bs.labels.get(s, "?") for s in seg], "segment": seg,
+        "basic": seg == (bs.curve.basic_segment if bs.curve.basic_segment is not None else -1),
+        "da_deg": deg(pts["da"]), "p": pts["p"], "q": pts["q"], "r": pts["r"],
+        "beta_deg": deg(pts["beta"]), "alpha_deg": deg(ap.alpha0 + pts["dalpha"]),
+        "dalpha_deg": deg(pts["dalpha"]), "stable": pts["stable"], "attractor": pts["attractor"],
+        "max_real_eig": pts["max_real_eig"],
+    })
+    if degree == 9:
+        df["near_q0"] = pts["near_q0"]
+    df.attrs.update(airplane=ap.name, de_deg=de_deg, dr_deg=dr_deg, degree=degree)
+    return df
+
+
+def folds(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> pd.DataFrame:
+    """Fold points (d(da)/dp = 0) of every branch in the range: where solutions appear or disappear.
+
+    Columns: branch ("I/II": the two branches that meet), basic (one of them is branch I), da_deg,
+    p, q, r, beta_deg, alpha_deg, min_abs_eig (smallest |eigenvalue|: zero at a fold, a check),
+    near_q0 (ninth degree: a fold of one of the extra branches next to a root of Q, whose state is
+    ill-conditioned; ignored by :func:`critical_controls`).
+    """
+    ap, bs = _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch=20)
+    f = bs.folds
+    basic = bs.curve.basic_segment
+    lab = bs.labels
+    df = pd.DataFrame({
+        "branch": [f"{lab.get(a, '?')}/{lab.get(b, '?')}" for a, b in zip(f["seg_a"], f["seg_b"])],
+        "basic": (f["seg_a"] == basic) | (f["seg_b"] == basic),
+        "da_deg": deg(f["da"]), "p": f["p"], "q": f["q"], "r": f["r"], "beta_deg": deg(f["beta"]),
+        "alpha_deg": deg(ap.alpha0 + f["dalpha"]), "min_abs_eig": f["min_abs_eig"],
+        "near_q0": f["near_q0"],
+    })
+    return df.sort_values("da_deg", kind="stable").reset_index(drop=True)
+
+
+def hopf(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> pd.DataFrame:
+    """Hopf points: where a complex pair of eigenvalues crosses the imaginary axis along a branch.
+
+    Columns: branch, da_deg, p, q, r, beta_deg, alpha_deg, omega (rad/s, frequency of the pair).
+    """
+    ap, bs = _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch=20)
+    h = bs.hopf
+    df = pd.DataFrame({
+        "branch": [bs.labels.get(int(s), "?") for s in h["segment"]], "da_deg": deg(h["da"]),
+        "p": h["p"], "q": h["q"], "r": h["r"], "beta_deg": deg(h["beta"]),
+        "alpha_deg": deg(ap.alpha0 + h["dalpha"]), "omega": h["omega"],
+    })
+    return df.sort_values("da_deg", kind="stable").reset_index(drop=True)
+
+
+def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5,
+                      use_attractors: bool = True) -> pd.DataFrame:
+    """Critical aileron values for fixed (de, dr), one row per side (da > 0, da < 0).
+
+    Columns: side, de_deg, dr_deg, basic_fold_da_deg, basic_fold_p, first_other_stable_da_deg,
+    first_other_stable_p, first_other_stable_branch, autorotation, n_solutions_at_zero,
+    other_attractor_at_zero, phillips_p (lowest positive root of Q), classical_da_deg.
+    """
+    ap = load_airplane(ap)
+    rows = _pr.critical_controls(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree,
+                                 use_attractors=use_attractors)
+    rates = phillips_critical_rates(ap)
+    p_crit = float(rates[0]) if len(rates) else float("nan")
+    out = []
+    for r in rows:
+        out.append({
+            "side": r["side"], "de_deg": de_deg, "dr_deg": dr_deg, "degree": degree,
+            "basic_fold_da_deg": deg(r["basic_fold_da"]), "basic_fold_p": r["basic_fold_p"],
+            "first_other_stable_da_deg": deg(r["first_other_stable_da"]),
+            "first_other_stable_p": r["first_other_stable_p"],
+            "first_other_stable_branch": r["first_other_stable_branch"],
+            "autorotation": r["autorotation"], "n_solutions_at_zero": r["n_solutions_at_zero"],
+            "other_attractor_at_zero": r["other_attractor_at_zero"],
+            "phillips_p": p_crit, "classical_da_deg": r["side"] * deg(classical_critical_aileron(ap, p_crit)),
+        })
+    return pd.DataFrame(out)
+
+
+def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0, 90.0), n: int = 4001) -> pd.DataFrame:
+    """The (de, da) boundary of the multiple-solution region (fifth degree): columns p, de_deg, da_deg.
+
+    Rows outside the box are NaN so that a plot breaks the line there.
+    """
+    ap = load_airplane(ap)
+    b = _pr.critical_boundary(ap, (rad(de_deg[0]), rad(de_deg[1])), rad(dr_deg), _range(da_deg), n)
+    return pd.DataFrame({"p": b["p"], "de_deg": deg(b["de"]), "da_deg": deg(b["da"])})
+
+
+def phillips(ap) -> pd.DataFrame:
+    """Phillips' critical roll rates (positive real roots of Q, Eq. 11) and the classical estimates."""
+    ap = load_airplane(ap)
+    rates = phillips_critical_rates(ap)
+    return pd.DataFrame({
+        "phillips_p": rates,
+        "classical_da_deg": [deg(classical_critical_aileron(ap, float(p))) for p in rates],
+    })
+
+
+def branch_summary(df: pd.DataFrame) -> pd.DataFrame:
+    """One line per branch segment of a :func:`branches` table: extent and stability."""
+    rows = []
+    for seg, g in df.groupby("segment", sort=False):
+        rows.append({
+            "branch": g["branch"].iloc[0], "basic": bool(g["basic"].iloc[0]),
+            "da_deg_min": g["da_deg"].min(), "da_deg_max": g["da_deg"].max(),
+            "p_min": g["p"].min(), "p_max": g["p"].max(),
+            "alpha_deg_min": g["alpha_deg"].min(), "alpha_deg_max": g["alpha_deg"].max(),
+            "beta_deg_min": g["beta_deg"].min(), "beta_deg_max": g["beta_deg"].max(),
+            "stable_fraction": g["stable"].mean(), "attractor_fraction": g["attractor"].mean(),
+            "points": len(g),
+        })
+    return pd.DataFrame(rows)

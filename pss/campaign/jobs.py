@@ -1,0 +1,268 @@
+"""Simulation jobs: plain, picklable specs, a stable key per spec, and the functions workers run.
+
+A job is a dict of plain values (JSON-able), so its key (a SHA-256 of its canonical JSON) is the same in
+every process and on every machine. The airplane travels beside the spec; its parameters enter the key
+through a fingerprint, so editing an airplane file invalidates its cached cases.
+
+Two kinds of job:
+- ``sim``: one time history of one simulator at one control setting;
+- ``onset``: one simulator's onset aileron on one side, by bisection to ``tol_deg`` (Issue 4: the smallest
+  |da| that jumps within the manoeuvre window).
+
+A simulation that raises, or whose states become non-finite, or that the simulator itself reports as
+failed, is recorded as ``diverged`` with its reason and the time of failure; it never stops the
+campaign. For the onset search, a divergence inside the manoeuvre window counts as a departure from
+the basic branch (``jumped``, branch "diverged"); one after the window leaves the verdict to the jump
+detector on the part of the run before it.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import math
+import time
+import traceback
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import adapters
+
+JOB_FORMAT = 1  # bump when the meaning of a job or of its result changes
+_STATE = adapters.STATE_COLUMNS
+
+
+def airplane_fingerprint(ap) -> str:
+    """Stable hash of every parameter of an airplane (frozen dataclass repr: exact float reprs)."""
+    return hashlib.sha256(repr(ap).encode()).hexdigest()[:16]
+
+
+_CODE_FILES = ("core", "simulate.py", "jsbsim_bridge", "campaign/jobs.py", "campaign/adapters.py")
+
+
+@functools.lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """Hash of the source of everything a simulation result depends on (equations, integrators, JSBSim
+    bridge, jump detector, this module), plus the jsbsim version: a cached case is reused only by the
+    code that made it, so a resumed run can never mix results of two versions of the simulators."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for name in _CODE_FILES:
+        p = root / name
+        files = sorted(p.rglob("*.py")) if p.is_dir() else [p]
+        for f in files:
+            if f.is_file():
+                h.update(f.relative_to(root).as_posix().encode())
+                h.update(f.read_bytes())
+    try:
+        from importlib.metadata import version
+
+        h.update(version("jsbsim").encode())
+    except Exception:
+        pass
+    return h.hexdigest()[:16]
+
+
+def job_key(spec: dict) -> str:
+    """Stable key of a job spec: the first 20 hex digits of the SHA-256 of its canonical JSON."""
+    text = json.dumps({"format": JOB_FORMAT, **spec}, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def _clean(x: float) -> float:
+    """Round control values so 5.0 and 5.000000000001 share a key (1e-9 deg is far below any tolerance)."""
+    return float(round(float(x), 9)) + 0.0
+
+
+def sim_spec(*, airplane: str, fingerprint: str, model: str, da_deg: float, de_deg: float,
+             dr_deg: float, pulse_s: float | None, t_end_s: float, window_s: float, dt_out_s: float,
+             degree: int = 5) -> dict:
+    # ``degree`` (the campaign's PSS degree) is accepted but not part of a simulation: the time
+    # history and the detector (which uses its own degree) do not depend on it, so studies that
+    # differ only in PSS degree share their simulations.
+    return {"kind": "sim", "airplane": airplane, "fingerprint": fingerprint, "code": code_fingerprint(),
+            "model": model,
+            "da_deg": _clean(da_deg), "de_deg": _clean(de_deg), "dr_deg": _clean(dr_deg),
+            "pulse_s": None if pulse_s is None else _clean(pulse_s), "t_end_s": _clean(t_end_s),
+            "window_s": _clean(window_s), "dt_out_s": _clean(dt_out_s)}
+
+
+def onset_spec(*, side: int, da_max_deg: float, hint_deg: float | None, tol_deg: float,
+               bracket_deg: float = 2.0, **sim_kwargs) -> dict:
+    base = sim_spec(da_deg=0.0, **sim_kwargs)
+    base.pop("da_deg")
+    base.update(kind="onset", side=int(side), da_max_deg=_clean(da_max_deg),
+                hint_deg=None if hint_deg is None or not math.isfinite(hint_deg) else _clean(abs(hint_deg)),
+                tol_deg=_clean(tol_deg), bracket_deg=_clean(bracket_deg))
+    return base
+
+
+# --- running --------------------------------------------------------------------------------------
+def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
+    """Run one ``sim`` spec. Returns (result, time history or None). Never raises for a failed run."""
+    res = {"status": "ok", "reason": "", "t_fail_s": math.nan, "jumped": None, "onset_s": math.nan,
+           "branch": "", "bank_at_onset_deg": math.nan, "basic_exists": None, "note": "",
+           "p_max": math.nan, "p_final": math.nan, "bank_360_s": math.nan}
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a divergence warning becomes this result's reason
+            df = adapters.simulate(ap, spec["da_deg"], spec["de_deg"], spec["dr_deg"], spec["t_end_s"],
+                                   spec["model"], spec["pulse_s"], spec["dt_out_s"])
+    except Exception as err:  # a simulator failure is a result, not a crash (JSBSim, overflow, ...)
+        res.update(status="diverged", reason=f"{type(err).__name__}: {err}".strip(),
+                   t_fail_s=float(getattr(err, "t", math.nan) or math.nan))
+        res["note"] = traceback.format_exception_only(type(err), err)[-1].strip()
+        return res, None
+    attrs = dict(getattr(df, "attrs", {}) or {})
+    df = pd.DataFrame(df)
+    cols = [c for c in _STATE if c in df]
+    vals = df[cols].to_numpy(dtype=float)
+    bad = ~np.isfinite(vals).all(axis=1)
+    t = df["t"].to_numpy(dtype=float)
+    t_last = float(t[-1]) if len(t) else 0.0
+    if bad.any():
+        i = int(np.argmax(bad))
+        res.update(status="diverged", reason="non-finite state", t_fail_s=float(t[i]))
+        df = df.iloc[:i].reset_index(drop=True)
+    elif attrs.get("success") is False or attrs.get("failure") or t_last < spec["t_end_s"] - 0.5 * spec["dt_out_s"]:
+        reason = attrs.get("message") or attrs.get("failure") or "integration stopped early"
+        t_fail = attrs.get("t_diverged", attrs.get("t_fail", t_last))
+        res.update(status="diverged", reason=str(reason), t_fail_s=float(t_fail))
+    if len(df):
+        res["p_max"] = float(np.nanmax(np.abs(df["p"])))
+        res["p_final"] = float(df["p"].iloc[-1])
+    bt = attrs.get("bank_times")
+    if isinstance(bt, dict):
+        v = bt.get(360, bt.get("360", bt.get(360.0)))
+        if v is not None and np.isfinite(v):
+            res["bank_360_s"] = float(v)
+    if res["status"] == "diverged" and (math.isnan(res["t_fail_s"]) or res["t_fail_s"] <= spec["window_s"]):
+        # a divergence inside the manoeuvre window is a departure from the basic branch (documented rule)
+        res.update(jumped=True, onset_s=res["t_fail_s"], branch="diverged")
+    elif len(df) >= 2:  # a normal run, or one that failed only after the window: ask the detector
+        try:
+            res.update(adapters.detect_jump(df, ap, spec["da_deg"], spec["de_deg"], spec["dr_deg"],
+                                            spec["pulse_s"], spec["window_s"], 5))
+        except Exception as err:
+            res["note"] = f"jump detector failed: {type(err).__name__}: {err}"
+    res["basic_exists"] = None if res["basic_exists"] is None else bool(res["basic_exists"])
+    return res, df
+
+
+def onset_steps(spec: dict):
+    """Bisection of one simulator's onset aileron on one side (``spec['side']`` = +1 or -1), as a generator.
+
+    It yields the ``sim`` spec of each case it needs and receives that case's result (so the engine can
+    run, persist and cache every step on its own); it returns the search's result. The bracket starts
+    at ``hint_deg`` +- ``bracket_deg`` (the PSS candidate), on the ``tol_deg`` grid, and widens to
+    [0, da_max_deg] if that does not bracket the onset. It stops when the bracket is narrower than
+    ``tol_deg`` and reports its upper end: the smallest |da| found to jump (Issue 4). Jumping is assumed
+    monotonic in |da|; the iterates are kept, so a non-monotonic case shows in the cases table.
+    """
+    side, da_max, tol = spec["side"], spec["da_max_deg"], spec["tol_deg"]
+    base = {k: spec[k] for k in ("airplane", "fingerprint", "model", "de_deg", "dr_deg", "pulse_s",
+                                 "t_end_s", "window_s", "dt_out_s")}
+    if spec.get("code") != code_fingerprint():
+        raise RuntimeError("onset search planned with another version of the simulation code")
+    iterates: list[dict] = []
+    seen: dict[float, tuple[str, dict]] = {}
+    out = {"status": "ok", "reason": "", "onset_da_deg": math.nan, "onset_s": math.nan, "branch": "",
+           "lo_deg": math.nan, "hi_deg": math.nan, "lo_key": None, "hi_key": None}
+
+    def ask(mag):
+        mag = _clean(mag)
+        if mag not in seen:
+            s = sim_spec(da_deg=side * mag, **base)
+            res = yield s
+            seen[mag] = (job_key(s), res)
+            iterates.append({"key": job_key(s), "spec": s, **{k: v for k, v in res.items() if k != "wall_s"}})
+        return seen[mag][1]["jumped"]
+
+    def finish(lo, hi):
+        if hi is not None and _clean(hi) in seen:
+            k, r = seen[_clean(hi)]
+            out["hi_key"] = k
+            if math.isfinite(out["onset_da_deg"]):
+                out.update(onset_s=r["onset_s"], branch=r["branch"])
+        if lo is not None and _clean(lo) in seen:
+            out["lo_key"] = seen[_clean(lo)][0]
+        out["n_sims"] = len(iterates)
+        out["iterates"] = iterates
+        return out
+
+    def unavailable(mag):
+        r = seen[_clean(mag)][1]
+        out.update(status="no verdict",
+                   reason=r["reason"] or r["note"])
+        return finish(None, None)
+
+    hint, w = spec["hint_deg"], spec["bracket_deg"]
+    if hint is not None and 0 < hint < da_max:
+        lo = max(math.floor((hint - w) / tol) * tol, 0.0)
+        hi = min(math.ceil((hint + w) / tol) * tol, da_max)
+    else:
+        lo, hi = 0.0, da_max
+    jh = yield from ask(hi)
+    if jh is None:
+        return unavailable(hi)
+    if not jh:
+        if hi < da_max:
+            lo, hi = hi, da_max
+            jh = yield from ask(hi)
+            if jh is None:
+                return unavailable(hi)
+        if not jh:
+            out.update(status="no jump", reason=f"no jump for |da| up to {da_max:g} deg")
+            return finish(hi, None)
+    if lo > 0:
+        jl = yield from ask(lo)
+        if jl is None:
+            return unavailable(lo)
+        if jl:
+            lo, hi = 0.0, lo
+    if lo == 0.0:
+        j0 = yield from ask(0.0)
+        if j0:
+            out.update(reason="departs at da = 0 (autorotation from trim)", onset_da_deg=0.0, lo_deg=0.0,
+                       hi_deg=0.0)
+            return finish(None, 0.0)
+    while hi - lo > tol * (1 + 1e-9):
+        mid = 0.5 * (lo + hi)
+        jm = yield from ask(mid)
+        if jm is None:
+            return unavailable(mid)
+        lo, hi = (lo, mid) if jm else (mid, hi)
+    out.update(onset_da_deg=side * _clean(hi), lo_deg=side * _clean(lo), hi_deg=side * _clean(hi))
+    return finish(lo, hi)
+
+
+def run_onset(spec: dict, ap) -> dict:
+    """Run a whole onset search in this process (no caching of its steps)."""
+    gen = onset_steps(spec)
+    value = None
+    while True:
+        try:
+            need = gen.send(value)
+        except StopIteration as stop:
+            return stop.value
+        value, _ = run_simulation(need, ap)
+
+
+def run_job(job: tuple[str, dict, object]) -> tuple[str, dict, dict[str, pd.DataFrame]]:
+    """Worker entry point (process pool or Dask): (key, sim spec, airplane) -> (key, result, histories)."""
+    key, spec, ap = job
+    t0 = time.perf_counter()
+    if spec["kind"] != "sim":
+        raise ValueError(f"workers run only 'sim' jobs, got {spec['kind']!r}")
+    if spec.get("code") != code_fingerprint():  # e.g. a Dask worker with another pss version installed
+        raise RuntimeError(f"this worker's simulation code ({code_fingerprint()}) differs from the one the "
+                           f"run was planned with ({spec.get('code')}): the source changed during the run, or "
+                           "a Dask worker has another pss version installed. Finished cases are kept; start "
+                           "the run again (with the same pss on every worker).")
+    res, df = run_simulation(spec, ap)
+    res["wall_s"] = time.perf_counter() - t0
+    return key, res, ({} if df is None else {"case": df})

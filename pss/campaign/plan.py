@@ -1,0 +1,137 @@
+"""From a validated campaign to work: the explicit cases, the PSS tables, and the onset searches."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from . import adapters
+from .jobs import airplane_fingerprint, job_key, onset_spec, sim_spec
+from .schema import LoadedCampaign, Settings, Study
+
+
+def _fmt(x: float) -> str:
+    s = f"{x:g}".replace("-", "m").replace(".", "p")
+    return s
+
+
+def setting_id(study: str, de: float, dr: float) -> str:
+    return f"{study}__de{_fmt(de)}_dr{_fmt(dr)}"
+
+
+def case_id(study: str, de: float, dr: float, da: float) -> str:
+    return re.sub(r"[^A-Za-z0-9_\-]", "_", f"{setting_id(study, de, dr)}_da{_fmt(da)}")
+
+
+@dataclass
+class Case:
+    """One explicit control setting simulated by every selected check (one .rrd)."""
+
+    case_id: str
+    study: str
+    airplane: str
+    de_deg: float
+    dr_deg: float
+    da_deg: float
+    pulse_s: float | None
+    t_end_s: float
+    keys: dict[str, str] = field(default_factory=dict)  # model -> job key
+
+
+@dataclass
+class OnsetSearch:
+    study: str
+    airplane: str
+    de_deg: float
+    dr_deg: float
+    side: int
+    model: str
+    key: str
+    hint_deg: float | None
+
+
+@dataclass
+class Plan:
+    cases: list[Case]
+    searches: list[OnsetSearch]
+    jobs: list[tuple[str, dict, object]]      # explicit simulations
+    search_jobs: list[tuple[str, dict, object]]  # onset bisections (driven by the engine)
+    candidates: dict[str, pd.DataFrame]  # setting_id -> critical_controls table (with context columns)
+    settings: dict[str, Settings]        # study name -> effective settings
+    notes: list[str]
+
+
+def _sides(da_range) -> list[int]:
+    lo, hi = da_range
+    return [s for s, ok in ((1, hi > 0), (-1, lo < 0)) if ok]
+
+
+def candidates_for(lc: LoadedCampaign, study: Study, st: Settings, de: float, dr: float,
+                   notes: list[str]) -> pd.DataFrame:
+    """The predictor's candidate critical controls, or one placeholder per side if it is unavailable."""
+    ap = lc.airplanes[study.airplane]
+    if adapters.predictor_available():
+        df = adapters.critical_controls(ap, de, dr, study.da_range_deg, st.degree)
+        df = df[df["side"].isin(_sides(study.da_range_deg))].reset_index(drop=True)  # scanned sides only
+        if len(df):
+            return df
+        notes.append(f"{study.name} de={de:g} dr={dr:g}: the predictor returned no candidates")
+    else:
+        msg = "predictor not available: onset searches run without PSS hints, PSS columns are empty"
+        if msg not in notes:
+            notes.append(msg)
+    return pd.DataFrame({"side": _sides(study.da_range_deg), "basic_fold_da_deg": np.nan,
+                         "first_other_stable_da_deg": np.nan, "autorotation": False})
+
+
+def _hint(cands: pd.DataFrame, side: int) -> float | None:
+    sub = cands[cands["side"] == side] if "side" in cands else cands
+    for col in ("basic_fold_da_deg", "first_other_stable_da_deg"):
+        if col in sub:
+            vals = pd.to_numeric(sub[col], errors="coerce").abs().dropna()
+            if len(vals):
+                return float(vals.min())
+    return None
+
+
+def build_plan(lc: LoadedCampaign) -> Plan:
+    camp = lc.campaign
+    cases, searches, jobs, sjobs, cands_all, settings, notes = [], [], {}, {}, {}, {}, []
+    for study in camp.studies:
+        st = study.settings(camp.settings)
+        settings[study.name] = st
+        ap = lc.airplanes[study.airplane]
+        fp = airplane_fingerprint(ap)
+        common = dict(airplane=study.airplane, fingerprint=fp, t_end_s=st.t_end_s, window_s=st.window,
+                      dt_out_s=st.dt_out_s, degree=st.degree, pulse_s=st.input.pulse_s)
+        for de in study.de_deg:
+            for dr in study.dr_deg:
+                for da in study.cases_da_deg:
+                    c = Case(case_id(study.name, de, dr, da), study.name, study.airplane, de, dr, da,
+                             st.input.pulse_s, st.t_end_s)
+                    for model in st.checks:
+                        spec = sim_spec(model=model, da_deg=da, de_deg=de, dr_deg=dr, **common)
+                        k = job_key(spec)
+                        c.keys[model] = k
+                        jobs.setdefault(k, (k, spec, ap))
+                    cases.append(c)
+                if not study.critical:
+                    continue
+                cands = candidates_for(lc, study, st, de, dr, notes)
+                cands = cands.copy()
+                cands.insert(0, "candidate", range(len(cands)))
+                cands_all[setting_id(study.name, de, dr)] = cands
+                lo, hi = study.da_range_deg
+                for side in _sides(study.da_range_deg):
+                    hint = _hint(cands, side)
+                    for model in st.checks:
+                        spec = onset_spec(side=side, da_max_deg=hi if side > 0 else -lo, hint_deg=hint,
+                                          tol_deg=st.bisection_tol_deg, model=model, de_deg=de, dr_deg=dr,
+                                          **common)
+                        k = job_key(spec)
+                        sjobs.setdefault(k, (k, spec, ap))
+                        searches.append(OnsetSearch(study.name, study.airplane, de, dr, side, model, k, hint))
+    return Plan(cases, searches, list(jobs.values()), list(sjobs.values()), cands_all, settings, notes)

@@ -1,0 +1,302 @@
+"""``pss run``: validate a campaign, run it (resumable), write tables, recordings and the HTML report.
+
+Output folder layout (everything the report needs, nothing else)::
+
+    <out>/campaign.yaml        copy of the campaign file as run
+    <out>/cases/<key>.json     one finished job each (+ <key>.parquet time histories); resume skips these
+    <out>/pss/*.parquet        PSS branches, candidates, elevator summaries, boundaries, states per case
+    <out>/tables/agreement.{csv,parquet}, <out>/tables/cases.{csv,parquet}
+    <out>/recordings/*.rrd     one rerun recording per simulated case (open with ``rerun FILE.rrd``)
+    <out>/manifest.json        what was run, for the report
+    <out>/index.html, <out>/figures/*.png   the report
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import time
+from pathlib import Path
+
+import pandas as pd
+from rich.console import Console
+from rich.table import Table
+
+from . import adapters
+from .engine import default_workers, execute
+from .plan import Plan, build_plan, setting_id
+from .schema import CampaignError, LoadedCampaign, load_campaign
+from .store import CaseStore, _atomic_write_bytes, _jsonable
+from .tables import agreement_table, cases_table, write_table
+
+DEFAULT_CAMPAIGN = Path("campaigns") / "schy_hannah_1977.yaml"
+
+
+def find_default_campaign(cwd: Path | None = None) -> Path:
+    """``campaigns/schy_hannah_1977.yaml`` under the current directory, else under the repository root
+    (the folder holding the ``pss`` package, for a source checkout or an editable install)."""
+    cwd = Path.cwd() if cwd is None else Path(cwd)
+    repo = Path(__file__).resolve().parents[2]
+    for base in (cwd, repo):
+        if (base / DEFAULT_CAMPAIGN).is_file():
+            return base / DEFAULT_CAMPAIGN
+    raise CampaignError(f"no campaign file given and {DEFAULT_CAMPAIGN} found neither in {cwd} nor in {repo}")
+
+
+def output_dir(lc: LoadedCampaign, out: str | Path | None) -> Path:
+    if out is not None:
+        return Path(out)
+    if lc.campaign.output:
+        return Path(lc.campaign.output)
+    return Path("reports") / lc.name
+
+
+def _pss_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, console: Console, progress_cb=None) -> dict:
+    """PSS tables for the report and the recordings; written atomically under <out>/pss/."""
+    pss_dir = out / "pss"
+    pss_dir.mkdir(parents=True, exist_ok=True)
+    files: dict = {"branches": {}, "candidates": {}, "summary": {}, "boundary": {}, "solve": {}}
+
+    def save(df: pd.DataFrame, name: str) -> str:
+        tmp = pss_dir / (name + ".parquet.tmp")
+        pd.DataFrame(df).reset_index(drop=True).to_parquet(tmp, index=False)
+        tmp.replace(pss_dir / (name + ".parquet"))
+        return f"pss/{name}.parquet"
+
+    for sid, cands in plan.candidates.items():
+        files["candidates"][sid] = save(cands, f"candidates__{sid}")
+    if not adapters.predictor_available():
+        return files
+    camp = lc.campaign
+    for study in camp.studies:
+        st = plan.settings[study.name]
+        ap = lc.airplanes[study.airplane]
+        for de in study.de_deg:
+            for dr in study.dr_deg:
+                sid = setting_id(study.name, de, dr)
+                df = adapters.branches(ap, de, dr, study.da_range_deg, st.degree)
+                files["branches"][sid] = save(df, f"branches__{sid}")
+                if progress_cb:
+                    progress_cb()
+        if study.elevator_summary_de_deg:
+            parts = []
+            for de in study.elevator_summary_de_deg:
+                b = adapters.branches(ap, de, study.dr_deg[0], study.da_range_deg, st.degree).copy()
+                b.insert(0, "de_deg", de)
+                parts.append(b)
+            files["summary"][study.name] = save(pd.concat(parts, ignore_index=True), f"summary__{study.name}")
+        if study.boundary_de_deg:
+            files["boundary"][study.name] = save(
+                adapters.critical_boundary(ap, study.boundary_de_deg, study.dr_deg[0], st.degree),
+                f"boundary__{study.name}")
+    for c in plan.cases:
+        st = plan.settings[c.study]
+        ap = lc.airplanes[c.airplane]
+        parts = []
+        ats = [("held", c.da_deg)] + ([("after pulse", 0.0)] if c.pulse_s is not None else [])
+        sid = setting_id(c.study, c.de_deg, c.dr_deg)
+        br = pd.read_parquet(out / files["branches"][sid]) if sid in files["branches"] else None
+        for at, da in ats:
+            s = adapters.solve(ap, da, c.de_deg, c.dr_deg, st.degree).copy()
+            s.insert(0, "at", at)
+            s.insert(1, "da_deg", da)
+            s.insert(2, "branch", _branch_labels(s, br, da))
+            parts.append(s)
+        files["solve"][c.case_id] = save(pd.concat(parts, ignore_index=True), f"solve__{c.case_id}")
+    return files
+
+
+def _branch_labels(sol: pd.DataFrame, branches: pd.DataFrame | None, da_deg: float) -> list[str]:
+    """Label each PSS solution with the branch numeral (I, II, ...) of the nearest sampled branch point.
+
+    Branch I is taken from the solver's own ``basic`` flag; the others from the branches table at the
+    nearest sampled aileron (within 1 deg and 0.1 rad/s in p), else "" (not identified)."""
+    labels = []
+    for _, r in sol.iterrows():
+        if bool(r.get("basic", False)):
+            labels.append("I")
+            continue
+        lab = ""
+        if branches is not None and len(branches):
+            near = branches[(branches["da_deg"] - da_deg).abs() <= 1.0]
+            if len(near):
+                d = (near["p"] - r["p"]).abs() + (near["da_deg"] - da_deg).abs() * 0.01
+                j = d.idxmin()
+                if abs(near.loc[j, "p"] - r["p"]) < 0.1:
+                    lab = str(near.loc[j, "branch"])
+        labels.append(lab)
+    return labels
+
+
+def _manifest(lc: LoadedCampaign, plan: Plan, pss_files: dict, recordings: dict, stats: dict) -> dict:
+    camp = lc.campaign
+    return {
+        "name": camp.name, "title": camp.title, "description": camp.description, "source": lc.source,
+        "predictor": adapters.predictor_available(),
+        "studies": [{"name": s.name, "airplane": s.airplane, "airplane_name": lc.airplanes[s.airplane].name,
+                     "de_deg": list(s.de_deg), "dr_deg": list(s.dr_deg), "da_range_deg": list(s.da_range_deg),
+                     "cases_da_deg": list(s.cases_da_deg), "critical": s.critical, "paper": s.paper,
+                     "elevator_summary_de_deg": list(s.elevator_summary_de_deg),
+                     "settings": plan.settings[s.name].model_dump(mode="json")} for s in camp.studies],
+        "cases": [{"case_id": c.case_id, "study": c.study, "airplane": c.airplane, "de_deg": c.de_deg,
+                   "dr_deg": c.dr_deg, "da_deg": c.da_deg, "pulse_s": c.pulse_s, "t_end_s": c.t_end_s,
+                   "keys": c.keys} for c in plan.cases],
+        "searches": [{"study": s.study, "airplane": s.airplane, "de_deg": s.de_deg, "dr_deg": s.dr_deg,
+                      "side": s.side, "model": s.model, "key": s.key} for s in plan.searches],
+        "pss": pss_files, "recordings": recordings, "notes": plan.notes, "stats": stats,
+    }
+
+
+def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None = None, *,
+                 workers: int | None = None, scheduler: str | None = None, console: Console | None = None,
+                 report: bool = True, recordings: bool = True) -> dict:
+    """Run a campaign end to end; returns the manifest dict (also written to ``<out>/manifest.json``).
+
+    Validation happens first: a bad campaign raises :class:`CampaignError` before anything is written.
+    Finished jobs already in ``<out>/cases`` are not run again.
+    """
+    console = console or Console(stderr=False)
+    t0 = time.perf_counter()
+    lc = campaign if isinstance(campaign, LoadedCampaign) else load_campaign(campaign)
+    out = output_dir(lc, out)
+    if workers is not None and workers < 1:
+        raise CampaignError(f"--workers: must be at least 1, got {workers}")
+    if scheduler:
+        from .engine import check_scheduler
+
+        try:
+            check_scheduler(scheduler)
+        except ConnectionError as err:
+            raise CampaignError(str(err)) from None
+    with console.status("PSS: candidate critical controls"):
+        plan = build_plan(lc)  # calls the predictor for candidates; writes nothing
+    out.mkdir(parents=True, exist_ok=True)
+    src = Path(lc.source)
+    if src.is_file():
+        shutil.copyfile(src, out / "campaign.yaml.tmp")
+        (out / "campaign.yaml.tmp").replace(out / "campaign.yaml")
+    console.print(f"[bold]pss run[/bold] {lc.name}: {len(plan.cases)} cases, {len(plan.searches)} onset "
+                  f"searches -> {out}")
+    for n in plan.notes:
+        console.print(f"[yellow]note:[/yellow] {n}")
+    with console.status("PSS: branches, summaries, boundaries, states of every case"):
+        pss_files = _pss_artifacts(lc, plan, out, console)
+    store = CaseStore(out)
+    stats = execute(plan.jobs, store, searches=plan.search_jobs, workers=workers, scheduler=scheduler,
+                    console=console)
+    names = {k: ap.name for k, ap in lc.airplanes.items()}
+    write_table(agreement_table(plan, store, lc.campaign, names), out / "tables" / "agreement")
+    cases = cases_table(plan, store, names)
+    write_table(cases, out / "tables" / "cases")
+    recs = write_recordings(lc, plan, store, out, console) if recordings else {}
+    stats["wall_s"] = time.perf_counter() - t0
+    stats["workers"] = workers or (None if scheduler else default_workers())
+    manifest = _manifest(lc, plan, pss_files, recs, stats)
+    _atomic_write_bytes(out / "manifest.json", json.dumps(_jsonable(manifest), indent=1).encode())
+    if report:
+        from ..report import build_report
+
+        manifest["report"] = str(build_report(out))
+    stats["wall_s"] = time.perf_counter() - t0
+    summary(console, out, manifest, cases)
+    return manifest
+
+
+def write_recordings(lc: LoadedCampaign, plan: Plan, store: CaseStore, out: Path, console: Console) -> dict:
+    """One .rrd per explicit case (every simulator) and per onset search (its bracketing cases)."""
+    from .engine import progress
+
+    rec_dir = out / "recordings"
+    rec_dir.mkdir(parents=True, exist_ok=True)
+    done = {}
+    with progress(console) as prog:
+        task = prog.add_task("recordings", total=len(plan.cases) + len(plan.searches))
+        for c in plan.cases:
+            _record_case(lc, c, store, out, rec_dir, done)
+            prog.advance(task)
+        for s in plan.searches:
+            _record_search(lc, s, store, rec_dir, done)
+            prog.advance(task)
+    return done
+
+
+def _record_case(lc, c, store, out, rec_dir, done):
+    from .. import recording
+
+    hist = {}
+    for model, key in c.keys.items():
+        h = store.histories(key).get("case")
+        if h is not None:
+            hist[model] = h
+    sol = out / "pss" / f"solve__{c.case_id}.parquet"
+    pss_states = pd.read_parquet(sol) if sol.exists() else None
+    path = rec_dir / f"{c.case_id}.rrd"
+    recording.write_case(path, lc.airplanes[c.airplane], hist, pss_states,
+                         title=f"{c.study}: {lc.airplanes[c.airplane].name} da={c.da_deg:g} "
+                               f"de={c.de_deg:g} dr={c.dr_deg:g} deg")
+    done[c.case_id] = f"recordings/{path.name}"
+
+
+def _record_search(lc, s, store, rec_dir, done):
+    from .. import recording
+
+    res = store.get(s.key)["result"]
+    hist = {}
+    for lab, k in (("below", res.get("lo_key")), ("onset", res.get("hi_key"))):
+        h = store.histories(k).get("case") if k else None
+        if h is not None:
+            hist[f"{s.model}_{lab}"] = h
+    if not hist:
+        return
+    name = f"onset__{setting_id(s.study, s.de_deg, s.dr_deg)}_side{'p' if s.side > 0 else 'm'}_{s.model}"
+    path = rec_dir / f"{name}.rrd"
+    recording.write_case(path, lc.airplanes[s.airplane], hist, None,
+                         title=f"{s.study}: onset search {s.model}, side {s.side:+d}")
+    done[name] = f"recordings/{path.name}"
+
+
+def summary(console: Console, out: Path, manifest: dict, cases: pd.DataFrame) -> None:
+    """One screen: counts, divergences, the agreement table (compact), where the outputs are."""
+    st = manifest["stats"]
+    agr = pd.read_parquet(out / "tables" / "agreement.parquet") if (out / "tables" / "agreement.parquet").exists() else pd.DataFrame()
+    console.rule(f"[bold]{manifest['name']}[/bold]")
+    n_div = int((cases["status"] == "diverged").sum()) if len(cases) else 0
+    console.print(f"cases + onset searches {st['total']} (finished now {st['ran']}, before {st['skipped']}); "
+                  f"simulations run {st.get('sims_run', 0)} on {st.get('engine', '?')}; simulated cases "
+                  f"{len(cases)}, diverged {n_div}; wall {st['wall_s']:.1f} s")
+    if len(agr):
+        t = Table(show_edge=False, pad_edge=False)
+        models = [m for m in ("appendix_a", "gravity_free", "jsbsim") if f"{m}_onset_da_deg" in agr]
+        for col in ["airplane", "de", "dr", "side", "fold", "multi"] + [m[:7] for m in models] + ["agree"]:
+            t.add_column(col, justify="right")
+        f = lambda x: "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.1f}"
+        for _, r in agr.head(20).iterrows():
+            t.add_row(str(r["airplane"]), f(r["de_deg"]), f(r["dr_deg"]), f"{int(r['side']):+d}",
+                      f(r["pss_fold_da_deg"]), f(r["pss_multi_stable_da_deg"]),
+                      *[f(r[f"{m}_onset_da_deg"]) for m in models], "yes" if r["agree"] else "no")
+        console.print(t)
+        if len(agr) > 20:
+            console.print(f"... {len(agr) - 20} more rows in {out / 'tables' / 'agreement.csv'}")
+    if n_div:
+        d = cases[cases["status"] == "diverged"].head(5)
+        for _, r in d.iterrows():
+            console.print(f"[red]diverged[/red] {r['airplane']} {r['model']} da={r['da_deg']:g}: {r['reason']} "
+                          f"at t={r['t_fail_s']:.2f} s")
+    console.print(f"tables: {out / 'tables'}   recordings: {out / 'recordings'} (open: rerun FILE.rrd)")
+    if manifest.get("report"):
+        console.print(f"report: {manifest['report']}")
+
+
+def cli_run(args) -> None:
+    """Entry point of ``pss run`` (argparse namespace: file, out, workers, scheduler)."""
+    import sys
+
+    try:
+        path = Path(args.file) if args.file else find_default_campaign()
+        lc = load_campaign(path)
+        run_campaign(lc, args.out, workers=args.workers, scheduler=args.scheduler)
+    except CampaignError as err:
+        # exit here rather than through pss.cli.UsageError, so `python -m pss.cli` behaves the same
+        print(f"pss run: {err}", file=sys.stderr)
+        raise SystemExit(2) from None

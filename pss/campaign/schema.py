@@ -1,0 +1,320 @@
+"""Campaign files (YAML), validated with pydantic; unknown keys are rejected.
+
+A campaign names airplanes and control settings; the runner turns it into simulation jobs. Every error
+names the file, the key path (``studies[2].de_deg``) and the offending value, and is raised before any
+output folder exists.
+
+Schema (angles in degrees, times in seconds; the units are in the key names)::
+
+    name: my_campaign                # identifier: letters, digits, _ and -
+    title: free text
+    output: reports/my_campaign      # optional; default reports/<name>, relative to the current directory
+    settings:                        # defaults for every study (each study may override any of them)
+      checks: [appendix_a, gravity_free, jsbsim]
+      input: {shape: constant}       # or {shape: pulse, duration_s: 1.0}: aileron held, then centred
+      t_end_s: 10.0
+      window_s: 10.0                 # manoeuvre window: a jump counts only if its onset is inside it
+      bisection_tol_deg: 0.1
+      degree: 5                      # PSS polynomial: 5 = Eq. (16), 9 = Eq. (15)
+      dt_out_s: 0.02
+      agreement_tol_deg: 2.0
+    studies:
+      - name: fig3_A
+        airplane: A                  # built-in name or a path (relative to the campaign file)
+        de_deg: 0.0                  # a number or a list
+        dr_deg: 0.0
+        da_range_deg: [-30, 30]      # aileron range for the PSS diagrams and the onset search
+        cases_da_deg: [4, 5, 6]      # explicit time histories (optional)
+        critical: true               # PSS candidates + bisection of every simulator's onset
+                                     # (critical: false and no cases: a PSS-only study, diagrams only)
+        elevator_summary_de_deg: [0, 1, 2, 3]   # optional: Fig. 10-style summary over elevator
+        boundary_de_deg: [-2, 4]     # optional: (de, da) critical boundary over this elevator range
+        paper: "Fig. 3 ..."          # free text: what the paper shows for this study
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+MODELS = ("appendix_a", "gravity_free", "jsbsim")
+
+
+class CampaignError(ValueError):
+    """A campaign that cannot be run; the message names the file, the key path and the value."""
+
+
+_STRICT = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+
+
+def _number(v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ValueError(f"must be a number, got {v!r}")
+    if not math.isfinite(v):
+        raise ValueError(f"must be finite, got {v!r}")
+    return float(v)
+
+
+def _number_list(v: Any) -> tuple[float, ...]:
+    items = v if isinstance(v, (list, tuple)) else [v]
+    if not items:
+        raise ValueError("must not be empty")
+    return tuple(_number(x) for x in items)
+
+
+class InputShape(BaseModel):
+    """Aileron input shape; elevator and rudder are held constant from t = 0 (as in the paper)."""
+
+    model_config = _STRICT
+    shape: Literal["constant", "pulse"] = "constant"
+    duration_s: float | None = Field(default=None, gt=0)
+
+    @model_validator(mode="after")
+    def _duration(self):
+        if self.shape == "pulse" and self.duration_s is None:
+            raise ValueError("a pulse needs duration_s")
+        if self.shape == "constant" and self.duration_s is not None:
+            raise ValueError("duration_s is only for shape: pulse")
+        return self
+
+    @property
+    def pulse_s(self) -> float | None:
+        return self.duration_s if self.shape == "pulse" else None
+
+
+class Settings(BaseModel):
+    """Run settings; every field may be overridden per study."""
+
+    model_config = _STRICT
+    checks: tuple[Literal["appendix_a", "gravity_free", "jsbsim"], ...] = MODELS
+    input: InputShape = InputShape()
+    t_end_s: float = Field(default=10.0, gt=0, le=600)
+    window_s: float | None = Field(default=None, gt=0)
+    bisection_tol_deg: float = Field(default=0.1, gt=0, le=5)
+    degree: Literal[5, 9] = 5
+    dt_out_s: float = Field(default=0.02, gt=0, le=1)
+    agreement_tol_deg: float = Field(default=2.0, gt=0)
+
+    @field_validator("checks", mode="before")
+    @classmethod
+    def _checks(cls, v):
+        if isinstance(v, str):
+            v = [v]
+        if isinstance(v, (list, tuple)) and not v:
+            raise ValueError("must name at least one check")
+        if isinstance(v, (list, tuple)) and len(set(v)) != len(v):
+            raise ValueError(f"duplicate checks in {v!r}")
+        return v
+
+    @model_validator(mode="after")
+    def _window(self):
+        if self.window_s is not None and self.window_s > self.t_end_s:
+            raise ValueError(f"window_s ({self.window_s}) must not exceed t_end_s ({self.t_end_s})")
+        return self
+
+    @property
+    def window(self) -> float:
+        return self.t_end_s if self.window_s is None else self.window_s
+
+
+_SETTING_KEYS = tuple(Settings.model_fields)
+
+
+class Study(BaseModel):
+    """One airplane at a set of (de, dr) settings."""
+
+    model_config = _STRICT
+    name: str
+    airplane: str
+    de_deg: tuple[float, ...] = (0.0,)
+    dr_deg: tuple[float, ...] = (0.0,)
+    da_range_deg: tuple[float, float] = (-30.0, 30.0)
+    cases_da_deg: tuple[float, ...] = ()
+    critical: bool = True
+    elevator_summary_de_deg: tuple[float, ...] = ()
+    boundary_de_deg: tuple[float, float] | None = None
+    paper: str = ""
+    # per-study overrides of Settings (None: use the campaign's settings)
+    checks: tuple[Literal["appendix_a", "gravity_free", "jsbsim"], ...] | None = None
+    input: InputShape | None = None
+    t_end_s: float | None = Field(default=None, gt=0, le=600)
+    window_s: float | None = Field(default=None, gt=0)
+    bisection_tol_deg: float | None = Field(default=None, gt=0, le=5)
+    degree: Literal[5, 9] | None = None
+    dt_out_s: float | None = Field(default=None, gt=0, le=1)
+    agreement_tol_deg: float | None = Field(default=None, gt=0)
+
+    _lists = field_validator("de_deg", "dr_deg", "cases_da_deg", "elevator_summary_de_deg",
+                             mode="before")(lambda v: () if v == [] else _number_list(v))
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v):
+        if not re.fullmatch(r"[A-Za-z0-9_\-]+", v):
+            raise ValueError(f"must use only letters, digits, _ and -, got {v!r}")
+        return v
+
+    @field_validator("da_range_deg", "boundary_de_deg", mode="before")
+    @classmethod
+    def _range(cls, v):
+        if v is None:
+            return v
+        if not isinstance(v, (list, tuple)) or len(v) != 2:
+            raise ValueError(f"must be [LOW, HIGH] in degrees, got {v!r}")
+        lo, hi = (_number(x) for x in v)
+        if not lo < hi:
+            raise ValueError(f"LOW must be below HIGH, got {v!r}")
+        return lo, hi
+
+    @field_validator("checks", mode="before")
+    @classmethod
+    def _checks(cls, v):
+        return Settings._checks(v)
+
+    @model_validator(mode="after")
+    def _cases_in_range(self):
+        lo, hi = self.da_range_deg
+        for da in self.cases_da_deg:
+            if not lo <= da <= hi:
+                raise ValueError(f"cases_da_deg value {da} is outside da_range_deg {list(self.da_range_deg)}")
+        return self
+
+    def settings(self, base: Settings) -> Settings:
+        """The campaign settings with this study's overrides applied (validated again as a whole)."""
+        over = {k: getattr(self, k) for k in _SETTING_KEYS if getattr(self, k) is not None}
+        return Settings.model_validate({**base.model_dump(), **over})
+
+
+class Campaign(BaseModel):
+    model_config = _STRICT
+    name: str
+    title: str = ""
+    description: str = ""
+    output: str | None = None
+    settings: Settings = Settings()
+    studies: tuple[Study, ...] = Field(min_length=1)
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v):
+        return Study._name(v)
+
+    @model_validator(mode="after")
+    def _unique(self):
+        seen = set()
+        for s in self.studies:
+            if s.name in seen:
+                raise ValueError(f"duplicate study name {s.name!r}")
+            seen.add(s.name)
+        for i, s in enumerate(self.studies):
+            try:
+                s.settings(self.settings)
+            except ValidationError as err:
+                e = err.errors()[0]
+                raise ValueError(f"studies[{i}] ({s.name}): {e['msg']}") from None
+        return self
+
+
+def _key_path(loc: tuple) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif part in ("function-after", "function-before") or str(part).startswith(("function-", "literal[")):
+            continue
+        else:
+            out += ("." if out else "") + str(part)
+    return out or "(top level)"
+
+
+def _lookup(data: Any, loc: tuple) -> Any:
+    cur = data
+    for part in loc:
+        try:
+            cur = cur[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return cur
+
+
+def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None = None) -> "LoadedCampaign":
+    """Validate a campaign mapping; resolve and load its airplanes. Raises :class:`CampaignError`."""
+    if not isinstance(data, dict):
+        raise CampaignError(f"{source}: the file must hold a mapping of keys, got {type(data).__name__}")
+    try:
+        camp = Campaign.model_validate(data)
+    except ValidationError as err:
+        msgs = []
+        errs = err.errors()
+        for e in errs:
+            loc = tuple(e["loc"])
+            if e["type"] == "too_short" and any(tuple(o["loc"])[:len(loc)] == loc and o is not e
+                                                for o in errs):
+                continue  # a list that is short only because its bad items were reported already
+            # pydantic reports list items of a tuple[...] field with the index appended; keep the real value
+            value = _lookup(data, loc)
+            if value is None and loc and isinstance(loc[-1], int):
+                value = _lookup(data, loc[:-1])
+            got = f" (value: {value!r})" if e["type"] != "missing" else ""
+            if e["type"] == "extra_forbidden":
+                msgs.append(f"{source}: {_key_path(loc)}: unknown key{got}")
+            else:
+                msgs.append(f"{source}: {_key_path(loc)}: {e['msg']}{got}")
+        raise CampaignError("\n".join(msgs)) from None
+    airplanes = {}
+    for i, s in enumerate(camp.studies):
+        if s.airplane in airplanes:
+            continue
+        airplanes[s.airplane] = _load_airplane(s.airplane, base_dir, f"{source}: studies[{i}].airplane")
+    return LoadedCampaign(camp, airplanes, source)
+
+
+def _load_airplane(name: str, base_dir: Path | None, where: str):
+    from ..airplane_file import AirplaneFileError, load_airplane
+
+    candidates = [name]
+    if base_dir is not None and (name.endswith((".yaml", ".yml")) or "/" in name):
+        p = Path(name)
+        if not p.is_absolute():
+            candidates.insert(0, str(base_dir / p))
+    last = None
+    for c in candidates:
+        try:
+            return load_airplane(c)
+        except AirplaneFileError as err:
+            last = err
+        except (OSError, ValueError) as err:  # loader raising something else on a bad name
+            last = err
+    raise CampaignError(f"{where}: cannot load airplane (value: {name!r}): {last}")
+
+
+class LoadedCampaign:
+    """A validated campaign with its airplanes loaded (``airplanes[name]`` is a core ``Airplane``)."""
+
+    def __init__(self, campaign: Campaign, airplanes: dict, source: str):
+        self.campaign = campaign
+        self.airplanes = airplanes
+        self.source = source
+
+    @property
+    def name(self) -> str:
+        return self.campaign.name
+
+
+def load_campaign(path: str | Path) -> LoadedCampaign:
+    """Read and validate a campaign YAML file. Raises :class:`CampaignError` naming file, key and value."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise CampaignError(f"{path}: cannot read campaign file: {err.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise CampaignError(f"{path}: not valid YAML: {err}") from None
+    return parse_campaign(data, str(path), path.parent)

@@ -1,0 +1,304 @@
+"""Run an exported JSBSim model through an input schedule (issue 5).
+
+Integration: JSBSim's fixed-step integrators at ``rate_hz`` (default 200 Hz, dt = 5 ms), with
+third-order Adams-Bashforth (AB3) for the body rates and velocities and AB3 for position and
+attitude (JSBSim's default is first-order rectangular Euler for the rotational rates at 120 Hz).
+Why: fighter modes of a few rad/s (Table 1's omega_theta, omega_psi <= 4.4 rad/s; roll
+subsidence alike) give |lambda dt| of a few 1e-2, far inside AB3's stability region, and the
+higher-order local error makes the integration error negligible next to the modelling
+differences we want to measure (exact vs small-angle kinematics, speed hold). JSBSim evaluates
+``aero/alphadot-rad_sec`` from the previous step's accelerations, a one-step lag of first order
+in dt. Both errors together, measured against an AB4 run at 800 Hz, are ~1e-5 of the roll rate
+for da = 0.5 deg (tests/test_jsbsim_run.py::test_200_hz_ab3_is_converged); Euler at 100 Hz is
+~5e-3, 500 times worse, at half the cost. 200 Hz is also a whole multiple of the default
+100 Hz output rate.
+
+The FGFDMExec is built inside :func:`simulate_jsbsim` (it cannot be pickled, so each worker
+process builds its own) and all JSBSim console output is captured, not printed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import tempfile
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from ..core.airplane import Airplane
+from ..core.inputs import Schedule
+from ..core.integrate import DIVERGENCE_BOUND
+from ..core.jump import bank_times
+from .export import CONTROL_PROPS, PLANET_RADIUS_FT, SPEED_HOLD_PROP, TRIM_PROPS, aircraft_xml
+
+#: JSBSim integrator codes (simulation/integrator/...): 1 rect. Euler, 2 trapezoidal, 3 AB2, 4 AB3, 5 AB4.
+INTEGRATOR_CODES = {"euler": 1, "trapezoidal": 2, "ab2": 3, "ab3": 4, "ab4": 5}
+DEFAULT_RATE_HZ = 200.0
+DEFAULT_INTEGRATOR = "ab3"
+
+#: The committed JSBSim root of the built-in airplanes (repository checkout only).
+COMMITTED_ROOT = Path(__file__).resolve().parents[2] / "jsbsim_models"
+
+_OUT_PROPS = ("velocities/p-rad_sec", "velocities/q-rad_sec", "velocities/r-rad_sec",
+              "aero/alpha-rad", "aero/beta-rad", "attitude/phi-rad", "attitude/theta-rad",
+              "velocities/vt-fps", "position/h-sl-ft")
+COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg", "V_fps", "h_ft")
+
+
+class JSBSimError(RuntimeError):
+    """JSBSim refused the model or the run; the message carries JSBSim's own log."""
+
+
+try:  # the logger class needs jsbsim; importing this module must not fail without it
+    import jsbsim as _jsbsim
+
+    class _CollectingLogger(_jsbsim.FGLogger):
+        """Collects JSBSim log records instead of printing them."""
+
+        def __init__(self):
+            super().__init__()
+            self.records: list[tuple[int, str]] = []
+            self._parts: list[str] = []
+            self._level = 0
+
+        def set_level(self, level):
+            self._level = int(level)
+            self._parts = []
+
+        def file_location(self, filename, line):
+            self._parts.append(f"[{filename}:{line}] ")
+
+        def message(self, message):
+            self._parts.append(message)
+
+        def format(self, format):
+            pass
+
+        def flush(self):
+            text = "".join(self._parts).strip()
+            if text:
+                self.records.append((self._level, text))
+            self._parts = []
+
+        def errors(self) -> str:
+            return "\n".join(m for lvl, m in self.records if lvl >= int(_jsbsim.LogLevel.WARN))
+except ImportError:  # pragma: no cover
+    _jsbsim = None
+
+
+@contextlib.contextmanager
+def quiet_jsbsim():
+    """Route JSBSim's log to a collector and set its debug level to 0 for the block.
+
+    Yields the collector (``.records``, ``.errors()``); the previous logger is restored after.
+    """
+    import jsbsim
+
+    previous = jsbsim.get_logger()
+    log = _CollectingLogger()
+    jsbsim.set_logger(log)
+    base = jsbsim.FGJSBBase()
+    old_level = base.debug_lvl
+    base.debug_lvl = 0  # also silences the start-up banner of FGFDMExec
+    try:
+        yield log
+    finally:
+        base.debug_lvl = old_level
+        jsbsim.set_logger(previous)
+
+
+def _builtin_committed_root(ap: Airplane, text: str) -> Path | None:
+    """The committed root if ``ap`` is a built-in airplane whose committed model is this text."""
+    path = COMMITTED_ROOT / "aircraft" / ap.name / f"{ap.name}.xml"
+    try:
+        return COMMITTED_ROOT if path.read_bytes() == text.encode("utf-8") else None
+    except OSError:
+        return None
+
+
+#: Generated roots of this process, by model text; removed when the process exits.
+_GENERATED_ROOTS: dict[tuple[str, str], tempfile.TemporaryDirectory] = {}
+
+
+def _model_root(ap: Airplane, text: str) -> Path:
+    """A JSBSim root holding exactly ``text`` as the model of ``ap``.
+
+    The committed root for an unchanged built-in airplane; otherwise a per-process temporary
+    root (one per distinct model text, reused by later runs, deleted at exit).
+    """
+    root = _builtin_committed_root(ap, text)
+    if root is not None:
+        return root
+    key = (ap.name, text)
+    if key not in _GENERATED_ROOTS:
+        tmp = tempfile.TemporaryDirectory(prefix="pss-jsbsim-")
+        folder = Path(tmp.name) / "aircraft" / ap.name
+        folder.mkdir(parents=True)
+        (folder / f"{ap.name}.xml").write_bytes(text.encode("utf-8"))
+        _GENERATED_ROOTS[key] = tmp
+    return Path(_GENERATED_ROOTS[key].name)
+
+
+def build_fdm(ap: Airplane, rate_hz: float = DEFAULT_RATE_HZ, integrator: str = DEFAULT_INTEGRATOR,
+              speed_hold: bool = True, log=None):
+    """Load the JSBSim model of ``ap`` and set integrator, rate and speed hold (IC: :func:`set_trim_ic`).
+
+    Uses the committed model under ``jsbsim_models/`` when ``ap`` is a built-in airplane and
+    unchanged (its generated XML equals the committed file byte for byte); otherwise the model
+    is generated into a per-process temporary root (see :func:`_model_root`).
+    Must be called inside :func:`quiet_jsbsim`.
+    """
+    import jsbsim
+
+    if integrator not in INTEGRATOR_CODES:
+        raise ValueError(f"integrator must be one of {sorted(INTEGRATOR_CODES)}, got {integrator!r}")
+    if not rate_hz > 0:
+        raise ValueError(f"rate_hz must be positive, got {rate_hz!r}")
+    root = _model_root(ap, aircraft_xml(ap))
+    fdm = jsbsim.FGFDMExec(str(root))
+    fdm.set_debug_level(0)
+    try:
+        ok = fdm.load_model(ap.name)
+    except jsbsim.BaseError as err:
+        raise JSBSimError(f"JSBSim could not load the model of airplane {ap.name!r}: {err}") from None
+    if not ok:
+        msg = log.errors() if log is not None else ""
+        raise JSBSimError(f"JSBSim could not load the model of airplane {ap.name!r}:\n{msg}")
+    fdm.set_dt(1.0 / rate_hz)
+    code = INTEGRATOR_CODES[integrator]
+    for prop in ("rate/rotational", "rate/translational", "position/rotational",
+                 "position/translational"):
+        fdm[f"simulation/integrator/{prop}"] = code
+    fdm[SPEED_HOLD_PROP] = 1.0 if speed_hold else 0.0
+    return fdm
+
+
+def set_trim_ic(fdm, controls=(0.0, 0.0, 0.0)) -> None:
+    """Initial condition: the model's stored trim (level flight at alpha0, V0, h0; phi = 0).
+
+    Wings level, beta = 0, theta = theta0, heading north (JSBSim's default psi = 0) from
+    latitude and longitude 0; p = r = 0 and
+    q = -V cos(gamma0)/(R + h0), the pitch rate of level flight round the planet (3e-5 rad/s).
+    """
+    trim = {k: fdm[f"pss/trim/{k}"] for k in TRIM_PROPS}
+    V, a, th = trim["vt-fps"], trim["alpha-rad"], trim["theta-rad"]
+    # level flight along a great circle pitches the body at -V/r: start on that steady motion
+    q0 = -V * math.cos(th - a) / (PLANET_RADIUS_FT + trim["h-sl-ft"])
+    for name, value in (("ic/h-sl-ft", trim["h-sl-ft"]), ("ic/lat-gc-rad", 0.0),
+                        ("ic/long-gc-rad", 0.0), ("ic/phi-rad", 0.0), ("ic/theta-rad", th),
+                        ("ic/u-fps", V * math.cos(a)), ("ic/v-fps", 0.0), ("ic/w-fps", V * math.sin(a)),
+                        ("ic/p-rad_sec", 0.0), ("ic/q-rad_sec", q0), ("ic/r-rad_sec", 0.0)):
+        fdm[name] = value
+    for prop, value in zip(CONTROL_PROPS.values(), controls):
+        fdm[prop] = value
+    fdm.run_ic()
+    qbar = fdm["aero/qbar-psf"]
+    if abs(qbar / trim["qbar-psf"] - 1.0) > 1e-6:
+        raise JSBSimError(
+            f"JSBSim's dynamic pressure at the trim altitude is {qbar!r} psf, the model was made "
+            f"for {trim['qbar-psf']!r} psf: the model is stale for this JSBSim version; regenerate it "
+            "with `pss export-jsbsim`")
+
+
+def run_loop(fdm, schedule: Schedule, t_end: float, dt_out: float, rate_hz: float):
+    """Step ``fdm`` from t = 0 to ``t_end``.
+
+    Returns ``(samples, t_diverged)``: samples (n, 10) in the order of :data:`COLUMNS` (angles in
+    rad, phi wrapped as JSBSim gives it), cut after the first sample that is non-finite or has a
+    body rate beyond :data:`pss.core.integrate.DIVERGENCE_BOUND`; ``t_diverged`` is that sample's
+    time, or NaN. Controls are set before each step to the schedule's value at the step's start
+    time. Property nodes are resolved once, so the loop does no name look-ups.
+    """
+    steps_per_out = dt_out * rate_hz
+    k = int(round(steps_per_out))
+    if k < 1 or abs(steps_per_out - k) > 1e-9:
+        raise ValueError(f"dt_out ({dt_out!r} s) must be a whole number of JSBSim steps "
+                         f"(rate {rate_hz!r} Hz)")
+    if not t_end > 0:
+        raise ValueError(f"t_end must be positive, got {t_end!r}")
+    n_out = int(round(t_end / dt_out))
+    n_steps = n_out * k
+    dt = 1.0 / rate_hz
+    t_steps = np.arange(n_steps) * dt
+    da, de, dr = schedule.controls(t_steps)
+    pm = fdm.get_property_manager()
+    ctl_nodes, ctl_values = [], []
+    for prop, values in zip(CONTROL_PROPS.values(), (da, de, dr)):
+        if np.any(values != 0.0):  # untouched controls stay at their declared 0
+            ctl_nodes.append(pm.get_node(prop))
+            ctl_values.append(values.tolist())
+    getters = [pm.get_node(p).get_double_value for p in _OUT_PROPS]
+    setters = [node.set_double_value for node in ctl_nodes]
+    run = fdm.run
+    out = np.empty((n_out + 1, len(COLUMNS)))
+    out[0, 0] = 0.0
+    out[0, 1:] = [g() for g in getters]
+    row = 1
+    bound = DIVERGENCE_BOUND
+    for i in range(n_steps):
+        for s, v in zip(setters, ctl_values):
+            s(v[i])
+        run()
+        if (i + 1) % k == 0:
+            vals = [g() for g in getters]
+            out[row, 0] = row * dt_out
+            out[row, 1:] = vals
+            row += 1
+            # NaN fails every comparison, so "not <" catches it too
+            if not (abs(vals[0]) < bound and abs(vals[1]) < bound and abs(vals[2]) < bound
+                    and vals[7] > 0.0):
+                return out[:row], (row - 1) * dt_out
+    return out, float("nan")
+
+
+def simulate_jsbsim(ap: Airplane, schedule: Schedule, t_end: float, dt_out: float = 0.01,
+                    speed_hold: bool = True, rate_hz: float = DEFAULT_RATE_HZ,
+                    integrator: str = DEFAULT_INTEGRATOR):
+    """Time history of the full 6-DOF JSBSim model of ``ap`` under ``schedule``.
+
+    Parameters
+    ----------
+    ap : airplane (needs geometry).
+    schedule : control inputs, rad, from trim (same schedules as the Appendix A integrators).
+    t_end : s. dt_out : output interval, s (a whole number of JSBSim steps).
+    speed_hold : hold V with a force along the velocity (default) or let the airplane slow down.
+    rate_hz : JSBSim integration rate, Hz. integrator : "ab3" (default), "ab4", "ab2",
+        "trapezoidal" or "euler", used for rates and positions alike.
+
+    Returns
+    -------
+    pandas.DataFrame with columns t (s), p, q, r (rad/s, body axes), alpha_deg, beta_deg,
+    phi_deg, theta_deg (deg; alpha is the total, principal-axis angle of attack; phi is
+    unwrapped so whole rolls count), V_fps (true airspeed) and h_ft (altitude above sea level);
+    ``df.attrs["bank_times"]`` maps 90, 180, 270, 360 to the first time |phi| reaches that many
+    degrees, NaN if never (:func:`pss.core.jump.bank_times`, the integrators' definition).
+    """
+    import pandas as pd
+
+    with quiet_jsbsim() as log:
+        fdm = build_fdm(ap, rate_hz, integrator, speed_hold, log)
+        da0, de0, dr0 = (float(x) for x in schedule.controls(0.0))
+        set_trim_ic(fdm, (da0, de0, dr0))
+        data, t_div = run_loop(fdm, schedule, t_end, dt_out, rate_hz)
+        del fdm
+    # JSBSim wraps phi to (-180, 180]; unwrap it so that whole rolls count, as the integrators do
+    data[:, 6] = np.unwrap(data[:, 6])
+    bt = bank_times(data[:, 0], data[:, 6])
+    data[:, 4:8] = np.degrees(data[:, 4:8])
+    df = pd.DataFrame(data, columns=list(COLUMNS), copy=False)
+    df.attrs["bank_times"] = bt
+    df.attrs["airplane"] = ap.name
+    df.attrs["model"] = "jsbsim"
+    df.attrs["schedule"] = schedule
+    ok = math.isnan(t_div)
+    df.attrs["success"] = ok
+    df.attrs["message"] = "ok" if ok else f"diverged at t = {t_div:.3f} s"
+    df.attrs["t_diverged"] = t_div
+    if not ok:
+        warnings.warn(f"{ap.name}, jsbsim: diverged at t = {t_div:.3f} s", RuntimeWarning, stacklevel=2)
+    df.attrs["speed_hold"] = bool(speed_hold)
+    df.attrs["rate_hz"] = float(rate_hz)
+    df.attrs["integrator"] = integrator
+    return df

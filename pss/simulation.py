@@ -1,0 +1,311 @@
+"""Time histories as tables: ``simulate``, ``simulate_batch`` and ``detect_jump`` (degrees at the edge).
+
+The numerics live in :mod:`pss.core.integrate` and :mod:`pss.core.jump`; this room converts units,
+builds DataFrames and dispatches ``model="jsbsim"`` to :mod:`pss.jsbsim_bridge` (imported lazily,
+so jsbsim is only needed by those who ask for it).
+
+Columns of a run: ``t`` (s), ``p``, ``q``, ``r`` (rad/s, principal body axes), ``alpha_deg``
+(absolute, alpha0 + dalpha), ``beta_deg``, ``phi_deg``, ``theta_deg`` (Euler angles, phi not
+wrapped so that whole rolls count). ``df.attrs`` holds ``bank_times`` ({90: s, 180: s, 270: s,
+360: s}, NaN where not reached), ``airplane``, ``model``, ``schedule``, ``success``, ``message``
+and ``t_diverged``.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+from .airplane_file import load_airplane as _load
+from .core.airplane import Airplane
+from .core.inputs import Schedule
+from .core import integrate as _int
+from .core import jump as _jump
+
+COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg")
+MODELS = ("appendix_a", "gravity_free", "jsbsim")
+
+
+def _airplane(ap) -> Airplane:
+    return ap if isinstance(ap, Airplane) else _load(ap)
+
+
+def _schedule(da_deg, de_deg, dr_deg, pulse_s, schedule) -> Schedule:
+    if schedule is not None:
+        if not isinstance(schedule, Schedule):
+            raise TypeError(f"schedule must be a pss.core.inputs.Schedule, got {type(schedule).__name__}")
+        return schedule
+    for name, v in (("da_deg", da_deg), ("de_deg", de_deg), ("dr_deg", dr_deg)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v)):
+            raise ValueError(f"{name} must be a finite number of degrees, got {v!r}")
+    if pulse_s is not None and not (isinstance(pulse_s, (int, float)) and pulse_s > 0):
+        raise ValueError(f"pulse_s must be a positive duration in seconds, got {pulse_s!r}")
+    return Schedule.from_deg(da_deg, de_deg, dr_deg, pulse_s)
+
+
+def frame(ap: Airplane, t: np.ndarray, x: np.ndarray, **attrs) -> pd.DataFrame:
+    """DataFrame of :data:`COLUMNS` from times (s) and states (7, nt) in rad/s and rad."""
+    df = pd.DataFrame({
+        "t": t, "p": x[0], "q": x[1], "r": x[2],
+        "alpha_deg": np.degrees(ap.alpha0 + x[3]), "beta_deg": np.degrees(x[4]),
+        "phi_deg": np.degrees(x[5]), "theta_deg": np.degrees(x[6]),
+    })
+    df.attrs.update(attrs)
+    df.attrs["airplane"] = ap.name
+    df.attrs["airplane_object"] = ap  # so detect_jump(df) needs no file look-up
+    df.attrs["bank_times"] = _jump.bank_times(np.asarray(t), np.asarray(x[5]))
+    return df
+
+
+def states_of(df: pd.DataFrame, ap: Airplane) -> tuple[np.ndarray, np.ndarray]:
+    """Inverse of :func:`frame`: (t, x) with x (7, nt) in rad/s and rad."""
+    x = np.array([df["p"], df["q"], df["r"], np.radians(df["alpha_deg"]) - ap.alpha0,
+                  np.radians(df["beta_deg"]), np.radians(df["phi_deg"]), np.radians(df["theta_deg"])])
+    return df["t"].to_numpy(float), x
+
+
+def simulate(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, t_end: float = 10.0,
+             model: str = "appendix_a", pulse_s: float | None = None, schedule: Schedule | None = None,
+             dt_out: float = 0.01, **kw) -> pd.DataFrame:
+    """One time history of an airplane for constant controls, an aileron pulse, or any schedule.
+
+    Parameters
+    ----------
+    ap : :class:`Airplane`, built-in name (``"A"``) or path to an airplane YAML file.
+    da_deg, de_deg, dr_deg : deg, controls from trim, constant from t = 0 (``de > 0`` pitch-down).
+    t_end : s.
+    model : ``"appendix_a"`` (Eqs. A1-A7 with weight), ``"gravity_free"`` (g/V dropped; its
+        equilibria are the PSS solutions) or ``"jsbsim"`` (6-DOF, :mod:`pss.jsbsim_bridge`).
+    pulse_s : s; if given, the aileron is a rectangular pulse of this length from t = 0 (Fig. 1).
+    schedule : a :class:`Schedule` (rad) replacing da/de/dr/pulse (steps, ramps, combinations).
+    dt_out : s, uniform output spacing.
+    **kw : passed to :func:`pss.core.integrate.integrate` (``x0``, ``rtol``, ``atol``) or to
+        ``pss.jsbsim_bridge.simulate_jsbsim``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`COLUMNS`; ``attrs["bank_times"]`` = {90, 180, 270, 360 deg: first time, s}.
+        A divergent run is not an exception: the table stops at the divergence, ``attrs["success"]``
+        is False and ``attrs["t_diverged"]`` gives the time (a warning is issued).
+    """
+    ap = _airplane(ap)
+    sched = _schedule(da_deg, de_deg, dr_deg, pulse_s, schedule)
+    if model == "jsbsim":
+        from .jsbsim_bridge import simulate_jsbsim  # lazy: only this model needs jsbsim
+
+        return simulate_jsbsim(ap, sched, t_end, dt_out=dt_out, **kw)
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    tr = _int.integrate(ap, sched, t_end, model, dt_out, **kw)
+    if not tr.success:
+        warnings.warn(f"{ap.name}, {model}: {tr.message}", RuntimeWarning, stacklevel=2)
+    return frame(ap, tr.t, tr.x, model=model, schedule=sched, success=tr.success,
+                 message=tr.message, t_diverged=tr.t_diverged)
+
+
+@dataclass
+class BatchResult:
+    """Many runs of one airplane: the raw arrays and a lazy per-case DataFrame."""
+
+    airplane: Airplane
+    trajectories: _int.BatchTrajectory
+
+    def __len__(self) -> int:
+        return len(self.trajectories.success)
+
+    def frame(self, j: int) -> pd.DataFrame:
+        tr = self.trajectories.case(j)
+        return frame(self.airplane, tr.t, tr.x, model=tr.model, schedule=tr.schedule,
+                     success=tr.success, message=tr.message, t_diverged=tr.t_diverged)
+
+    def frames(self) -> list[pd.DataFrame]:
+        return [self.frame(j) for j in range(len(self))]
+
+
+def simulate_batch(ap, cases: Sequence, t_end: float = 10.0, model: str = "appendix_a",
+                   dt_out: float = 0.01, progress: bool = False, **kw) -> BatchResult:
+    """Many time histories of one airplane at once (vectorised DOP853, :func:`integrate_batch`).
+
+    Parameters
+    ----------
+    ap : airplane, name or path.
+    cases : sequence of :class:`Schedule` (rad), or of dicts with keys ``da_deg``, ``de_deg``,
+        ``dr_deg``, ``pulse_s`` (deg, s).
+    t_end, dt_out : s.
+    model : ``"appendix_a"`` or ``"gravity_free"``.
+    progress : show a rich progress bar.
+    **kw : ``x0``, ``rtol``, ``atol`` of :func:`pss.core.integrate.integrate_batch`.
+
+    Returns
+    -------
+    BatchResult
+        Divergent cases are flagged (``trajectories.success``, ``t_diverged``), never raised.
+    """
+    ap = _airplane(ap)
+    scheds = []
+    for i, c in enumerate(cases):
+        if isinstance(c, Schedule):
+            scheds.append(c)
+        elif isinstance(c, dict):
+            unknown = set(c) - {"da_deg", "de_deg", "dr_deg", "pulse_s"}
+            if unknown:
+                raise ValueError(f"case {i}: unknown key(s) {sorted(unknown)}")
+            scheds.append(_schedule(c.get("da_deg", 0.0), c.get("de_deg", 0.0), c.get("dr_deg", 0.0),
+                                    c.get("pulse_s"), None))
+        else:
+            raise TypeError(f"case {i}: expected a Schedule or a dict, got {type(c).__name__}")
+    if model not in _int.MODELS:
+        raise ValueError(f"simulate_batch: model must be one of {tuple(_int.MODELS)}, got {model!r}")
+    if progress:
+        from rich.progress import Progress
+
+        with Progress(transient=True) as bar:
+            task = bar.add_task(f"{len(scheds)} runs of {ap.name}", total=1.0)
+            bt = _int.integrate_batch(ap, scheds, t_end, model, dt_out,
+                                      progress=lambda f: bar.update(task, completed=f), **kw)
+    else:
+        bt = _int.integrate_batch(ap, scheds, t_end, model, dt_out, **kw)
+    return BatchResult(ap, bt)
+
+
+def detect_jump(run, ap=None, schedule: Schedule | None = None, degree: int = 9, **kw) -> dict:
+    """Jump verdict of one run by the rule of :mod:`pss.core.jump` (degrees at the edge).
+
+    Parameters
+    ----------
+    run : DataFrame from :func:`simulate` (its ``attrs`` carry the schedule), or a
+        :class:`pss.core.integrate.Trajectory`.
+    ap : airplane, name or path (default: the DataFrame's ``attrs["airplane"]``).
+    schedule : the controls, if ``run`` does not carry them.
+    degree : PSS degree of the basic branch (9: exact equilibria of the gravity-free model).
+    **kw : ``threshold``, ``dwell``, ``approach``, ``final_window``, ``window_deg`` of
+        :func:`pss.core.jump.detect`.
+
+    Returns
+    -------
+    dict
+        jumped, onset_s, in_window, window_end_s, bank_at_onset_deg, basic_missing, reason and the
+        branch attracted to (branch_p, branch_alpha_deg, branch_beta_deg, branch_basic,
+        branch_stable, branch_distance, branch_spread, branch_steady; None when there is none).
+    """
+    if isinstance(run, pd.DataFrame):
+        ap = _airplane(ap if ap is not None else run.attrs.get("airplane_object", run.attrs.get("airplane")))
+        schedule = schedule if schedule is not None else run.attrs.get("schedule")
+        t, x = states_of(run, ap)
+    else:
+        ap = _airplane(ap)
+        schedule = schedule if schedule is not None else run.schedule
+        t, x = run.t, run.x
+    if schedule is None:
+        raise ValueError("detect_jump needs the run's control schedule")
+    r = _jump.detect(ap, t, x, schedule, degree, **kw)
+    out = {"jumped": r.jumped, "onset_s": r.onset_s, "in_window": r.in_window,
+           "window_end_s": r.window_end_s, "bank_at_onset_deg": r.bank_at_onset_deg,
+           "basic_missing": r.basic_missing, "reason": r.reason}
+    b = r.branch
+    out.update({
+        "branch_p": b["p"] if b else float("nan"),
+        "branch_alpha_deg": math.degrees(ap.alpha0 + b["dalpha"]) if b else float("nan"),
+        "branch_beta_deg": math.degrees(b["beta"]) if b else float("nan"),
+        "branch_basic": b["basic"] if b else None,
+        "branch_stable": b["stable"] if b else None,
+        "branch_distance": b["distance"] if b else float("nan"),
+        "branch_spread": b["spread"] if b else float("nan"),
+        # a steady final state near a PSS solution, rather than an oscillation or a drift
+        "branch_steady": bool(b and b["distance"] < 1.0 and b["spread"] < 0.5),
+    })
+    return out
+
+
+def branch_label(j: dict) -> str:
+    """Short text for the branch attracted to, e.g. ``"p=5.20 rad/s (not basic, stable)"``.
+
+    The mean state over the final window is compared with every PSS solution at the final
+    controls; "none near" when the nearest is farther than the jump threshold, and "oscillating"
+    when the state swings by more than half the threshold about its mean (the weight terms of
+    Appendix A, or a limit cycle).
+    """
+    if j["branch_basic"] is None:
+        return "none (run did not finish)"
+    kind = ("basic" if j["branch_basic"] else "not basic") + (", stable" if j["branch_stable"] else ", unstable")
+    swing = f", oscillating +-{j['branch_spread']:.2f}" if j["branch_spread"] >= 0.5 else ""
+    if j["branch_distance"] >= 1.0:
+        return f"none near (nearest p={j['branch_p']:.2f} rad/s, {kind}, distance {j['branch_distance']:.2f}{swing})"
+    return f"p={j['branch_p']:.2f} rad/s ({kind}{swing})"
+
+
+def critical_da_deg(ap, da_nojump_deg: float, da_jump_deg: float, de_deg: float = 0.0,
+                    dr_deg: float = 0.0, model: str = "appendix_a", t_end: float = 10.0,
+                    tol_deg: float = 0.1, **kw) -> dict:
+    """Critical aileron (deg) of a simulator: smallest |da| jumping within the window (bisection)."""
+    ap = _airplane(ap)
+    r = _jump.critical_da(ap, math.radians(da_nojump_deg), math.radians(da_jump_deg),
+                          math.radians(de_deg), math.radians(dr_deg), model, t_end,
+                          math.radians(tol_deg), **kw)
+    return {"da_critical_deg": math.degrees(r.da_critical), "da_below_deg": math.degrees(r.da_below),
+            "da_above_deg": math.degrees(r.da_above), "converged": r.converged, "message": r.message,
+            "evaluations": [(math.degrees(a), j, o) for a, j, o in r.evaluations]}
+
+
+def summary(df: pd.DataFrame, jump: dict | None = None) -> str:
+    """A few lines for the command line: bank-angle times and the jump verdict."""
+    bt = df.attrs.get("bank_times", {})
+    lines = [f"airplane {df.attrs.get('airplane')}, model {df.attrs.get('model')}, "
+             f"t_end {df['t'].iloc[-1]:.2f} s, {len(df)} samples"]
+    if not df.attrs.get("success", True):
+        lines.append(f"DIVERGED: {df.attrs.get('message')}")
+    lines.append("bank angle reached: " + ", ".join(
+        f"{int(k)} deg at {v:.2f} s" if np.isfinite(v) else f"{int(k)} deg never" for k, v in bt.items()))
+    lines.append(f"final p = {df['p'].iloc[-1]:.3f} rad/s, alpha = {df['alpha_deg'].iloc[-1]:.2f} deg, "
+                 f"beta = {df['beta_deg'].iloc[-1]:.2f} deg")
+    if jump is not None:
+        if jump["jumped"]:
+            lines.append(f"JUMP at t = {jump['onset_s']:.2f} s (bank {jump['bank_at_onset_deg']:.0f} deg, "
+                         f"{'inside' if jump['in_window'] else 'after'} the 360-deg window ending "
+                         f"{jump['window_end_s']:.2f} s); attracted to: {branch_label(jump)}")
+        else:
+            lines.append("no jump: " + jump["reason"])
+        if jump["basic_missing"]:
+            lines.append("note: " + jump["reason"].split("; ")[-1])
+    return "\n".join(lines)
+
+
+def cli_simulate(args) -> None:
+    """``pss simulate``: print the summary, or write the time history as CSV (never half-written)."""
+    from pathlib import Path
+
+    if not (args.t_end > 0 and math.isfinite(args.t_end)):
+        raise ValueError(f"--t-end must be a positive number of seconds, got {args.t_end!r}")
+    if args.pulse is not None and not args.pulse > 0:
+        raise ValueError(f"--pulse must be a positive number of seconds, got {args.pulse!r}")
+    for name in ("da", "de", "dr"):
+        v = getattr(args, name)
+        if not math.isfinite(v):
+            raise ValueError(f"--{name} must be a finite number of degrees, got {v!r}")
+    ap = _airplane(args.airplane)
+    if args.model == "jsbsim":
+        try:
+            from .jsbsim_bridge import simulate_jsbsim  # noqa: F401
+        except ImportError as err:
+            raise ValueError(f"--model jsbsim is not available: {err}") from None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # divergence is printed in the summary
+        df = simulate(ap, args.da, args.de, args.dr, t_end=args.t_end, model=args.model,
+                      pulse_s=args.pulse, dt_out=args.dt_out)
+    sched = Schedule.from_deg(args.da, args.de, args.dr, args.pulse)
+    usable = len(df) > 1 and all(c in df.columns for c in COLUMNS)
+    jump = detect_jump(df, ap, schedule=sched) if usable else None
+    if args.csv:
+        path = Path(args.csv)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(path.suffix + ".part")
+        df.to_csv(tmp, index=False)
+        tmp.replace(path)
+        print(f"wrote {len(df)} rows to {path}")
+    print(summary(df, jump))

@@ -1,0 +1,325 @@
+"""The time-history cases of Schy & Hannah (1977), Figs. 1, 3, 5, 7, 9 and 12, as data, and their replay.
+
+Each case quotes what the paper says about it. The paper prints no numbers for its figures'
+curves, so the claims are the text's: jumped or not, a rough onset time or bank-angle interval,
+and the critical aileron. Where the text does not fix an input (pulse length, which "several"
+aileron values), the case states the assumption made here (``assumption``).
+
+Sign convention: our da > 0 always gives a positive rolling moment. Airplane C's paper cases use
+negative da for positive roll, so they appear mirrored (paper -24 deg is our +24 deg); the
+``paper_da_deg`` field keeps the paper's number.
+
+:func:`run_cases` replays the cases with the Appendix-A and gravity-free models and returns one
+table row per (case, model): our measurement next to the paper's claim and their difference.
+:func:`run_critical` brackets the critical aileron of a simulator (:func:`pss.simulation.critical_da_deg`)
+for the cases where the paper names one. :func:`plot_cases` draws p(t) (and alpha, beta where the
+paper discusses them) to PNG files.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+
+@dataclass(frozen=True)
+class PaperCase:
+    """One time history of the paper.
+
+    Attributes
+    ----------
+    case : id, e.g. ``"fig3_A_da5"``.
+    figure : figure number.
+    airplane : built-in airplane name.
+    da_deg, de_deg : our controls, deg (da mirrored for airplane C).
+    paper_da_deg : the paper's aileron, deg.
+    pulse_s : s, aileron pulse length (None: constant from t = 0).
+    paper_jumped : the paper's verdict (None where the text gives none).
+    paper_onset_s : (low, high) s, the paper's onset interval, or None.
+    claim : the paper's words about this case.
+    assumption : what we had to assume (empty if nothing).
+    plot_alpha_beta : the paper discusses alpha and beta for this figure.
+    """
+
+    case: str
+    figure: int
+    airplane: str
+    da_deg: float
+    de_deg: float
+    paper_da_deg: float
+    pulse_s: float | None = None
+    paper_jumped: bool | None = None
+    paper_onset_s: tuple[float, float] | None = None
+    claim: str = ""
+    assumption: str = ""
+    plot_alpha_beta: bool = False
+    t_end: float = 10.0
+
+
+@dataclass(frozen=True)
+class PaperCritical:
+    """A critical aileron the paper names, with a bracket to search (our sign convention, deg)."""
+
+    case: str
+    figure: int
+    airplane: str
+    de_deg: float
+    paper_da_crit_deg: float
+    paper_range_deg: tuple[float, float]
+    bracket_deg: tuple[float, float]
+    claim: str
+
+
+_FIG1 = ('"Even for the 5 deg aileron, the calculated response is substantially different; whereas for '
+         'the 10 deg pulse the roll rate does not even return to zero, but \'jumps\' into an '
+         'autorotational state." (Fig. 1)')
+_PULSE = ("pulse length not stated in the text (the figure is not reproduced in our copy): 1.0 s "
+          "assumed")
+_FIG3 = ('"the jumps predicted for all three variables are seen to occur, although the critical '
+         'aileron magnitude is near 5 deg, rather than 6 deg." (Fig. 3)')
+_FIG3_VALUES = ("the three aileron values are not stated in the text: 4, 5 and 6 deg assumed "
+                "(around the critical ~5 deg); verdicts at 4 and 6 follow from 'critical near 5'")
+_FIG5 = ('"The time histories for 4 deg and 5 deg aileron are shown in Fig. 5, and they confirm the '
+         'existence and nature of the jump phenomena at the predicted critical control input values." '
+         '"a jump in the response can be expected at aileron values above 4 deg or 5 deg" (Fig. 5)')
+_FIG7 = ('"responses are shown for da = -10, -20 and -24 deg. For da = -24 deg, a violent jump in the '
+         'response occurs between 3 and 4 sec. Roll rate jumps to very large positive values ... a large, '
+         'irregular oscillation appears near 200 deg/sec." (Fig. 7)')
+_FIG9 = ('"The responses in Fig. 9 show that the jump occurs for da = -6 deg, rather than at da = -4 deg. '
+         'During the time interval roughly between 4 and 6 sec, as the airplane banks from 180 deg to '
+         '360 deg, the roll rate jumps to large positive values." (Fig. 9)')
+_FIG12 = ('"both the PSS solutions and the time histories show that, while there are significant '
+          'nonlinear coupling effects at large da, no sudden jump in the response occurs ... Multiple '
+          'PSS solutions actually appear at da = 56 deg" (Fig. 12)')
+_FIG12_VALUES = "the aileron values are not stated in the text: 10, 20 and 30 deg assumed"
+
+CASES: tuple[PaperCase, ...] = (
+    PaperCase("fig1_A_pulse5", 1, "A", 5.0, 0.0, 5.0, 1.0, False, None, _FIG1, _PULSE),
+    PaperCase("fig1_A_pulse10", 1, "A", 10.0, 0.0, 10.0, 1.0, True, None, _FIG1, _PULSE),
+    PaperCase("fig3_A_da4", 3, "A", 4.0, 0.0, 4.0, None, False, None, _FIG3, _FIG3_VALUES, True),
+    PaperCase("fig3_A_da5", 3, "A", 5.0, 0.0, 5.0, None, True, None, _FIG3, _FIG3_VALUES, True),
+    PaperCase("fig3_A_da6", 3, "A", 6.0, 0.0, 6.0, None, True, None, _FIG3, _FIG3_VALUES, True),
+    PaperCase("fig5_B_da4", 5, "B", 4.0, 2.0, 4.0, None, True, None, _FIG5,
+              "the text reads as a jump at both 4 and 5 deg", True),
+    PaperCase("fig5_B_da5", 5, "B", 5.0, 2.0, 5.0, None, True, None, _FIG5,
+              "the text reads as a jump at both 4 and 5 deg", True),
+    PaperCase("fig7_C_da10", 7, "C", 10.0, 0.0, -10.0, None, False, None, _FIG7,
+              "no jump at -10 and -20 deg is implied (the new stable branch III appears at -24 deg)"),
+    PaperCase("fig7_C_da20", 7, "C", 20.0, 0.0, -20.0, None, False, None, _FIG7,
+              "no jump at -10 and -20 deg is implied (the new stable branch III appears at -24 deg)"),
+    PaperCase("fig7_C_da24", 7, "C", 24.0, 0.0, -24.0, None, True, (3.0, 4.0), _FIG7),
+    PaperCase("fig9_C_de3_da4", 9, "C", 4.0, 3.0, -4.0, None, False, None, _FIG9, "", True),
+    PaperCase("fig9_C_de3_da6", 9, "C", 6.0, 3.0, -6.0, None, True, (4.0, 6.0), _FIG9, "", True),
+    PaperCase("fig12_D_da10", 12, "D", 10.0, 0.0, 10.0, None, False, None, _FIG12, _FIG12_VALUES),
+    PaperCase("fig12_D_da20", 12, "D", 20.0, 0.0, 20.0, None, False, None, _FIG12, _FIG12_VALUES),
+    PaperCase("fig12_D_da30", 12, "D", 30.0, 0.0, 30.0, None, False, None, _FIG12, _FIG12_VALUES),
+)
+
+CRITICAL: tuple[PaperCritical, ...] = (
+    PaperCritical("fig3_A_critical", 3, "A", 0.0, 5.0, (5.0, 6.0), (1.0, 20.0), _FIG3),
+    PaperCritical("fig5_B_critical", 5, "B", 2.0, 4.5, (4.0, 5.0), (0.5, 20.0), _FIG5),
+    PaperCritical("fig7_C_critical", 7, "C", 0.0, 24.0, (20.0, 24.0), (5.0, 40.0), _FIG7),
+    PaperCritical("fig9_C_de3_critical", 9, "C", 3.0, 5.0, (4.0, 6.0), (0.5, 20.0), _FIG9),
+)
+
+MODELS = ("appendix_a", "gravity_free")
+#: Models ``validate-paper`` accepts; the critical-aileron search runs only on the batchable two.
+ALL_MODELS = MODELS + ("jsbsim",)
+
+
+def available(cases=CASES) -> list:
+    """The cases whose airplane file exists (built-in names)."""
+    from ..airplane_file import builtin_names
+
+    have = set(builtin_names())
+    return [c for c in cases if c.airplane in have]
+
+
+def _difference(c: PaperCase, j: dict) -> str:
+    if c.paper_jumped is None:
+        return "paper gives no verdict"
+    if bool(j["in_window"]) != c.paper_jumped:
+        ours = (f"jump at {j['onset_s']:.2f} s" if j["in_window"] else
+                ("jump only after the 360-deg window" if j["jumped"] else "no jump"))
+        return f"DIFFERS: paper {'jump' if c.paper_jumped else 'no jump'}, ours {ours}"
+    if c.paper_jumped and c.paper_onset_s is not None:
+        lo, hi = c.paper_onset_s
+        o = j["onset_s"]
+        if o < lo:
+            return f"verdict agrees; onset {lo - o:.2f} s before the paper's {lo:g}-{hi:g} s"
+        if o > hi:
+            return f"verdict agrees; onset {o - hi:.2f} s after the paper's {lo:g}-{hi:g} s"
+        return f"agrees (onset inside the paper's {lo:g}-{hi:g} s)"
+    return "agrees"
+
+
+def run_cases(cases=None, models=MODELS, keep_runs: bool = False, progress=None):
+    """Replay the cases; one row per (case, model).
+
+    Returns
+    -------
+    pandas.DataFrame (and, with ``keep_runs``, a dict {(case, model): time-history DataFrame})
+        Columns: case, figure, airplane, model, da_deg, paper_da_deg, de_deg, pulse_s, jumped,
+        in_window, onset_s, window_end_s, bank_at_onset_deg, branch, final_p, paper_jumped,
+        paper_onset_s, paper_claim, assumption, difference.
+        ``progress``: optional callable, called once after each run.
+    """
+    from ..airplane_file import load_airplane
+    from ..core.inputs import Schedule
+    from ..simulation import branch_label, detect_jump, simulate
+
+    cases = available() if cases is None else cases
+    rows, runs = [], {}
+    for c in cases:
+        for m in models:
+            ap = load_airplane(c.airplane)
+            sched = Schedule.from_deg(c.da_deg, c.de_deg, 0.0, c.pulse_s)
+            df = simulate(ap, t_end=c.t_end, model=m, schedule=sched)
+            j = detect_jump(df, ap, schedule=sched)
+            runs[(c.case, m)] = df
+            if progress is not None:
+                progress()
+            rows.append({
+                "case": c.case, "figure": c.figure, "airplane": c.airplane, "model": m,
+                "da_deg": c.da_deg, "paper_da_deg": c.paper_da_deg, "de_deg": c.de_deg,
+                "pulse_s": c.pulse_s, "jumped": j["jumped"], "in_window": j["in_window"],
+                "onset_s": j["onset_s"], "window_end_s": j["window_end_s"],
+                "bank_at_onset_deg": j["bank_at_onset_deg"], "branch": branch_label(j),
+                "final_p": float(df["p"].iloc[-1]), "paper_jumped": c.paper_jumped,
+                "paper_onset_s": (f"{c.paper_onset_s[0]:g}-{c.paper_onset_s[1]:g}"
+                                  if c.paper_onset_s else ""),
+                "paper_claim": c.claim, "assumption": c.assumption, "difference": _difference(c, j),
+            })
+    table = pd.DataFrame(rows)
+    return (table, runs) if keep_runs else table
+
+
+def run_critical(criticals=None, models=MODELS, t_end: float = 10.0) -> pd.DataFrame:
+    """Critical aileron of each simulator next to the paper's, one row per (case, model)."""
+    from ..airplane_file import builtin_names
+    from ..simulation import critical_da_deg
+
+    have = set(builtin_names())
+    criticals = [c for c in (CRITICAL if criticals is None else criticals) if c.airplane in have]
+    rows = []
+    for c in criticals:
+        for m in models:
+            r = critical_da_deg(c.airplane, c.bracket_deg[0], c.bracket_deg[1], c.de_deg, 0.0, m, t_end)
+            crit = r["da_critical_deg"]
+            if not r["converged"]:
+                diff = "no bracket: " + r["message"]
+            else:
+                diff = f"{crit - c.paper_da_crit_deg:+.1f} deg from the paper's ~{c.paper_da_crit_deg:g}"
+            rows.append({"case": c.case, "figure": c.figure, "airplane": c.airplane, "model": m,
+                         "de_deg": c.de_deg, "da_critical_deg": crit,
+                         "bracket_deg": f"{r['da_below_deg']:.2f}..{r['da_above_deg']:.2f}",
+                         "paper_da_critical_deg": c.paper_da_crit_deg,
+                         "paper_range_deg": f"{c.paper_range_deg[0]:g}-{c.paper_range_deg[1]:g}",
+                         "paper_claim": c.claim, "difference": diff, "message": r["message"]})
+    return pd.DataFrame(rows)
+
+
+def plot_cases(runs: dict, out_dir, cases=None) -> list[Path]:
+    """One PNG per (figure, model): p(t) in deg/s, with alpha and beta panels where the paper
+    discusses them; bank-angle tics (90, 180, 270, 360 deg) on the p curves as in Fig. 3."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    cases = available() if cases is None else cases
+    by_fig: dict = {}
+    for c in cases:
+        for (cid, m), df in runs.items():
+            if cid == c.case:
+                by_fig.setdefault((c.figure, c.airplane, m), []).append((c, df))
+    files = []
+    for (fig_no, apname, m), items in sorted(by_fig.items()):
+        ab = any(c.plot_alpha_beta for c, _ in items)
+        fig, axes = plt.subplots(3 if ab else 1, 1, figsize=(7, 7 if ab else 3.5), sharex=True,
+                                 squeeze=False)
+        axes = axes[:, 0]
+        for c, df in items:
+            lab = f"paper da = {c.paper_da_deg:g} deg" + (f", {c.pulse_s:g} s pulse" if c.pulse_s else "")
+            line, = axes[0].plot(df["t"], np.degrees(df["p"]), label=lab)
+            for mark, tm in df.attrs["bank_times"].items():
+                if np.isfinite(tm):
+                    pv = np.degrees(np.interp(tm, df["t"], df["p"]))
+                    axes[0].plot([tm], [pv], "|", ms=12, color=line.get_color())
+            if ab:
+                axes[1].plot(df["t"], df["alpha_deg"], color=line.get_color())
+                axes[2].plot(df["t"], df["beta_deg"], color=line.get_color())
+        axes[0].set_ylabel("p, deg/s (ours)")
+        axes[0].legend(fontsize=8)
+        if ab:
+            axes[1].set_ylabel("alpha, deg")
+            axes[2].set_ylabel("beta, deg")
+        axes[-1].set_xlabel("t, s")
+        de = items[0][0].de_deg
+        axes[0].set_title(f"Fig. {fig_no}: airplane {Path(apname).stem}, de = {de:g} deg, {m} "
+                          "(tics: 90/180/270/360 deg bank)", fontsize=9)
+        fig.tight_layout()
+        path = out / f"fig{fig_no}_{Path(apname).stem}_{m}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        files.append(path)
+    return files
+
+
+def cli_validate_paper(args) -> None:
+    """``pss validate-paper``: the table (printed, and CSV) and the plots, into ``--out``."""
+    from ..airplane_file import builtin_names
+
+    models = tuple(m.strip() for m in args.models.split(",") if m.strip())
+    bad = [m for m in models if m not in ALL_MODELS]
+    if bad:
+        raise ValueError(f"--models: unknown model(s) {bad}; expected some of {ALL_MODELS}")
+    cases = list(CASES)
+    if args.cases:
+        want = [s.strip() for s in args.cases.split(",") if s.strip()]
+        known = {c.case for c in CASES}
+        unknown = [w for w in want if w not in known]
+        if unknown:
+            raise ValueError(f"--cases: unknown case(s) {unknown}; known: {sorted(known)}")
+        cases = [c for c in CASES if c.case in want]
+    have = set(builtin_names())
+    missing = sorted({c.airplane for c in cases} - have)
+    if missing:
+        print(f"skipping airplanes without a file yet: {', '.join(missing)}")
+    cases = [c for c in cases if c.airplane in have]
+    if not cases:
+        raise ValueError("no case can run: none of its airplanes (A-D) has a built-in file yet")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    from rich.progress import Progress
+
+    crits = [c for c in CRITICAL if c.airplane in {x.airplane for x in cases}]
+    with Progress(transient=True) as bar:
+        task = bar.add_task("paper cases", total=len(cases) * len(models))
+        table, runs = run_cases(cases, models, keep_runs=True, progress=lambda: bar.advance(task))
+        task2 = bar.add_task("critical aileron (bisection)", total=len(crits))
+        parts = []
+        for c in crits:
+            parts.append(run_critical([c], tuple(m for m in models if m in MODELS)))
+            bar.advance(task2)
+    crit = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+    for name, df in (("paper_cases.csv", table), ("paper_critical.csv", crit)):
+        tmp = out / (name + ".part")
+        df.to_csv(tmp, index=False)
+        tmp.replace(out / name)
+    files = plot_cases(runs, out, cases)
+    show = ["case", "model", "jumped", "in_window", "onset_s", "bank_at_onset_deg", "branch",
+            "paper_jumped", "paper_onset_s", "difference"]
+    with pd.option_context("display.width", 220, "display.max_colwidth", 70,
+                           "display.float_format", "{:.2f}".format):
+        print(table[show].to_string(index=False))
+        if len(crit):
+            print()
+            print(crit[["case", "model", "da_critical_deg", "bracket_deg", "paper_range_deg",
+                        "difference"]].to_string(index=False))
+    print(f"\nwrote {out / 'paper_cases.csv'}, {out / 'paper_critical.csv'} and {len(files)} plots")

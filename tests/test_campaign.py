@@ -1,0 +1,222 @@
+"""Campaign files, job keys, divergence records, the onset bisection and the agreement rule."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from pss.campaign import CampaignError, load_campaign, parse_campaign
+from pss.campaign import adapters, jobs
+from pss.campaign.runner import find_default_campaign
+from pss.campaign.tables import _agree
+from pss.cli import main
+
+from tests.test_campaign_helpers import T1, tiny_campaign
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _run_cli(argv) -> int:
+    try:
+        return main(argv)
+    except SystemExit as stop:
+        return stop.code
+
+
+def _write(tmp_path, data, name="c.yaml"):
+    p = tmp_path / name
+    p.write_text(data if isinstance(data, str) else yaml.safe_dump(data))
+    return p
+
+
+GOOD = {"name": "ok", "studies": [{"name": "s", "airplane": T1, "cases_da_deg": [5]}]}
+
+
+@pytest.mark.parametrize("change, key_path, value", [
+    ({"studies": [{"name": "s", "airplane": T1, "cases_da_deg": [5], "elevatr_deg": 2}]},
+     "studies[0].elevatr_deg", "2"),
+    ({"studies": [{"name": "s", "airplane": T1, "de_deg": [0, "two"]}]}, "studies[0].de_deg", "'two'"),
+    ({"settings": {"checks": ["appendix_a", "x15"]}}, "settings.checks[1]", "'x15'"),
+    ({"settings": {"t_end_s": 5, "window_s": 8}}, "settings", "window_s (8.0)"),
+    ({"settings": {"input": {"shape": "pulse"}}}, "settings.input", "pulse"),
+    ({"studies": [{"name": "s", "airplane": T1, "da_range_deg": [10, -10]}]}, "studies[0].da_range_deg", "[10, -10]"),
+    ({"studies": [{"name": "s", "airplane": T1, "da_range_deg": [0, 10], "cases_da_deg": [20]}]},
+     "studies[0]", "20"),
+    ({"studies": [{"name": "s", "airplane": "no_such_airplane_Z9"}]}, "studies[0].airplane", "'no_such_airplane_Z9'"),
+])
+def test_bad_campaign_names_file_key_and_value_and_exits_2_before_writing(tmp_path, capsys, change,
+                                                                          key_path, value):
+    """Expected message parts are the key path and value we planted in the file (exact by construction)."""
+    path = _write(tmp_path, {**GOOD, **change})
+    out = tmp_path / "out"
+    assert _run_cli(["run", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert str(path) in err and key_path in err and value in err, err
+    assert not out.exists()  # nothing half-written
+
+
+def test_yaml_syntax_error_and_missing_file_exit_2(tmp_path, capsys):
+    bad = _write(tmp_path, "name: x\nstudies: [\n")
+    assert _run_cli(["run", str(bad), "--out", str(tmp_path / "o")]) == 2
+    assert "not valid YAML" in capsys.readouterr().err
+    assert _run_cli(["run", str(tmp_path / "nope.yaml"), "--out", str(tmp_path / "o")]) == 2
+    assert "nope.yaml" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
+def test_bad_workers_and_unreachable_scheduler_exit_2_before_writing(tmp_path, capsys):
+    path = tiny_campaign(tmp_path / "c.yaml")
+    out = tmp_path / "out"
+    assert _run_cli(["run", str(path), "--out", str(out), "--workers", "0"]) == 2
+    assert "--workers" in capsys.readouterr().err
+    # port 9 (discard) on loopback: nothing listens there in a test environment
+    assert _run_cli(["run", str(path), "--out", str(out), "--scheduler", "tcp://127.0.0.1:9"]) == 2
+    assert "tcp://127.0.0.1:9" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_study_override_and_defaults():
+    lc = parse_campaign({"name": "x", "settings": {"t_end_s": 6},
+                         "studies": [{"name": "a", "airplane": T1, "cases_da_deg": [1], "t_end_s": 3,
+                                      "input": {"shape": "pulse", "duration_s": 1.0}}]})
+    st = lc.campaign.studies[0].settings(lc.campaign.settings)
+    assert st.t_end_s == 3 and st.window == 3 and st.input.pulse_s == 1.0
+    assert st.checks == ("appendix_a", "gravity_free", "jsbsim")  # the issue's default: all three
+
+
+def test_shipped_campaigns_validate_when_their_airplanes_exist():
+    """Every campaigns/*.yaml passes the schema; airplanes not yet shipped are the only allowed error."""
+    files = sorted((REPO / "campaigns").glob("*.yaml"))
+    assert files, "no campaigns shipped"
+    for f in files:
+        data = yaml.safe_load(f.read_text())
+        try:
+            load_campaign(f)
+        except CampaignError as err:
+            assert "cannot load airplane" in str(err), f"{f}: {err}"
+        assert data["name"] == f.stem
+
+
+def test_default_campaign_found_in_cwd_then_repo(tmp_path):
+    assert find_default_campaign(tmp_path) == REPO / "campaigns" / "schy_hannah_1977.yaml"
+    (tmp_path / "campaigns").mkdir()
+    mine = tmp_path / "campaigns" / "schy_hannah_1977.yaml"
+    mine.write_text("name: schy_hannah_1977\n")
+    assert find_default_campaign(tmp_path) == mine
+
+
+def test_job_key_is_stable_across_processes_and_tracks_the_airplane():
+    """The key of a spec must not depend on the process (hash seeds) or on float noise below 1e-9 deg."""
+    from pss.airplane_file import load_airplane
+
+    ap = load_airplane(T1)
+    kw = dict(airplane="T1", fingerprint=jobs.airplane_fingerprint(ap), model="appendix_a", de_deg=0.0,
+              dr_deg=0.0, pulse_s=None, t_end_s=4.0, window_s=4.0, dt_out_s=0.02, degree=5)
+    k = jobs.job_key(jobs.sim_spec(da_deg=5.0, **kw))
+    assert k == jobs.job_key(jobs.sim_spec(da_deg=5.0 + 1e-12, **kw))
+    assert k != jobs.job_key(jobs.sim_spec(da_deg=5.1, **kw))
+    code = ("from pss.campaign import jobs; from pss.airplane_file import load_airplane;"
+            f"ap=load_airplane({T1!r}); kw={kw!r}; kw['fingerprint']=jobs.airplane_fingerprint(ap);"
+            "print(jobs.job_key(jobs.sim_spec(da_deg=5.0, **kw)))")
+    other = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                           env={"PYTHONHASHSEED": "123", "PATH": ""}).stdout.strip()
+    assert other == k
+    changed = ap.with_derivatives(L_p=ap.derivatives.L_p * 1.01)
+    assert jobs.airplane_fingerprint(changed) != jobs.airplane_fingerprint(ap)
+
+
+def _spec(**over):
+    base = dict(airplane="T1", fingerprint="f", model="appendix_a", da_deg=5.0, de_deg=0.0, dr_deg=0.0,
+                pulse_s=None, t_end_s=4.0, window_s=4.0, dt_out_s=0.02, degree=5)
+    return jobs.sim_spec(**{**base, **over})
+
+
+def test_divergence_is_recorded_with_reason_and_time(monkeypatch):
+    """A run whose states turn NaN at t = 1.5 s (planted) is 'diverged' at 1.5 s; an exception is too."""
+    from pss.airplane_file import load_airplane
+
+    ap = load_airplane(T1)
+    t = np.round(np.arange(0, 4.0 + 1e-9, 0.02), 10)
+
+    def nan_sim(*a, **k):
+        df = pd.DataFrame({c: np.zeros_like(t) for c in adapters.STATE_COLUMNS})
+        df.insert(0, "t", t)
+        df.loc[df["t"] >= 1.5, "p"] = np.nan
+        return df
+
+    monkeypatch.setattr(adapters, "simulate", nan_sim)
+    res, df = jobs.run_simulation(_spec(), ap)
+    assert res["status"] == "diverged" and res["reason"] == "non-finite state"
+    assert res["t_fail_s"] == pytest.approx(1.5, abs=1e-12)
+    assert len(df) == int(round(1.5 / 0.02))  # kept up to the failure
+    assert res["jumped"] is True and res["onset_s"] == res["t_fail_s"]  # inside the window: a departure
+
+    def boom(*a, **k):
+        raise RuntimeError("FGFDMExec: simulation terminated")
+
+    monkeypatch.setattr(adapters, "simulate", boom)
+    res, df = jobs.run_simulation(_spec(model="jsbsim"), ap)
+    assert res["status"] == "diverged" and "FGFDMExec" in res["reason"] and df is None
+
+
+@pytest.mark.parametrize("threshold, hint", [(7.3, 7.0), (7.3, None), (7.3, 25.0), (0.0, 3.0),
+                                             (45.0, 10.0)])
+def test_onset_bisection_finds_a_planted_threshold(monkeypatch, threshold, hint):
+    """Oracle: 'jumps iff |da| >= threshold' (planted); the onset must be within tol above it."""
+    from pss.airplane_file import load_airplane
+
+    ap = load_airplane(T1)
+    t = np.arange(0, 1.0 + 1e-9, 0.1)
+
+    def sim(ap_, da_deg, *a, **k):
+        df = pd.DataFrame({c: np.zeros_like(t) for c in adapters.STATE_COLUMNS})
+        df.insert(0, "t", t)
+        df.attrs["da"] = da_deg
+        return df
+
+    def det(df, ap_, da_deg, *a, **k):
+        j = abs(da_deg) >= threshold
+        return {"jumped": j, "onset_s": 0.5 if j else math.nan, "branch": "x" if j else "basic",
+                "bank_at_onset_deg": math.nan, "basic_exists": True, "note": ""}
+
+    monkeypatch.setattr(adapters, "simulate", sim)
+    monkeypatch.setattr(adapters, "detect_jump", det)
+    for side in (1, -1):
+        spec = jobs.onset_spec(side=side, da_max_deg=30.0, hint_deg=hint, tol_deg=0.1, airplane="T1",
+                               fingerprint="f", model="appendix_a", de_deg=0.0, dr_deg=0.0, pulse_s=None,
+                               t_end_s=1.0, window_s=1.0, dt_out_s=0.1, degree=5)
+        res = jobs.run_onset(spec, ap)
+        if threshold > 30:
+            assert res["status"] == "no jump" and math.isnan(res["onset_da_deg"])
+            continue
+        assert res["status"] == "ok"
+        onset = res["onset_da_deg"] * side
+        assert threshold <= onset <= threshold + 0.1 + 1e-9
+        assert res["onset_s"] == 0.5 and res["n_sims"] == len(res["iterates"]) <= 12
+        assert all(np.sign(it["spec"]["da_deg"]) in (0, side) for it in res["iterates"])
+
+
+def test_agreement_rule():
+    """The documented rule (tables module docstring), on hand-made values."""
+    assert _agree(5.0, "ok", multi=4.0, fold=6.0, auto=False, tol=2.0)        # the paper's airplane A
+    assert _agree(-6.0, "ok", multi=-3.5, fold=-4.0, auto=False, tol=2.0)     # the paper's C at de = 3
+    assert not _agree(9.0, "ok", multi=4.0, fold=6.0, auto=False, tol=2.0)
+    assert not _agree(1.0, "ok", multi=4.0, fold=6.0, auto=False, tol=2.0)
+    assert _agree(0.5, "ok", multi=4.0, fold=6.0, auto=True, tol=1.0)         # autorotation: from 0
+    assert not _agree(math.nan, "no jump", multi=4.0, fold=6.0, auto=False, tol=2.0)  # fold: jump certain
+    # no fold, another stable branch (the paper's D at 56 deg): a jump is possible, not certain
+    assert _agree(math.nan, "no jump", multi=56.0, fold=math.nan, auto=False, tol=2.0)
+    assert _agree(57.0, "ok", multi=56.0, fold=math.nan, auto=False, tol=2.0)
+    assert not _agree(20.0, "ok", multi=56.0, fold=math.nan, auto=False, tol=2.0)
+    # PSS predicts nothing in the range
+    assert _agree(math.nan, "no jump", multi=math.nan, fold=math.nan, auto=False, tol=2.0)
+    assert not _agree(10.0, "ok", multi=math.nan, fold=math.nan, auto=False, tol=2.0)
+    assert _agree(math.nan, "unavailable", 4.0, 6.0, False, 2.0) is None
+    assert _agree(math.nan, "no verdict", 4.0, 6.0, False, 2.0) is None

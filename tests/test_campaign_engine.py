@@ -1,0 +1,103 @@
+"""The execution engine: Dask gives the same tables as the process pool; a killed run resumes exactly.
+
+Expected values are the tables of an independent, uninterrupted local run of the same campaign: the
+comparison is exact (``assert_frame_equal`` with no tolerance), because every job is deterministic and
+tables are assembled in plan order, whatever the executor or the interruptions.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from pss.campaign import run_campaign
+
+from tests.test_campaign_helpers import tiny_campaign
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _tables(out: Path) -> dict[str, pd.DataFrame]:
+    return {n: pd.read_parquet(out / "tables" / f"{n}.parquet") for n in ("agreement", "cases")}
+
+
+def _assert_same(a: dict, b: dict) -> None:
+    for name in a:
+        pd.testing.assert_frame_equal(a[name], b[name], check_exact=True, obj=name)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """An uninterrupted local-pool run of the tiny campaign (2 processes)."""
+    d = tmp_path_factory.mktemp("ref")
+    camp = tiny_campaign(d / "tiny.yaml", n_cases=3)
+    man = run_campaign(camp, d / "out", workers=2, report=False, recordings=False)
+    assert man["stats"]["ran"] == man["stats"]["total"] > 0
+    return camp, d / "out"
+
+
+def test_dask_localcluster_gives_identical_tables(reference, tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    camp, ref_out = reference
+    with distributed.LocalCluster(host="127.0.0.1", n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        man = run_campaign(camp, tmp_path / "out", scheduler=cluster.scheduler_address, report=False,
+                           recordings=False)
+    assert man["stats"]["engine"].startswith("dask tcp://127.0.0.1")
+    assert man["stats"]["ran"] == man["stats"]["total"]
+    _assert_same(_tables(ref_out), _tables(tmp_path / "out"))
+    assert len(_tables(ref_out)["cases"]) > 6  # explicit cases + bisection steps
+
+
+def test_rerun_of_a_finished_campaign_runs_nothing(reference):
+    camp, ref_out = reference
+    before = _tables(ref_out)
+    man = run_campaign(camp, ref_out, workers=2, report=False, recordings=False)
+    assert man["stats"]["ran"] == 0 and man["stats"]["skipped"] == man["stats"]["total"]
+    _assert_same(before, _tables(ref_out))
+
+
+def test_killed_run_resumes_and_ends_identical(tmp_path):
+    """SIGKILL a `pss run` after a few jobs are persisted; the restart skips them and ends identical."""
+    camp = tiny_campaign(tmp_path / "kill.yaml", n_cases=24, t_end_s=6.0, name="kill")
+    ref = run_campaign(camp, tmp_path / "ref", workers=2, report=False, recordings=False)
+    total = len(list((tmp_path / "ref" / "cases").glob("*.json")))  # every simulation and search
+    out = tmp_path / "out"
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    proc = subprocess.Popen([sys.executable, "-m", "pss.cli", "run", str(camp), "--out", str(out),
+                             "--workers", "1"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
+    deadline = time.monotonic() + 120
+    n_done = 0
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            n_done = len(list((out / "cases").glob("*.json"))) if (out / "cases").exists() else 0
+            if n_done >= 3:
+                proc.send_signal(signal.SIGKILL)
+                break
+            time.sleep(0.005)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        proc.wait(30)
+    assert proc.returncode == -signal.SIGKILL, proc.stderr.read().decode()[-2000:]
+    persisted = len(list((out / "cases").glob("*.json")))
+    assert 3 <= persisted < total, (persisted, total)  # really killed midway
+    assert not (out / "tables").exists()                # no tables from the half run
+    for f in (out / "cases").glob("*.json"):            # every persisted case is complete
+        rec = json.loads(f.read_text())
+        assert rec["key"] == f.stem and "status" in rec["result"]
+
+    sims_done = sum(json.loads(f.read_text())["spec"]["kind"] == "sim" for f in (out / "cases").glob("*.json"))
+    man = run_campaign(camp, out, workers=2, report=False, recordings=False)
+    # no finished simulation runs again: the resumed run does exactly the rest
+    assert man["stats"]["sims_run"] == ref["stats"]["sims_run"] - sims_done
+    assert len(list((out / "cases").glob("*.json"))) == total
+    _assert_same(_tables(tmp_path / "ref"), _tables(out))

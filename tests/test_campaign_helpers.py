@@ -1,0 +1,31 @@
+"""Tiny campaigns for the campaign, recording and report tests (airplane T1, two integrators, short runs)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+T1 = str(Path(__file__).parent / "data" / "fighter_test.yaml")
+
+
+def tiny_campaign(path: Path, *, n_cases: int = 2, t_end_s: float = 4.0, critical: bool = True,
+                  name: str = "tiny", extra_study: dict | None = None) -> Path:
+    """Write a small campaign for T1 (explicit cases between 10 and 38 deg, plus one onset search)."""
+    das = [round(10 + 28 * i / max(n_cases - 1, 1), 3) for i in range(n_cases)]
+    study = {"name": "t1", "airplane": T1, "de_deg": 0, "da_range_deg": [0, 40], "cases_da_deg": das,
+             "critical": critical, **(extra_study or {})}
+    data = {"name": name, "title": "tiny test campaign",
+            "settings": {"checks": ["appendix_a", "gravity_free"], "t_end_s": t_end_s, "dt_out_s": 0.02,
+                         "bisection_tol_deg": 0.5},
+            "studies": [study]}
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def test_tiny_campaign_is_valid(tmp_path):
+    """The helper's campaign passes the schema (so the engine/report tests fail only for their own reasons)."""
+    from pss.campaign import load_campaign
+
+    lc = load_campaign(tiny_campaign(tmp_path / "c.yaml", n_cases=3))
+    assert lc.campaign.studies[0].cases_da_deg == (10.0, 24.0, 38.0)
