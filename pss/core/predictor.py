@@ -29,7 +29,7 @@ from scipy.optimize import brentq
 
 from .airplane import Airplane
 from .appendix_a import rates5, residual_scale5
-from .pss_equations import jacobian_eq17, jacobian_exact, polynomials, pss_state
+from .pss_equations import jacobian_eq17, jacobian_exact, jacobian_exact_entries, polynomials, pss_state
 
 #: Largest growth rate (1/s) of an unstable *oscillation* for which a solution still counts as an
 #: "attractor" (the paper: "stable except for a slightly unstable oscillation"). 0.1/s doubles an
@@ -1009,8 +1009,8 @@ def solve_grid(ap: Airplane, da: np.ndarray, de: np.ndarray, dr: float = 0.0,
         out["basic"] = out["basic"][keep]
     res = dict(i_da=i_da, i_de=i_de, da=da[i_da], de=de[i_de], p=p, basic=out["basic"].astype(bool))
     res["q"], res["r"], res["beta"], res["dalpha"] = _state_from_numerators(ap, p, res["da"], res["de"], dr)
-    J = jacobian_exact(ap, p, res["q"], res["r"], res["dalpha"], res["beta"], qr=0.0)
-    res["stable"], res["attractor"] = classify_hurwitz(J, growth)
+    ent = jacobian_exact_entries(ap, p, res["q"], res["r"], res["dalpha"], res["beta"], qr=0.0)
+    res["stable"], res["attractor"] = classify_hurwitz(ent, p.shape, growth)
     return res
 
 
@@ -1043,18 +1043,13 @@ def hurwitz_stable(c: np.ndarray) -> np.ndarray:
     return ok
 
 
-def charpoly_sparse(J: np.ndarray) -> np.ndarray:
-    """Characteristic polynomial (high to low) of stacked 5x5 matrices by principal minors.
+def charpoly_sparse(ent: list[list], shape: tuple) -> np.ndarray:
+    """Characteristic polynomial (high to low) of a batch of n x n matrices given by their entries.
 
-    Same result as :func:`charpoly`; faster for large stacks because each entry is a flat array
-    and entries that are zero throughout (the Jacobian's structural zeros) are skipped.
+    Same result as :func:`charpoly`, by sums of principal minors; faster for large batches because
+    each entry is a flat array (or a constant) and structural zeros (float 0.0) are skipped.
     """
-    n = J.shape[-1]
-    ent = [[None] * n for _ in range(n)]
-    for i in range(n):
-        for j in range(n):
-            col = np.ascontiguousarray(J[..., i, j])
-            ent[i][j] = 0.0 if not np.any(col) else col
+    n = len(ent)
     memo: dict = {}
 
     def det(rows, cols):
@@ -1067,7 +1062,7 @@ def charpoly_sparse(J: np.ndarray) -> np.ndarray:
             val = 0.0
             for jj, cj in enumerate(cols):
                 e = ent[rows[0]][cj]
-                if isinstance(e, float):
+                if np.ndim(e) == 0 and e == 0.0:  # a structural zero
                     continue
                 term = e * det(rows[1:], cols[:jj] + cols[jj + 1:])
                 val = val + term if jj % 2 == 0 else val - term
@@ -1076,7 +1071,7 @@ def charpoly_sparse(J: np.ndarray) -> np.ndarray:
 
     from itertools import combinations
 
-    c = np.zeros(J.shape[:-2] + (n + 1,))
+    c = np.zeros(tuple(shape) + (n + 1,))
     c[..., 0] = 1.0
     for k in range(1, n + 1):
         e_k = sum(det(idx, idx) for idx in combinations(range(n), k))  # sum of principal minors
@@ -1084,7 +1079,7 @@ def charpoly_sparse(J: np.ndarray) -> np.ndarray:
     return c
 
 
-def classify_hurwitz(J: np.ndarray, growth: float = DEFAULT_ATTRACTOR_GROWTH):
+def classify_hurwitz(ent: list[list], shape: tuple, growth: float = DEFAULT_ATTRACTOR_GROWTH):
     """Same labels as :func:`classify`, without computing every eigenvalue.
 
     Stable from the Lienard-Chipart test on the characteristic polynomial; a solution that is not
@@ -1092,11 +1087,15 @@ def classify_hurwitz(J: np.ndarray, growth: float = DEFAULT_ATTRACTOR_GROWTH):
     in 0 <= Re <= growth, and only those few solutions get an eigenvalue check of whether the
     unstable ones are oscillations.
     """
-    c = charpoly_sparse(J)
+    c = charpoly_sparse(ent, shape)
     stable = hurwitz_stable(c)
     near = ~stable & hurwitz_stable(_shift(c, growth))
     attractor = stable.copy()
     idx = np.flatnonzero(near)
     if len(idx):
-        attractor[idx] = classify(np.linalg.eigvals(J[idx]), growth)[1]
+        J = np.empty((len(idx), len(ent), len(ent)))
+        for i, row in enumerate(ent):
+            for j, e in enumerate(row):
+                J[:, i, j] = e[idx] if np.ndim(e) else e
+        attractor[idx] = classify(np.linalg.eigvals(J), growth)[1]
     return stable, attractor

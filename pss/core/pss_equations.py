@@ -258,27 +258,39 @@ def jacobian_eq17(ap: Airplane, p, q, r, dalpha, beta) -> np.ndarray:
     return A
 
 
+def jacobian_exact_entries(ap: Airplane, p, q, r, dalpha, beta, qr: float = 1.0) -> list[list]:
+    """The entries of :func:`jacobian_exact` as a 5x5 nested list of arrays (or constants).
+
+    For batches, keeping the entries as separate flat arrays avoids building and re-slicing an
+    (n, 5, 5) stack (see ``predictor.charpoly_sparse``). Structural zeros are the float 0.0.
+    """
+    d = ap.derivatives
+    p, q, r, dalpha, beta = (np.asarray(v, dtype=float) for v in (p, q, r, dalpha, beta))
+    mad = d.M_alphadot
+    return [
+        # (A5) beta-dot
+        [d.y_beta, p, np.sin(ap.alpha0) + dalpha, 0.0, -np.cos(ap.alpha0)],
+        # (A4) alpha-dot
+        [-p, d.z_alpha, -beta, 1.0, 0.0],
+        # (A1) p-dot
+        [d.L_beta, 0.0, d.L_p, d.L_q - qr * ap.Jx * r, d.L_r - qr * ap.Jx * q],
+        # (A2) q-dot, with M_alphadot times the alpha-dot row
+        [-mad * p, d.M_alpha + mad * d.z_alpha, ap.Jy * r - mad * beta, d.M_q + mad, ap.Jy * p],
+        # (A3) r-dot
+        [d.N_beta, 0.0, d.N_p - ap.Jz * q, d.N_q - ap.Jz * p, d.N_r],
+    ]
+
+
 def jacobian_exact(ap: Airplane, p, q, r, dalpha, beta, qr: float = 1.0) -> np.ndarray:
     """Exact Jacobian of the gravity-free equations (A1)-(A5), states ordered (beta, alpha, p, q, r).
 
     Honours L_q, N_q and M_alphadot (alpha-dot of (A4) substituted into (A2)); ``qr=0`` drops the
     q r term of (A1), the model whose equilibria are the fifth-degree solutions. Returns (..., 5, 5).
     """
-    d = ap.derivatives
-    p, q, r, dalpha, beta = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (p, q, r, dalpha, beta)))
-    A = np.zeros(p.shape + (5, 5))
-    # (A5) beta-dot
-    A[..., 0, 0], A[..., 0, 1] = d.y_beta, p
-    A[..., 0, 2], A[..., 0, 4] = np.sin(ap.alpha0) + dalpha, -np.cos(ap.alpha0)
-    # (A4) alpha-dot
-    A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = -p, d.z_alpha, -beta, 1.0
-    # (A1) p-dot
-    A[..., 2, 0], A[..., 2, 2] = d.L_beta, d.L_p
-    A[..., 2, 3], A[..., 2, 4] = d.L_q - qr * ap.Jx * r, d.L_r - qr * ap.Jx * q
-    # (A2) q-dot, with M_alphadot times the alpha-dot row
-    A[..., 3, 1], A[..., 3, 2], A[..., 3, 3], A[..., 3, 4] = d.M_alpha, ap.Jy * r, d.M_q, ap.Jy * p
-    A[..., 3, :] += d.M_alphadot * A[..., 1, :]
-    # (A3) r-dot
-    A[..., 4, 0], A[..., 4, 2] = d.N_beta, d.N_p - ap.Jz * q
-    A[..., 4, 3], A[..., 4, 4] = d.N_q - ap.Jz * p, d.N_r
+    shape = np.broadcast_shapes(*(np.shape(v) for v in (p, q, r, dalpha, beta)))
+    ent = jacobian_exact_entries(ap, p, q, r, dalpha, beta, qr)
+    A = np.empty(shape + (5, 5))
+    for i in range(5):
+        for j in range(5):
+            A[..., i, j] = ent[i][j]
     return A
