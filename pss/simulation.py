@@ -245,6 +245,22 @@ def critical_da_deg(ap, da_nojump_deg: float, da_jump_deg: float, de_deg: float 
                     tol_deg: float = 0.1, **kw) -> dict:
     """Critical aileron (deg) of a simulator: smallest |da| jumping within the window (bisection)."""
     ap = _airplane(ap)
+    if model == "jsbsim":  # same bisection, each step one JSBSim run (not batchable)
+        from .jsbsim_bridge import simulate_jsbsim
+
+        dt_out = kw.pop("dt_out", 0.01)
+
+        def run_many(schedules):
+            out = []
+            for sched in schedules:
+                df = simulate_jsbsim(ap, sched, t_end, dt_out=dt_out)
+                t, x = states_of(df, ap)
+                ok = bool(df.attrs.get("success", True))
+                out.append((t, x, ok, df.attrs.get("t_diverged", t[-1] if len(t) else 0.0)))
+            return out
+
+        kw["run_many"] = run_many
+        kw["dt_out"] = dt_out
     r = _jump.critical_da(ap, math.radians(da_nojump_deg), math.radians(da_jump_deg),
                           math.radians(de_deg), math.radians(dr_deg), model, t_end,
                           math.radians(tol_deg), **kw)

@@ -252,3 +252,16 @@ def test_cli_validate_paper_writes_table_and_plots(tmp_path, capsys):
     assert df["paper_claim"].iloc[0].startswith('"')
     assert (out / "fig12_D_gravity_free.png").stat().st_size > 1000
     assert "fig12_D_da10" in capsys.readouterr().out
+
+
+@pytest.mark.skipif("B" not in builtin_names(), reason="pss/airplanes/B.yaml does not exist yet")
+def test_jsbsim_critical_aileron_bisection_brackets_a_real_transition():
+    """The JSBSim bisection (one 6-DOF run per step) returns a bracket of width <= 0.1 deg whose
+    ends, re-simulated from scratch and judged by the same detector, are no-jump and jump."""
+    r = sim.critical_da_deg("B", 4.0, 8.0, de_deg=2.0, model="jsbsim")
+    assert r["converged"] and r["da_above_deg"] - r["da_below_deg"] <= 0.1 + 1e-9
+    verdicts = []
+    for da in (r["da_below_deg"], r["da_above_deg"]):
+        df = sim.simulate("B", da_deg=da, de_deg=2.0, t_end=10.0, model="jsbsim")
+        verdicts.append(sim.detect_jump(df, "B", schedule=Schedule.from_deg(da, 2.0))["in_window"])
+    assert verdicts == [False, True]

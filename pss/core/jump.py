@@ -294,7 +294,7 @@ class CriticalResult:
 def critical_da(ap: Airplane, da_nojump: float, da_jump: float, de: float = 0.0, dr: float = 0.0,
                 model: str = "appendix_a", t_end: float = 10.0, tol: float = np.radians(0.1),
                 per_round: int = 7, make_schedule: Callable | None = None, degree: int = 9,
-                dt_out: float = 0.01, **detect_kw) -> CriticalResult:
+                dt_out: float = 0.01, run_many: Callable | None = None, **detect_kw) -> CriticalResult:
     """Smallest |da| that jumps within the manoeuvre window, by bracketing to ``tol``.
 
     Bisection generalised to ``per_round`` interior points per round, all integrated in one call
@@ -310,6 +310,9 @@ def critical_da(ap: Airplane, da_nojump: float, da_jump: float, de: float = 0.0,
     de, dr : rad, constant from t = 0.
     make_schedule : ``f(da) -> Schedule``; default constant controls from t = 0.
     tol : rad, final bracket width (default 0.1 deg).
+    run_many : ``f(schedules) -> list of (t, x, success, t_diverged)`` with x the (7, nt) state of
+        :data:`pss.core.appendix_a.STATE7`; default the batched integrator of ``model``. This is how
+        a simulator outside the core (JSBSim) gets the same bisection.
     **detect_kw : passed to :func:`detect`.
 
     A run that diverges (:data:`pss.core.integrate.DIVERGENCE_BOUND`) counts as a jump at its
@@ -337,15 +340,19 @@ def critical_da(ap: Airplane, da_nojump: float, da_jump: float, de: float = 0.0,
         raise ValueError("da_nojump and da_jump must have the same sign and |da_nojump| < |da_jump|")
     evals = []
 
+    if run_many is None:
+        def run_many(schedules):
+            bt = integrate_batch(ap, schedules, t_end, model, dt_out)
+            return [(tr.t, tr.x, tr.success, tr.t_diverged) for tr in (bt.case(j) for j in range(len(schedules)))]
+
     def run(das):
-        bt = integrate_batch(ap, [make_schedule(a) for a in das], t_end, model, dt_out)
+        schedules = [make_schedule(a) for a in das]
         out = []
-        for j, a in enumerate(das):
-            tr = bt.case(j)
-            if not tr.success:  # diverged: away from every steady state
-                res = True, float(tr.t_diverged)
+        for a, sched, (t, x, success, t_div) in zip(das, schedules, run_many(schedules)):
+            if not success:  # diverged: away from every steady state
+                res = True, float(t_div)
             else:
-                r = detect(ap, tr.t, tr.x, tr.schedule, degree, **detect_kw)
+                r = detect(ap, t, x, sched, degree, **detect_kw)
                 res = r.in_window, r.onset_s
             evals.append((float(a), bool(res[0]), float(res[1])))
             out.append(res[0])

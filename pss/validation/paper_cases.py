@@ -126,7 +126,7 @@ CRITICAL: tuple[PaperCritical, ...] = (
 )
 
 MODELS = ("appendix_a", "gravity_free")
-#: Models ``validate-paper`` accepts; the critical-aileron search runs only on the batchable two.
+#: Models ``validate-paper`` accepts (the critical-aileron search runs on all three).
 ALL_MODELS = MODELS + ("jsbsim",)
 
 
@@ -305,7 +305,7 @@ def cli_validate_paper(args) -> None:
         task2 = bar.add_task("critical aileron (bisection)", total=len(crits))
         parts = []
         for c in crits:
-            parts.append(run_critical([c], tuple(m for m in models if m in MODELS)))
+            parts.append(run_critical([c], tuple(models)))
             bar.advance(task2)
     crit = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
     for name, df in (("paper_cases.csv", table), ("paper_critical.csv", crit)):
