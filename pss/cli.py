@@ -57,8 +57,9 @@ def _cmd_branches(args) -> None:
                       degree=args.degree)
     if args.csv:
         _emit(df, args.csv)
-    else:
+    else:  # thousands of points: print one line per branch, the full table goes to --csv
         _emit(api.branch_summary(df), None)
+        print(f"({len(df)} points on {df['segment'].nunique()} branch segments; --csv FILE writes them all)")
 
 
 def _cmd_folds(args) -> None:
