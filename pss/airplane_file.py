@@ -2,6 +2,13 @@
 
 This is the only place that knows the file format. Degrees are converted to radians here.
 Every error names the file, the key and the offending value.
+
+A derivative is a number, or (Appendix B, aerodynamics nonlinear in alpha) a mapping:
+
+- ``{poly_alpha: [c0, c1, ...]}``: c0 + c1 alpha + c2 alpha^2 + ..., alpha the *absolute* angle of
+  attack in rad (:class:`~pss.core.airplane.AlphaPoly`);
+- ``{alpha_deg: [...], value: [...]}``: linear interpolation in alpha, breakpoints in degrees,
+  strictly increasing, end values held outside (:class:`~pss.core.airplane.AlphaTable`).
 """
 
 from __future__ import annotations
@@ -15,7 +22,8 @@ import yaml
 from pydantic import (BaseModel, ConfigDict, Field, ValidationError, create_model, field_validator,
                       model_validator)
 
-from .core.airplane import DERIVATIVE_NAMES, Airplane, Derivatives, Geometry, check_inertia
+from .core.airplane import (DERIVATIVE_NAMES, AlphaPoly, AlphaTable, Airplane, Derivatives, Geometry,
+                            check_inertia)
 
 
 class AirplaneFileError(ValueError):
@@ -71,11 +79,49 @@ class _Geometry(BaseModel):
     _num = field_validator("*", mode="before")(_finite)
 
 
+def _number_list(v: Any, what: str) -> list[float]:
+    if not isinstance(v, (list, tuple)) or not v:
+        raise ValueError(f"{what} must be a non-empty list of numbers, got {v!r}")
+    out = []
+    for i, x in enumerate(v):
+        try:
+            if x is None:
+                raise ValueError("must be a number, got None")
+            out.append(_finite(x))
+        except ValueError as err:
+            raise ValueError(f"{what}[{i}] {err}") from None
+    return out
+
+
+def _derivative(v: Any) -> Any:
+    """A number, ``{poly_alpha: [...]}`` or ``{alpha_deg: [...], value: [...]}`` (see module docstring)."""
+    if not isinstance(v, dict):
+        return _finite(v)
+    keys = set(v)
+    if keys == {"poly_alpha"}:
+        return AlphaPoly(tuple(_number_list(v["poly_alpha"], "poly_alpha")))
+    if keys == {"alpha_deg", "value"}:
+        a = _number_list(v["alpha_deg"], "alpha_deg")
+        y = _number_list(v["value"], "value")
+        if len(a) < 2:
+            raise ValueError(f"an alpha table needs at least two breakpoints, got alpha_deg = {a!r}")
+        if len(a) != len(y):
+            raise ValueError(f"alpha_deg has {len(a)} entries but value has {len(y)} "
+                             f"(alpha_deg = {a!r}, value = {y!r})")
+        for i in range(1, len(a)):
+            if not a[i] > a[i - 1]:
+                raise ValueError(f"alpha_deg must be strictly increasing, but alpha_deg[{i}] = {a[i]!r} "
+                                 f"follows {a[i - 1]!r} (alpha_deg = {a!r})")
+        return AlphaTable(tuple(math.radians(x) for x in a), tuple(y))
+    raise ValueError(f"must be a number, {{poly_alpha: [c0, c1, ...]}} or {{alpha_deg: [...], value: [...]}}; "
+                     f"got a mapping with keys {sorted(map(str, keys))!r} (value: {v!r})")
+
+
 _Derivatives = create_model(
     "_Derivatives",
-    __config__=_STRICT,
-    __validators__={"_num": field_validator("*", mode="before")(_finite)},
-    **{n: (float, 0.0) for n in DERIVATIVE_NAMES},
+    __config__=ConfigDict(extra="forbid", allow_inf_nan=False, arbitrary_types_allowed=True),
+    __validators__={"_num": field_validator("*", mode="before")(_derivative)},
+    **{n: (Any, 0.0) for n in DERIVATIVE_NAMES},
 )
 
 
@@ -106,7 +152,7 @@ class AirplaneFile(BaseModel):
             Ix=self.inertia_slug_ft2.Ix,
             Iy=self.inertia_slug_ft2.Iy,
             Iz=self.inertia_slug_ft2.Iz,
-            derivatives=Derivatives(**self.derivatives.model_dump()),
+            derivatives=Derivatives(**{n: getattr(self.derivatives, n) for n in DERIVATIVE_NAMES}),
             geometry=None if g is None else Geometry(**g.model_dump()),
             source=source,
         )
@@ -185,5 +231,14 @@ def airplane_to_dict(ap: Airplane) -> dict:
         g = ap.geometry
         out["geometry"] = {"wing_area_ft2": g.wing_area_ft2, "span_ft": g.span_ft,
                            "chord_ft": g.chord_ft, "weight_lb": g.weight_lb}
-    out["derivatives"] = {k: v for k, v in ap.derivatives.as_dict().items() if v != 0.0}
+    out["derivatives"] = {k: _derivative_to_yaml(v) for k, v in ap.derivatives.as_dict().items()
+                          if isinstance(v, (AlphaPoly, AlphaTable)) or v != 0.0}
     return out
+
+
+def _derivative_to_yaml(v):
+    if isinstance(v, AlphaPoly):
+        return {"poly_alpha": list(v.coeffs)}
+    if isinstance(v, AlphaTable):
+        return {"alpha_deg": [round(math.degrees(a), 12) for a in v.alpha], "value": list(v.values)}
+    return v

@@ -2,6 +2,14 @@
 
 Thin wrappers around :mod:`pss.core.predictor` that convert units at the edge and return pandas
 DataFrames. ``ap`` may be an :class:`~pss.core.airplane.Airplane`, a built-in name or a YAML path.
+
+Airplanes with alpha-dependent derivatives (``not ap.is_linear``, Appendix B) are dispatched to
+:mod:`pss.core.appendix_b` by :func:`solve`, :func:`branches`, :func:`folds`, :func:`hopf` and
+:func:`critical_controls`, with the same columns. There ``degree=9`` means the full equations
+(q r term included) and ``degree=5`` drops the q r term; solutions are those inside
+:data:`pss.core.appendix_b.DEFAULT_BOX` (|p| <= 6 rad/s, |dalpha| <= 0.8 rad), ``near_q0`` is
+always False, and the Phillips / classical columns of :func:`critical_controls` are those of the
+trim linearisation. :func:`critical_boundary` and :func:`phillips` need linear aerodynamics.
 """
 
 from __future__ import annotations
@@ -12,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from .airplane_file import load_airplane as _load
+from .core import appendix_b as _apb
 from .core import predictor as _pr
 from .core.airplane import Airplane
 from .core.pss_equations import classical_critical_aileron, phillips_critical_rates
@@ -43,7 +52,11 @@ def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, deg
     max_real_eig (1/s), basic (on branch I), near_q0 (ninth-degree extra root near Q = 0).
     """
     ap = load_airplane(ap)
-    s = _pr.solve(ap, rad(da_deg), rad(de_deg), rad(dr_deg), degree, growth, jacobian)
+    if not ap.is_linear:  # Appendix B (degree 9: with the q r term; 5: without)
+        _linear_only_option(ap, jacobian=jacobian != "exact")
+        s = _apb.solve(ap, rad(da_deg), rad(de_deg), rad(dr_deg), degree, growth)
+    else:
+        s = _pr.solve(ap, rad(da_deg), rad(de_deg), rad(dr_deg), degree, growth, jacobian)
     return pd.DataFrame({
         "p": s.p, "q": s.q, "r": s.r, "beta_deg": deg(s.beta), "alpha_deg": deg(ap.alpha0 + s.dalpha),
         "dalpha_deg": deg(s.dalpha), "stable": s.stable, "attractor": s.attractor,
@@ -51,8 +64,27 @@ def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, deg
     })
 
 
+class LinearOnlyError(ValueError, NotImplementedError):
+    """A feature of the polynomial (linear-aerodynamics) predictor asked of an Appendix B airplane."""
+
+
+def _linear_only_option(ap: Airplane, what: str = "", **used: bool) -> None:
+    """Refuse, clearly, what only the polynomial (linear-aerodynamics) predictor provides."""
+    for name, flag in used.items():
+        if flag:
+            raise LinearOnlyError(f"airplane {ap.name!r} has alpha-dependent derivatives (Appendix B): "
+                             f"option {name!r} is available only for linear aerodynamics")
+    if what:
+        raise LinearOnlyError(f"airplane {ap.name!r} has alpha-dependent derivatives "
+                                  f"({', '.join(ap.derivatives.alpha_dependent)}): {what} is available "
+                                  "only for linear aerodynamics (the polynomial predictor)")
+
+
 def _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch=200, growth=_pr.DEFAULT_ATTRACTOR_GROWTH):
     ap = load_airplane(ap)
+    if not ap.is_linear:  # Appendix B: same BranchSet fields
+        return ap, _apb.branches(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree, points_per_branch,
+                                 growth)
     return ap, _pr.branches(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree, points_per_branch, growth)
 
 
@@ -124,12 +156,18 @@ def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.
 
     Columns: side, de_deg, dr_deg, basic_fold_da_deg, basic_fold_p, first_other_stable_da_deg,
     first_other_stable_p, first_other_stable_branch, autorotation, n_solutions_at_zero,
-    other_attractor_at_zero, phillips_p (lowest positive root of Q), classical_da_deg.
+    other_attractor_at_zero, phillips_p (lowest positive root of Q; NaN when Q has no real root),
+    classical_da_deg (the classical estimate with p = omega_psi, as the paper's text does) and
+    classical_phillips_da_deg (the same with Phillips' lowest rate).
     """
     ap = load_airplane(ap)
-    rows = _pr.critical_controls(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree,
-                                 use_attractors=use_attractors)
-    rates = phillips_critical_rates(ap)
+    core = _pr if ap.is_linear else _apb  # Appendix B: same rows
+    rows = core.critical_controls(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree,
+                                  use_attractors=use_attractors)
+    # Phillips' rate and the classical estimate are trim-point quantities: for alpha-dependent
+    # derivatives, those of the trim linearisation
+    lin = ap if ap.is_linear else ap.linearised()
+    rates = phillips_critical_rates(lin)
     p_crit = float(rates[0]) if len(rates) else float("nan")
     out = []
     for r in rows:
@@ -141,7 +179,9 @@ def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.
             "first_other_stable_branch": r["first_other_stable_branch"],
             "autorotation": r["autorotation"], "n_solutions_at_zero": r["n_solutions_at_zero"],
             "other_attractor_at_zero": r["other_attractor_at_zero"],
-            "phillips_p": p_crit, "classical_da_deg": r["side"] * deg(classical_critical_aileron(ap, p_crit)),
+            "phillips_p": p_crit,
+            "classical_da_deg": r["side"] * deg(classical_critical_aileron(lin, lin.omega_psi)),
+            "classical_phillips_da_deg": r["side"] * deg(classical_critical_aileron(lin, p_crit)),
         })
     return pd.DataFrame(out)
 
@@ -152,6 +192,8 @@ def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0
     Rows outside the box are NaN so that a plot breaks the line there.
     """
     ap = load_airplane(ap)
+    if not ap.is_linear:
+        _linear_only_option(ap, "critical_boundary")
     b = _pr.critical_boundary(ap, (rad(de_deg[0]), rad(de_deg[1])), rad(dr_deg), _range(da_deg), n)
     return pd.DataFrame({"p": b["p"], "de_deg": deg(b["de"]), "da_deg": deg(b["da"])})
 
@@ -159,6 +201,8 @@ def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0
 def phillips(ap) -> pd.DataFrame:
     """Phillips' critical roll rates (positive real roots of Q, Eq. 11) and the classical estimates."""
     ap = load_airplane(ap)
+    if not ap.is_linear:
+        _linear_only_option(ap, "Phillips' critical rates (Eq. 11)")
     rates = phillips_critical_rates(ap)
     return pd.DataFrame({
         "phillips_p": rates,

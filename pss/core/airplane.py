@@ -6,12 +6,24 @@ Units: radians, seconds, feet, slugs, pounds. Angles are radians here; the file 
 Derivatives are the paper's *un-hatted* moment derivatives (moment divided by inertia), in
 principal body axes, per radian, with time in seconds. The hatted derivatives of Appendix A
 (e.g. ``l_beta = J_x * lhat_beta``) are derived from them by :func:`Airplane.hat`.
+
+Appendix B (aerodynamics nonlinear in alpha). Any derivative may instead be a function of the
+*absolute* angle of attack alpha = alpha0 + dalpha (rad): :class:`AlphaPoly` (a polynomial) or
+:class:`AlphaTable` (linear interpolation). The equations keep their Appendix A form with every
+derivative evaluated at the current alpha, e.g. the rolling moment/Ix is
+L_beta(alpha) beta + L_p(alpha) p + ... + L_da(alpha) da, and the pitching moment/Iy is
+M_alpha(alpha) dalpha + M_q(alpha) q + M_de(alpha) de: a derivative is the *secant* slope about
+trim, so alpha0 stays an equilibrium at zero inputs. A plain float stays a float, so a linear
+airplane (:attr:`Airplane.is_linear`) runs exactly the code and arithmetic it always did.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from functools import cached_property
+
+import numpy as np
 
 G_FPS2 = 32.174  # standard gravity, ft/s^2
 
@@ -23,6 +35,109 @@ DERIVATIVE_NAMES: tuple[str, ...] = (
     "M_alpha", "M_alphadot", "M_q", "M_de",                  # (A2)
     "N_beta", "N_p", "N_q", "N_r", "N_da", "N_dr",           # (A3)
 )
+
+
+@dataclass(frozen=True)
+class AlphaPoly:
+    """A derivative polynomial in the absolute angle of attack: c0 + c1 alpha + c2 alpha^2 + ...
+
+    ``coeffs`` low to high, per rad^k. Calls broadcast over arrays and accept complex alpha
+    (complex-step differentiation of the equations).
+    """
+
+    coeffs: tuple[float, ...]
+
+    def __post_init__(self):
+        object.__setattr__(self, "coeffs", tuple(float(c) for c in self.coeffs))
+        if not self.coeffs:
+            raise ValueError("AlphaPoly needs at least one coefficient")
+
+    def __call__(self, alpha):
+        y = 0.0 * alpha + self.coeffs[-1]
+        for c in self.coeffs[-2::-1]:  # Horner
+            y = y * alpha + c
+        return y
+
+    def derivative(self, alpha):
+        """d/dalpha, per rad."""
+        n = len(self.coeffs)
+        if n == 1:
+            return 0.0 * alpha
+        return AlphaPoly(tuple(k * self.coeffs[k] for k in range(1, n)))(alpha)
+
+    # scaling by a number (used to non-dimensionalise, e.g. the JSBSim export): the same float
+    # operations applied to every coefficient
+    def __mul__(self, c: float) -> "AlphaPoly":
+        return AlphaPoly(tuple(x * c for x in self.coeffs))
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, c: float) -> "AlphaPoly":
+        return AlphaPoly(tuple(x / c for x in self.coeffs))
+
+    def __neg__(self) -> "AlphaPoly":
+        return AlphaPoly(tuple(-x for x in self.coeffs))
+
+
+@dataclass(frozen=True)
+class AlphaTable:
+    """A derivative tabulated against the absolute angle of attack, linear between breakpoints.
+
+    ``alpha`` (rad, strictly increasing, at least two) and ``values``. Outside the table the end
+    value is held (as a JSBSim ``<table>`` does). Calls broadcast and accept complex alpha
+    (the real part picks the interval; the segment's straight line is then analytic).
+    """
+
+    alpha: tuple[float, ...]
+    values: tuple[float, ...]
+
+    def __post_init__(self):
+        a = tuple(float(x) for x in self.alpha)
+        v = tuple(float(x) for x in self.values)
+        if len(a) < 2 or len(a) != len(v):
+            raise ValueError("AlphaTable needs at least two breakpoints and one value per breakpoint")
+        if any(b <= c for b, c in zip(a[1:], a[:-1])):
+            raise ValueError("AlphaTable breakpoints must be strictly increasing")
+        object.__setattr__(self, "alpha", a)
+        object.__setattr__(self, "values", v)
+
+    def _segment(self, alpha):
+        a = np.asarray(self.alpha)
+        v = np.asarray(self.values)
+        x = np.real(alpha)
+        i = np.clip(np.searchsorted(a, x, side="right") - 1, 0, len(a) - 2)
+        slope = (v[i + 1] - v[i]) / (a[i + 1] - a[i])
+        outside = (x < a[0]) | (x > a[-1])
+        return a, v, i, np.where(outside, 0.0, slope), x
+
+    def __call__(self, alpha):
+        a, v, i, slope, x = self._segment(alpha)
+        base = np.where(x < a[0], v[0], np.where(x > a[-1], v[-1], v[i]))
+        anchor = np.where(x < a[0], a[0], np.where(x > a[-1], a[-1], a[i]))
+        y = base + slope * (alpha - anchor)
+        return y if np.ndim(y) else y[()]
+
+    def derivative(self, alpha):
+        """d/dalpha, per rad (the slope of the interval; 0 outside the table)."""
+        slope = self._segment(alpha)[3]
+        return slope if np.ndim(slope) else float(slope)
+
+    # scaling by a number (used to non-dimensionalise, e.g. the JSBSim export): the same float
+    # operations applied to every value
+    def __mul__(self, c: float) -> "AlphaTable":
+        return AlphaTable(self.alpha, tuple(x * c for x in self.values))
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, c: float) -> "AlphaTable":
+        return AlphaTable(self.alpha, tuple(x / c for x in self.values))
+
+    def __neg__(self) -> "AlphaTable":
+        return AlphaTable(self.alpha, tuple(-x for x in self.values))
+
+
+#: Types a derivative may have: a number, or a function of the absolute angle of attack.
+ALPHA_FUNCTIONS = (AlphaPoly, AlphaTable)
 
 
 @dataclass(frozen=True)
@@ -57,6 +172,31 @@ class Derivatives:
 
     def as_dict(self) -> dict[str, float]:
         return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    @cached_property
+    def is_linear(self) -> bool:
+        """``True`` when every derivative is a number (no alpha dependence)."""
+        return not any(isinstance(v, ALPHA_FUNCTIONS) for v in self.as_dict().values())
+
+    @cached_property
+    def alpha_dependent(self) -> tuple[str, ...]:
+        """Names of the derivatives that are functions of alpha."""
+        return tuple(k for k, v in self.as_dict().items() if isinstance(v, ALPHA_FUNCTIONS))
+
+    def at(self, alpha) -> "Derivatives":
+        """Every derivative evaluated at the absolute angle of attack ``alpha`` (rad, broadcasts).
+
+        Numbers are returned as they are (the same float objects).
+        """
+        if self.is_linear:
+            return self
+        return Derivatives(**{k: (v(alpha) if isinstance(v, ALPHA_FUNCTIONS) else v)
+                              for k, v in self.as_dict().items()})
+
+    def slopes_at(self, alpha) -> "Derivatives":
+        """d/dalpha of every derivative at ``alpha`` (rad): 0.0 for numbers."""
+        return Derivatives(**{k: (v.derivative(alpha) if isinstance(v, ALPHA_FUNCTIONS) else 0.0)
+                              for k, v in self.as_dict().items()})
 
 
 @dataclass(frozen=True)
@@ -103,6 +243,28 @@ class Airplane:
     provenance: str = ""
     source: str = ""
 
+    @property
+    def is_linear(self) -> bool:
+        """``True`` for linear aerodynamics (every derivative a number): the polynomial predictor
+        (:mod:`pss.core.predictor`) applies; otherwise Appendix B (:mod:`pss.core.appendix_b`)."""
+        return self.derivatives.is_linear
+
+    def derivatives_at(self, dalpha) -> Derivatives:
+        """The derivatives at alpha = alpha0 + dalpha (rad, broadcasts); itself if linear."""
+        d = self.derivatives
+        if d.is_linear:
+            return d
+        return d.at(self.alpha0 + dalpha)
+
+    def linearised(self) -> "Airplane":
+        """A copy with every alpha-dependent derivative frozen at its trim value (alpha = alpha0)."""
+        from dataclasses import replace
+
+        if self.is_linear:
+            return self
+        d = self.derivatives.at(self.alpha0)
+        return replace(self, derivatives=Derivatives(**{k: float(v) for k, v in d.as_dict().items()}))
+
     # Inertia ratios of Appendix A / Eq. (17)
     @property
     def Jx(self) -> float:
@@ -121,8 +283,16 @@ class Airplane:
         return G_FPS2 / self.speed_fps
 
     def hat(self, name: str) -> float:
-        """Hatted moment derivative of Appendix A: ``L_* / Jx``, ``M_* / Jy``, ``N_* / Jz``."""
+        """Hatted moment derivative of Appendix A: ``L_* / Jx``, ``M_* / Jy``, ``N_* / Jz``.
+
+        An alpha-dependent derivative has no single value: ``TypeError`` (the polynomial
+        predictor needs linear aerodynamics; see :mod:`pss.core.appendix_b`).
+        """
         value = getattr(self.derivatives, name)
+        if isinstance(value, ALPHA_FUNCTIONS):
+            raise TypeError(f"airplane {self.name!r}: derivative {name} depends on alpha, so the "
+                            "linear-aerodynamics predictor (Eqs. 9-16) does not apply; use "
+                            "pss.core.appendix_b (or Airplane.linearised() for trim values)")
         if name.startswith("L_"):
             return value / self.Jx
         if name.startswith("M_"):
@@ -140,12 +310,16 @@ class Airplane:
     @property
     def omega_theta(self) -> float:
         """Table 1's omega_theta, rad/s: omega_theta^2 = -(mhat_alpha - z_alpha mhat_q) (reading notes)."""
+        if not self.is_linear:  # trim-point values (Appendix B airplanes)
+            return self.linearised().omega_theta
         w2 = -(self.hat("M_alpha") - self.derivatives.z_alpha * self.hat("M_q"))
         return math.sqrt(w2) if w2 >= 0 else float("nan")
 
     @property
     def omega_psi(self) -> float:
         """Table 1's omega_psi, rad/s: omega_psi^2 = nhat_beta cos(alpha0) + y_beta nhat_r (reading notes)."""
+        if not self.is_linear:  # trim-point values (Appendix B airplanes)
+            return self.linearised().omega_psi
         w2 = self.hat("N_beta") * math.cos(self.alpha0) + self.derivatives.y_beta * self.hat("N_r")
         return math.sqrt(w2) if w2 >= 0 else float("nan")
 

@@ -11,7 +11,25 @@ controls ``da``, ``de``, ``dr`` rad, measured from trim. ``de > 0`` is pitch-dow
 down). ``da > 0`` is the aileron deflection that gives a positive rolling moment (``L_da > 0``)
 for every built-in airplane.
 
-References: Schy & Hannah (1977), Appendix A; reading notes in ``shared/reference``.
+Aerodynamics nonlinear in alpha (Appendix B). Where the airplane has alpha-dependent
+derivatives (:class:`~pss.core.airplane.AlphaPoly`, :class:`~pss.core.airplane.AlphaTable`),
+every equation takes its derivatives at the current alpha = alpha0 + dalpha through
+:func:`derivatives_at`; so (B1)-(B5) read, in the file's un-hatted derivatives,
+
+- (B5) rolling:  l(alpha, da, dr) = L_da(alpha) da + L_dr(alpha) dr, and the l_beta, l_p, l_r (and L_q)
+  terms with L_beta(alpha) etc.;
+- (B2) pitching: m(alpha, de) = M_alpha(alpha) dalpha + M_de(alpha) de, m_q = M_q(alpha)
+  (M_alphadot(alpha) multiplies alpha-dot, zero at a PSS);
+- (B1) yawing:   n(alpha, da, dr) = N_da(alpha) da + N_dr(alpha) dr, with N_beta(alpha), N_p(alpha), ...;
+- (B3) z(alpha, de) = z_alpha(alpha) dalpha + z_de(alpha) de;
+- (B4) y(alpha, da, dr) = y_da(alpha) da + y_dr(alpha) dr, y_beta(alpha).
+
+All aerodynamic terms vanish at dalpha = 0 with zero inputs, so trim stays an equilibrium. The
+kinematic terms keep the (A5) form -r cos alpha0 + p (sin alpha0 + dalpha), not (B4)'s
+-r cos alpha + p sin alpha, so that constant derivatives give exactly the Appendix A model.
+Every argument may be complex (complex-step derivatives in :mod:`pss.core.appendix_b`).
+
+References: Schy & Hannah (1977), Appendices A and B; reading notes in ``shared/reference``.
 """
 
 from __future__ import annotations
@@ -26,6 +44,22 @@ STATE7 = ("p", "q", "r", "dalpha", "beta", "phi", "theta")
 STATE5 = ("p", "q", "r", "dalpha", "beta")
 
 
+def derivatives_at(ap: Airplane, dalpha):
+    """The airplane's derivatives at alpha = alpha0 + dalpha (rad): (B1)-(B5)'s coefficient functions.
+
+    For a linear airplane this is ``ap.derivatives`` itself (no arithmetic), so the equations
+    are bit-identical to the constant-derivative ones. An alpha-dependent airplane needs
+    ``dalpha``; the functions below pass it.
+    """
+    d = ap.derivatives
+    if d.is_linear:
+        return d
+    if dalpha is None:
+        raise TypeError(f"airplane {ap.name!r} has alpha-dependent derivatives "
+                        f"({', '.join(d.alpha_dependent)}): pass dalpha")
+    return d.at(ap.alpha0 + dalpha)
+
+
 def gravity_alpha(ap: Airplane, phi, theta):
     """Weight term of (A4): (g/V)(cos theta cos phi - cos theta0)."""
     return ap.g_over_V * (np.cos(theta) * np.cos(phi) - np.cos(ap.theta0))
@@ -36,12 +70,13 @@ def gravity_beta(ap: Airplane, phi, theta):
     return ap.g_over_V * np.cos(theta) * np.sin(phi)
 
 
-def p_dot(ap: Airplane, p, q, r, beta, da, dr, qr: float = 1.0):
+def p_dot(ap: Airplane, p, q, r, beta, da, dr, qr: float = 1.0, dalpha=None):
     """(A1) p-dot = Jx(-qr + lhat_beta beta + lhat_p p + lhat_r r + lhat_da da + lhat_dr dr), plus L_q q.
 
     ``qr`` multiplies the inertia-coupling term; 0 gives the truncated roll equation of Eq. (16).
+    ``dalpha`` (rad) is needed only for alpha-dependent derivatives ((B5)).
     """
-    d = ap.derivatives
+    d = derivatives_at(ap, dalpha)
     return (-qr * ap.Jx * q * r + d.L_beta * beta + d.L_p * p + d.L_q * q + d.L_r * r
             + d.L_da * da + d.L_dr * dr)
 
@@ -51,7 +86,7 @@ def alpha_dot(ap: Airplane, p, q, beta, dalpha, de, gravity=0.0):
 
     ``gravity`` is the weight term (:func:`gravity_alpha`), or 0 for the gravity-free model.
     """
-    d = ap.derivatives
+    d = derivatives_at(ap, dalpha)
     return q - p * beta + d.z_alpha * dalpha + d.z_de * de + gravity
 
 
@@ -60,21 +95,24 @@ def q_dot(ap: Airplane, p, q, r, dalpha, alphadot, de):
 
     ``alphadot`` is (A4) evaluated at the same state, so M_alphadot is honoured exactly.
     """
-    d = ap.derivatives
+    d = derivatives_at(ap, dalpha)
     return (ap.Jy * p * r + d.M_alpha * dalpha + d.M_alphadot * alphadot + d.M_q * q
             + d.M_de * de)
 
 
-def r_dot(ap: Airplane, p, q, r, beta, da, dr):
-    """(A3) r-dot = Jz(-pq + nhat_beta beta + nhat_p p + nhat_r r + nhat_da da + nhat_dr dr), plus N_q q."""
-    d = ap.derivatives
+def r_dot(ap: Airplane, p, q, r, beta, da, dr, dalpha=None):
+    """(A3) r-dot = Jz(-pq + nhat_beta beta + nhat_p p + nhat_r r + nhat_da da + nhat_dr dr), plus N_q q.
+
+    ``dalpha`` (rad) is needed only for alpha-dependent derivatives ((B1)).
+    """
+    d = derivatives_at(ap, dalpha)
     return (-ap.Jz * p * q + d.N_beta * beta + d.N_p * p + d.N_q * q + d.N_r * r
             + d.N_da * da + d.N_dr * dr)
 
 
 def beta_dot(ap: Airplane, p, r, beta, dalpha, da, dr, gravity=0.0):
     """(A5) beta-dot = -r cos alpha0 + p(sin alpha0 + dalpha) + y_beta beta + y_da da + y_dr dr + (g/V) cos theta sin phi."""
-    d = ap.derivatives
+    d = derivatives_at(ap, dalpha)
     return (-r * np.cos(ap.alpha0) + p * (np.sin(ap.alpha0) + dalpha) + d.y_beta * beta
             + d.y_da * da + d.y_dr * dr + gravity)
 
@@ -96,9 +134,9 @@ def rates5(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
     """
     ad = alpha_dot(ap, p, q, beta, dalpha, de)
     return (
-        p_dot(ap, p, q, r, beta, da, dr, qr),
+        p_dot(ap, p, q, r, beta, da, dr, qr, dalpha),
         q_dot(ap, p, q, r, dalpha, ad, de),
-        r_dot(ap, p, q, r, beta, da, dr),
+        r_dot(ap, p, q, r, beta, da, dr, dalpha),
         ad,
         beta_dot(ap, p, r, beta, dalpha, da, dr),
     )
@@ -116,9 +154,9 @@ def rhs7(ap: Airplane, x, da, de, dr, gravity: bool = True):
     gb = gravity_beta(ap, phi, theta) if gravity else 0.0
     ad = alpha_dot(ap, p, q, beta, dalpha, de, ga)
     return np.array([
-        p_dot(ap, p, q, r, beta, da, dr),
+        p_dot(ap, p, q, r, beta, da, dr, 1.0, dalpha),
         q_dot(ap, p, q, r, dalpha, ad, de),
-        r_dot(ap, p, q, r, beta, da, dr),
+        r_dot(ap, p, q, r, beta, da, dr, dalpha),
         ad,
         beta_dot(ap, p, r, beta, dalpha, da, dr, gb),
         phi_dot(p, q, r, phi, theta),
@@ -131,7 +169,7 @@ def residual_scale5(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float =
 
     Dividing :func:`rates5` by this gives a residual that is scale-free (used to check solutions).
     """
-    d = ap.derivatives
+    d = derivatives_at(ap, dalpha)
     a = np.abs
     sp = (a(qr * ap.Jx * q * r) + a(d.L_beta * beta) + a(d.L_p * p) + a(d.L_q * q)
           + a(d.L_r * r) + a(d.L_da * da) + a(d.L_dr * dr))

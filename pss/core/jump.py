@@ -194,10 +194,11 @@ def detect(ap: Airplane, t: np.ndarray, x: np.ndarray, schedule: Schedule, degre
     JumpResult
     """
     if basic_fn is None or solve_fn is None:
-        from . import predictor
+        from . import appendix_b, predictor
 
-        basic_fn = basic_fn or predictor.basic_state
-        solve_fn = solve_fn or predictor.solve
+        core = predictor if ap.is_linear else appendix_b  # Appendix B for alpha-dependent aero
+        basic_fn = basic_fn or core.basic_state
+        solve_fn = solve_fn or core.solve
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
     if t.size < 2:

@@ -809,7 +809,12 @@ def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float,
             row.update(basic_fold_da=np.nan, basic_fold_p=np.nan)
         # first other stable / attractor branch
         sel = (pts["segment"] != (basic if basic is not None else -99)) & okpts & (side * pts["da"] >= 0)
-        if np.any(sel):
+        at_zero = other0 & good & (np.sign(sol0.p) == side)
+        if np.any(at_zero):  # already there at zero aileron (a stable autorotation): the onset is 0
+            j = np.flatnonzero(at_zero)[np.argmin(np.abs(sol0.p[at_zero]))]
+            row.update(first_other_stable_da=0.0, first_other_stable_p=float(sol0.p[j]),
+                       first_other_stable_branch=bs.labels.get(int(sol0.segment[j]), "?"))
+        elif np.any(sel):
             j = np.flatnonzero(sel)[np.argmin(np.abs(pts["da"][sel]))]
             da_j, p_j, seg_j = _refine_onset(bs, j, use_attractors, growth)
             row.update(first_other_stable_da=da_j, first_other_stable_p=p_j,

@@ -28,8 +28,16 @@ JSBSim's exact ones, of which (A4)-(A7) are the small-angle form.
 
 Lift and pitching moment are increments about trim: CL = CL_trim + CL_alpha (alpha - alpha0)
 + CL_de de, Cm = Cm_alpha (alpha - alpha0) + ..., where CL_trim balances the weight in level
-flight at alpha0, V0 and the standard-atmosphere altitude h0 where 0.5 rho V0^2 = qbar0. The
-derivatives have no alpha dependence in the airplane files, so no JSBSim tables are needed.
+flight at alpha0, V0 and the standard-atmosphere altitude h0 where 0.5 rho V0^2 = qbar0.
+
+Alpha-dependent derivatives (Appendix B; :class:`~pss.core.airplane.AlphaTable`,
+:class:`~pss.core.airplane.AlphaPoly`) are non-dimensionalised with the same factors as above,
+applied to every table value or polynomial coefficient (the factors hold V0 and qbar0 fixed;
+only alpha varies). A table becomes a JSBSim ``<table>`` with ``aero/alpha-rad`` as the row
+variable (JSBSim holds the end values outside, as the core does); a polynomial becomes the exact
+expression c0 + c1 alpha + c2 alpha^2 + ... in ``aero/alpha-rad`` (a table would only approximate
+it). ``aero/alpha-rad`` is the absolute angle of attack alpha0 + dalpha of the core (principal
+axes). Constant derivatives are written exactly as before, as ``<value>``.
 
 Other modelling choices, all written into the XML:
 
@@ -67,7 +75,7 @@ from functools import lru_cache
 from pathlib import Path
 from xml.sax.saxutils import escape
 
-from ..core.airplane import G_FPS2, Airplane
+from ..core.airplane import G_FPS2, Airplane, AlphaPoly, AlphaTable
 
 #: Drag model used when the speed hold is off (documented above; not from the paper).
 CD0 = 0.020
@@ -259,12 +267,39 @@ def trim_condition(ap: Airplane) -> dict[str, float]:
 
 
 # --- XML ------------------------------------------------------------------------------------------
+def _coef_xml(value, indent: str) -> list[str]:
+    """A coefficient as JSBSim function elements: ``<value>``, or a function of aero/alpha-rad."""
+    if isinstance(value, AlphaTable):
+        rows = [f"{indent}    {_f(a)} {_f(v)}" for a, v in zip(value.alpha, value.values)]
+        return [f"{indent}<table>",
+                f'{indent}  <independentVar lookup="row">aero/alpha-rad</independentVar>',
+                f"{indent}  <tableData>", *rows, f"{indent}  </tableData>", f"{indent}</table>"]
+    if isinstance(value, AlphaPoly):
+        terms = [f"{indent}  <value>{_f(value.coeffs[0])}</value>"]
+        for k, c in enumerate(value.coeffs[1:], start=1):
+            x = ("<property>aero/alpha-rad</property>" if k == 1 else
+                 f"<pow><property>aero/alpha-rad</property><value>{k}</value></pow>")
+            terms.append(f"{indent}  <product><value>{_f(c)}</value>{x}</product>")
+        return [f"{indent}<sum>", *terms, f"{indent}</sum>"]
+    return [f"{indent}<value>{_f(value)}</value>"]
+
+
+def _show(value) -> str:
+    """A derivative in a description: the number, or what kind of function of alpha it is."""
+    if isinstance(value, AlphaTable):
+        return f"table in alpha ({len(value.alpha)} points)"
+    if isinstance(value, AlphaPoly):
+        return f"polynomial in alpha (degree {len(value.coeffs) - 1})"
+    return _f(value)
+
+
 def _term(name: str, description: str, props: list[str], value: float, indent: str) -> str:
     lines = [f'{indent}<function name="{name}">',
              f"{indent}  <description>{escape(description)}</description>",
              f"{indent}  <product>"]
     lines += [f"{indent}    <property>{p}</property>" for p in props]
-    lines += [f"{indent}    <value>{_f(value)}</value>", f"{indent}  </product>", f"{indent}</function>"]
+    lines += _coef_xml(value, indent + "    ")
+    lines += [f"{indent}  </product>", f"{indent}</function>"]
     return "\n".join(lines)
 
 
@@ -305,6 +340,14 @@ def _source_of(coef: str) -> str:
     if coef.startswith("CL_"):
         return f"z_{tail}"
     return f"{_DERIV_OF[head]}_{tail}"
+
+
+def _cl_term(prop: str, value) -> list[str]:
+    """One product of the lift coefficient: a state times a constant or a function of alpha."""
+    if isinstance(value, (AlphaTable, AlphaPoly)):
+        return ["        <product>", f"          <property>{prop}</property>",
+                *_coef_xml(value, "          "), "        </product>"]
+    return [f"        <product><property>{prop}</property><value>{_f(value)}</value></product>"]
 
 
 def aircraft_xml(ap: Airplane) -> str:
@@ -416,11 +459,11 @@ def aircraft_xml(ap: Airplane) -> str:
         "    </function>",
         '    <function name="aero/pss/CL">',
         f"      <description>CL = CL_trim + CL_alpha dalpha + CL_de de; CL_alpha = -z_alpha m V0/(qbar0 S) "
-        f"from z_alpha = {_f(d['z_alpha'])} 1/s, CL_de from z_de = {_f(d['z_de'])} 1/s</description>",
+        f"from z_alpha = {_show(d['z_alpha'])} 1/s, CL_de from z_de = {_show(d['z_de'])} 1/s</description>",
         "      <sum>",
         f"        <value>{_f(tr['CL_trim'])}</value>",
-        f"        <product><property>aero/pss/dalpha-rad</property><value>{_f(co['CL_alpha'])}</value></product>",
-        f"        <product><property>{CONTROL_PROPS['de']}</property><value>{_f(co['CL_de'])}</value></product>",
+        *_cl_term("aero/pss/dalpha-rad", co["CL_alpha"]),
+        *_cl_term(CONTROL_PROPS["de"], co["CL_de"]),
         "      </sum>",
         "    </function>",
         '    <function name="aero/pss/drag-lbs">',
@@ -447,7 +490,7 @@ def aircraft_xml(ap: Airplane) -> str:
     for coef, desc, props in _SIDE_TERMS:
         src = _source_of(coef)
         out.append(_term(f"aero/force/{coef}", f"{desc}: {coef} = {src} m V0/(qbar0 S), "
-                         f"{src} = {_f(d[src])} 1/s", props, co[coef], I + "  "))
+                         f"{src} = {_show(d[src])} 1/s", props, co[coef], I + "  "))
     out += ["    </axis>", "", '    <axis name="LIFT">',
             '      <function name="aero/force/pss-lift">',
             "        <description>lift, lb: qbar S CL</description>",
@@ -465,7 +508,7 @@ def aircraft_xml(ap: Airplane) -> str:
                 continue
             src = _source_of(coef)
             out.append(_term(f"aero/moment/{coef}",
-                             f"{desc}: {coef} from {src} = {_f(d[src])} (moment/{inertia[0]}, "
+                             f"{desc}: {coef} from {src} = {_show(d[src])} (moment/{inertia[0]}, "
                              f"{inertia[0]} = {_f(inertia[1])} slug ft^2)", props, co[coef], I + "  "))
         out.append("    </axis>")
     out += ["  </aerodynamics>", "</fdm_config>", ""]

@@ -1,0 +1,778 @@
+"""Appendix B: PSS solutions for aerodynamics nonlinear in alpha, with the q r term.
+
+The five PSS equations (B1)-(B5) are the gravity-free equations (A1)-(A5) of
+:mod:`pss.core.appendix_a` set to zero, with every derivative taken at the current angle of
+attack alpha = alpha0 + dalpha (see that module for how the file's alpha-dependent derivatives map
+onto the paper's l(alpha, da, dr), m(alpha, de), n(alpha, da, dr), y(alpha, da, dr), z(alpha, de)).
+They are evaluated only through :func:`pss.core.appendix_a.rates5`, never re-typed here.
+
+The paper's route (fixed controls): for fixed (p, alpha), (B1)-(B3) are linear in (q, r, beta),
+with determinant C(p, alpha) (B6); substituting into (B4) and (B5) gives (B7) and (B8), whose
+numerators are the quartics (B9), (B10); their crossings in the (p, alpha) plane are the solutions.
+
+The route used for the whole aileron sweep (the issue's generalisation). For fixed (p, alpha) and
+(de, dr), (B1)-(B4) are linear in (q, r, beta, da), because the aileron enters linearly. Solving
+that 4x4 system leaves the residual of the rolling equation (B5), q r term included:
+G(p, alpha) = 0 is the whole solution set over da, and da is explicit along it. G has poles where
+the 4x4 determinant D vanishes (D has the factor p, as the paper's C has), so the curve is traced
+as the zero set of the pole-free H = G D (without q r) or G D^2 / p (with q r: q r adds a double
+pole, and q carries the factor p), on a grid over a box in (p, dalpha) by marching squares
+(contourpy); every vertex is then bisected to rounding on its grid edge. If the aileron enters
+neither (B1) nor (B4) (N_da = y_da = 0 at every alpha), the paper's 3x3 system is used instead,
+the curve is the numerator (B9) of (B7), and da follows from (B5).
+
+The coefficients of the linear systems are extracted from the equations exactly by complex
+evaluation: an affine f gives f(x + i e_j) = f(x) + i c_j, so Im is the coefficient c_j with no
+rounding. The Jacobian for stability is the exact one of (A1)-(A5) by complex-step
+differentiation (rounding-level exact, alpha-dependence of every derivative included, e.g.
+dL_beta/dalpha beta). Folds are the extrema of da along the curve, where the Jacobian has a zero
+eigenvalue: refined by Newton on (H, det J) = 0, and the refined fold replaces the extremal vertex
+(so every da up to the fold's is bracketed by two vertices). Solutions at a given da are refined
+by Newton on (H, da - target) and then polished by Newton on all five equations. Hopf points:
+Newton on (H, Delta_4) = 0 (Hurwitz determinant, as the core). Curve points with
+|da| > :data:`DA_MAX` are dropped (the curve runs off to infinite aileron near the poles of da).
+
+Evidence that the tracing is complete: with constant derivatives it finds exactly the polynomial
+method's solutions, folds and Hopf points inside the box (tests/core/test_appendix_b.py), and a
+finer grid finds the same solutions for the nonlinear test airplane.
+
+``degree`` keeps the core's meaning: 9 includes the q r term of (B5) (the full equations), 5 drops
+it (the model of Eq. 16). Solutions are found inside the box only (:data:`DEFAULT_BOX`); a
+closed branch loop smaller than a grid cell could be missed (grid size is a parameter).
+
+Angles rad, rates rad/s. References: Schy & Hannah (1977), Appendix B; Eq. (17) for stability.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+
+import contourpy
+import numpy as np
+
+from .airplane import Airplane
+from .appendix_a import rates5, residual_scale5
+from .predictor import (DEFAULT_ATTRACTOR_GROWTH, Solutions, _check_degree, _label_segments, charpoly,
+                        classify, hurwitz_det)
+
+#: Default box of the (p, dalpha) plane searched: (p_max rad/s, dalpha_lo rad, dalpha_hi rad).
+DEFAULT_BOX = (6.0, -0.8, 0.8)
+#: Default grid (points in p, points in dalpha); an even count in p keeps p = 0 off the grid.
+DEFAULT_GRID = (500, 321)
+#: Curve points with |da| beyond this (rad) are not traced: near the poles of da (e.g. p -> 0 away
+#: from trim, where (q, r, beta, da) grow like 1/p) the curve runs off to infinite aileron.
+DA_MAX = 10.0
+#: Accepted scaled residual of the five equations for a reported solution.
+RESIDUAL_TOL = 1e-9
+
+
+# --- the equations -------------------------------------------------------------------------
+def pss_residuals(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
+    """(B1)-(B5) as residuals, in the paper's order (yaw, pitch, alpha, beta, roll).
+
+    (B1) is (A3), (B2) is (A2), (B3) is (A4), (B4) is (A5), (B5) is (A1), with derivatives at alpha.
+    """
+    pd_, qd, rd, ad, bd = rates5(ap, p, q, r, dalpha, beta, da, de, dr, qr)
+    return rd, qd, ad, bd, pd_
+
+
+def B1(ap, p, q, r, dalpha, beta, da, de, dr):
+    """(B1) yawing equation: pq - r n_r - beta n_beta = n(alpha, da, dr) + p n_p (as a residual)."""
+    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr)[0]
+
+
+def B2(ap, p, q, r, dalpha, beta, da, de, dr):
+    """(B2) pitching equation: q m_q + pr = -m(alpha, de) (as a residual)."""
+    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr)[1]
+
+
+def B3(ap, p, q, r, dalpha, beta, da, de, dr):
+    """(B3) angle-of-attack equation: -q + p beta = z(alpha, de) (as a residual)."""
+    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr)[2]
+
+
+def B4(ap, p, q, r, dalpha, beta, da, de, dr):
+    """(B4) sideslip equation, with the (A5) kinematics -r cos alpha0 + p (sin alpha0 + dalpha)."""
+    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr)[3]
+
+
+def B5(ap, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
+    """(B5) rolling equation, with the -Jx q r term scaled by ``qr`` (the paper drops it)."""
+    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr, qr)[4]
+
+
+_UNKNOWNS = ("q", "r", "beta", "da")
+
+
+def _affine_system(ap: Airplane, p, dalpha, de, dr, unknowns, da=0.0):
+    """Coefficients of (B1)-(B5) (q r term dropped) in ``unknowns``, for fixed (p, dalpha).
+
+    Returns (A, b) with A (..., 5, k) and b (..., 5): residual = A @ x + b. Exact: complex
+    evaluation of affine functions (module docstring).
+    """
+    p, dalpha = np.broadcast_arrays(np.asarray(p, float), np.asarray(dalpha, float))
+    k = len(unknowns)
+    nd = p.ndim
+    vals = {}
+    for n in _UNKNOWNS:
+        v = np.zeros((k + 1,) + (1,) * nd, complex) + (da if n == "da" else 0.0)
+        if n in unknowns:
+            v[unknowns.index(n) + 1] += 1j
+        vals[n] = v
+    res = pss_residuals(ap, p[None], vals["q"], vals["r"], dalpha[None], vals["beta"], vals["da"],
+                        de, dr, 0.0)
+    res = [np.broadcast_to(np.asarray(x), (k + 1,) + p.shape) for x in res]
+    b = np.stack([x[0].real for x in res], axis=-1)
+    A = np.stack([np.stack([x[j + 1].imag for j in range(k)], axis=-1) for x in res], axis=-2)
+    return A, b
+
+
+def _solve_batch(A, rhs):
+    """Batched linear solves; singular matrices give NaN instead of an exception."""
+    with np.errstate(all="ignore"):
+        det = np.linalg.det(A)
+    ok = np.isfinite(det) & (np.abs(det) > 0)
+    Asafe = np.where(ok[..., None, None], A, np.eye(A.shape[-1]))
+    x = np.linalg.solve(Asafe, rhs[..., None])[..., 0]
+    x[~ok] = np.nan
+    return x, det
+
+
+def B6(ap: Airplane, p, dalpha):
+    """(B6) C(p, alpha): determinant of (B1)-(B3) as a linear system in (q, r, beta).
+
+    Generalised (N_q, L_q, M_alphadot honoured): equals p^3 - p (n_beta - m_q n_r) in the paper's
+    hatted units times Jz Jy, with the sign of the residual form. Has the factor p.
+    """
+    A, _ = _affine_system(ap, p, dalpha, 0.0, 0.0, ("q", "r", "beta"))
+    return np.linalg.det(A[..., :3, :])
+
+
+def _paper_state(ap, p, dalpha, da, de, dr):
+    A, b = _affine_system(ap, p, dalpha, de, dr, ("q", "r", "beta"), da=da)
+    x, C = _solve_batch(A[..., :3, :], -b[..., :3])
+    return x[..., 0], x[..., 1], x[..., 2], C
+
+
+def B7(ap: Airplane, p, dalpha, da, de, dr):
+    """(B7): (B4) with q, r, beta from (B1)-(B3), a function of (p, alpha) for given controls."""
+    q, r, beta, _ = _paper_state(ap, p, dalpha, da, de, dr)
+    return B4(ap, p, q, r, dalpha, beta, da, de, dr)
+
+
+def B8(ap: Airplane, p, dalpha, da, de, dr, qr: float = 0.0):
+    """(B8): (B5) with q, r, beta from (B1)-(B3); ``qr=1`` adds the q r term (the paper drops it)."""
+    q, r, beta, _ = _paper_state(ap, p, dalpha, da, de, dr)
+    return B5(ap, p, q, r, dalpha, beta, da, de, dr, qr)
+
+
+def B9(ap: Airplane, p, dalpha, da, de, dr):
+    """(B9) = C (B7): the pole-free numerator of (B7) (a quartic in p for fixed alpha)."""
+    q, r, beta, C = _paper_state(ap, p, dalpha, da, de, dr)
+    return C * B4(ap, p, q, r, dalpha, beta, da, de, dr)
+
+
+def B10(ap: Airplane, p, dalpha, da, de, dr, qr: float = 0.0):
+    """(B10) = C (B8) (quartic in p); with the q r term, C^2 (B8) / p, which is pole-free."""
+    q, r, beta, C = _paper_state(ap, p, dalpha, da, de, dr)
+    g = B5(ap, p, q, r, dalpha, beta, da, de, dr, qr)
+    return C * g if qr == 0 else C * C * g / np.where(p == 0, 1e-300, p)
+
+
+# --- the reduced curve G(p, alpha) = 0 -------------------------------------------------------
+def aileron_in_b1_b4(ap: Airplane) -> bool:
+    """True unless N_da and y_da are both identically zero (then the 3x3 route is used)."""
+    d = ap.derivatives
+    return any(not (isinstance(v, float) and v == 0.0) for v in (d.N_da, d.y_da))
+
+
+def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) -> dict:
+    """For fixed (p, dalpha) and (de, dr): the state (q, r, beta, da) and the curve function H.
+
+    Returns a dict of arrays: H (pole-free, zero exactly on the solution set), G (the residual of
+    the equation left over), D (the determinant), q, r, beta, da.
+    """
+    p = np.asarray(p, float)
+    p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
+    dalpha = np.asarray(dalpha, float)
+    if aileron_in_b1_b4(ap):
+        A, b = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS)
+        x, D = _solve_batch(A[..., :4, :], -b[..., :4])
+        q, r, beta, da = (x[..., i] for i in range(4))
+        G = B5(ap, p, q, r, dalpha, beta, da, de, dr, qr)
+        H = G * D if qr == 0 else G * D * D / p
+    else:
+        A, b = _affine_system(ap, p, dalpha, de, dr, ("q", "r", "beta"))
+        x, D = _solve_batch(A[..., :3, :], -b[..., :3])
+        q, r, beta = (x[..., i] for i in range(3))
+        G = B4(ap, p, q, r, dalpha, beta, 0.0, de, dr)
+        H = G * D
+        # (B5) is affine in da with coefficient L_da(alpha): complex evaluation gives both parts
+        g = B5(ap, p, q + 0j, r, dalpha, beta, 1j, de, dr, qr)
+        da = -np.real(g) / np.imag(g)
+    return dict(H=H, G=G, D=D, q=q, r=r, beta=beta, da=da)
+
+
+def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -> np.ndarray:
+    """Exact Jacobian of the gravity-free (A1)-(A5), states ordered (beta, alpha, p, q, r) as Eq. (17).
+
+    Complex-step differentiation of :func:`pss.core.appendix_a.rates5` (step 1e-30 i): exact to
+    rounding, with every alpha-derivative term (dL_beta/dalpha beta, dM_alpha/dalpha dalpha, ...).
+    Arguments broadcast; returns (..., 5, 5).
+    """
+    st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
+    h = 1e-30
+    names = ("beta", "dalpha", "p", "q", "r")  # Eq. (17) order
+    rows = []
+    for n in names:
+        x = dict(zip(("p", "q", "r", "dalpha", "beta"), [s.astype(complex) for s in st[:5]]))
+        x[n] = x[n] + 1j * h
+        pd_, qd, rd, ad, bd = rates5(ap, x["p"], x["q"], x["r"], x["dalpha"], x["beta"], st[5], de, dr, qr)
+        rows.append([np.imag(v) / h for v in (bd, ad, pd_, qd, rd)])  # d(row eq)/d(state n)
+    J = np.zeros(st[0].shape + (5, 5))
+    for j in range(5):
+        for i in range(5):
+            J[..., i, j] = rows[j][i]
+    return J
+
+
+def _state5_jacobian(ap, x, da, de, dr, qr):
+    """Jacobian of rates5 in the state order (p, q, r, dalpha, beta) (for Newton polishing)."""
+    J = jacobian(ap, x[0], x[1], x[2], x[3], x[4], da, de, dr, qr)
+    # Eq. (17) order (beta, alpha, p, q, r) -> (p, q, r, dalpha, beta), rows and columns
+    perm = [2, 3, 4, 1, 0]
+    return J[np.ix_(perm, perm)]
+
+
+def polish(ap: Airplane, x, da, de, dr, qr: float = 1.0, iters: int = 8):
+    """Newton on all five equations (A1)-(A5) = 0 at fixed controls from x = (p, q, r, dalpha, beta)."""
+    x = np.array(x, float)
+    for _ in range(iters):
+        f = np.array(rates5(ap, *x, da, de, dr, qr), float)
+        J = _state5_jacobian(ap, x, da, de, dr, qr)
+        try:
+            step = np.linalg.solve(J, f)
+        except np.linalg.LinAlgError:
+            break
+        if not np.all(np.isfinite(step)):
+            break
+        x = x - step
+        if np.max(np.abs(step)) < 1e-15 * (1 + np.max(np.abs(x))):
+            break
+    return x
+
+
+def scaled_residual(ap: Airplane, x, da, de, dr, qr: float = 1.0) -> float:
+    """max_i |rate_i| / (sum of |terms| of equation i + 1e-13): 0 for an exact solution.
+
+    The absolute floor 1e-13 rad/s^2 keeps the trim point (every term ~0) from counting as
+    unresolved.
+    """
+    f = np.abs(np.array(rates5(ap, *x, da, de, dr, qr), float))
+    s = np.array(residual_scale5(ap, *x, da, de, dr, qr), float) + 1e-13
+    return float(np.max(f / s))
+
+
+# --- tracing ------------------------------------------------------------------------------------
+@dataclass
+class Curve:
+    """The traced solution set over da for fixed (de, dr): refined polylines in (p, dalpha).
+
+    ``lines``: list of dicts with arrays p, dalpha, q, r, beta, da (vertices, Newton-refined onto
+    the curve) and ``closed``. ``segments``: list of (line index, start, stop) vertex slices
+    between folds; ``folds``: list of dicts (p, dalpha, da, line, index, seg_a, seg_b).
+    """
+
+    ap: Airplane
+    de: float
+    dr: float
+    degree: int
+    box: tuple
+    grid: tuple
+    lines: list = field(default_factory=list)
+    segments: list = field(default_factory=list)
+    folds: list = field(default_factory=list)
+    basic_segment: int | None = None
+
+    @property
+    def qr(self) -> float:
+        return 0.0 if self.degree == 5 else 1.0
+
+    # the attributes the core's branch labelling reads (pss.core.predictor._label_segments)
+    @property
+    def pieces(self) -> list:
+        from types import SimpleNamespace
+        return [SimpleNamespace(segment=s) for s in range(len(self.segments))]
+
+    @property
+    def fold_points(self) -> list:
+        return [(f["p"], f["da"], f["seg_a"], f["seg_b"]) for f in self.folds if f["seg_b"] >= 0]
+
+
+def _bisect_edges(ap, de, dr, qr, fixed_p, lo, hi, fixed_is_p, iters=56):
+    """Vectorised bisection of H along grid edges (p fixed: in dalpha; dalpha fixed: in p)."""
+    def H(v):
+        return (reduce_pa(ap, fixed_p, v, de, dr, qr) if fixed_is_p
+                else reduce_pa(ap, v, fixed_p, de, dr, qr))["H"]
+    hlo = H(lo)
+    for _ in range(iters):
+        mid = 0.5 * (lo + hi)
+        hm = H(mid)
+        left = np.sign(hm) == np.sign(hlo)
+        lo = np.where(left, mid, lo)
+        hlo = np.where(left, hm, hlo)
+        hi = np.where(left, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+def _newton2(fun, p, a, iters=30, tol=1e-15):
+    """Newton on a 2-vector function of (p, dalpha) with a finite-difference Jacobian."""
+    for _ in range(iters):
+        f = fun(p, a)
+        if not np.all(np.isfinite(f)):
+            return p, a, False
+        hp, ha = 1e-7 * (1 + abs(p)), 1e-7
+        Jm = np.column_stack([(fun(p + hp, a) - fun(p - hp, a)) / (2 * hp),
+                              (fun(p, a + ha) - fun(p, a - ha)) / (2 * ha)])
+        try:
+            dp, dq = np.linalg.solve(Jm, f)
+        except np.linalg.LinAlgError:
+            return p, a, False
+        if not (np.isfinite(dp) and np.isfinite(dq)) or abs(dp) > 0.5 or abs(dq) > 0.2:
+            return p, a, False
+        p, a = p - dp, a - dq
+        if abs(dp) < tol * (1 + abs(p)) and abs(dq) < tol:
+            return p, a, True
+    return p, a, True
+
+
+def trace(ap: Airplane, de: float, dr: float = 0.0, degree: int = 9, box=DEFAULT_BOX,
+          grid=DEFAULT_GRID) -> Curve:
+    """Trace the whole solution set over da for fixed (de, dr) inside ``box`` (see module docstring)."""
+    _check_degree(degree)
+    return _trace(ap, float(de), float(dr), int(degree), tuple(map(float, box)), tuple(map(int, grid)))
+
+
+@functools.lru_cache(maxsize=64)
+def _trace(ap, de, dr, degree, box, grid) -> Curve:
+    qr = 0.0 if degree == 5 else 1.0
+    pmax, alo, ahi = box
+    ps = np.linspace(-pmax, pmax, grid[0])
+    als = np.linspace(alo, ahi, grid[1])
+    P, AL = np.meshgrid(ps, als)
+    H = reduce_pa(ap, P, AL, de, dr, qr)["H"]
+    z = np.ma.masked_invalid(H)
+    gen = contourpy.contour_generator(np.arange(grid[0], dtype=float), np.arange(grid[1], dtype=float), z,
+                                      line_type=contourpy.LineType.Separate)
+    curve = Curve(ap, de, dr, degree, box, grid)
+    for ln in gen.lines(0.0):
+        xi, yi = ln[:, 0], ln[:, 1]
+        on_p_edge = np.abs(xi - np.round(xi)) < 1e-9  # p fixed at a grid value: refine dalpha
+        pp = np.interp(xi, np.arange(grid[0]), ps)
+        aa = np.interp(yi, np.arange(grid[1]), als)
+        if np.any(on_p_edge):
+            j = np.flatnonzero(on_p_edge)
+            k = np.clip(np.floor(yi[j]).astype(int), 0, grid[1] - 2)
+            aa[j] = _bisect_edges(ap, de, dr, qr, ps[np.round(xi[j]).astype(int)], als[k], als[k + 1], True)
+        if np.any(~on_p_edge):
+            j = np.flatnonzero(~on_p_edge)
+            k = np.clip(np.floor(xi[j]).astype(int), 0, grid[0] - 2)
+            pp[j] = _bisect_edges(ap, de, dr, qr, als[np.round(yi[j]).astype(int)], ps[k], ps[k + 1], False)
+        red = reduce_pa(ap, pp, aa, de, dr, qr)
+        state = dict(p=pp, dalpha=aa, q=red["q"], r=red["r"], beta=red["beta"], da=red["da"])
+        # keep only vertices that solve all five equations (drops zero crossings through poles)
+        with np.errstate(all="ignore"):
+            f = np.abs(np.array(rates5(ap, pp, red["q"], red["r"], aa, red["beta"], red["da"], de, dr, qr)))
+            s = np.array(residual_scale5(ap, pp, red["q"], red["r"], aa, red["beta"], red["da"], de, dr, qr))
+            good = np.all(np.isfinite(f), axis=0) & (np.max(f / s, axis=0) < 1e-6)
+            good &= np.abs(red["da"]) <= DA_MAX
+        closed = len(ln) > 2 and np.allclose(ln[0], ln[-1])
+        # split at bad vertices
+        idx = np.flatnonzero(good)
+        if not len(idx):
+            continue
+        runs = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+        if closed and not good.all():
+            # a loop with a gap is an open line: join its pieces across the closing point
+            if len(runs) > 1 and runs[0][0] == 0 and runs[-1][-1] == len(ln) - 1:
+                runs = [np.concatenate([runs[-1], runs[0][1:]])] + runs[1:-1]
+            closed = False
+        for run in runs:
+            if len(run) < 2:
+                continue
+            curve.lines.append(dict({k: v[run] for k, v in state.items()}, closed=closed))
+    _find_folds(curve)
+    _segment(curve)
+    return curve
+
+
+def _det_jac(ap, de, dr, qr):
+    def f(p, a):
+        red = reduce_pa(ap, np.atleast_1d(p), np.atleast_1d(a), de, dr, qr)
+        J = jacobian(ap, p, red["q"][0], red["r"][0], a, red["beta"][0], red["da"][0], de, dr, qr)
+        if not np.all(np.isfinite(J)):
+            J = np.full((5, 5), np.nan)
+        return red, J
+    return f
+
+
+def _find_folds(curve: Curve) -> None:
+    """Folds: extrema of da along each line, refined by Newton on (H, det J) = 0."""
+    ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
+    fj = _det_jac(ap, de, dr, qr)
+
+    def fun(p, a):  # Newton is invariant to the scaling of each equation
+        red, J = fj(p, a)
+        with np.errstate(all="ignore"):
+            return np.array([red["H"][0], np.linalg.det(J) if np.all(np.isfinite(J)) else np.nan])
+
+    for li, ln in enumerate(curve.lines):
+        da = ln["da"]
+        d = np.diff(da)
+        n = len(da)
+        cand = [k for k in range(1, n - 1) if d[k - 1] * d[k] < 0]
+        if ln["closed"] and n > 3 and d[-1] * d[0] < 0:
+            cand.append(0)
+        for k in cand:
+            p0, a0 = float(ln["p"][k]), float(ln["dalpha"][k])
+            p, a, ok = _newton2(fun, p0, a0)
+            if not ok or abs(p - p0) > 5 * (2 * curve.box[0] / curve.grid[0]) + 1e-3:
+                p, a = p0, a0  # e.g. a fold on a table breakpoint (det J jumps): vertex value
+            red = reduce_pa(ap, np.array([p]), np.array([a]), de, dr, qr)
+            curve.folds.append(dict(p=p, dalpha=a, da=float(red["da"][0]), line=li, index=k,
+                                    refined=ok))
+            if ok:
+                # the fold replaces the extremal vertex: it lies on the arc between the vertices
+                # k - 1 and k + 1, and then every da up to the fold's is bracketed by two vertices
+                ks = [k] + ([n - 1] if ln["closed"] and k == 0 else [])
+                for kk in ks:
+                    ln["p"][kk], ln["dalpha"][kk] = p, a
+                    for name in ("q", "r", "beta", "da"):
+                        ln[name][kk] = red[name][0]
+
+
+def _segment(curve: Curve) -> None:
+    """Cut every line at its folds into segments (da monotone on each); find the basic one."""
+    cuts = {}
+    for f in curve.folds:
+        cuts.setdefault(f["line"], []).append(f["index"])
+    for li, ln in enumerate(curve.lines):
+        n = len(ln["p"])
+        c = sorted(set(cuts.get(li, [])))
+        bounds = [0] + [k for k in c if 0 < k < n - 1] + [n - 1]
+        if ln["closed"] and c:
+            # a closed loop: segments between consecutive folds, the last one wraps around
+            c = sorted(c)
+            for a, b in zip(c, c[1:]):
+                curve.segments.append((li, a, b + 1))
+            curve.segments.append((li, c[-1], n - 1 + c[0] + 1))  # wraps (indices mod n-1)
+            continue
+        for a, b in zip(bounds[:-1], bounds[1:]):
+            curve.segments.append((li, a, b + 1))
+    for f in curve.folds:
+        f["seg_a"], f["seg_b"] = _segments_at(curve, f["line"], f["index"])
+    # basic segment: the one through the solution of smallest |p| at da = 0
+    sol0 = _crossings(curve, 0.0)
+    if sol0:
+        best = min(sol0, key=lambda s: abs(s["x"][0]))
+        curve.basic_segment = best["segment"]
+
+
+def _seg_indices(curve, s):
+    li, a, b = curve.segments[s]
+    n = len(curve.lines[li]["p"])
+    idx = np.arange(a, b)
+    if curve.lines[li]["closed"]:
+        idx = idx % (n - 1)
+    return li, idx
+
+
+def _segments_at(curve, li, k):
+    segs = []
+    for s in range(len(curve.segments)):
+        l2, idx = _seg_indices(curve, s)
+        if l2 == li and (idx[0] == k or idx[-1] == k):
+            segs.append(s)
+    segs += [-1, -1]
+    return segs[0], segs[1]
+
+
+def _crossings(curve: Curve, target: float, segments=None) -> list[dict]:
+    """Every solution at da = target on the traced curve (or on ``segments``), refined and polished."""
+    ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
+    out = []
+    for s in (range(len(curve.segments)) if segments is None else segments):
+        li, idx = _seg_indices(curve, s)
+        ln = curve.lines[li]
+        v = ln["da"][idx] - target
+        for j in range(len(idx) - 1):
+            if not (v[j] == 0 or v[j] * v[j + 1] < 0):
+                continue
+            i0, i1 = idx[j], idx[j + 1]
+            w = v[j] / (v[j] - v[j + 1]) if v[j] != v[j + 1] else 0.0
+            p0 = ln["p"][i0] + w * (ln["p"][i1] - ln["p"][i0])
+            a0 = ln["dalpha"][i0] + w * (ln["dalpha"][i1] - ln["dalpha"][i0])
+
+            def g(p, a):
+                red = reduce_pa(ap, np.array([p]), np.array([a]), de, dr, qr)
+                return np.array([red["H"][0], red["da"][0] - target])
+
+            p, a, ok = _newton2(g, p0, a0)
+            if not ok:
+                p, a = p0, a0
+            red = reduce_pa(ap, np.array([p]), np.array([a]), de, dr, qr)
+            x = np.array([p, red["q"][0], red["r"][0], a, red["beta"][0]])
+            x = polish(ap, x, target, de, dr, qr)
+            if not np.all(np.isfinite(x)) or scaled_residual(ap, x, target, de, dr, qr) > RESIDUAL_TOL:
+                continue
+            out.append(dict(x=x, segment=s))
+    # de-duplicate (a crossing exactly at a shared vertex is seen from both sides)
+    uniq = []
+    for o in sorted(out, key=lambda o: o["x"][0]):
+        if not any(np.max(np.abs(o["x"] - u["x"])) < 1e-8 * (1 + np.max(np.abs(u["x"]))) for u in uniq):
+            uniq.append(o)
+    return uniq
+
+
+# --- public core functions (same shapes as pss.core.predictor) ---------------------------------
+def _stability(ap, X, da, de, dr, qr, growth):
+    if not len(X):
+        return np.zeros((0, 5), complex), np.zeros(0, bool), np.zeros(0, bool), np.zeros(0)
+    J = jacobian(ap, X[:, 0], X[:, 1], X[:, 2], X[:, 3], X[:, 4], da, de, dr, qr)
+    eig = np.linalg.eigvals(J)
+    stable, attractor, max_re = classify(eig, growth)
+    return eig, stable, attractor, max_re
+
+
+def solve(ap: Airplane, da: float, de: float, dr: float = 0.0, degree: int = 9,
+          growth: float = DEFAULT_ATTRACTOR_GROWTH, box=DEFAULT_BOX, grid=DEFAULT_GRID) -> Solutions:
+    """All PSS solutions inside ``box`` at controls (rad), with stability: a :class:`Solutions`.
+
+    ``degree`` 9 includes the q r term of (B5), 5 drops it. ``near_q0`` is always False (there is
+    no Q for alpha-dependent aerodynamics). References: (B1)-(B5), Eq. (17).
+    """
+    curve = trace(ap, de, dr, degree, box, grid)
+    sols = _crossings(curve, float(da))
+    X = np.array([s["x"] for s in sols]).reshape(-1, 5)
+    seg = np.array([s["segment"] for s in sols], dtype=int)
+    eig, stable, attractor, max_re = _stability(ap, X, da, de, dr, curve.qr, growth)
+    basic = seg == (curve.basic_segment if curve.basic_segment is not None else -99)
+    return Solutions(da, de, dr, degree, X[:, 0], X[:, 1], X[:, 2], X[:, 4], X[:, 3], eig, stable,
+                     attractor, max_re, np.zeros(len(X), bool), basic, seg, [])
+
+
+def basic_state(ap: Airplane, da: float, de: float, dr: float = 0.0, degree: int = 9, **kw):
+    """(p, q, r, dalpha, beta) on the basic branch I at these controls, or None beyond its fold."""
+    sol = solve(ap, da, de, dr, degree, **kw)
+    idx = np.flatnonzero(sol.basic)
+    if not len(idx):
+        return None
+    return sol.state(idx[np.argmin(np.abs(sol.p[idx]))])
+
+
+@dataclass
+class BranchSetB:
+    """Every branch in an aileron range (same fields as :class:`pss.core.predictor.BranchSet`)."""
+
+    curve: Curve
+    da_range: tuple
+    labels: dict
+    points: dict
+    folds: dict
+    hopf: dict
+
+
+def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], degree: int = 9,
+             points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH, box=DEFAULT_BOX,
+             grid=DEFAULT_GRID) -> BranchSetB:
+    """Every branch inside ``box`` for aileron in ``da_range`` (rad), sampled, with stability, folds
+    and Hopf points (a :class:`BranchSetB`, the fields of the core's ``BranchSet``).
+    """
+    lo, hi = da_range
+    curve = trace(ap, de, dr, degree, box, grid)
+    cols = {k: [] for k in ("segment", "p", "q", "r", "beta", "dalpha", "da")}
+    for s in range(len(curve.segments)):
+        li, idx = _seg_indices(curve, s)
+        ln = curve.lines[li]
+        keep = idx[(ln["da"][idx] >= lo) & (ln["da"][idx] <= hi)]
+        if not len(keep):
+            continue
+        if len(keep) > points_per_branch:
+            keep = keep[np.unique(np.round(np.linspace(0, len(keep) - 1, points_per_branch)).astype(int))]
+        cols["segment"].append(np.full(len(keep), s))
+        for k in ("p", "q", "r", "beta", "dalpha", "da"):
+            cols[k].append(ln[k][keep])
+    for f in curve.folds:  # the folds end their segments: exact end points, as the core has them
+        if lo <= f["da"] <= hi:
+            red = reduce_pa(ap, np.array([f["p"]]), np.array([f["dalpha"]]), de, dr, curve.qr)
+            for s_ in {f["seg_a"], f["seg_b"]} - {-1}:
+                cols["segment"].append(np.array([s_]))
+                for k, v in (("p", f["p"]), ("q", red["q"][0]), ("r", red["r"][0]), ("dalpha", f["dalpha"]),
+                             ("beta", red["beta"][0]), ("da", f["da"])):
+                    cols[k].append(np.array([v]))
+    for target in (lo, hi):  # the exact solutions at the ends of the range, as the core gives them
+        for s_ in _crossings(curve, float(target)):
+            x = s_["x"]
+            cols["segment"].append(np.array([s_["segment"]]))
+            for k, v in zip(("p", "q", "r", "dalpha", "beta", "da"), (*x, target)):
+                cols[k].append(np.array([v]))
+    if cols["p"]:
+        pts = {k: np.concatenate(v) for k, v in cols.items()}
+        # order along each segment, as the core does (by p within a segment)
+        order = np.lexsort((pts["p"], pts["segment"]))
+        pts = {k: v[order] for k, v in pts.items()}
+    else:
+        pts = {k: np.zeros(0) for k in cols}
+    X = np.column_stack([pts["p"], pts["q"], pts["r"], pts["dalpha"], pts["beta"]])
+    if len(X):
+        J = jacobian(ap, X[:, 0], X[:, 1], X[:, 2], X[:, 3], X[:, 4], pts["da"], de, dr, curve.qr)
+        stable, attractor, max_re = classify(np.linalg.eigvals(J), growth)
+    else:
+        stable = attractor = np.zeros(0, bool)
+        max_re = np.zeros(0)
+    pts.update(stable=stable, attractor=attractor, max_real_eig=max_re)
+    pts["segment"] = pts["segment"].astype(int)
+    if degree == 9:
+        pts["near_q0"] = np.zeros(len(X), bool)
+    labels = _label_segments(curve, pts, (lo, hi))
+    rows = [f for f in curve.folds if lo <= f["da"] <= hi]
+    fx = np.array([[f["p"], f["dalpha"], f["da"]] for f in rows]).reshape(-1, 3)
+    red = reduce_pa(ap, fx[:, 0], fx[:, 1], de, dr, curve.qr)
+    if len(fx):
+        J = jacobian(ap, fx[:, 0], red["q"], red["r"], fx[:, 1], red["beta"], fx[:, 2], de, dr, curve.qr)
+        min_eig = np.abs(np.linalg.eigvals(J)).min(axis=1)
+    else:
+        min_eig = np.zeros(0)
+    folds = dict(p=fx[:, 0], da=fx[:, 2], dalpha=fx[:, 1], q=red["q"], r=red["r"], beta=red["beta"],
+                 seg_a=np.array([f["seg_a"] for f in rows], int), seg_b=np.array([f["seg_b"] for f in rows], int),
+                 min_abs_eig=min_eig, near_q0=np.zeros(len(rows), bool),
+                 refined=np.array([f["refined"] for f in rows], bool))
+    hopf = _hopf(curve, lo, hi)
+    return BranchSetB(curve, (lo, hi), labels, pts, folds, hopf)
+
+
+def _hopf(curve: Curve, lo: float, hi: float) -> dict:
+    """Hopf points: a complex pair crosses the imaginary axis (Hurwitz determinant Delta_4 = 0).
+
+    Sign changes of Delta_4 between curve vertices, refined by Newton on (H, Delta_4) = 0, kept
+    when the eigenvalue nearest the imaginary axis is a complex pair on it (as the core does).
+    """
+    ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
+
+    def state(p, a):
+        red = reduce_pa(ap, np.atleast_1d(p), np.atleast_1d(a), de, dr, qr)
+        J = jacobian(ap, np.atleast_1d(p), red["q"], red["r"], np.atleast_1d(a), red["beta"], red["da"],
+                     de, dr, qr)
+        return red, J
+
+    def fun(p, a):
+        red, J = state(p, a)
+        if not np.all(np.isfinite(J)):
+            return np.array([np.nan, np.nan])
+        return np.array([red["H"][0], hurwitz_det(charpoly(J), 4)[0]])
+
+    rows = []
+    for s in range(len(curve.segments)):
+        li, idx = _seg_indices(curve, s)
+        ln = curve.lines[li]
+        J = jacobian(ap, ln["p"][idx], ln["q"][idx], ln["r"][idx], ln["dalpha"][idx], ln["beta"][idx],
+                     ln["da"][idx], de, dr, qr)
+        with np.errstate(all="ignore"):
+            h = hurwitz_det(charpoly(J), 4)
+        for j in np.flatnonzero(np.sign(h[:-1]) * np.sign(h[1:]) < 0):
+            i0, i1 = idx[j], idx[j + 1]
+            w = h[j] / (h[j] - h[j + 1])
+            p0 = ln["p"][i0] + w * (ln["p"][i1] - ln["p"][i0])
+            a0 = ln["dalpha"][i0] + w * (ln["dalpha"][i1] - ln["dalpha"][i0])
+            p, a, ok = _newton2(fun, p0, a0)
+            if not ok:
+                continue
+            red, Jh = state(p, a)
+            da = float(red["da"][0])
+            if not lo <= da <= hi:
+                continue
+            e = np.linalg.eigvals(Jh[0])
+            k = np.argmin(np.abs(e.real))
+            if abs(e[k].imag) > 1e-6 and abs(e[k].real) < 1e-6 * (1 + abs(e[k].imag)):
+                rows.append((p, da, s, abs(e[k].imag), red["q"][0], red["r"][0], red["beta"][0], a))
+    keys = ("p", "da", "segment", "omega", "q", "r", "beta", "dalpha")
+    if not rows:
+        return {k: np.zeros(0) for k in keys}
+    return {k: np.array(v) for k, v in zip(keys, zip(*rows))}
+
+
+# --- critical controls (same dicts as pss.core.predictor.critical_controls) --------------------
+def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], degree: int = 9,
+                      growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
+    """Critical aileron values for fixed (de, dr), one dict per side, as the core defines them.
+
+    ``basic_fold_da``: the fold of branch I nearest da = 0 on that side; ``first_other_stable_da``:
+    smallest |da| on that side where another branch has a stable (or attractor) solution, refined
+    by bisection on da along that branch to 1e-10 rad; ``autorotation``: more than one solution
+    at da = 0 (inside the box).
+    """
+    bs = branches(ap, de, dr, da_range, degree, growth=growth)
+    curve, pts, f = bs.curve, bs.points, bs.folds
+    basic = curve.basic_segment if curve.basic_segment is not None else -99
+    sol0 = solve(ap, 0.0, de, dr, degree, growth)
+    good0 = sol0.attractor if use_attractors else sol0.stable
+    okpts = pts["attractor"] if use_attractors else pts["stable"]
+    out = []
+    for side in (+1, -1):
+        row = dict(side=side, de=de, dr=dr, degree=degree, autorotation=len(sol0) > 1,
+                   n_solutions_at_zero=len(sol0), other_attractor_at_zero=bool(np.any(~sol0.basic & good0)))
+        m = ((f["seg_a"] == basic) | (f["seg_b"] == basic)) & (np.sign(f["da"]) == side)
+        if np.any(m):
+            j = np.flatnonzero(m)[np.argmin(np.abs(f["da"][m]))]
+            row.update(basic_fold_da=float(f["da"][j]), basic_fold_p=float(f["p"][j]))
+        else:
+            row.update(basic_fold_da=np.nan, basic_fold_p=np.nan)
+        sel = (pts["segment"] != basic) & okpts & (side * pts["da"] >= 0)
+        if np.any(sel):
+            j = np.flatnonzero(sel)[np.argmin(np.abs(pts["da"][sel]))]
+            da_j, p_j = _refine_onset(curve, pts, j, use_attractors, growth)
+            row.update(first_other_stable_da=da_j, first_other_stable_p=p_j,
+                       first_other_stable_branch=bs.labels.get(int(pts["segment"][j]), "?"))
+        else:
+            row.update(first_other_stable_da=np.nan, first_other_stable_p=np.nan, first_other_stable_branch="")
+        out.append(row)
+    return out
+
+
+def _refine_onset(curve: Curve, pts: dict, j: int, use_attractors: bool, growth: float):
+    """Bisect on da between sample j (good) and the neighbouring sample of its segment with smaller |da|."""
+    seg = int(pts["segment"][j])
+    same = np.flatnonzero(pts["segment"] == seg)
+    side = 1.0 if pts["da"][j] >= 0 else -1.0
+    nb = [k for k in same if abs(pts["da"][k]) < abs(pts["da"][j]) and side * pts["da"][k] >= 0]
+    crosses_zero = any(side * pts["da"][k] < 0 for k in same)
+
+    def good(da):
+        sols = _crossings(curve, da, [seg])
+        if not sols:
+            return None
+        x = min(sols, key=lambda s: abs(s["x"][0] - pts["p"][j]))["x"]
+        _, st, at, _ = _stability(curve.ap, x[None, :], da, curve.de, curve.dr, curve.qr, growth)
+        return (bool(at[0]) if use_attractors else bool(st[0])), float(x[0])
+
+    dg, pg = float(pts["da"][j]), float(pts["p"][j])
+    if nb:
+        db = float(pts["da"][min(nb, key=lambda k: abs(pts["da"][k] - pts["da"][j]))])
+    elif crosses_zero:  # the branch runs on through da = 0: the onset may be there
+        res = good(0.0)
+        if res is not None and res[0]:
+            return 0.0, res[1]
+        db = 0.0
+    else:  # already at a segment end (a fold or the range limit)
+        return dg, pg
+    for _ in range(60):
+        if abs(dg - db) < 1e-10:
+            break
+        dm = 0.5 * (dg + db)
+        res = good(dm)
+        if res is not None and res[0]:
+            dg, pg = dm, res[1]
+        else:
+            db = dm
+    return dg, pg
