@@ -53,6 +53,7 @@ import numpy as np
 
 from .airplane import Airplane
 from .appendix_a import rates5, residual_scale5
+from . import predictor as _pr
 from .predictor import (DEFAULT_ATTRACTOR_GROWTH, Solutions, _check_degree, _label_segments, charpoly,
                         classify, hurwitz_det)
 
@@ -692,14 +693,10 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
             da = float(red["da"][0])
             if not lo <= da <= hi:
                 continue
-            e = np.linalg.eigvals(Jh[0])
-            k = np.argmin(np.abs(e.real))
-            if abs(e[k].imag) > 1e-6 and abs(e[k].real) < 1e-6 * (1 + abs(e[k].imag)):
-                rows.append((p, da, s, abs(e[k].imag), red["q"][0], red["r"][0], red["beta"][0], a))
-    keys = ("p", "da", "segment", "omega", "q", "r", "beta", "dalpha")
-    if not rows:
-        return {k: np.zeros(0) for k in keys}
-    return {k: np.array(v) for k, v in zip(keys, zip(*rows))}
+            omega = _pr.hopf_frequency(np.linalg.eigvals(Jh[0]))
+            if omega is not None:
+                rows.append((p, da, s, omega, red["q"][0], red["r"][0], red["beta"][0], a))
+    return _pr.hopf_table(rows)
 
 
 # --- critical controls (same dicts as pss.core.predictor.critical_controls) --------------------

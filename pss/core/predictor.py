@@ -762,10 +762,23 @@ def _hopf(curve: SolutionCurve, spans, growth, kind) -> dict:
                 continue
             da = float(curve.da_of_p(p, pc.sheet))
             qq, rr, bb, aa, eig, *_ = _stability(curve, np.array([p]), np.array([da]), growth, kind)
-            e = eig[0]
-            k = np.argmin(np.abs(e.real))
-            if abs(e[k].imag) > 1e-6 and abs(e[k].real) < 1e-6 * (1 + abs(e[k].imag)):
-                rows.append((p, da, pc.segment, abs(e[k].imag), qq[0], rr[0], bb[0], aa[0]))
+            omega = hopf_frequency(eig[0])
+            if omega is not None:
+                rows.append((p, da, pc.segment, omega, qq[0], rr[0], bb[0], aa[0]))
+    return hopf_table(rows)
+
+
+def hopf_frequency(e: np.ndarray):
+    """The frequency (rad/s) of the eigenvalue pair on the imaginary axis, or None if there is none
+    (a root of Delta_4 can also be a pair of real eigenvalues +-lambda, a neutral saddle)."""
+    k = np.argmin(np.abs(e.real))
+    if abs(e[k].imag) > 1e-6 and abs(e[k].real) < 1e-6 * (1 + abs(e[k].imag)):
+        return float(abs(e[k].imag))
+    return None
+
+
+def hopf_table(rows: list) -> dict:
+    """Hopf rows (p, da, segment, omega, q, r, beta, dalpha) as a dict of arrays."""
     keys = ("p", "da", "segment", "omega", "q", "r", "beta", "dalpha")
     if not rows:
         return {k: np.zeros(0) for k in keys}
