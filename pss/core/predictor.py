@@ -710,18 +710,14 @@ def _folds(curve: SolutionCurve, lo, hi, growth, kind) -> dict:
 def charpoly(J: np.ndarray) -> np.ndarray:
     """Characteristic polynomial coefficients (high to low, monic) of stacked matrices (..., n, n).
 
-    Faddeev-LeVerrier: exact in the matrix entries (smooth in the parameters), which a root
-    finder on a Hurwitz determinant needs; eigenvalue-based np.poly is not smooth at collisions.
+    Sums of principal minors (:func:`charpoly_sparse`): polynomial in the matrix entries, hence
+    smooth in the parameters, which a root finder on a Hurwitz determinant needs (eigenvalue-based
+    np.poly is not smooth where eigenvalues collide).
     """
+    J = np.asarray(J, dtype=float)
     n = J.shape[-1]
-    c = np.zeros(J.shape[:-2] + (n + 1,))
-    c[..., 0] = 1.0
-    Mk = np.zeros_like(J)
-    eye = np.eye(n)
-    for k in range(1, n + 1):
-        Mk = J @ Mk + c[..., k - 1, None, None] * eye
-        c[..., k] = -np.trace(J @ Mk, axis1=-2, axis2=-1) / k
-    return c
+    ent = [[J[..., i, j] if np.any(J[..., i, j]) else 0.0 for j in range(n)] for i in range(n)]
+    return charpoly_sparse(ent, J.shape[:-2])
 
 
 def hurwitz_det(c: np.ndarray, k: int) -> np.ndarray:

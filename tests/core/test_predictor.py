@@ -215,3 +215,15 @@ def test_critical_controls_first_other_stable_is_a_stability_transition(t1):
         assert math.isfinite(row["first_other_stable_da"])
         assert row["side"] * row["first_other_stable_da"] > 0
         assert not row["autorotation"] and row["n_solutions_at_zero"] == 1
+
+
+def test_characteristic_polynomial_and_hurwitz_test_against_eigenvalues():
+    """charpoly (principal minors) against numpy.poly (from eigenvalues), and the Lienard-Chipart
+    test against the sign of the largest real part; random 5x5 matrices, 1e-11 relative."""
+    rng = np.random.default_rng(7)
+    J = rng.normal(size=(400, 5, 5)) - 0.8 * np.eye(5)
+    c = pr.charpoly(J)
+    ref = np.array([np.poly(j) for j in J])
+    assert np.max(np.abs(c - ref) / (1 + np.abs(ref))) < 1e-11
+    stable = np.linalg.eigvals(J).real.max(axis=1) < 0
+    assert np.array_equal(pr.hurwitz_stable(c), stable) and 0 < stable.sum() < len(stable)
