@@ -26,7 +26,7 @@ COMMITTED = REPO / "jsbsim_models"
 
 
 def _airplanes():
-    """T1 (always) and every built-in airplane that exists (A-D are being calibrated)."""
+    """T1 and the built-in airplanes A-D."""
     return [str(T1)] + builtin_names()
 
 
@@ -240,9 +240,7 @@ def test_export_is_byte_identical_when_repeated(tmp_path, t1):
 def test_committed_models_regenerate_byte_for_byte(tmp_path):
     """Fresh export of every built-in airplane == jsbsim_models/ (exact identity, issue 5)."""
     names = builtin_names()
-    if not names:
-        pytest.skip("no built-in airplane yet (pss/airplanes/*.yaml are being calibrated): "
-                    "nothing to compare with jsbsim_models/")
+    assert {"A", "B", "C", "D"} <= set(names)
     ex.export_builtin_airplanes(tmp_path, names)
     for n in names:
         fresh = tmp_path / "aircraft" / n / f"{n}.xml"

@@ -15,7 +15,7 @@ import importlib
 
 # the module pss.simulation (pss.simulate is its function, re-exported by pss/__init__)
 sim = importlib.import_module("pss.simulation")
-from pss.airplane_file import AirplaneFileError, builtin_names, load_airplane
+from pss.airplane_file import AirplaneFileError, load_airplane
 from pss.cli import main
 from pss.core.inputs import Channel, Schedule
 from pss.core.integrate import integrate
@@ -193,10 +193,6 @@ def test_paper_case_table_on_a_stand_in_airplane(tmp_path):
     assert len(files) == 2 and all(f.stat().st_size > 1000 for f in files)
 
 
-needs_a = pytest.mark.skipif("A" not in builtin_names(),
-                             reason="pss/airplanes/A.yaml (calibrated airplane A) does not exist yet")
-needs_c = pytest.mark.skipif("C" not in builtin_names(),
-                             reason="pss/airplanes/C.yaml (calibrated airplane C) does not exist yet")
 
 
 def _a_has_fold_before(da_deg: float) -> bool:
@@ -206,7 +202,6 @@ def _a_has_fold_before(da_deg: float) -> bool:
     return predictor.basic_state(load_airplane("A"), np.radians(da_deg), 0.0, 0.0, 9) is None
 
 
-@needs_a
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=(
     "measured disagreement with the paper, reported not tuned away: with the reconstructed airplane A "
@@ -229,7 +224,6 @@ def test_fig3_airplane_a_da6_jumps_as_the_paper_states():
                               f"onset {row['onset_s']:.2f} s, 360 deg of bank at {row['window_end_s']:.2f} s")
 
 
-@needs_c
 @pytest.mark.slow
 def test_fig7_airplane_c_da10_no_jump_as_the_paper_implies():
     """Fig. 7: the new stable branch III appears at -24 deg, so at paper da = -10 deg (ours +10)
@@ -239,7 +233,6 @@ def test_fig7_airplane_c_da10_no_jump_as_the_paper_implies():
     assert not row["jumped"], row.to_dict()
 
 
-@pytest.mark.skipif("D" not in builtin_names(), reason="pss/airplanes/D.yaml does not exist yet")
 def test_cli_validate_paper_writes_table_and_plots(tmp_path, capsys):
     """`pss validate-paper` on one cheap case: exit 0, the CSV has one row per model with the
     paper's claim beside our verdict, and the plot exists (plumbing; the verdict itself is the
@@ -254,7 +247,6 @@ def test_cli_validate_paper_writes_table_and_plots(tmp_path, capsys):
     assert "fig12_D_da10" in capsys.readouterr().out
 
 
-@pytest.mark.skipif("B" not in builtin_names(), reason="pss/airplanes/B.yaml does not exist yet")
 def test_jsbsim_critical_aileron_bisection_brackets_a_real_transition():
     """The JSBSim bisection (one 6-DOF run per step) returns a bracket of width <= 0.1 deg whose
     ends, re-simulated from scratch and judged by the same detector, are no-jump and jump."""
