@@ -237,15 +237,20 @@ class SolutionCurve:
         self.ap, self.de, self.dr, self.degree = ap, de, dr, degree
         P = polynomials(ap)
         self.Q = P.Q
-        if degree == 5:
-            A, B = P.V5_affine(de, dr)
+        if degree == 9:
+            N0, N1, N2 = P.N9_quadratic(de, dr)
+        # The ninth-degree N is quadratic in da only through the q r term's da-da part; when the
+        # aileron moves neither q nor r at fixed p (N_da = y_da = 0), N2 vanishes and N is affine.
+        self.affine = degree == 5 or np.max(np.abs(N2)) <= 1e-14 * max(np.max(np.abs(N1)), 1e-300)
+        if self.affine:
+            A, B = P.V5_affine(de, dr) if degree == 5 else (N0, N1)
             if not np.any(B):
                 raise ValueError(f"airplane {ap.name}: aileron has no effect (L_da = N_da = y_da = 0)")
             self.N0, self.N1, self.N2 = A, B, np.zeros(1)
             W = npoly.polysub(npoly.polymul(npoly.polyder(A), B), npoly.polymul(A, npoly.polyder(B)))
             breaks = [real_roots(W, 1e-3, np.inf), real_roots(B, 1e-3, np.inf)]
         else:
-            self.N0, self.N1, self.N2 = P.N9_quadratic(de, dr)
+            self.N0, self.N1, self.N2 = N0, N1, N2
             D = npoly.polysub(npoly.polymul(self.N1, self.N1), 4 * npoly.polymul(self.N0, self.N2))
             self.D = D
             a0, a1, a2 = self.N0, self.N1, self.N2
@@ -266,7 +271,7 @@ class SolutionCurve:
     def da_of_p(self, p, sheet: int):
         p = np.asarray(p, dtype=float)
         n0, n1 = npoly.polyval(p, self.N0), npoly.polyval(p, self.N1)
-        if self.degree == 5:
+        if self.affine:
             with np.errstate(divide="ignore", invalid="ignore"):
                 return -n0 / n1
         n2 = npoly.polyval(p, self.N2)
@@ -283,15 +288,22 @@ class SolutionCurve:
         return plus if sheet > 0 else minus
 
     def root_bound(self, da_max: float) -> float:
-        """Cauchy bound on |p| for every real root with |da| <= da_max."""
+        """Fujiwara bound on |p| for every root with |da| <= da_max.
+
+        2 max_k |c_{n-k}/c_n|^(1/k) (the last term halved), with |c_k| bounded over the da range;
+        much tighter than Cauchy's 1 + max|c_k/c_n|, which for these polynomials can reach 1e3-1e4
+        rad/s and would leave the sampled safety net too coarse.
+        """
         n = max(len(self.N0), len(self.N1), len(self.N2))
         c = (np.abs(np.pad(self.N0, (0, n - len(self.N0)))) + da_max * np.abs(np.pad(self.N1, (0, n - len(self.N1))))
              + da_max ** 2 * np.abs(np.pad(self.N2, (0, n - len(self.N2)))))
-        c = c[: len(np.trim_zeros(self.N0, "b"))]
-        return 1.0 + float(np.max(c[:-1]) / abs(self.lead))
+        deg = len(np.trim_zeros(self.N0, "b")) - 1
+        c = c[: deg + 1] / abs(self.lead)
+        terms = [c[deg - k] ** (1.0 / k) for k in range(1, deg)] + [(c[0] / 2) ** (1.0 / deg)]
+        return 2.0 * float(max(terms))
 
     def _build_pieces(self) -> None:
-        sheets = (0,) if self.degree == 5 else (1, -1)
+        sheets = (0,) if self.affine else (1, -1)
         edges = np.concatenate([[-np.inf], self.breaks, [np.inf]])
         self.pieces: list[Piece] = []
         for lo, hi in zip(edges[:-1], edges[1:]):
@@ -499,7 +511,7 @@ def _piece_range(curve: SolutionCurve, pc: Piece, lo: float, hi: float, R: float
     return (min(p_at_lo, p_at_hi), max(p_at_lo, p_at_hi))
 
 
-def _split_nonmonotone(curve: SolutionCurve, R: float, max_splits: int = 8) -> int:
+def _split_nonmonotone(curve: SolutionCurve, R: float, max_splits: int = 8, da_max: float = np.inf) -> int:
     """Safety net: split any piece whose sampled da(p) is not monotone (a fold root lost to rounding).
 
     Differences below 1e-10 of the piece's da span are rounding noise and ignored. Returns the
@@ -513,10 +525,20 @@ def _split_nonmonotone(curve: SolutionCurve, R: float, max_splits: int = 8) -> i
             a, b = max(pc.p_lo, -R), min(pc.p_hi, R)
             if not a < b:
                 continue
-            ps = np.linspace(a, b, 257)[1:-1]
+            ps = np.linspace(a, b, 1025)[1:-1]
             v = curve.da_of_p(ps, pc.sheet)
-            if not np.all(np.isfinite(v)):
+            # only what can matter: finite (rounding NaNs sit at discriminant roots) and within
+            # reach of the aileron range (next to a pole da is huge and its rounding noise is too)
+            fin = np.isfinite(v) & (np.abs(v) <= 2.0 * da_max + 0.1)
+            if fin.sum() < 3:
                 continue
+            if not np.all(fin):
+                run = np.flatnonzero(fin)
+                cut = np.flatnonzero(np.diff(run) > 1)
+                longest = max(np.split(run, cut + 1), key=len)
+                if len(longest) < 3:
+                    continue
+                ps, v = ps[longest], v[longest]
             dv = np.diff(v)
             dv = dv[np.abs(dv) > 1e-10 * (np.ptp(v) + 1e-300)]
             sg = np.sign(dv)
@@ -564,7 +586,7 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
     lo, hi = da_range
     curve = SolutionCurve(ap, de, dr, degree)  # fresh: may be refined by the safety net
     R = curve.root_bound(max(abs(lo), abs(hi)))
-    _split_nonmonotone(curve, R)
+    _split_nonmonotone(curve, R, da_max=max(abs(lo), abs(hi)))
     # in-range p-intervals of each piece
     spans = []
     for pc in curve.pieces:
@@ -910,7 +932,7 @@ def _brackets(curve: SolutionCurve, targets: np.ndarray, R: float):
     if not spans:
         return []
     S = np.array([lo + (hi - lo) * u for _, lo, hi in spans])
-    if curve.degree == 5:
+    if curve.affine:
         V = curve.da_of_p(S, 0)
     else:
         V = np.stack([curve.da_of_p(S[i], pc.sheet) for i, (pc, _, _) in enumerate(spans)])

@@ -227,3 +227,16 @@ def test_characteristic_polynomial_and_hurwitz_test_against_eigenvalues():
     assert np.max(np.abs(c - ref) / (1 + np.abs(ref))) < 1e-11
     stable = np.linalg.eigvals(J).real.max(axis=1) < 0
     assert np.array_equal(pr.hurwitz_stable(c), stable) and 0 < stable.sum() < len(stable)
+
+
+def test_ninth_degree_affine_case_finds_every_fold(t1):
+    """With N_da = y_da = 0 the aileron moves neither q nor r at fixed p, so N is affine in da and the
+    resultant route is void (identically zero). Regression: the fold where two solutions appear near
+    p = 3.31 rad/s, da = 0.5271 rad (found by per-point roots: 7 solutions at 0.5270 rad, 9 at 0.5272)."""
+    ap = t1.with_derivatives(N_da=0.0)
+    de = math.radians(2)
+    assert len(pr.solve(ap, 0.5270, de, 0.0, 9)) + 2 == len(pr.solve(ap, 0.5272, de, 0.0, 9))
+    f = pr.branches(ap, de, 0.0, (math.radians(-60), math.radians(60)), 9, points_per_branch=40).folds
+    j = np.argmin(np.abs(f["da"] - 0.5271))
+    assert abs(f["da"][j] - 0.5271) < 1e-4 and abs(f["p"][j] - 3.31) < 0.01
+    assert f["min_abs_eig"][j] < 1e-7
