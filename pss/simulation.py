@@ -21,7 +21,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
-from .airplane_file import load_airplane as _load
+from .api import load_airplane
 from .core.airplane import Airplane
 from .core.inputs import Schedule
 from .core import integrate as _int
@@ -31,8 +31,7 @@ COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg")
 MODELS = ("appendix_a", "gravity_free", "jsbsim")
 
 
-def _airplane(ap) -> Airplane:
-    return ap if isinstance(ap, Airplane) else _load(ap)
+_airplane = load_airplane  # an Airplane, a built-in name or a YAML path
 
 
 def _schedule(da_deg, de_deg, dr_deg, pulse_s, schedule) -> Schedule:
@@ -209,6 +208,8 @@ def detect_jump(run, ap=None, schedule: Schedule | None = None, degree: int = 9,
            "window_end_s": r.window_end_s, "bank_at_onset_deg": r.bank_at_onset_deg,
            "basic_missing": r.basic_missing, "reason": r.reason}
     b = r.branch
+    thr = kw.get("threshold", _jump.THRESHOLD)
+    out["threshold"] = thr
     out.update({
         "branch_p": b["p"] if b else float("nan"),
         "branch_alpha_deg": math.degrees(ap.alpha0 + b["dalpha"]) if b else float("nan"),
@@ -218,7 +219,7 @@ def detect_jump(run, ap=None, schedule: Schedule | None = None, degree: int = 9,
         "branch_distance": b["distance"] if b else float("nan"),
         "branch_spread": b["spread"] if b else float("nan"),
         # a steady final state near a PSS solution, rather than an oscillation or a drift
-        "branch_steady": bool(b and b["distance"] < 1.0 and b["spread"] < 0.5),
+        "branch_steady": bool(b and b["distance"] < thr and b["spread"] < 0.5 * thr),
     })
     return out
 
@@ -233,9 +234,10 @@ def branch_label(j: dict) -> str:
     """
     if j["branch_basic"] is None:
         return "none (run did not finish)"
+    thr = j.get("threshold", _jump.THRESHOLD)
     kind = ("basic" if j["branch_basic"] else "not basic") + (", stable" if j["branch_stable"] else ", unstable")
-    swing = f", oscillating +-{j['branch_spread']:.2f}" if j["branch_spread"] >= 0.5 else ""
-    if j["branch_distance"] >= 1.0:
+    swing = f", oscillating +-{j['branch_spread']:.2f}" if j["branch_spread"] >= 0.5 * thr else ""
+    if j["branch_distance"] >= thr:
         return f"none near (nearest p={j['branch_p']:.2f} rad/s, {kind}, distance {j['branch_distance']:.2f}{swing})"
     return f"p={j['branch_p']:.2f} rad/s ({kind}{swing})"
 

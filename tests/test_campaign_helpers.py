@@ -29,3 +29,16 @@ def test_tiny_campaign_is_valid(tmp_path):
 
     lc = load_campaign(tiny_campaign(tmp_path / "c.yaml", n_cases=3))
     assert lc.campaign.studies[0].cases_da_deg == (10.0, 24.0, 38.0)
+
+
+def test_code_fingerprint_covers_files_that_exist():
+    """Every source a cached case depends on is in the fingerprint: a renamed module must fail here,
+    not silently drop out (pss/simulate.py was renamed pss/simulation.py once)."""
+    from pathlib import Path
+
+    from pss.campaign import jobs
+
+    root = Path(jobs.__file__).resolve().parents[1]
+    assert all((root / name).exists() for name in jobs._CODE_FILES)
+    jobs.code_fingerprint.cache_clear()
+    assert len(jobs.code_fingerprint()) > 8

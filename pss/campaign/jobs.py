@@ -41,7 +41,7 @@ def airplane_fingerprint(ap) -> str:
     return hashlib.sha256(repr(ap).encode()).hexdigest()[:16]
 
 
-_CODE_FILES = ("core", "simulate.py", "jsbsim_bridge", "campaign/jobs.py", "campaign/adapters.py")
+_CODE_FILES = ("core", "simulation.py", "jsbsim_bridge", "campaign/jobs.py", "campaign/adapters.py")
 
 
 @functools.lru_cache(maxsize=1)
@@ -53,6 +53,8 @@ def code_fingerprint() -> str:
     h = hashlib.sha256()
     for name in _CODE_FILES:
         p = root / name
+        if not p.exists():  # a renamed module must not silently drop out of the fingerprint
+            raise FileNotFoundError(f"code_fingerprint: {p} does not exist; update _CODE_FILES")
         files = sorted(p.rglob("*.py")) if p.is_dir() else [p]
         for f in files:
             if f.is_file():

@@ -51,13 +51,10 @@ def derivatives_at(ap: Airplane, dalpha):
     are bit-identical to the constant-derivative ones. An alpha-dependent airplane needs
     ``dalpha``; the functions below pass it.
     """
-    d = ap.derivatives
-    if d.is_linear:
-        return d
-    if dalpha is None:
+    if dalpha is None and not ap.is_linear:
         raise TypeError(f"airplane {ap.name!r} has alpha-dependent derivatives "
-                        f"({', '.join(d.alpha_dependent)}): pass dalpha")
-    return d.at(ap.alpha0 + dalpha)
+                        f"({', '.join(ap.derivatives.alpha_dependent)}): pass dalpha")
+    return ap.derivatives_at(dalpha)
 
 
 def gravity_alpha(ap: Airplane, phi, theta):

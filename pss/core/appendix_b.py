@@ -51,7 +51,7 @@ from dataclasses import dataclass, field
 import contourpy
 import numpy as np
 
-from .airplane import Airplane
+from .airplane import ALPHA_FUNCTIONS, Airplane
 from .appendix_a import rates5, residual_scale5
 from . import predictor as _pr
 from .predictor import (DEFAULT_ATTRACTOR_GROWTH, Solutions, _check_degree, _label_segments, charpoly,
@@ -185,7 +185,7 @@ def B10(ap: Airplane, p, dalpha, da, de, dr, qr: float = 0.0):
 def aileron_in_b1_b4(ap: Airplane) -> bool:
     """True unless N_da and y_da are both identically zero (then the 3x3 route is used)."""
     d = ap.derivatives
-    return any(not (isinstance(v, float) and v == 0.0) for v in (d.N_da, d.y_da))
+    return any(isinstance(v, ALPHA_FUNCTIONS) or v != 0 for v in (d.N_da, d.y_da))
 
 
 def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) -> dict:

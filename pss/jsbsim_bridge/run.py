@@ -290,6 +290,7 @@ def simulate_jsbsim(ap: Airplane, schedule: Schedule, t_end: float, dt_out: floa
     df = pd.DataFrame(data, columns=list(COLUMNS), copy=False)
     df.attrs["bank_times"] = bt
     df.attrs["airplane"] = ap.name
+    df.attrs["airplane_object"] = ap  # so detect_jump(df) judges this airplane, not a reloaded one
     df.attrs["model"] = "jsbsim"
     df.attrs["schedule"] = schedule
     ok = math.isnan(t_div)

@@ -13,6 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from ..core.jump import bank_times
 
 SIM_STYLE = {"appendix_a": dict(color="tab:blue", label="Appendix A (gravity)"),
              "gravity_free": dict(color="tab:green", label="gravity-free"),
@@ -130,12 +131,11 @@ def time_history(hist: dict[str, pd.DataFrame], pss_states: pd.DataFrame | None,
             st = dict(SIM_STYLE.get(base, dict(color="k", label=sim)))
             st["label"] = st["label"] if base == sim else sim
             ax.plot(df["t"], df[col], lw=1.3, **st)
-            if col == "p" and "phi_deg" in df:
-                phi = np.abs(df["phi_deg"].to_numpy(float))
-                for mark in (90, 180, 270, 360):  # the paper's bank-angle tics
-                    i = np.argmax(phi >= mark)
-                    if phi[i] >= mark:
-                        ax.plot(df["t"].iloc[i], df["p"].iloc[i], "|", ms=10, color=st["color"])
+            if col == "p" and "phi_deg" in df:  # the paper's bank-angle tics, at the interpolated times
+                t = df["t"].to_numpy(float)
+                for tm in bank_times(t, np.radians(df["phi_deg"].to_numpy(float))).values():
+                    if np.isfinite(tm):
+                        ax.plot(tm, np.interp(tm, t, df["p"].to_numpy(float)), "|", ms=10, color=st["color"])
         if window_s:
             ax.axvline(window_s, color="k", lw=0.6, ls="--")
         ax.set_xlabel("t, s")
