@@ -40,7 +40,7 @@ import sys
 import tempfile
 
 PREVIOUS = "5a89786"
-MAIN = "3c37894"
+MAIN = "52f2569"
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 CHILD = r"""
@@ -63,9 +63,18 @@ if mode == "plain":
 t0, w0 = time.process_time(), time.perf_counter()
 folds = hopf = 0
 pts = []
+DES = (-3.0, 0.0, 2.0, 3.0)
 for ap in aps:
     for degree in (5, 9):
-        for de in (-3.0, 0.0, 2.0, 3.0):
+        if mode == "batch":  # one call for the four elevator values
+            b = pss.bifurcations(ap, list(DES), 0.0, (-40.0, 40.0), degree)
+            f, h = b["folds"], b["hopf"]
+            folds += len(f); hopf += len(h)
+            for de in DES:
+                fd = f[f["de_deg"] == de]
+                pts.append([ap.name, degree, de, len(fd), int(fd["near_q0"].sum()), int((h["de_deg"] == de).sum())])
+            continue
+        for de in DES:
             if mode == "plain":
                 P = polynomials(ap)
                 n = []
@@ -116,7 +125,8 @@ def main() -> None:
             tempfile.TemporaryDirectory() as empty:
         _archive(a.previous, prev)
         _archive(a.main, mainw)
-        sides = {"previous": ("old", prev), "main": ("new", mainw), "pss": ("new", ROOT), "plain": ("plain", ROOT)}
+        sides = {"previous": ("old", prev), "main": ("new", mainw), "pss": ("new", ROOT),
+                 "pss batch": ("batch", ROOT), "plain": ("plain", ROOT)}
         res = {s: [] for s in sides}
         for _ in range(a.repeats):
             for s, (mode, path) in sides.items():
@@ -131,9 +141,10 @@ def main() -> None:
         false = sum(p[4] for p in rs[0]["pts"])
         best[side] = cpu
         print(f"{side:10s} {cpu:8.3f} {wall:8.3f} {rs[0]['folds']:6d} {false:14d} {rs[0]['hopf']:5d}")
-    same = res["pss"][0]["pts"] == res["main"][0]["pts"]
+    same = res["pss"][0]["pts"] == res["main"][0]["pts"] == res["pss batch"][0]["pts"]
     print(f"speed-up (cpu): pss vs previous {best['previous'] / best['pss']:.1f}x, vs main "
-          f"{best['main'] / best['pss']:.2f}x; per-case counts identical to main: {same}; "
+          f"{best['main'] / best['pss']:.2f}x; pss batch vs main {best['main'] / best['pss batch']:.2f}x; "
+          f"per-case counts identical to main (pss, pss batch): {same}; "
           f"AUTO-07p (peers.md): 2 s wall for the same cases")
 
 

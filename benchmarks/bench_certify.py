@@ -61,11 +61,11 @@ def main():
           f"{'ratio':>6s}")
     for name, da, de, dr, degree, level in BOXES:
         ap = pss.load_airplane(name)
-        predictor.solution_curve.cache_clear()
+        predictor.prepared_curve.cache_clear()
         t0 = time.perf_counter()
         res = pss.certify(ap, da, de, dr, degree=degree, level=level)
         t1 = time.perf_counter()
-        predictor.solution_curve.cache_clear()
+        predictor.prepared_curve.cache_clear()
         fails, count = sample(ap, da, de, dr, degree, level, args.n)
         t2 = time.perf_counter()
         label = f"{name} da={da} de={de} dr={dr} deg={degree} {level}"

@@ -146,50 +146,67 @@ def branches(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0),
     return df
 
 
-def bifurcations(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> dict:
+def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> dict:
     """Every fold and Hopf point in the aileron range, from one branch computation.
 
     Returns ``{"folds": DataFrame, "hopf": DataFrame}`` with the columns of :func:`folds` and
     :func:`hopf` (which are views of this call). A fold is reported only if the exact Jacobian has a
     zero eigenvalue there (``min_abs_eig``; see :mod:`pss.core.bifurcations` for the tolerances), once.
+
+    ``de_deg`` may also be a sequence of elevator values: the tables then hold all of them, with a
+    first column ``de_deg``, in the order given and by da_deg within each. Their curves are computed
+    in one batch (root finding, fold verification and Hopf refinement shared), which is faster than
+    one call per value and gives the same numbers.
     """
+    many = not np.ndim(de_deg) == 0
+    des = list(de_deg) if many else [de_deg]
+    if many and not des:
+        raise ValueError("de_deg must be a number of degrees or a non-empty sequence of them, got []")
+    _check(degree=degree, dr_deg=dr_deg, **{f"de_deg[{i}]" if many else "de_deg": v for i, v in enumerate(des)})
+    lo, hi = _range(da_deg)
     ap = load_airplane(ap)
-    if not ap.is_linear:  # Appendix B: same fields
-        b = _apb.branches(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree, 20)
+    if not ap.is_linear:  # Appendix B: same fields, one elevator value at a time
+        bs = [_apb.branches(ap, rad(de), rad(dr_deg), (lo, hi), degree, 20) for de in des]
     else:
-        b = _pr.bifurcations(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree)
-    return {"folds": _fold_table(ap, b), "hopf": _hopf_table(ap, b)}
+        bs = _pr.bifurcations_many(ap, [rad(de) for de in des], rad(dr_deg), (lo, hi), degree)
+    return {"folds": _table(ap, des if many else None, [_fold_columns(ap, b) for b in bs]),
+            "hopf": _table(ap, des if many else None, [_hopf_columns(ap, b) for b in bs])}
 
 
-def _sorted_frame(cols: dict) -> pd.DataFrame:
-    """A DataFrame of the columns sorted by da_deg (stable), sorted in numpy before it is built."""
-    o = np.argsort(cols["da_deg"], kind="stable")
-    return pd.DataFrame({k: ([v[i] for i in o] if isinstance(v, list) else np.asarray(v)[o])
-                         for k, v in cols.items()})
+def _table(ap, des, parts: list) -> pd.DataFrame:
+    """One DataFrame of column dicts (one per elevator value), sorted by da_deg (stable) within each,
+    in numpy before it is built; with ``des``, a first column de_deg names each part's value."""
+    cols = {k: (sum((p[k] for p in parts), []) if isinstance(parts[0][k], list)
+                else np.concatenate([np.asarray(p[k]) for p in parts])) for k in parts[0]}
+    block = np.repeat(np.arange(len(parts)), [len(p["da_deg"]) for p in parts])
+    o = np.lexsort((cols["da_deg"], block))
+    out = {} if des is None else {"de_deg": np.asarray(des, dtype=float)[block[o]]}
+    out.update({k: ([v[i] for i in o] if isinstance(v, list) else v[o]) for k, v in cols.items()})
+    return pd.DataFrame(out)
 
 
-def _fold_table(ap, b) -> pd.DataFrame:
+def _fold_columns(ap, b) -> dict:
     f = b.folds
     basic = b.curve.basic_segment
     lab = b.labels
-    return _sorted_frame({
+    return {
         "branch": [f"{lab.get(a, '?')}/{lab.get(b_, '?')}" for a, b_ in zip(f["seg_a"], f["seg_b"])],
         "basic": (f["seg_a"] == basic) | (f["seg_b"] == basic),
         "da_deg": deg(f["da"]), "p": f["p"], "q": f["q"], "r": f["r"], "beta_deg": deg(f["beta"]),
         "alpha_deg": deg(ap.alpha0 + f["dalpha"]), "min_abs_eig": f["min_abs_eig"],
         "near_q0": f["near_q0"],
-    })
+    }
 
 
-def _hopf_table(ap, b) -> pd.DataFrame:
+def _hopf_columns(ap, b) -> dict:
     h = b.hopf
-    return _sorted_frame({
+    return {
         "branch": [b.labels.get(int(s), "?") for s in h["segment"]],
         "da_deg": deg(h["da"]),
         "p": h["p"], "q": h["q"], "r": h["r"], "beta_deg": deg(h["beta"]),
         "alpha_deg": deg(ap.alpha0 + h["dalpha"]),
         "omega": h["omega"],
-    })
+    }
 
 
 def folds(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> pd.DataFrame:

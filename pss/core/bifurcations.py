@@ -36,6 +36,7 @@ import numpy as np
 from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
+from .memo import BatchMemo
 from .curve import NEAR_Q0_TOL, SolutionCurve, _check_degree, _pder, _poly_scale, _spans
 from .stability import DEFAULT_ATTRACTOR_GROWTH, _stability
 
@@ -347,22 +348,55 @@ class Bifurcations:
         return hopf_points(self.curve, self.spans, self.growth, self.jacobian_kind)
 
 
-@functools.lru_cache(maxsize=256)
+#: Bifurcations by (airplane, de, dr, da_range, degree, growth, jacobian kind).
+_BIFURCATIONS = BatchMemo(256)
+
+
+def bifurcations_many(ap: Airplane, des, dr: float, da_range: tuple[float, float], degree: int = 5,
+                      growth: float = DEFAULT_ATTRACTOR_GROWTH, jacobian_kind: str = "exact",
+                      hopf: bool = True) -> list:
+    """:func:`bifurcations` for several elevator values ``des`` (rad) at once, one
+    :class:`Bifurcations` each, identical bit for bit to the single calls' (and memoised with them).
+
+    The curves of the batch are prepared together (:func:`pss.core.branches.prepared_curves`), and
+    with ``hopf`` their in-range spans and Hopf points are found in one pass for all of them, so
+    that one root finding, one fold verification and one Hopf refinement serve every elevator value.
+    ``hopf=False`` leaves the Hopf points to be computed on first use, curve by curve (critical
+    controls need only the folds).
+    """
+    from .branches import LABEL_DA, prepared_curves
+
+    _check_degree(degree)
+    lo, hi, dr = float(da_range[0]), float(da_range[1]), float(dr)
+    da_max = max(LABEL_DA, abs(lo), abs(hi))
+    keys = [(ap, float(de), dr, lo, hi, degree, growth, jacobian_kind) for de in des]
+
+    def build(missing):
+        prepared = prepared_curves(ap, [k[1] for k in missing], dr, degree, da_max)
+        return [Bifurcations(curve, (lo, hi), labels, _folds(curve, lo, hi, growth, jacobian_kind), R, growth,
+                             jacobian_kind) for curve, R, labels in prepared]
+
+    out = _BIFURCATIONS.get_many(keys, build)
+    if hopf:
+        todo = [b for b in out if "hopf" not in b.__dict__]  # the cached properties, filled for the batch
+        spans = [b.spans for b in todo]
+        for b, h in zip(todo, [hopf_points(b.curve, s, growth, jacobian_kind) for b, s in zip(todo, spans)]):
+            b.__dict__["hopf"] = h
+    return out
+
+
 def bifurcations(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], degree: int = 5,
                  growth: float = DEFAULT_ATTRACTOR_GROWTH, jacobian_kind: str = "exact") -> Bifurcations:
     """Every fold and Hopf point for aileron in ``da_range`` (rad); labels as :func:`branches`.
 
-    One curve (cached per airplane, de, dr, degree) serves folds, Hopf points, branches and critical
-    controls. Folds are verified (:mod:`pss.core.bifurcations`).
+    One curve (memoised per airplane, de, dr, degree) serves folds, Hopf points, branches and
+    critical controls. Folds are verified (:mod:`pss.core.bifurcations`); the Hopf points and spans
+    are computed on first use. The batch of one of :func:`bifurcations_many`.
     """
-    from .branches import LABEL_DA, prepared_curve
+    return bifurcations_many(ap, (de,), dr, da_range, degree, growth, jacobian_kind, hopf=False)[0]
 
-    _check_degree(degree)
-    lo, hi = float(da_range[0]), float(da_range[1])
-    da_max = max(LABEL_DA, abs(lo), abs(hi))
-    curve, R, labels = prepared_curve(ap, float(de), float(dr), degree, da_max)
-    folds = _folds(curve, lo, hi, growth, jacobian_kind)
-    return Bifurcations(curve, (lo, hi), labels, folds, R, growth, jacobian_kind)
+
+bifurcations.cache_clear = _BIFURCATIONS.cache_clear
 
 
 def _folds(curve: SolutionCurve, lo, hi, growth, kind) -> dict:

@@ -20,10 +20,10 @@ from .curve import (  # noqa: F401
     NEAR_Q0_TOL, _check_degree, _hval, _poly_scale, real_roots, _defined_at_q0, Piece, SolutionCurve, _sign_changes, _mid, _split_nonmonotone, illinois, _spans, _solve_on_piece,
 )
 from .bifurcations import (  # noqa: F401
-    Bifurcations, bifurcations, _folds, hopf_table,
+    Bifurcations, bifurcations, bifurcations_many, _folds, hopf_table,
 )
 from .branches import (  # noqa: F401
-    ROMAN, LABEL_DA, prepared_curve, solution_labels, solution_curve, _label_spans, _label_segments, BranchSet, branches,
+    ROMAN, LABEL_DA, prepared_curve, prepared_curves, solution_labels, solution_curve, _label_spans, _label_segments, BranchSet, branches,
 )
 from .solutions import (  # noqa: F401
     Solutions, solve, basic_state,
