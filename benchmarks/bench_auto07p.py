@@ -13,7 +13,9 @@ five elevator values; da over +-40 deg, dr = 0.
   peers.md set-up); a start already on a computed branch skipped ("skip"); from da = 0 alone
   ("da=0 only": what AUTO finds without pss's starting points; known branches skipped too). For the Appendix-B airplane every
   AUTO run also stops where |alpha| reaches 90 deg (pss searches that stated range only).
-- pss: pss.bifurcations(ap, de, 0, (-40, 40), degree) for the same cases, in a fresh process.
+- pss: pss.bifurcations(ap, de, 0, (-40, 40), degree) for the same cases, in a fresh process; and
+  "pss batch": one call per (airplane, degree) with the elevator values as a list (its points must
+  equal the single calls', bit for bit, or the script stops).
 Times: CPU (user + sys of the AUTO processes; time.process_time of the pss process, its imports and pandas' first-frame set-up done before the clock as in bench_bifurcations.py) and wall, each
 the min over --repeats interleaved repeats. Points: folds (AUTO's LP) and Hopf points (HB) of both
 sides in |da| <= 40 deg, matched within --tol in both da (rad) and p (rad/s); every point that is
@@ -64,8 +66,20 @@ gc.collect()  # the first full collection of the import heap, likewise (bench_bi
 cases = json.loads(sys.argv[1])
 aps = {n: load_airplane(n) for n in sorted({c[0] for c in cases})}
 rng = float(sys.argv[2])
+batch = len(sys.argv) > 3 and sys.argv[3] == "batch"
 t0, w0 = time.process_time(), time.perf_counter()
-out = [pss.bifurcations(aps[n], de, 0.0, (-rng, rng), deg) for n, deg, de in cases]
+if batch:  # one call per (airplane, degree) for all its elevator values, split by the de_deg column
+    groups = {}
+    for n, deg, de in cases:
+        groups.setdefault((n, deg), []).append(de)
+    tabs = {}
+    for (n, deg), des in groups.items():
+        b = pss.bifurcations(aps[n], des, 0.0, (-rng, rng), deg)
+        for de in des:
+            tabs[(n, deg, de)] = {k: v[v["de_deg"] == de] for k, v in b.items()}
+    out = [tabs[(n, deg, de)] for n, deg, de in cases]
+else:
+    out = [pss.bifurcations(aps[n], de, 0.0, (-rng, rng), deg) for n, deg, de in cases]
 cpu, wall = time.process_time() - t0, time.perf_counter() - w0
 pts = []
 for (n, deg, de), b in zip(cases, out):
@@ -107,11 +121,11 @@ def git_commit(root: str) -> str:
         return "unknown (not a git checkout)"
 
 
-def run_pss(cases, root: str, cwd: str, da_range_deg: float) -> dict:
+def run_pss(cases, root: str, cwd: str, da_range_deg: float, batch: bool = False) -> dict:
     env = dict(os.environ, PYTHONPATH=root)
     # cwd: a directory holding no pss package (python -c puts the cwd first on sys.path)
-    out = subprocess.run([sys.executable, "-c", CHILD, json.dumps(cases), str(da_range_deg)], env=env,
-                         capture_output=True, text=True, cwd=cwd)
+    out = subprocess.run([sys.executable, "-c", CHILD, json.dumps(cases), str(da_range_deg)]
+                         + (["batch"] if batch else []), env=env, capture_output=True, text=True, cwd=cwd)
     if out.returncode != 0:
         sys.exit(f"pss child failed:\n{out.stderr[-3000:]}")
     r = json.loads(out.stdout.strip().splitlines()[-1])
@@ -336,7 +350,7 @@ def main() -> int:
               + ", ".join(f"{t:.1f} s CPU ({g})" for g, t in t_starts.items()) + " (not counted in AUTO's time)")
 
         modes = ("every", "skip", "zero")
-        times = {g: {m: [] for m in ("pss",) + modes} for g, _ in groups}
+        times = {g: {m: [] for m in ("pss", "pss batch") + modes} for g, _ in groups}
         auto_pts = {}
         cov = {}
         runs = {}
@@ -345,6 +359,10 @@ def main() -> int:
             for gname, cases in groups:
                 r = run_pss(cases, root, empty, a.range)
                 times[gname]["pss"].append((r["cpu"], r["wall"]))
+                rb = run_pss(cases, root, empty, a.range, batch=True)
+                times[gname]["pss batch"].append((rb["cpu"], rb["wall"]))
+                if rb["pts"] != r["pts"]:  # the batch must give the single calls' points, bit for bit
+                    sys.exit(f"{gname}: pss.bifurcations with a list of elevator values differs from one call each")
                 if rep == 0:
                     for c, rows in zip(cases, r["pts"]):
                         pss_pts[tuple(c)] = [tuple(x) for x in rows if abs(x[1]) <= rl[1] * (1 + 1e-12)]
@@ -450,9 +468,10 @@ def main() -> int:
             t = {m: (min(x[0] for x in v), min(x[1] for x in v)) for m, v in times[gname].items()}
             print(f"\ntimes ({gname}, min of {a.repeats} interleaved repeats; AUTO: its processes only, compile excluded)")
             print(f"{'side':34s} {'cpu s':>8s} {'wall s':>8s} {'AUTO/pss cpu':>13s} {'AUTO/pss wall':>14s}")
-            labels = {"pss": "pss.bifurcations", "every": "AUTO, every start (peers.md)",
+            labels = {"pss": "pss.bifurcations, one call per case", "pss batch": "pss.bifurcations, de as a list",
+                      "every": "AUTO, every start (peers.md)",
                       "skip": "AUTO, skip starts on known branches", "zero": "AUTO, from da=0 alone (skip)"}
-            for m in ("pss",) + modes:
+            for m in ("pss", "pss batch") + modes:
                 rc = "" if m == "pss" else f"{t[m][0] / t['pss'][0]:13.2f}"
                 rw = "" if m == "pss" else f"{t[m][1] / t['pss'][1]:14.2f}"
                 print(f"{labels[m]:34s} {t[m][0]:8.3f} {t[m][1]:8.3f} {rc:>13s} {rw:>14s}")
