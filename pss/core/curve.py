@@ -759,37 +759,83 @@ def illinois(f, a, b, fa, fb, xtol: float = 1e-15, maxit: int = 100):
     return b
 
 
+def _da_rows(curves: list, owner: np.ndarray, x: np.ndarray, sheet: np.ndarray) -> np.ndarray:
+    """da of curve ``curves[owner[j]]`` at the points x[j] (rows of x) on ``sheet[j]``: one
+    :meth:`SolutionCurve.da_of_p` call per curve on all its rows (elementwise, so the same values as
+    one call per row). ``sheet`` broadcasts against x's rows (e.g. shape (n, 1) for 2-D x)."""
+    out = np.empty(np.shape(x))
+    if len(curves) == 1:
+        c = curves[0]
+        out[...] = c.da_of_p(x, 0 if c.affine else sheet)
+        return out
+    group = {}  # a curve listed more than once is still evaluated once
+    for o, c in enumerate(curves):
+        group.setdefault(id(c), (c, []))[1].append(o)
+    gid = np.empty(len(curves), int)
+    for g, (c, os_) in enumerate(group.values()):
+        gid[os_] = g
+    row_g = gid[owner]
+    for g, (c, _) in enumerate(group.values()):
+        sel = row_g == g
+        if np.any(sel):
+            out[sel] = c.da_of_p(x[sel], 0 if c.affine else sheet[sel])
+    return out
+
+
 def _span_ends(curve: SolutionCurve, R: float):
     """The pieces within |p| <= R, their sheets, ends moved in by ~1e-12 (to where da is finite) and
     da there: what every aileron range's :func:`_spans` starts from (the labels' range and the one
     asked for), computed once per curve and bound. None if no piece reaches into |p| <= R."""
-    memo = curve.__dict__.setdefault("_span_ends_memo", {})  # emptied when the pieces change
-    key = float(R)
-    if key in memo:
-        return memo[key]
-    pcs = [pc for pc in curve.pieces if max(pc.p_lo, -R) < min(pc.p_hi, R)]
-    if not pcs:
-        memo[key] = None
-        return None
-    a = np.array([max(pc.p_lo, -R) for pc in pcs])
-    b = np.array([min(pc.p_hi, R) for pc in pcs])
-    sheet = np.array([pc.sheet for pc in pcs])
-    w = b - a
-    eps = np.minimum(1e-12 * (1 + np.maximum(np.abs(a), np.abs(b))), 1e-3 * w)
+    return _span_ends_many([(curve, R)])[0]
 
-    def da_at(x, idx):
-        return curve.da_of_p(x, 0 if curve.affine else sheet[idx])
 
-    all_idx = np.arange(len(pcs))
-    a_in, b_in = a + eps, b - eps
-    fa, fb = da_at(a_in, all_idx), da_at(b_in, all_idx)
-    for f_, x_, lo_end, sg in ((fa, a_in, True, 1.0), (fb, b_in, False, -1.0)):
-        bad = np.flatnonzero(~np.isfinite(f_))
-        if len(bad):  # rounding at a discriminant root: step inside
-            x_[bad] = curve.finite_ends([pcs[k] for k in bad], np.full(len(bad), lo_end),
-                                        np.full(len(bad), R)) + sg * eps[bad]
-            f_[bad] = da_at(x_[bad], bad)
-    memo[key] = out = (pcs, sheet, a_in, b_in, fa, fb)
+def _span_ends_many(items: list) -> list:
+    """:func:`_span_ends` of several (curve, R): the ones not yet memoised share one da evaluation
+    per curve (both ends of every piece at once)."""
+    out: list = [None] * len(items)
+    todo = []  # (item, pieces, a, b)
+    for i, (curve, R) in enumerate(items):
+        memo = curve.__dict__.setdefault("_span_ends_memo", {})  # emptied when the pieces change
+        key = float(R)
+        if key in memo:
+            out[i] = memo[key]
+            continue
+        pcs = [pc for pc in curve.pieces if max(pc.p_lo, -R) < min(pc.p_hi, R)]
+        if not pcs:
+            memo[key] = None
+            continue
+        todo.append((i, pcs))
+    if not todo:
+        return out
+    curves, xs, shs, own, meta = [], [], [], [], []
+    for t, (i, pcs) in enumerate(todo):
+        curve, R = items[i]
+        a = np.array([max(pc.p_lo, -R) for pc in pcs])
+        b = np.array([min(pc.p_hi, R) for pc in pcs])
+        sheet = np.array([pc.sheet for pc in pcs])
+        w = b - a
+        eps = np.minimum(1e-12 * (1 + np.maximum(np.abs(a), np.abs(b))), 1e-3 * w)
+        a_in, b_in = a + eps, b - eps
+        meta.append((sheet, eps, a_in, b_in))
+        curves.append(curve)
+        xs.append(np.concatenate([a_in, b_in]))
+        shs.append(np.concatenate([sheet, sheet]))
+        own.append(np.full(2 * len(pcs), t))
+    f_all = _da_rows(curves, np.concatenate(own), np.concatenate(xs), np.concatenate(shs))
+    pos = 0
+    for t, (i, pcs) in enumerate(todo):
+        curve, R = items[i]
+        sheet, eps, a_in, b_in = meta[t]
+        n = len(pcs)
+        fa, fb = f_all[pos: pos + n].copy(), f_all[pos + n: pos + 2 * n].copy()
+        pos += 2 * n
+        for f_, x_, lo_end, sg in ((fa, a_in, True, 1.0), (fb, b_in, False, -1.0)):
+            bad = np.flatnonzero(~np.isfinite(f_))
+            if len(bad):  # rounding at a discriminant root: step inside
+                x_[bad] = curve.finite_ends([pcs[k] for k in bad], np.full(len(bad), lo_end),
+                                            np.full(len(bad), R)) + sg * eps[bad]
+                f_[bad] = curve.da_of_p(x_[bad], 0 if curve.affine else sheet[bad])
+        curve.__dict__["_span_ends_memo"][float(R)] = out[i] = (pcs, sheet, a_in, b_in, fa, fb)
     return out
 
 
@@ -797,48 +843,74 @@ def _spans(curve: SolutionCurve, lo: float, hi: float, R: float) -> list:
     """[(piece, (p_a, p_b))]: the part of each piece where lo <= da <= hi (vectorised).
 
     A monotone piece meets the range in one interval; its ends are the piece's ends or where da
-    equals lo or hi (Illinois on da(p) - target, to 1e-15).
+    equals lo or hi (Illinois on da(p) - target, to 1e-15). The batch of one of :func:`_spans_many`.
     """
-    E = _span_ends(curve, R)
-    if E is None:
-        return []
-    pcs, sheet, a_in, b_in, fa, fb = E
+    return _spans_many([(curve, lo, hi, R)])[0]
 
-    def da_at(x, idx):
-        return curve.da_of_p(x, 0 if curve.affine else sheet[idx])
 
-    ok = (a_in < b_in) & np.isfinite(fa) & np.isfinite(fb)
-    vmin, vmax = np.minimum(fa, fb), np.maximum(fa, fb)
-    ok &= ~((vmax < lo) | (vmin > hi))
-    inc = fb >= fa
-    # p at the low-da and the high-da end of the in-range part
-    p_lo = np.where(inc, a_in, b_in)
-    p_hi = np.where(inc, b_in, a_in)
-    jobs = []  # (piece k, target, which end)
-    for k in np.flatnonzero(ok):
-        if vmin[k] < lo:
-            jobs.append((k, lo, 0))
-        if vmax[k] > hi:
-            jobs.append((k, hi, 1))
+def _spans_many(items: list) -> list:
+    """:func:`_spans` of several (curve, lo, hi, R) (curves of one airplane; a curve may come with
+    several ranges): one :func:`real_roots_many` call for the crossing targets of every item
+    (:func:`_crossings_many`), one da evaluation per curve and stage. Each item's spans are the
+    ones it gets alone (the same elementwise operations on the same numbers)."""
+    Es = _span_ends_many([(c, R) for c, _, _, R in items])
+    out: list = [[] for _ in items]
+    work = []  # (item, E, ok, p_lo, p_hi, kk, tt, end)
+    for i, ((curve, lo, hi, R), E) in enumerate(zip(items, Es)):
+        if E is None:
+            continue
+        pcs, sheet, a_in, b_in, fa, fb = E
+        ok = (a_in < b_in) & np.isfinite(fa) & np.isfinite(fb)
+        vmin, vmax = np.minimum(fa, fb), np.maximum(fa, fb)
+        ok &= ~((vmax < lo) | (vmin > hi))
+        inc = fb >= fa
+        # p at the low-da and the high-da end of the in-range part
+        p_lo = np.where(inc, a_in, b_in)
+        p_hi = np.where(inc, b_in, a_in)
+        # jobs (piece k, target, which end), in piece order, the low end first
+        k_lo, k_hi = np.flatnonzero(ok & (vmin < lo)), np.flatnonzero(ok & (vmax > hi))
+        kk = np.concatenate([k_lo, k_hi])
+        end = np.concatenate([np.zeros(len(k_lo), int), np.ones(len(k_hi), int)])
+        order = np.lexsort((end, kk))
+        kk, end = kk[order], end[order]
+        tt = np.where(end == 0, float(lo), float(hi))
+        work.append((i, E, ok, p_lo, p_hi, kk, tt, end))
+    jobs = [w for w in work if len(w[5])]
     if jobs:
-        kk = np.array([j[0] for j in jobs])
-        tt = np.array([j[1] for j in jobs])
-        x = _crossings(curve, kk, tt, sheet, a_in, b_in)
-        left = np.flatnonzero(~np.isfinite(x))
-        if len(left):  # no polynomial root on the piece (rounding at a near-double root): bracket
-            g = lambda x_, idx: da_at(x_, kk[left[idx]]) - tt[left[idx]]  # noqa: E731
-            x[left] = illinois(g, a_in[kk[left]], b_in[kk[left]], fa[kk[left]] - tt[left],
-                               fb[kk[left]] - tt[left], xtol=1e-15)
-        with np.errstate(all="ignore"):
-            fin = np.isfinite(da_at(x, kk))  # elementwise: the values one call per job gave
-        for (k, t, end), xj, fj in zip(jobs, x, fin):
-            if not fj:  # NaN inside: scalar path
-                xj = _solve_on_piece(curve, pcs[k], t, a_in[k], b_in[k])
-            if end == 0:
-                p_lo[k] = xj
-            else:
-                p_hi[k] = xj
-    return [(pcs[k], (float(min(p_lo[k], p_hi[k])), float(max(p_lo[k], p_hi[k])))) for k in np.flatnonzero(ok)]
+        xs = _crossings_many([(items[i][0], kk, tt, E[1], E[2], E[3]) for i, E, _, _, _, kk, tt, _ in jobs])
+        curves, owner, xx, sh = [], [], [], []
+        for t, ((i, E, ok, p_lo, p_hi, kk, tt, end), x) in enumerate(zip(jobs, xs)):
+            curve = items[i][0]
+            pcs, sheet, a_in, b_in, fa, fb = E
+            left = np.flatnonzero(~np.isfinite(x))
+            if len(left):  # no polynomial root on the piece (rounding at a near-double root): bracket
+                g = lambda x_, idx, curve=curve, kl=kk[left], tl=tt[left], sheet=sheet: (  # noqa: E731
+                    curve.da_of_p(x_, 0 if curve.affine else sheet[kl[idx]]) - tl[idx])
+                x[left] = illinois(g, a_in[kk[left]], b_in[kk[left]], fa[kk[left]] - tt[left],
+                                   fb[kk[left]] - tt[left], xtol=1e-15)
+            curves.append(curve)
+            owner.append(np.full(len(x), t))
+            xx.append(x)
+            sh.append(sheet[kk])
+        with np.errstate(all="ignore"):  # elementwise: the values one call per job gave
+            fin_all = np.isfinite(_da_rows(curves, np.concatenate(owner), np.concatenate(xx), np.concatenate(sh)))
+        pos = 0
+        for (i, E, ok, p_lo, p_hi, kk, tt, end), x in zip(jobs, xs):
+            curve = items[i][0]
+            pcs, sheet, a_in, b_in, fa, fb = E
+            fin = fin_all[pos: pos + len(x)]
+            pos += len(x)
+            for k, t, e, xj, fj in zip(kk.tolist(), tt.tolist(), end.tolist(), x, fin.tolist()):
+                if not fj:  # NaN inside: scalar path
+                    xj = _solve_on_piece(curve, pcs[k], t, a_in[k], b_in[k])
+                if e == 0:
+                    p_lo[k] = xj
+                else:
+                    p_hi[k] = xj
+    for i, E, ok, p_lo, p_hi, kk, tt, end in work:
+        pcs = E[0]
+        out[i] = [(pcs[k], (float(min(p_lo[k], p_hi[k])), float(max(p_lo[k], p_hi[k])))) for k in np.flatnonzero(ok)]
+    return out
 
 
 def _crossings(curve: SolutionCurve, kk: np.ndarray, tt: np.ndarray, sheet: np.ndarray, a_in: np.ndarray,
@@ -848,26 +920,61 @@ def _crossings(curve: SolutionCurve, kk: np.ndarray, tt: np.ndarray, sheet: np.n
     For a fixed da the curve's points are the real roots of N(p, da) = N0 + da N1 + da^2 N2 (one
     polynomial per target, :func:`real_roots`, Newton-polished), so every crossing of every piece
     comes from one companion-matrix eigenvalue problem per target. A root belongs to the piece whose
-    interval holds it and whose sheet gives da = target there (to 1e-9 of |da|).
+    interval holds it and whose sheet gives da = target there (to 1e-9 of |da|). The batch of one
+    of :func:`_crossings_many`.
     """
-    x = np.full(len(kk), np.nan)
-    targets = np.unique(tt)
-    # every target's polynomial in one call (their roots as real_roots gives them, one by one)
-    all_roots = real_roots_many([_polyadd(_polyadd(curve.N0, t * curve.N1), t * t * curve.N2) for t in targets])
-    for t, roots in zip(targets, all_roots):
-        if not len(roots):
-            continue
-        j = np.flatnonzero(tt == t)
-        k = kk[j]
-        inside = (roots[None, :] > a_in[k][:, None]) & (roots[None, :] < b_in[k][:, None])
-        with np.errstate(all="ignore"):
-            err = np.abs(curve.da_of_p(np.broadcast_to(roots, inside.shape),
-                                       0 if curve.affine else sheet[k][:, None]) - t)
-        err = np.where(inside & np.isfinite(err), err, np.inf)
-        m = np.argmin(err, axis=1)
-        hit = err[np.arange(len(j)), m] <= 1e-9 * (1 + abs(t))
-        x[j[hit]] = roots[m[hit]]
-    return x
+    return _crossings_many([(curve, kk, tt, sheet, a_in, b_in)])[0]
+
+
+def _crossings_many(jobs: list) -> list:
+    """:func:`_crossings` of several (curve, kk, tt, sheet, a_in, b_in): the polynomials of every
+    (curve, target) in one :func:`real_roots_many` call (each one's roots as alone), the
+    candidate roots of every job in one padded table (a row per job, NaN padding after its
+    target's roots, so a row's first best root is the one the unpadded row gives), evaluated with
+    one da call per curve."""
+    polys, key_of = [], {}
+    per_job = []  # per job: (targets, their polynomial indices)
+    for curve, kk, tt, sheet, a_in, b_in in jobs:
+        targets = np.unique(tt)
+        ids = []
+        for t in targets.tolist():
+            key = (id(curve), t)
+            if key not in key_of:
+                key_of[key] = len(polys)
+                polys.append(_polyadd(_polyadd(curve.N0, t * curve.N1), t * t * curve.N2))
+            ids.append(key_of[key])
+        per_job.append((targets, ids))
+    all_roots = real_roots_many(polys)
+    # one row per (job, piece-target pair)
+    rows_x, rows_t, rows_lo, rows_hi, rows_sh, rows_own = [], [], [], [], [], []
+    width = max((len(r) for r in all_roots), default=0)
+    curves = [j[0] for j in jobs]
+    for g, ((curve, kk, tt, sheet, a_in, b_in), (targets, ids)) in enumerate(zip(jobs, per_job)):
+        X = np.full((len(kk), max(width, 1)), np.nan)
+        for t, pid in zip(targets, ids):
+            r = all_roots[pid]
+            if len(r):
+                X[tt == t, : len(r)] = r
+        rows_x.append(X)
+        rows_t.append(tt)
+        rows_lo.append(a_in[kk])
+        rows_hi.append(b_in[kk])
+        rows_sh.append(sheet[kk])
+        rows_own.append(np.full(len(kk), g))
+    X = np.concatenate(rows_x)
+    T = np.concatenate(rows_t)
+    inside = (X > np.concatenate(rows_lo)[:, None]) & (X < np.concatenate(rows_hi)[:, None])
+    with np.errstate(all="ignore"):
+        err = np.abs(_da_rows(curves, np.concatenate(rows_own), X, np.concatenate(rows_sh)[:, None]) - T[:, None])
+    err = np.where(inside & np.isfinite(err), err, np.inf)
+    m = np.argmin(err, axis=1)
+    hit = err[np.arange(len(X)), m] <= 1e-9 * (1 + np.abs(T))
+    x_all = np.where(hit, X[np.arange(len(X)), m], np.nan)
+    out, pos = [], 0
+    for curve, kk, *_ in jobs:
+        out.append(x_all[pos: pos + len(kk)].copy())
+        pos += len(kk)
+    return out
 
 
 def _solve_on_piece(curve, pc, target, a_in, b_in):
