@@ -863,13 +863,17 @@ def _span_ends_many(items: list) -> list:
     """:func:`_span_ends` of several (curve, R): the ones not yet memoised share one da evaluation
     per curve (both ends of every piece at once)."""
     out: list = [None] * len(items)
-    todo = []  # (item, pieces, a, b)
+    todo = []  # (item, pieces)
+    same: dict = {}  # (curve, R) met again in this call -> its first item
     for i, (curve, R) in enumerate(items):
         memo = curve.__dict__.setdefault("_span_ends_memo", {})  # emptied when the pieces change
         key = float(R)
         if key in memo:
             out[i] = memo[key]
             continue
+        if (id(curve), key) in same:
+            continue
+        same[(id(curve), key)] = i
         pcs = [pc for pc in curve.pieces if max(pc.p_lo, -R) < min(pc.p_hi, R)]
         if not pcs:
             memo[key] = None
@@ -909,6 +913,9 @@ def _span_ends_many(items: list) -> list:
             a_in[bad_a], fa[bad_a] = x_[: len(bad_a)], f_[: len(bad_a)]
             b_in[bad_b], fb[bad_b] = x_[len(bad_a):], f_[len(bad_a):]
         curve.__dict__["_span_ends_memo"][float(R)] = out[i] = (pcs, sheet, a_in, b_in, fa, fb)
+    for i, (curve, R) in enumerate(items):
+        if out[i] is None:
+            out[i] = curve.__dict__["_span_ends_memo"].get(float(R))
     return out
 
 
@@ -986,48 +993,6 @@ def _spans_many(items: list) -> list:
     return out
 
 
-def _trimmed_lengths(M: np.ndarray) -> np.ndarray:
-    """Per row of coefficients, the length :func:`_trimz` keeps (the last non-zero + 1, at least 1)."""
-    nz = M != 0
-    return np.where(nz.any(axis=1), M.shape[1] - np.argmax(nz[:, ::-1], axis=1), 1)
-
-
-def _n_at_targets(curve: SolutionCurve, targets) -> list:
-    """The coefficients of N(p, t) = N0 + t N1 + t^2 N2 for every target t, as
-    ``_polyadd(_polyadd(N0, t * N1), t * t * N2)`` gives them (the same products, the same additions
-    of the same trimmed arrays, row by row), for all targets in a few array operations. Where the
-    trimmed lengths differ between targets (a coefficient vanishing at one t) each is built alone."""
-    T = np.asarray(targets, dtype=float)
-    if not len(T):
-        return []
-
-    def add_rows(A, la, B):
-        # _add2 of A's rows (trimmed length la) and B's rows (trimmed here): a copy of the longer,
-        # the shorter added to its start (IEEE addition commutes, so either order gives the sum)
-        lb = _trimmed_lengths(B)
-        if np.any(lb != lb[0]):
-            return None
-        lb = int(lb[0])
-        if la < lb:
-            M = B[:, :lb].copy()
-            M[:, :la] += A[:, :la]
-        else:
-            M = A[:, :la].copy()
-            M[:, :lb] += B[:, :lb]
-        return M
-
-    N0 = _trimz(np.asarray(curve.N0, dtype=float))
-    M1 = add_rows(np.broadcast_to(N0, (len(T), len(N0))), len(N0), T[:, None] * curve.N1)
-    l1 = _trimmed_lengths(M1) if M1 is not None else None
-    M2 = None
-    if M1 is not None and np.all(l1 == l1[0]):
-        M2 = add_rows(M1, int(l1[0]), (T * T)[:, None] * curve.N2)
-    if M2 is None:
-        return [_polyadd(_polyadd(curve.N0, t * curve.N1), t * t * curve.N2) for t in T.tolist()]
-    l2 = _trimmed_lengths(M2)
-    return [M2[i, : l2[i]] for i in range(len(T))]
-
-
 def _crossings(curve: SolutionCurve, kk: np.ndarray, tt: np.ndarray, sheet: np.ndarray, a_in: np.ndarray,
                b_in: np.ndarray) -> np.ndarray:
     """p where piece kk[j] (sheet, open interval (a_in, b_in)) reaches da = tt[j]; NaN if not found.
@@ -1062,8 +1027,8 @@ def _crossings_many(jobs: list) -> list:
             ids.append(key_of[key])
         per_job.append((targets, ids))
     for curve, ts in fresh.values():
-        for t, coef in zip(ts, _n_at_targets(curve, ts)):
-            polys[key_of[(id(curve), t)]] = coef
+        for t in ts:
+            polys[key_of[(id(curve), t)]] = _polyadd(_polyadd(curve.N0, t * curve.N1), t * t * curve.N2)
     all_roots = real_roots_many(polys)
     # one row per (job, piece-target pair)
     rows_x, rows_t, rows_lo, rows_hi, rows_sh, rows_own = [], [], [], [], [], []

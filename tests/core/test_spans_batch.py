@@ -118,17 +118,3 @@ def test_safety_net_finds_a_fold_the_roots_missed(airplanes, batched):
     assert np.min(np.abs(c.verified["p"] - pf)) <= 1e-9 * (1 + abs(pf))
     assert np.min(np.abs(c.breaks - pf)) <= 1e-9 * (1 + abs(pf))
 
-
-@pytest.mark.parametrize("degree", (5, 9))
-def test_crossing_polynomials_are_built_as_one_by_one(airplanes, degree):
-    # N0 + t N1 + t^2 N2 for all targets at once must be the per-target _polyadd chain bit for bit,
-    # signed zeros included (they enter the companion matrix); t = 0 mixed with other targets makes
-    # the trimmed lengths differ (the per-target fallback), a list without it takes the array path
-    for name in "ABCD":
-        c, _, _ = prepared_curve(airplanes[name], math.radians(2.0), 0.0, degree, LABEL_DA)
-        for ts in ([-LABEL_DA, math.radians(-40.0), math.radians(40.0), LABEL_DA], [-0.3, 0.0, 0.7]):
-            got = C._n_at_targets(c, ts)
-            for t, g in zip(ts, got):
-                want = C._polyadd(C._polyadd(c.N0, t * c.N1), t * t * c.N2)
-                assert g.shape == want.shape and np.array_equal(g, want)
-                assert np.array_equal(np.signbit(g), np.signbit(want))
