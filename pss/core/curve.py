@@ -958,28 +958,37 @@ def _spans_many(items: list) -> list:
     jobs = [w for w in work if len(w[5])]
     if jobs:
         xs = _crossings_many([(items[i][0], kk, tt, E[1], E[2], E[3]) for i, E, _, _, _, kk, tt, _ in jobs])
-        curves, owner, xx, sh = [], [], [], []
+        # a crossing found among the roots has a finite da there (its error was); only the bracketed
+        # ones are checked, with one da call per curve
+        fins = [np.ones(len(x), bool) for x in xs]
+        curves, owner, xx, sh, lefts = [], [], [], [], []
         for t, ((i, E, ok, p_lo, p_hi, kk, tt, end), x) in enumerate(zip(jobs, xs)):
-            curve = items[i][0]
-            pcs, sheet, a_in, b_in, fa, fb = E
             left = np.flatnonzero(~np.isfinite(x))
-            if len(left):  # no polynomial root on the piece (rounding at a near-double root): bracket
-                g = lambda x_, idx, curve=curve, kl=kk[left], tl=tt[left], sheet=sheet: (  # noqa: E731
-                    curve.da_of_p(x_, 0 if curve.affine else sheet[kl[idx]]) - tl[idx])
-                x[left] = illinois(g, a_in[kk[left]], b_in[kk[left]], fa[kk[left]] - tt[left],
-                                   fb[kk[left]] - tt[left], xtol=1e-15)
-            curves.append(curve)
-            owner.append(np.full(len(x), t))
-            xx.append(x)
-            sh.append(sheet[kk])
-        with np.errstate(all="ignore"):  # elementwise: the values one call per job gave
-            fin_all = np.isfinite(_da_rows(curves, np.concatenate(owner), np.concatenate(xx), np.concatenate(sh)))
-        pos = 0
-        for (i, E, ok, p_lo, p_hi, kk, tt, end), x in zip(jobs, xs):
+            if not len(left):
+                continue
+            # no polynomial root on the piece (rounding at a near-double root): bracket
             curve = items[i][0]
             pcs, sheet, a_in, b_in, fa, fb = E
-            fin = fin_all[pos: pos + len(x)]
-            pos += len(x)
+            g = lambda x_, idx, curve=curve, kl=kk[left], tl=tt[left], sheet=sheet: (  # noqa: E731
+                curve.da_of_p(x_, 0 if curve.affine else sheet[kl[idx]]) - tl[idx])
+            x[left] = illinois(g, a_in[kk[left]], b_in[kk[left]], fa[kk[left]] - tt[left],
+                               fb[kk[left]] - tt[left], xtol=1e-15)
+            curves.append(curve)
+            owner.append(np.full(len(left), len(curves) - 1))
+            xx.append(x[left])
+            sh.append(sheet[kk[left]])
+            lefts.append((t, left))
+        if curves:
+            with np.errstate(all="ignore"):  # elementwise: the values one call per job gave
+                fin_left = np.isfinite(_da_rows(curves, np.concatenate(owner), np.concatenate(xx),
+                                                np.concatenate(sh)))
+            pos = 0
+            for t, left in lefts:
+                fins[t][left] = fin_left[pos: pos + len(left)]
+                pos += len(left)
+        for (i, E, ok, p_lo, p_hi, kk, tt, end), x, fin in zip(jobs, xs, fins):
+            curve = items[i][0]
+            pcs, sheet, a_in, b_in, fa, fb = E
             for k, t, e, xj, fj in zip(kk.tolist(), tt.tolist(), end.tolist(), x, fin.tolist()):
                 if not fj:  # NaN inside: scalar path
                     xj = _solve_on_piece(curve, pcs[k], t, a_in[k], b_in[k])

@@ -118,3 +118,22 @@ def test_safety_net_finds_a_fold_the_roots_missed(airplanes, batched):
     assert np.min(np.abs(c.verified["p"] - pf)) <= 1e-9 * (1 + abs(pf))
     assert np.min(np.abs(c.breaks - pf)) <= 1e-9 * (1 + abs(pf))
 
+
+
+@pytest.mark.parametrize("force", ("bracket", "scalar"))
+def test_spans_many_rare_paths_equal_per_item(airplanes, monkeypatch, force):
+    # The crossings the roots miss (rounding at a near-double root) are bracketed (Illinois), and
+    # those whose bracket lands where da is NaN are solved on samples; neither happens for A-D, so
+    # force them: no polynomial roots at all, and (scalar) an Illinois that returns NaN.
+    prepared = [prepared_curve(airplanes[n], math.radians(d), 0.0, 9, LABEL_DA) for n in "BD" for d in (0.0, 3.0)]
+    items = [(c, lo, hi, R) for lo, hi in RANGES for c, R, _ in prepared]
+    monkeypatch.setattr(C, "real_roots_many", lambda coefs, *a, **k: [np.zeros(0) for _ in coefs])
+    if force == "scalar":
+        monkeypatch.setattr(C, "illinois", lambda f, a, b, fa, fb, **k: np.full(len(a), np.nan))
+    _fresh_memo(c for c, _, _ in prepared)
+    alone = [C._spans(*it) for it in items]
+    _fresh_memo(c for c, _, _ in prepared)
+    batch = C._spans_many(items)
+    _fresh_memo(c for c, _, _ in prepared)  # later users of the cached curves see the real spans
+    assert [_key(a) for a in alone] == [_key(b) for b in batch]
+    assert sum(len(a) for a in alone) > 0
