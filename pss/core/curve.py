@@ -750,9 +750,11 @@ def _reversals(curves: list, Rs, da_max: float) -> list:
     V = np.concatenate(Vs)
     owner = np.concatenate([np.full(len(v), g) for g, v in enumerate(Vs)])
     rows = np.concatenate([np.arange(len(v)) for v in Vs])
-    with np.errstate(invalid="ignore"):
-        fin = np.isfinite(V) & (np.abs(V) <= 2.0 * da_max + 0.1)
-    whole = np.all(fin, axis=1)
+    lim = 2.0 * da_max + 0.1
+    with np.errstate(invalid="ignore"):  # a finite limit is failed by NaN and inf alike
+        fin = np.abs(V) <= lim if np.isfinite(lim) else np.isfinite(V) & (np.abs(V) <= lim)
+    n_fin = np.count_nonzero(fin, axis=1)
+    whole = n_fin == V.shape[1]
     flagged = []  # (curve, whole first, row, j)
     w = np.flatnonzero(whole)
     if len(w):  # the usual case, one vectorised pass: rows finite throughout
@@ -766,7 +768,7 @@ def _reversals(curves: list, Rs, da_max: float) -> list:
             first_up = up[r][int(np.argmax(big))]
             j_ = int(np.argmax(down[r] if first_up else up[r]))  # first reversal: near an extremum
             flagged.append((owner[w[r]], 0, rows[w[r]], j_))
-    part = np.flatnonzero(~whole & (np.sum(fin, axis=1) >= 3))
+    part = np.flatnonzero(~whole & (n_fin >= 3))
     if len(part):  # the longest finite run of each other row, all at once
         F = fin[part]
         L = F.shape[1]
