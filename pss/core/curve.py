@@ -739,8 +739,9 @@ def _reversals(curves: list, Rs, da_max: float) -> list:
         a_, b_ = np.array(list(ivl)).T
         P = a_[:, None] + (b_ - a_)[:, None] * u
         with np.errstate(all="ignore"):
-            if curve.affine:
-                V = curve.da_of_p(P, 0)[iu]
+            if curve.affine:  # one sheet: the intervals are the pieces
+                V = curve.da_of_p(P, 0)
+                V = V if len(V) == len(iu) else V[iu]
             else:
                 js = np.array([0 if pc.sheet > 0 else 1 for pc, _, _ in spans])
                 V = curve.da_of_p(P[:, None, :], np.array([1, -1])[None, :, None])[iu, js]

@@ -137,3 +137,24 @@ def test_spans_many_rare_paths_equal_per_item(airplanes, monkeypatch, force):
     _fresh_memo(c for c, _, _ in prepared)  # later users of the cached curves see the real spans
     assert [_key(a) for a in alone] == [_key(b) for b in batch]
     assert sum(len(a) for a in alone) > 0
+
+
+@pytest.mark.parametrize("name", "AB")
+def test_mixed_batches_equal_per_item(airplanes, name):
+    # one batch of both degrees (affine and quadratic curves, N of different lengths), two de each
+    ap = airplanes[name]
+    cases = [(math.radians(d), 0.0, deg) for deg in (9, 5) for d in (0.0, 3.0)]
+    prepared = [prepared_curve(ap, de, dr, deg, LABEL_DA) for de, dr, deg in cases]
+    items = [(c, lo, hi, R) for c, R, _ in prepared for lo, hi in RANGES]
+    _fresh_memo(c for c, _, _ in prepared)
+    alone = [C._spans(*it) for it in items]
+    _fresh_memo(c for c, _, _ in prepared)
+    assert [_key(s) for s in C._spans_many(items)] == [_key(s) for s in alone]
+    one = [C.SolutionCurve(ap, de, dr, deg) for de, dr, deg in cases]
+    many = [C.SolutionCurve(ap, de, dr, deg) for de, dr, deg in cases]
+    Rs = [c.root_bound(LABEL_DA) for c in one]
+    assert [C._split_nonmonotone(c, R, da_max=LABEL_DA) for c, R in zip(one, Rs)] == \
+        C._split_nonmonotone_many(many, Rs, LABEL_DA)
+    for a, b in zip(one, many):
+        assert (a.safety_splits, a.safety_rejected) == (b.safety_splits, b.safety_rejected)
+        assert np.array_equal(a.breaks, b.breaks)
