@@ -666,68 +666,141 @@ def _split_nonmonotone(curve: SolutionCurve, R: float, max_rounds: int = 2, da_m
     Differences below 1e-10 of the piece's da span are rounding noise and ignored; a reversal that
     does not verify as a fold (a kink at a node, rounding next to a root of Q) is counted in
     ``curve.safety_rejected`` and leaves the piece alone. Returns the number of folds the net added
-    (expected 0: a positive count means the polynomial roots missed a fold).
+    (expected 0: a positive count means the polynomial roots missed a fold). The batch of one of
+    :func:`_split_nonmonotone_many`.
     """
+    return _split_nonmonotone_many([curve], [R], da_max, max_rounds)[0]
+
+
+def _split_nonmonotone_many(curves: list, Rs, da_max: float = np.inf, max_rounds: int = 2) -> list:
+    """:func:`_split_nonmonotone` of several curves (bounds ``Rs``): each round samples the pieces of
+    every curve still refining and judges all their rows in one pass (:func:`_reversals`); the
+    candidates are verified per curve. Each curve gets what it gets alone (its rows' samples and
+    verdicts do not depend on the other rows). Returns the folds added per curve."""
     from .bifurcations import verified_folds
 
-    added, rejected = 0, 0
-    u = np.linspace(0.0, 1.0, 515)[1:-1]
+    added, rejected = [0] * len(curves), [0] * len(curves)
+    active = list(range(len(curves)))
     for _ in range(max_rounds):
+        if not active:
+            break
+        found = _reversals([curves[i] for i in active], [Rs[i] for i in active], da_max)
+        nxt = []
+        for i, cands in zip(active, found):
+            if not cands:  # no piece within the bound, or no reversal
+                continue
+            curve = curves[i]
+            n_before = len(curve.verified["p"])
+            ver = verified_folds(curve, cands)
+            new = [x for x in ver["p"] if not np.any(np.abs(curve.breaks - x) <= 1e-12 * (1 + abs(x)))]
+            if not new:
+                rejected[i] += len(cands)
+                continue
+            curve.verified = ver
+            added[i] += len(ver["p"]) - n_before
+            curve.breaks = np.unique(np.concatenate([curve.breaks, new]))
+            curve._build_pieces()
+            nxt.append(i)
+        active = nxt
+    for curve, a, r in zip(curves, added, rejected):
+        curve.safety_splits = a
+        curve.safety_rejected = r
+    return added
+
+
+#: The safety net's samples on each piece (in the piece's span within the bound): 513 interior points.
+_NET_U = np.linspace(0.0, 1.0, 515)[1:-1]
+
+
+def _reversals(curves: list, Rs, da_max: float) -> list:
+    """The safety net's sampling and verdicts for several curves: per curve, the list of (p, da)
+    where a piece's sampled da first reverses (empty if none, or no piece within the bound).
+
+    Every piece within |p| <= R is sampled at :data:`_NET_U`; the two sheets of a quadratic curve
+    over one interval share their samples, so N0, N1, N2 and the discriminant are evaluated once
+    per interval (elementwise, the same values) and only the root choice is made per sheet. A row
+    counts where da is finite and within reach of the aileron range (|da| <= 2 da_max + 0.1: next
+    to a pole da is huge and its rounding noise is too), over its longest such run (the first of
+    equal ones); a reversal is a change of sign between differences above 1e-10 of the run's da
+    span. Rows that count throughout come first, then the others, each in piece order.
+    """
+    u = _NET_U
+    Vs, Ps, row_of = [], [], []  # per curve: da rows, p rows (per interval), row -> interval
+    for curve, R in zip(curves, Rs):
         spans = [(pc, max(pc.p_lo, -R), min(pc.p_hi, R)) for pc in curve.pieces]
         spans = [(pc, a, b) for pc, a, b in spans if a < b]
         if not spans:
-            break
-        a_, b_ = np.array([[a, b] for _, a, b in spans]).T
+            Vs.append(np.zeros((0, len(u))))
+            Ps.append(np.zeros((0, len(u))))
+            row_of.append(np.zeros(0, int))
+            continue
+        ivl: dict = {}
+        iu = np.array([ivl.setdefault((a, b), len(ivl)) for _, a, b in spans])
+        a_, b_ = np.array(list(ivl)).T
         P = a_[:, None] + (b_ - a_)[:, None] * u
-        sh = np.array([pc.sheet for pc, _, _ in spans])[:, None]
         with np.errstate(all="ignore"):
-            V = curve.da_of_p(P, 0 if curve.affine else sh)
-        # only what can matter: finite (rounding NaNs sit at discriminant roots) and within reach of
-        # the aileron range (next to a pole da is huge and its rounding noise is too)
-        fin = np.isfinite(V) & (np.abs(V) <= 2.0 * da_max + 0.1)
-        cands = []
-        whole = np.all(fin, axis=1)
-        if np.any(whole):  # the usual case, one vectorised pass: rows finite throughout
-            Vw, Pw = V[whole], P[whole]
-            dv = np.diff(Vw, axis=1)
-            big = np.abs(dv) > 1e-10 * (np.ptp(Vw, axis=1) + 1e-300)[:, None]
-            sg = np.where(big, np.sign(dv), 0.0)
-            first = np.take_along_axis(sg, np.argmax(big, axis=1)[:, None], axis=1)[:, 0]
-            rev = big & (sg == -first[:, None])
-            for r in np.flatnonzero(np.any(rev, axis=1)):
-                j_ = int(np.argmax(rev[r]))  # first reversal: near an extremum
-                cands.append((float(Pw[r, j_]), float(Vw[r, j_])))
-        for k in np.flatnonzero(~whole):
-            ps, v = P[k], V[k]
-            if fin[k].sum() < 3:
-                continue
-            run = np.flatnonzero(fin[k])
-            cut = np.flatnonzero(np.diff(run) > 1)
-            longest = max(np.split(run, cut + 1), key=len)
-            if len(longest) < 3:
-                continue
-            ps, v = ps[longest], v[longest]
-            dv = np.diff(v)
-            big = np.abs(dv) > 1e-10 * (np.ptp(v) + 1e-300)
-            sg = np.sign(dv[big])
-            if len(sg) and np.any(sg != sg[0]):
-                j_ = int(np.flatnonzero(big & (np.sign(dv) == -sg[0]))[0])  # first reversal
-                cands.append((float(ps[j_]), float(v[j_])))
-        if not cands:
-            break
-        n_before = len(curve.verified["p"])
-        ver = verified_folds(curve, cands)
-        new = [x for x in ver["p"] if not np.any(np.abs(curve.breaks - x) <= 1e-12 * (1 + abs(x)))]
-        if not new:
-            rejected += len(cands)
-            break
-        curve.verified = ver
-        added += len(ver["p"]) - n_before
-        curve.breaks = np.unique(np.concatenate([curve.breaks, new]))
-        curve._build_pieces()
-    curve.safety_splits = added
-    curve.safety_rejected = rejected
-    return added
+            if curve.affine:  # one sheet: the intervals are the pieces
+                V = curve.da_of_p(P, 0)
+                V = V if len(V) == len(iu) else V[iu]
+            else:
+                js = np.array([0 if pc.sheet > 0 else 1 for pc, _, _ in spans])
+                V = curve.da_of_p(P[:, None, :], np.array([1, -1])[None, :, None])[iu, js]
+        Vs.append(V)
+        Ps.append(P)
+        row_of.append(iu)
+    V = np.concatenate(Vs)
+    owner = np.concatenate([np.full(len(v), g) for g, v in enumerate(Vs)])
+    rows = np.concatenate([np.arange(len(v)) for v in Vs])
+    lim = 2.0 * da_max + 0.1
+    with np.errstate(invalid="ignore"):  # a finite limit is failed by NaN and inf alike
+        fin = np.abs(V) <= lim if np.isfinite(lim) else np.isfinite(V) & (np.abs(V) <= lim)
+    n_fin = np.count_nonzero(fin, axis=1)
+    whole = n_fin == V.shape[1]
+    flagged = []  # (curve, whole first, row, j)
+    w = np.flatnonzero(whole)
+    if len(w):  # the usual case, one vectorised pass: rows finite throughout
+        Vw = V[w]
+        dv = np.diff(Vw, axis=1)
+        thr = 1e-10 * (np.ptp(Vw, axis=1) + 1e-300)[:, None]
+        # |dv| > thr with dv > 0, resp. < 0 (thr > 0): a reversal is both signs in a row
+        up, down = dv > thr, dv < -thr
+        for r in np.flatnonzero(np.any(up, axis=1) & np.any(down, axis=1)).tolist():
+            big = up[r] | down[r]
+            first_up = up[r][int(np.argmax(big))]
+            j_ = int(np.argmax(down[r] if first_up else up[r]))  # first reversal: near an extremum
+            flagged.append((owner[w[r]], 0, rows[w[r]], j_))
+    part = np.flatnonzero(~whole & (n_fin >= 3))
+    if len(part):  # the longest finite run of each other row, all at once
+        F = fin[part]
+        L = F.shape[1]
+        edge = np.diff(np.pad(F.astype(np.int8), ((0, 0), (1, 1))), axis=1)
+        r_s, c_s = np.nonzero(edge == 1)  # run starts, row-major: paired with the run ends below
+        _, c_e = np.nonzero(edge == -1)
+        length = c_e - c_s
+        order = np.lexsort((c_s, -length, r_s))  # per row: longest first, the first of equal ones
+        head = order[np.concatenate([[True], np.diff(r_s[order]) != 0])]
+        s = np.zeros(len(part), int)
+        e = np.zeros(len(part), int)
+        s[r_s[head]], e[r_s[head]] = c_s[head], c_e[head]
+        col = np.arange(L)
+        inrun = (col >= s[:, None]) & (col < e[:, None])
+        Vp = V[part]
+        with np.errstate(invalid="ignore"):
+            ptp = np.max(np.where(inrun, Vp, -np.inf), axis=1) - np.min(np.where(inrun, Vp, np.inf), axis=1)
+            dv = np.diff(Vp, axis=1)
+            thr = 1e-10 * (ptp + 1e-300)[:, None]
+            valid = inrun[:, 1:] & inrun[:, :-1]
+            up, down = valid & (dv > thr), valid & (dv < -thr)
+        live = (e - s) >= 3
+        for r in np.flatnonzero(live & np.any(up, axis=1) & np.any(down, axis=1)).tolist():
+            big = up[r] | down[r]
+            first_up = up[r][int(np.argmax(big))]
+            j_ = int(np.argmax(down[r] if first_up else up[r]))  # first reversal
+            flagged.append((owner[part[r]], 1, rows[part[r]], j_))
+    out: list = [[] for _ in curves]
+    for g, _, k, j_ in sorted(flagged, key=lambda f: (f[0], f[1], f[2])):
+        out[g].append((float(Ps[g][row_of[g][k], j_]), float(Vs[g][k, j_])))
+    return out
 
 
 def illinois(f, a, b, fa, fb, xtol: float = 1e-15, maxit: int = 100):
@@ -759,37 +832,93 @@ def illinois(f, a, b, fa, fb, xtol: float = 1e-15, maxit: int = 100):
     return b
 
 
+def _da_rows(curves: list, owner: np.ndarray, x: np.ndarray, sheet: np.ndarray) -> np.ndarray:
+    """da of curve ``curves[owner[j]]`` at the points x[j] (rows of x) on ``sheet[j]``: one
+    :meth:`SolutionCurve.da_of_p` call per curve on all its rows (elementwise, so the same values as
+    one call per row). ``sheet`` broadcasts against x's rows (e.g. shape (n, 1) for 2-D x)."""
+    out = np.empty(np.shape(x))
+    if len(curves) == 1:
+        c = curves[0]
+        out[...] = c.da_of_p(x, 0 if c.affine else sheet)
+        return out
+    group = {}  # a curve listed more than once is still evaluated once
+    for o, c in enumerate(curves):
+        group.setdefault(id(c), (c, []))[1].append(o)
+    gid = np.empty(len(curves), int)
+    for g, (c, os_) in enumerate(group.values()):
+        gid[os_] = g
+    row_g = gid[owner]
+    for g, (c, _) in enumerate(group.values()):
+        sel = row_g == g
+        if np.any(sel):
+            out[sel] = c.da_of_p(x[sel], 0 if c.affine else sheet[sel])
+    return out
+
+
 def _span_ends(curve: SolutionCurve, R: float):
     """The pieces within |p| <= R, their sheets, ends moved in by ~1e-12 (to where da is finite) and
     da there: what every aileron range's :func:`_spans` starts from (the labels' range and the one
     asked for), computed once per curve and bound. None if no piece reaches into |p| <= R."""
-    memo = curve.__dict__.setdefault("_span_ends_memo", {})  # emptied when the pieces change
-    key = float(R)
-    if key in memo:
-        return memo[key]
-    pcs = [pc for pc in curve.pieces if max(pc.p_lo, -R) < min(pc.p_hi, R)]
-    if not pcs:
-        memo[key] = None
-        return None
-    a = np.array([max(pc.p_lo, -R) for pc in pcs])
-    b = np.array([min(pc.p_hi, R) for pc in pcs])
-    sheet = np.array([pc.sheet for pc in pcs])
-    w = b - a
-    eps = np.minimum(1e-12 * (1 + np.maximum(np.abs(a), np.abs(b))), 1e-3 * w)
+    return _span_ends_many([(curve, R)])[0]
 
-    def da_at(x, idx):
-        return curve.da_of_p(x, 0 if curve.affine else sheet[idx])
 
-    all_idx = np.arange(len(pcs))
-    a_in, b_in = a + eps, b - eps
-    fa, fb = da_at(a_in, all_idx), da_at(b_in, all_idx)
-    for f_, x_, lo_end, sg in ((fa, a_in, True, 1.0), (fb, b_in, False, -1.0)):
-        bad = np.flatnonzero(~np.isfinite(f_))
-        if len(bad):  # rounding at a discriminant root: step inside
-            x_[bad] = curve.finite_ends([pcs[k] for k in bad], np.full(len(bad), lo_end),
-                                        np.full(len(bad), R)) + sg * eps[bad]
-            f_[bad] = da_at(x_[bad], bad)
-    memo[key] = out = (pcs, sheet, a_in, b_in, fa, fb)
+def _span_ends_many(items: list) -> list:
+    """:func:`_span_ends` of several (curve, R): the ones not yet memoised share one da evaluation
+    per curve (both ends of every piece at once)."""
+    out: list = [None] * len(items)
+    todo = []  # (item, pieces)
+    same: dict = {}  # (curve, R) met again in this call -> its first item
+    for i, (curve, R) in enumerate(items):
+        memo = curve.__dict__.setdefault("_span_ends_memo", {})  # emptied when the pieces change
+        key = float(R)
+        if key in memo:
+            out[i] = memo[key]
+            continue
+        if (id(curve), key) in same:
+            continue
+        same[(id(curve), key)] = i
+        pcs = [pc for pc in curve.pieces if max(pc.p_lo, -R) < min(pc.p_hi, R)]
+        if not pcs:
+            memo[key] = None
+            continue
+        todo.append((i, pcs))
+    if not todo:
+        return out
+    curves, xs, shs, own, meta = [], [], [], [], []
+    for t, (i, pcs) in enumerate(todo):
+        curve, R = items[i]
+        a = np.array([max(pc.p_lo, -R) for pc in pcs])
+        b = np.array([min(pc.p_hi, R) for pc in pcs])
+        sheet = np.array([pc.sheet for pc in pcs])
+        w = b - a
+        eps = np.minimum(1e-12 * (1 + np.maximum(np.abs(a), np.abs(b))), 1e-3 * w)
+        a_in, b_in = a + eps, b - eps
+        meta.append((sheet, eps, a_in, b_in))
+        curves.append(curve)
+        xs.append(np.concatenate([a_in, b_in]))
+        shs.append(np.concatenate([sheet, sheet]))
+        own.append(np.full(2 * len(pcs), t))
+    f_all = _da_rows(curves, np.concatenate(own), np.concatenate(xs), np.concatenate(shs))
+    pos = 0
+    for t, (i, pcs) in enumerate(todo):
+        curve, R = items[i]
+        sheet, eps, a_in, b_in = meta[t]
+        n = len(pcs)
+        fa, fb = f_all[pos: pos + n].copy(), f_all[pos + n: pos + 2 * n].copy()
+        pos += 2 * n
+        bad_a, bad_b = np.flatnonzero(~np.isfinite(fa)), np.flatnonzero(~np.isfinite(fb))
+        if len(bad_a) or len(bad_b):  # rounding at a discriminant root: step inside (both ends at once)
+            bad = np.concatenate([bad_a, bad_b])
+            lo_end = np.arange(len(bad)) < len(bad_a)
+            x_ = curve.finite_ends([pcs[k] for k in bad], lo_end, np.full(len(bad), R)) \
+                + np.where(lo_end, 1.0, -1.0) * eps[bad]
+            f_ = curve.da_of_p(x_, 0 if curve.affine else sheet[bad])
+            a_in[bad_a], fa[bad_a] = x_[: len(bad_a)], f_[: len(bad_a)]
+            b_in[bad_b], fb[bad_b] = x_[len(bad_a):], f_[len(bad_a):]
+        curve.__dict__["_span_ends_memo"][float(R)] = out[i] = (pcs, sheet, a_in, b_in, fa, fb)
+    for i, (curve, R) in enumerate(items):
+        if out[i] is None:
+            out[i] = curve.__dict__["_span_ends_memo"].get(float(R))
     return out
 
 
@@ -797,48 +926,83 @@ def _spans(curve: SolutionCurve, lo: float, hi: float, R: float) -> list:
     """[(piece, (p_a, p_b))]: the part of each piece where lo <= da <= hi (vectorised).
 
     A monotone piece meets the range in one interval; its ends are the piece's ends or where da
-    equals lo or hi (Illinois on da(p) - target, to 1e-15).
+    equals lo or hi (Illinois on da(p) - target, to 1e-15). The batch of one of :func:`_spans_many`.
     """
-    E = _span_ends(curve, R)
-    if E is None:
-        return []
-    pcs, sheet, a_in, b_in, fa, fb = E
+    return _spans_many([(curve, lo, hi, R)])[0]
 
-    def da_at(x, idx):
-        return curve.da_of_p(x, 0 if curve.affine else sheet[idx])
 
-    ok = (a_in < b_in) & np.isfinite(fa) & np.isfinite(fb)
-    vmin, vmax = np.minimum(fa, fb), np.maximum(fa, fb)
-    ok &= ~((vmax < lo) | (vmin > hi))
-    inc = fb >= fa
-    # p at the low-da and the high-da end of the in-range part
-    p_lo = np.where(inc, a_in, b_in)
-    p_hi = np.where(inc, b_in, a_in)
-    jobs = []  # (piece k, target, which end)
-    for k in np.flatnonzero(ok):
-        if vmin[k] < lo:
-            jobs.append((k, lo, 0))
-        if vmax[k] > hi:
-            jobs.append((k, hi, 1))
+def _spans_many(items: list) -> list:
+    """:func:`_spans` of several (curve, lo, hi, R) (curves of one airplane; a curve may come with
+    several ranges): one :func:`real_roots_many` call for the crossing targets of every item
+    (:func:`_crossings_many`), one da evaluation per curve and stage. Each item's spans are the
+    ones it gets alone (the same elementwise operations on the same numbers)."""
+    Es = _span_ends_many([(c, R) for c, _, _, R in items])
+    out: list = [[] for _ in items]
+    work = []  # (item, E, ok, p_lo, p_hi, kk, tt, end)
+    for i, ((curve, lo, hi, R), E) in enumerate(zip(items, Es)):
+        if E is None:
+            continue
+        pcs, sheet, a_in, b_in, fa, fb = E
+        ok = (a_in < b_in) & np.isfinite(fa) & np.isfinite(fb)
+        vmin, vmax = np.minimum(fa, fb), np.maximum(fa, fb)
+        ok &= ~((vmax < lo) | (vmin > hi))
+        inc = fb >= fa
+        # p at the low-da and the high-da end of the in-range part
+        p_lo = np.where(inc, a_in, b_in)
+        p_hi = np.where(inc, b_in, a_in)
+        # jobs (piece k, target, which end), in piece order, the low end first
+        k_lo, k_hi = np.flatnonzero(ok & (vmin < lo)), np.flatnonzero(ok & (vmax > hi))
+        kk = np.concatenate([k_lo, k_hi])
+        end = np.concatenate([np.zeros(len(k_lo), int), np.ones(len(k_hi), int)])
+        order = np.lexsort((end, kk))
+        kk, end = kk[order], end[order]
+        tt = np.where(end == 0, float(lo), float(hi))
+        work.append((i, E, ok, p_lo, p_hi, kk, tt, end))
+    jobs = [w for w in work if len(w[5])]
     if jobs:
-        kk = np.array([j[0] for j in jobs])
-        tt = np.array([j[1] for j in jobs])
-        x = _crossings(curve, kk, tt, sheet, a_in, b_in)
-        left = np.flatnonzero(~np.isfinite(x))
-        if len(left):  # no polynomial root on the piece (rounding at a near-double root): bracket
-            g = lambda x_, idx: da_at(x_, kk[left[idx]]) - tt[left[idx]]  # noqa: E731
+        xs = _crossings_many([(items[i][0], kk, tt, E[1], E[2], E[3]) for i, E, _, _, _, kk, tt, _ in jobs])
+        # a crossing found among the roots has a finite da there (its error was); only the bracketed
+        # ones are checked, with one da call per curve
+        fins = [np.ones(len(x), bool) for x in xs]
+        curves, owner, xx, sh, lefts = [], [], [], [], []
+        for t, ((i, E, ok, p_lo, p_hi, kk, tt, end), x) in enumerate(zip(jobs, xs)):
+            left = np.flatnonzero(~np.isfinite(x))
+            if not len(left):
+                continue
+            # no polynomial root on the piece (rounding at a near-double root): bracket
+            curve = items[i][0]
+            pcs, sheet, a_in, b_in, fa, fb = E
+            g = lambda x_, idx, curve=curve, kl=kk[left], tl=tt[left], sheet=sheet: (  # noqa: E731
+                curve.da_of_p(x_, 0 if curve.affine else sheet[kl[idx]]) - tl[idx])
             x[left] = illinois(g, a_in[kk[left]], b_in[kk[left]], fa[kk[left]] - tt[left],
                                fb[kk[left]] - tt[left], xtol=1e-15)
-        with np.errstate(all="ignore"):
-            fin = np.isfinite(da_at(x, kk))  # elementwise: the values one call per job gave
-        for (k, t, end), xj, fj in zip(jobs, x, fin):
-            if not fj:  # NaN inside: scalar path
-                xj = _solve_on_piece(curve, pcs[k], t, a_in[k], b_in[k])
-            if end == 0:
-                p_lo[k] = xj
-            else:
-                p_hi[k] = xj
-    return [(pcs[k], (float(min(p_lo[k], p_hi[k])), float(max(p_lo[k], p_hi[k])))) for k in np.flatnonzero(ok)]
+            curves.append(curve)
+            owner.append(np.full(len(left), len(curves) - 1))
+            xx.append(x[left])
+            sh.append(sheet[kk[left]])
+            lefts.append((t, left))
+        if curves:
+            with np.errstate(all="ignore"):  # elementwise: the values one call per job gave
+                fin_left = np.isfinite(_da_rows(curves, np.concatenate(owner), np.concatenate(xx),
+                                                np.concatenate(sh)))
+            pos = 0
+            for t, left in lefts:
+                fins[t][left] = fin_left[pos: pos + len(left)]
+                pos += len(left)
+        for (i, E, ok, p_lo, p_hi, kk, tt, end), x, fin in zip(jobs, xs, fins):
+            curve = items[i][0]
+            pcs, sheet, a_in, b_in, fa, fb = E
+            for k, t, e, xj, fj in zip(kk.tolist(), tt.tolist(), end.tolist(), x, fin.tolist()):
+                if not fj:  # NaN inside: scalar path
+                    xj = _solve_on_piece(curve, pcs[k], t, a_in[k], b_in[k])
+                if e == 0:
+                    p_lo[k] = xj
+                else:
+                    p_hi[k] = xj
+    for i, E, ok, p_lo, p_hi, kk, tt, end in work:
+        pcs = E[0]
+        out[i] = [(pcs[k], (float(min(p_lo[k], p_hi[k])), float(max(p_lo[k], p_hi[k])))) for k in np.flatnonzero(ok)]
+    return out
 
 
 def _crossings(curve: SolutionCurve, kk: np.ndarray, tt: np.ndarray, sheet: np.ndarray, a_in: np.ndarray,
@@ -848,26 +1012,66 @@ def _crossings(curve: SolutionCurve, kk: np.ndarray, tt: np.ndarray, sheet: np.n
     For a fixed da the curve's points are the real roots of N(p, da) = N0 + da N1 + da^2 N2 (one
     polynomial per target, :func:`real_roots`, Newton-polished), so every crossing of every piece
     comes from one companion-matrix eigenvalue problem per target. A root belongs to the piece whose
-    interval holds it and whose sheet gives da = target there (to 1e-9 of |da|).
+    interval holds it and whose sheet gives da = target there (to 1e-9 of |da|). The batch of one
+    of :func:`_crossings_many`.
     """
-    x = np.full(len(kk), np.nan)
-    targets = np.unique(tt)
-    # every target's polynomial in one call (their roots as real_roots gives them, one by one)
-    all_roots = real_roots_many([_polyadd(_polyadd(curve.N0, t * curve.N1), t * t * curve.N2) for t in targets])
-    for t, roots in zip(targets, all_roots):
-        if not len(roots):
-            continue
-        j = np.flatnonzero(tt == t)
-        k = kk[j]
-        inside = (roots[None, :] > a_in[k][:, None]) & (roots[None, :] < b_in[k][:, None])
-        with np.errstate(all="ignore"):
-            err = np.abs(curve.da_of_p(np.broadcast_to(roots, inside.shape),
-                                       0 if curve.affine else sheet[k][:, None]) - t)
-        err = np.where(inside & np.isfinite(err), err, np.inf)
-        m = np.argmin(err, axis=1)
-        hit = err[np.arange(len(j)), m] <= 1e-9 * (1 + abs(t))
-        x[j[hit]] = roots[m[hit]]
-    return x
+    return _crossings_many([(curve, kk, tt, sheet, a_in, b_in)])[0]
+
+
+def _crossings_many(jobs: list) -> list:
+    """:func:`_crossings` of several (curve, kk, tt, sheet, a_in, b_in): the polynomials of every
+    (curve, target) in one :func:`real_roots_many` call (each one's roots as alone), the
+    candidate roots of every job in one padded table (a row per job, NaN padding after its
+    target's roots, so a row's first best root is the one the unpadded row gives), evaluated with
+    one da call per curve."""
+    polys, key_of = [], {}
+    per_job = []  # per job: (targets, their polynomial indices)
+    fresh: dict = {}  # curve id -> (curve, new targets)
+    for curve, kk, tt, sheet, a_in, b_in in jobs:
+        targets = np.unique(tt)
+        ids = []
+        for t in targets.tolist():
+            key = (id(curve), t)
+            if key not in key_of:
+                key_of[key] = len(polys)
+                polys.append(None)
+                fresh.setdefault(id(curve), (curve, []))[1].append(t)
+            ids.append(key_of[key])
+        per_job.append((targets, ids))
+    for curve, ts in fresh.values():
+        for t in ts:
+            polys[key_of[(id(curve), t)]] = _polyadd(_polyadd(curve.N0, t * curve.N1), t * t * curve.N2)
+    all_roots = real_roots_many(polys)
+    # one row per (job, piece-target pair)
+    rows_x, rows_t, rows_lo, rows_hi, rows_sh, rows_own = [], [], [], [], [], []
+    width = max((len(r) for r in all_roots), default=0)
+    curves = [j[0] for j in jobs]
+    for g, ((curve, kk, tt, sheet, a_in, b_in), (targets, ids)) in enumerate(zip(jobs, per_job)):
+        X = np.full((len(kk), max(width, 1)), np.nan)
+        for t, pid in zip(targets, ids):
+            r = all_roots[pid]
+            if len(r):
+                X[tt == t, : len(r)] = r
+        rows_x.append(X)
+        rows_t.append(tt)
+        rows_lo.append(a_in[kk])
+        rows_hi.append(b_in[kk])
+        rows_sh.append(sheet[kk])
+        rows_own.append(np.full(len(kk), g))
+    X = np.concatenate(rows_x)
+    T = np.concatenate(rows_t)
+    inside = (X > np.concatenate(rows_lo)[:, None]) & (X < np.concatenate(rows_hi)[:, None])
+    with np.errstate(all="ignore"):
+        err = np.abs(_da_rows(curves, np.concatenate(rows_own), X, np.concatenate(rows_sh)[:, None]) - T[:, None])
+    err = np.where(inside & np.isfinite(err), err, np.inf)
+    m = np.argmin(err, axis=1)
+    hit = err[np.arange(len(X)), m] <= 1e-9 * (1 + np.abs(T))
+    x_all = np.where(hit, X[np.arange(len(X)), m], np.nan)
+    out, pos = [], 0
+    for curve, kk, *_ in jobs:
+        out.append(x_all[pos: pos + len(kk)].copy())
+        pos += len(kk)
+    return out
 
 
 def _solve_on_piece(curve, pc, target, a_in, b_in):
