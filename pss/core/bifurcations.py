@@ -37,7 +37,7 @@ from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
 from .memo import BatchMemo
-from .curve import NEAR_Q0_TOL, SolutionCurve, _check_degree, _pder, _poly_scale, _spans
+from .curve import NEAR_Q0_TOL, SolutionCurve, _check_degree, _pder, _poly_scale, _spans, _spans_many
 from .stability import DEFAULT_ATTRACTOR_GROWTH, _stability
 
 #: A fold is kept only if the exact Jacobian has |lambda| <= FOLD_EIG_TOL * max(1, max |lambda|).
@@ -379,6 +379,9 @@ def bifurcations_many(ap: Airplane, des, dr: float, da_range: tuple[float, float
     out = _BIFURCATIONS.get_many(keys, build)
     if hopf:
         todo = [b for b in out if "hopf" not in b.__dict__]  # the cached properties, filled for the batch
+        need = [b for b in todo if "spans" not in b.__dict__]
+        for b, s in zip(need, _spans_many([(b.curve, lo, hi, b.root_bound) for b in need])):
+            b.__dict__["spans"] = s
         spans = [b.spans for b in todo]
         for b, h in zip(todo, [hopf_points(b.curve, s, growth, jacobian_kind) for b, s in zip(todo, spans)]):
             b.__dict__["hopf"] = h

@@ -17,8 +17,8 @@ from numpy.polynomial import polynomial as npoly
 from .airplane import Airplane
 from .memo import BatchMemo
 from .bifurcations import bifurcations
-from .curve import (NEAR_Q0_TOL, SolutionCurve, _defined_at_q0, _poly_scale, _spans,
-                    _split_nonmonotone)
+from .curve import (NEAR_Q0_TOL, SolutionCurve, _defined_at_q0, _poly_scale, _spans_many,
+                    _split_nonmonotone_many)
 from .stability import DEFAULT_ATTRACTOR_GROWTH, _stability
 
 
@@ -45,13 +45,10 @@ def prepared_curves(ap: Airplane, des, dr: float, degree: int = 5, da_max: float
 
     def build(missing):
         curves = [SolutionCurve(ap, de, dr, degree) for _, de, *_ in missing]  # fresh: refined below
-        out = []
-        for curve in curves:
-            R = curve.root_bound(da_max)  # Fujiwara: every real solution with |da| <= da_max has |p| <= R
-            _split_nonmonotone(curve, R, da_max=da_max)
-            spans = _spans(curve, -da_max, da_max, R)
-            out.append((curve, R, _label_spans(curve, spans, da_max)))
-        return out
+        Rs = [c.root_bound(da_max) for c in curves]  # Fujiwara: every real solution with |da| <= da_max has |p| <= R
+        _split_nonmonotone_many(curves, Rs, da_max=da_max)
+        spans = _spans_many([(c, -da_max, da_max, R) for c, R in zip(curves, Rs)])
+        return [(c, R, _label_spans(c, s, da_max)) for c, R, s in zip(curves, Rs, spans)]
 
     return _PREPARED.get_many(keys, build)
 
