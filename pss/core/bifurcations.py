@@ -76,16 +76,34 @@ def _val(coefs, p, da, D=None):
     """N, N_p, N_pp, N_da, N_pda and the term scales of N, N_p, N_da at (p, da) (scalars or 1-d arrays)."""
     if D is None:
         D = _derivs(coefs)
-    n = D.shape[-1]
     p, da = np.asarray(p, dtype=float), np.asarray(da, dtype=float)
+    return _combine(*_products(D, p), da)
+
+
+def _products(D: np.ndarray, p: np.ndarray, scales: bool = True):
+    """The values (..., 3 coefficient sets, 3 derivative orders) at p of the rows of D, and of |D| at
+    |p| (the term scales; None if not ``scales``): one matrix product each.
+
+    The one step of :func:`_val` that is not elementwise: BLAS's result for a row depends on the
+    number of rows (a one-row product takes another kernel), so batches call it per item group with
+    the rows that group has alone.
+    """
+    n = D.shape[-1]
     pw = p[..., None] ** np.arange(n)  # (..., n)
-    # (..., 3 coefficient sets, 3 derivative orders): one product each for the values and the scales
     v = (pw @ D.reshape(9, n).T).reshape(p.shape + (3, 3))
-    s = (np.abs(pw) @ np.abs(D).reshape(9, n).T).reshape(p.shape + (3, 3))
+    s = (np.abs(pw) @ np.abs(D).reshape(9, n).T).reshape(p.shape + (3, 3)) if scales else None
+    return v, s
+
+
+def _combine(v, s, da):
+    """:func:`_val`'s N, N_p, N_pp, N_da, N_pda (and the scales sN, sNp, sNd if s is not None) from
+    the products of :func:`_products`: elementwise."""
     d2 = da * da
     N, Np, Npp = (v[..., 0, k] + da * v[..., 1, k] + d2 * v[..., 2, k] for k in range(3))
     Nd = v[..., 1, 0] + 2 * da * v[..., 2, 0]
     Npd = v[..., 1, 1] + 2 * da * v[..., 2, 1]
+    if s is None:
+        return N, Np, Npp, Nd, Npd
     ada = np.abs(da)
     sN = s[..., 0, 0] + ada * s[..., 1, 0] + d2 * s[..., 2, 0]
     sNp = s[..., 0, 1] + ada * s[..., 1, 1] + d2 * s[..., 2, 1]
@@ -95,31 +113,44 @@ def _val(coefs, p, da, D=None):
 
 def fold_candidates(curve) -> np.ndarray:
     """(p, da) of every real solution of N = dN/dp = 0, polished, before verification: (n, 2)."""
-    a0, a1, a2 = curve.N0, curve.N1, curve.N2
-    b0, b1, b2 = _pder(a0), _pder(a1), _pder(a2)
-    ps = curve.fold_roots  # real roots of fold_polynomial, computed once with the curve's breakpoints
-    if curve.affine:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            das = -npoly.polyval(ps, a0) / npoly.polyval(ps, a1)
-        cand = [(p, d) for p, d in zip(ps, das) if np.isfinite(d)]
-    else:
-        n0, n1, n2, m0, m1, m2 = (npoly.polyval(ps, c) for c in (a0, a1, a2, b0, b1, b2))
-        den = n1 * m2 - n2 * m1
-        simple = np.abs(den) > 1e-6 * (np.abs(n1 * m2) + np.abs(n2 * m1))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            # the common root of N(p, .) and dN/dp(p, .), eliminating da^2
-            cand = list(zip(ps[simple], ((n2 * m0 - n0 * m2) / den)[simple]))
-        for k in np.flatnonzero(~simple):
-            # degenerate: both roots of N(p, .) = 0; the fold's is the one where dN/dp vanishes
-            roots = np.roots([n2[k], n1[k], n0[k]]) if n2[k] != 0 else np.array([-n0[k] / n1[k]])
-            for d in roots:
-                if abs(d.imag) <= 1e-3 * (1 + abs(d)):
-                    cand.append((ps[k], d.real))
-    if not cand:
-        return np.zeros((0, 2))
-    p, d = _polish(curve, *np.array(cand, dtype=float).T)
-    ok = np.isfinite(p) & np.isfinite(d)
-    return np.stack([p[ok], d[ok]], axis=1)
+    return fold_candidates_many([curve])[0]
+
+
+def fold_candidates_many(curves: list, Ds: list | None = None) -> list:
+    """:func:`fold_candidates` of several curves, polished together (:func:`_polish_many`).
+    ``Ds``: their :func:`_derivs` (N0, N1, N2), if known."""
+    if Ds is None:
+        Ds = [_derivs((c.N0, c.N1, c.N2)) for c in curves]
+    units, owner = [], []
+    for k, curve in enumerate(curves):
+        a0, a1, a2 = curve.N0, curve.N1, curve.N2
+        b0, b1, b2 = _pder(a0), _pder(a1), _pder(a2)
+        ps = curve.fold_roots  # real roots of fold_polynomial, computed once with the curve's breakpoints
+        if curve.affine:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                das = -npoly.polyval(ps, a0) / npoly.polyval(ps, a1)
+            cand = [(p, d) for p, d in zip(ps, das) if np.isfinite(d)]
+        else:
+            n0, n1, n2, m0, m1, m2 = (npoly.polyval(ps, c) for c in (a0, a1, a2, b0, b1, b2))
+            den = n1 * m2 - n2 * m1
+            simple = np.abs(den) > 1e-6 * (np.abs(n1 * m2) + np.abs(n2 * m1))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                # the common root of N(p, .) and dN/dp(p, .), eliminating da^2
+                cand = list(zip(ps[simple], ((n2 * m0 - n0 * m2) / den)[simple]))
+            for j in np.flatnonzero(~simple):
+                # degenerate: both roots of N(p, .) = 0; the fold's is the one where dN/dp vanishes
+                roots = np.roots([n2[j], n1[j], n0[j]]) if n2[j] != 0 else np.array([-n0[j] / n1[j]])
+                for d in roots:
+                    if abs(d.imag) <= 1e-3 * (1 + abs(d)):
+                        cand.append((ps[j], d.real))
+        if cand:
+            units.append((Ds[k], *np.array(cand, dtype=float).T))
+            owner.append(k)
+    out = [np.zeros((0, 2)) for _ in curves]
+    for k, (p, d) in zip(owner, _polish_many(units)):
+        ok = np.isfinite(p) & np.isfinite(d)
+        out[k] = np.stack([p[ok], d[ok]], axis=1)
+    return out
 
 
 def _polish(curve, p, da, iters: int = 16, D=None):
@@ -130,8 +161,22 @@ def _polish(curve, p, da, iters: int = 16, D=None):
     """
     if D is None:
         D = _derivs((curve.N0, curve.N1, curve.N2))
-    p = np.array(p, dtype=float, ndmin=1)
-    da = np.array(da, dtype=float, ndmin=1)
+    return _polish_many([(D, p, da)], iters)[0]
+
+
+def _polish_many(units: list, iters: int = 16) -> list:
+    """:func:`_polish` of several groups of candidates [(D, p, da)] (D: the :func:`_derivs` of their
+    curve) in one loop: [(p, da)] per group. Every step is elementwise except the matrix products,
+    taken per group on its active candidates (:func:`_products`), so each candidate takes the steps,
+    and stops where, it would alone."""
+    ps = [np.array(p, dtype=float, ndmin=1) for _, p, _ in units]
+    das = [np.array(d, dtype=float, ndmin=1) for _, _, d in units]
+    sizes = [len(p) for p in ps]
+    if not units:
+        return []
+    p = np.concatenate(ps)
+    da = np.concatenate(das)
+    unit = np.repeat(np.arange(len(units)), sizes)
     p0, d0 = p.copy(), da.copy()
     last = np.full(p.shape, np.inf)
     act = np.ones(p.shape, bool)
@@ -139,7 +184,12 @@ def _polish(curve, p, da, iters: int = 16, D=None):
         if not act.any():
             break
         i = np.flatnonzero(act)
-        N, Np, Npp, Nd, Npd, *_ = _val(None, p[i], da[i], D)
+        cut = np.searchsorted(unit[i], np.arange(len(units) + 1))  # i is sorted, groups are contiguous
+        v = np.empty((len(i), 3, 3))
+        for u in range(len(units)):
+            if cut[u] < cut[u + 1]:
+                v[cut[u]: cut[u + 1]] = _products(units[u][0], p[i[cut[u]: cut[u + 1]]], False)[0]
+        N, Np, Npp, Nd, Npd = _combine(v, None, da[i])
         det = Np * Npd - Nd * Npp
         good = (det != 0) & np.isfinite(det)
         with np.errstate(all="ignore"):
@@ -155,7 +205,8 @@ def _polish(curve, p, da, iters: int = 16, D=None):
         p[away], da[away] = np.nan, np.nan
         act[i[~step | (size <= 4e-16)]] = False
         act &= ~away
-    return p, da
+    ends = np.concatenate([[0], np.cumsum(sizes)])
+    return [(p[a:b], da[a:b]) for a, b in zip(ends[:-1], ends[1:])]
 
 
 def verified_folds(curve, extra=(), kind: str = "exact") -> dict:
@@ -166,56 +217,91 @@ def verified_folds(curve, extra=(), kind: str = "exact") -> dict:
     Returns arrays p, da, q, r, beta, dalpha, min_abs_eig, rel_eig (min / max(1, max) |lambda|),
     and the candidates rejected (``rejected``: list of (p, da, reason)).
     """
+    return verified_folds_many([curve], kind, [extra])[0]
+
+
+def verified_folds_many(curves: list, kind: str = "exact", extras: list | None = None) -> list:
+    """:func:`verified_folds` of several curves of one airplane (``extras``: each curve's ``extra``):
+    the candidates of all polished in one loop, their regular points' Jacobians (one call per degree)
+    in one eigenvalue call. The states come from one :func:`pss_state` call per curve (its matrix
+    product's bits depend on the number of rows)."""
     from .pss_equations import pss_state
     from .stability import jacobian
 
-    base = getattr(curve, "verified", None)
-    if base is not None and len(extra):  # only the new candidates; keep what is verified
-        cand = np.zeros((0, 2))
-        keep = [tuple(base[k][i] for k in ("p", "da", "q", "r", "beta", "dalpha", "min_abs_eig", "rel_eig"))
-                for i in range(len(base["p"]))]
-        rejected = list(base["rejected"])
-    else:
-        cand = fold_candidates(curve)
-        keep, rejected = [], []
-    if len(extra):
-        pe, de_ = _polish(curve, *np.array(extra, dtype=float).reshape(-1, 2).T)
+    if extras is None:
+        extras = [()] * len(curves)
+    Ds = [_derivs((c.N0, c.N1, c.N2)) for c in curves]
+    keeps, rejecteds, cands, fresh = [], [], [None] * len(curves), []
+    for k, (curve, extra) in enumerate(zip(curves, extras)):
+        base = getattr(curve, "verified", None)
+        if base is not None and len(extra):  # only the new candidates; keep what is verified
+            cands[k] = np.zeros((0, 2))
+            keeps.append([tuple(base[n][i] for n in ("p", "da", "q", "r", "beta", "dalpha", "min_abs_eig",
+                                                      "rel_eig")) for i in range(len(base["p"]))])
+            rejecteds.append(list(base["rejected"]))
+        else:
+            fresh.append(k)
+            keeps.append([])
+            rejecteds.append([])
+    for k, c in zip(fresh, fold_candidates_many([curves[k] for k in fresh], [Ds[k] for k in fresh])):
+        cands[k] = c
+    ext = [k for k, e in enumerate(extras) if len(e)]
+    units = [(Ds[k], *np.array(extras[k], dtype=float).reshape(-1, 2).T) for k in ext]
+    for k, (pe, de_) in zip(ext, _polish_many(units)):
         ok = np.isfinite(pe) & np.isfinite(de_)
-        cand = np.vstack([cand, np.stack([pe[ok], de_[ok]], axis=1)])
-    D = _derivs((curve.N0, curve.N1, curve.N2))
-    N, Np, _, Nd, _, sN, sNp, sNd = _val(None, cand[:, 0], cand[:, 1], D)
-    unconv = (np.abs(N) > 1e-10 * sN) | (np.abs(Np) > 1e-8 * np.maximum(sNp, 1e-300))
-    node = ~unconv & (np.abs(Nd) <= NODE_TOL * np.maximum(sNd, 1e-300))
-    for k in np.flatnonzero(unconv | node):
-        rejected.append((cand[k, 0], cand[k, 1], "not converged" if unconv[k]
-                         else "node (dN/dda = 0): two branches cross"))
-    regular = cand[~unconv & ~node]
-    if len(regular):
-        ps, das = regular.T
-        with np.errstate(all="ignore"):
-            x = pss_state(curve.ap, ps, das, curve.de, curve.dr)  # NaN where p is an eigenvalue of M
+        cands[k] = np.vstack([cands[k], np.stack([pe[ok], de_[ok]], axis=1)])
+    regs, states = [], []  # per curve: its regular candidates (p, da) and their states
+    for k, curve in enumerate(curves):
+        cand = cands[k]
+        N, Np, _, Nd, _, sN, sNp, sNd = _combine(*_products(Ds[k], cand[:, 0]), cand[:, 1])
+        unconv = (np.abs(N) > 1e-10 * sN) | (np.abs(Np) > 1e-8 * np.maximum(sNp, 1e-300))
+        node = ~unconv & (np.abs(Nd) <= NODE_TOL * np.maximum(sNd, 1e-300))
+        for j in np.flatnonzero(unconv | node):
+            rejecteds[k].append((cand[j, 0], cand[j, 1], "not converged" if unconv[j]
+                                 else "node (dN/dda = 0): two branches cross"))
+        regular = cand[~unconv & ~node]
+        regs.append(regular)
+        if len(regular):
+            ps, das = regular.T
+            with np.errstate(all="ignore"):
+                states.append(pss_state(curve.ap, ps, das, curve.de, curve.dr))  # NaN where p is an eigenvalue of M
+    n_reg = [len(r) for r in regs]
+    if sum(n_reg):
+        ps = np.concatenate([r[:, 0] for r in regs])
+        x = np.concatenate(states)
         q, r, beta, dalpha = x.T
-        J = jacobian(curve.ap, ps, q, r, dalpha, beta, curve.degree, kind)
+        deg = np.repeat([c.degree for c in curves], n_reg)
+        J = np.empty((len(ps), 5, 5))
+        for d in np.unique(deg):  # the Jacobian is elementwise in its arguments; the degree picks the model
+            m = deg == d
+            J[m] = jacobian(curves[0].ap, ps[m], q[m], r[m], dalpha[m], beta[m], int(d), kind)
         fin = np.all(np.isfinite(J), axis=(-2, -1))
         J[~fin] = 0.0
         ev = np.abs(np.linalg.eigvals(J))
-        for k in range(len(ps)):
-            p, da = ps[k], das[k]
-            if not fin[k]:
+    start = 0
+    for k in range(len(curves)):
+        keep, rejected = keeps[k], rejecteds[k]
+        for j in range(start, start + n_reg[k]):
+            p, da = ps[j], regs[k][j - start, 1]
+            if not fin[j]:
                 rejected.append((p, da, "state undefined (p is an eigenvalue of M)"))
                 continue
-            rel = ev[k].min() / max(1.0, ev[k].max())
+            rel = ev[j].min() / max(1.0, ev[j].max())
             if rel > FOLD_EIG_TOL:
-                rejected.append((p, da, f"no zero eigenvalue (min |lambda| = {ev[k].min():.3g})"))
+                rejected.append((p, da, f"no zero eigenvalue (min |lambda| = {ev[j].min():.3g})"))
                 continue
             if any(abs(p - k_[0]) <= 1e-9 * (1 + abs(p)) and abs(da - k_[1]) <= 1e-9 * (1 + abs(da))
                    for k_ in keep):
                 continue  # the same fold found twice
-            keep.append((p, da, q[k], r[k], beta[k], dalpha[k], ev[k].min(), rel))
+            keep.append((p, da, q[j], r[j], beta[j], dalpha[j], ev[j].min(), rel))
+        start += n_reg[k]
+    out = []
     keys = ("p", "da", "q", "r", "beta", "dalpha", "min_abs_eig", "rel_eig")
-    keep.sort(key=lambda k: (k[1], k[0]))
-    out = {k: np.array([row[i] for row in keep], dtype=float) for i, k in enumerate(keys)}
-    out["rejected"] = rejected
+    for keep, rejected in zip(keeps, rejecteds):
+        keep.sort(key=lambda k: (k[1], k[0]))
+        o = {k: np.array([row[i] for row in keep], dtype=float) for i, k in enumerate(keys)}
+        o["rejected"] = rejected
+        out.append(o)
     return out
 
 

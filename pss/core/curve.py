@@ -310,6 +310,25 @@ class SolutionCurve:
     """The whole PSS solution set over da, for fixed (de, dr), as explicit pieces da(p)."""
 
     def __init__(self, ap: Airplane, de: float, dr: float, degree: int = 5):
+        self._setup(ap, de, dr, degree)
+        SolutionCurve._build([self])
+
+    @classmethod
+    def many(cls, ap: Airplane, cases: list) -> list:
+        """The curves of one airplane for several (de, dr, degree) at once: ``[SolutionCurve(ap, de, dr,
+        degree) for de, dr, degree in cases]``, the same curves bit for bit, with the root finding
+        (:func:`real_roots_many`, :func:`_sign_changes_many`) and the fold verification
+        (:func:`pss.core.bifurcations.verified_folds_many`) done for all of them together."""
+        curves = []
+        for de, dr, degree in cases:
+            c = cls.__new__(cls)
+            c._setup(ap, de, dr, degree)
+            curves.append(c)
+        cls._build(curves)
+        return curves
+
+    def _setup(self, ap: Airplane, de: float, dr: float, degree: int) -> None:
+        """The polynomials of the curve: N0, N1, N2 (A, B, 0 when affine), the discriminant D."""
         _check_degree(degree)
         self.ap, self.de, self.dr, self.degree = ap, de, dr, degree
         P = polynomials(ap)
@@ -324,21 +343,42 @@ class SolutionCurve:
             if not np.any(B):
                 raise ValueError(f"airplane {ap.name}: aileron has no effect (L_da = N_da = y_da = 0)")
             self.N0, self.N1, self.N2 = A, B, np.zeros(1)
-            self.fold_roots = real_roots(fold_polynomial(A, B, self.N2, True), 1e-3, np.inf)
-            breaks = [self.fold_roots, real_roots(B, 1e-3, np.inf)]
         else:
             self.N0, self.N1, self.N2 = N0, N1, N2
-            D = _polysub(_polymul(self.N1, self.N1), 4 * _polymul(self.N0, self.N2))
-            self.D = D
-            # High-degree polynomials: accept near-real roots generously; a spurious breakpoint only
-            # splits a piece (joined again below), while a missed fold would merge two branches.
-            self.fold_roots = real_roots(fold_polynomial(N0, N1, N2, False), 1e-3, np.inf)
-            breaks = [self.fold_roots, _sign_changes(D), _sign_changes(N2)]
+            self.D = _polysub(_polymul(self.N1, self.N1), 4 * _polymul(self.N0, self.N2))
         self.lead = float(np.trim_zeros(npoly.polyadd(self.N0, 0 * self.N1), "b")[-1])
-        pts = np.unique(np.concatenate(breaks)) if any(len(b) for b in breaks) else np.zeros(0)
-        self.breaks = pts
-        self._place_folds()
-        self._build_pieces()
+
+    @staticmethod
+    def _build(curves: list) -> None:
+        """Breakpoints, verified folds and pieces of set-up curves (:meth:`_setup`), together.
+
+        The breakpoints of p are the real roots of the fold polynomial, of the pole polynomial B
+        (affine) or the sign changes of the discriminant D and of N2 (quadratic). Polynomials that
+        depend on the controls (fold polynomials, D, N at da = 0) go through one batched call for all
+        curves; those that do not (B, N2) through the memoised one-by-one calls, which compute them
+        once per airplane.
+        """
+        fold_polys = [fold_polynomial(c.N0, c.N1, c.N2, c.affine) for c in curves]
+        # High-degree polynomials: accept near-real roots generously; a spurious breakpoint only
+        # splits a piece (joined again below), while a missed fold would merge two branches.
+        fold_roots = real_roots_many(fold_polys, 1e-3, np.inf)
+        quad = [c for c in curves if not c.affine]
+        disc = dict(zip(map(id, quad), _sign_changes_many([c.D for c in quad])))
+        for c, fr in zip(curves, fold_roots):
+            c.fold_roots = fr
+            if c.affine:
+                breaks = [fr, real_roots(c.N1, 1e-3, np.inf)]
+            else:
+                breaks = [fr, disc[id(c)], _sign_changes(c.N2)]
+            c.breaks = np.unique(np.concatenate(breaks)) if any(len(b) for b in breaks) else np.zeros(0)
+        for c, s0 in zip(curves, SolutionCurve._roots_at_many(curves, 0.0)):
+            c._sol0 = s0  # the basic segment's da = 0 solutions (:meth:`_join_pieces`)
+        from .bifurcations import verified_folds_many
+
+        for c, v in zip(curves, verified_folds_many(curves)):
+            c._place_folds(v)
+        for c in curves:
+            c._build_pieces()
 
     # da(p) on a sheet
     def da_of_p(self, p, sheet):
@@ -415,15 +455,18 @@ class SolutionCurve:
                     self.pieces.append(Piece(float(lo), float(hi), s))
         self._join_pieces()
 
-    def _place_folds(self) -> None:
-        """Verified folds (:func:`pss.core.bifurcations.verified_folds`) become exact breakpoints.
+    def _place_folds(self, verified: dict | None = None) -> None:
+        """Verified folds (:func:`pss.core.bifurcations.verified_folds`, or ``verified`` if given: its
+        result for this curve) become exact breakpoints.
 
         The companion-matrix root nearest each fold is replaced by the polished fold, so that two
         pieces meet exactly at it.
         """
-        from .bifurcations import verified_folds
+        if verified is None:
+            from .bifurcations import verified_folds
 
-        self.verified = verified_folds(self)
+            verified = verified_folds(self)
+        self.verified = verified
         br = list(self.breaks)
         for pf in self.verified["p"]:
             if br:
@@ -561,19 +604,29 @@ class SolutionCurve:
             pc.segment = roots.index(find(i))
         self.n_segments = len(roots)
         # basic segment: the one through the solution of smallest |p| at da = 0
-        sol0 = self._roots_at(0.0)
+        sol0 = self.__dict__.get("_sol0")  # set by :meth:`_build` for a batch (N does not change)
+        if sol0 is None:
+            sol0 = self._sol0 = self._roots_at(0.0)
         self.basic_segment = None
         if len(sol0):
             p0 = sol0[np.argmin(np.abs(sol0))]
             self.basic_segment = self.locate(p0, 0.0)
 
     def _roots_at(self, da: float) -> np.ndarray:
-        coef = _polyadd(_polyadd(self.N0, da * self.N1), da * da * self.N2)
-        ps = real_roots(coef)
-        if self.degree == 9 and len(ps):
-            qrel = np.abs(npoly.polyval(ps, self.Q)) / _poly_scale(self.Q, ps)
-            ps = ps[qrel >= NEAR_Q0_TOL]
-        return ps
+        """p of every solution at aileron da (ninth degree: without those next to a root of Q)."""
+        return SolutionCurve._roots_at_many([self], da)[0]
+
+    @staticmethod
+    def _roots_at_many(curves: list, da: float) -> list:
+        """:meth:`_roots_at` of several curves: their polynomials' roots in one :func:`real_roots_many`."""
+        coefs = [_polyadd(_polyadd(c.N0, da * c.N1), da * da * c.N2) for c in curves]
+        out = []
+        for c, ps in zip(curves, real_roots_many(coefs)):
+            if c.degree == 9 and len(ps):
+                qrel = np.abs(npoly.polyval(ps, c.Q)) / _poly_scale(c.Q, ps)
+                ps = ps[qrel >= NEAR_Q0_TOL]
+            out.append(ps)
+        return out
 
     def locate(self, p: float, da: float) -> int:
         """Segment index of the solution (p, da); -1 if it lies on no piece (should not happen)."""
@@ -629,24 +682,57 @@ def _sign_changes_of(c: np.ndarray, n: int = 4001) -> np.ndarray:
     rounding. (The Fujiwara bound of the discriminant is 7-18 rad/s for A-D, where Cauchy's capped
     at 1e3: 4001 samples over it are 15-90 times finer than the 20001 over [-1e3, 1e3] used before.)
     """
-    c = np.asarray(c, dtype=float)
-    if not np.any(c):  # identically zero (e.g. no q r coupling through da): no breakpoints
-        return np.zeros(0)
-    cands = list(real_roots(c, 1e-3, np.inf))
-    ct = c[: np.flatnonzero(np.abs(c) > 1e-13 * np.max(np.abs(c)))[-1] + 1]
-    if len(ct) < 2:
-        return np.array(cands, dtype=float)
-    R = fujiwara_bound(ct, np.zeros(1), np.zeros(1), 0.0) * (1 + 1e-12)
-    xs = np.linspace(-R, R, n)
-    v = _hval(ct, xs)
-    j = np.flatnonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0)
-    if len(j) and len(cands):  # a bracket holding one companion root already has its root
-        cr = np.array(cands)
-        n_in = np.sum((cr[None, :] >= xs[j, None]) & (cr[None, :] <= xs[j + 1, None]), axis=1)
-        j = j[n_in != 1]
-    if len(j):
-        cands.extend(illinois(lambda x, idx: _hval(ct, x), xs[j], xs[j + 1], v[j], v[j + 1], xtol=1e-15))
-    return np.unique(np.round(np.array(cands, dtype=float), 15))
+    return _sign_changes_many([c], n)[0]
+
+
+def _sign_changes_many(cs: list, n: int = 4001) -> list:
+    """:func:`_sign_changes_of` of several polynomials: their companion roots in one
+    :func:`real_roots_many`, the scans of those of one length in one stacked Horner loop, and every
+    bracket's Illinois iteration in one call (each item with its own coefficients: elementwise the
+    operations, and the per-item stopping, of one polynomial alone)."""
+    out: list = [None] * len(cs)
+    cs = [np.asarray(c, dtype=float) for c in cs]
+    live = []
+    for i, c in enumerate(cs):
+        if not np.any(c):  # identically zero (e.g. no q r coupling through da): no breakpoints
+            out[i] = np.zeros(0)
+        else:
+            live.append(i)
+    comp = dict(zip(live, real_roots_many([cs[i] for i in live], 1e-3, np.inf)))
+    scans = {}  # length of the trimmed polynomial -> [(i, ct, xs)]
+    for i in live:
+        c = cs[i]
+        ct = c[: np.flatnonzero(np.abs(c) > 1e-13 * np.max(np.abs(c)))[-1] + 1]
+        if len(ct) < 2:
+            out[i] = np.array(list(comp[i]), dtype=float)
+            continue
+        R = fujiwara_bound(ct, np.zeros(1), np.zeros(1), 0.0) * (1 + 1e-12)
+        scans.setdefault(len(ct), []).append((i, ct, np.linspace(-R, R, n)))
+    cands = {i: list(comp[i]) for i in live}
+    for L, items in scans.items():
+        Ct = np.array([ct for _, ct, _ in items]).T  # (L, g): one column per polynomial
+        X = np.array([xs for _, _, xs in items])  # (g, n)
+        V = _hval(Ct[:, :, None], X)  # each row the Horner values of its polynomial alone
+        ja, jb, fa, fb, own = [], [], [], [], []
+        for g, (i, ct, xs) in enumerate(items):
+            v = V[g]
+            j = np.flatnonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0)
+            if len(j) and len(cands[i]):  # a bracket holding one companion root already has its root
+                cr = np.array(cands[i])
+                n_in = np.sum((cr[None, :] >= xs[j, None]) & (cr[None, :] <= xs[j + 1, None]), axis=1)
+                j = j[n_in != 1]
+            ja.append(xs[j]), jb.append(xs[j + 1]), fa.append(v[j]), fb.append(v[j + 1])
+            own.append(np.full(len(j), g))
+        own = np.concatenate(own)
+        if len(own):
+            Co = Ct[:, own]  # each bracket's coefficients
+            x = illinois(lambda x, idx: _hval(Co[:, idx], x), np.concatenate(ja), np.concatenate(jb),
+                         np.concatenate(fa), np.concatenate(fb), xtol=1e-15)
+            for g, (i, _, _) in enumerate(items):
+                cands[i].extend(x[own == g])
+        for i, _, _ in items:
+            out[i] = np.unique(np.round(np.array(cands[i], dtype=float), 15))
+    return out
 
 
 def _mid(lo: float, hi: float) -> float:

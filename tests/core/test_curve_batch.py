@@ -1,0 +1,113 @@
+"""SolutionCurve.many and verified_folds_many: the batch gives, bit for bit, what one-by-one gives.
+
+The batched construction shares the root finding and the fold verification across curves; every
+operation on an item is meant to be the one it gets alone (elementwise arithmetic, per-matrix LAPACK,
+per-group matrix products, per-item stopping). The check is exact equality of every field against
+``SolutionCurve(ap, de, dr, degree)`` built alone, so any change of an operation's order or of an
+iteration count shows up as a failed comparison, not as a tolerance.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from pss.airplane_file import load_airplane
+from pss.core import curve as C
+from pss.core.bifurcations import verified_folds, verified_folds_many
+from pss.core.curve import SolutionCurve, _real_roots, _sign_changes_many, _sign_changes_of, real_roots_many
+
+DES = tuple(math.radians(d) for d in (-3.0, 0.0, 2.0, 3.0))
+
+
+@pytest.fixture(scope="module")
+def aps():
+    return {n: load_airplane(n) for n in "ABCD"}
+
+
+def _same(a, b, path=""):
+    """Exact equality of nested dicts/lists/tuples/arrays (NaN equal to NaN, dtypes and shapes too)."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and set(a) == set(b), path
+        for k in a:
+            _same(a[k], b[k], f"{path}/{k}")
+    elif isinstance(a, (list, tuple)):
+        assert isinstance(b, (list, tuple)) and len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            _same(x, y, f"{path}[{i}]")
+    elif isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        a, b = np.asarray(a), np.asarray(b)
+        assert a.shape == b.shape and a.dtype == b.dtype, path
+        assert np.array_equal(a, b, equal_nan=a.dtype.kind in "fc"), path
+    elif isinstance(a, float) and isinstance(b, float):
+        assert a == b or (math.isnan(a) and math.isnan(b)), path
+    else:
+        assert type(a) is type(b) and a == b, path
+
+
+def _fields(c: SolutionCurve) -> dict:
+    return dict(breaks=c.breaks, fold_roots=c.fold_roots, affine=c.affine,
+                pieces=[(p.p_lo, p.p_hi, p.sheet, p.segment) for p in c.pieces],
+                verified=c.verified, fold_points=[tuple(fp) for fp in c.fold_points],
+                basic=c.basic_segment, nseg=c.n_segments, N=(c.N0, c.N1, c.N2))
+
+
+def _check(ap, cases):
+    alone = [SolutionCurve(ap, de, dr, deg) for de, dr, deg in cases]
+    batch = SolutionCurve.many(ap, cases)
+    assert len(batch) == len(cases)
+    for a, b, case in zip(alone, batch, cases):
+        assert (b.de, b.dr, b.degree) == case
+        _same(_fields(a), _fields(b), f"{ap.name} {case}")
+    return alone, batch
+
+
+@pytest.mark.parametrize("degree", (5, 9))
+@pytest.mark.parametrize("name", "ABCD")
+def test_many_equals_one_by_one(aps, name, degree):
+    ap = aps[name]
+    alone, batch = _check(ap, [(de, 0.0, degree) for de in DES])
+    # the fold verification of the batch is each curve's own, whatever curves it is batched with
+    fresh = [SolutionCurve(ap, de, 0.0, degree) for de in DES]
+    for c in fresh:
+        del c.verified  # as in construction: nothing verified yet
+    many = verified_folds_many(fresh)
+    for c, v in zip(fresh, many):
+        _same(verified_folds(c), v)
+    _same(many[::-1], verified_folds_many(fresh[::-1]))
+
+
+def test_mixed_batch_and_rudder(aps):
+    """Degrees 5 and 9 and rudder values in one batch (different polynomial lengths in each stage)."""
+    dr = math.radians(2.0)
+    _check(aps["B"], [(DES[0], 0.0, 9), (DES[2], dr, 5), (DES[1], -dr, 9), (DES[3], 0.0, 5), (DES[3], dr, 9)])
+    _check(aps["A"], [(DES[1], dr, 5)])  # a batch of one
+
+
+def test_verified_folds_with_extra_candidates(aps):
+    """The safety net's call (extra candidates, curve already verified) is the batch of one too."""
+    cs = SolutionCurve.many(aps["C"], [(de, 0.0, 9) for de in DES])
+    extras = []
+    for c in cs:
+        v = c.verified
+        # each known fold nudged off (Newton brings it back: a duplicate) and a point on no fold
+        extras.append([(p + 1e-4, d) for p, d in zip(v["p"], v["da"])] + [(0.3, 0.1)])
+    many = verified_folds_many(cs, "exact", extras)
+    for c, e, v in zip(cs, extras, many):
+        _same(verified_folds(c, e), v)
+
+
+def test_real_roots_many_and_sign_changes_many(aps):
+    """The stacked root finders give the one-by-one results on the curves' own polynomials."""
+    fold, disc = [], []
+    for name in "ABCD":
+        for de in DES:
+            for deg in (5, 9):
+                c = SolutionCurve(aps[name], de, 0.0, deg)
+                fold.append(C.fold_polynomial(c.N0, c.N1, c.N2, c.affine))
+                if not c.affine:
+                    disc.append(c.D)
+    for got, c in zip(real_roots_many(fold, 1e-3, np.inf), fold):
+        _same(got, _real_roots(c, 1e-3, np.inf))
+    for got, c in zip(_sign_changes_many(disc + [np.zeros(3)]), disc + [np.zeros(3)]):
+        _same(got, _sign_changes_of(c))
