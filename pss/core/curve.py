@@ -174,12 +174,13 @@ def _real_roots(coef: np.ndarray, imag_tol: float = 1e-5, res_tol: float = 1e-11
 
 
 def real_roots_many(coefs: list, imag_tol: float = 1e-5, res_tol: float = 1e-11) -> list:
-    """:func:`_real_roots` of several polynomials. Those of one length with a non-zero constant term
-    share one stacked companion-matrix eigenvalue call and one polish loop: per polynomial the same
-    matrix, the same LAPACK call and the same elementwise operations, hence the same roots; the
-    others go one by one."""
+    """:func:`_real_roots` of several polynomials. Those whose companion matrices have one size share
+    one stacked eigenvalue call, those of one length one polish loop: per polynomial the same
+    matrix as np.roots builds, the same LAPACK call and the same elementwise operations, hence the
+    same roots. (np.roots strips low-order zero coefficients and appends their roots at 0; so here.)"""
     out: list = [None] * len(coefs)
-    groups: dict = {}
+    trimmed: dict = {}  # i -> (c, number of zero low-order coefficients)
+    eig_groups: dict = {}  # companion size -> [i]
     for i, coef in enumerate(coefs):
         c = np.asarray(coef, dtype=float)
         big = np.max(np.abs(c)) if len(c) else 0.0
@@ -187,27 +188,36 @@ def real_roots_many(coefs: list, imag_tol: float = 1e-5, res_tol: float = 1e-11)
             out[i] = _real_roots(c, imag_tol, res_tol)
             continue
         c = c[: np.flatnonzero(np.abs(c) > 1e-13 * big)[-1] + 1]
-        if len(c) < 3 or c[0] == 0.0:  # constant / linear, or a root at 0 (np.roots strips it)
-            out[i] = _real_roots(c, imag_tol, res_tol)
+        if len(c) < 2:
+            out[i] = np.zeros(0)  # a non-zero constant
             continue
-        groups.setdefault(len(c), []).append((i, c))
-    for L, items in groups.items():
-        idx = [i for i, _ in items]
-        Cg = np.array([c for _, c in items])  # (g, L) low to high
-        Ph = Cg[:, ::-1]  # high to low, as np.roots takes them
-        A = np.zeros((len(items), L - 1, L - 1))
-        if L > 2:
-            A[:, np.arange(1, L - 1), np.arange(L - 2)] = 1.0  # np.roots' diag(ones(N - 2), -1)
+        z = int(np.flatnonzero(c)[0])
+        trimmed[i] = (c, z)
+        eig_groups.setdefault(len(c) - z - 1, []).append(i)
+    roots: dict = {}
+    for m, idx in eig_groups.items():
+        if m == 0:  # c = c_z p^z: roots at 0 only
+            for i in idx:
+                roots[i] = np.zeros(0)
+            continue
+        Ph = np.array([trimmed[i][0][trimmed[i][1]:][::-1] for i in idx])  # high to low, as np.roots takes them
+        A = np.zeros((len(idx), m, m))
+        if m > 1:
+            A[:, np.arange(1, m), np.arange(m - 1)] = 1.0  # np.roots' diag(ones(N - 2), -1)
         A[:, 0, :] = -Ph[:, 1:] / Ph[:, :1]
-        roots = np.linalg.eigvals(A)
-        cands, owner = [], []
-        for g in range(len(items)):
-            r = roots[g]
-            cg = r[np.abs(r.imag) <= imag_tol * (1 + np.abs(r))].real
-            cands.append(cg)
-            owner.append(np.full(len(cg), g))
-        cand = np.concatenate(cands)
-        own = np.concatenate(owner)
+        ev = np.linalg.eigvals(A)
+        for g, i in enumerate(idx):
+            roots[i] = ev[g]
+    pol_groups: dict = {}  # length -> [(i, candidates)]
+    for i, (c, z) in trimmed.items():
+        r = roots[i]
+        if z:
+            r = np.hstack((r, np.zeros(z, r.dtype)))
+        pol_groups.setdefault(len(c), []).append((i, r[np.abs(r.imag) <= imag_tol * (1 + np.abs(r))].real))
+    for L, items in pol_groups.items():
+        Cg = np.array([trimmed[i][0] for i, _ in items])  # (g, L) low to high
+        cand = np.concatenate([cg for _, cg in items])
+        own = np.concatenate([np.full(len(cg), g) for g, (_, cg) in enumerate(items)])
         if len(cand):
             S = np.zeros((L, 2, len(cand)))
             S[:, 0, :] = Cg[own].T
@@ -232,7 +242,7 @@ def real_roots_many(coefs: list, imag_tol: float = 1e-5, res_tol: float = 1e-11)
                         w = w * np.abs(cand) + Ca[k]
                     keep = np.abs(v) <= res_tol * w
                     cand, own = cand[keep], own[keep]
-        for g, i in enumerate(idx):
+        for g, (i, _) in enumerate(items):
             cg = np.sort(cand[own == g])
             if len(cg) > 1:
                 cg = cg[np.concatenate([[True], np.diff(cg) > 1e-7 * (1 + np.abs(cg[1:]))])]

@@ -99,15 +99,22 @@ def test_verified_folds_with_extra_candidates(aps):
 
 def test_real_roots_many_and_sign_changes_many(aps):
     """The stacked root finders give the one-by-one results on the curves' own polynomials."""
-    fold, disc = [], []
+    fold, disc, at0 = [], [], []
     for name in "ABCD":
         for de in DES:
             for deg in (5, 9):
                 c = SolutionCurve(aps[name], de, 0.0, deg)
                 fold.append(C.fold_polynomial(c.N0, c.N1, c.N2, c.affine))
+                at0.append(c.N0)  # N at da = 0: p = 0 is a root (N0[0] == 0 when dr = 0)
                 if not c.affine:
                     disc.append(c.D)
-    for got, c in zip(real_roots_many(fold, 1e-3, np.inf), fold):
-        _same(got, _real_roots(c, 1e-3, np.inf))
+    assert sum(c[0] == 0.0 for c in at0) >= 16  # the stripped-zero path is exercised
+    # roots at 0 of several multiplicities, a linear and a constant polynomial, beside the others
+    odd = [np.array([0.0, 0.0, 2.0, -3.0, 1.0]), np.array([0.0, 1.0, -1.0]), np.array([0.0, 0.0, 5.0]),
+           np.array([2.0, -1.0]), np.array([3.0]), np.zeros(2)]
+    for tol in ((1e-3, np.inf), (1e-5, 1e-11)):
+        polys = fold + at0 + odd
+        for got, c in zip(real_roots_many(polys, *tol), polys):
+            _same(got, _real_roots(c, *tol))
     for got, c in zip(_sign_changes_many(disc + [np.zeros(3)]), disc + [np.zeros(3)]):
         _same(got, _sign_changes_of(c))
