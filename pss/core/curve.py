@@ -457,7 +457,11 @@ class SolutionCurve:
             self.breaks = np.array(keep)
         edges = np.concatenate([[-np.inf], self.breaks, [np.inf]])
         mids = np.array([_mid(lo, hi) for lo, hi in zip(edges[:-1], edges[1:])])
-        fin = {s: np.isfinite(self.da_of_p(mids, s)) for s in sheets}
+        if self.affine:
+            fin = {0: np.isfinite(self.da_of_p(mids, 0))}
+        else:  # both sheets in one evaluation (elementwise: the values of one call per sheet)
+            both = np.isfinite(self.da_of_p(np.concatenate([mids, mids]), np.repeat([1, -1], len(mids))))
+            fin = {1: both[: len(mids)], -1: both[len(mids):]}
         self.pieces: list[Piece] = []
         for k, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
             for s in sheets:
@@ -528,33 +532,29 @@ class SolutionCurve:
         The tangent is taken over a short chord into the piece (a quarter of its width, at most
         1e-5 relative): it tells which ends continue each other where more than two meet.
         """
-        rows = []
-        for i, pc in enumerate(self.pieces):
-            width = pc.p_hi - pc.p_lo
-            for end, sgn in (("lo", 1.0), ("hi", -1.0)):
-                p_end = pc.p_lo if end == "lo" else pc.p_hi
-                if not np.isfinite(p_end):
-                    continue
-                rows.append((i, end, sgn, p_end, width))
-        if not rows:
+        n = len(self.pieces)
+        if not n:
             return None
-        idx = np.array([r[0] for r in rows])
-        sgn = np.array([r[2] for r in rows])
-        pe = np.array([r[3] for r in rows])
-        w = np.array([r[4] for r in rows])
-        sheet = np.array([self.pieces[i].sheet for i in idx])
+        lohi = np.array([(pc.p_lo, pc.p_hi) for pc in self.pieces], dtype=float)  # (n, 2)
+        pe = lohi.ravel()  # piece by piece, the low end before the high end
+        fin_end = np.isfinite(pe)
+        if not fin_end.any():
+            return None
+        pe = pe[fin_end]
+        idx = np.repeat(np.arange(n), 2)[fin_end]
+        sgn = np.tile([1.0, -1.0], n)[fin_end]
+        w = np.repeat(lohi[:, 1] - lohi[:, 0], 2)[fin_end]
+        sheet = np.array([pc.sheet for pc in self.pieces])[idx]
         h = np.where(np.isfinite(w), np.minimum(0.25 * w, 1e-5 * (1 + np.abs(pe))), 1e-5 * (1 + np.abs(pe)))
-
-        def da_at(x):
-            return self.da_of_p(x, 0 if self.affine else sheet)
-
-        ve = da_at(pe)
+        # da at the ends and a chord's length inside, in one evaluation (elementwise: the same values)
+        m = len(pe)
+        both = self.da_of_p(np.concatenate([pe, pe + sgn * h]), 0 if self.affine else np.concatenate([sheet, sheet]))
+        ve, vin = both[:m], both[m:]
         bad = np.flatnonzero(~np.isfinite(ve))
         if len(bad):  # rounding at a discriminant root: step inside
             x = self.finite_ends([self.pieces[idx[k]] for k in bad], sgn[bad] > 0,
                                  np.abs(pe[bad]) + 2 * np.abs(w[bad]) + 1)
             ve[bad] = self.da_of_p(x, 0 if self.affine else sheet[bad])
-        vin = da_at(pe + sgn * h)
         tp, tv = sgn * h, vin - ve
         nrm = np.hypot(tp, tv)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -640,13 +640,17 @@ class SolutionCurve:
 
     def locate(self, p: float, da: float) -> int:
         """Segment index of the solution (p, da); -1 if it lies on no piece (should not happen)."""
-        best, best_err = -1, np.inf
-        for pc in self.pieces:
-            if pc.p_lo - 1e-9 * (1 + abs(p)) <= p <= pc.p_hi + 1e-9 * (1 + abs(p)):
-                err = abs(float(self.da_of_p(p, pc.sheet)) - da)
-                if err < best_err:
-                    best, best_err = pc.segment, err
-        return best
+        tol = 1e-9 * (1 + abs(p))
+        on = [pc for pc in self.pieces if pc.p_lo - tol <= p <= pc.p_hi + tol]
+        if not on:
+            return -1
+        # every candidate piece in one evaluation (elementwise: the values one call each gives)
+        with np.errstate(all="ignore"):
+            v = self.da_of_p(np.full(len(on), float(p)), np.array([pc.sheet for pc in on]))
+        err = np.abs(v - da)
+        err = np.where(err < np.inf, err, np.inf)  # NaN never wins
+        k = int(np.argmin(err))  # the first of the smallest, as a strict < scan keeps
+        return on[k].segment if err[k] < np.inf else -1
 
 
 
