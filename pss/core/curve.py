@@ -509,21 +509,23 @@ class SolutionCurve:
         other = np.where(lo_end, np.minimum(phi, bound), np.maximum(plo, -bound))
         x = p_end.copy()
         act = np.flatnonzero(np.isfinite(p_end) & np.isfinite(other))
-        step = 1e-13 * (1 + np.abs(p_end))
-        sgn = np.where(lo_end, 1.0, -1.0)
-        for _ in range(40):
-            if not len(act):
-                break
-            with np.errstate(all="ignore"):
-                fin = np.isfinite(self.da_of_p(x[act], 0 if self.affine else sheet[act]))
-            act = act[~fin]
-            if not len(act):
-                break
-            xn = p_end[act] + sgn[act] * step[act]
-            step[act] *= 2
-            crossed = (xn - other[act]) * (p_end[act] - other[act]) <= 0
-            x[act] = xn
-            act = act[~crossed]
+        if not len(act):
+            return x
+        # the points tried, x_0 = p_end and x_j = p_end + sgn step 2^(j-1) (exact doublings), all in
+        # one evaluation; the result is the first finite one, or the first past the other end (not
+        # evaluated), or x_40: what stepping in one doubling at a time gives
+        pa, sg, oa = p_end[act], np.where(lo_end, 1.0, -1.0)[act], other[act]
+        step = np.ldexp((1e-13 * (1 + np.abs(p_end)))[act][:, None], np.arange(40))
+        X = np.concatenate([pa[:, None], pa[:, None] + sg[:, None] * step], axis=1)  # (m, 41)
+        with np.errstate(all="ignore"):
+            fin = np.isfinite(self.da_of_p(X[:, :40], 0 if self.affine else sheet[act][:, None]))
+        crossed = (X - oa[:, None]) * (pa - oa)[:, None] <= 0
+        stop = np.zeros(X.shape, bool)
+        stop[:, 0] = fin[:, 0]
+        stop[:, 1:] = crossed[:, 1:]
+        stop[:, 1:40] |= fin[:, 1:]
+        stop[:, 40] = True
+        x[act] = X[np.arange(len(act)), np.argmax(stop, axis=1)]
         return x
 
     def _ends(self):

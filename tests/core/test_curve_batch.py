@@ -118,3 +118,43 @@ def test_real_roots_many_and_sign_changes_many(aps):
             _same(got, _real_roots(c, *tol))
     for got, c in zip(_sign_changes_many(disc + [np.zeros(3)]), disc + [np.zeros(3)]):
         _same(got, _sign_changes_of(c))
+
+
+def _finite_ends_stepping(curve, pieces, lo_end, bound):
+    """finite_ends by its definition: step in one doubling at a time (at most 40), stop at the first
+    finite da or once past the piece's other end."""
+    out = []
+    for pc, lo, b in zip(pieces, lo_end, bound):
+        p_end = max(pc.p_lo, -b) if lo else min(pc.p_hi, b)
+        other = min(pc.p_hi, b) if lo else max(pc.p_lo, -b)
+        x = p_end
+        if np.isfinite(p_end) and np.isfinite(other):
+            step, sgn = 1e-13 * (1 + abs(p_end)), 1.0 if lo else -1.0
+            for _ in range(40):
+                with np.errstate(all="ignore"):
+                    if np.isfinite(curve.da_of_p(np.array([x]), np.array([pc.sheet]))[0]):
+                        break
+                x = p_end + sgn * step
+                step *= 2
+                if (x - other) * (p_end - other) <= 0:
+                    break
+        out.append(x)
+    return np.array(out)
+
+
+def test_finite_ends_is_stepping_in(aps):
+    """The one-evaluation finite_ends equals stepping in one doubling at a time, on every end of every
+    piece of B at degree 9 (ends at discriminant roots, poles and folds) and of A at degree 5."""
+    n_stepped = 0
+    for ap, deg in ((aps["B"], 9), (aps["A"], 5)):
+        for c in SolutionCurve.many(ap, [(de, 0.0, deg) for de in DES]):
+            pcs = [pc for pc in c.pieces for _ in (0, 1)]
+            lo = np.tile([True, False], len(c.pieces))
+            for bound in (np.inf, 2.0):
+                b = np.full(len(pcs), bound)
+                got = c.finite_ends(pcs, lo, b)
+                ref = _finite_ends_stepping(c, pcs, lo, b)
+                _same(got, ref)
+                ends = np.array([max(pc.p_lo, -bound) if l_ else min(pc.p_hi, bound) for pc, l_ in zip(pcs, lo)])
+                n_stepped += int(np.sum(np.isfinite(ends) & (got != ends)))
+    assert n_stepped >= 10  # ends that needed stepping in were among them
