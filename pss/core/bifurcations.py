@@ -119,19 +119,32 @@ def fold_candidates(curve) -> np.ndarray:
 def fold_candidates_many(curves: list, Ds: list | None = None) -> list:
     """:func:`fold_candidates` of several curves, polished together (:func:`_polish_many`).
     ``Ds``: their :func:`_derivs` (N0, N1, N2), if known."""
+    from .curve import _hval
+
     if Ds is None:
         Ds = [_derivs((c.N0, c.N1, c.N2)) for c in curves]
+    # N0, N1, N2 and their p-derivatives at every curve's fold roots (real roots of fold_polynomial,
+    # computed once with the curve's breakpoints), one Horner loop for all: the operations of
+    # npoly.polyval on each (zero coefficients above a polynomial's own leave its values alone)
+    polys = [(c.N0, c.N1, c.N2, _pder(c.N0), _pder(c.N1), _pder(c.N2)) for c in curves]
+    n_ps = [len(c.fold_roots) for c in curves]
+    x = np.concatenate([np.asarray(c.fold_roots, dtype=float) for c in curves]) if curves else np.zeros(0)
+    L = max((len(a) for ps_ in polys for a in ps_), default=1)
+    Cs = np.zeros((L, 6, len(curves)))
+    for k, ps_ in enumerate(polys):
+        for j, a in enumerate(ps_):
+            Cs[: len(a), j, k] = a
+    V = _hval(Cs[:, :, np.repeat(np.arange(len(curves)), n_ps)], x)  # (6, points)
+    ends = np.concatenate([[0], np.cumsum(n_ps)]).astype(int)
     units, owner = [], []
     for k, curve in enumerate(curves):
-        a0, a1, a2 = curve.N0, curve.N1, curve.N2
-        b0, b1, b2 = _pder(a0), _pder(a1), _pder(a2)
-        ps = curve.fold_roots  # real roots of fold_polynomial, computed once with the curve's breakpoints
+        ps = curve.fold_roots
+        n0, n1, n2, m0, m1, m2 = V[:, ends[k]: ends[k + 1]]
         if curve.affine:
             with np.errstate(divide="ignore", invalid="ignore"):
-                das = -npoly.polyval(ps, a0) / npoly.polyval(ps, a1)
+                das = -n0 / n1
             cand = [(p, d) for p, d in zip(ps, das) if np.isfinite(d)]
         else:
-            n0, n1, n2, m0, m1, m2 = (npoly.polyval(ps, c) for c in (a0, a1, a2, b0, b1, b2))
             den = n1 * m2 - n2 * m1
             simple = np.abs(den) > 1e-6 * (np.abs(n1 * m2) + np.abs(n2 * m1))
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -278,6 +291,8 @@ def verified_folds_many(curves: list, kind: str = "exact", extras: list | None =
         fin = np.all(np.isfinite(J), axis=(-2, -1))
         J[~fin] = 0.0
         ev = np.abs(np.linalg.eigvals(J))
+        emin = ev.min(axis=1)
+        rels = emin / np.where(ev.max(axis=1) > 1.0, ev.max(axis=1), 1.0)  # min / max(1, max)
     start = 0
     for k in range(len(curves)):
         keep, rejected = keeps[k], rejecteds[k]
@@ -286,14 +301,14 @@ def verified_folds_many(curves: list, kind: str = "exact", extras: list | None =
             if not fin[j]:
                 rejected.append((p, da, "state undefined (p is an eigenvalue of M)"))
                 continue
-            rel = ev[j].min() / max(1.0, ev[j].max())
+            rel = rels[j]
             if rel > FOLD_EIG_TOL:
-                rejected.append((p, da, f"no zero eigenvalue (min |lambda| = {ev[j].min():.3g})"))
+                rejected.append((p, da, f"no zero eigenvalue (min |lambda| = {emin[j]:.3g})"))
                 continue
             if any(abs(p - k_[0]) <= 1e-9 * (1 + abs(p)) and abs(da - k_[1]) <= 1e-9 * (1 + abs(da))
                    for k_ in keep):
                 continue  # the same fold found twice
-            keep.append((p, da, q[j], r[j], beta[j], dalpha[j], ev[j].min(), rel))
+            keep.append((p, da, q[j], r[j], beta[j], dalpha[j], emin[j], rel))
         start += n_reg[k]
     out = []
     keys = ("p", "da", "q", "r", "beta", "dalpha", "min_abs_eig", "rel_eig")
