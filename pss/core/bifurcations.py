@@ -123,17 +123,16 @@ def fold_candidates_many(curves: list, Ds: list | None = None) -> list:
 
     if Ds is None:
         Ds = [_derivs((c.N0, c.N1, c.N2)) for c in curves]
-    # N0, N1, N2 and their p-derivatives at every curve's fold roots (real roots of fold_polynomial,
-    # computed once with the curve's breakpoints), one Horner loop for all: the operations of
-    # npoly.polyval on each (zero coefficients above a polynomial's own leave its values alone)
-    polys = [(c.N0, c.N1, c.N2, _pder(c.N0), _pder(c.N1), _pder(c.N2)) for c in curves]
+    # N0, N1, N2 and their p-derivatives (rows of D) at every curve's fold roots (real roots of
+    # fold_polynomial, computed once with the curve's breakpoints), one Horner loop for all: the
+    # operations of npoly.polyval on each (zero coefficients above a polynomial's own, at a finite p,
+    # leave its values alone)
     n_ps = [len(c.fold_roots) for c in curves]
     x = np.concatenate([np.asarray(c.fold_roots, dtype=float) for c in curves]) if curves else np.zeros(0)
-    L = max((len(a) for ps_ in polys for a in ps_), default=1)
+    L = max((D.shape[-1] for D in Ds), default=1)
     Cs = np.zeros((L, 6, len(curves)))
-    for k, ps_ in enumerate(polys):
-        for j, a in enumerate(ps_):
-            Cs[: len(a), j, k] = a
+    for k, D in enumerate(Ds):
+        Cs[: D.shape[-1], :, k] = D[:, :2].transpose(1, 0, 2).reshape(6, -1).T  # N0 N1 N2 N0' N1' N2'
     V = _hval(Cs[:, :, np.repeat(np.arange(len(curves)), n_ps)], x)  # (6, points)
     ends = np.concatenate([[0], np.cumsum(n_ps)]).astype(int)
     units, owner = [], []
@@ -234,8 +233,8 @@ def verified_folds(curve, extra=(), kind: str = "exact") -> dict:
 
 
 def verified_folds_many(curves: list, kind: str = "exact", extras: list | None = None) -> list:
-    """:func:`verified_folds` of several curves of one airplane (``extras``: each curve's ``extra``):
-    the candidates of all polished in one loop, their regular points' Jacobians (one call per degree)
+    """:func:`verified_folds` of several curves (``extras``: each curve's ``extra``): the candidates
+    of all polished in one loop, their regular points' Jacobians (one call per airplane and degree)
     in one eigenvalue call. The states come from one :func:`pss_state` call per curve (its matrix
     product's bits depend on the number of rows)."""
     from .pss_equations import pss_state
@@ -283,11 +282,16 @@ def verified_folds_many(curves: list, kind: str = "exact", extras: list | None =
         ps = np.concatenate([r[:, 0] for r in regs])
         x = np.concatenate(states)
         q, r, beta, dalpha = x.T
-        deg = np.repeat([c.degree for c in curves], n_reg)
+        # the Jacobian is elementwise in its arguments: one call per airplane and degree (the model)
+        models = {}
+        for c in curves:
+            models.setdefault((id(c.ap), c.degree), (len(models), c))
+        grp = np.repeat([models[(id(c.ap), c.degree)][0] for c in curves], n_reg)
         J = np.empty((len(ps), 5, 5))
-        for d in np.unique(deg):  # the Jacobian is elementwise in its arguments; the degree picks the model
-            m = deg == d
-            J[m] = jacobian(curves[0].ap, ps[m], q[m], r[m], dalpha[m], beta[m], int(d), kind)
+        for g, c in models.values():
+            m = grp == g
+            if m.any():
+                J[m] = jacobian(c.ap, ps[m], q[m], r[m], dalpha[m], beta[m], c.degree, kind)
         fin = np.all(np.isfinite(J), axis=(-2, -1))
         J[~fin] = 0.0
         ev = np.abs(np.linalg.eigvals(J))

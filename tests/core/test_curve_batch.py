@@ -82,6 +82,11 @@ def test_mixed_batch_and_rudder(aps):
     dr = math.radians(2.0)
     _check(aps["B"], [(DES[0], 0.0, 9), (DES[2], dr, 5), (DES[1], -dr, 9), (DES[3], 0.0, 5), (DES[3], dr, 9)])
     _check(aps["A"], [(DES[1], dr, 5)])  # a batch of one
+    # verified_folds_many across airplanes and degrees too
+    cs = SolutionCurve.many(aps["A"], [(DES[0], 0.0, 5), (DES[1], dr, 9)]) + [SolutionCurve(aps["D"], DES[2], 0.0, 9)]
+    for c in cs:
+        del c.verified
+    _same(verified_folds_many(cs), [verified_folds(c) for c in cs])
 
 
 def test_verified_folds_with_extra_candidates(aps):
