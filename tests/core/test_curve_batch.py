@@ -163,3 +163,17 @@ def test_finite_ends_is_stepping_in(aps):
                 ends = np.array([max(pc.p_lo, -bound) if l_ else min(pc.p_hi, bound) for pc, l_ in zip(pcs, lo)])
                 n_stepped += int(np.sum(np.isfinite(ends) & (got != ends)))
     assert n_stepped >= 10  # ends that needed stepping in were among them
+
+
+def test_many_with_an_affine_ninth_degree_curve():
+    """N_da = 0 (and y_da = 0) makes the ninth-degree N affine in da: those curves take the affine
+    route (pole roots of N1, no discriminant) inside a batch with quadratic ones."""
+    from pathlib import Path
+
+    t1 = load_airplane(Path(__file__).resolve().parents[1] / "data" / "fighter_test.yaml")
+    ap = t1.with_derivatives(N_da=0.0)
+    de = math.radians(2.0)
+    alone, batch = _check(ap, [(de, 0.0, 9), (0.0, 0.0, 5), (-de, math.radians(1.0), 9)])
+    assert batch[0].affine and batch[2].affine and len(batch[0].verified["p"])
+    _check(t1, [(de, 0.0, 9), (0.0, 0.0, 5)])
+    assert not SolutionCurve(t1, de, 0.0, 9).affine
