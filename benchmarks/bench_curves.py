@@ -7,7 +7,8 @@ process; CPU time (``time.process_time``), min over repeats:
   into a temp dir);
 - pss, one by one: the same call in this worktree;
 - pss, batched: ``SolutionCurve.many(ap, [(de, 0, degree) for de in des])``, one call per (airplane,
-  degree), 4 curves each.
+  degree), 4 curves each;
+- pss, per airplane: one ``SolutionCurve.many`` call per airplane, both degrees (8 curves).
 Before the clock: the airplanes' polynomials (``pss.core.pss_equations.polynomials``) are built and
 two unrelated curves constructed (first-call costs), then the memoised root caches are emptied
 (``_real_roots_cached``, ``_sign_changes_cached``: polynomials that do not depend on the controls
@@ -49,8 +50,10 @@ for ap in aps:
     for degree in (5, 9):
         if mode == "batch":
             cs = C.SolutionCurve.many(ap, [(de, 0.0, degree) for de in des])
-        else:
+        elif mode == "single":
             cs = [C.SolutionCurve(ap, de, 0.0, degree) for de in des]
+        else:  # "airplane": both degrees of an airplane in one batch
+            cs = C.SolutionCurve.many(ap, [(de, 0.0, degree) for degree in (5, 9) for de in des]) if degree == 5 else []
         n += sum(len(c.verified["p"]) for c in cs)
 print(time.process_time() - t, n)
 """
@@ -76,7 +79,7 @@ def main() -> None:
         with tarfile.open(tar) as tf:
             tf.extractall(ref)
         sides = {"main, one by one": (ref, "single"), "pss, one by one": (ROOT, "single"),
-                 "pss, batched": (ROOT, "batch")}
+                 "pss, batched": (ROOT, "batch"), "pss, per airplane": (ROOT, "airplane")}
         best = {k: float("inf") for k in sides}
         folds = {}
         for _ in range(a.repeats):
