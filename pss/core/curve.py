@@ -356,7 +356,7 @@ class SolutionCurve:
         else:
             self.N0, self.N1, self.N2 = N0, N1, N2
             self.D = _polysub(_polymul(self.N1, self.N1), 4 * _polymul(self.N0, self.N2))
-        self.lead = float(np.trim_zeros(npoly.polyadd(self.N0, 0 * self.N1), "b")[-1])
+        self.lead = float(self.N0[np.flatnonzero(self.N0)[-1]])  # N's leading coefficient (N0's)
 
     @staticmethod
     def _build(curves: list) -> None:
