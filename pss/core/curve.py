@@ -174,12 +174,13 @@ def _real_roots(coef: np.ndarray, imag_tol: float = 1e-5, res_tol: float = 1e-11
 
 
 def real_roots_many(coefs: list, imag_tol: float = 1e-5, res_tol: float = 1e-11) -> list:
-    """:func:`_real_roots` of several polynomials. Those of one length with a non-zero constant term
-    share one stacked companion-matrix eigenvalue call and one polish loop: per polynomial the same
-    matrix, the same LAPACK call and the same elementwise operations, hence the same roots; the
-    others go one by one."""
+    """:func:`_real_roots` of several polynomials. Those whose companion matrices have one size share
+    one stacked eigenvalue call, those of one length one polish loop: per polynomial the same
+    matrix as np.roots builds, the same LAPACK call and the same elementwise operations, hence the
+    same roots. (np.roots strips low-order zero coefficients and appends their roots at 0; so here.)"""
     out: list = [None] * len(coefs)
-    groups: dict = {}
+    trimmed: dict = {}  # i -> (c, number of zero low-order coefficients)
+    eig_groups: dict = {}  # companion size -> [i]
     for i, coef in enumerate(coefs):
         c = np.asarray(coef, dtype=float)
         big = np.max(np.abs(c)) if len(c) else 0.0
@@ -187,27 +188,36 @@ def real_roots_many(coefs: list, imag_tol: float = 1e-5, res_tol: float = 1e-11)
             out[i] = _real_roots(c, imag_tol, res_tol)
             continue
         c = c[: np.flatnonzero(np.abs(c) > 1e-13 * big)[-1] + 1]
-        if len(c) < 3 or c[0] == 0.0:  # constant / linear, or a root at 0 (np.roots strips it)
-            out[i] = _real_roots(c, imag_tol, res_tol)
+        if len(c) < 2:
+            out[i] = np.zeros(0)  # a non-zero constant
             continue
-        groups.setdefault(len(c), []).append((i, c))
-    for L, items in groups.items():
-        idx = [i for i, _ in items]
-        Cg = np.array([c for _, c in items])  # (g, L) low to high
-        Ph = Cg[:, ::-1]  # high to low, as np.roots takes them
-        A = np.zeros((len(items), L - 1, L - 1))
-        if L > 2:
-            A[:, np.arange(1, L - 1), np.arange(L - 2)] = 1.0  # np.roots' diag(ones(N - 2), -1)
+        z = int(np.flatnonzero(c)[0])
+        trimmed[i] = (c, z)
+        eig_groups.setdefault(len(c) - z - 1, []).append(i)
+    roots: dict = {}
+    for m, idx in eig_groups.items():
+        if m == 0:  # c = c_z p^z: roots at 0 only
+            for i in idx:
+                roots[i] = np.zeros(0)
+            continue
+        Ph = np.array([trimmed[i][0][trimmed[i][1]:][::-1] for i in idx])  # high to low, as np.roots takes them
+        A = np.zeros((len(idx), m, m))
+        if m > 1:
+            A[:, np.arange(1, m), np.arange(m - 1)] = 1.0  # np.roots' diag(ones(N - 2), -1)
         A[:, 0, :] = -Ph[:, 1:] / Ph[:, :1]
-        roots = np.linalg.eigvals(A)
-        cands, owner = [], []
-        for g in range(len(items)):
-            r = roots[g]
-            cg = r[np.abs(r.imag) <= imag_tol * (1 + np.abs(r))].real
-            cands.append(cg)
-            owner.append(np.full(len(cg), g))
-        cand = np.concatenate(cands)
-        own = np.concatenate(owner)
+        ev = np.linalg.eigvals(A)
+        for g, i in enumerate(idx):
+            roots[i] = ev[g]
+    pol_groups: dict = {}  # length -> [(i, candidates)]
+    for i, (c, z) in trimmed.items():
+        r = roots[i]
+        if z:
+            r = np.hstack((r, np.zeros(z, r.dtype)))
+        pol_groups.setdefault(len(c), []).append((i, r[np.abs(r.imag) <= imag_tol * (1 + np.abs(r))].real))
+    for L, items in pol_groups.items():
+        Cg = np.array([trimmed[i][0] for i, _ in items])  # (g, L) low to high
+        cand = np.concatenate([cg for _, cg in items])
+        own = np.concatenate([np.full(len(cg), g) for g, (_, cg) in enumerate(items)])
         if len(cand):
             S = np.zeros((L, 2, len(cand)))
             S[:, 0, :] = Cg[own].T
@@ -232,7 +242,7 @@ def real_roots_many(coefs: list, imag_tol: float = 1e-5, res_tol: float = 1e-11)
                         w = w * np.abs(cand) + Ca[k]
                     keep = np.abs(v) <= res_tol * w
                     cand, own = cand[keep], own[keep]
-        for g, i in enumerate(idx):
+        for g, (i, _) in enumerate(items):
             cg = np.sort(cand[own == g])
             if len(cg) > 1:
                 cg = cg[np.concatenate([[True], np.diff(cg) > 1e-7 * (1 + np.abs(cg[1:]))])]
@@ -310,6 +320,25 @@ class SolutionCurve:
     """The whole PSS solution set over da, for fixed (de, dr), as explicit pieces da(p)."""
 
     def __init__(self, ap: Airplane, de: float, dr: float, degree: int = 5):
+        self._setup(ap, de, dr, degree)
+        SolutionCurve._build([self])
+
+    @classmethod
+    def many(cls, ap: Airplane, cases: list) -> list:
+        """The curves of one airplane for several (de, dr, degree) at once: ``[SolutionCurve(ap, de, dr,
+        degree) for de, dr, degree in cases]``, the same curves bit for bit, with the root finding
+        (:func:`real_roots_many`, :func:`_sign_changes_many`) and the fold verification
+        (:func:`pss.core.bifurcations.verified_folds_many`) done for all of them together."""
+        curves = []
+        for de, dr, degree in cases:
+            c = cls.__new__(cls)
+            c._setup(ap, de, dr, degree)
+            curves.append(c)
+        cls._build(curves)
+        return curves
+
+    def _setup(self, ap: Airplane, de: float, dr: float, degree: int) -> None:
+        """The polynomials of the curve: N0, N1, N2 (A, B, 0 when affine), the discriminant D."""
         _check_degree(degree)
         self.ap, self.de, self.dr, self.degree = ap, de, dr, degree
         P = polynomials(ap)
@@ -324,21 +353,42 @@ class SolutionCurve:
             if not np.any(B):
                 raise ValueError(f"airplane {ap.name}: aileron has no effect (L_da = N_da = y_da = 0)")
             self.N0, self.N1, self.N2 = A, B, np.zeros(1)
-            self.fold_roots = real_roots(fold_polynomial(A, B, self.N2, True), 1e-3, np.inf)
-            breaks = [self.fold_roots, real_roots(B, 1e-3, np.inf)]
         else:
             self.N0, self.N1, self.N2 = N0, N1, N2
-            D = _polysub(_polymul(self.N1, self.N1), 4 * _polymul(self.N0, self.N2))
-            self.D = D
-            # High-degree polynomials: accept near-real roots generously; a spurious breakpoint only
-            # splits a piece (joined again below), while a missed fold would merge two branches.
-            self.fold_roots = real_roots(fold_polynomial(N0, N1, N2, False), 1e-3, np.inf)
-            breaks = [self.fold_roots, _sign_changes(D), _sign_changes(N2)]
-        self.lead = float(np.trim_zeros(npoly.polyadd(self.N0, 0 * self.N1), "b")[-1])
-        pts = np.unique(np.concatenate(breaks)) if any(len(b) for b in breaks) else np.zeros(0)
-        self.breaks = pts
-        self._place_folds()
-        self._build_pieces()
+            self.D = _polysub(_polymul(self.N1, self.N1), 4 * _polymul(self.N0, self.N2))
+        self.lead = float(self.N0[np.flatnonzero(self.N0)[-1]])  # N's leading coefficient (N0's)
+
+    @staticmethod
+    def _build(curves: list) -> None:
+        """Breakpoints, verified folds and pieces of set-up curves (:meth:`_setup`), together.
+
+        The breakpoints of p are the real roots of the fold polynomial, of the pole polynomial B
+        (affine) or the sign changes of the discriminant D and of N2 (quadratic). Polynomials that
+        depend on the controls (fold polynomials, D, N at da = 0) go through one batched call for all
+        curves; those that do not (B, N2) through the memoised one-by-one calls, which compute them
+        once per airplane.
+        """
+        fold_polys = [fold_polynomial(c.N0, c.N1, c.N2, c.affine) for c in curves]
+        # High-degree polynomials: accept near-real roots generously; a spurious breakpoint only
+        # splits a piece (joined again below), while a missed fold would merge two branches.
+        fold_roots = real_roots_many(fold_polys, 1e-3, np.inf)
+        quad = [c for c in curves if not c.affine]
+        disc = dict(zip(map(id, quad), _sign_changes_many([c.D for c in quad])))
+        for c, fr in zip(curves, fold_roots):
+            c.fold_roots = fr
+            if c.affine:
+                breaks = [fr, real_roots(c.N1, 1e-3, np.inf)]
+            else:
+                breaks = [fr, disc[id(c)], _sign_changes(c.N2)]
+            c.breaks = np.unique(np.concatenate(breaks)) if any(len(b) for b in breaks) else np.zeros(0)
+        for c, s0 in zip(curves, SolutionCurve._roots_at_many(curves, 0.0)):
+            c._sol0 = s0  # the basic segment's da = 0 solutions (:meth:`_join_pieces`)
+        from .bifurcations import verified_folds_many
+
+        for c, v in zip(curves, verified_folds_many(curves)):
+            c._place_folds(v)
+        for c in curves:
+            c._build_pieces()
 
     # da(p) on a sheet
     def da_of_p(self, p, sheet):
@@ -407,7 +457,11 @@ class SolutionCurve:
             self.breaks = np.array(keep)
         edges = np.concatenate([[-np.inf], self.breaks, [np.inf]])
         mids = np.array([_mid(lo, hi) for lo, hi in zip(edges[:-1], edges[1:])])
-        fin = {s: np.isfinite(self.da_of_p(mids, s)) for s in sheets}
+        if self.affine:
+            fin = {0: np.isfinite(self.da_of_p(mids, 0))}
+        else:  # both sheets in one evaluation (elementwise: the values of one call per sheet)
+            both = np.isfinite(self.da_of_p(np.concatenate([mids, mids]), np.repeat([1, -1], len(mids))))
+            fin = {1: both[: len(mids)], -1: both[len(mids):]}
         self.pieces: list[Piece] = []
         for k, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
             for s in sheets:
@@ -415,15 +469,18 @@ class SolutionCurve:
                     self.pieces.append(Piece(float(lo), float(hi), s))
         self._join_pieces()
 
-    def _place_folds(self) -> None:
-        """Verified folds (:func:`pss.core.bifurcations.verified_folds`) become exact breakpoints.
+    def _place_folds(self, verified: dict | None = None) -> None:
+        """Verified folds (:func:`pss.core.bifurcations.verified_folds`, or ``verified`` if given: its
+        result for this curve) become exact breakpoints.
 
         The companion-matrix root nearest each fold is replaced by the polished fold, so that two
         pieces meet exactly at it.
         """
-        from .bifurcations import verified_folds
+        if verified is None:
+            from .bifurcations import verified_folds
 
-        self.verified = verified_folds(self)
+            verified = verified_folds(self)
+        self.verified = verified
         br = list(self.breaks)
         for pf in self.verified["p"]:
             if br:
@@ -452,21 +509,23 @@ class SolutionCurve:
         other = np.where(lo_end, np.minimum(phi, bound), np.maximum(plo, -bound))
         x = p_end.copy()
         act = np.flatnonzero(np.isfinite(p_end) & np.isfinite(other))
-        step = 1e-13 * (1 + np.abs(p_end))
-        sgn = np.where(lo_end, 1.0, -1.0)
-        for _ in range(40):
-            if not len(act):
-                break
-            with np.errstate(all="ignore"):
-                fin = np.isfinite(self.da_of_p(x[act], 0 if self.affine else sheet[act]))
-            act = act[~fin]
-            if not len(act):
-                break
-            xn = p_end[act] + sgn[act] * step[act]
-            step[act] *= 2
-            crossed = (xn - other[act]) * (p_end[act] - other[act]) <= 0
-            x[act] = xn
-            act = act[~crossed]
+        if not len(act):
+            return x
+        # the points tried, x_0 = p_end and x_j = p_end + sgn step 2^(j-1) (exact doublings), all in
+        # one evaluation; the result is the first finite one, or the first past the other end (not
+        # evaluated), or x_40: what stepping in one doubling at a time gives
+        pa, sg, oa = p_end[act], np.where(lo_end, 1.0, -1.0)[act], other[act]
+        step = np.ldexp((1e-13 * (1 + np.abs(p_end)))[act][:, None], np.arange(40))
+        X = np.concatenate([pa[:, None], pa[:, None] + sg[:, None] * step], axis=1)  # (m, 41)
+        with np.errstate(all="ignore"):
+            fin = np.isfinite(self.da_of_p(X[:, :40], 0 if self.affine else sheet[act][:, None]))
+        crossed = (X - oa[:, None]) * (pa - oa)[:, None] <= 0
+        stop = np.zeros(X.shape, bool)
+        stop[:, 0] = fin[:, 0]
+        stop[:, 1:] = crossed[:, 1:]
+        stop[:, 1:40] |= fin[:, 1:]
+        stop[:, 40] = True
+        x[act] = X[np.arange(len(act)), np.argmax(stop, axis=1)]
         return x
 
     def _ends(self):
@@ -475,33 +534,29 @@ class SolutionCurve:
         The tangent is taken over a short chord into the piece (a quarter of its width, at most
         1e-5 relative): it tells which ends continue each other where more than two meet.
         """
-        rows = []
-        for i, pc in enumerate(self.pieces):
-            width = pc.p_hi - pc.p_lo
-            for end, sgn in (("lo", 1.0), ("hi", -1.0)):
-                p_end = pc.p_lo if end == "lo" else pc.p_hi
-                if not np.isfinite(p_end):
-                    continue
-                rows.append((i, end, sgn, p_end, width))
-        if not rows:
+        n = len(self.pieces)
+        if not n:
             return None
-        idx = np.array([r[0] for r in rows])
-        sgn = np.array([r[2] for r in rows])
-        pe = np.array([r[3] for r in rows])
-        w = np.array([r[4] for r in rows])
-        sheet = np.array([self.pieces[i].sheet for i in idx])
+        lohi = np.array([(pc.p_lo, pc.p_hi) for pc in self.pieces], dtype=float)  # (n, 2)
+        pe = lohi.ravel()  # piece by piece, the low end before the high end
+        fin_end = np.isfinite(pe)
+        if not fin_end.any():
+            return None
+        pe = pe[fin_end]
+        idx = np.repeat(np.arange(n), 2)[fin_end]
+        sgn = np.tile([1.0, -1.0], n)[fin_end]
+        w = np.repeat(lohi[:, 1] - lohi[:, 0], 2)[fin_end]
+        sheet = np.array([pc.sheet for pc in self.pieces])[idx]
         h = np.where(np.isfinite(w), np.minimum(0.25 * w, 1e-5 * (1 + np.abs(pe))), 1e-5 * (1 + np.abs(pe)))
-
-        def da_at(x):
-            return self.da_of_p(x, 0 if self.affine else sheet)
-
-        ve = da_at(pe)
+        # da at the ends and a chord's length inside, in one evaluation (elementwise: the same values)
+        m = len(pe)
+        both = self.da_of_p(np.concatenate([pe, pe + sgn * h]), 0 if self.affine else np.concatenate([sheet, sheet]))
+        ve, vin = both[:m], both[m:]
         bad = np.flatnonzero(~np.isfinite(ve))
         if len(bad):  # rounding at a discriminant root: step inside
             x = self.finite_ends([self.pieces[idx[k]] for k in bad], sgn[bad] > 0,
                                  np.abs(pe[bad]) + 2 * np.abs(w[bad]) + 1)
             ve[bad] = self.da_of_p(x, 0 if self.affine else sheet[bad])
-        vin = da_at(pe + sgn * h)
         tp, tv = sgn * h, vin - ve
         nrm = np.hypot(tp, tv)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -561,29 +616,43 @@ class SolutionCurve:
             pc.segment = roots.index(find(i))
         self.n_segments = len(roots)
         # basic segment: the one through the solution of smallest |p| at da = 0
-        sol0 = self._roots_at(0.0)
+        sol0 = self.__dict__.get("_sol0")  # set by :meth:`_build` for a batch (N does not change)
+        if sol0 is None:
+            sol0 = self._sol0 = self._roots_at(0.0)
         self.basic_segment = None
         if len(sol0):
             p0 = sol0[np.argmin(np.abs(sol0))]
             self.basic_segment = self.locate(p0, 0.0)
 
     def _roots_at(self, da: float) -> np.ndarray:
-        coef = _polyadd(_polyadd(self.N0, da * self.N1), da * da * self.N2)
-        ps = real_roots(coef)
-        if self.degree == 9 and len(ps):
-            qrel = np.abs(npoly.polyval(ps, self.Q)) / _poly_scale(self.Q, ps)
-            ps = ps[qrel >= NEAR_Q0_TOL]
-        return ps
+        """p of every solution at aileron da (ninth degree: without those next to a root of Q)."""
+        return SolutionCurve._roots_at_many([self], da)[0]
+
+    @staticmethod
+    def _roots_at_many(curves: list, da: float) -> list:
+        """:meth:`_roots_at` of several curves: their polynomials' roots in one :func:`real_roots_many`."""
+        coefs = [_polyadd(_polyadd(c.N0, da * c.N1), da * da * c.N2) for c in curves]
+        out = []
+        for c, ps in zip(curves, real_roots_many(coefs)):
+            if c.degree == 9 and len(ps):
+                qrel = np.abs(npoly.polyval(ps, c.Q)) / _poly_scale(c.Q, ps)
+                ps = ps[qrel >= NEAR_Q0_TOL]
+            out.append(ps)
+        return out
 
     def locate(self, p: float, da: float) -> int:
         """Segment index of the solution (p, da); -1 if it lies on no piece (should not happen)."""
-        best, best_err = -1, np.inf
-        for pc in self.pieces:
-            if pc.p_lo - 1e-9 * (1 + abs(p)) <= p <= pc.p_hi + 1e-9 * (1 + abs(p)):
-                err = abs(float(self.da_of_p(p, pc.sheet)) - da)
-                if err < best_err:
-                    best, best_err = pc.segment, err
-        return best
+        tol = 1e-9 * (1 + abs(p))
+        on = [pc for pc in self.pieces if pc.p_lo - tol <= p <= pc.p_hi + tol]
+        if not on:
+            return -1
+        # every candidate piece in one evaluation (elementwise: the values one call each gives)
+        with np.errstate(all="ignore"):
+            v = self.da_of_p(np.full(len(on), float(p)), np.array([pc.sheet for pc in on]))
+        err = np.abs(v - da)
+        err = np.where(err < np.inf, err, np.inf)  # NaN never wins
+        k = int(np.argmin(err))  # the first of the smallest, as a strict < scan keeps
+        return on[k].segment if err[k] < np.inf else -1
 
 
 
@@ -629,24 +698,57 @@ def _sign_changes_of(c: np.ndarray, n: int = 4001) -> np.ndarray:
     rounding. (The Fujiwara bound of the discriminant is 7-18 rad/s for A-D, where Cauchy's capped
     at 1e3: 4001 samples over it are 15-90 times finer than the 20001 over [-1e3, 1e3] used before.)
     """
-    c = np.asarray(c, dtype=float)
-    if not np.any(c):  # identically zero (e.g. no q r coupling through da): no breakpoints
-        return np.zeros(0)
-    cands = list(real_roots(c, 1e-3, np.inf))
-    ct = c[: np.flatnonzero(np.abs(c) > 1e-13 * np.max(np.abs(c)))[-1] + 1]
-    if len(ct) < 2:
-        return np.array(cands, dtype=float)
-    R = fujiwara_bound(ct, np.zeros(1), np.zeros(1), 0.0) * (1 + 1e-12)
-    xs = np.linspace(-R, R, n)
-    v = _hval(ct, xs)
-    j = np.flatnonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0)
-    if len(j) and len(cands):  # a bracket holding one companion root already has its root
-        cr = np.array(cands)
-        n_in = np.sum((cr[None, :] >= xs[j, None]) & (cr[None, :] <= xs[j + 1, None]), axis=1)
-        j = j[n_in != 1]
-    if len(j):
-        cands.extend(illinois(lambda x, idx: _hval(ct, x), xs[j], xs[j + 1], v[j], v[j + 1], xtol=1e-15))
-    return np.unique(np.round(np.array(cands, dtype=float), 15))
+    return _sign_changes_many([c], n)[0]
+
+
+def _sign_changes_many(cs: list, n: int = 4001) -> list:
+    """:func:`_sign_changes_of` of several polynomials: their companion roots in one
+    :func:`real_roots_many`, the scans of those of one length in one stacked Horner loop, and every
+    bracket's Illinois iteration in one call (each item with its own coefficients: elementwise the
+    operations, and the per-item stopping, of one polynomial alone)."""
+    out: list = [None] * len(cs)
+    cs = [np.asarray(c, dtype=float) for c in cs]
+    live = []
+    for i, c in enumerate(cs):
+        if not np.any(c):  # identically zero (e.g. no q r coupling through da): no breakpoints
+            out[i] = np.zeros(0)
+        else:
+            live.append(i)
+    comp = dict(zip(live, real_roots_many([cs[i] for i in live], 1e-3, np.inf)))
+    scans = {}  # length of the trimmed polynomial -> [(i, ct, xs)]
+    for i in live:
+        c = cs[i]
+        ct = c[: np.flatnonzero(np.abs(c) > 1e-13 * np.max(np.abs(c)))[-1] + 1]
+        if len(ct) < 2:
+            out[i] = np.array(list(comp[i]), dtype=float)
+            continue
+        R = fujiwara_bound(ct, np.zeros(1), np.zeros(1), 0.0) * (1 + 1e-12)
+        scans.setdefault(len(ct), []).append((i, ct, np.linspace(-R, R, n)))
+    cands = {i: list(comp[i]) for i in live}
+    for L, items in scans.items():
+        Ct = np.array([ct for _, ct, _ in items]).T  # (L, g): one column per polynomial
+        X = np.array([xs for _, _, xs in items])  # (g, n)
+        V = _hval(Ct[:, :, None], X)  # each row the Horner values of its polynomial alone
+        ja, jb, fa, fb, own = [], [], [], [], []
+        for g, (i, ct, xs) in enumerate(items):
+            v = V[g]
+            j = np.flatnonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0)
+            if len(j) and len(cands[i]):  # a bracket holding one companion root already has its root
+                cr = np.array(cands[i])
+                n_in = np.sum((cr[None, :] >= xs[j, None]) & (cr[None, :] <= xs[j + 1, None]), axis=1)
+                j = j[n_in != 1]
+            ja.append(xs[j]), jb.append(xs[j + 1]), fa.append(v[j]), fb.append(v[j + 1])
+            own.append(np.full(len(j), g))
+        own = np.concatenate(own)
+        if len(own):
+            Co = Ct[:, own]  # each bracket's coefficients
+            x = illinois(lambda x, idx: _hval(Co[:, idx], x), np.concatenate(ja), np.concatenate(jb),
+                         np.concatenate(fa), np.concatenate(fb), xtol=1e-15)
+            for g, (i, _, _) in enumerate(items):
+                cands[i].extend(x[own == g])
+        for i, _, _ in items:
+            out[i] = np.unique(np.round(np.array(cands[i], dtype=float), 15))
+    return out
 
 
 def _mid(lo: float, hi: float) -> float:
