@@ -44,7 +44,7 @@ def prepared_curves(ap: Airplane, des, dr: float, degree: int = 5, da_max: float
     keys = [(ap, float(de), dr, degree, da_max) for de in des]
 
     def build(missing):
-        curves = [SolutionCurve(ap, de, dr, degree) for _, de, *_ in missing]  # fresh: refined below
+        curves = SolutionCurve.many(ap, [(de, dr, degree) for _, de, *_ in missing])  # fresh: refined below
         Rs = [c.root_bound(da_max) for c in curves]  # Fujiwara: every real solution with |da| <= da_max has |p| <= R
         _split_nonmonotone_many(curves, Rs, da_max=da_max)
         spans = _spans_many([(c, -da_max, da_max, R) for c, R in zip(curves, Rs)])
