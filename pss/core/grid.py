@@ -9,7 +9,7 @@ from numpy.polynomial import polynomial as npoly
 from scipy.optimize import brentq
 
 from .airplane import Airplane
-from .curve import (SolutionCurve, _check_degree, _defined_at_q0, _poly_scale, _spans, illinois,
+from .curve import (SolutionCurve, _check_degree, _defined_at_q0, _poly_scale, _spans_many, illinois,
                     polish_on_equations)
 from .pss_equations import jacobian_exact_entries, polynomials, pss_state
 from .stability import DEFAULT_ATTRACTOR_GROWTH, classify_hurwitz
@@ -128,10 +128,8 @@ def solve_grid(ap: Airplane, da: np.ndarray, de: np.ndarray, dr: float = 0.0, de
     dmax = float(np.max(np.abs(da))) if da.size else 0.0
     P = polynomials(ap)
     parts = {k: [] for k in ("i_da", "i_de", "p", "pmin", "pmax", "basic")}
-    curves = []
-    for k, de_k in enumerate(de):
-        curve = SolutionCurve(ap, float(de_k), dr, 5)
-        curves.append(curve)
+    curves = SolutionCurve.many(ap, [(float(de_k), dr, 5) for de_k in de])  # one batch: shared root finding
+    for k, curve in enumerate(curves):
         for pc, ok, pmin, pmax, p0 in _brackets(curve, da, curve.root_bound(dmax)):
             parts["i_da"].append(ok)
             parts["i_de"].append(np.full(len(ok), k))
@@ -182,14 +180,13 @@ def _solve_grid9(ap: Airplane, da: np.ndarray, de: np.ndarray, dr: float, growth
     dmax = float(np.max(np.abs(da))) if da.size else 0.0
     u = 0.5 * (1 - np.cos(np.pi * np.linspace(0.0, 1.0, 129)))
     rows = {k: [] for k in ("i_da", "i_de", "a", "b", "fa", "fb", "sheet", "basic", "curve")}
-    curves = []
-    for k, de_k in enumerate(de):
-        curve = SolutionCurve(ap, float(de_k), dr, 9)
-        curves.append(curve)
-        R = curve.root_bound(max(dmax, 1e-12))
-        # spans a little wider than the grid, so that its end values are strictly inside
+    curves = SolutionCurve.many(ap, [(float(de_k), dr, 9) for de_k in de])  # one batch: shared root finding
+    # spans a little wider than the grid, so that its end values are strictly inside
+    if curves:
         lo, hi = float(np.min(da)) - 1e-7, float(np.max(da)) + 1e-7
-        for pc, (a, b) in _spans(curve, lo, hi, R):
+    spans = _spans_many([(c, lo, hi, c.root_bound(max(dmax, 1e-12))) for c in curves])
+    for k, curve in enumerate(curves):
+        for pc, (a, b) in spans[k]:
             s = a + (b - a) * u
             with np.errstate(all="ignore"):
                 v = curve.da_of_p(s, 0 if curve.affine else pc.sheet)
