@@ -345,29 +345,18 @@ class SolutionCurve:
         """da on the curve at p; ``sheet`` is 0 (affine), +1 / -1 (the two roots), or an array of those."""
         p = np.asarray(p, dtype=float)
         if self.affine:
-            n0, n1 = self.n012(p, 2)  # N2 = 0 is not needed
-            with np.errstate(divide="ignore", invalid="ignore"):
-                return -n0 / n1
-        n0, n1, n2 = self.n012(p)
-        disc = n1 * n1 - 4 * n0 * n2
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
-            # numerically stable quadratic roots: q = -(n1 + sign(n1) sq)/2 ; roots q/n2, n0/q
-            s = np.where(n1 >= 0, 1.0, -1.0)
-            qq = -0.5 * (n1 + s * sq)
-            r_big, r_small = qq / n2, n0 / qq
-            # sheet +1 is the root (-n1 + sq)/(2 n2), sheet -1 the root (-n1 - sq)/(2 n2)
-            if np.ndim(sheet) == 0:
-                if sheet > 0:
-                    return np.where(s < 0, r_big, r_small)
-                return np.where(s < 0, r_small, r_big)
-            return np.where((s < 0) == (np.asarray(sheet) > 0), r_big, r_small)
+            return _da_affine(*self.n012(p, 2))  # N2 = 0 is not needed
+        return _da_quadratic(*self.n012(p), sheet)
 
     def n012(self, p, rows: int = 3):
         """N0(p), N1(p), N2(p) by one Horner loop on the stacked coefficients: the same operations,
         hence the same bits, as Horner on each (:func:`_hval`, which polishes the breakpoints, so that
         at a polished pole the denominator is exactly what the polish left), a third of the calls.
         ``rows=2``: N0 and N1 only (the same bits for those two)."""
+        return _horner_columns(self._coef_columns(rows), np.asarray(p, dtype=float))
+
+    def _coef_columns(self, rows: int = 3) -> np.ndarray:
+        """(n, rows) low-to-high coefficients of N0, N1 (, N2), zero-padded to one length; cached."""
         key = "_C" if rows == 3 else "_C2"
         C = self.__dict__.get(key)
         if C is None:
@@ -378,12 +367,7 @@ class SolutionCurve:
             if rows != 3:
                 C = np.ascontiguousarray(C[:, :rows])
             self.__dict__[key] = C
-        x = np.asarray(p, dtype=float)
-        Ct = C.reshape(C.shape + (1,) * x.ndim)  # the 3 polynomials on the leading axis: long inner loops
-        y = Ct[-1] + 0.0 * x
-        for k in range(C.shape[0] - 2, -1, -1):
-            y = y * x + Ct[k]
-        return tuple(y)
+        return C
 
     def root_bound(self, da_max: float) -> float:
         """Fujiwara bound on |p| for every root with |da| <= da_max (:func:`fujiwara_bound`)."""
@@ -585,6 +569,76 @@ class SolutionCurve:
                     best, best_err = pc.segment, err
         return best
 
+
+
+def _horner_columns(C: np.ndarray, x: np.ndarray) -> tuple:
+    """Rows of Horner's rule on coefficient columns: C is (n, rows) low to high, one set for every x,
+    or (n, rows) + x.shape, a set per point. Per element the operations are the same either way
+    (``y = c[-1] + 0 x``, then ``y = y x + c[k]``), hence the same bits."""
+    Ct = C.reshape(C.shape + (1,) * x.ndim) if C.ndim == 2 else C  # long inner loops over the points
+    y = Ct[-1] + 0.0 * x
+    for k in range(C.shape[0] - 2, -1, -1):
+        y = y * x + Ct[k]
+    return tuple(y)
+
+
+def _da_affine(n0, n1):
+    """da = -N0 / N1 on an affine curve (Eq. 16, or Eq. 15 with N2 = 0)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return -n0 / n1
+
+
+def _da_quadratic(n0, n1, n2, sheet):
+    """The root ``sheet`` (+1 / -1, scalar or per point) of N0 + da N1 + da^2 N2 = 0 (Eq. 15)."""
+    disc = n1 * n1 - 4 * n0 * n2
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+        # numerically stable quadratic roots: q = -(n1 + sign(n1) sq)/2 ; roots q/n2, n0/q
+        s = np.where(n1 >= 0, 1.0, -1.0)
+        qq = -0.5 * (n1 + s * sq)
+        r_big, r_small = qq / n2, n0 / qq
+        # sheet +1 is the root (-n1 + sq)/(2 n2), sheet -1 the root (-n1 - sq)/(2 n2)
+        if np.ndim(sheet) == 0:
+            if sheet > 0:
+                return np.where(s < 0, r_big, r_small)
+            return np.where(s < 0, r_small, r_big)
+        return np.where((s < 0) == (np.asarray(sheet) > 0), r_big, r_small)
+
+
+def da_of_p_many(curves: list, owner, p, sheet) -> np.ndarray:
+    """da on several curves at once: point i is on ``curves[owner[i]]`` at p[i], on sheet[i] (or one
+    scalar sheet; ignored on affine curves). 1-d owner, p (and sheet).
+
+    Element for element the bits of ``curves[owner[i]].da_of_p(p[i], sheet[i])``: one Horner loop on
+    per-point coefficient columns for each group of curves of one kind (affine or quadratic) and one
+    coefficient length, then the same root formula (:func:`_da_affine`, :func:`_da_quadratic`).
+    """
+    p = np.asarray(p, dtype=float)
+    if len(curves) == 1:
+        c = curves[0]
+        return c.da_of_p(p, 0 if c.affine else sheet)
+    owner = np.asarray(owner)
+    groups: dict = {}
+    for k, c in enumerate(curves):
+        groups.setdefault((c.affine, c._coef_columns(2 if c.affine else 3).shape[0]), []).append(k)
+    out = np.empty(p.shape)
+    for (affine, _), ks in groups.items():
+        rows = 2 if affine else 3
+        stack = np.stack([curves[k]._coef_columns(rows) for k in ks], axis=-1)  # (n, rows, curves)
+        if len(groups) == 1:  # every point in this group
+            n = _horner_columns(stack[:, :, owner], p)
+            return _da_affine(*n) if affine else _da_quadratic(*n, sheet)
+        lut = np.full(len(curves), -1)
+        lut[ks] = np.arange(len(ks))
+        local = lut[owner]
+        m = np.flatnonzero(local >= 0)
+        n = _horner_columns(stack[:, :, local[m]], p[m])
+        if affine:
+            out[m] = _da_affine(*n)
+        else:
+            sh = sheet if np.ndim(sheet) == 0 else np.asarray(sheet)[m]
+            out[m] = _da_quadratic(*n, sh)
+    return out
 
 
 def fujiwara_bound(N0: np.ndarray, N1: np.ndarray, N2: np.ndarray, da_max: float) -> float:
