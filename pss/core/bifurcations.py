@@ -228,26 +228,49 @@ def _delta4(c: np.ndarray) -> np.ndarray:
 
 def _delta4_on(curve, ps: np.ndarray, sheets: np.ndarray, kind: str):
     """Delta_4 along the curve at p (one sheet per point), vectorised; NaN where undefined."""
-    from .pss_equations import jacobian_eq17, jacobian_exact_entries
-    from .stability import charpoly, charpoly_sparse
+    return _delta4_at([curve], np.zeros(np.shape(ps), int), ps, sheets, kind)
 
-    da = curve.da_of_p(ps, 0 if curve.affine else sheets)
-    x = _states(curve, ps, da)
-    q, r, beta, dalpha = x
+
+def _per_point(curves, owner, attr: str):
+    """The curves' ``attr`` at each point: the number itself if every curve has the same."""
+    v = [getattr(c, attr) for c in curves]
+    if all(x == v[0] for x in v):
+        return v[0]
+    return np.array(v, dtype=float)[owner]
+
+
+def _delta4_at(curves, owner, ps: np.ndarray, sheets, kind: str):
+    """Delta_4 at p[i] on curves[owner[i]] (sheet[i]), vectorised over points of several curves of
+    one airplane (per-point de, dr and q r factor; the bits of each point are those of its curve alone)."""
+    from .curve import da_of_p_many
+    from .pss_equations import jacobian_eq17, jacobian_exact_entries
+    from .stability import charpoly, charpoly_sparse, qr_factor
+
+    ap = _airplane(curves)
+    da = da_of_p_many(curves, owner, ps, sheets)
+    q, r, beta, dalpha = _states(ap, ps, da, _per_point(curves, owner, "de"), _per_point(curves, owner, "dr"))
     if kind == "eq17":
-        c = charpoly(jacobian_eq17(curve.ap, ps, q, r, dalpha, beta))
+        c = charpoly(jacobian_eq17(ap, ps, q, r, dalpha, beta))
     else:  # from the entries (structural zeros skipped), no stacked 5x5 matrices
-        ent = jacobian_exact_entries(curve.ap, ps, q, r, dalpha, beta, qr=0.0 if curve.degree == 5 else 1.0)
+        qr = qr_factor(_per_point(curves, owner, "degree"))
+        ent = jacobian_exact_entries(ap, ps, q, r, dalpha, beta, qr=qr)
         c = charpoly_sparse(ent, np.shape(ps))
     return _delta4(c), da
 
 
-def _states(curve, ps, da):
+def _airplane(curves):
+    ap = curves[0].ap
+    if any(c.ap is not ap for c in curves):
+        raise ValueError("a batch of curves must belong to one airplane")
+    return ap
+
+
+def _states(ap, ps, da, de, dr):
     from .pss_equations import pss_state
 
     with np.errstate(all="ignore"):
         try:
-            x = pss_state(curve.ap, ps, da, curve.de, curve.dr)
+            x = pss_state(ap, ps, da, de, dr)
         except np.linalg.LinAlgError:
             x = np.full(ps.shape + (4,), np.nan)
     return x[..., 0], x[..., 1], x[..., 2], x[..., 3]
@@ -263,17 +286,13 @@ def _real_roots_q(curve) -> np.ndarray:
     return rq
 
 
-def hopf_points(curve, spans, growth, kind: str = "exact") -> dict:
-    """Hopf points on the in-range spans [(piece, (p_a, p_b)), ...] of the curve."""
-    from .stability import hopf_frequency
-
-    if not spans:
-        return hopf_table([])
+def _hopf_samples(curve, spans):
+    """Where Delta_4 is sampled on the spans of one curve: p, the span of each sample, and whether a
+    root of Q lies between a sample and the next (no sign change is looked for across it)."""
     # samples per piece: one per HOPF_DP of roll rate, at least 9 and at most HOPF_SAMPLES (tiny
     # pieces next to nodes and poles get few)
     lo = np.array([a for _, (a, b) in spans])
     hi = np.array([b for _, (a, b) in spans])
-    sheet = np.array([pc.sheet for pc, _ in spans], dtype=float)
     n = np.clip(np.ceil((hi - lo) / HOPF_DP).astype(int) + 1, 9, HOPF_SAMPLES)
     piece = np.repeat(np.arange(len(spans)), n)
     start = np.concatenate([[0], np.cumsum(n)[:-1]])
@@ -299,28 +318,61 @@ def hopf_points(curve, spans, growth, kind: str = "exact") -> dict:
         P, piece = P[far], piece[far]
         gap = np.zeros(len(P), bool)
         gap[:-1] = np.any((rq[None, :] > P[:-1, None]) & (rq[None, :] < P[1:, None]), axis=1)
-    with np.errstate(all="ignore"):
-        H, _ = _delta4_on(curve, P, sheet[piece], kind)
-    j = np.flatnonzero((np.sign(H[:-1]) * np.sign(H[1:]) < 0) & (piece[:-1] == piece[1:]) & ~gap[:-1])
-    if not len(j):
-        return hopf_table([])
-    i = piece[j]
-    from .curve import illinois
+    return P, piece, gap
 
-    sh = sheet[i]
-    p = illinois(lambda x, idx: _delta4_on(curve, x, sh[idx], kind)[0], P[j], P[j + 1], H[j], H[j + 1],
-                 xtol=HOPF_XTOL)
-    da = curve.da_of_p(p, 0 if curve.affine else sh)
-    qq, rr, bb, aa, eig, *_ = _stability(curve, p, da, growth, kind)
-    rows = []
-    for k in range(len(p)):
-        omega = hopf_frequency(eig[k]) if np.all(np.isfinite(eig[k])) else None
-        if omega is None:
+
+def hopf_points(curve, spans, growth, kind: str = "exact") -> dict:
+    """Hopf points on the in-range spans [(piece, (p_a, p_b)), ...] of the curve."""
+    return hopf_points_many([(curve, spans)], growth, kind)[0]
+
+
+def hopf_points_many(items: list, growth, kind: str = "exact") -> list[dict]:
+    """Hopf points of several curves of one airplane: items [(curve, spans), ...], spans as
+    :func:`pss.core.curve._spans` gives them; one table per item, each exactly :func:`hopf_points`'s.
+
+    One sampling pass of Delta_4, one vectorised Illinois refinement (which stops each bracket by its
+    own test, so every item gets the iterations it gets alone) and one eigenvalue check serve all.
+    """
+    from .curve import da_of_p_many, illinois
+    from .stability import _stability_at, hopf_frequency
+
+    curves = [c for c, _ in items]
+    Ps, pieces, gaps, owners, sheets, span_of = [], [], [], [], [], []
+    for k, (curve, spans) in enumerate(items):
+        if not spans:
             continue
-        if any(abs(p[k] - r_[0]) <= 1e-9 * (1 + abs(p[k])) and abs(da[k] - r_[1]) <= 1e-9 for r_ in rows):
-            continue
-        rows.append((float(p[k]), float(da[k]), spans[i[k]][0].segment, omega, qq[k], rr[k], bb[k], aa[k]))
-    return hopf_table(rows)
+        P, piece, gap = _hopf_samples(curve, spans)
+        sheet = np.array([pc.sheet for pc, _ in spans], dtype=float)
+        Ps.append(P)
+        pieces.append(piece + len(span_of))  # one numbering of the spans of every item
+        gaps.append(gap)
+        owners.append(np.full(len(P), k))
+        sheets.append(sheet[piece])
+        span_of += [(k, s) for s in spans]
+    rows: list[list] = [[] for _ in items]
+    if Ps:
+        P, piece, gap, owner, sheet = (np.concatenate(v) for v in (Ps, pieces, gaps, owners, sheets))
+        with np.errstate(all="ignore"):
+            H, _ = _delta4_at(curves, owner, P, sheet, kind)
+        j = np.flatnonzero((np.sign(H[:-1]) * np.sign(H[1:]) < 0) & (piece[:-1] == piece[1:]) & ~gap[:-1])
+    if Ps and len(j):
+        i, own, sh = piece[j], owner[j], sheet[j]
+        p = illinois(lambda x, idx: _delta4_at(curves, own[idx], x, sh[idx], kind)[0], P[j], P[j + 1], H[j],
+                     H[j + 1], xtol=HOPF_XTOL)
+        da = da_of_p_many(curves, own, p, sh)
+        qq, rr, bb, aa, eig, *_ = _stability_at(_airplane(curves), p, da, _per_point(curves, own, "de"),
+                                                _per_point(curves, own, "dr"),
+                                                _per_point(curves, own, "degree"), growth, kind)
+        for k in range(len(p)):
+            omega = hopf_frequency(eig[k]) if np.all(np.isfinite(eig[k])) else None
+            if omega is None:
+                continue
+            item, (pc, _) = span_of[i[k]]
+            if any(abs(p[k] - r_[0]) <= 1e-9 * (1 + abs(p[k])) and abs(da[k] - r_[1]) <= 1e-9
+                   for r_ in rows[item]):
+                continue
+            rows[item].append((float(p[k]), float(da[k]), pc.segment, omega, qq[k], rr[k], bb[k], aa[k]))
+    return [hopf_table(r_) for r_ in rows]
 
 
 # --- one branch computation serving folds and Hopf points -----------------------------------

@@ -37,11 +37,20 @@ def classify(eig: np.ndarray, growth: float = DEFAULT_ATTRACTOR_GROWTH):
     return stable, attractor, max_re
 
 
+def qr_factor(degree):
+    """The factor of the q r term in the exact Jacobian: 0.0 for degree 5, 1.0 for degree 9 (see the
+    module docstring); ``degree`` a number or an array (one per point)."""
+    if np.ndim(degree) == 0:
+        return 0.0 if degree == 5 else 1.0
+    return np.where(np.asarray(degree) == 5, 0.0, 1.0)
+
+
 def jacobian(ap: Airplane, p, q, r, dalpha, beta, degree: int = 5, kind: str = "exact"):
-    """The stability matrix used for a solution of the given degree (see module docstring)."""
+    """The stability matrix used for a solution of the given degree (see module docstring);
+    ``degree`` may be an array (one per point)."""
     if kind == "eq17":
         return jacobian_eq17(ap, p, q, r, dalpha, beta)
-    return jacobian_exact(ap, p, q, r, dalpha, beta, qr=0.0 if degree == 5 else 1.0)
+    return jacobian_exact(ap, p, q, r, dalpha, beta, qr=qr_factor(degree))
 
 
 def _states_on(curve, ps: np.ndarray, das: np.ndarray):
@@ -51,8 +60,15 @@ def _states_on(curve, ps: np.ndarray, das: np.ndarray):
 
 
 def _stability(curve, ps, das, growth, kind):
-    q, r, beta, dalpha = _states_on(curve, ps, das)
-    J = jacobian(curve.ap, ps, q, r, dalpha, beta, curve.degree, kind)
+    return _stability_at(curve.ap, ps, das, curve.de, curve.dr, curve.degree, growth, kind)
+
+
+def _stability_at(ap: Airplane, ps, das, de, dr, degree, growth, kind):
+    """State, eigenvalues and labels at points (p, da) of one airplane; de, dr and degree are numbers or
+    arrays (one per point, e.g. points of several curves): each point's bits are the same either way."""
+    x = pss_state(ap, ps, das, de, dr)
+    q, r, beta, dalpha = x[:, 0], x[:, 1], x[:, 2], x[:, 3]
+    J = jacobian(ap, ps, q, r, dalpha, beta, degree, kind)
     bad = ~np.all(np.isfinite(J), axis=(-2, -1))
     J[bad] = 0.0
     eig = np.linalg.eigvals(J)
