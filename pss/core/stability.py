@@ -139,6 +139,9 @@ def hurwitz_stable(c: np.ndarray) -> np.ndarray:
     return ok
 
 
+_PLAIN_ENTRY_TYPES = {float, int, np.float64, np.ndarray}
+
+
 def charpoly_sparse(ent: list[list], shape: tuple) -> np.ndarray:
     """Characteristic polynomial (high to low) of a batch of n x n matrices given by their entries.
 
@@ -150,13 +153,18 @@ def charpoly_sparse(ent: list[list], shape: tuple) -> np.ndarray:
     """
     n = len(ent)
     shape = tuple(shape)
-    m = int(np.prod(shape)) if shape else 1
+    m = math.prod(shape)  # 1 for ()
     flat = [e for row in ent for e in row]
     # complex entries make a complex polynomial; otherwise float (np.result_type's answer, for
     # float / float64 entries, without its per-call cost on 25 arguments)
-    cplx = any(isinstance(e, complex) or (isinstance(e, np.ndarray) and e.dtype.kind == "c") for e in flat)
-    dt = np.result_type(float, *flat) if cplx or not all(
-        isinstance(e, (float, int, np.floating, np.ndarray)) for e in flat) else np.dtype(float)
+    types = set(map(type, flat))
+    if types <= _PLAIN_ENTRY_TYPES:  # the usual case, decided without a Python test per entry
+        cplx = np.ndarray in types and any(e.dtype.kind == "c" for e in flat if type(e) is np.ndarray)
+        dt = np.result_type(float, *flat) if cplx else np.dtype(float)
+    else:
+        cplx = any(isinstance(e, complex) or (isinstance(e, np.ndarray) and e.dtype.kind == "c") for e in flat)
+        dt = np.result_type(float, *flat) if cplx or not all(
+            isinstance(e, (float, int, np.floating, np.ndarray)) for e in flat) else np.dtype(float)
     Jt = np.empty((n * n, m), dtype=dt)
     for k, e in enumerate(flat):  # a flat array, a 0-d array or a constant per entry
         Jt[k] = e.reshape(-1) if isinstance(e, np.ndarray) and e.ndim > 1 else e
