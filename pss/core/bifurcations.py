@@ -231,38 +231,43 @@ def _delta4_on(curve, ps: np.ndarray, sheets: np.ndarray, kind: str):
     return _delta4_at([curve], np.zeros(np.shape(ps), int), ps, sheets, kind)
 
 
-def _per_point(curves, owner, attr: str):
-    """The curves' ``attr`` at each point: the number itself if every curve has the same."""
-    v = [getattr(c, attr) for c in curves]
-    if all(x == v[0] for x in v):
-        return v[0]
-    return np.array(v, dtype=float)[owner]
+def _batch_constants(curves) -> tuple:
+    """(ap, de, dr, degree, qr) of a batch of curves of one airplane: each a number if every curve has
+    the same, else an array with one value per curve (indexed by :func:`_at`)."""
+    from .stability import qr_factor
 
-
-def _delta4_at(curves, owner, ps: np.ndarray, sheets, kind: str):
-    """Delta_4 at p[i] on curves[owner[i]] (sheet[i]), vectorised over points of several curves of
-    one airplane (per-point de, dr and q r factor; the bits of each point are those of its curve alone)."""
-    from .curve import da_of_p_many
-    from .pss_equations import jacobian_eq17, jacobian_exact_entries
-    from .stability import charpoly, charpoly_sparse, qr_factor
-
-    ap = _airplane(curves)
-    da = da_of_p_many(curves, owner, ps, sheets)
-    q, r, beta, dalpha = _states(ap, ps, da, _per_point(curves, owner, "de"), _per_point(curves, owner, "dr"))
-    if kind == "eq17":
-        c = charpoly(jacobian_eq17(ap, ps, q, r, dalpha, beta))
-    else:  # from the entries (structural zeros skipped), no stacked 5x5 matrices
-        qr = qr_factor(_per_point(curves, owner, "degree"))
-        ent = jacobian_exact_entries(ap, ps, q, r, dalpha, beta, qr=qr)
-        c = charpoly_sparse(ent, np.shape(ps))
-    return _delta4(c), da
-
-
-def _airplane(curves):
     ap = curves[0].ap
     if any(c.ap is not ap for c in curves):
         raise ValueError("a batch of curves must belong to one airplane")
-    return ap
+    out = [ap]
+    for attr in ("de", "dr", "degree"):
+        v = [getattr(c, attr) for c in curves]
+        out.append(v[0] if all(x == v[0] for x in v) else np.array(v, dtype=float))
+    return (*out, qr_factor(out[3]))
+
+
+def _at(v, owner):
+    """A batch constant at each point: the number itself, or the value of each point's curve."""
+    return v[owner] if isinstance(v, np.ndarray) else v
+
+
+def _delta4_at(curves, owner, ps: np.ndarray, sheets, kind: str, const: tuple | None = None):
+    """Delta_4 at p[i] on curves[owner[i]] (sheet[i]), vectorised over points of several curves of
+    one airplane (per-point de, dr and q r factor; the bits of each point are those of its curve alone).
+    ``const``: :func:`_batch_constants` of the curves, if known."""
+    from .curve import da_of_p_many
+    from .pss_equations import jacobian_eq17, jacobian_exact_entries
+    from .stability import charpoly, charpoly_sparse
+
+    ap, de, dr, _, qr = const or _batch_constants(curves)
+    da = da_of_p_many(curves, owner, ps, sheets)
+    q, r, beta, dalpha = _states(ap, ps, da, _at(de, owner), _at(dr, owner))
+    if kind == "eq17":
+        c = charpoly(jacobian_eq17(ap, ps, q, r, dalpha, beta))
+    else:  # from the entries (structural zeros skipped), no stacked 5x5 matrices
+        ent = jacobian_exact_entries(ap, ps, q, r, dalpha, beta, qr=_at(qr, owner))
+        c = charpoly_sparse(ent, np.shape(ps))
+    return _delta4(c), da
 
 
 def _states(ap, ps, da, de, dr):
@@ -337,6 +342,7 @@ def hopf_points_many(items: list, growth, kind: str = "exact") -> list[dict]:
     from .stability import _stability_at, hopf_frequency
 
     curves = [c for c, _ in items]
+    const = _batch_constants(curves)
     Ps, pieces, gaps, owners, sheets, span_of = [], [], [], [], [], []
     for k, (curve, spans) in enumerate(items):
         if not spans:
@@ -350,19 +356,20 @@ def hopf_points_many(items: list, growth, kind: str = "exact") -> list[dict]:
         sheets.append(sheet[piece])
         span_of += [(k, s) for s in spans]
     rows: list[list] = [[] for _ in items]
-    if Ps:
-        P, piece, gap, owner, sheet = (np.concatenate(v) for v in (Ps, pieces, gaps, owners, sheets))
-        with np.errstate(all="ignore"):
-            H, _ = _delta4_at(curves, owner, P, sheet, kind)
-        j = np.flatnonzero((np.sign(H[:-1]) * np.sign(H[1:]) < 0) & (piece[:-1] == piece[1:]) & ~gap[:-1])
-    if Ps and len(j):
+    if not Ps:
+        return [hopf_table([]) for _ in items]
+    P, piece, gap, owner, sheet = (np.concatenate(v) for v in (Ps, pieces, gaps, owners, sheets))
+    with np.errstate(all="ignore"):
+        H, _ = _delta4_at(curves, owner, P, sheet, kind, const)
+    j = np.flatnonzero((np.sign(H[:-1]) * np.sign(H[1:]) < 0) & (piece[:-1] == piece[1:]) & ~gap[:-1])
+    if len(j):
         i, own, sh = piece[j], owner[j], sheet[j]
-        p = illinois(lambda x, idx: _delta4_at(curves, own[idx], x, sh[idx], kind)[0], P[j], P[j + 1], H[j],
-                     H[j + 1], xtol=HOPF_XTOL)
+        p = illinois(lambda x, idx: _delta4_at(curves, own[idx], x, sh[idx], kind, const)[0],
+                     P[j], P[j + 1], H[j], H[j + 1], xtol=HOPF_XTOL)
         da = da_of_p_many(curves, own, p, sh)
-        qq, rr, bb, aa, eig, *_ = _stability_at(_airplane(curves), p, da, _per_point(curves, own, "de"),
-                                                _per_point(curves, own, "dr"),
-                                                _per_point(curves, own, "degree"), growth, kind)
+        ap, de, dr, degree, _ = const
+        qq, rr, bb, aa, eig, *_ = _stability_at(ap, p, da, _at(de, own), _at(dr, own), _at(degree, own), growth,
+                                                kind)
         for k in range(len(p)):
             omega = hopf_frequency(eig[k]) if np.all(np.isfinite(eig[k])) else None
             if omega is None:
