@@ -237,7 +237,7 @@ def _batch_constants(curves) -> tuple:
     from .stability import qr_factor
 
     ap = curves[0].ap
-    if any(c.ap is not ap for c in curves):
+    if any(c.ap is not ap and c.ap != ap for c in curves):  # equal copies (caches key by value) are one
         raise ValueError("a batch of curves must belong to one airplane")
     out = [ap]
     for attr in ("de", "dr", "degree"):

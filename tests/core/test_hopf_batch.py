@@ -105,3 +105,14 @@ def test_da_of_p_many_equals_each_curves_da_of_p():
     own = rng.integers(0, 3, m)
     ref = np.array([mixed[o].da_of_p(p[i], 0 if mixed[o].affine else sheet[i]) for i, o in enumerate(own)])
     assert np.array_equal(da_of_p_many(mixed, own, p, sheet), ref, equal_nan=True)
+
+
+def test_a_batch_is_one_airplane():
+    """Curves of equal airplane objects (loaded twice: the caches key by value) batch; others do not."""
+    a1, a2, b = pss.load_airplane("A"), pss.load_airplane("A"), pss.load_airplane("B")
+    from pss.core.curve import SolutionCurve
+
+    c1, c2 = SolutionCurve(a1, 0.0, 0.0, 5), SolutionCurve(a2, 0.03, 0.0, 5)
+    assert len(bf.hopf_points_many([(c1, []), (c2, [])], 0.1)) == 2
+    with pytest.raises(ValueError, match="one airplane"):
+        bf.hopf_points_many([(c1, []), (SolutionCurve(b, 0.0, 0.0, 5), [])], 0.1)
