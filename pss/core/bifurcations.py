@@ -22,7 +22,9 @@ characteristic polynomial of the exact Jacobian is sampled (one vectorised evalu
 no sample within :data:`HOPF_QGAP` of a real root of Q, where the state is 0/0 and Delta_4 rounding
 noise), every sign change is refined by a vectorised Illinois (regula falsi) iteration to
 :data:`HOPF_XTOL`, and a point is kept only if the Jacobian has a complex pair on the imaginary axis
-there (a root of Delta_4 can also be a real pair +-lambda, a neutral saddle).
+there (a root of Delta_4 can also be a real pair +-lambda, a neutral saddle). Several curves of one
+airplane share that work (:func:`hopf_points_many`: one sampling pass, one refinement, one eigenvalue
+check; every operation elementwise per point, so each curve gets the bits it gets alone).
 
 All angles are radians, rates rad/s.
 """
