@@ -293,9 +293,11 @@ def _real_roots_q(curve) -> np.ndarray:
     return rq
 
 
-def _hopf_samples(curve, spans):
-    """Where Delta_4 is sampled on the spans of one curve: p, the span of each sample, and whether a
-    root of Q lies between a sample and the next (no sign change is looked for across it)."""
+def _hopf_samples(spans, rq):
+    """Where Delta_4 is sampled on spans [(piece, (p_a, p_b)), ...] (of one curve, or of several curves
+    one after another) away from the real roots ``rq`` of their Q: p, the span of each sample, and
+    whether a root of Q lies between a sample and the next (no sign change is looked for across it).
+    Every value is computed per sample or per span, so spans of several curves get their own bits."""
     # samples per piece: one per HOPF_DP of roll rate, at least 9 and at most HOPF_SAMPLES (tiny
     # pieces next to nodes and poles get few)
     lo = np.array([a for _, (a, b) in spans])
@@ -311,7 +313,6 @@ def _hopf_samples(curve, spans):
     # HOPF_QGAP (relative) of a root of Q, samples are added at p_Q -+ HOPF_QGAP, and no sign change
     # is looked for across a root of Q.
     gap = np.zeros(len(P), bool)
-    rq = _real_roots_q(curve)
     if len(rq):
         d = HOPF_QGAP * (1 + np.abs(rq))
         extra = np.concatenate([rq - d, rq + d])
@@ -345,22 +346,15 @@ def hopf_points_many(items: list, growth, kind: str = "exact") -> list[dict]:
 
     curves = [c for c, _ in items]
     const = _batch_constants(curves)
-    Ps, pieces, gaps, owners, sheets, span_of = [], [], [], [], [], []
-    for k, (curve, spans) in enumerate(items):
-        if not spans:
-            continue
-        P, piece, gap = _hopf_samples(curve, spans)
-        sheet = np.array([pc.sheet for pc, _ in spans], dtype=float)
-        Ps.append(P)
-        pieces.append(piece + len(span_of))  # one numbering of the spans of every item
-        gaps.append(gap)
-        owners.append(np.full(len(P), k))
-        sheets.append(sheet[piece])
-        span_of += [(k, s) for s in spans]
-    rows: list[list] = [[] for _ in items]
-    if not Ps:
+    live = [k for k, (_, spans) in enumerate(items) if spans]
+    if not live:
         return [hopf_table([]) for _ in items]
-    P, piece, gap, owner, sheet = (np.concatenate(v) for v in (Ps, pieces, gaps, owners, sheets))
+    span_of = [(k, sp) for k in live for sp in items[k][1]]  # one numbering of the spans of every item
+    # Q (Eq. 11) depends only on the airplane: one set of real roots serves every curve of the batch
+    P, piece, gap = _hopf_samples([sp for _, sp in span_of], _real_roots_q(items[live[0]][0]))
+    owner = np.array([k for k, _ in span_of])[piece]
+    sheet = np.array([sp[0].sheet for _, sp in span_of], dtype=float)[piece]
+    rows: list[list] = [[] for _ in items]
     with np.errstate(all="ignore"):
         H, _ = _delta4_at(curves, owner, P, sheet, kind, const)
     j = np.flatnonzero((np.sign(H[:-1]) * np.sign(H[1:]) < 0) & (piece[:-1] == piece[1:]) & ~gap[:-1])
