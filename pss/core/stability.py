@@ -171,11 +171,29 @@ def charpoly_sparse(ent: list[list], shape: tuple) -> np.ndarray:
     Jt = Jt.reshape(n, n, m)
     c = np.empty((n + 1, m), dtype=dt)
     c[0] = 1.0
-    M = np.zeros((n, n, m), dtype=dt)
     diag = slice(None, None, n + 1)  # the diagonal of the (n * n, m) view: the same additions as M[d, d]
-    M.reshape(n * n, m)[diag] = 1.0
+    # Two products are not formed, with the same bits (einsum sums 0 + the terms in order of j):
+    # J M_1 = J I is J + 0.0 when J is real and finite (-0.0 becomes +0.0; 0 * inf would be NaN), and of
+    # the last product only the diagonal is needed (the trace): the same sums for those entries.
+    real = dt == np.float64
+    M = None
     for k in range(1, n + 1):
-        JM = np.einsum("ijb,jkb->ikb", Jt, M)
+        if k == 1 and real and np.isfinite(Jt).all():
+            JM = Jt + 0.0
+        elif k == 1:
+            M = np.zeros((n, n, m), dtype=dt)
+            M.reshape(n * n, m)[diag] = 1.0
+            JM = np.einsum("ijb,jkb->ikb", Jt, M)
+        elif k == n and real:
+            # the diagonal laid out as in an (n, n, m) product, so that the trace sums in the same order
+            D = np.empty((n, n + 1, m))[:, 0, :]
+            np.einsum("ijb,jib->ib", Jt, M, out=D)
+            c[k] = -np.einsum("ib->b", D) / k
+            if not np.isnan(c[k]).any():  # (a NaN, from an overflow, may carry other bits: the product)
+                break
+            JM = np.einsum("ijb,jkb->ikb", Jt, M)
+        else:
+            JM = np.einsum("ijb,jkb->ikb", Jt, M)
         c[k] = -np.einsum("iib->b", JM) / k
         M = JM
         M.reshape(n * n, m)[diag] += c[k]

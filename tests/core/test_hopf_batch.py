@@ -116,3 +116,52 @@ def test_a_batch_is_one_airplane():
     assert len(bf.hopf_points_many([(c1, []), (c2, [])], 0.1)) == 2
     with pytest.raises(ValueError, match="one airplane"):
         bf.hopf_points_many([(c1, []), (SolutionCurve(b, 0.0, 0.0, 5), [])], 0.1)
+
+
+def _charpoly_einsum(ent, shape):
+    """Faddeev-LeVerrier with every product formed (the operations charpoly_sparse must reproduce)."""
+    n = len(ent)
+    m = math.prod(shape)
+    flat = [e for row in ent for e in row]
+    dt = np.result_type(float, *flat)
+    Jt = np.empty((n * n, m), dtype=dt)
+    for k, e in enumerate(flat):
+        Jt[k] = np.ravel(e) if np.ndim(e) else e
+    Jt = Jt.reshape(n, n, m)
+    c = np.empty((n + 1, m), dtype=dt)
+    c[0] = 1.0
+    M = np.zeros((n, n, m), dtype=dt)
+    M.reshape(n * n, m)[:: n + 1] = 1.0
+    for k in range(1, n + 1):
+        JM = np.einsum("ijb,jkb->ikb", Jt, M)
+        c[k] = -np.einsum("iib->b", JM) / k
+        M = JM
+        M.reshape(n * n, m)[:: n + 1] += c[k]
+    return c.T.reshape(tuple(shape) + (n + 1,))
+
+
+def test_charpoly_sparse_gives_the_bytes_of_every_product_formed():
+    """charpoly_sparse skips J I and all but the diagonal of the last product: the same bytes, also for
+    signed zeros, constants, infinities, NaNs and overflow (where it forms the products), any batch size."""
+    from pss.core.stability import charpoly_sparse
+
+    rng = np.random.default_rng(20261216)
+    for t in range(1500):
+        n = int(rng.choice([1, 2, 3, 5, 5, 6]))
+        shape = [(), (1,), (int(rng.integers(2, 40)),), (3, 4)][t % 4]
+
+        def entry():
+            if rng.random() < 0.4:
+                return float(rng.choice([0.0, -0.0, 1.5, -2.0]))
+            e = np.asarray(rng.standard_normal(shape) * 10.0 ** float(rng.integers(-5, 5)))
+            e[rng.random(e.shape) < 0.1] = -0.0
+            if rng.random() < 0.03:
+                e[rng.random(e.shape) < 0.2] = rng.choice([np.inf, -np.inf, np.nan])
+            return e * 1e200 if rng.random() < 0.05 else e  # overflow inside the products
+
+        ent = [[entry() for _ in range(n)] for _ in range(n)]
+        if t % 97 == 0:
+            ent[0][0] = ent[0][0] + 1j
+        with np.errstate(all="ignore"):
+            x, y = charpoly_sparse(ent, shape), _charpoly_einsum(ent, shape)
+        assert x.dtype == y.dtype and x.shape == y.shape and x.tobytes() == y.tobytes(), t
