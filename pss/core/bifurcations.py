@@ -344,6 +344,8 @@ def hopf_points_many(items: list, growth, kind: str = "exact") -> list[dict]:
     from .curve import da_of_p_many, illinois
     from .stability import _stability_at, hopf_frequency
 
+    if not items:
+        return []
     curves = [c for c, _ in items]
     const = _batch_constants(curves)
     live = [k for k, (_, spans) in enumerate(items) if spans]

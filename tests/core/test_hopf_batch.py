@@ -114,6 +114,7 @@ def test_a_batch_is_one_airplane():
 
     c1, c2 = SolutionCurve(a1, 0.0, 0.0, 5), SolutionCurve(a2, 0.03, 0.0, 5)
     assert len(bf.hopf_points_many([(c1, []), (c2, [])], 0.1)) == 2
+    assert bf.hopf_points_many([], 0.1) == []
     with pytest.raises(ValueError, match="one airplane"):
         bf.hopf_points_many([(c1, []), (SolutionCurve(b, 0.0, 0.0, 5), [])], 0.1)
 
