@@ -576,9 +576,10 @@ def _horner_columns(C: np.ndarray, x: np.ndarray) -> tuple:
     or (n, rows) + x.shape, a set per point. Per element the operations are the same either way
     (``y = c[-1] + 0 x``, then ``y = y x + c[k]``), hence the same bits."""
     Ct = C.reshape(C.shape + (1,) * x.ndim) if C.ndim == 2 else C  # long inner loops over the points
-    y = Ct[-1] + 0.0 * x
+    y = Ct[-1] + 0.0 * x  # a new array of the full shape: updated in place (the same operations)
     for k in range(C.shape[0] - 2, -1, -1):
-        y = y * x + Ct[k]
+        y *= x
+        y += Ct[k]
     return tuple(y)
 
 
