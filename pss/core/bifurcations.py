@@ -22,7 +22,9 @@ characteristic polynomial of the exact Jacobian is sampled (one vectorised evalu
 no sample within :data:`HOPF_QGAP` of a real root of Q, where the state is 0/0 and Delta_4 rounding
 noise), every sign change is refined by a vectorised Illinois (regula falsi) iteration to
 :data:`HOPF_XTOL`, and a point is kept only if the Jacobian has a complex pair on the imaginary axis
-there (a root of Delta_4 can also be a real pair +-lambda, a neutral saddle).
+there (a root of Delta_4 can also be a real pair +-lambda, a neutral saddle). Several curves of one
+airplane share that work (:func:`hopf_points_many`: one sampling pass, one refinement, one eigenvalue
+check; every operation elementwise per point, so each curve gets the bits it gets alone).
 
 All angles are radians, rates rad/s.
 """
@@ -334,26 +336,54 @@ def _delta4(c: np.ndarray) -> np.ndarray:
 
 def _delta4_on(curve, ps: np.ndarray, sheets: np.ndarray, kind: str):
     """Delta_4 along the curve at p (one sheet per point), vectorised; NaN where undefined."""
+    return _delta4_at([curve], np.zeros(np.shape(ps), int), ps, sheets, kind)
+
+
+def _batch_constants(curves) -> tuple:
+    """(ap, de, dr, degree, qr) of a batch of curves of one airplane: each a number if every curve has
+    the same, else an array with one value per curve (indexed by :func:`_at`)."""
+    from .stability import qr_factor
+
+    ap = curves[0].ap
+    if any(c.ap is not ap and c.ap != ap for c in curves):  # equal copies (caches key by value) are one
+        raise ValueError("a batch of curves must belong to one airplane")
+    out = [ap]
+    for attr in ("de", "dr", "degree"):
+        v = [getattr(c, attr) for c in curves]
+        out.append(v[0] if all(x == v[0] for x in v) else np.array(v, dtype=float))
+    return (*out, qr_factor(out[3]))
+
+
+def _at(v, owner):
+    """A batch constant at each point: the number itself, or the value of each point's curve."""
+    return v[owner] if isinstance(v, np.ndarray) else v
+
+
+def _delta4_at(curves, owner, ps: np.ndarray, sheets, kind: str, const: tuple | None = None):
+    """Delta_4 at p[i] on curves[owner[i]] (sheet[i]), vectorised over points of several curves of
+    one airplane (per-point de, dr and q r factor; the bits of each point are those of its curve alone).
+    ``const``: :func:`_batch_constants` of the curves, if known."""
+    from .curve import da_of_p_many
     from .pss_equations import jacobian_eq17, jacobian_exact_entries
     from .stability import charpoly, charpoly_sparse
 
-    da = curve.da_of_p(ps, 0 if curve.affine else sheets)
-    x = _states(curve, ps, da)
-    q, r, beta, dalpha = x
+    ap, de, dr, _, qr = const or _batch_constants(curves)
+    da = da_of_p_many(curves, owner, ps, sheets)
+    q, r, beta, dalpha = _states(ap, ps, da, _at(de, owner), _at(dr, owner))
     if kind == "eq17":
-        c = charpoly(jacobian_eq17(curve.ap, ps, q, r, dalpha, beta))
+        c = charpoly(jacobian_eq17(ap, ps, q, r, dalpha, beta))
     else:  # from the entries (structural zeros skipped), no stacked 5x5 matrices
-        ent = jacobian_exact_entries(curve.ap, ps, q, r, dalpha, beta, qr=0.0 if curve.degree == 5 else 1.0)
+        ent = jacobian_exact_entries(ap, ps, q, r, dalpha, beta, qr=_at(qr, owner))
         c = charpoly_sparse(ent, np.shape(ps))
     return _delta4(c), da
 
 
-def _states(curve, ps, da):
+def _states(ap, ps, da, de, dr):
     from .pss_equations import pss_state
 
     with np.errstate(all="ignore"):
         try:
-            x = pss_state(curve.ap, ps, da, curve.de, curve.dr)
+            x = pss_state(ap, ps, da, de, dr)
         except np.linalg.LinAlgError:
             x = np.full(ps.shape + (4,), np.nan)
     return x[..., 0], x[..., 1], x[..., 2], x[..., 3]
@@ -369,17 +399,15 @@ def _real_roots_q(curve) -> np.ndarray:
     return rq
 
 
-def hopf_points(curve, spans, growth, kind: str = "exact") -> dict:
-    """Hopf points on the in-range spans [(piece, (p_a, p_b)), ...] of the curve."""
-    from .stability import hopf_frequency
-
-    if not spans:
-        return hopf_table([])
+def _hopf_samples(spans, rq):
+    """Where Delta_4 is sampled on spans [(piece, (p_a, p_b)), ...] (of one curve, or of several curves
+    one after another) away from the real roots ``rq`` of their Q: p, the span of each sample, and
+    whether a root of Q lies between a sample and the next (no sign change is looked for across it).
+    Every value is computed per sample or per span, so spans of several curves get their own bits."""
     # samples per piece: one per HOPF_DP of roll rate, at least 9 and at most HOPF_SAMPLES (tiny
     # pieces next to nodes and poles get few)
     lo = np.array([a for _, (a, b) in spans])
     hi = np.array([b for _, (a, b) in spans])
-    sheet = np.array([pc.sheet for pc, _ in spans], dtype=float)
     n = np.clip(np.ceil((hi - lo) / HOPF_DP).astype(int) + 1, 9, HOPF_SAMPLES)
     piece = np.repeat(np.arange(len(spans)), n)
     start = np.concatenate([[0], np.cumsum(n)[:-1]])
@@ -391,7 +419,6 @@ def hopf_points(curve, spans, growth, kind: str = "exact") -> dict:
     # HOPF_QGAP (relative) of a root of Q, samples are added at p_Q -+ HOPF_QGAP, and no sign change
     # is looked for across a root of Q.
     gap = np.zeros(len(P), bool)
-    rq = _real_roots_q(curve)
     if len(rq):
         d = HOPF_QGAP * (1 + np.abs(rq))
         extra = np.concatenate([rq - d, rq + d])
@@ -405,28 +432,58 @@ def hopf_points(curve, spans, growth, kind: str = "exact") -> dict:
         P, piece = P[far], piece[far]
         gap = np.zeros(len(P), bool)
         gap[:-1] = np.any((rq[None, :] > P[:-1, None]) & (rq[None, :] < P[1:, None]), axis=1)
-    with np.errstate(all="ignore"):
-        H, _ = _delta4_on(curve, P, sheet[piece], kind)
-    j = np.flatnonzero((np.sign(H[:-1]) * np.sign(H[1:]) < 0) & (piece[:-1] == piece[1:]) & ~gap[:-1])
-    if not len(j):
-        return hopf_table([])
-    i = piece[j]
-    from .curve import illinois
+    return P, piece, gap
 
-    sh = sheet[i]
-    p = illinois(lambda x, idx: _delta4_on(curve, x, sh[idx], kind)[0], P[j], P[j + 1], H[j], H[j + 1],
-                 xtol=HOPF_XTOL)
-    da = curve.da_of_p(p, 0 if curve.affine else sh)
-    qq, rr, bb, aa, eig, *_ = _stability(curve, p, da, growth, kind)
-    rows = []
-    for k in range(len(p)):
-        omega = hopf_frequency(eig[k]) if np.all(np.isfinite(eig[k])) else None
-        if omega is None:
-            continue
-        if any(abs(p[k] - r_[0]) <= 1e-9 * (1 + abs(p[k])) and abs(da[k] - r_[1]) <= 1e-9 for r_ in rows):
-            continue
-        rows.append((float(p[k]), float(da[k]), spans[i[k]][0].segment, omega, qq[k], rr[k], bb[k], aa[k]))
-    return hopf_table(rows)
+
+def hopf_points(curve, spans, growth, kind: str = "exact") -> dict:
+    """Hopf points on the in-range spans [(piece, (p_a, p_b)), ...] of the curve."""
+    return hopf_points_many([(curve, spans)], growth, kind)[0]
+
+
+def hopf_points_many(items: list, growth, kind: str = "exact") -> list[dict]:
+    """Hopf points of several curves of one airplane: items [(curve, spans), ...], spans as
+    :func:`pss.core.curve._spans` gives them; one table per item, each exactly :func:`hopf_points`'s.
+
+    One sampling pass of Delta_4, one vectorised Illinois refinement (which stops each bracket by its
+    own test, so every item gets the iterations it gets alone) and one eigenvalue check serve all.
+    """
+    from .curve import da_of_p_many, illinois
+    from .stability import _stability_at, hopf_frequency
+
+    if not items:
+        return []
+    curves = [c for c, _ in items]
+    const = _batch_constants(curves)
+    live = [k for k, (_, spans) in enumerate(items) if spans]
+    if not live:
+        return [hopf_table([]) for _ in items]
+    span_of = [(k, sp) for k in live for sp in items[k][1]]  # one numbering of the spans of every item
+    # Q (Eq. 11) depends only on the airplane: one set of real roots serves every curve of the batch
+    P, piece, gap = _hopf_samples([sp for _, sp in span_of], _real_roots_q(items[live[0]][0]))
+    owner = np.array([k for k, _ in span_of])[piece]
+    sheet = np.array([sp[0].sheet for _, sp in span_of], dtype=float)[piece]
+    rows: list[list] = [[] for _ in items]
+    with np.errstate(all="ignore"):
+        H, _ = _delta4_at(curves, owner, P, sheet, kind, const)
+    j = np.flatnonzero((np.sign(H[:-1]) * np.sign(H[1:]) < 0) & (piece[:-1] == piece[1:]) & ~gap[:-1])
+    if len(j):
+        i, own, sh = piece[j], owner[j], sheet[j]
+        p = illinois(lambda x, idx: _delta4_at(curves, own[idx], x, sh[idx], kind, const)[0],
+                     P[j], P[j + 1], H[j], H[j + 1], xtol=HOPF_XTOL)
+        da = da_of_p_many(curves, own, p, sh)
+        ap, de, dr, degree, _ = const
+        qq, rr, bb, aa, eig, *_ = _stability_at(ap, p, da, _at(de, own), _at(dr, own), _at(degree, own), growth,
+                                                kind)
+        for k in range(len(p)):
+            omega = hopf_frequency(eig[k]) if np.all(np.isfinite(eig[k])) else None
+            if omega is None:
+                continue
+            item, (pc, _) = span_of[i[k]]
+            if any(abs(p[k] - r_[0]) <= 1e-9 * (1 + abs(p[k])) and abs(da[k] - r_[1]) <= 1e-9
+                   for r_ in rows[item]):
+                continue
+            rows[item].append((float(p[k]), float(da[k]), pc.segment, omega, qq[k], rr[k], bb[k], aa[k]))
+    return [hopf_table(r_) for r_ in rows]
 
 
 # --- one branch computation serving folds and Hopf points -----------------------------------

@@ -37,11 +37,20 @@ def classify(eig: np.ndarray, growth: float = DEFAULT_ATTRACTOR_GROWTH):
     return stable, attractor, max_re
 
 
+def qr_factor(degree):
+    """The factor of the q r term in the exact Jacobian: 0.0 for degree 5, 1.0 for degree 9 (see the
+    module docstring); ``degree`` a number or an array (one per point)."""
+    if np.ndim(degree) == 0:
+        return 0.0 if degree == 5 else 1.0
+    return np.where(np.asarray(degree) == 5, 0.0, 1.0)
+
+
 def jacobian(ap: Airplane, p, q, r, dalpha, beta, degree: int = 5, kind: str = "exact"):
-    """The stability matrix used for a solution of the given degree (see module docstring)."""
+    """The stability matrix used for a solution of the given degree (see module docstring);
+    ``degree`` may be an array (one per point)."""
     if kind == "eq17":
         return jacobian_eq17(ap, p, q, r, dalpha, beta)
-    return jacobian_exact(ap, p, q, r, dalpha, beta, qr=0.0 if degree == 5 else 1.0)
+    return jacobian_exact(ap, p, q, r, dalpha, beta, qr=qr_factor(degree))
 
 
 def _states_on(curve, ps: np.ndarray, das: np.ndarray):
@@ -51,8 +60,15 @@ def _states_on(curve, ps: np.ndarray, das: np.ndarray):
 
 
 def _stability(curve, ps, das, growth, kind):
-    q, r, beta, dalpha = _states_on(curve, ps, das)
-    J = jacobian(curve.ap, ps, q, r, dalpha, beta, curve.degree, kind)
+    return _stability_at(curve.ap, ps, das, curve.de, curve.dr, curve.degree, growth, kind)
+
+
+def _stability_at(ap: Airplane, ps, das, de, dr, degree, growth, kind):
+    """State, eigenvalues and labels at points (p, da) of one airplane; de, dr and degree are numbers or
+    arrays (one per point, e.g. points of several curves): each point's bits are the same either way."""
+    x = pss_state(ap, ps, das, de, dr)
+    q, r, beta, dalpha = x[:, 0], x[:, 1], x[:, 2], x[:, 3]
+    J = jacobian(ap, ps, q, r, dalpha, beta, degree, kind)
     bad = ~np.all(np.isfinite(J), axis=(-2, -1))
     J[bad] = 0.0
     eig = np.linalg.eigvals(J)
@@ -123,6 +139,9 @@ def hurwitz_stable(c: np.ndarray) -> np.ndarray:
     return ok
 
 
+_PLAIN_ENTRY_TYPES = {float, int, np.float64, np.ndarray}
+
+
 def charpoly_sparse(ent: list[list], shape: tuple) -> np.ndarray:
     """Characteristic polynomial (high to low) of a batch of n x n matrices given by their entries.
 
@@ -134,24 +153,47 @@ def charpoly_sparse(ent: list[list], shape: tuple) -> np.ndarray:
     """
     n = len(ent)
     shape = tuple(shape)
-    m = int(np.prod(shape)) if shape else 1
+    m = math.prod(shape)  # 1 for ()
     flat = [e for row in ent for e in row]
     # complex entries make a complex polynomial; otherwise float (np.result_type's answer, for
     # float / float64 entries, without its per-call cost on 25 arguments)
-    cplx = any(isinstance(e, complex) or (isinstance(e, np.ndarray) and e.dtype.kind == "c") for e in flat)
-    dt = np.result_type(float, *flat) if cplx or not all(
-        isinstance(e, (float, int, np.floating, np.ndarray)) for e in flat) else np.dtype(float)
+    types = set(map(type, flat))
+    if types <= _PLAIN_ENTRY_TYPES:  # the usual case, decided without a Python test per entry
+        cplx = np.ndarray in types and any(e.dtype.kind == "c" for e in flat if type(e) is np.ndarray)
+        dt = np.result_type(float, *flat) if cplx else np.dtype(float)
+    else:
+        cplx = any(isinstance(e, complex) or (isinstance(e, np.ndarray) and e.dtype.kind == "c") for e in flat)
+        dt = np.result_type(float, *flat) if cplx or not all(
+            isinstance(e, (float, int, np.floating, np.ndarray)) for e in flat) else np.dtype(float)
     Jt = np.empty((n * n, m), dtype=dt)
     for k, e in enumerate(flat):  # a flat array, a 0-d array or a constant per entry
         Jt[k] = e.reshape(-1) if isinstance(e, np.ndarray) and e.ndim > 1 else e
     Jt = Jt.reshape(n, n, m)
     c = np.empty((n + 1, m), dtype=dt)
     c[0] = 1.0
-    M = np.zeros((n, n, m), dtype=dt)
     diag = slice(None, None, n + 1)  # the diagonal of the (n * n, m) view: the same additions as M[d, d]
-    M.reshape(n * n, m)[diag] = 1.0
+    # Two products are not formed, with the same bits (einsum sums 0 + the terms in order of j):
+    # J M_1 = J I is J + 0.0 when J is real and finite (-0.0 becomes +0.0; 0 * inf would be NaN), and of
+    # the last product only the diagonal is needed (the trace): the same sums for those entries.
+    real = dt == np.float64
+    M = None
     for k in range(1, n + 1):
-        JM = np.einsum("ijb,jkb->ikb", Jt, M)
+        if k == 1 and real and np.isfinite(Jt).all():
+            JM = Jt + 0.0
+        elif k == 1:
+            M = np.zeros((n, n, m), dtype=dt)
+            M.reshape(n * n, m)[diag] = 1.0
+            JM = np.einsum("ijb,jkb->ikb", Jt, M)
+        elif k == n and real:
+            # the diagonal laid out as in an (n, n, m) product, so that the trace sums in the same order
+            D = np.empty((n, n + 1, m))[:, 0, :]
+            np.einsum("ijb,jib->ib", Jt, M, out=D)
+            c[k] = -np.einsum("ib->b", D) / k
+            if not np.isnan(c[k]).any():  # (a NaN, from an overflow, may carry other bits: the product)
+                break
+            JM = np.einsum("ijb,jkb->ikb", Jt, M)
+        else:
+            JM = np.einsum("ijb,jkb->ikb", Jt, M)
         c[k] = -np.einsum("iib->b", JM) / k
         M = JM
         M.reshape(n * n, m)[diag] += c[k]
