@@ -544,9 +544,9 @@ def bifurcations_many(ap: Airplane, des, dr: float, da_range: tuple[float, float
         need = [b for b in todo if "spans" not in b.__dict__]
         for b, s in zip(need, _spans_many([(b.curve, lo, hi, b.root_bound) for b in need])):
             b.__dict__["spans"] = s
-        spans = [b.spans for b in todo]
-        for b, h in zip(todo, [hopf_points(b.curve, s, growth, jacobian_kind) for b, s in zip(todo, spans)]):
-            b.__dict__["hopf"] = h
+        if todo:
+            for b, h in zip(todo, hopf_points_many([(b.curve, b.spans) for b in todo], growth, jacobian_kind)):
+                b.__dict__["hopf"] = h
     return out
 
 
