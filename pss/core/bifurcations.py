@@ -334,11 +334,6 @@ def _delta4(c: np.ndarray) -> np.ndarray:
     return (a1 * a2 - a3) * (a3 * a4 - a2 * a5) - (a1 * a4 - a5) ** 2
 
 
-def _delta4_on(curve, ps: np.ndarray, sheets: np.ndarray, kind: str):
-    """Delta_4 along the curve at p (one sheet per point), vectorised; NaN where undefined."""
-    return _delta4_at([curve], np.zeros(np.shape(ps), int), ps, sheets, kind)
-
-
 def _batch_constants(curves) -> tuple:
     """(ap, de, dr, degree, qr) of a batch of curves of one airplane: each a number if every curve has
     the same, else an array with one value per curve (indexed by :func:`_at`)."""

@@ -128,64 +128,35 @@ def _real_roots_cached(key: bytes, imag_tol: float, res_tol: float) -> np.ndarra
 
 
 def _real_roots(coef: np.ndarray, imag_tol: float = 1e-5, res_tol: float = 1e-11) -> np.ndarray:
-    """Real roots of a polynomial (low-to-high coefficients), Newton-polished, sorted, de-duplicated.
+    """Real roots of one polynomial (low-to-high coefficients): :func:`real_roots_many` of one."""
+    return real_roots_many([coef], imag_tol, res_tol)[0]
+
+
+def real_roots_many(coefs: list, imag_tol: float = 1e-5, res_tol: float = 1e-11) -> list:
+    """Real roots of each polynomial (low-to-high coefficients), Newton-polished, sorted, de-duplicated.
 
     A companion-matrix root is accepted as real when its imaginary part is small *and* the
     polynomial vanishes at its real part to ``res_tol`` relative to the size of its terms. At a
     fold the two real roots merge into a near-double root whose computed imaginary parts are
     about sqrt(machine epsilon); the residual test is what decides, so a solution exactly at a
-    fold is still returned (once).
+    fold is still returned (once). Leading coefficients below 1e-13 of the largest are dropped
+    (lost to cancellation, they would give spurious roots beyond 1e13).
+
+    Batched: polynomials whose companion matrices have one size share one stacked eigenvalue call,
+    those of one length one polish loop. Per polynomial it is the matrix np.roots builds, the same
+    LAPACK call and the same elementwise operations, so a polynomial's roots do not depend on the
+    batch it is in (np.roots strips low-order zero coefficients and appends their roots at 0; so here).
     """
-    c = np.asarray(coef, dtype=float)
-    big = np.max(np.abs(c)) if len(c) else 0.0
-    if big == 0.0:
-        return np.zeros(0)
-    # leading coefficients lost to cancellation would give spurious roots beyond 1e13
-    c = c[: np.flatnonzero(np.abs(c) > 1e-13 * big)[-1] + 1]
-    if len(c) < 2:
-        return np.zeros(0)
-    roots = np.roots(c[::-1])
-    cand = roots[np.abs(roots.imag) <= imag_tol * (1 + np.abs(roots))].real
-    if not len(cand):
-        return cand
-    # c and c' stacked (c' padded with a leading zero: the same Horner operations, hence the same
-    # bits, as evaluating each alone), one loop per polish step instead of two
-    S = np.zeros((len(c), 2, 1))
-    S[:, 0, 0] = c
-    S[:-1, 1, 0] = _pder(c)
-    with np.errstate(over="ignore", invalid="ignore"):
-        for _ in range(4):  # polish; never let a step jump towards another root
-            y = S[-1] + 0.0 * cand
-            for k in range(len(c) - 2, -1, -1):
-                y = y * cand + S[k]
-            f, fp = y
-            step = np.where(fp != 0, f / np.where(fp == 0, 1, fp), 0.0)
-            new = np.where(np.abs(step) < 1e-6 * (1 + np.abs(cand)), cand - step, cand)
-            if np.array_equal(new, cand):  # a fixed point: the remaining steps would change nothing
-                break
-            cand = new
-        if np.isfinite(res_tol):
-            cand = cand[np.abs(_hval(c, cand)) <= res_tol * _hval(np.abs(c), np.abs(cand))]
-    cand = np.sort(cand)
-    if len(cand) > 1:
-        keep = np.concatenate([[True], np.diff(cand) > 1e-7 * (1 + np.abs(cand[1:]))])
-        cand = cand[keep]
-    return cand
-
-
-def real_roots_many(coefs: list, imag_tol: float = 1e-5, res_tol: float = 1e-11) -> list:
-    """:func:`_real_roots` of several polynomials. Those whose companion matrices have one size share
-    one stacked eigenvalue call, those of one length one polish loop: per polynomial the same
-    matrix as np.roots builds, the same LAPACK call and the same elementwise operations, hence the
-    same roots. (np.roots strips low-order zero coefficients and appends their roots at 0; so here.)"""
     out: list = [None] * len(coefs)
     trimmed: dict = {}  # i -> (c, number of zero low-order coefficients)
     eig_groups: dict = {}  # companion size -> [i]
     for i, coef in enumerate(coefs):
         c = np.asarray(coef, dtype=float)
         big = np.max(np.abs(c)) if len(c) else 0.0
-        if big == 0.0 or not np.isfinite(big):
-            out[i] = _real_roots(c, imag_tol, res_tol)
+        if not np.isfinite(big):
+            raise ValueError(f"polynomial coefficients must be finite, got {c!r}")
+        if big == 0.0:  # the zero polynomial (or none): no roots to report
+            out[i] = np.zeros(0)
             continue
         c = c[: np.flatnonzero(np.abs(c) > 1e-13 * big)[-1] + 1]
         if len(c) < 2:
@@ -356,7 +327,6 @@ class SolutionCurve:
         else:
             self.N0, self.N1, self.N2 = N0, N1, N2
             self.D = _polysub(_polymul(self.N1, self.N1), 4 * _polymul(self.N0, self.N2))
-        self.lead = float(self.N0[np.flatnonzero(self.N0)[-1]])  # N's leading coefficient (N0's)
 
     @staticmethod
     def _build(curves: list) -> None:

@@ -46,7 +46,7 @@ def _same(a, b, path=""):
 
 
 def _fields(c: SolutionCurve) -> dict:
-    return dict(breaks=c.breaks, fold_roots=c.fold_roots, affine=c.affine, lead=c.lead,
+    return dict(breaks=c.breaks, fold_roots=c.fold_roots, affine=c.affine,
                 pieces=[(p.p_lo, p.p_hi, p.sheet, p.segment) for p in c.pieces],
                 verified=c.verified, fold_points=[tuple(fp) for fp in c.fold_points],
                 basic=c.basic_segment, nseg=c.n_segments, N=(c.N0, c.N1, c.N2))

@@ -106,8 +106,49 @@ def test_charpoly_sparse_gives_the_plain_bytes():
         assert x.dtype == y.dtype and x.shape == y.shape and x.tobytes() == y.tobytes()
 
 
-def test_real_roots_many_gives_real_roots_one_by_one():
-    from pss.core.curve import _real_roots, real_roots_many
+def _real_roots_np(c, imag_tol, res_tol):
+    """The one-polynomial root finder as it was before the batched one replaced it (52f2569):
+    numpy.roots, the real candidates, four guarded Newton steps on c and c' evaluated separately by
+    Horner, the residual test, sorting and de-duplication. The batch must give these bits."""
+    c = np.asarray(c, dtype=float)
+    big = np.max(np.abs(c)) if len(c) else 0.0
+    if big == 0.0:
+        return np.zeros(0)
+    c = c[: np.flatnonzero(np.abs(c) > 1e-13 * big)[-1] + 1]
+    if len(c) < 2:
+        return np.zeros(0)
+    roots = np.roots(c[::-1])
+    cand = roots[np.abs(roots.imag) <= imag_tol * (1 + np.abs(roots))].real
+    if not len(cand):
+        return cand
+    d = c[1:] * np.arange(1, len(c))
+
+    def horner(a, x):
+        y = a[-1] + 0.0 * x
+        for k in range(len(a) - 2, -1, -1):
+            y = y * x + a[k]
+        return y
+
+    with np.errstate(over="ignore", invalid="ignore"):
+        for _ in range(4):
+            f, fp = horner(c, cand), horner(np.concatenate([d, [0.0]]), cand)
+            step = np.where(fp != 0, f / np.where(fp == 0, 1, fp), 0.0)
+            new = np.where(np.abs(step) < 1e-6 * (1 + np.abs(cand)), cand - step, cand)
+            if np.array_equal(new, cand):
+                break
+            cand = new
+        if np.isfinite(res_tol):
+            cand = cand[np.abs(horner(c, cand)) <= res_tol * horner(np.abs(c), np.abs(cand))]
+    cand = np.sort(cand)
+    if len(cand) > 1:
+        cand = cand[np.concatenate([[True], np.diff(cand) > 1e-7 * (1 + np.abs(cand[1:]))])]
+    return cand
+
+
+def test_real_roots_many_gives_the_numpy_roots_based_finder_bit_for_bit():
+    from pss.core.curve import real_roots_many
+
+    _real_roots = _real_roots_np
 
     rng = np.random.default_rng(11)
     for _ in range(200):
@@ -125,3 +166,12 @@ def test_real_roots_many_gives_real_roots_one_by_one():
             for c, got in zip(polys, real_roots_many(polys, *tol)):
                 ref = _real_roots(c, *tol)
                 assert ref.shape == got.shape and ref.tobytes() == got.tobytes()
+
+
+def test_real_roots_refuses_non_finite_coefficients():
+    """A NaN or infinite coefficient has no roots to report: a clear error (before: an IndexError)."""
+    from pss.core.curve import real_roots_many
+
+    for bad in ([1.0, np.nan, 2.0], [np.inf, 1.0]):
+        with pytest.raises(ValueError, match="finite"):
+            real_roots_many([np.array([1.0, -1.0]), np.array(bad)])
