@@ -34,6 +34,7 @@ import gc, math, sys, time, warnings
 warnings.simplefilter("ignore")
 from pss.airplane_file import load_airplane
 import pss.core.curve as C
+import pss.core.roots as RT
 from pss.core.pss_equations import polynomials
 mode = sys.argv[1]
 aps = [load_airplane(n) for n in "ABCD"]
@@ -41,8 +42,8 @@ des = [math.radians(d) for d in (-3.0, 0.0, 2.0, 3.0)]
 for ap in aps:
     polynomials(ap)
 C.SolutionCurve(aps[0], 0.01, 0.0, 5), C.SolutionCurve(aps[1], 0.01, 0.0, 9)
-C._real_roots_cached.cache_clear()
-C._sign_changes_cached.cache_clear()
+RT._real_roots_cached.cache_clear()
+RT._sign_changes_cached.cache_clear()
 gc.collect()
 t = time.process_time()
 n = 0

@@ -74,7 +74,7 @@ from .appendix_b_rows import trace_rows
 from .appendix_a import rates5, residual_scale5
 from . import predictor as _pr
 from .bifurcations import FOLD_EIG_TOL
-from .curve import fujiwara_bound
+from .roots import fujiwara_bound
 from .pss_equations import polynomials
 from .predictor import (DEFAULT_ATTRACTOR_GROWTH, Solutions, _check_degree, _label_segments, charpoly,
                         classify, hurwitz_det)
@@ -356,7 +356,7 @@ def search_region(ap: Airplane, de: float, dr: float = 0.0, degree: int = 9,
     of the LINEAR airplane whose constant derivatives are the nonlinear ones frozen at alpha*: the
     equations agree at x*. Its roll rate p* is therefore a real root of that frozen airplane's
     PSS polynomial in p (Eq. 16 for degree 5; Eq. 15, with the q r term, for degree 9), and the
-    project's one root bound, Fujiwara's (:func:`pss.core.curve.fujiwara_bound`, over |da| <=
+    project's one root bound, Fujiwara's (:func:`pss.core.roots.fujiwara_bound`, over |da| <=
     da_max), bounds |p*|. p_max is the largest of these bounds over alpha.
     - Tables hold their end values outside their range, so beyond the first and last breakpoint the
       frozen airplane, hence its bound, is constant: the samples inside the tables cover all alpha

@@ -39,7 +39,9 @@ from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
 from .memo import BatchMemo
-from .curve import NEAR_Q0_TOL, SolutionCurve, _check_degree, _pder, _poly_scale, _spans, _spans_many
+from .curve import NEAR_Q0_TOL, SolutionCurve, _check_degree
+from .roots import _pder, _poly_scale
+from .spans import _spans, _spans_many
 from .stability import DEFAULT_ATTRACTOR_GROWTH, _stability
 
 #: A fold is kept only if the exact Jacobian has |lambda| <= FOLD_EIG_TOL * max(1, max |lambda|).
@@ -122,7 +124,7 @@ def fold_candidates(curve) -> np.ndarray:
 def fold_candidates_many(curves: list, Ds: list | None = None) -> list:
     """:func:`fold_candidates` of several curves, polished together (:func:`_polish_many`).
     ``Ds``: their :func:`_derivs` (N0, N1, N2), if known."""
-    from .curve import _hval
+    from .roots import _hval
 
     if Ds is None:
         Ds = [_derivs((c.N0, c.N1, c.N2)) for c in curves]
@@ -386,7 +388,7 @@ def _states(ap, ps, da, de, dr):
 
 def _real_roots_q(curve) -> np.ndarray:
     """Real roots of Q (Eq. 11), once per curve."""
-    from .curve import real_roots
+    from .roots import real_roots
 
     rq = curve.__dict__.get("_rq")
     if rq is None:
@@ -437,12 +439,13 @@ def hopf_points(curve, spans, growth, kind: str = "exact") -> dict:
 
 def hopf_points_many(items: list, growth, kind: str = "exact") -> list[dict]:
     """Hopf points of several curves of one airplane: items [(curve, spans), ...], spans as
-    :func:`pss.core.curve._spans` gives them; one table per item, each exactly :func:`hopf_points`'s.
+    :func:`pss.core.spans._spans` gives them; one table per item, each exactly :func:`hopf_points`'s.
 
     One sampling pass of Delta_4, one vectorised Illinois refinement (which stops each bracket by its
     own test, so every item gets the iterations it gets alone) and one eigenvalue check serve all.
     """
-    from .curve import da_of_p_many, illinois
+    from .curve import da_of_p_many
+    from .roots import illinois
     from .stability import _stability_at, hopf_frequency
 
     if not items:

@@ -17,8 +17,10 @@ from numpy.polynomial import polynomial as npoly
 from .airplane import Airplane
 from .memo import BatchMemo
 from .bifurcations import bifurcations
-from .curve import (NEAR_Q0_TOL, SolutionCurve, _defined_at_q0, _poly_scale, _spans_many,
-                    _split_nonmonotone_many)
+from .curve import NEAR_Q0_TOL, SolutionCurve, _defined_at_q0
+from .roots import _poly_scale
+from .safety_net import _split_nonmonotone_many
+from .spans import _spans_many
 from .stability import DEFAULT_ATTRACTOR_GROWTH, _stability
 
 

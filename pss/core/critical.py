@@ -10,7 +10,7 @@ from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
 from .branches import BranchSet, branches
-from .curve import fujiwara_bound
+from .roots import fujiwara_bound
 from .pss_equations import polynomials
 from .solutions import solve
 from .stability import DEFAULT_ATTRACTOR_GROWTH, _stability

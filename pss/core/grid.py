@@ -9,8 +9,9 @@ from numpy.polynomial import polynomial as npoly
 from scipy.optimize import brentq
 
 from .airplane import Airplane
-from .curve import (SolutionCurve, _check_degree, _defined_at_q0, _poly_scale, _spans_many, illinois,
-                    polish_on_equations)
+from .curve import SolutionCurve, _check_degree, _defined_at_q0, polish_on_equations
+from .roots import _poly_scale, illinois
+from .spans import _spans_many
 from .pss_equations import jacobian_exact_entries, polynomials, pss_state
 from .stability import DEFAULT_ATTRACTOR_GROWTH, classify_hurwitz
 
@@ -168,7 +169,7 @@ def solve_grid(ap: Airplane, da: np.ndarray, de: np.ndarray, dr: float = 0.0, de
 def _solve_grid9(ap: Airplane, da: np.ndarray, de: np.ndarray, dr: float, growth: float) -> dict:
     """:func:`solve_grid` for Eq. (15): N = N0(p) + da N1(p) + da^2 N2(p) for each de.
 
-    Each piece of the curve is monotone in da on its in-range span (:func:`pss.core.curve._spans`),
+    Each piece of the curve is monotone in da on its in-range span (:func:`pss.core.spans._spans`),
     so a target da is reached at most once per piece: it is bracketed on samples of the piece and
     found by a vectorised Illinois iteration on da(p) - target (on the piece's own sheet, so the two
     roots of the quadratic never swap), then polished by Newton on N(p) itself. Every real root of N

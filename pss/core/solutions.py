@@ -10,7 +10,8 @@ from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
 from .branches import solution_curve
-from .curve import NEAR_Q0_TOL, _check_degree, _defined_at_q0, _poly_scale, polish_on_equations, real_roots
+from .curve import NEAR_Q0_TOL, _check_degree, _defined_at_q0, polish_on_equations
+from .roots import _poly_scale, real_roots
 from .pss_equations import polynomials, pss_state
 from .stability import DEFAULT_ATTRACTOR_GROWTH, classify, jacobian
 

@@ -17,7 +17,7 @@ import pytest
 import pss
 from pss.core import bifurcations as bf
 from pss.core import branches as br
-from pss.core import curve as cv
+from pss.core import roots as cv
 from pss.core.memo import BatchMemo
 
 R40 = (math.radians(-40.0), math.radians(40.0))

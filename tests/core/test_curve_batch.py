@@ -15,7 +15,8 @@ import pytest
 from pss.airplane_file import load_airplane
 from pss.core import curve as C
 from pss.core.bifurcations import verified_folds, verified_folds_many
-from pss.core.curve import SolutionCurve, _real_roots, _sign_changes_many, _sign_changes_of, real_roots_many
+from pss.core.curve import SolutionCurve
+from pss.core.roots import _real_roots, _sign_changes_many, _sign_changes_of, real_roots_many
 
 DES = tuple(math.radians(d) for d in (-3.0, 0.0, 2.0, 3.0))
 

@@ -16,7 +16,8 @@ import pytest
 import pss
 from pss.core import bifurcations as bf
 from pss.core.branches import LABEL_DA, prepared_curve
-from pss.core.curve import _spans, da_of_p_many
+from pss.core.curve import da_of_p_many
+from pss.core.spans import _spans
 
 LO, HI = math.radians(-40.0), math.radians(40.0)
 DA_MAX = max(LABEL_DA, math.radians(40.0))

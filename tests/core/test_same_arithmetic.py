@@ -17,7 +17,7 @@ from numpy.polynomial import polynomial as npoly
 
 from pss.airplane_file import load_airplane
 from pss.core import pss_equations as pe
-from pss.core.curve import _polyadd, _polyder, _polymul, _polysub
+from pss.core.roots import _polyadd, _polyder, _polymul, _polysub
 from pss.core.stability import charpoly_sparse
 
 
@@ -146,7 +146,7 @@ def _real_roots_np(c, imag_tol, res_tol):
 
 
 def test_real_roots_many_gives_the_numpy_roots_based_finder_bit_for_bit():
-    from pss.core.curve import real_roots_many
+    from pss.core.roots import real_roots_many
 
     _real_roots = _real_roots_np
 
@@ -170,7 +170,7 @@ def test_real_roots_many_gives_the_numpy_roots_based_finder_bit_for_bit():
 
 def test_real_roots_refuses_non_finite_coefficients():
     """A NaN or infinite coefficient has no roots to report: a clear error (before: an IndexError)."""
-    from pss.core.curve import real_roots_many
+    from pss.core.roots import real_roots_many
 
     for bad in ([1.0, np.nan, 2.0], [np.inf, 1.0]):
         with pytest.raises(ValueError, match="finite"):

@@ -14,6 +14,8 @@ import pytest
 
 from pss.airplane_file import load_airplane
 from pss.core import curve as C
+from pss.core import safety_net as NET
+from pss.core import spans as S
 from pss.core.branches import LABEL_DA, prepared_curve
 
 DES_DEG = (-3.0, 0.0, 2.0, 3.0)
@@ -44,9 +46,9 @@ def test_spans_many_equals_spans_per_item(airplanes, name, degree):
     prepared = [prepared_curve(ap, de, dr, degree, LABEL_DA) for de, dr in cases]
     items = [(c, lo, hi, R) for lo, hi in RANGES for c, R, _ in prepared]
     _fresh_memo(c for c, _, _ in prepared)
-    alone = [C._spans(*it) for it in items]
+    alone = [S._spans(*it) for it in items]
     _fresh_memo(c for c, _, _ in prepared)
-    batch = C._spans_many(items)
+    batch = S._spans_many(items)
     assert len(batch) == len(items)
     n_crossed = 0
     for (c, lo, hi, R), a, b in zip(items, alone, batch):
@@ -69,8 +71,8 @@ def test_split_nonmonotone_many_equals_per_curve(airplanes, name, degree):
     one = [C.SolutionCurve(ap, de, dr, degree) for de, dr in cases]
     many = [C.SolutionCurve(ap, de, dr, degree) for de, dr in cases]
     Rs = [c.root_bound(LABEL_DA) for c in one]
-    got_one = [C._split_nonmonotone(c, R, da_max=LABEL_DA) for c, R in zip(one, Rs)]
-    got_many = C._split_nonmonotone_many(many, Rs, LABEL_DA)
+    got_one = [NET._split_nonmonotone(c, R, da_max=LABEL_DA) for c, R in zip(one, Rs)]
+    got_many = NET._split_nonmonotone_many(many, Rs, LABEL_DA)
     assert got_one == got_many
     for a, b in zip(one, many):
         assert (a.safety_splits, a.safety_rejected) == (b.safety_splits, b.safety_rejected)
@@ -110,9 +112,9 @@ def test_safety_net_finds_a_fold_the_roots_missed(airplanes, batched):
     assert not np.any(np.abs(c.verified["p"] - pf) <= 1e-9 * (1 + abs(pf)))
     Rs = [x.root_bound(LABEL_DA) for x in curves]
     if batched:
-        added = C._split_nonmonotone_many(curves, Rs, LABEL_DA)[0]
+        added = NET._split_nonmonotone_many(curves, Rs, LABEL_DA)[0]
     else:
-        added = C._split_nonmonotone(c, Rs[0], da_max=LABEL_DA)
+        added = NET._split_nonmonotone(c, Rs[0], da_max=LABEL_DA)
     assert added == 1 and c.safety_splits == 1
     assert len(c.verified["p"]) == n_before
     assert np.min(np.abs(c.verified["p"] - pf)) <= 1e-9 * (1 + abs(pf))
@@ -127,13 +129,13 @@ def test_spans_many_rare_paths_equal_per_item(airplanes, monkeypatch, force):
     # force them: no polynomial roots at all, and (scalar) an Illinois that returns NaN.
     prepared = [prepared_curve(airplanes[n], math.radians(d), 0.0, 9, LABEL_DA) for n in "BD" for d in (0.0, 3.0)]
     items = [(c, lo, hi, R) for lo, hi in RANGES for c, R, _ in prepared]
-    monkeypatch.setattr(C, "real_roots_many", lambda coefs, *a, **k: [np.zeros(0) for _ in coefs])
+    monkeypatch.setattr(S, "real_roots_many", lambda coefs, *a, **k: [np.zeros(0) for _ in coefs])
     if force == "scalar":
-        monkeypatch.setattr(C, "illinois", lambda f, a, b, fa, fb, **k: np.full(len(a), np.nan))
+        monkeypatch.setattr(S, "illinois", lambda f, a, b, fa, fb, **k: np.full(len(a), np.nan))
     _fresh_memo(c for c, _, _ in prepared)
-    alone = [C._spans(*it) for it in items]
+    alone = [S._spans(*it) for it in items]
     _fresh_memo(c for c, _, _ in prepared)
-    batch = C._spans_many(items)
+    batch = S._spans_many(items)
     _fresh_memo(c for c, _, _ in prepared)  # later users of the cached curves see the real spans
     assert [_key(a) for a in alone] == [_key(b) for b in batch]
     assert sum(len(a) for a in alone) > 0
@@ -147,14 +149,14 @@ def test_mixed_batches_equal_per_item(airplanes, name):
     prepared = [prepared_curve(ap, de, dr, deg, LABEL_DA) for de, dr, deg in cases]
     items = [(c, lo, hi, R) for c, R, _ in prepared for lo, hi in RANGES]
     _fresh_memo(c for c, _, _ in prepared)
-    alone = [C._spans(*it) for it in items]
+    alone = [S._spans(*it) for it in items]
     _fresh_memo(c for c, _, _ in prepared)
-    assert [_key(s) for s in C._spans_many(items)] == [_key(s) for s in alone]
+    assert [_key(s) for s in S._spans_many(items)] == [_key(s) for s in alone]
     one = [C.SolutionCurve(ap, de, dr, deg) for de, dr, deg in cases]
     many = [C.SolutionCurve(ap, de, dr, deg) for de, dr, deg in cases]
     Rs = [c.root_bound(LABEL_DA) for c in one]
-    assert [C._split_nonmonotone(c, R, da_max=LABEL_DA) for c, R in zip(one, Rs)] == \
-        C._split_nonmonotone_many(many, Rs, LABEL_DA)
+    assert [NET._split_nonmonotone(c, R, da_max=LABEL_DA) for c, R in zip(one, Rs)] == \
+        NET._split_nonmonotone_many(many, Rs, LABEL_DA)
     for a, b in zip(one, many):
         assert (a.safety_splits, a.safety_rejected) == (b.safety_splits, b.safety_rejected)
         assert np.array_equal(a.breaks, b.breaks)
