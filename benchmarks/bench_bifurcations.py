@@ -6,7 +6,12 @@ AUTO-07p's compile is excluded from its figure):
 - previous: before issue 14 (``pss.folds`` + ``pss.hopf``, each building the whole branch set again),
   from git commit ``PREVIOUS`` (``git archive``) into a temp dir;
 - main: ``pss.bifurcations`` as merged before this branch (commit ``MAIN``), likewise;
-- pss: ``pss.bifurcations`` (one branch computation for folds, Hopf points and labels), this worktree;
+- pss: ``pss.bifurcations`` (one branch computation for folds, Hopf points and labels), this worktree,
+  one call per case;
+- pss batch: the same, one call per (airplane, degree) with the four elevator values as a list
+  (``pss.bifurcations(ap, [-3, 0, 2, 3], ...)``: their curves are built, refined, labelled and
+  searched together; the per-case point counts must equal the single calls', and
+  tests/core/test_bifurcations_batch.py checks every array bit for bit);
 - plain: the plain alternative, a dense aileron sweep (0.1 deg) with ``numpy.roots`` of Eq. (16) /
   (15) at every point, a fold being a change in the number of real roots (located to 0.1 deg only;
   it finds no Hopf points and cannot tell a fold from a root crossing a root of Q).
@@ -25,8 +30,12 @@ on every side but previous; per-case counts identical to main):
   main 0.332, pss 0.292 (1.14x main), plain 1.060;
 - the same with the gc.collect: previous 3.556, main 0.296, pss 0.232 (1.28x main), plain 0.957.
   The issue's target (under 0.2 s) is not reached.
+- this session, main = 52f2569 (the end of the last one), after batching (one run each, min of 5,
+  load 1.1-1.3): with the gc.collect previous 3.389, main 0.234, pss 0.211 (1.11x main), pss batch
+  0.148 (1.58x main), plain 0.960; without it (--no-gc-collect) previous 3.330, main 0.282, pss 0.248,
+  pss batch 0.184 (1.53x main), plain 0.999. The target is met by the batched call only.
 
-Run:  python benchmarks/bench_bifurcations.py [--repeats 5] [--previous 5a89786] [--main 3c37894]
+Run:  python benchmarks/bench_bifurcations.py [--repeats 5] [--previous 5a89786] [--main 52f2569]
       [--no-gc-collect]
 """
 

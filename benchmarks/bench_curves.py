@@ -34,7 +34,10 @@ import gc, math, sys, time, warnings
 warnings.simplefilter("ignore")
 from pss.airplane_file import load_airplane
 import pss.core.curve as C
-import pss.core.roots as RT
+try:  # the root caches: pss.core.roots since the curve module was split by concept, pss.core.curve before
+    import pss.core.roots as RT
+except ImportError:
+    RT = C
 from pss.core.pss_equations import polynomials
 mode = sys.argv[1]
 aps = [load_airplane(n) for n in "ABCD"]
