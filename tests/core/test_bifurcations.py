@@ -159,3 +159,30 @@ def test_basic_fold_from_folds_equals_critical_controls():
                 da, p = basic_fold(ap, de, 0.0, rng, row["side"])
                 for got, want in ((da, row["basic_fold_da"]), (p, row["basic_fold_p"])):
                     assert (np.isnan(got) and np.isnan(want)) or got == want, (f, de, row["side"])
+
+
+_NODE_JOINS = pytest.mark.xfail(strict=True, reason=(
+    "known defect (issue 14 closing note): B's ninth-degree curve has nodes (two branches crossing) at "
+    "the real roots of Q, p = +-2.6062 and +-3.6969, where da is 0/0; the fold resultant's multiple root "
+    "there scatters by ~6e-6 and the two sheets' computed da differ by 1-2e-6, so rounding decides how "
+    "the pieces at the two mirror nodes are joined, and the mirror segments get different numerals "
+    "(de = 0: Hopf points on XI and VI). Snapping the breakpoints onto the nodes makes the joins "
+    "symmetric but puts piece ends where the discriminant rounds negative, and the spans beyond the "
+    "nodes are lost; not fixed"))
+
+
+@pytest.mark.parametrize("name, degree", [(n, d) for n in "ACD" for d in (5, 9)]
+                         + [("B", 5), pytest.param("B", 9, marks=_NODE_JOINS)])
+def test_mirror_points_carry_mirror_labels(name, degree):
+    """With dr = 0 the equations are odd in (p, r, beta, da), so the branch through (-da, -p) is the
+    mirror image of the one through (da, p) and shares its numeral: a Hopf point and its mirror are
+    on branches of one label, a fold and its mirror join the same two labels (named in p order, so
+    the mirror names them the other way round). Exact: labels are names, not numbers."""
+    ap = pss.load_airplane(name)
+    for de_deg in DE_DEG:
+        b = pss.bifurcations(ap, de_deg, 0.0, R40, degree)
+        for kind, tab in b.items():
+            lab = list(tab["branch"])
+            if kind == "folds":
+                lab = [tuple(sorted(x.split("/"))) for x in lab]
+            assert lab == lab[::-1], (kind, de_deg, list(zip(lab, tab["da_deg"].round(4))))
