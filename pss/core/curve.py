@@ -41,6 +41,33 @@ from .roots import (_horner_columns, _hval, _pder, _poly_scale, _polyadd, _polyd
 NEAR_Q0_TOL = 1e-3
 
 
+#: Breakpoints of a quadratic (degree-9) curve within this fraction of (1 + |p|) of a node (a real
+#: root of Q) are copies of it and become the node (:func:`_snap_to_nodes`).
+NODE_SNAP = 1e-5
+#: Piece ends at a node are evaluated this fraction of (1 + |p|) inside the piece: outside the
+#: rounding zone of the discriminant's double root there (B: noise ~5e-6 against a discriminant of
+#: ~1e10 (p - p_node)^2, so da is NaN or noise within ~1e-8 of the node and exact to ~1e-9 at 1e-7).
+NODE_GAP = 1e-7
+
+
+def _snap_to_nodes(breaks: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+    """Breakpoints with every node among them and the copies of each (within :data:`NODE_SNAP`) removed.
+
+    At a real root of Q the two roots of the ninth-degree quadratic in da are equal: the discriminant
+    has a double root there, and the ordinary branch crosses the near-vertical one of the extra,
+    divergent solutions (a node; the solutions there are near Q = 0). The fold resultant's multiple
+    root and the discriminant's scanned sign changes scatter around it by up to ~6e-6 (B). Left
+    apart, the copies cut the node into slivers whose ends are rounding noise, and where none fell
+    on the node a piece ran through it on one sheet, kinked (the sheets swap at a node): rounding
+    decided how the branches were joined, and mirror nodes were joined differently. With the node as
+    the one breakpoint, the four ends there are paired by their tangents (:meth:`SolutionCurve._ends`).
+    """
+    if not len(nodes):
+        return breaks
+    near = np.any(np.abs(breaks[:, None] - nodes[None, :]) <= NODE_SNAP * (1 + np.abs(nodes[None, :])), axis=1)
+    return np.unique(np.concatenate([breaks[~near], nodes]))
+
+
 def _check_degree(degree: int) -> None:
     if degree not in (5, 9):
         raise ValueError(f"degree must be 5 (Eq. 16) or 9 (Eq. 15), got {degree!r}")
@@ -193,6 +220,9 @@ class SolutionCurve:
             else:
                 breaks = [fr, disc[id(c)], _sign_changes(c.N2)]
             c.breaks = np.unique(np.concatenate(breaks)) if any(len(b) for b in breaks) else np.zeros(0)
+            if not c.affine:  # the nodes: real roots of Q, where the two sheets cross
+                c.nodes = real_roots(c.Q, 1e-9)
+                c.breaks = _snap_to_nodes(c.breaks, c.nodes)
         for c, s0 in zip(curves, SolutionCurve._roots_at_many(curves, 0.0)):
             c._sol0 = s0  # the basic segment's da = 0 solutions (:meth:`_join_pieces`)
         from .bifurcations import verified_folds_many
@@ -348,15 +378,29 @@ class SolutionCurve:
         m = len(pe)
         both = self.da_of_p(np.concatenate([pe, pe + sgn * h]), 0 if self.affine else np.concatenate([sheet, sheet]))
         ve, vin = both[:m], both[m:]
-        bad = np.flatnonzero(~np.isfinite(ve))
+        at = self.at_node(pe)
+        bad = np.flatnonzero(~np.isfinite(ve) & ~at)
         if len(bad):  # rounding at a discriminant root: step inside
             x = self.finite_ends([self.pieces[idx[k]] for k in bad], sgn[bad] > 0,
                                  np.abs(pe[bad]) + 2 * np.abs(w[bad]) + 1)
             ve[bad] = self.da_of_p(x, 0 if self.affine else sheet[bad])
         tp, tv = sgn * h, vin - ve
+        k = np.flatnonzero(at)
+        if len(k):  # at a node: a chord from just outside its rounding zone, extrapolated to the node
+            g = np.minimum(NODE_GAP * (1 + np.abs(pe[k])), 0.25 * h[k])
+            v1, v2 = np.split(self.da_of_p(np.concatenate([pe[k] + sgn[k] * g, pe[k] + sgn[k] * (g + h[k])]),
+                                           np.concatenate([sheet[k], sheet[k]])), 2)
+            ve[k] = v1 - (v2 - v1) * (g / h[k])
+            tv[k] = v2 - v1
         nrm = np.hypot(tp, tv)
         with np.errstate(invalid="ignore", divide="ignore"):
             return pe, ve, tp / nrm, tv / nrm, idx
+
+    def at_node(self, p) -> np.ndarray:
+        """Whether each p is one of the curve's nodes (exactly: nodes are breakpoints)."""
+        nodes = self.__dict__.get("nodes")
+        p = np.asarray(p, dtype=float)
+        return np.isin(p, nodes) if nodes is not None and len(nodes) else np.zeros(p.shape, bool)
 
     def _join_pieces(self) -> None:
         """Join pieces that continue each other; pieces meeting at a verified fold stay apart.

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from .curve import SolutionCurve
+from .curve import NODE_GAP, SolutionCurve
 from .roots import _polyadd, illinois, real_roots_many
 
 
@@ -77,6 +77,10 @@ def _span_ends_many(items: list) -> list:
         w = b - a
         eps = np.minimum(1e-12 * (1 + np.maximum(np.abs(a), np.abs(b))), 1e-3 * w)
         a_in, b_in = a + eps, b - eps
+        # at a node da is rounding noise (or NaN) within ~1e-8: start just outside (curve.NODE_GAP)
+        na, nb = curve.at_node(a), curve.at_node(b)
+        a_in = np.where(na, a + np.minimum(NODE_GAP * (1 + np.abs(a)), 0.25 * w), a_in)
+        b_in = np.where(nb, b - np.minimum(NODE_GAP * (1 + np.abs(b)), 0.25 * w), b_in)
         meta.append((sheet, eps, a_in, b_in))
         curves.append(curve)
         xs.append(np.concatenate([a_in, b_in]))

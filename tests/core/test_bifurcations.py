@@ -62,13 +62,16 @@ def test_the_points_at_roots_of_Q_are_nodes_not_folds(B):
 def test_folds_identical_for_de_and_de_plus_minus_one_ulp(B, de_deg):
     de = math.radians(de_deg)
     tables = []
+    names = []
     for d in (np.nextafter(de, -1.0), de, np.nextafter(de, 1.0)):
         f = pss.folds(B, math.degrees(d), 0.0, R40, 9)
         tables.append(f[["da_deg", "p"]].to_numpy())
+        names.append(list(f["branch"]))
     for t in tables[1:]:
         assert t.shape == tables[0].shape
         # one ulp of de moves a simple fold by ~1e-16 rad; 1e-10 leaves room for the polish
         np.testing.assert_allclose(t, tables[0], rtol=0, atol=1e-10)
+    assert names[0] == names[1] == names[2]  # and the branches they join keep their names
 
 
 @pytest.mark.parametrize("de_deg", (2.0, 3.0))
@@ -76,13 +79,44 @@ def test_hopf_points_identical_for_de_and_de_plus_minus_one_ulp(B, de_deg):
     """The issue asks of Hopf points what it asks of folds: invariant under one ulp of the controls
     (B, degree 9, de = 2 and 3 deg: 2 and 4 Hopf points, two of them next to the roots of Q)."""
     de = math.radians(de_deg)
-    tables = [pss.hopf(B, math.degrees(d), 0.0, R40, 9)[["da_deg", "p", "omega"]].to_numpy()
-              for d in (np.nextafter(de, -1.0), de, np.nextafter(de, 1.0))]
+    hs = [pss.hopf(B, math.degrees(d), 0.0, R40, 9) for d in (np.nextafter(de, -1.0), de, np.nextafter(de, 1.0))]
+    tables = [h[["da_deg", "p", "omega"]].to_numpy() for h in hs]
     assert len(tables[1])
     for t in tables[::2]:
         assert t.shape == tables[1].shape
         # one ulp of de moves a Hopf point by ~1e-16; the refinement stops at 1e-14 relative in p
         np.testing.assert_allclose(t, tables[1], rtol=0, atol=1e-10)
+    # and the branches keep their names (before the nodes were joined by tangents, de = 3 deg named
+    # the pair at p = -+4.17 VII and V, and 3 deg + 1 ulp V and V)
+    assert [list(h["branch"]) for h in hs[::2]] == [list(hs[1]["branch"])] * 2
+
+
+def test_nodes_are_the_breakpoints_at_the_real_roots_of_Q(B):
+    """B's ninth-degree curve has nodes at the real roots of Q (the discriminant's double roots). Each
+    is one breakpoint, exactly the root, with no scattered copy of it within NODE_SNAP; at each, the
+    ends of the four pieces that meet pair into two segments that cross, each continuing with its
+    own tangent (the two sheets swap there)."""
+    from pss.core import curve as cv
+    from pss.core.roots import real_roots
+
+    for de_deg in DE_DEG:
+        c = pr.SolutionCurve(B, math.radians(de_deg), 0.0, 9)
+        rq = real_roots(c.Q, 1e-9)
+        assert len(rq) == 4 and np.array_equal(c.nodes, rq)
+        for x in rq:
+            near = c.breaks[np.abs(c.breaks - x) <= 10 * cv.NODE_SNAP * (1 + abs(x))]
+            assert list(near) == [x], (de_deg, x, near)
+            pe, ve, tp, tv, idx = c._ends()
+            at = np.flatnonzero(pe == x)
+            assert len(at) == 4
+            segs = [c.pieces[i].segment for i in idx[at]]
+            assert len(set(segs)) == 2 and all(segs.count(s) == 2 for s in set(segs))
+            for s_ in set(segs):
+                a, b = at[[k for k, g in enumerate(segs) if g == s_]]
+                # a smooth continuation: the segment's two inward tangents there are opposite, to
+                # 1e-6 (measured: -1 to 7 digits; joining the other branch instead would give
+                # -0.38 ... -0.9999, the last at de = 3 deg where the branches cross at a small angle)
+                assert tp[a] * tp[b] + tv[a] * tv[b] < -1 + 1e-6, (de_deg, x)
 
 
 @pytest.mark.parametrize("name", ["A", "B", "C"])
@@ -161,23 +195,15 @@ def test_basic_fold_from_folds_equals_critical_controls():
                     assert (np.isnan(got) and np.isnan(want)) or got == want, (f, de, row["side"])
 
 
-_NODE_JOINS = pytest.mark.xfail(strict=True, reason=(
-    "known defect (issue 14 closing note): B's ninth-degree curve has nodes (two branches crossing) at "
-    "the real roots of Q, p = +-2.6062 and +-3.6969, where da is 0/0; the fold resultant's multiple root "
-    "there scatters by ~6e-6 and the two sheets' computed da differ by 1-2e-6, so rounding decides how "
-    "the pieces at the two mirror nodes are joined, and the mirror segments get different numerals "
-    "(de = 0: Hopf points on XI and VI). Snapping the breakpoints onto the nodes makes the joins "
-    "symmetric but puts piece ends where the discriminant rounds negative, and the spans beyond the "
-    "nodes are lost; not fixed"))
-
-
-@pytest.mark.parametrize("name, degree", [(n, d) for n in "ACD" for d in (5, 9)]
-                         + [("B", 5), pytest.param("B", 9, marks=_NODE_JOINS)])
+@pytest.mark.parametrize("name", "ABCD")
+@pytest.mark.parametrize("degree", [5, 9])
 def test_mirror_points_carry_mirror_labels(name, degree):
     """With dr = 0 the equations are odd in (p, r, beta, da), so the branch through (-da, -p) is the
     mirror image of the one through (da, p) and shares its numeral: a Hopf point and its mirror are
     on branches of one label, a fold and its mirror join the same two labels (named in p order, so
-    the mirror names them the other way round). Exact: labels are names, not numbers."""
+    the mirror names them the other way round). Exact: labels are names, not numbers. B at degree 9
+    is the hard case: its nodes at the real roots of Q, where rounding used to decide the joins
+    (de = 0: the Hopf points at -+4.872 deg were on branches XI and VI)."""
     ap = pss.load_airplane(name)
     for de_deg in DE_DEG:
         b = pss.bifurcations(ap, de_deg, 0.0, R40, degree)
