@@ -212,3 +212,27 @@ def test_mirror_points_carry_mirror_labels(name, degree):
             if kind == "folds":
                 lab = [tuple(sorted(x.split("/"))) for x in lab]
             assert lab == lab[::-1], (kind, de_deg, list(zip(lab, tab["da_deg"].round(4))))
+
+
+@pytest.mark.parametrize("de_deg", (1.5, 3.5))
+def test_hopf_points_next_to_the_nodes_are_found_in_pairs(B, de_deg):
+    """Before the nodes were exact breakpoints, B at degree 9 lost Hopf points next to them: one of
+    the pair at -+2.886 deg (de = 1.5 deg) and both at -+0.417 deg, p = -+4.215 (de = 3.5 deg), where
+    the spans beyond a node went missing. Each reported point is checked independently: pss.solve
+    (per-point polynomial roots and eigenvalues) on the same branch, 0.02 deg either side, has its
+    largest real eigenvalue change sign (measured |Re| ~1e-3 there, far above rounding)."""
+    h = pss.hopf(B, de_deg, 0.0, R40, 9)
+    pts = h[["da_deg", "p"]].to_numpy()
+    assert len(pts) in (2, 4) and len(pts) % 2 == 0
+    np.testing.assert_allclose(pts, -pts[::-1], rtol=0, atol=1e-9)
+    for da_deg, p in pts:
+        signs = []
+        for s in (-1, 1):
+            sol = pss.solve(B, da_deg + s * 0.02, de_deg, 0.0, 9)
+            signs.append(np.sign(sol["max_real_eig"].iloc[int(np.argmin(np.abs(sol["p"] - p)))]))
+        assert signs[0] == -signs[1] != 0, (da_deg, p)
+    if de_deg == 3.5:  # the pair the old code lost entirely: pss.solve alone brackets one in 0.3-0.5 deg
+        sgn = [np.sign(s_["max_real_eig"].iloc[int(np.argmin(np.abs(s_["p"] - 4.2)))])
+               for s_ in (pss.solve(B, d, de_deg, 0.0, 9) for d in (0.3, 0.5))]
+        assert sgn[0] == -sgn[1] != 0
+        assert np.any((pts[:, 0] > 0.3) & (pts[:, 0] < 0.5))
