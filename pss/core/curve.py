@@ -9,6 +9,9 @@ discriminant of the quadratic. On each interval, da(p) is smooth and monotone, s
 *piece* of a branch. Pieces that continue each other are joined (where more than two ends meet, at
 a node of the curve, by their tangents); pieces that meet at a *verified* fold (a regular point of
 the curve with a zero eigenvalue of the exact Jacobian, :mod:`pss.core.bifurcations`) stay apart.
+The ninth-degree curve's nodes are the real roots of Q, where its two sheets cross (the
+discriminant's double roots): each is one exact breakpoint (:func:`_snap_to_nodes`), and its ends
+are evaluated just outside the rounding zone there (:data:`NODE_GAP`).
 Every real p within the Fujiwara root bound (:meth:`SolutionCurve.root_bound`) is covered, so every
 branch inside the da range is found, without marching. The root finding and the bound are
 :mod:`pss.core.roots`; the sampled check of every piece, :mod:`pss.core.safety_net`; the part of each
