@@ -34,6 +34,10 @@ on every side but previous; per-case counts identical to main):
   load 1.1-1.3): with the gc.collect previous 3.389, main 0.234, pss 0.211 (1.11x main), pss batch
   0.148 (1.58x main), plain 0.960; without it (--no-gc-collect) previous 3.330, main 0.282, pss 0.248,
   pss batch 0.184 (1.53x main), plain 0.999. The target is met by the batched call only.
+- after the ninth-degree nodes became exact breakpoints (fewer sliver pieces on B at degree 9; two
+  runs, load 0.9-1.2): with the gc.collect main 0.226 / 0.233, pss 0.193 / 0.193, pss batch
+  0.138 / 0.145; without it main 0.259, pss 0.223, pss batch 0.168. Both ways of calling meet the
+  target with the gc.collect; without it, the batched call.
 
 Run:  python benchmarks/bench_bifurcations.py [--repeats 5] [--previous 5a89786] [--main 52f2569]
       [--no-gc-collect]
