@@ -538,13 +538,13 @@ def bifurcations_many(ap: Airplane, des, dr: float, da_range: tuple[float, float
 
     out = _BIFURCATIONS.get_many(keys, build)
     if hopf:
-        todo = [b for b in out if "hopf" not in b.__dict__]  # the cached properties, filled for the batch
+        # the cached properties, filled for the batch (a value given twice is one object, done once)
+        todo = list({id(b): b for b in out if "hopf" not in b.__dict__}.values())
         need = [b for b in todo if "spans" not in b.__dict__]
         for b, s in zip(need, _spans_many([(b.curve, lo, hi, b.root_bound) for b in need])):
             b.__dict__["spans"] = s
-        if todo:
-            for b, h in zip(todo, hopf_points_many([(b.curve, b.spans) for b in todo], growth, jacobian_kind)):
-                b.__dict__["hopf"] = h
+        for b, h in zip(todo, hopf_points_many([(b.curve, b.spans) for b in todo], growth, jacobian_kind)):
+            b.__dict__["hopf"] = h
     return out
 
 
