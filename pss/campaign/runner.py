@@ -30,7 +30,7 @@ from .plan import Plan, build_plan, setting_id
 from .schema import SCHEMA_VERSION, CampaignError, LoadedCampaign, load_campaign
 from .store import STORE_FORMAT, CaseStore, RunLock, StoreError, _atomic_write_bytes, _jsonable, atomic_write
 from .tables import (agreement_table, cases_table, claims_list, claims_summary, claims_summary_by_set,
-                     jump_sets_table, models_of, write_table)
+                     grade_counts, jump_sets_table, models_of, summary_rows, write_table)
 
 DEFAULT_CAMPAIGN = Path("campaigns") / "schy_hannah_1977.yaml"
 
@@ -236,7 +236,8 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     stats["envelopes_computed"], stats["envelopes_reused"] = envelopes["computed"], envelopes["reused"]
     names = {k: ap.name for k, ap in lc.airplanes.items()}
     try:  # every table is built (every entry checked) before any is written
-        agreement = agreement_table(plan, store, lc.campaign, names)
+        agreement = agreement_table(plan, store, lc.campaign, names,
+                                    {sid: pd.read_parquet(out / rel) for sid, rel in pss_files["branches"].items()})
         cases = cases_table(plan, store, names)
     except StoreError as err:
         raise CampaignError(str(err)) from None
@@ -417,34 +418,21 @@ def summary(console: Console, out: Path, manifest: dict, cases: pd.DataFrame) ->
         t = Table(show_edge=False, pad_edge=False)
         models = [m for m in manifest.get("models", []) if f"{m}_onset_da_deg" in agr]
         grav = "gravity_dominated" in agr
-        for col in (["airplane", "de", "dr", "side", "fold", "multi", "paper"] + [m[:7] for m in models] + ["agree"]
-                    + (["gravity"] if grav else [])):
+        cols, rows = summary_rows(agr.head(20), models)
+        for col in cols:
             t.add_column(col, justify="right")
-        f = lambda x: "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.1f}"
-
-        def onset(r, m):
-            single = r.get(f"{m}_single_interval")
-            mark = "*" if single is not None and not pd.isna(single) and not single and math.isfinite(
-                r[f"{m}_onset_da_deg"]) else ""
-            match = r.get(f"{m}_matches_paper")
-            miss = "x" if match is not None and not pd.isna(match) and not match else ""
-            return f(r[f"{m}_onset_da_deg"]) + mark + miss
-
-        def paper(r):
-            lo, hi = r.get("paper_critical_lo_deg"), r.get("paper_critical_hi_deg")
-            return "-" if lo is None or pd.isna(lo) else f"{lo:g}-{hi:g}"
-        def gravity(r):
-            g = r.get("gravity_dominated")
-            return "-" if g is None or pd.isna(g) else (f"from {r['gravity_da_deg']:g}" if g else "no")
-        for _, r in agr.head(20).iterrows():
-            t.add_row(str(r["airplane"]), f(r["de_deg"]), f(r["dr_deg"]), f"{int(r['side']):+d}",
-                      f(r["pss_fold_da_deg"]), f(r["pss_multi_stable_da_deg"]), paper(r),
-                      *[onset(r, m) for m in models], "yes" if r["agree"] else "no",
-                      *([gravity(r)] if grav else []))
+        for cells in rows:
+            t.add_row(*cells)
         console.print(t)
-        console.print("onset: first |da| jumping within the window; * the jump set has several intervals "
-                      "(tables/jump_sets.csv); paper: the paper's critical range, x where a simulator's "
-                      "onset lies outside it" + ("; gravity: |da| from which the gravity-free and Appendix-A "
+        for m, d in grade_counts(agr, models).items():
+            console.print(f"  {m}: {d['sharp']} sharp, {d['inside_band']} inside the band, {d['disagrees']} "
+                          f"disagree" + (f", {d['unresolved']} unresolved" if d["unresolved"] else "")
+                          + (f", {d['no_verdict']} without a verdict" if d["no_verdict"] else "")
+                          + f"; paper's critical range met {d['paper']['k']} of {d['paper']['n']}")
+        console.print("onset: first |da| jumping within the window (none: no jump; unres.: unresolved); "
+                      "* the jump set has several intervals (tables/jump_sets.csv); grade against PSS: sharp "
+                      "(at the critical control), band (where PSS allows a jump without pinning it), DIFFERS; "
+                      "paper: the paper's critical range, x where a simulator's onset lies outside it" + ("; gravity: |da| from which the gravity-free and Appendix-A "
                                                 "runs end apart below the PSS jump region (the PSS method does "
                                                 "not apply there)" if grav else ""))
         if len(agr) > 20:

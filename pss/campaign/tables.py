@@ -1,16 +1,31 @@
 """The run's tables, assembled from persisted job results in plan order (never completion order).
 
-Agreement rule (documented tolerance)
--------------------------------------
-For one (airplane, de, dr, candidate) the PSS analysis predicts that a jump becomes possible at the
-first other stable branch (``pss_multi_stable_da_deg``, or 0 with autorotation) and becomes certain
-at the basic-branch fold (``pss_fold_da_deg``), where branch I ceases to exist. A simulator *agrees*
+Agreement in three grades (documented tolerance)
+------------------------------------------------
+For one (airplane, de, dr, candidate) the PSS analysis names two controls on each side:
 
-- where the basic branch has a fold in the scanned range: when its onset magnitude lies in
-  ``[min(|multi|, |fold|) - tol, |fold| + tol]``; finding no jump at all disagrees;
-- where there is no fold but another stable branch appears (a jump possible, not certain): when it
-  finds no jump, or an onset of at least ``|multi| - tol``;
-- where PSS predicts no jump in the range: when it finds none either.
+- the *critical control*, where the method says a jump **must** happen: the basic-branch fold
+  (``pss_fold_da_deg``, where branch I ceases to exist), or, where branch I has no fold in the scanned
+  range, the first aileron at which it stops being an attractor (``pss_basic_loss_da_deg``, read from the
+  sampled branch table, so to its sampling step);
+- the *band's lower end*, where a jump first becomes possible: the first other stable branch
+  (``pss_multi_stable_da_deg``), or 0 with a stable autorotation at da = 0.
+
+A simulator's onset is graded (:func:`grade`, the one function that does it)
+
+- ``sharp``: within ``tol`` of the critical control (this takes precedence where the band overlaps it);
+  where the method predicts no jump at all in the range (no critical control, no other stable branch),
+  a run without a jump is sharp as well: the method pinned that outcome;
+- ``inside_band``: between the band's lower end (minus ``tol``) and the critical control: the method
+  allows a jump there but does not pin it; with no critical control the band runs to the end of the
+  range, and a run without a jump lies inside it too (a jump possible, not certain);
+- ``disagrees``: anything else; no jump at all where the critical control lies in the range disagrees;
+- ``unresolved``: the simulator's run left the basic state and arrived nowhere by its end; never counted
+  as agreement, counted apart.
+
+``<model>_agrees`` is ``grade in (sharp, inside_band)`` (None without a verdict or when unresolved); it
+is the rule of the tables before the grades, unchanged wherever branch I folds or never stops being an
+attractor.
 
 ``tol`` is the campaign's ``agreement_tol_deg`` (default 2 deg): the paper's own PSS-versus-time-history
 differences are 1 deg (airplane A: fold near 6 deg, time-history onset near 5 deg) and 2 deg (airplane C
@@ -29,7 +44,7 @@ from .plan import Plan, setting_id
 from .store import CaseStore
 
 CASE_COLUMNS = ["study", "airplane", "de_deg", "dr_deg", "da_deg", "pulse_s", "model", "role", "case_id",
-                "key", "status", "reason", "t_fail_s", "jumped", "verdict", "onset_s", "left_s", "arrived",
+                "key", "status", "reason", "t_fail_s", "jumped", "verdict", "outcome", "onset_s", "left_s", "arrived",
                 "branch", "bank_at_onset_deg", "paper_jump", "matches_paper", "claim_role", "assumption",
                 "p_max", "p_final", "bank_360_s", "note"]
 JUMP_SET_COLUMNS = ["study", "airplane", "de_deg", "dr_deg", "model", "side", "low_deg", "high_deg"]
@@ -92,13 +107,15 @@ def cases_table(plan: Plan, store: CaseStore, names: dict | None = None) -> pd.D
 
     def row(study, spec, res, role, cid, key, claim=None):
         jumped = res.get("jumped")
+        if case_outcome(res) == "unresolved":  # neither jump nor no jump: never a match with the paper
+            jumped = None
         paper = None if claim is None else bool(claim.jump)
         rows.append({"study": study, "airplane": names.get(spec["airplane"], spec["airplane"]), "de_deg": spec["de_deg"],
                      "dr_deg": spec["dr_deg"], "da_deg": spec["da_deg"], "pulse_s": _num(spec["pulse_s"]),
                      "model": spec["model"], "role": role, "case_id": cid, "key": key,
                      "status": res["status"], "reason": res.get("reason") or "",
                      "t_fail_s": _num(res.get("t_fail_s")),
-                     "jumped": jumped, "verdict": res.get("verdict") or "",
+                     "jumped": jumped, "verdict": res.get("verdict") or "", "outcome": case_outcome(res),
                      "onset_s": _num(res.get("onset_s")), "left_s": _num(res.get("left_s")),
                      "arrived": res.get("arrived") or "",
                      "branch": res.get("branch") or "", "bank_at_onset_deg": _num(res.get("bank_at_onset_deg")),
@@ -137,25 +154,124 @@ def jump_sets_table(plan: Plan, store: CaseStore, names: dict | None = None) -> 
     return pd.DataFrame(rows, columns=JUMP_SET_COLUMNS)
 
 
-def _agree(onset: float, status: str, multi: float, fold: float, auto: bool, tol: float):
-    """Agreement flag (see module docstring); None when the simulator gave no answer."""
+#: the grades of :func:`grade`, in the order the report counts them
+GRADES = ("sharp", "inside_band", "disagrees", "unresolved")
+#: what a search or a case can come to (:func:`search_outcome`, :func:`case_outcome`); anything else
+#: (``diverged``, ``no_verdict``) gives no grade
+OUTCOMES = ("jump", "jump_after_window", "no_jump", "unresolved")
+
+
+def search_outcome(res: dict) -> str:
+    """What an onset search came to: ``jump`` (a first onset in the range), ``no_jump``, ``unresolved``
+    (its runs left the basic state and arrived nowhere) or ``no_verdict``."""
+    status = res.get("status", "")
+    if status == "unresolved" or res.get("verdict") == "unresolved":
+        return "unresolved"
+    if status == "ok" and math.isfinite(_num(res.get("onset_da_deg"))):
+        return "jump"
+    if status == "no jump":
+        return "no_jump"
+    return "no_verdict"
+
+
+def case_outcome(res: dict) -> str:
+    """What one time-history case came to: its verdict (``jump``, ``jump_after_window``, ``no_jump``,
+    ``unresolved``), else its status (``diverged`` after the window, ``unavailable``, ...)."""
+    status = res.get("status", "")
+    v = res.get("verdict") or ""
+    if status == "unresolved" or v == "unresolved":
+        return "unresolved"
     if status not in ("ok", "no jump"):
+        return status or "no_verdict"
+    if v in OUTCOMES:
+        return v
+    j = res.get("jumped")
+    return "no_verdict" if j is None else ("jump" if bool(j) else "no_jump")
+
+
+def basic_loss_da_deg(branches: pd.DataFrame | None, side: int) -> float:
+    """The first aileron (signed like ``side``, deg) at which the basic branch I stops being an
+    attractor, from the sampled branch table (rows of branch ``I`` with ``attractor``); NaN when it stays
+    one over the whole table, or without a table. To the table's sampling step, not refined."""
+    if branches is None or not len(branches) or "attractor" not in branches:
+        return math.nan
+    sel = branches["basic"].astype(bool) if "basic" in branches else branches["branch"].astype(str) == "I"
+    b = branches[sel & (branches["da_deg"] * side >= 0)]
+    lost = b[~b["attractor"].astype(bool)]
+    if not len(lost):
+        return math.nan
+    return float(side * (lost["da_deg"] * side).min())
+
+
+def grade(outcome: str, onset_deg: float, critical_deg: float, band_lo_deg: float, tol: float):
+    """The grade of one simulator's onset against the PSS prediction (module docstring), or None when
+    the simulator gave no verdict.
+
+    Parameters
+    ----------
+    outcome : {"jump", "no_jump", "unresolved", ...}
+        :func:`search_outcome` (a case's ``jump_after_window`` counts as no jump).
+    onset_deg : float
+        The first onset, deg (either sign; NaN without one).
+    critical_deg : float
+        Where the method says a jump must happen (the basic fold, else where branch I stops being an
+        attractor), deg; NaN when it does neither in the range.
+    band_lo_deg : float
+        Where a jump first becomes possible (the first other stable branch, 0 with autorotation), deg;
+        NaN when never.
+    tol : float
+        The agreement tolerance, deg.
+    """
+    if outcome == "unresolved":
+        return "unresolved"
+    if outcome not in ("jump", "no_jump", "jump_after_window"):
         return None
-    found = status == "ok" and math.isfinite(onset)
-    lo_p = 0.0 if auto else multi
-    if math.isfinite(fold):
+    found = outcome == "jump" and math.isfinite(onset_deg)
+    a = abs(onset_deg)
+    if math.isfinite(critical_deg):
+        crit = abs(critical_deg)
         if not found:
-            return False
-        lo = min(abs(v) for v in (lo_p, fold) if math.isfinite(v))
-        return lo - tol <= abs(onset) <= abs(fold) + tol
-    if math.isfinite(lo_p):
-        return (not found) or abs(onset) >= abs(lo_p) - tol
-    return not found
+            return "disagrees"
+        if abs(a - crit) <= tol:
+            return "sharp"
+        lo = min(abs(band_lo_deg), crit) if math.isfinite(band_lo_deg) else crit
+        return "inside_band" if lo - tol <= a <= crit + tol else "disagrees"
+    if math.isfinite(band_lo_deg):
+        return "inside_band" if (not found or a >= abs(band_lo_deg) - tol) else "disagrees"
+    return "disagrees" if found else "sharp"
 
 
-def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None = None) -> pd.DataFrame:
-    """One row per (airplane, de, dr, candidate): PSS critical controls against every simulator's onset."""
+def agrees(g) -> bool | None:
+    """``<model>_agrees`` from a grade: True for sharp or inside the band, False where it disagrees,
+    None without a verdict or when unresolved (never agreement)."""
+    return None if g in (None, "unresolved") else g != "disagrees"
+
+
+def _agree(onset: float, status: str, multi: float, fold: float, auto: bool, tol: float):
+    """Agreement flag (see module docstring) for a fold or its absence; None when the simulator gave no
+    answer. A thin form of :func:`grade` for callers holding a search's status."""
+    outcome = search_outcome({"status": status, "onset_da_deg": onset})
+    return agrees(grade(outcome, onset, fold, 0.0 if auto else multi, tol))
+
+
+def band_width_deg(critical_deg: float, band_lo_deg: float, da_end_deg: float) -> float:
+    """Width of the band (deg) in which the method allows a jump without pinning it: from its lower end
+    to the critical control, or to the end of the scanned range where there is none; NaN without a band."""
+    if not math.isfinite(band_lo_deg):
+        return math.nan
+    hi = abs(critical_deg) if math.isfinite(critical_deg) else abs(da_end_deg)
+    return max(hi - abs(band_lo_deg), 0.0)
+
+
+def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None = None,
+                    branches: dict | None = None) -> pd.DataFrame:
+    """One row per (airplane, de, dr, candidate): PSS critical controls against every simulator's onset.
+
+    ``branches`` maps a setting id to its PSS branch table (``pss/branches__<sid>.parquet``): where the
+    basic branch has no fold, the first aileron at which it stops being an attractor is read from it
+    (:func:`basic_loss_da_deg`); without it only the fold counts as the critical control."""
     names = names or {}
+    branches = branches or {}
     models = models_of(plan)
     by = {}
     for s in plan.searches:
@@ -173,10 +289,19 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
                     fold = _num(cand.get("basic_fold_da_deg"))
                     multi = _num(cand.get("first_other_stable_da_deg"))
                     auto = bool(cand.get("autorotation")) if cand.get("autorotation") is not None else False
+                    loss = basic_loss_da_deg(branches.get(sid), side)
+                    crit = fold if math.isfinite(fold) else loss
+                    band_lo = 0.0 if auto else multi
+                    da_end = study.da_range_deg[1] if side > 0 else study.da_range_deg[0]
                     claim = critical_claim(plan, study.name, de)
                     row = {"study": study.name, "airplane": names.get(study.airplane, study.airplane), "de_deg": de, "dr_deg": dr,
                            "candidate": int(cand["candidate"]), "side": side,
                            "pss_fold_da_deg": fold, "pss_multi_stable_da_deg": multi, "autorotation": auto,
+                           "pss_basic_loss_da_deg": loss, "pss_critical_da_deg": crit,
+                           "pss_critical_kind": ("fold" if math.isfinite(fold) else
+                                                 "basic_not_attractor" if math.isfinite(loss) else ""),
+                           "pss_band_lo_da_deg": band_lo,
+                           "pss_band_width_deg": band_width_deg(crit, band_lo, da_end),
                            "tolerance_deg": st.agreement_tol_deg,
                            "paper_claim": "" if claim is None else claim.text,
                            "paper_critical_lo_deg": math.nan if claim is None else claim.critical_lo_deg,
@@ -194,27 +319,98 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
                         row[f"{model}_status"] = res["status"]
                         row[f"{model}_minus_fold_deg"] = onset - fold
                         row[f"{model}_minus_multi_deg"] = onset - multi
-                        a = _agree(onset, res["status"], multi, fold, auto, st.agreement_tol_deg)
+                        outcome = search_outcome(res)
+                        g = grade(outcome, onset, crit, band_lo, st.agreement_tol_deg)
+                        a = agrees(g)
+                        n_iv = len(res.get("intervals_deg") or [])
+                        row[f"{model}_outcome"] = outcome
+                        row[f"{model}_grade"] = g
                         row[f"{model}_agrees"] = a
-                        row[f"{model}_single_interval"] = bool(res.get("single_interval", False))
+                        row[f"{model}_jump_intervals"] = n_iv
+                        # one interval or several: a question only where it jumps at all
+                        row[f"{model}_single_interval"] = (bool(res.get("single_interval", False)) if n_iv
+                                                           else None)
                         row[f"{model}_matches_paper"] = (None if claim is None else critical_matches(
                             claim, onset, _num(res.get("lo_deg")), res["status"]))
-                        flags.append(a)
+                        flags.append(g)
                     for m in [m for m in models if m != "appendix_a"]:
                         if f"{m}_onset_da_deg" in row and "appendix_a_onset_da_deg" in row:
                             row[f"{m}_minus_appendix_a_deg"] = (row[f"{m}_onset_da_deg"]
                                                                - row["appendix_a_onset_da_deg"])
-                    known = [f for f in flags if f is not None]
-                    row["agree"] = bool(known) and all(known)
+                    known = [f for f in flags if f is not None]  # unresolved counts against
+                    row["agree"] = bool(known) and all(f in ("sharp", "inside_band") for f in known)
                     lo, hi = study.da_range_deg
                     row.update(gravity_flag(store, by.get((sid, side, PAIR[0])), by.get((sid, side, PAIR[1])),
                                             limit_deg(fold, multi, auto, hi if side > 0 else -lo,
                                                       st.agreement_tol_deg)))
                     rows.append(row)
     df = pd.DataFrame(rows)
-    for c in [c for c in df.columns if c.endswith(("_agrees", "_matches_paper")) or c == "gravity_dominated"]:
+    for c in [c for c in df.columns if c.endswith(("_agrees", "_matches_paper", "_single_interval"))
+              or c == "gravity_dominated"]:
         df[c] = df[c].astype("boolean")
     return df
+
+
+GRADE_WORDS = {"sharp": "sharp", "inside_band": "inside the band", "disagrees": "disagrees",
+               "unresolved": "unresolved"}
+
+
+def grade_counts(agr: pd.DataFrame, models: list[str]) -> dict:
+    """{model: {grade: n for each of GRADES, "no_verdict": n, "paper": {"k", "n"}}}: the headline count of
+    each grade apart, per simulator, with how many of the same rows match the paper's critical claim."""
+    out = {}
+    for m in models:
+        if f"{m}_grade" not in agr:
+            continue
+        g = agr[f"{m}_grade"]
+        d = {k: int((g == k).sum()) for k in GRADES}
+        d["no_verdict"] = int(len(agr) - sum(d.values()))
+        mp = agr[f"{m}_matches_paper"].dropna() if f"{m}_matches_paper" in agr else pd.Series([], dtype=bool)
+        d["paper"] = {"k": int(mp.astype(bool).sum()), "n": int(len(mp))}
+        out[m] = d
+    return out
+
+
+def summary_rows(agr: pd.DataFrame, models: list[str]) -> tuple[list[str], list[list[str]]]:
+    """The console summary's table: (column names, rows of cells, every cell a plain string). A
+    simulator's cell is its onset (deg, ``*`` when it jumps in several intervals, ``x`` where it lies
+    outside the paper's critical range) and its grade (``sharp``, ``band``, ``DIFFERS``, ``unresolved``)."""
+    f = lambda x: "-" if x is None or x is pd.NA or (isinstance(x, float) and math.isnan(x)) else f"{x:.1f}"
+    short = {"sharp": "sharp", "inside_band": "band", "disagrees": "DIFFERS", "unresolved": "unresolved"}
+    grav = "gravity_dominated" in agr
+    cols = (["airplane", "de", "dr", "side", "fold", "multi", "paper"] + [m[:7] for m in models] + ["agree"]
+            + (["gravity"] if grav else []))
+
+    def onset(r, m):
+        outcome = r.get(f"{m}_outcome")
+        if outcome == "unresolved":
+            text = "unres."
+        elif outcome == "no_jump":
+            text = "none"
+        else:
+            text = f(r[f"{m}_onset_da_deg"])
+        n_iv = r.get(f"{m}_jump_intervals")
+        mark = "*" if n_iv is not None and not pd.isna(n_iv) and int(n_iv) > 1 else ""
+        match = r.get(f"{m}_matches_paper")
+        miss = "x" if match is not None and not pd.isna(match) and not match else ""
+        g = r.get(f"{m}_grade")
+        return text + mark + miss + (f" {short[g]}" if isinstance(g, str) and g in short else "")
+
+    def paper(r):
+        lo, hi = r.get("paper_critical_lo_deg"), r.get("paper_critical_hi_deg")
+        return "-" if lo is None or pd.isna(lo) else f"{lo:g}-{hi:g}"
+
+    def gravity(r):
+        g = r.get("gravity_dominated")
+        return "-" if g is None or pd.isna(g) else (f"from {r['gravity_da_deg']:g}" if g else "no")
+
+    rows = []
+    for _, r in agr.iterrows():
+        rows.append([str(r["airplane"]), f(r["de_deg"]), f(r["dr_deg"]), f"{int(r['side']):+d}",
+                     f(r["pss_fold_da_deg"]), f(r["pss_multi_stable_da_deg"]), paper(r),
+                     *[onset(r, m) for m in models], "yes" if r["agree"] else "no",
+                     *([gravity(r)] if grav else [])])
+    return cols, rows
 
 
 def claims_list(plan: Plan, store: CaseStore) -> list[dict]:
@@ -237,8 +433,10 @@ def claims_list(plan: Plan, store: CaseStore) -> list[dict]:
                     j = res.get("jumped")
                     out.append({"study": cl.study, "case_id": c.case_id, "claim_index": cl.index, "model": m,
                                 "claim": cl.text, "paper_jump": cl.jump, "verdict": res.get("verdict") or "",
+                                "outcome": case_outcome(res),
                                 "onset_s": _num(res.get("onset_s")),
-                                "matches": None if j is None else bool(j) == cl.jump, "role": cl.role,
+                                "matches": (None if j is None or case_outcome(res) == "unresolved"
+                                            else bool(j) == cl.jump), "role": cl.role,
                                 "assumption": cl.assumption, "airplane_set": cl.airplane_set})
         else:
             for s in plan.searches:
@@ -253,7 +451,7 @@ def claims_list(plan: Plan, store: CaseStore) -> list[dict]:
                 out.append({"study": cl.study, "case_id": None, "claim_index": cl.index, "model": s.model,
                             "claim": cl.text, "paper_jump": None, "verdict": verdict,
                             "paper_critical_deg": [cl.critical_lo_deg, cl.critical_hi_deg],
-                            "side": s.side, "de_deg": s.de_deg,
+                            "side": s.side, "de_deg": s.de_deg, "outcome": search_outcome(res),
                             "matches": critical_matches(cl, onset, _num(res.get("lo_deg")), res["status"]),
                             "role": cl.role, "assumption": cl.assumption, "airplane_set": cl.airplane_set})
     return out
@@ -268,6 +466,16 @@ def claims_summary(claims: list[dict]) -> dict:
             continue
         d[c["role"]]["n"] += 1
         d[c["role"]]["k"] += int(bool(c["matches"]))
+    return out
+
+
+def unresolved_claims(claims: list[dict]) -> dict:
+    """{model: number of claims whose simulator run ended unresolved} (counted apart from k of n: such a
+    claim has no verdict, so it is neither reproduced nor contradicted)."""
+    out: dict = {}
+    for c in claims:
+        if c.get("outcome") == "unresolved":
+            out[c["model"]] = out.get(c["model"], 0) + 1
     return out
 
 
