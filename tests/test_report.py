@@ -126,7 +126,12 @@ def _browser_checks(page, width):
             const r = t.getBoundingClientRect();
             return [t.id, t.scrollWidth, t.clientWidth, r.right];
         });
-        return {doc: document.documentElement.scrollWidth, win: window.innerWidth, tables: s};
+        const wraps = [...document.querySelectorAll('table.summary td')].map(td => {
+            const c = getComputedStyle(td);
+            return c.overflowWrap + ' ' + c.wordBreak;
+        });
+        return {doc: document.documentElement.scrollWidth, win: window.innerWidth, tables: s,
+                wraps: [...new Set(wraps)]};
     }""")
 
 
@@ -150,7 +155,7 @@ def test_report_in_headless_chromium(run_dir):
                 "img", "els => els.map(e => [e.getAttribute('src'), e.complete, e.naturalWidth])")
             hrefs = page.eval_on_selector_all("a", "els => els.map(e => e.href)")
             rows = page.eval_on_selector_all("#summary-critical tbody tr", "els => els.length")
-            for w in (1400, 800):
+            for w in (1400, 1024, 800):
                 widths[w] = _browser_checks(page, w)
         finally:
             browser.close()
@@ -167,6 +172,8 @@ def test_report_in_headless_chromium(run_dir):
         assert {t[0] for t in m["tables"]} >= {"summary-critical", "summary-cases"}, m
         for tid, scroll_w, client_w, right in m["tables"]:
             assert scroll_w <= client_w and right <= w, (w, tid, scroll_w, client_w, right)
+        # fitting by breaking words ("magnitu de") is not fitting: no cell may break inside a word
+        assert m["wraps"] == ["normal normal"], (w, m["wraps"])
 
 
 def test_summary_with_claim_columns_and_a_fourth_simulator():

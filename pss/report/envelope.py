@@ -34,9 +34,13 @@ def caption(env: pd.DataFrame) -> str:
     shade = {"basic": " (light green)", "unique": " (dark green)"} if len(lv) > 1 else {}
     what = "".join(f"<li><b>{html.escape(x)}</b>{shade.get(x, '')}: {LEVEL_TEXT.get(x, html.escape(x))}.</li>"
                    for x in lv)
+    same = "tol_deg" in env and all(env[c].nunique() == 1 for c in ("da_max_deg", "tol_deg", "max_pieces"))
     budget = (f" Found by bisection on boxes |da| &le; A, A up to {float(r['da_max_deg']):g} deg, to "
               f"{float(r['tol_deg']):g} deg: the first box that fails is at most {float(r['tol_deg']):g} deg wider "
-              f"than the band. Budget: {int(r['max_pieces'])} proof pieces per box." if "tol_deg" in env else "")
+              f"than the band. Budget: {int(r['max_pieces'])} proof pieces per box." if same else
+              " Found by bisection on boxes |da| &le; A: the first box that fails is at most the study's "
+              "tolerance wider than the band (each study's settings under its figure)." if "tol_deg" in env
+              else "")
     return ("<div class=note id=envelope-caption><p><b>Certified no-jump envelope</b> (green): at each elevator, "
             "for <i>every</i> aileron with |da| inside the band (both signs; the rudder as in the study), it is "
             f"proved that</p><ul>{what}</ul><p>A proof, not sampling: <code>pss certify</code> encloses the "
@@ -45,6 +49,19 @@ def caption(env: pd.DataFrame) -> str:
             "PSS model with the airplane's binary64 coefficients taken as exact; it says nothing directly about "
             "the time-history simulators. Just beyond a band: red X = refuted (a counterexample point exists), "
             f"open orange diamond = undecided (the budget ran out: neither proved nor refuted).{budget}</p></div>")
+
+
+def study_caption(env: pd.DataFrame) -> str:
+    """The line under a study's figure: which levels are shaded and this study's bisection settings; what
+    the certificate proves is said once, in the summary (:func:`caption`, ``#envelope-caption``)."""
+    lv = levels(env)
+    r = env.iloc[0]
+    shade = {"basic": "light green", "unique": "dark green"} if len(lv) > 1 else {}
+    what = ", ".join(f"<code>{html.escape(x)}</code>" + (f" ({shade[x]})" if x in shade else "") for x in lv)
+    budget = (f"; bisection on |da| &le; A up to {float(r['da_max_deg']):g} deg to {float(r['tol_deg']):g} deg, "
+              f"{int(r['max_pieces'])} proof pieces per box" if "tol_deg" in env else "")
+    return (f'<p class=note>Green: the certified no-jump envelope, levels {what}{budget}. What it proves and '
+            f'rests on: <a href="#envelope-caption">the certificate</a>.</p>')
 
 
 def _cell(r) -> tuple[str, str]:

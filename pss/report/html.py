@@ -23,8 +23,10 @@ th{background:#f0f0f0}
 td.t{text-align:left;max-width:18em;white-space:normal}
 table.summary{width:100%;font-size:13px}
 table.summary th{text-align:left;font-weight:600}
-table.summary td{text-align:left;overflow-wrap:anywhere}
-table.summary td:first-child{overflow-wrap:normal}
+table.summary td{text-align:left;overflow-wrap:normal;word-break:normal;hyphens:manual}
+.band{color:#a60;font-weight:600}
+a.gl{color:inherit;text-decoration:underline dotted}
+dl#glossary-list dt{font-weight:600;margin-top:.4em}dl#glossary-list dd{margin-left:1.5em}
 img{max-width:100%;height:auto;border:1px solid #eee;margin:.3em 0}
 code{background:#f4f4f4;padding:1px 4px;overflow-wrap:anywhere}
 .note{color:#665}
@@ -66,6 +68,92 @@ def _table(df: pd.DataFrame, table_id: str) -> str:
         rows.append(f"<tr>{cells}</tr>")
     return (f'<div class=scroll><table id="{table_id}"><thead><tr>{head}</tr></thead>'
             f'<tbody>{"".join(rows)}</tbody></table></div>')
+
+
+#: (anchor, term, the words each first use is found by (regular expressions), definition HTML)
+GLOSSARY = (
+    ("basic", "basic branch (branch I)", (r"basic branch(?: I)?", r"branch I\b"),
+     "The PSS solution through the trim state (the smallest |p| at \u03b4a = 0), followed in aileron: the "
+     "steady roll the pilot asks for. Other branches are labelled II, III, ... by the order they appear."),
+    ("fold", "fold", (r"folds?\b",),
+     "A control value where two PSS solutions meet and disappear (V = 0 and dV/dp = 0). Past the fold of "
+     "the basic branch there is no branch I to stay on: the PSS method says a jump must happen there."),
+    ("hopf", "Hopf point", (r"Hopf points?",),
+     "A control value where a complex pair of eigenvalues of a PSS solution crosses the imaginary axis: the "
+     "solution gains or loses stability through an oscillation (it may still be an attractor just past it)."),
+    ("attractor", "attractor", (r"attractors?\b",),
+     "A PSS solution the motion can settle on: stable (every eigenvalue with a negative real part), or "
+     "unstable only through an oscillation growing slower than 0.1/s (doubling in 7 s or more; the paper's "
+     "\u201cpotential attractor states\u201d, its solid and long-dashed lines)."),
+    ("grades", "sharp / inside the band / disagrees", (r"sharp\b", r"inside the band", r"disagrees\b"),
+     "The grade of a simulator's onset against PSS, with the study's tolerance (2\u00b0 in the paper "
+     "campaign). <b>Sharp</b>: within the tolerance of the control where PSS says a jump must happen (the "
+     "basic fold, or where branch I stops being an attractor); where PSS predicts no jump in the range, "
+     "a run without one. <b>Inside the band</b>: between the first other stable branch (0 with a stable "
+     "autorotation at \u03b4a = 0) and that control: PSS allows a jump there but does not pin it; a wide "
+     "band makes this grade weak. <b>Disagrees</b>: anything else. Sharp takes precedence where the two "
+     "overlap."),
+    ("unresolved", "unresolved", (r"unresolved\b",),
+     "A run that left the basic state, arrived at no PSS state and was still at least 1 unit away from the "
+     "basic state when it ended, even extended: neither jump nor no jump. Shown as such and counted apart, "
+     "never as agreement."),
+    ("held-out", "held out / fitted", (r"held[ -]out", r"fitted\b"),
+     "A claim of the paper is <b>fitted</b> when the airplane's calibration targeted the same statement "
+     "(its provenance says so), so reproducing it is no independent evidence; every other claim is "
+     "<b>held out</b>: an independent test of the reconstruction and the method."),
+    ("gravity", "gravity-dominated", (r"gravity[ -]dominated", r"gravity dominance"),
+     "Where the gravity-free and the Appendix-A runs of the same input end in different places below the "
+     "aileron where PSS allows a jump: the weight, not a pseudosteady state, drives the motion, so the PSS "
+     "method does not apply there, whatever a simulator's verdict says."),
+    ("units", "unit (of the jump rule)", (r"\bunits\b",),
+     "The jump detector's scaled distance: one unit is 1 rad/s (57 deg/s) of roll rate p, or 0.2 rad "
+     "(11.5 deg) of angle of attack or sideslip. A run has left the basic state 1 unit away from it."),
+)
+
+
+def glossary() -> str:
+    """The glossary section (``id=glossary``), one entry per :data:`GLOSSARY` term."""
+    items = "".join(f'<dt id="g-{a}">{_e(term)}</dt><dd>{text}</dd>' for a, term, _, text in GLOSSARY)
+    return f"<h2 id=glossary>Glossary</h2><dl id=glossary-list>{items}</dl>"
+
+
+_NO_LINK = {"a", "code", "h1", "h2", "h3", "title", "style", "th", "dt", "dd", "summary", "script"}
+
+
+def link_first_uses(page: str) -> str:
+    """Each glossary term's first use in the page's text linked to its entry (``#g-<anchor>``): the first
+    match of any of its words outside tags, attributes, links, code, headings and the glossary itself."""
+    import re
+
+    parts = re.split(r"(<[^>]+>)", page)
+    done: set = set()
+    stack: list = []
+    pats = [(a, re.compile("|".join(f"(?:{w})" for w in words), re.I)) for a, _, words, _ in GLOSSARY]
+    for i, part in enumerate(parts):
+        if part.startswith("<"):
+            m = re.match(r"<(/?)([a-zA-Z0-9]+)", part)
+            if m:
+                tag = m.group(2).lower()
+                if m.group(1):
+                    if tag in stack:
+                        del stack[len(stack) - 1 - stack[::-1].index(tag):]
+                elif tag in _NO_LINK and not part.endswith("/>"):
+                    stack.append(tag)
+            continue
+        if stack or not part.strip():
+            continue
+        hits = []  # each pending term's first match in this text run, without overlaps
+        for a, pat in pats:
+            m = None if a in done else pat.search(part)
+            if m and not any(m.start() < e and s0 < m.end() for s0, e, _ in hits):
+                hits.append((m.start(), m.end(), a))
+        out, pos = [], 0
+        for s0, e, a in sorted(hits):
+            done.add(a)
+            out += [part[pos:s0], f'<a class=gl href="#g-{a}">{part[s0:e]}</a>']
+            pos = e
+        parts[i] = "".join(out) + part[pos:]
+    return "".join(parts)
 
 
 def _img(rel: str, alt: str) -> str:
@@ -164,10 +252,15 @@ def build_report(out_dir: str | Path) -> Path:
     if len(agr):
         parts.append(
             "<h3>Critical aileron: PSS prediction against each simulator's onset</h3>"
-            "<p class=note>PSS: the basic branch I ends at its fold (a jump certain) and another stable branch "
-            "first exists at the next column (a jump possible). Onset: the smallest |\u03b4a| at which a simulator "
-            "jumps within the manoeuvre window, and the time of the jump. A simulator agrees with PSS when its "
-            "onset lies in the agreement window (tolerance included).</p>")
+            "<p class=note>PSS: where the basic branch ends at its fold (or stops being an attractor) a jump "
+            "must happen; from the first other stable branch on (from 0 with a stable autorotation at "
+            "\u03b4a = 0) a jump is possible but not pinned. Onset: the smallest |\u03b4a| at which a "
+            "simulator jumps within the manoeuvre window, and the time of the jump. Each onset is graded "
+            "against PSS: <b>sharp</b> (within the tolerance of the control where a jump must happen), "
+            "<b>inside the band</b> (where PSS allows a jump without pinning it; the band's width is shown) or "
+            "<b>disagrees</b>; an <b>unresolved</b> run is counted apart and never as agreement.</p>")
+        parts.append("<p>Grades per simulator (settings of the table below), with the paper's verdict on the "
+                     "same settings beside them:</p>" + summary.grades_table(agr))
         parts.append(summary.critical_table(agr, studies))
         parts.append(_flags(agr))
     else:
@@ -180,6 +273,7 @@ def build_report(out_dir: str | Path) -> Path:
                      "sampling) to keep the basic branch I an attractor without a fold (<code>basic</code>), and "
                      "to have no other PSS solution (<code>unique</code>); then the verdict of the next box tried. "
                      "Drawn on each study's diagram below.</p>")
+        parts.append(envelope.caption(pd.concat([e for _, _, e in env_items], ignore_index=True)))
         parts.append(envelope.summary_table(env_items))
     if man["cases"]:
         parts.append("<h3>Time-history cases</h3>")
@@ -220,7 +314,7 @@ def build_report(out_dir: str | Path) -> Path:
                                          f"{s['settings']['degree']})", envelope=env_here)
             parts.append(_img(os.path.relpath(png, out), f"PSS branches {sid}"))
             if env_here is not None and len(env_here):
-                parts.append(envelope.caption(env_here))
+                parts.append(envelope.study_caption(env_here))
         if sname in pss.get("summary", {}):
             sm = pd.read_parquet(out / pss["summary"][sname])
             png = figures.elevator_summary(sm, figdir / f"summary__{sname}.png",
@@ -228,7 +322,7 @@ def build_report(out_dir: str | Path) -> Path:
                                            envelope=env)
             parts.append("<h3>Summary over elevator</h3>" + _img(os.path.relpath(png, out), "elevator summary"))
             if env is not None:
-                parts.append(envelope.caption(env))
+                parts.append(envelope.study_caption(env))
         if env is not None:
             parts.append(envelope.table(env, sname))
         if sname in pss.get("boundary", {}):
@@ -295,10 +389,11 @@ def build_report(out_dir: str | Path) -> Path:
         parts.append("<h2>Cases that did not finish normally</h2>")
         parts.append(_table(div[["study", "airplane", "model", "da_deg", "de_deg", "dr_deg", "status",
                                  "reason", "t_fail_s"]], "failed"))
+    parts.append(glossary())
     page = ("<!DOCTYPE html><html lang=en><head><meta charset=utf-8>"
             "<meta name=viewport content='width=device-width, initial-scale=1'>"
             f"<title>{_e(man['name'])} - pss report</title><link rel=icon href='data:,'><style>{CSS}</style></head><body>"
-            + "\n".join(parts) + "</body></html>")
+            + link_first_uses("\n".join(parts)) + "</body></html>")
     tmp = out / "index.html.tmp"
     tmp.write_text(page)
     tmp.replace(out / "index.html")

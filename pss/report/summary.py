@@ -55,8 +55,13 @@ def models_of_agreement(agr: pd.DataFrame) -> list[str]:
 
 
 def rates_in_degps(text: str) -> str:
-    """``p=2.34 rad/s`` in a detector's text -> ``p = 134 deg/s`` (the report shows p in deg/s)."""
-    return re.sub(r"p=(-?[0-9.]+) rad/s", lambda m: f"p = {float(m.group(1)) * R2D:.0f} deg/s", str(text))
+    """A jump detector's text as the report shows it: ``p=2.34 rad/s`` -> ``p = 134 deg/s`` (p in deg/s,
+    as every plot), and its scaled distances with their unit (``distance 1.59`` -> ``distance 1.59
+    units``, ``oscillating +-0.95`` -> ``oscillating +-0.95 units``; one unit of the jump rule is 1 rad/s
+    of p or 0.2 rad of alpha or beta, :mod:`pss.core.jump`)."""
+    text = re.sub(r"p=(-?[0-9.]+) rad/s", lambda m: f"p = {float(m.group(1)) * R2D:.0f} deg/s", str(text))
+    return re.sub(r"(distance|oscillating \+-)\s?([0-9.]+)(?![0-9.]| unit)", lambda m: f"{m.group(1)}"
+                  f"{' ' if m.group(1) == 'distance' else ''}{m.group(2)} units", text)
 
 
 def agree_window(r: pd.Series) -> tuple[float, float] | None:
@@ -84,20 +89,93 @@ def _tri(v) -> str:
     return "yes" if bool(v) else "no"
 
 
-def _verdict_cell(r: pd.Series, m: str) -> str:
-    onset, ts, status = r.get(f"{m}_onset_da_deg"), r.get(f"{m}_onset_s"), r.get(f"{m}_status", "")
-    lines = []
-    if _isnum(onset):
-        lines.append(f"<b>{deg(onset)}</b>" + (f" at {float(ts):.1f} s" if _isnum(ts) else ""))
-    elif status == "no jump":
-        lines.append("no jump")
-    else:
-        lines.append(_e(status or "\u2013"))
-    if f"{m}_single_interval" in r and r.get(f"{m}_single_interval") is False:
-        lines.append("<span class=warn>jumps in several intervals</span>")
+#: the grades of :func:`pss.campaign.tables.grade` in words (``agrees``: a table written before them)
+GRADE_TEXT = {"sharp": "sharp", "inside_band": "inside the band", "disagrees": "disagrees",
+              "unresolved": "unresolved", "agrees": "agrees"}
+GRADE_CLASS = {"sharp": "ok", "inside_band": "band", "disagrees": "bad", "unresolved": "warn", "agrees": "ok"}
+
+
+def outcome_words(outcome: str, onset_da_deg=None, onset_s=None, n_intervals=None, where: str = "",
+                  reason: str = "") -> str:
+    """The one text of what a run or an onset search came to (HTML), for every cell of the report.
+
+    Parameters
+    ----------
+    outcome : str
+        ``jump``, ``jump_after_window``, ``no_jump``, ``unresolved`` (:func:`pss.campaign.tables.case_outcome`,
+        :func:`~pss.campaign.tables.search_outcome`), or a failure (``diverged``, ``no_verdict``, ...).
+    onset_da_deg : float, optional
+        An onset search's first onset, aileron deg (none for a single run).
+    onset_s : float, optional
+        Time of the jump, s.
+    n_intervals : int, optional
+        Number of aileron intervals in which an onset search jumps; "several intervals" is said only
+        when there are at least two, and never beside "no jump".
+    where : str
+        Where a single run arrived (the detector's text; p shown in deg/s).
+    reason : str
+        Why a run gave no verdict or stayed unresolved.
+    """
+    n = None if _missing(n_intervals) else int(n_intervals)
+    if outcome == "jump" and _isnum(onset_da_deg):
+        text = f"<b>{deg(onset_da_deg)}</b>" + (f" at {float(onset_s):.1f}\u00a0s" if _isnum(onset_s) else "")
+        if n is not None and n > 1:
+            text += f"<br><span class=warn>jumps in {n} separate intervals</span>"
+        return text
+    if outcome in ("jump", "jump_after_window"):
+        text = "jump" if outcome == "jump" else "jump after the window"
+        if _isnum(onset_s):
+            text += f" at {float(onset_s):.1f}\u00a0s"
+        if where:
+            text += f" \u2192 {_e(rates_in_degps(where))}"
+        return text
+    if outcome == "no_jump":
+        return "no jump in the range" if n is not None else "no jump"
+    if outcome == "unresolved":
+        return "<span class=warn>unresolved</span>" + (f": {_e(rates_in_degps(reason))}" if reason else "")
+    return f"<span class=bad>{_e(str(outcome).replace('_', ' ') or chr(0x2013))}</span>" + (
+        f": {_e(reason)}" if reason else "")
+
+
+def _outcome(r: pd.Series, m: str) -> str:
+    """Simulator ``m``'s outcome on an agreement-table row (``<m>_outcome``, written by
+    :func:`pss.campaign.tables.search_outcome`); a table without that column (written before it) is
+    read from its status: ``no jump``, or ``ok`` with an onset."""
+    o = r.get(f"{m}_outcome")
+    if isinstance(o, str) and o:
+        return o
+    status = r.get(f"{m}_status", "")
+    if status == "no jump":
+        return "no_jump"
+    return "jump" if status == "ok" and _isnum(r.get(f"{m}_onset_da_deg")) else (status or "no_verdict")
+
+
+def row_grade(r: pd.Series, m: str):
+    """Simulator ``m``'s grade on an agreement-table row (``<m>_grade``, written by
+    :func:`pss.campaign.tables.grade`); on a table without grades, ``agrees`` or ``disagrees`` from its
+    ``<m>_agrees`` (None without either)."""
+    g = r.get(f"{m}_grade")
+    if isinstance(g, str) and g:
+        return g
+    if f"{m}_grade" in r:
+        return None
     a = r.get(f"{m}_agrees")
-    if not _missing(a):
-        lines.append("PSS: " + ("<span class=ok>agrees</span>" if bool(a) else "<span class=bad>differs</span>"))
+    return None if _missing(a) else ("agrees" if bool(a) else "disagrees")
+
+
+def grade_words(g) -> str:
+    """A grade as the report shows it, linked to its entry in the glossary."""
+    if g is None:
+        return "<span class=note>no verdict</span>"
+    anchor = "unresolved" if g == "unresolved" else "grades"
+    return f'<a href="#g-{anchor}" class={GRADE_CLASS.get(g, "note")}>{GRADE_TEXT.get(g, _e(g))}</a>'
+
+
+def _verdict_cell(r: pd.Series, m: str) -> str:
+    outcome = _outcome(r, m)
+    n_iv = r.get(f"{m}_jump_intervals") if f"{m}_jump_intervals" in r else (1 if outcome == "jump" else 0)
+    lines = [outcome_words(outcome, r.get(f"{m}_onset_da_deg"), r.get(f"{m}_onset_s"), n_iv)]
+    lines.append("PSS: " + grade_words(row_grade(r, m)))
     mp = r.get(f"{m}_matches_paper")
     if not _missing(mp):
         lines.append("paper: " + ("<span class=ok>matches</span>" if bool(mp) else "<span class=bad>differs</span>"))
@@ -117,13 +195,50 @@ def _short_plain(text: str, n: int) -> str:
     return text if len(text) <= n else text[:n].rsplit(" ", 1)[0] + "\u2026"
 
 
+def pss_cell(r: pd.Series) -> str:
+    """What the PSS method says for one row (HTML): where a jump must happen (the critical control,
+    within the tolerance: *sharp*), where it may (the band, with its width), and the whole window of
+    agreement (the band and the sharp interval together)."""
+    tol = float(r.get("tolerance_deg", 2.0))
+    fold, multi = r.get("pss_fold_da_deg"), r.get("pss_multi_stable_da_deg")
+    crit = r.get("pss_critical_da_deg", fold)
+    kind = r.get("pss_critical_kind") or ("fold" if _isnum(fold) else "")
+    auto = bool(r.get("autorotation", False))
+    lines = []
+    if _isnum(crit):
+        what = ("branch I ends (fold)" if kind == "fold" else "branch I stops being an attractor")
+        lines.append(f"jump must happen: {what} at {deg(crit)}; <b>sharp</b> within {deg(crit)}\u00a0\u00b1\u00a0{tol:g}\u00b0")
+    else:
+        lines.append("<span class=note>no fold of branch I in the range, and it stays an attractor: no jump "
+                     "is certain</span>")
+    band_lo = 0.0 if auto else multi
+    if _isnum(band_lo):
+        width = r.get("pss_band_width_deg")
+        src = "stable autorotation at \u03b4a = 0" if auto else f"another stable branch from {deg(multi)}"
+        end = deg(crit) if _isnum(crit) else "the end of the range"
+        lines.append(f"jump possible: {src}; <b>band</b> from {deg(band_lo)} to {end}"
+                     + (f", {float(width):.1f}\u00b0 wide" if _isnum(width) else ""))
+    elif not _isnum(crit):
+        lines.append("no other stable branch: no jump predicted in the range")
+    w = agree_window(r)
+    if w is not None:
+        lo, hi = w
+        lines.append("agrees in " + (f"[{lo:.1f}, {hi:.1f}]\u00b0" if math.isfinite(hi) else
+                                     f"no jump or \u2265 {lo:.1f}\u00b0"))
+    if loosened_by_autorotation(r):
+        lines.append('<span class=flag title="The PSS solution has a stable autorotation at \u03b4a = 0, so the '
+                     'band starts at 0: any onset below the fold agrees, inside the band.">\u2691 autorotation '
+                     'at \u03b4a = 0</span>')
+    return "<br>".join(lines)
+
+
 def critical_table(agr: pd.DataFrame, studies: dict) -> str:
-    """HTML of the compact critical-aileron summary (``id=summary-critical``)."""
+    """HTML of the compact critical-aileron summary (``id=summary-critical``): one row per setting; the
+    PSS prediction in one cell, then each simulator's onset in words (:func:`outcome_words`), its grade
+    and whether it matches the paper."""
     models = models_of_agreement(agr)
     has_claims = any(f"{m}_matches_paper" in agr for m in models) or "paper_claim" in agr
-    head = ["Study", "Airplane", "\u03b4e, deg", "\u03b4r, deg",
-            "PSS: basic branch I ends (fold), \u03b4a deg", "PSS: first other stable branch, \u03b4a deg",
-            "Agreement window, |\u03b4a| deg", "Paper's claim"]
+    head = ["Setting (\u03b4e, \u03b4r in deg)", "PSS prediction (\u03b4a, deg)", "Paper's claim"]
     head += [f"{model_name(m)}: onset \u03b4a, deg; verdict" for m in models]
     head += ["Matches paper"]
     gravity = "gravity_dominated" in agr
@@ -133,18 +248,9 @@ def critical_table(agr: pd.DataFrame, studies: dict) -> str:
     for _, r in agr.iterrows():
         s = studies.get(r["study"], {})
         claim = r.get("paper_claim") if "paper_claim" in r and not _missing(r.get("paper_claim")) else s.get("paper", "")
-        lo, hi = (agree_window(r) or (math.nan, math.nan))
-        win = "\u2013" if not _isnum(lo) else (f"[{lo:.1f}, {hi:.1f}]" if math.isfinite(hi) else f"no jump or \u2265 {lo:.1f}")
-        if loosened_by_autorotation(r):
-            win += (' <span class=flag title="The PSS solution has a stable autorotation at \u03b4a = 0, so the '
-                    'window starts at -tolerance: any onset below the fold agrees.">\u2691 autorotation at \u03b4a = 0</span>')
-        fold = deg(r.get("pss_fold_da_deg"))
-        multi = deg(r.get("pss_multi_stable_da_deg"))
-        if bool(r.get("autorotation", False)):
-            multi += " (autorotation)"
         sign = "" if int(r.get("side", 1)) > 0 else " (negative \u03b4a)"
-        cells = [f'<a href="#study-{_e(r["study"])}">{_e(r["study"])}</a>{sign}', _e(r["airplane"]),
-                 f"{float(r['de_deg']):g}", f"{float(r['dr_deg']):g}", fold, multi, win, _short(claim)]
+        cells = [f'<a href="#study-{_e(r["study"])}">{_e(r["study"])}</a>{sign}<br>airplane {_e(r["airplane"])}, '
+                 f"\u03b4e = {float(r['de_deg']):g}, \u03b4r = {float(r['dr_deg']):g}", pss_cell(r), _short(claim, 90)]
         cells += [_verdict_cell(r, m) for m in models]
         mps = [r.get(f"{m}_matches_paper") for m in models if f"{m}_matches_paper" in r]
         known = [bool(v) for v in mps if not _missing(v)]
@@ -158,30 +264,56 @@ def critical_table(agr: pd.DataFrame, studies: dict) -> str:
         rows.append("<tr>" + "".join(f'<td data-h="{_e(h)}">{c}</td>' for h, c in zip(head, cells)) + "</tr>")
     note = "" if has_claims else (
         "<p class=note>This run's campaign carries no structured paper claims, so \u201cmatches paper\u201d is "
-        "not assessed; each simulator is compared with the PSS prediction (\u201cPSS: agrees\u201d) only.</p>")
+        "not assessed; each simulator is compared with the PSS prediction only.</p>")
     return (note + '<table id=summary-critical class=summary><thead><tr>'
             + "".join(f"<th>{_e(h)}</th>" for h in head) + "</tr></thead><tbody>" + "".join(rows)
             + "</tbody></table>")
 
 
-def _case_verdict(r: pd.Series) -> str:
+def grades_table(agr: pd.DataFrame) -> str:
+    """HTML of the headline count (``id=summary-grades``): per simulator, how many settings are graded
+    sharp, inside the band, disagrees and unresolved (each apart), and beside it how many of the same
+    rows meet the paper's stated critical range."""
+    rows = []
+    for m in models_of_agreement(agr):
+        g = agr[f"{m}_grade"] if f"{m}_grade" in agr else pd.Series([None] * len(agr))
+        n = {k: int((g == k).sum()) for k in ("sharp", "inside_band", "disagrees", "unresolved")}
+        none = len(agr) - sum(n.values())
+        mp = agr[f"{m}_matches_paper"].dropna() if f"{m}_matches_paper" in agr else pd.Series([], dtype=bool)
+        paper = f"{int(mp.astype(bool).sum())} of {len(mp)}" if len(mp) else "\u2013"
+        rows.append(f"<tr><td class=t>{_e(model_name(m))}</td><td>{n['sharp']}</td><td>{n['inside_band']}</td>"
+                    f"<td>{n['disagrees']}</td><td>{n['unresolved']}</td><td>{none}</td><td>{paper}</td></tr>")
+    return ("<table id=summary-grades><thead><tr><th>simulator</th><th>sharp</th><th>inside the band</th>"
+            "<th>disagrees</th><th>unresolved</th><th>no verdict</th><th>paper's critical range met</th></tr>"
+            f"</thead><tbody>{''.join(rows)}</tbody></table>")
+
+
+def case_outcome_of(r: pd.Series) -> str:
+    """A cases-table row's outcome (``outcome``, written by :func:`pss.campaign.tables.case_outcome`);
+    a table without that column is read from its status and verdict."""
+    o = r.get("outcome")
+    if isinstance(o, str) and o:
+        return o
     status = r.get("status", "")
     if status not in ("ok", "no jump"):
+        return status or "no_verdict"
+    v = r.get("verdict")
+    if isinstance(v, str) and v:
+        return v
+    j = r.get("jumped")
+    return "no_verdict" if _missing(j) else ("jump" if bool(j) else "no_jump")
+
+
+def _case_verdict(r: pd.Series) -> str:
+    outcome = case_outcome_of(r)
+    where = r.get("arrived") if isinstance(r.get("arrived"), str) else ""
+    if not where and outcome != "no_jump":
+        where = r.get("branch") if isinstance(r.get("branch"), str) else ""
+    reason = ""
+    if outcome not in ("jump", "jump_after_window", "no_jump"):
         t = r.get("t_fail_s")
-        return f"<span class=bad>{_e(status)}</span>" + (f" at {float(t):.1f} s" if _isnum(t) else "")
-    v = r.get("verdict") if "verdict" in r and not _missing(r.get("verdict")) else None
-    jumped = r.get("jumped")
-    if v is None:
-        v = "jump" if (not _missing(jumped) and bool(jumped)) else "no_jump"
-    where = r.get("arrived") if "arrived" in r and not _missing(r.get("arrived")) and r.get("arrived") else ""
-    if not where and v != "no_jump":
-        where = rates_in_degps(r.get("branch", ""))
-    ts = r.get("onset_s")
-    text = {"jump": "jump", "jump_after_window": "jump after the window", "no_jump": "no jump"}.get(v, str(v))
-    if v != "no_jump" and _isnum(ts):
-        text += f" at {float(ts):.1f} s"
-    if where and v != "no_jump":
-        text += f" \u2192 {_e(where)}"
+        reason = (r.get("reason") or "") + (f" at {float(t):.1f} s" if _isnum(t) else "")
+    text = outcome_words(outcome, onset_s=r.get("onset_s"), where=where, reason=reason.strip())
     mp = r.get("matches_paper") if "matches_paper" in r else None
     if not _missing(mp):
         text += " \u00b7 paper: " + ("<span class=ok>matches</span>" if bool(mp) else "<span class=bad>differs</span>")
@@ -192,7 +324,7 @@ def cases_table(cases: pd.DataFrame, man_cases: list, studies: dict) -> str:
     """HTML of the compact summary of the explicit time-history cases (``id=summary-cases``)."""
     cs = cases[cases["role"] == "case"] if "role" in cases else cases
     models = list(dict.fromkeys(cs["model"]))
-    head = ["Study", "Airplane", "\u03b4a, deg", "\u03b4e, deg", "\u03b4r, deg", "Aileron input", "Paper says"]
+    head = ["Case (\u03b4a, \u03b4e, \u03b4r in deg)", "Aileron input", "Paper says"]
     head += [f"{model_name(m)}" for m in models]
     rows = []
     for c in man_cases:
@@ -203,12 +335,13 @@ def cases_table(cases: pd.DataFrame, man_cases: list, studies: dict) -> str:
         paper = "jump" if pj is True else ("no jump" if pj is False else "\u2013")
         if "assumption" in sub:
             ass = [a for a in sub["assumption"].dropna().astype(str) if a.strip()]
-            if ass:  # what the claim had to assume beyond the paper's text (issue 10's claims)
+            if ass:  # what the claim had to assume beyond the paper's text
                 paper += f' <span class=flag title="{_e(ass[0])}">\u2691 assumes: {_e(_short_plain(ass[0], 60))}</span>'
         inp = "constant" if c.get("pulse_s") is None else f"pulse {float(c['pulse_s']):g} s"
-        cells = [f'<a href="#case-{_e(c["case_id"])}">{_e(c["study"])}</a>',
-                 _e(studies.get(c["study"], {}).get("airplane_name", c["airplane"])),
-                 f"{float(c['da_deg']):g}", f"{float(c['de_deg']):g}", f"{float(c['dr_deg']):g}", inp, paper]
+        cells = [f'<a href="#case-{_e(c["case_id"])}">{_e(c["study"])}</a><br>airplane '
+                 f'{_e(studies.get(c["study"], {}).get("airplane_name", c["airplane"]))}, \u03b4a = '
+                 f"{float(c['da_deg']):g}, \u03b4e = {float(c['de_deg']):g}, \u03b4r = {float(c['dr_deg']):g}",
+                 inp, paper]
         for m in models:
             rr = sub[sub["model"] == m]
             cells.append(_case_verdict(rr.iloc[0]) if len(rr) else "\u2013")
@@ -237,11 +370,19 @@ _WORDS = {"study": "study", "airplane": "airplane", "de_deg": "elevator \u03b4e,
           "arrived": "arrived at", "left_s": "left basic branch, s", "bank_at_onset_deg": "bank at onset, deg",
           "matches_paper": "matches paper", "paper_jump": "paper: jump", "agrees": "agrees with PSS",
           "agree": "every simulator agrees with PSS", "side": "aileron side (+1 or -1)",
-          "matches_paper_": "matches paper", "single_interval": "jumps in one aileron interval only"}
+          "matches_paper_": "matches paper", "single_interval": "jumps in one aileron interval only",
+          "grade": "grade against PSS (sharp, inside_band, disagrees, unresolved)",
+          "outcome": "outcome (jump, no_jump, unresolved, ...)",
+          "jump_intervals": "number of aileron intervals with a jump"}
 
 
 _UNITLESS_RATES = {"p_max": "largest p, rad/s", "p_final": "final p, rad/s", "bank_360_s": "time to 360 deg bank, s",
                    "pss_fold_da_deg": "PSS basic-branch fold, aileron deg",
+                   "pss_basic_loss_da_deg": "PSS: branch I stops being an attractor, aileron deg",
+                   "pss_critical_da_deg": "PSS critical control (a jump must happen), aileron deg",
+                   "pss_critical_kind": "PSS critical control: fold or branch I no longer an attractor",
+                   "pss_band_lo_da_deg": "PSS band's lower end (a jump first possible), aileron deg",
+                   "pss_band_width_deg": "PSS band width (jump allowed, not pinned), deg",
                    "pss_multi_stable_da_deg": "PSS first other stable branch, aileron deg",
                    "tolerance_deg": "agreement tolerance, deg", "pulse_s": "aileron pulse length, s",
                    "paper_critical_lo_deg": "paper's critical aileron, low end, deg",
