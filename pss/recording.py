@@ -36,6 +36,16 @@ PSS_VARS = {"p": "p", "q": "q", "r": "r", "alpha": "alpha_deg", "beta": "beta_de
 #: factor from the history column to the logged value: rates are shown in deg/s, as the paper plots them
 SCALE = {"p": 180.0 / np.pi, "q": 180.0 / np.pi, "r": 180.0 / np.pi}
 COLORS = {"appendix_a": (31, 119, 180), "gravity_free": (44, 160, 44), "jsbsim": (214, 39, 40)}
+#: line widths (px): Appendix A wide, JSBSim narrow, so that where the two lie on top of each other both
+#: stay visible (the report's figures do the same with a dashed JSBSim line)
+WIDTHS = {"appendix_a": 3.5, "gravity_free": 2.0, "jsbsim": 1.2}
+
+
+def _width(name: str) -> float:
+    for k, w in WIDTHS.items():
+        if name.startswith(k):
+            return w
+    return 2.0
 
 
 def _color(name: str) -> tuple[int, int, int]:
@@ -175,7 +185,7 @@ def _log_case(rr, rec, root: str, ap, histories, pss_states, title, controls, ve
             if col not in df:
                 continue
             ent = f"{root}/plots/{var}/{sim}"
-            rec.log(ent, rr.SeriesLines(colors=[_color(sim)], names=[f"{sim} [{UNITS[var]}]"], widths=[2.0]),
+            rec.log(ent, rr.SeriesLines(colors=[_color(sim)], names=[f"{sim} [{UNITS[var]}]"], widths=[_width(sim)]),
                     static=True)
             rec.send_columns(ent, indexes=idx,
                              columns=rr.Scalars.columns(scalars=df[col].to_numpy(float) * SCALE.get(var, 1.0)))

@@ -24,13 +24,16 @@ from ..core.jump import bank_times  # noqa: E402
 R2D = 180.0 / math.pi
 
 # Simulators: known ones get fixed styles; any other name found in the data gets the next free colour.
-# Draw order (zorder) and line styles keep Appendix A visible where JSBSim lies on top of it: JSBSim is
-# drawn first, wide and pale; Appendix A thin and solid above it; gravity-free dash-dotted.
-SIM_STYLE = {"appendix_a": dict(color="tab:blue", label="Appendix A (gravity)", lw=1.3, ls="-", zorder=4),
-             "gravity_free": dict(color="tab:green", label="gravity-free", lw=1.3, ls="-.", zorder=3),
-             "jsbsim": dict(color="tab:red", label="JSBSim 6-DOF", lw=3.2, ls="-", alpha=0.45, zorder=2),
-             "jsbsim_native": dict(color="tab:purple", label="JSBSim native", lw=1.4, ls=(0, (5, 2)),
-                                   zorder=3)}
+# Appendix A and JSBSim often lie on top of each other: Appendix A is drawn wide and solid beneath,
+# JSBSim dashed and thinner above it, so that where the two coincide both stay visible (blue with red
+# dashes) and the legend says so; gravity-free dash-dotted.
+SIM_STYLE = {"appendix_a": dict(color="tab:blue", label="Appendix A (gravity; wide solid, beneath)", lw=2.6, ls="-",
+                                zorder=3),
+             "gravity_free": dict(color="tab:green", label="gravity-free", lw=1.3, ls="-.", zorder=4),
+             "jsbsim": dict(color="tab:red", label="JSBSim 6-DOF (dashed, on top)", lw=1.3, ls=(0, (5, 3)),
+                            zorder=5),
+             "jsbsim_native": dict(color="tab:purple", label="JSBSim native (dotted, on top)", lw=1.5,
+                                   ls=(0, (1.5, 1.5)), zorder=6)}
 _SPARE = ["tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan"]
 # the paper: "Solid lines and long dashed lines should be considered to be potential attractor states"
 STYLE = {"stable": dict(ls="-", lw=1.6), "attractor": dict(ls=(0, (8, 3)), lw=1.3),
@@ -311,13 +314,23 @@ def _pss_label(r: pd.Series) -> str:
     return f"{name} {kind}" + ("" if at in ("held", None) else f" ({at})")
 
 
-def _label_right(ax, labels: list[tuple[float, str]], gap: float = 0.075) -> None:
-    """Text labels just right of the axes at the given y values, pushed apart so that none overlap
-    (a thin leader line joins a moved label to its level)."""
+def _label_right(ax, labels: list[tuple[float, str]], gap: float = 0.09) -> None:
+    """Text labels just right of the axes at the given y values: labels closer than ``gap`` (axes
+    fraction) are joined into one ("I stable; II unstable"), then pushed apart so that none overlap (a
+    thin leader line joins a moved label to its level)."""
     lo, hi = ax.get_ylim()
     if not labels or hi <= lo:
         return
     items = sorted(((y - lo) / (hi - lo), text) for y, text in labels if lo <= y <= hi)
+    groups: list[list] = []  # [[fractions], [texts]]
+    for f, text in items:
+        if groups and f - groups[-1][0][-1] < gap:
+            groups[-1][0].append(f)
+            if text not in groups[-1][1]:
+                groups[-1][1].append(text)
+        else:
+            groups.append([[f], [text]])
+    items = [(sum(fs) / len(fs), "; ".join(ts)) for fs, ts in groups]
     placed: list[float] = []
     for f, _ in items:
         placed.append(max(f, placed[-1] + gap) if placed else f)
