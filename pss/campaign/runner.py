@@ -244,7 +244,7 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     write_table(agreement, out / "tables" / "agreement")
     write_table(cases, out / "tables" / "cases")
     write_table(jump_sets_table(plan, store, names), out / "tables" / "jump_sets")
-    recs = write_recordings(lc, plan, store, out, console) if recordings else {}
+    recs = _recordings_up_to_date(lc, plan, store, out, console) if recordings else {}
     stats["wall_s"] = time.perf_counter() - t0
     stats["workers"] = workers or (None if scheduler else default_workers())
     manifest = _manifest(lc, plan, pss_files, recs, stats, claims_list(plan, store))
@@ -252,13 +252,136 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
         manifest["ensembles"] = ensembles
     _atomic_write_bytes(out / "manifest.json", json.dumps(_jsonable(manifest), indent=1).encode())
     if report:
-        from ..report import build_report
-
-        manifest["report"] = str(build_report(out))
+        manifest["report"] = str(_report_up_to_date(out, manifest, console))
     stats["wall_s"] = time.perf_counter() - t0
     summary(console, out, manifest, cases)
     lock.release()
     return manifest
+
+
+# --- resume: what is up to date is not rebuilt ------------------------------------------------------
+# A resumed run of a finished campaign re-derives its tables (cheap), but the recordings and the report
+# are rebuilt only when one of their inputs changed. The check is by content, never by time stamps:
+# a stamp under <out>/.pss-uptodate/ records the SHA-256 of every input file (and of the plan or the
+# manifest they were built from, and of the pss package's source and the versions of the libraries
+# that draw them) and of every output written; the step is skipped only when the inputs hash the same
+# AND every output still exists with the content it was written with (an edited or deleted figure,
+# page or recording is rebuilt).
+UPTODATE_DIR = ".pss-uptodate"
+
+
+def _sha_file(path: Path) -> str:
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _code_digest() -> str:
+    """SHA-256 of every .py file of the pss package and the versions of the libraries that write the
+    recordings and the report (rerun-sdk, matplotlib, pandas)."""
+    import hashlib
+    from importlib.metadata import PackageNotFoundError, version
+
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*.py")):
+        h.update(f.relative_to(root).as_posix().encode())
+        h.update(f.read_bytes())
+    for lib in ("rerun-sdk", "matplotlib", "pandas"):
+        try:
+            h.update(f"{lib}={version(lib)}".encode())
+        except PackageNotFoundError:
+            h.update(f"{lib}=none".encode())
+    return h.hexdigest()
+
+
+def inputs_digest(out: Path, patterns: list[str], extra) -> str:
+    """SHA-256 over the code (:func:`_code_digest`), ``extra`` (JSON) and every file of ``out`` matching
+    ``patterns`` (names relative to ``out`` and contents)."""
+    import hashlib
+
+    h = hashlib.sha256(_code_digest().encode())
+    h.update(json.dumps(_jsonable(extra), sort_keys=True, default=str).encode())
+    files = sorted({f for pat in patterns for f in out.glob(pat) if f.is_file()})
+    for f in files:
+        h.update(f.relative_to(out).as_posix().encode())
+        h.update(_sha_file(f).encode())
+    return h.hexdigest()
+
+
+def _stamp_path(out: Path, name: str) -> Path:
+    return out / UPTODATE_DIR / f"{name}.json"
+
+
+def up_to_date(out: Path, name: str, inputs: str):
+    """The recorded result of step ``name`` when its inputs hash to ``inputs`` and every output it wrote
+    is still there with the same content; else None (the step must run)."""
+    try:
+        st = json.loads(_stamp_path(out, name).read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(st, dict) or st.get("inputs") != inputs or not isinstance(st.get("outputs"), dict):
+        return None
+    for rel, sha in st["outputs"].items():
+        p = out / rel
+        if not p.is_file() or _sha_file(p) != sha:
+            return None
+    return st.get("result")
+
+
+def stamp(out: Path, name: str, inputs: str, outputs: list[Path], result) -> None:
+    """Record that step ``name`` ran on ``inputs`` and wrote ``outputs`` (checksummed) with ``result``."""
+    body = {"inputs": inputs, "result": result,
+            "outputs": {p.relative_to(out).as_posix(): _sha_file(p) for p in sorted(set(outputs)) if p.is_file()}}
+    _stamp_path(out, name).parent.mkdir(parents=True, exist_ok=True)
+    _atomic_write_bytes(_stamp_path(out, name), json.dumps(_jsonable(body), indent=1).encode())
+
+
+def _recordings_inputs(lc: LoadedCampaign, plan: Plan, out: Path) -> str:
+    extra = {"cases": [(c.case_id, c.study, c.airplane, c.de_deg, c.dr_deg, c.da_deg, c.pulse_s, c.keys)
+                       for c in plan.cases],
+             "searches": [(s.study, s.airplane, s.de_deg, s.dr_deg, s.side, s.model, s.key) for s in plan.searches],
+             "airplanes": {k: repr(ap) for k, ap in lc.airplanes.items()}}
+    return inputs_digest(out, ["cases/*", "pss/solve__*.parquet"], extra)
+
+
+def _recordings_up_to_date(lc: LoadedCampaign, plan: Plan, store: CaseStore, out: Path, console: Console) -> dict:
+    """:func:`write_recordings`, skipped (its result reused) when nothing it reads has changed."""
+    inputs = _recordings_inputs(lc, plan, out)
+    done = up_to_date(out, "recordings", inputs)
+    if isinstance(done, dict):
+        console.print(f"recordings: up to date ({len(done)} files; inputs unchanged), not rebuilt")
+        return done
+    done = write_recordings(lc, plan, store, out, console)
+    stamp(out, "recordings", inputs, [out / rel for rel in done.values()], done)
+    return done
+
+
+def _report_inputs(out: Path, manifest: dict) -> str:
+    # the manifest without the statistics of this invocation (the page shows those of the invocation
+    # that built it, and says so)
+    body = {k: v for k, v in manifest.items() if k not in ("stats", "report")}
+    return inputs_digest(out, ["tables/*.parquet", "pss/*", "cases/*.parquet", "campaign.yaml",
+                               "ensembles/**/*"], body)
+
+
+def _report_up_to_date(out: Path, manifest: dict, console: Console) -> Path:
+    """The HTML report (:func:`pss.report.build_report`), skipped when nothing it reads has changed."""
+    inputs = _report_inputs(out, manifest)
+    if up_to_date(out, "report", inputs) is not None:
+        console.print("report: up to date (inputs unchanged), not rebuilt")
+        return out / "index.html"
+    from ..report import build_report
+
+    page = build_report(out)
+    outputs = [page, out / "tables" / "columns.csv"] + [p for d in ("figures", "airplanes")
+                                                       for p in (out / d).glob("*") if p.is_file()]
+    stamp(out, "report", inputs, outputs, str(page.relative_to(out)))
+    return page
 
 
 def _lock(out: Path) -> RunLock:

@@ -287,9 +287,10 @@ def build_report(out_dir: str | Path) -> Path:
                  '<a href="tables/cases.parquet">cases.parquet</a>.</p>')
     st = man["stats"]
     parts.append(f"<p class=note>Campaign <code>{_e(man['name'])}</code> from <code>{_e(man['source'])}</code>"
-                 f" (<a href=\"campaign.yaml\">copy</a>); jobs {st['total']} (ran {st['ran']}, reused "
-                 f"{st['skipped']}) on {_e(st.get('engine', ''))}; simulations run now {st.get('sims_run', 0)}; "
-                 f"wall time of this invocation up to the tables {st.get('wall_s', float('nan')):.1f} s.</p>")
+                 f" (<a href=\"campaign.yaml\">copy</a>). The invocation of <code>pss run</code> that built this page "
+                 f"(a later one with unchanged inputs reuses it): jobs {st['total']} (ran {st['ran']}, reused "
+                 f"{st['skipped']}) on {_e(st.get('engine', ''))}; simulations run {st.get('sims_run', 0)}; "
+                 f"wall time up to the tables {st.get('wall_s', float('nan')):.1f}\u00a0s.</p>")
     for n in man.get("notes", []):
         parts.append(f"<p class=note>Note: {_e(n)}</p>")
 
