@@ -24,9 +24,14 @@ def claims_block(man: dict) -> str:
     if not summ:
         return ""
     models = [m for m in man.get("models", []) if m in summ] + [m for m in summ if m not in man.get("models", [])]
+    unresolved: dict = {}  # claims whose run ended unresolved: no verdict, counted apart from k of n
+    for c in claims:
+        if c.get("outcome") == "unresolved":
+            unresolved[c["model"]] = unresolved.get(c["model"], 0) + 1
+    extra = (lambda m: f"<td>{unresolved.get(m, 0)}</td>") if unresolved else (lambda m: "")
     rows = "".join(
         f"<tr><td class=t>{_e(m)}</td><td>{summ[m]['held_out']['k']} of {summ[m]['held_out']['n']}</td>"
-        f"<td>{summ[m]['fitted']['k']} of {summ[m]['fitted']['n']}</td></tr>" for m in models)
+        f"<td>{summ[m]['fitted']['k']} of {summ[m]['fitted']['n']}</td>{extra(m)}</tr>" for m in models)
     by_set = man.get("claims_summary_by_set") or {}
     parts = ["<h2 id=claims>The paper's claims reproduced</h2>",
              "<p>Each claim of the paper (a case's jump or no jump, or the range of the critical aileron) "
@@ -36,7 +41,8 @@ def claims_block(man: dict) -> str:
              "(see the airplane file's provenance), so reproducing it is no independent evidence.</p>",
              sets_block(man, models, by_set) if by_set else  # the sets side by side, not their sum
              "<table id=claims-summary><thead><tr><th>simulator</th><th>held out: k of n</th>"
-             f"<th>fitted: k of n</th></tr></thead><tbody>{rows}</tbody></table>"]
+             "<th>fitted: k of n</th>" + ("<th>unresolved (not in k of n)</th>" if unresolved else "")
+             + f"</tr></thead><tbody>{rows}</tbody></table>"]
     bad = [c for c in claims if c.get("matches") is False]
     if bad:
         groups: dict = {}  # one line per claim (and case), the simulators that differ listed on it

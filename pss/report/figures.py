@@ -314,6 +314,23 @@ def _pss_label(r: pd.Series) -> str:
     return f"{name} {kind}" + ("" if at in ("held", None) else f" ({at})")
 
 
+def _join_labels(texts: list[str]) -> str:
+    """Labels of one level joined: the same branch and stability held and after a pulse said once
+    (``III stable (held, after pulse)``), different ones separated by "; "."""
+    order, ats = [], {}
+    for t in texts:
+        base, _, at = t.partition(" (")
+        if base not in ats:
+            order.append(base)
+            ats[base] = []
+        ats[base].append(at.rstrip(")") if at else "held")
+    out = []
+    for base in order:
+        a = list(dict.fromkeys(ats[base]))
+        out.append(base if a == ["held"] else f"{base} ({', '.join(a)})")
+    return "; ".join(out)
+
+
 def _label_right(ax, labels: list[tuple[float, str]], gap: float = 0.09) -> None:
     """Text labels just right of the axes at the given y values: labels closer than ``gap`` (axes
     fraction) are joined into one ("I stable; II unstable"), then pushed apart so that none overlap (a
@@ -330,7 +347,7 @@ def _label_right(ax, labels: list[tuple[float, str]], gap: float = 0.09) -> None
                 groups[-1][1].append(text)
         else:
             groups.append([[f], [text]])
-    items = [(sum(fs) / len(fs), "; ".join(ts)) for fs, ts in groups]
+    items = [(sum(fs) / len(fs), _join_labels(ts)) for fs, ts in groups]
     placed: list[float] = []
     for f, _ in items:
         placed.append(max(f, placed[-1] + gap) if placed else f)

@@ -32,6 +32,7 @@ code{background:#f4f4f4;padding:1px 4px;overflow-wrap:anywhere}
 .note{color:#665}
 .ok{color:#060;font-weight:600}.bad{color:#b00;font-weight:600}.warn{color:#a60}
 .flag{color:#a40;font-weight:600;white-space:nowrap}
+table.summary .flag{white-space:normal}
 .banner{border-left:4px solid #c80;background:#fff8e8;padding:.4em .8em;margin:.8em 0}
 details{margin:.4em 0}
 .scroll{overflow-x:auto;max-width:100%}
@@ -97,7 +98,7 @@ GLOSSARY = (
      "A run that left the basic state, arrived at no PSS state and was still at least 1 unit away from the "
      "basic state when it ended, even extended: neither jump nor no jump. Shown as such and counted apart, "
      "never as agreement."),
-    ("held-out", "held out / fitted", (r"held[ -]out", r"fitted\b"),
+    ("held-out", "held out / fitted", (r"held[ -]out",),  # "fitted" alone also means the calibration's fit
      "A claim of the paper is <b>fitted</b> when the airplane's calibration targeted the same statement "
      "(its provenance says so), so reproducing it is no independent evidence; every other claim is "
      "<b>held out</b>: an independent test of the reconstruction and the method."),
@@ -105,7 +106,7 @@ GLOSSARY = (
      "Where the gravity-free and the Appendix-A runs of the same input end in different places below the "
      "aileron where PSS allows a jump: the weight, not a pseudosteady state, drives the motion, so the PSS "
      "method does not apply there, whatever a simulator's verdict says."),
-    ("units", "unit (of the jump rule)", (r"\bunits\b",),
+    ("units", "unit (of the jump rule)", (r"(?<=[0-9] )units\b",),
      "The jump detector's scaled distance: one unit is 1 rad/s (57 deg/s) of roll rate p, or 0.2 rad "
      "(11.5 deg) of angle of attack or sideslip. A run has left the basic state 1 unit away from it."),
 )
@@ -198,16 +199,19 @@ def _flags(agr: pd.DataFrame) -> str:
     for _, r in agr.iterrows():
         if summary.loosened_by_autorotation(r):
             lo, hi = summary.agree_window(r)
+            fold = float(r["pss_fold_da_deg"])
+            tol = float(r.get("tolerance_deg", 2.0))
             items.append(
                 f"<li><b>{_e(r['study'])}</b> (airplane {_e(r['airplane'])}, δe = {float(r['de_deg']):g} deg): "
-                f"the PSS solution has a stable autorotation at δa = 0, so any onset in [{lo:.1f}, {hi:.1f}] deg "
-                f"agrees, not only one near the fold ({summary.deg(r['pss_fold_da_deg'])}).</li>")
+                f"the PSS solution has a stable autorotation at δa = 0, so an onset anywhere in [{lo:.1f}, "
+                f"{abs(fold) - tol:.1f}) deg is graded inside the band, not a disagreement; only [{abs(fold) - tol:.1f}, "
+                f"{hi:.1f}] deg, near the fold ({summary.deg(fold)}), is sharp.</li>")
     if not items:
         return ""
     return ("<h3>Where the reconstruction loosens a verdict</h3><p class=note>A stable autorotation at "
-            "δa = 0 widens the agreement window to start at -tolerance. Where the paper's claim (table "
-            "above) does not state one for that airplane and elevator, it is a feature of the reconstruction, "
-            "and the verdict is looser than the paper's statement alone would make it:</p>"
+            "δa = 0 starts the band at 0, so almost nothing below the fold can disagree. Where the paper's claim "
+            "(table above) does not state one for that airplane and elevator, it is a feature of the "
+            "reconstruction: read those rows by their grade, sharp or inside the band:</p>"
             "<ul id=flags>" + "".join(items) + "</ul>")
 
 
@@ -242,6 +246,13 @@ def build_report(out_dir: str | Path) -> Path:
         parts.append(f"<p>{_e(man['description'])}</p>")
     parts.append(_reconstruction_banner(man, links))
     parts.append(claims.claims_block(man))  # the paper's claims reproduced: k of n per simulator
+    if len(agr):  # the headline's second half: each grade counted apart, the paper's verdict beside it
+        parts.append("<h2 id=grades>Critical aileron against the PSS prediction, by grade</h2><p>Each simulator's "
+                     "onset on each of the run's settings (the critical-aileron table of the "
+                     "<a href=\"#summary\">summary</a>), graded: <b>sharp</b> where PSS pins it, <b>inside the "
+                     "band</b> where PSS allows it without pinning it (weaker: a wide band can hardly disagree), "
+                     "<b>disagrees</b>; <b>unresolved</b> runs apart. Beside them, how many of the same settings "
+                     "meet the paper's own critical range.</p>" + summary.grades_table(agr))
     if man.get("ensembles"):  # the campaign's ensemble: block (pss.ensemble.campaign)
         from .ensemble import campaign_block
 
@@ -259,8 +270,6 @@ def build_report(out_dir: str | Path) -> Path:
             "against PSS: <b>sharp</b> (within the tolerance of the control where a jump must happen), "
             "<b>inside the band</b> (where PSS allows a jump without pinning it; the band's width is shown) or "
             "<b>disagrees</b>; an <b>unresolved</b> run is counted apart and never as agreement.</p>")
-        parts.append("<p>Grades per simulator (settings of the table below), with the paper's verdict on the "
-                     "same settings beside them:</p>" + summary.grades_table(agr))
         parts.append(summary.critical_table(agr, studies))
         parts.append(_flags(agr))
     else:
@@ -361,6 +370,9 @@ def build_report(out_dir: str | Path) -> Path:
             if "branch" in small:
                 small["branch"] = small["branch"].map(summary.rates_in_degps)
             small["model"] = small["model"].map(summary.model_name)
+            if "verdict" in small:  # the same words as the summary's cell (one text per outcome)
+                small["verdict"] = [summary.plain(summary.outcome_words(summary.case_outcome_of(r)))
+                                    for _, r in sub.iterrows()]
             rrd = man.get("recordings", {}).get(c["case_id"])
             link = (f' <a href="{_e(rrd)}">{_e(Path(rrd).name)}</a> (open: <code>rerun {_e(rrd)}</code>)'
                     if rrd else " none")

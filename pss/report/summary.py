@@ -137,6 +137,11 @@ def outcome_words(outcome: str, onset_da_deg=None, onset_s=None, n_intervals=Non
         f": {_e(reason)}" if reason else "")
 
 
+def plain(text_html: str) -> str:
+    """An HTML fragment of this module as plain text (line breaks as "; ", tags dropped)."""
+    return html.unescape(re.sub(r"<[^>]+>", "", str(text_html).replace("<br>", "; ")))
+
+
 def _outcome(r: pd.Series, m: str) -> str:
     """Simulator ``m``'s outcome on an agreement-table row (``<m>_outcome``, written by
     :func:`pss.campaign.tables.search_outcome`); a table without that column (written before it) is
@@ -350,10 +355,24 @@ def cases_table(cases: pd.DataFrame, man_cases: list, studies: dict) -> str:
             + "</tr></thead><tbody>" + "".join(rows) + "</tbody></table>")
 
 
+def gravity_words(text: str) -> str:
+    """The gravity-dominance reason with units: its end states (``p 0.722 (gravity-free) vs 0.514
+    (Appendix A)``, rates in rad/s, alpha and beta in deg, :func:`pss.gravity_dominance.end_difference`) as
+    the report shows them (p in deg/s)."""
+    def conv(m):
+        col, g, a = m.group(1), float(m.group(2)), float(m.group(3))
+        if col in ("p", "q", "r"):
+            return f"{col} {g * R2D:.0f} deg/s (gravity-free) vs {a * R2D:.0f} deg/s (Appendix A)"
+        name = col.removesuffix("_deg").replace("_", " ")
+        return f"{name} {g:.3g} deg (gravity-free) vs {a:.3g} deg (Appendix A)"
+    return re.sub(r"\b(p|q|r|alpha_deg|beta_deg) (-?[0-9.eE+-]+) \(gravity-free\) vs (-?[0-9.eE+-]+) "
+                  r"\(Appendix A\)", conv, str(text))
+
+
 def gravity_cell(r: pd.Series) -> str:
     """The gravity-dominance flag (pss.campaign.gravity): where the weight drives the motion, the PSS
     method does not apply, whatever a simulator's verdict says."""
-    g, why = r.get("gravity_dominated"), _e(r.get("gravity_reason") or "")
+    g, why = r.get("gravity_dominated"), _e(gravity_words(r.get("gravity_reason") or ""))
     if _missing(g):
         return f'<span class=note title="{why}">not assessed</span>'
     if bool(g):

@@ -107,3 +107,26 @@ def test_grade_cell_and_headline_count():
     head = summary.grades_table(agr)
     cells = head[head.index("<tbody>"):].split("<td>")
     assert [c.split("<")[0] for c in cells[1:6]] == ["1", "1", "1", "1", "0"]
+
+
+def test_gravity_reason_carries_units():
+    t = summary.gravity_words("end apart: p 0.722 (gravity-free) vs 0.514 (Appendix A); "
+                              "beta_deg 3.1 (gravity-free) vs -12 (Appendix A)")
+    assert "p 41 deg/s (gravity-free) vs 29 deg/s (Appendix A)" in t  # 0.722 rad/s = 41.4 deg/s
+    assert "beta 3.1 deg (gravity-free) vs -12 deg (Appendix A)" in t
+
+
+def test_unresolved_claims_counted_apart():
+    from pss.report.claims import claims_block
+
+    man = {"models": ["appendix_a"], "claims_summary": {"appendix_a": {"held_out": {"k": 1, "n": 1},
+                                                                       "fitted": {"k": 0, "n": 0}}},
+           "claims": [{"study": "s", "case_id": "c1", "claim_index": 0, "model": "appendix_a", "claim": "jumps",
+                       "paper_jump": True, "verdict": "jump", "matches": True, "role": "held_out",
+                       "outcome": "jump"},
+                      {"study": "s", "case_id": "c2", "claim_index": 1, "model": "appendix_a", "claim": "jumps",
+                       "paper_jump": True, "verdict": "unresolved", "matches": None, "role": "held_out",
+                       "outcome": "unresolved"}]}
+    html = claims_block(man)
+    assert "<td class=t>appendix_a</td><td>1 of 1</td><td>0 of 0</td><td>1</td>" in html
+    assert "unresolved (not in k of n)" in html
