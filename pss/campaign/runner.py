@@ -551,7 +551,8 @@ def summary(console: Console, out: Path, manifest: dict, cases: pd.DataFrame) ->
             console.print(f"  {m}: {d['sharp']} sharp, {d['inside_band']} inside the band, {d['disagrees']} "
                           f"disagree" + (f", {d['unresolved']} unresolved" if d["unresolved"] else "")
                           + (f", {d['no_verdict']} without a verdict" if d["no_verdict"] else "")
-                          + f"; paper's critical range met {d['paper']['k']} of {d['paper']['n']}")
+                          + (f"; paper's critical range met {d['paper']['k']} of {d['paper']['n']}"
+                             if d["paper"]["n"] else "; no critical claim of the paper"))
         console.print("onset: first |da| jumping within the window (none: no jump; unres.: unresolved); "
                       "* the jump set has several intervals (tables/jump_sets.csv); grade against PSS: sharp "
                       "(at the critical control), band (where PSS allows a jump without pinning it), DIFFERS; "

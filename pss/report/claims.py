@@ -55,7 +55,7 @@ def claims_block(man: dict) -> str:
             paper = ("jump" if c["paper_jump"] else "no jump") if c.get("paper_jump") is not None else (
                 "critical |da| in " + "-".join(f"{v:g}" for v in c.get("paper_critical_deg", [])) + " deg")
             what = case_id or f"{study}: critical aileron"
-            ours = "; ".join(f"{_e(x['model'])}: {_e(x['verdict'])}" for x in cs)
+            ours = "; ".join(f"{_e(x['model'])}: {_e(str(x['verdict']).replace('_', ' '))}" for x in cs)
             ass = f" <span class=note>Assumption: {_e(c['assumption'])}</span>" if c.get("assumption") else ""
             items.append(f"<li><a href=\"#{_e(anchor)}\">{_e(what)}</a> ({_e(c['role'])}): paper {_e(paper)}; "
                          f"ours {ours}. <i>{_e(c['claim'])}</i>{ass}</li>")

@@ -1,17 +1,23 @@
 """The report's compact summary: what a researcher reads first.
 
-Two small tables built from the run's tables (never from a hard-coded list of simulators: the models
+Small tables built from the run's tables (never from a hard-coded list of simulators: the models
 are whatever ``<model>_onset_da_deg`` columns the agreement table and the ``model`` column of the cases
 table hold):
 
-- *critical aileron*: one row per (study, airplane, de, dr, side): the PSS fold of the basic branch and
-  the first other stable branch, the paper's claim, each simulator's onset (aileron in deg, time in s)
-  and verdict, and whether it matches the paper;
-- *time-history cases*: one row per explicit case: each simulator's verdict (jump at t s to which
-  branch, or none) and the paper's statement.
+- *grades* (:func:`grades_table`): per simulator, how many settings are graded sharp, inside the band,
+  disagrees and unresolved (each apart; :func:`pss.campaign.tables.grade`), and how many meet the
+  paper's stated critical range;
+- *critical aileron* (:func:`critical_table`): one row per (study, airplane, de, dr, side): the PSS
+  prediction in one cell (where a jump must happen, the band where it may and the band's width), the
+  paper's claim, each simulator's onset (aileron in deg, time in s), its grade and whether it matches
+  the paper;
+- *time-history cases* (:func:`cases_table`): one row per explicit case: each simulator's verdict (jump
+  at t s to which branch, or none) and the paper's statement.
 
-Columns that the campaign engine adds when the campaign carries structured paper claims
-(``paper_claim``, ``<model>_matches_paper``, ``verdict``, ``paper_jump``, ``matches_paper``,
+Every outcome, in every cell, is put into words by one function, :func:`outcome_words`, from the
+table's ``outcome`` columns (``jump``, ``no_jump``, ``unresolved``, ...), so a cell cannot say "no jump"
+beside "several intervals". Columns that the campaign engine adds when the campaign carries structured
+paper claims (``paper_claim``, ``<model>_matches_paper``, ``verdict``, ``paper_jump``, ``matches_paper``,
 ``arrived``, ``claim_role``) are used when present; without them the summary says that no structured
 claim was given and shows the agreement with the PSS prediction only.
 """
