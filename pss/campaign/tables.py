@@ -445,7 +445,7 @@ def claims_list(plan: Plan, store: CaseStore) -> list[dict]:
                 res = store.get(s.key)["result"]
                 onset = _num(res.get("onset_da_deg"))
                 below = _num(res.get("lo_deg"))
-                verdict = ((f"first onset {abs(onset):.2f} deg" + (f" (no jump at {abs(below):.2f})"
+                verdict = ((f"first onset {abs(onset):.2f} deg" + (f" (no jump at {abs(below):.2f} deg)"
                                                                   if math.isfinite(below) else ""))
                            if math.isfinite(onset) else (res.get("reason") or res["status"]))
                 out.append({"study": cl.study, "case_id": None, "claim_index": cl.index, "model": s.model,
