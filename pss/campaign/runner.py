@@ -553,9 +553,9 @@ def summary(console: Console, out: Path, manifest: dict, cases: pd.DataFrame) ->
                           + (f", {d['no_verdict']} without a verdict" if d["no_verdict"] else "")
                           + (f"; paper's critical range met {d['paper']['k']} of {d['paper']['n']}"
                              if d["paper"]["n"] else "; no critical claim of the paper"))
-        console.print("onset: first |da| jumping within the window (none: no jump; unres.: unresolved); "
-                      "* the jump set has several intervals (tables/jump_sets.csv); grade against PSS: sharp "
-                      "(at the critical control), band (where PSS allows a jump without pinning it), DIFFERS; "
+        console.print("onset: first |da| jumping within the window (none: no jump); * the jump set has several "
+                      "intervals (tables/jump_sets.csv); grade against PSS: S sharp (at the critical control), "
+                      "B inside the band (PSS allows a jump there without pinning it), D disagrees, U unresolved; "
                       "paper: the paper's critical range, x where a simulator's onset lies outside it" + ("; gravity: |da| from which the gravity-free and Appendix-A "
                                                 "runs end apart below the PSS jump region (the PSS method does "
                                                 "not apply there)" if grav else ""))

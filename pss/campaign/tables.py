@@ -374,9 +374,10 @@ def grade_counts(agr: pd.DataFrame, models: list[str]) -> dict:
 def summary_rows(agr: pd.DataFrame, models: list[str]) -> tuple[list[str], list[list[str]]]:
     """The console summary's table: (column names, rows of cells, every cell a plain string). A
     simulator's cell is its onset (deg, ``*`` when it jumps in several intervals, ``x`` where it lies
-    outside the paper's critical range) and its grade (``sharp``, ``band``, ``DIFFERS``, ``unresolved``)."""
+    outside the paper's critical range) and its grade in one letter (S sharp, B inside the band, D disagrees,
+    U unresolved), short enough for an 80-column console."""
     f = lambda x: "-" if x is None or x is pd.NA or (isinstance(x, float) and math.isnan(x)) else f"{x:.1f}"
-    short = {"sharp": "sharp", "inside_band": "band", "disagrees": "DIFFERS", "unresolved": "unresolved"}
+    short = {"sharp": "S", "inside_band": "B", "disagrees": "D", "unresolved": "U"}
     grav = "gravity_dominated" in agr
     cols = (["airplane", "de", "dr", "side", "fold", "multi", "paper"] + [m[:7] for m in models] + ["agree"]
             + (["gravity"] if grav else []))
@@ -384,7 +385,7 @@ def summary_rows(agr: pd.DataFrame, models: list[str]) -> tuple[list[str], list[
     def onset(r, m):
         outcome = r.get(f"{m}_outcome")
         if outcome == "unresolved":
-            text = "unres."
+            text = "-"
         elif outcome == "no_jump":
             text = "none"
         else:
@@ -407,7 +408,8 @@ def summary_rows(agr: pd.DataFrame, models: list[str]) -> tuple[list[str], list[
     rows = []
     for _, r in agr.iterrows():
         rows.append([str(r["airplane"]), f(r["de_deg"]), f(r["dr_deg"]), f"{int(r['side']):+d}",
-                     f(r["pss_fold_da_deg"]), f(r["pss_multi_stable_da_deg"]), paper(r),
+                     f(r["pss_fold_da_deg"]) if math.isfinite(_num(r["pss_fold_da_deg"])) else "none",
+                     f(r["pss_multi_stable_da_deg"]), paper(r),
                      *[onset(r, m) for m in models], "yes" if r["agree"] else "no",
                      *([gravity(r)] if grav else [])])
     return cols, rows

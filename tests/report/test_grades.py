@@ -130,3 +130,20 @@ def test_unresolved_claims_counted_apart():
     html = claims_block(man)
     assert "<td class=t>appendix_a</td><td>1 of 1</td><td>0 of 0</td><td>1</td>" in html
     assert "unresolved (not in k of n)" in html
+
+
+def test_console_rows_carry_the_grade():
+    from pss.campaign.tables import summary_rows
+
+    agr = pd.DataFrame([{"airplane": "D", "de_deg": 0.0, "dr_deg": 0.0, "side": 1, "pss_fold_da_deg": NAN,
+                         "pss_multi_stable_da_deg": 56.0, "agree": True, "appendix_a_onset_da_deg": NAN,
+                         "appendix_a_outcome": "no_jump", "appendix_a_grade": "inside_band",
+                         "appendix_a_jump_intervals": 0},
+                        {"airplane": "C", "de_deg": 3.0, "dr_deg": 0.0, "side": 1, "pss_fold_da_deg": 3.96,
+                         "pss_multi_stable_da_deg": 0.0, "agree": False, "appendix_a_onset_da_deg": 8.56,
+                         "appendix_a_outcome": "jump", "appendix_a_grade": "disagrees",
+                         "appendix_a_jump_intervals": 2, "appendix_a_matches_paper": False}])
+    cols, rows = summary_rows(agr, ["appendix_a"])
+    i = cols.index("appendi")
+    assert rows[0][i] == "none B" and rows[0][cols.index("fold")] == "none"
+    assert rows[1][i] == "8.6*x D"
