@@ -234,8 +234,8 @@ def pss_cell(r: pd.Series) -> str:
     w = agree_window(r)
     if w is not None:
         lo, hi = w
-        lines.append("agrees in " + (f"[{lo:.1f}, {hi:.1f}]\u00b0" if math.isfinite(hi) else
-                                     f"no jump or \u2265 {lo:.1f}\u00b0"))
+        lines.append("agrees: " + (f"an onset in [{lo:.1f}, {hi:.1f}]\u00b0" if math.isfinite(hi) else
+                                   f"no jump, or an onset \u2265 {lo:.1f}\u00b0"))
     if loosened_by_autorotation(r):
         lines.append('<span class=flag title="The PSS solution has a stable autorotation at \u03b4a = 0, so the '
                      'band starts at 0: any onset below the fold agrees, inside the band.">\u2691 autorotation '
