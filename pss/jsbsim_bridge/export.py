@@ -86,32 +86,19 @@ from pathlib import Path
 from xml.sax.saxutils import escape
 
 from ..core.airplane import G_FPS2, Airplane, AlphaPoly, AlphaTable
+from .common import (CONTROL_PROPS, PLANET_GM_FT3_S2, PLANET_RADIUS_FT, SPEED_HOLD_PROP, TRIM_PROPS,  # noqa: F401
+                     WIND_FORWARD_X, quiet_jsbsim)
+from .common import fmt_float as _f
 
 #: Drag model used when the speed hold is off (documented above; not from the paper).
 CD0 = 0.020
 OSWALD_E = 0.80
 #: JSBSim's pounds-to-slugs constant (FGJSBBase::slugtolb).
 JSBSIM_SLUGTOLB = 32.174049
-#: Planet: WGS84 equatorial radius, ft; GM so that sea-level gravity is g0.
-PLANET_RADIUS_FT = 20925646.32546
-PLANET_GM_FT3_S2 = G_FPS2 * PLANET_RADIUS_FT ** 2
-
-#: Declared control properties (rad).
-CONTROL_PROPS = {"da": "fcs/pss-da-rad", "de": "fcs/pss-de-rad", "dr": "fcs/pss-dr-rad"}
-SPEED_HOLD_PROP = "pss/speed-hold"
-TRIM_PROPS = ("h-sl-ft", "vt-fps", "alpha-rad", "theta-rad", "qbar-psf", "gravity-ft_sec2")
 
 
 class ExportError(ValueError):
     """An airplane that cannot be turned into a JSBSim model (message names the airplane)."""
-
-
-def _f(x: float) -> str:
-    """Stable float text: shortest string that reads back as the same double."""
-    x = float(x)
-    if x == 0.0:
-        return "0.0"  # also folds -0.0, so the text never depends on a sign of zero
-    return repr(x)
 
 
 def _need_geometry(ap: Airplane):
@@ -233,8 +220,6 @@ def density_altitude_ft(rho_slug_ft3: float) -> float:
     altitude matches the file's qbar to the rounding of the altitude (~1e-8 relative).
     """
     from scipy.optimize import brentq
-
-    from .run import quiet_jsbsim
 
     with tempfile.TemporaryDirectory(prefix="pss-probe-") as root, quiet_jsbsim():
         import jsbsim
@@ -564,13 +549,6 @@ def aircraft_xml(ap: Airplane) -> str:
         out.append("    </axis>")
     out += ["  </aerodynamics>", "</fdm_config>", ""]
     return "\n".join(out).replace("DIRECTION_X", _f(WIND_FORWARD_X))
-
-
-#: x component, in JSBSim's external-force WIND frame, of the unit vector along the velocity.
-#: In JSBSim 1.3 the WIND frame of an external force is the standard wind frame (x forward along
-#: the velocity, transformed with Tw2b), whatever older header comments say; so forward is +1
-#: (checked by tests/test_jsbsim_run.py::test_speed_hold_force_cancels_drag_at_trim).
-WIND_FORWARD_X = 1.0
 
 
 def export_jsbsim(airplanes, out_dir: str | os.PathLike) -> list[Path]:

@@ -45,7 +45,7 @@ import numpy as np
 
 from ..core.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
 from . import native as nv
-from .run import JSBSimError, quiet_jsbsim
+from .common import JSBSimError, quiet_jsbsim
 from ..paths import atomic_write_text
 
 #: Relative variation over the alpha grid above which a derivative becomes a table.

@@ -43,8 +43,10 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
-from .export import PLANET_GM_FT3_S2, PLANET_RADIUS_FT, WIND_FORWARD_X, _f
-from .run import DEFAULT_INTEGRATOR, DEFAULT_RATE_HZ, INTEGRATOR_CODES, JSBSimError, jsbsim_frame, quiet_jsbsim, sample_run
+from .common import (DEFAULT_INTEGRATOR, DEFAULT_RATE_HZ, INTEGRATOR_CODES, PLANET_GM_FT3_S2, PLANET_RADIUS_FT,
+                     WIND_FORWARD_X, JSBSimError, quiet_jsbsim)
+from .common import fmt_float as _f
+from .run import jsbsim_frame, sample_run
 
 #: Declared pss control properties of the open-loop variant (rad, from trim).
 NATIVE_CONTROL_PROPS = {"da": "pss/da-rad", "de": "pss/de-rad", "dr": "pss/dr-rad"}

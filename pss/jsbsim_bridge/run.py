@@ -19,7 +19,6 @@ process builds its own) and all JSBSim console output is captured, not printed.
 
 from __future__ import annotations
 
-import contextlib
 import math
 import tempfile
 import warnings
@@ -33,12 +32,9 @@ from ..core.integrate import DIVERGENCE_BOUND
 from ..core.jump import bank_times
 from ..airplane_file import safe_name
 from ..paths import inside
-from .export import CONTROL_PROPS, PLANET_RADIUS_FT, SPEED_HOLD_PROP, TRIM_PROPS, aircraft_xml
-
-#: JSBSim integrator codes (simulation/integrator/...): 1 rect. Euler, 2 trapezoidal, 3 AB2, 4 AB3, 5 AB4.
-INTEGRATOR_CODES = {"euler": 1, "trapezoidal": 2, "ab2": 3, "ab3": 4, "ab4": 5}
-DEFAULT_RATE_HZ = 200.0
-DEFAULT_INTEGRATOR = "ab3"
+from .common import (CONTROL_PROPS, DEFAULT_INTEGRATOR, DEFAULT_RATE_HZ, INTEGRATOR_CODES, PLANET_RADIUS_FT,
+                     SPEED_HOLD_PROP, TRIM_PROPS, JSBSimError, quiet_jsbsim)
+from .export import aircraft_xml
 
 #: The committed JSBSim root of the built-in airplanes (repository checkout only).
 COMMITTED_ROOT = Path(__file__).resolve().parents[2] / "jsbsim_models"
@@ -47,68 +43,6 @@ _OUT_PROPS = ("velocities/p-rad_sec", "velocities/q-rad_sec", "velocities/r-rad_
               "aero/alpha-rad", "aero/beta-rad", "attitude/phi-rad", "attitude/theta-rad",
               "velocities/vt-fps", "position/h-sl-ft")
 COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg", "V_fps", "h_ft")
-
-
-class JSBSimError(RuntimeError):
-    """JSBSim refused the model or the run; the message carries JSBSim's own log."""
-
-
-try:  # the logger class needs jsbsim; importing this module must not fail without it
-    import jsbsim as _jsbsim
-
-    class _CollectingLogger(_jsbsim.FGLogger):
-        """Collects JSBSim log records instead of printing them."""
-
-        def __init__(self):
-            super().__init__()
-            self.records: list[tuple[int, str]] = []
-            self._parts: list[str] = []
-            self._level = 0
-
-        def set_level(self, level):
-            self._level = int(level)
-            self._parts = []
-
-        def file_location(self, filename, line):
-            self._parts.append(f"[{filename}:{line}] ")
-
-        def message(self, message):
-            self._parts.append(message)
-
-        def format(self, format):
-            pass
-
-        def flush(self):
-            text = "".join(self._parts).strip()
-            if text:
-                self.records.append((self._level, text))
-            self._parts = []
-
-        def errors(self) -> str:
-            return "\n".join(m for lvl, m in self.records if lvl >= int(_jsbsim.LogLevel.WARN))
-except ImportError:  # pragma: no cover
-    _jsbsim = None
-
-
-@contextlib.contextmanager
-def quiet_jsbsim():
-    """Route JSBSim's log to a collector and set its debug level to 0 for the block.
-
-    Yields the collector (``.records``, ``.errors()``); the previous logger is restored after.
-    """
-    import jsbsim
-
-    previous = jsbsim.get_logger()
-    log = _CollectingLogger()
-    jsbsim.set_logger(log)
-    base = jsbsim.FGJSBBase()
-    old_level = base.debug_lvl
-    base.debug_lvl = 0  # also silences the start-up banner of FGFDMExec
-    try:
-        yield log
-    finally:
-        base.debug_lvl = old_level
-        jsbsim.set_logger(previous)
 
 
 def _builtin_committed_root(ap: Airplane, text: str) -> Path | None:
