@@ -330,7 +330,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_certify)
     # --- import-jsbsim (pss/jsbsim_bridge/importer.py, issue 13) ---
     p = sub.add_parser("import-jsbsim", help="extract an airplane file from one of JSBSim's own aircraft")
-    p.add_argument("aircraft", help="JSBSim aircraft with an adapter (f16, f104, F4N, f15) or --adapter")
+    p.add_argument("aircraft", help="JSBSim aircraft (its shipped adapter for f16, f104, F4N, f15, else the generic one)")
     p.add_argument("--altitude-ft", type=float, required=True, help="trim altitude, ft")
     p.add_argument("--mach", type=float, required=True, help="trim Mach number")
     p.add_argument("--adapter", help="adapter YAML (default: the shipped adapter of AIRCRAFT)")
@@ -340,6 +340,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--without-rate-terms", action="store_true",
                    help="write z_q, y_p, y_r, z_alphadot as 0 (the paper's equations), for comparison")
     p.add_argument("--out", required=True, help="airplane YAML to write (the private JSBSim root goes beside it)")
+    # generic import and trim options (pss/jsbsim_bridge/surfaces.py, native.TrimOptions)
+    p.add_argument("--root", default=None, help="a JSBSim root of your own (aircraft/, engine/, systems/); "
+                                                "default: the jsbsim wheel's")
+    p.add_argument("--generic", action="store_true", help="use the generic adapter even where a shipped one exists")
+    p.add_argument("--surface-deg", action="append", default=[], metavar="PROP=MIN:MAX",
+                   help="deflection range (deg) of a surface whose range the FCS does not state (repeatable)")
+    p.add_argument("--set", action="append", default=[], metavar="PROP=VALUE",
+                   help="set a property after loading (an input FlightGear provides; repeatable)")
+    p.add_argument("--gamma-deg", type=float, default=0.0, help="trim flight-path angle, deg (default 0, level)")
+    p.add_argument("--throttle", type=float, default=None,
+                   help="fix every throttle (0..2) and trim with the speed hold on (default: throttle trimmed)")
+    p.add_argument("--afterburner", action="store_true", help="fix the throttle at full afterburner (speed hold on)")
+    p.add_argument("--fuel-pct", type=float, default=None, help="fill every tank to this percentage of capacity")
+    p.add_argument("--pointmass-lb", action="append", default=[], metavar="INDEX=LB",
+                   help="weight of point mass INDEX, lb (payload; repeatable)")
     p.set_defaults(func=lambda args: _cmd_import_jsbsim(args))
     # --- ensemble (pss/ensemble/run.py, issue 12) ---
     p = sub.add_parser("ensemble", help="airplane A-D as an ensemble: sample priors, accept PSS statements, "

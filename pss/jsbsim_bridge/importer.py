@@ -44,9 +44,12 @@ from pathlib import Path
 import numpy as np
 
 from ..core.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
+from ..core.errors import PssError
+from ..paths import atomic_write_text
 from . import native as nv
 from .common import JSBSimError, quiet_jsbsim
-from ..paths import atomic_write_text
+from .surfaces import afterburner_throttle, generic_adapter
+from .xml_safety import check_aircraft
 
 #: Relative variation over the alpha grid above which a derivative becomes a table.
 VARIES = 0.02
@@ -58,8 +61,12 @@ STEPS = {"beta": math.radians(1.0), "control": math.radians(0.5), "rate_hat": 0.
 SIGNIFICANT = 0.05
 
 
-class ImportCheckError(ValueError):
+class ImportCheckError(PssError, ValueError):
     """The shipped model cannot be imported (e.g. non-physical inertia); the message says why."""
+
+
+class ImportRefused(PssError, ValueError):
+    """JSBSim cannot load or initialise the aircraft; the message carries JSBSim's reason."""
 
 
 @dataclass
@@ -232,13 +239,17 @@ RATE_TERMS = ("z_q", "y_p", "y_r", "z_alphadot")
 
 def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=None, alpha_deg="-10:40:2",
                   out: str | Path | None = None, root_dir: str | Path | None = None, step_checks: bool = True,
-                  name: str | None = None, linear: bool = False, rate_terms: bool = True) -> ImportResult:
-    """Trim a shipped JSBSim aircraft and extract its pss airplane file (see the module docstring).
+                  name: str | None = None, linear: bool = False, rate_terms: bool = True,
+                  jsbsim_root: str | Path | None = None, generic: bool = False, surface_deg: dict | None = None,
+                  set_props: dict | None = None, trim: nv.TrimOptions | None = None) -> ImportResult:
+    """Trim a JSBSim aircraft and extract its pss airplane file (see the module docstring).
 
     Parameters
     ----------
-    aircraft : JSBSim aircraft name (``f16``); the adapter of that name is used unless ``adapter``.
-    altitude_ft, mach : level-flight condition.
+    aircraft : JSBSim aircraft name (``f16``); the adapter of that name is used unless ``adapter``;
+        an aircraft without a shipped adapter (or ``generic``, or one of ``jsbsim_root``) goes
+        through its generic adapter (:mod:`pss.jsbsim_bridge.surfaces`).
+    altitude_ft, mach : the flight condition (level flight unless ``trim`` says otherwise).
     adapter : adapter name or YAML path (default: the shipped adapter named ``aircraft``).
     alpha_deg : "LO:HI:STEP" (deg, principal-axis alpha) or a 3-tuple: the Appendix-B grid.
     out : airplane YAML to write (nothing is written when None). The private JSBSim root goes
@@ -247,6 +258,11 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     linear : write every derivative at its trim value (no tables), for comparison.
     rate_terms : write the measured z_q, y_p, y_r, z_alphadot (default); ``False`` writes them as 0
         (the equations of the paper, for comparison) and warns about them as missing terms.
+    jsbsim_root : a user's own JSBSim root (``aircraft/``, ``engine/``, ``systems/``); default the wheel's.
+    generic : use the generic adapter even where a shipped one exists.
+    surface_deg : generic adapter: property -> (min, max) deg, for surfaces whose range no FCS states.
+    set_props : generic adapter: property -> value set after loading (inputs FlightGear provides).
+    trim : :class:`~pss.jsbsim_bridge.native.TrimOptions` (flight-path angle, throttle, fuel, payload).
     """
     import jsbsim
     import tempfile
@@ -257,21 +273,27 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     if not (isinstance(mach, (int, float)) and 0.05 < mach < 5):
         raise ValueError(f"mach must be between 0.05 and 5, got {mach!r}")
     grid_deg = _parse_grid(alpha_deg)
-    if adapter is None and aircraft not in nv.adapter_names():
-        _inertia_only(aircraft)  # a clear inertia error first (A4), else "no adapter"
-        raise nv.AdapterError(f"{aircraft}: no shipped adapter (shipped: {', '.join(nv.adapter_names())}); "
-                              "write one (see pss/jsbsim_bridge/adapters/f16.yaml) and pass --adapter")
+    options = trim if trim is not None else nv.TrimOptions()
+    if root_dir is None:
+        root_dir = Path(out).resolve().parent if out is not None else Path(tempfile.mkdtemp(prefix="pss-import-"))
+    warns: list[str] = []
+    if adapter is None and (generic or jsbsim_root is not None or aircraft not in nv.adapter_names()):
+        _inertia_only(aircraft, jsbsim_root)  # a clear inertia error first (A4)
+        path, gen_warns = generic_adapter(aircraft, float(altitude_ft), float(mach), root_dir, root=jsbsim_root,
+                                          surface_deg=surface_deg, set_props=set_props)
+        warns += gen_warns
+        adapter = path
+    elif surface_deg or set_props:
+        raise nv.AdapterError(f"{aircraft}: --surface-deg and --set belong to the generic adapter; with an adapter "
+                              "file, state surfaces and init_properties in it")
     ad = nv.load_adapter(adapter if adapter is not None else aircraft)
     if ad.aircraft != aircraft:
         raise nv.AdapterError(f"{ad.source}: the adapter is for {ad.aircraft!r}, not {aircraft!r}")
-    if root_dir is None:
-        root_dir = Path(out).resolve().parent if out is not None else Path(tempfile.mkdtemp(prefix="pss-import-"))
     root = nv.write_private_root(ad, root_dir)
     checks: list[Check] = []
-    warns: list[str] = []
     with quiet_jsbsim() as log:
         fdm = nv.build_native_fdm(ad, root, log=log)
-        trim = nv.trim_native(fdm, ad, float(altitude_ft), float(mach))
+        trim = nv.trim_native(fdm, ad, float(altitude_ft), float(mach), options)
         fdm.set_trim_status(True)
         J = _inertia_tensor(fdm)
         I, T, eps = principal_axes(J)
@@ -403,6 +425,8 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     src = dict(aircraft=aircraft, altitude_ft=float(altitude_ft), mach=float(mach), adapter=ad.source,
                adapter_sha256=hashlib.sha256(Path(ad.source).read_bytes()).hexdigest()[:16],
                jsbsim=version, eps_rad=eps, T=T.tolist())
+    if not options.is_default:
+        src["trim"] = options.to_dict()
     ap = Airplane(
         name=airplane_name,
         title=f"JSBSim {aircraft} at {altitude_ft:g} ft, Mach {mach:g} (imported from the shipped model)",
@@ -449,7 +473,7 @@ def _provenance(res: ImportResult, src: dict, grid_deg, tables, n_probe, linear)
         f"Imported by pss.import_jsbsim from JSBSim {src['jsbsim']}'s shipped aircraft {src['aircraft']!r} "
         f"(open-loop variant through the adapter {ad.source}, sha256 {src['adapter_sha256']}).",
         "jsbsim-source: " + json.dumps(src, separators=(",", ":")),
-        f"TRIM (do_trim(1), level flight, speed hold off): h {tr.altitude_ft:g} ft, Mach {tr.mach:g}, V {tr.vt_fps:.3f} ft/s, "
+        f"TRIM (do_trim(1), {'level flight, speed hold off' if tr.options.is_default else tr.options.describe()}): h {tr.altitude_ft:g} ft, Mach {tr.mach:g}, V {tr.vt_fps:.3f} ft/s, "
         f"qbar {tr.qbar_psf:.3f} psf, weight {tr.weight_lb:.1f} lb, alpha_body {math.degrees(tr.alpha_body_rad):.4f} deg, "
         f"theta_body {math.degrees(tr.theta_rad):.4f} deg; commands " +
         ", ".join(f"{k} {v:.5f}" for k, v in tr.commands.items()) + "; surfaces " +
@@ -482,20 +506,31 @@ def _provenance(res: ImportResult, src: dict, grid_deg, tables, n_probe, linear)
     return "\n".join(lines)
 
 
-def _inertia_only(aircraft: str) -> None:
-    """Load a shipped aircraft as it is and raise ImportCheckError if its inertia is non-physical."""
+def _inertia_only(aircraft: str, jsbsim_root: str | Path | None = None) -> None:
+    """Load an aircraft as it is and raise ImportCheckError if its inertia is non-physical.
+
+    Its XML is checked first (:func:`~pss.jsbsim_bridge.xml_safety.check_aircraft`). A model that
+    JSBSim cannot initialise as it is (a FlightGear input it reads) is left to the generic adapter,
+    which says what is missing.
+    """
     import jsbsim
 
-    with quiet_jsbsim():
-        fdm = jsbsim.FGFDMExec(str(nv.shipped_root()))
+    root = Path(jsbsim_root).resolve() if jsbsim_root is not None else nv.shipped_root()
+    check_aircraft(root, aircraft)
+    with quiet_jsbsim() as log:
+        fdm = jsbsim.FGFDMExec(str(root))
         fdm.set_debug_level(0)
         try:
             ok = fdm.load_model(aircraft)
         except jsbsim.BaseError as err:
-            raise JSBSimError(f"JSBSim ships no loadable aircraft {aircraft!r}: {err}") from None
+            raise ImportRefused(f"JSBSim cannot load the aircraft {aircraft!r} of {root}: {str(err).strip()}") from None
         if not ok:
-            raise JSBSimError(f"JSBSim ships no loadable aircraft {aircraft!r}")
-        fdm.run_ic()
+            raise ImportRefused(f"JSBSim cannot load the aircraft {aircraft!r} of {root}: "
+                                f"{log.errors().strip() or 'load_model failed'}")
+        try:
+            fdm.run_ic()
+        except jsbsim.BaseError:
+            return
         J = _inertia_tensor(fdm)
     I, _, _ = principal_axes(J)
     why = check_inertia(*I)
@@ -550,15 +585,65 @@ def check_table(res: ImportResult) -> str:
     return "\n".join(lines)
 
 
+def _pairs(items, what: str, parse_value):
+    """``["KEY=VALUE", ...]`` -> {key: parse_value(value)}; a malformed item names the option."""
+    out = {}
+    for item in items or []:
+        key, sep, val = str(item).partition("=")
+        if not sep or not key.strip():
+            raise ImportRefused(f"{what} {item!r}: expected KEY=VALUE")
+        try:
+            out[key.strip()] = parse_value(val.strip())
+        except ValueError:
+            raise ImportRefused(f"{what} {item!r}: cannot read the value {val!r}") from None
+    return out
+
+
+def _deg_range(text: str) -> tuple[float, float]:
+    lo, hi = (float(x) for x in text.split(":"))
+    if not (math.isfinite(lo) and math.isfinite(hi) and -90.0 <= lo < hi <= 90.0):
+        raise ValueError(text)
+    return lo, hi
+
+
+def _finite(text: str) -> float:
+    v = float(text)
+    if not math.isfinite(v):
+        raise ValueError(text)
+    return v
+
+
+def options_from_args(args) -> dict:
+    """The generic-import and trim keywords of :func:`import_jsbsim` from ``pss import-jsbsim`` options."""
+    g = lambda k, d=None: getattr(args, k, d)  # noqa: E731 - options added to the parser may be absent
+    throttle = g("throttle")
+    if g("afterburner", False):
+        if throttle is not None:
+            raise ImportRefused("--afterburner and --throttle: give one of them")
+        throttle = afterburner_throttle(args.aircraft, g("root"))
+    points = _pairs(g("pointmass_lb"), "--pointmass-lb", _finite)
+    try:
+        pm = tuple(sorted((int(k), float(v)) for k, v in points.items()))
+    except ValueError:
+        raise ImportRefused(f"--pointmass-lb: the index must be an integer, got {sorted(points)}") from None
+    trim = nv.TrimOptions(gamma_deg=float(g("gamma_deg", 0.0) or 0.0), throttle=throttle,
+                          fuel_pct=g("fuel_pct"), pointmass_lb=pm)
+    return dict(jsbsim_root=g("root"), generic=bool(g("generic", False)),
+                surface_deg=_pairs(g("surface_deg"), "--surface-deg", _deg_range) or None,
+                set_props=_pairs(g("set"), "--set", _finite) or None, trim=trim)
+
+
 def cli_import(args) -> None:
-    """``pss import-jsbsim AIRCRAFT --altitude-ft H --mach M [--adapter FILE] [--alpha-deg LO:HI:STEP] --out FILE``."""
+    """``pss import-jsbsim AIRCRAFT --altitude-ft H --mach M [--adapter FILE] [--alpha-deg LO:HI:STEP] --out FILE``
+    with the generic-import and trim options of :func:`options_from_args`."""
     try:
         res = import_jsbsim(args.aircraft, args.altitude_ft, args.mach, adapter=args.adapter,
                             alpha_deg=args.alpha_deg, out=args.out, step_checks=not args.no_step_check,
-                            linear=args.linear, rate_terms=not getattr(args, "without_rate_terms", False))
-    except (JSBSimError, ImportCheckError, nv.AdapterError) as err:
+                            linear=args.linear, rate_terms=not getattr(args, "without_rate_terms", False),
+                            **options_from_args(args))
+    except (JSBSimError, PssError) as err:
         raise ValueError(str(err)) from None
     print(check_table(res))
     for w in res.warnings:
         print(f"warning: {w}")
-    print(f"wrote {args.out} ({res.seconds:.2f} s; open-loop JSBSim root {res.root})")
+    print(f"wrote {args.out} ({res.seconds:.2f} s; open-loop JSBSim root {res.root}; adapter {res.adapter.source})")

@@ -43,10 +43,12 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from ..core.errors import PssError
 from .common import (DEFAULT_INTEGRATOR, DEFAULT_RATE_HZ, INTEGRATOR_CODES, PLANET_GM_FT3_S2, PLANET_RADIUS_FT,
                      WIND_FORWARD_X, JSBSimError, quiet_jsbsim)
 from .common import fmt_float as _f
 from .run import jsbsim_frame, sample_run
+from .xml_safety import check_aircraft, outside_root_entries
 
 #: Declared pss control properties of the open-loop variant (rad, from trim).
 NATIVE_CONTROL_PROPS = {"da": "pss/da-rad", "de": "pss/de-rad", "dr": "pss/dr-rad"}
@@ -57,7 +59,7 @@ ALPHADOT_PROP = "pss/alphadot-rad_sec"
 VARIANT_SUFFIX = "_pss_openloop"
 
 
-class AdapterError(ValueError):
+class AdapterError(PssError, ValueError):
     """An adapter file that cannot be used; the message names the file, the key and the value."""
 
 
@@ -95,6 +97,12 @@ class Adapter:
     limits_rad: dict[str, tuple[float, float]]  # control -> (lo, hi) of the primary surface
     engines_running: bool = True
     init_properties: dict[str, float] = field(default_factory=dict)  # set after loading (missing inputs)
+    jsbsim_root: str | None = None  # the aircraft's JSBSim root (None: the wheel's own)
+
+    @property
+    def root(self) -> Path:
+        """The JSBSim root that holds ``aircraft/<aircraft>/``, ``engine/`` and ``systems/``."""
+        return Path(self.jsbsim_root) if self.jsbsim_root else shipped_root()
 
     @property
     def is_experiment(self) -> bool:
@@ -132,12 +140,16 @@ def load_adapter(name_or_path: str | Path) -> Adapter:
     if not isinstance(d, dict):
         raise AdapterError(f"{src}: an adapter must be a mapping, got {type(d).__name__}")
     allowed = {"aircraft", "title", "surfaces", "neutralised", "patches", "experiment", "engines_running",
-               "init_properties"}
+               "init_properties", "jsbsim_root", "generated"}
     for k in d:
         if k not in allowed:
             raise AdapterError(f"{src}: key '{k}': unknown key (allowed: {', '.join(sorted(allowed))})")
-    if not isinstance(d.get("aircraft"), str) or not re.fullmatch(r"[A-Za-z0-9_\-]+", d["aircraft"]):
+    if not isinstance(d.get("aircraft"), str) or not re.fullmatch(r"[A-Za-z0-9_\-.]+", d["aircraft"]) \
+            or d["aircraft"] in (".", ".."):
         raise AdapterError(f"{src}: key 'aircraft': must be a JSBSim aircraft name, got {d.get('aircraft')!r}")
+    jroot = d.get("jsbsim_root")
+    if jroot is not None and (not isinstance(jroot, str) or not Path(jroot).is_dir()):
+        raise AdapterError(f"{src}: key 'jsbsim_root': must be an existing JSBSim root folder, got {jroot!r}")
     surfaces = []
     sd = d.get("surfaces")
     if not isinstance(sd, dict) or not sd:
@@ -204,7 +216,8 @@ def load_adapter(name_or_path: str | Path) -> Adapter:
                    experiment=str(exp.get("why", "")), limits_rad=limits,
                    engines_running=bool(d.get("engines_running", True)),
                    init_properties={str(k): _num(v, f"{src}: key 'init_properties.{k}'")
-                                    for k, v in (d.get("init_properties") or {}).items()})
+                                    for k, v in (d.get("init_properties") or {}).items()},
+                   jsbsim_root=jroot)
 
 
 # --- the open-loop variant ----------------------------------------------------------------------
@@ -218,7 +231,7 @@ def _surface_xml(s: Surface, extend: bool) -> list[str]:
     name = s.prop
     lines = [f'      <fcs_function name="pss/openloop/{name.replace("/", "-")}">']
     if s.note:
-        lines.append(f"        <!-- {escape(s.note)} -->")
+        lines.append(f"        <!-- {escape(s.note).replace('--', '- -')} -->")  # '--' ends no comment
     lines.append("        <function>")
     if s.value is not None:
         lines.append(f"          <value>{_f(s.value)}</value>")
@@ -231,7 +244,8 @@ def _surface_xml(s: Surface, extend: bool) -> list[str]:
         for tp in s.trim_props:
             lines.append(f"            <product><property>{tp}</property><value>{_f(s.trim_gain)}</value></product>")
         for ctl, g in s.gains.items():
-            lines.append(f"            <product><property>{NATIVE_CONTROL_PROPS[ctl]}</property><value>{_f(g)}</value></product>")
+            prop = NATIVE_CONTROL_PROPS.get(ctl, ctl)  # a pss control, or a probe's own property
+            lines.append(f"            <product><property>{prop}</property><value>{_f(g)}</value></product>")
         lines.append("            <value>0.0</value>")
         lines.append("          </sum>")
     lines.append("        </function>")
@@ -290,8 +304,13 @@ _PLANET_XML = f"""
 
 
 def openloop_xml(adapter: Adapter, shipped_text: str) -> str:
-    """The open-loop variant of a shipped aircraft file (see the module docstring)."""
-    t = shipped_text
+    """The open-loop variant of a shipped aircraft file (see the module docstring).
+
+    The shipped file's comments are dropped first: the edits below find elements by their tags,
+    and a commented-out element (the F4N keeps an old ``<flight_control>`` in a comment) must not
+    be taken for a live one.
+    """
+    t = re.sub(r"<!--.*?-->", "", shipped_text, flags=re.S)
     if "<planet" in t:
         raise AdapterError(f"{adapter.source}: aircraft {adapter.aircraft!r} defines its own planet")
     m = re.search(r"<fdm_config[^>]*>", t)
@@ -351,10 +370,12 @@ def write_private_root(adapter: Adapter, out_dir: str | Path) -> Path:
     The shipped aircraft folder is copied beside it (its Systems, Engines), so the variant finds
     the same files; engines and shared systems are read from the shipped root. Idempotent.
     """
-    src_dir = shipped_root() / "aircraft" / adapter.aircraft
+    src_dir = adapter.root / "aircraft" / adapter.aircraft
     src = src_dir / f"{adapter.aircraft}.xml"
     if not src.is_file():
-        raise AdapterError(f"{adapter.source}: JSBSim ships no aircraft {adapter.aircraft!r} ({src})")
+        raise AdapterError(f"{adapter.source}: no aircraft {adapter.aircraft!r} in the JSBSim root {adapter.root} "
+                           f"({src})")
+    check_aircraft(adapter.root, adapter.aircraft)  # before JSBSim or the copy reads any of it
     root = Path(out_dir) / "jsbsim_root"
     name = adapter.aircraft + VARIANT_SUFFIX
     folder = root / "aircraft" / name
@@ -369,7 +390,7 @@ def write_private_root(adapter: Adapter, out_dir: str | Path) -> Path:
 
     (root / "aircraft").mkdir(parents=True, exist_ok=True)
     build = Path(tempfile.mkdtemp(prefix=f".{name}-", dir=root / "aircraft"))
-    shutil.copytree(src_dir, build, dirs_exist_ok=True)
+    shutil.copytree(src_dir, build, dirs_exist_ok=True, ignore=outside_root_entries(adapter.root))
     (build / f"{adapter.aircraft}.xml").unlink()
     (build / f"{name}.xml").write_text(text, encoding="utf-8")
     trash = None
@@ -392,8 +413,8 @@ def build_native_fdm(adapter: Adapter, root: Path, rate_hz: float = DEFAULT_RATE
 
     fdm = jsbsim.FGFDMExec(str(root))
     fdm.set_debug_level(0)
-    fdm.set_engine_path(str(shipped_root() / "engine"))
-    fdm.set_systems_path(str(shipped_root() / "systems"))
+    fdm.set_engine_path(str(adapter.root / "engine"))
+    fdm.set_systems_path(str(adapter.root / "systems"))
     name = adapter.aircraft + VARIANT_SUFFIX
     try:
         ok = fdm.load_model(name)
@@ -429,20 +450,175 @@ class NativeTrim:
     pdot: float
     qdot: float
     rdot: float
+    options: TrimOptions = field(default_factory=lambda: TrimOptions())
+
+
+@dataclass(frozen=True)
+class TrimOptions:
+    """What the trim of the open-loop variant may change beyond altitude and Mach (defaults: as before).
+
+    gamma_deg : flight-path angle, deg (negative: descending, e.g. a glider).
+    throttle : None lets ``do_trim`` find the throttle (level flight needs thrust = drag). A number
+        (0 .. 2; above 1 is the afterburner range of JSBSim's ``augmethod`` 2 engines, and 1 engages
+        an ``augmethod`` 1 afterburner) fixes every engine's throttle and trims with the speed hold
+        on, so that the hold carries the thrust excess or deficit along the flight path, as it does
+        in every pss run of the model.
+    fuel_pct : every tank filled to this percentage of its capacity (None: the model's own contents).
+    pointmass_lb : point mass index -> weight, lb (payload, pilot, stores).
+    """
+
+    gamma_deg: float = 0.0
+    throttle: float | None = None
+    fuel_pct: float | None = None
+    pointmass_lb: tuple[tuple[int, float], ...] = ()
+
+    def __post_init__(self):
+        g = self.gamma_deg
+        if isinstance(g, bool) or not isinstance(g, (int, float)) or not -30.0 <= g <= 30.0:
+            raise AdapterError(f"trim option gamma_deg: must be a flight-path angle within +-30 deg, got {g!r}")
+        t = self.throttle
+        if t is not None and (isinstance(t, bool) or not isinstance(t, (int, float)) or not 0.0 <= t <= 2.0):
+            raise AdapterError(f"trim option throttle: must be between 0 and 2, got {t!r}")
+        f = self.fuel_pct
+        if f is not None and (isinstance(f, bool) or not isinstance(f, (int, float)) or not 0.0 <= f <= 100.0):
+            raise AdapterError(f"trim option fuel_pct: must be a percentage 0 .. 100, got {f!r}")
+        for i, w in self.pointmass_lb:
+            if not (isinstance(i, int) and 0 <= i < 1000 and isinstance(w, (int, float)) and 0 <= w < 1e7):
+                raise AdapterError(f"trim option pointmass_lb: index {i!r} must be 0 .. 999 and weight {w!r} "
+                                   "0 .. 1e7 lb")
+
+    @property
+    def is_default(self) -> bool:
+        return self == TrimOptions()
+
+    def to_dict(self) -> dict:
+        """The non-default options (recorded in an imported file's provenance)."""
+        d = {}
+        if self.gamma_deg != 0.0:
+            d["gamma_deg"] = float(self.gamma_deg)
+        if self.throttle is not None:
+            d["throttle"] = float(self.throttle)
+        if self.fuel_pct is not None:
+            d["fuel_pct"] = float(self.fuel_pct)
+        if self.pointmass_lb:
+            d["pointmass_lb"] = [[int(i), float(w)] for i, w in self.pointmass_lb]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> "TrimOptions":
+        d = d or {}
+        return cls(gamma_deg=d.get("gamma_deg", 0.0), throttle=d.get("throttle"), fuel_pct=d.get("fuel_pct"),
+                   pointmass_lb=tuple((int(i), float(w)) for i, w in d.get("pointmass_lb", ())))
+
+    def describe(self) -> str:
+        """Words for the provenance's trim line."""
+        parts = [f"flight-path angle {self.gamma_deg:g} deg" if self.gamma_deg else "level flight"]
+        parts.append("throttle trimmed, speed hold off" if self.throttle is None else
+                     f"throttle fixed at {self.throttle:g}, speed hold on (it carries the thrust excess or deficit)")
+        if self.fuel_pct is not None:
+            parts.append(f"every tank {self.fuel_pct:g} % full")
+        for i, w in self.pointmass_lb:
+            parts.append(f"point mass {i} {w:g} lb")
+        return ", ".join(parts)
+
+
+class TrimError(PssError, JSBSimError):
+    """The open-loop variant does not trim at the condition; the message says which axis and what may help."""
+
+
+#: The trim's axes: acceleration property, tolerance, what it balances, and what would help.
+TRIM_AXES = (
+    ("accelerations/udot-ft_sec2", 0.01, "thrust (throttle)",
+     "the engines cannot balance the drag: try --throttle 1 or --afterburner (the speed hold then carries the "
+     "rest, as in every pss run), a lower Mach number, or a descending --gamma-deg"),
+    ("accelerations/wdot-ft_sec2", 0.01, "lift (angle of attack)",
+     "lift cannot carry the weight here: try a higher Mach number, a lower altitude, less fuel (--fuel-pct), "
+     "or a descending --gamma-deg (gliders)"),
+    ("accelerations/qdot-rad_sec2", 1e-4, "pitching moment (elevator)",
+     "the elevator cannot balance the pitching moment: check its deflection range (--surface-deg) or the "
+     "centre of gravity (--fuel-pct, --pointmass-lb)"),
+    ("accelerations/vdot-ft_sec2", 0.01, "side force (bank)", "the model is asymmetric at this condition "
+     "(engine or propeller torque): try a lower --throttle or check the rudder's range"),
+    ("accelerations/pdot-rad_sec2", 1e-4, "rolling moment (aileron)", "the ailerons cannot balance the rolling "
+     "moment: check their deflection range (--surface-deg)"),
+    ("accelerations/rdot-rad_sec2", 1e-4, "yawing moment (rudder)", "the rudder cannot balance the yawing "
+     "moment: check its deflection range (--surface-deg) or lower --throttle"),
+)
+
+
+def trim_failure(fdm, aircraft: str, altitude_ft: float, mach: float, options: TrimOptions, why: str) -> TrimError:
+    """A :class:`TrimError` naming every axis whose acceleration JSBSim's trim left above tolerance."""
+    bad = []
+    for prop, tol, what, help_ in TRIM_AXES:
+        try:
+            v = float(fdm[prop])
+        except Exception:  # noqa: BLE001 - a model without the property: that axis cannot be judged
+            continue
+        if not (abs(v) <= tol):
+            bad.append((abs(v) / tol if v == v else float("inf"), prop, v, what, help_))
+    bad.sort(reverse=True)
+    cond = f"{altitude_ft:g} ft, Mach {mach:g} ({options.describe()})"
+    if not bad:
+        return TrimError(f"{aircraft}: JSBSim could not trim at {cond}: {why}")
+    worst = bad[0]
+    others = "; also " + ", ".join(f"{b[3]} ({b[1].split('/')[-1]} {b[2]:.3g})" for b in bad[1:]) if bad[1:] else ""
+    return TrimError(f"{aircraft}: JSBSim could not trim at {cond}: the {worst[3]} axis failed "
+                     f"({worst[1].split('/')[-1]} {worst[2]:.3g}){others}; {worst[4]}")
+
+
+def missing_property(err) -> str | None:
+    """The property a JSBSim ``LogExceptionError`` says does not exist (an input FlightGear provides)."""
+    m = re.search(r"The property (\S+) does not exist", str(err))
+    return m.group(1) if m else None
+
+
+def _run_ic(fdm, aircraft: str) -> None:
+    """``run_ic`` with JSBSim's exceptions (a property no file defines, ...) as a :class:`JSBSimError`."""
+    import jsbsim
+
+    try:
+        fdm.run_ic()
+    except jsbsim.BaseError as err:
+        miss = missing_property(err)
+        if miss:
+            raise TrimError(f"{aircraft}: the model reads the property {miss}, which none of its files defines "
+                            f"(an input FlightGear provides); give it a value with --set {miss}=VALUE") from None
+        raise TrimError(f"{aircraft}: JSBSim's run_ic failed: {str(err).strip()}") from None
+
+
+def apply_loading(fdm, options: TrimOptions) -> None:
+    """Fuel and point masses of ``options`` (before ``run_ic``)."""
+    if options.fuel_pct is not None:
+        for i in range(1000):
+            prop = f"propulsion/tank[{i}]/contents-lbs"
+            if not fdm.get_property_manager().hasNode(prop):
+                break
+            fdm[prop] = 1e12  # JSBSim clamps the contents to the capacity: this reads the capacity back
+            fdm[prop] = fdm[prop] * options.fuel_pct / 100.0
+            i += 1
+    for i, w in options.pointmass_lb:
+        prop = f"inertia/pointmass-weight-lbs[{i}]"
+        if not fdm.get_property_manager().hasNode(prop):
+            raise AdapterError(f"trim option pointmass_lb: the model has no point mass {i} ({prop})")
+        fdm[prop] = w
 
 
 _CMD = ("fcs/elevator-cmd-norm", "fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm",
         "fcs/pitch-trim-cmd-norm", "fcs/roll-trim-cmd-norm", "fcs/yaw-trim-cmd-norm")
 
 
-def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float) -> NativeTrim:
-    """Full trim (``do_trim(1)``) in level flight at ``altitude_ft`` and ``mach``, speed hold off."""
+def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float,
+                options: TrimOptions | None = None) -> NativeTrim:
+    """Full trim (``do_trim(1)``) at ``altitude_ft`` and ``mach``: level flight, speed hold off, unless
+    ``options`` (:class:`TrimOptions`) say otherwise. A failure raises :class:`TrimError` naming the axis."""
     import jsbsim
 
+    options = options or TrimOptions()
     fdm[SPEED_HOLD_PROP] = 0.0
+    apply_loading(fdm, options)
     fdm["ic/h-sl-ft"] = altitude_ft
     fdm["ic/mach"] = mach
-    fdm["ic/gamma-deg"] = 0.0
+    fdm["ic/gamma-deg"] = float(options.gamma_deg)
     fdm["ic/phi-deg"] = 0.0
     fdm["ic/beta-deg"] = 0.0
     fdm["ic/psi-true-deg"] = 0.0
@@ -450,17 +626,29 @@ def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float) -> Nativ
     fdm["ic/long-gc-rad"] = 0.0
     fdm["gear/gear-cmd-norm"] = 0.0
     fdm["gear/gear-pos-norm"] = 0.0
-    fdm.run_ic()
+    _run_ic(fdm, adapter.aircraft)
     if adapter.engines_running:
         fdm["propulsion/set-running"] = -1
-    fdm["fcs/throttle-cmd-norm"] = 0.8
-    fdm.run_ic()
+    n_eng = fdm.get_propulsion().get_num_engines()
+    if options.throttle is None:
+        fdm["fcs/throttle-cmd-norm"] = 0.8
+    else:
+        for i in range(max(n_eng, 1)):
+            fdm[f"fcs/throttle-cmd-norm[{i}]"] = float(options.throttle)
+        fdm[SPEED_HOLD_PROP] = 1.0
+    _run_ic(fdm, adapter.aircraft)
     hold_at_cg(fdm)
     try:
         fdm.do_trim(1)
     except jsbsim.TrimFailureError as err:
-        raise JSBSimError(f"{adapter.aircraft}: JSBSim could not trim at {altitude_ft:g} ft, Mach {mach:g}: {err}") \
-            from None
+        raise trim_failure(fdm, adapter.aircraft, altitude_ft, mach, options, str(err).strip()) from None
+    except jsbsim.BaseError as err:
+        miss = missing_property(err)
+        raise TrimError(f"{adapter.aircraft}: JSBSim's trim failed at {altitude_ft:g} ft, Mach {mach:g}: "
+                        + (f"the model reads the property {miss}, which none of its files defines; give it a value "
+                           f"with --set {miss}=VALUE" if miss else str(err).strip())) from None
+    finally:
+        fdm[SPEED_HOLD_PROP] = 0.0
     ic = {"ic/h-sl-ft": fdm["position/h-sl-ft"], "ic/u-fps": fdm["velocities/u-fps"],
           "ic/v-fps": fdm["velocities/v-fps"], "ic/w-fps": fdm["velocities/w-fps"],
           "ic/p-rad_sec": fdm["velocities/p-rad_sec"], "ic/q-rad_sec": fdm["velocities/q-rad_sec"],
@@ -468,7 +656,6 @@ def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float) -> Nativ
           "ic/theta-rad": fdm["attitude/theta-rad"], "ic/psi-true-rad": fdm["attitude/psi-rad"],
           "ic/lat-gc-rad": 0.0, "ic/long-gc-rad": 0.0}
     cmds = {p: fdm[p] for p in _CMD}
-    n_eng = fdm.get_propulsion().get_num_engines()
     for i in range(n_eng):
         cmds[f"fcs/throttle-cmd-norm[{i}]"] = fdm[f"fcs/throttle-cmd-norm[{i}]"]
     return NativeTrim(
@@ -479,7 +666,7 @@ def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float) -> Nativ
         weight_lb=fdm["inertia/weight-lbs"],
         udot=fdm["accelerations/udot-ft_sec2"], wdot=fdm["accelerations/wdot-ft_sec2"],
         pdot=fdm["accelerations/pdot-rad_sec2"], qdot=fdm["accelerations/qdot-rad_sec2"],
-        rdot=fdm["accelerations/rdot-rad_sec2"])
+        rdot=fdm["accelerations/rdot-rad_sec2"], options=options)
 
 
 def hold_at_cg(fdm) -> None:
@@ -563,10 +750,12 @@ class NativeModel:
     T: np.ndarray
     trim: NativeTrim | None = None
     airplane: Any = None  # the imported Airplane (for the detector), if known
+    trim_options: TrimOptions | None = None
 
     @classmethod
     def from_import(cls, res) -> "NativeModel":
-        return cls(res.adapter, res.root, res.trim.altitude_ft, res.trim.mach, res.T, res.trim, res.airplane)
+        return cls(res.adapter, res.root, res.trim.altitude_ft, res.trim.mach, res.T, res.trim, res.airplane,
+                   res.trim.options)
 
     @classmethod
     def from_airplane(cls, ap, root_dir: str | Path | None = None) -> "NativeModel":
@@ -596,11 +785,12 @@ class NativeModel:
             root_dir = Path(ap.source).resolve().parent if ap.source and Path(ap.source).is_file() else \
                 Path(tempfile.mkdtemp(prefix="pss-native-"))
         root = write_private_root(ad, root_dir)
-        return cls(ad, root, src["altitude_ft"], src["mach"], np.array(src["T"]), None, ap)
+        return cls(ad, root, src["altitude_ft"], src["mach"], np.array(src["T"]), None, ap,
+                   TrimOptions.from_dict(src.get("trim")))
 
     def _fdm(self, rate_hz, integrator, log):
         fdm = build_native_fdm(self.adapter, self.root, rate_hz, integrator, log)
-        tr = trim_native(fdm, self.adapter, self.altitude_ft, self.mach)
+        tr = trim_native(fdm, self.adapter, self.altitude_ft, self.mach, self.trim_options)
         if self.trim is None:
             self.trim = tr
         return fdm, tr
