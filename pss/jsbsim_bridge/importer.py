@@ -48,7 +48,7 @@ from ..core.errors import PssError
 from ..paths import atomic_write_text
 from . import native as nv
 from .common import JSBSimError, quiet_jsbsim
-from .surfaces import afterburner_throttle, generic_adapter
+from .surfaces import afterburner_throttle, generic_adapter, require_axes
 from .xml_safety import check_aircraft
 
 #: Relative variation over the alpha grid above which a derivative becomes a table.
@@ -270,14 +270,15 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     t_start = time.perf_counter()
     if not (isinstance(altitude_ft, (int, float)) and math.isfinite(altitude_ft) and -1000 <= altitude_ft <= 100000):
         raise ValueError(f"altitude_ft must be a number of feet between -1000 and 100000, got {altitude_ft!r}")
-    if not (isinstance(mach, (int, float)) and 0.05 < mach < 5):
-        raise ValueError(f"mach must be between 0.05 and 5, got {mach!r}")
+    if not (isinstance(mach, (int, float)) and 0.01 <= mach < 5):
+        raise ValueError(f"mach must be from 0.01 to below 5, got {mach!r}")
     grid_deg = _parse_grid(alpha_deg)
     options = trim if trim is not None else nv.TrimOptions()
     if root_dir is None:
         root_dir = Path(out).resolve().parent if out is not None else Path(tempfile.mkdtemp(prefix="pss-import-"))
     warns: list[str] = []
     if adapter is None and (generic or jsbsim_root is not None or aircraft not in nv.adapter_names()):
+        require_axes(aircraft, jsbsim_root)  # six axes, and the XML checked, before JSBSim loads it
         _inertia_only(aircraft, jsbsim_root)  # a clear inertia error first (A4)
         path, gen_warns = generic_adapter(aircraft, float(altitude_ft), float(mach), root_dir, root=jsbsim_root,
                                           surface_deg=surface_deg, set_props=set_props)

@@ -288,6 +288,22 @@ def probe_signs(aircraft: str, root: Path, driven: list[Found], altitude_ft: flo
     return {"init": init, "filled": filled}
 
 
+#: JSBSim's other names of the force axes.
+_AXIS_NAMES = {"X": "DRAG", "Y": "SIDE", "Z": "LIFT", "AXIAL": "DRAG", "NORMAL": "LIFT"}
+
+
+def require_axes(aircraft: str, root: str | Path | None = None) -> CheckedAircraft:
+    """The checked XML of ``aircraft``, refused unless its aerodynamics define all six axes."""
+    jroot = Path(root).resolve() if root is not None else nv.shipped_root()
+    checked = check_aircraft(jroot, aircraft)
+    need = {"LIFT", "DRAG", "SIDE", "ROLL", "PITCH", "YAW"}
+    have = {_AXIS_NAMES.get(a, a) for a in aero_axes(checked)}
+    if not need <= have:
+        raise SurfaceError(f"{aircraft}: its aerodynamics define no {', '.join(sorted(need - have))} axis; pss needs "
+                           "all three forces and all three moments")
+    return checked
+
+
 def generic_adapter(aircraft: str, altitude_ft: float, mach: float, work_dir: str | Path, *,
                     root: str | Path | None = None, surface_deg: dict | None = None,
                     set_props: dict | None = None) -> tuple[Path, list[str]]:
@@ -306,14 +322,7 @@ def generic_adapter(aircraft: str, altitude_ft: float, mach: float, work_dir: st
     import yaml  # lazily, as every writer of pss (start-up time of the command line)
 
     jroot = Path(root).resolve() if root is not None else nv.shipped_root()
-    checked = check_aircraft(jroot, aircraft)
-    axes = aero_axes(checked)
-    need = {"LIFT", "DRAG", "SIDE", "ROLL", "PITCH", "YAW"}
-    alt_names = {"X": "DRAG", "Y": "SIDE", "Z": "LIFT", "AXIAL": "DRAG", "NORMAL": "LIFT"}
-    have = {alt_names.get(a, a) for a in axes}
-    if not need <= have:
-        raise SurfaceError(f"{aircraft}: its aerodynamics define no {', '.join(sorted(need - have))} axis; pss needs "
-                           "all three forces and all three moments")
+    checked = require_axes(aircraft, jroot)
     found = find_surfaces(checked, surface_deg)
     driven = [f for f in found if f.control]
     for ctl, word in (("da", "aileron"), ("de", "elevator"), ("dr", "rudder")):
