@@ -276,21 +276,9 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     options = trim if trim is not None else nv.TrimOptions()
     if root_dir is None:
         root_dir = Path(out).resolve().parent if out is not None else Path(tempfile.mkdtemp(prefix="pss-import-"))
-    warns: list[str] = []
-    if adapter is None and (generic or jsbsim_root is not None or aircraft not in nv.adapter_names()):
-        require_axes(aircraft, jsbsim_root)  # six axes, and the XML checked, before JSBSim loads it
-        _inertia_only(aircraft, jsbsim_root)  # a clear inertia error first (A4)
-        path, gen_warns = generic_adapter(aircraft, float(altitude_ft), float(mach), root_dir, root=jsbsim_root,
-                                          surface_deg=surface_deg, set_props=set_props)
-        warns += gen_warns
-        adapter = path
-    elif surface_deg or set_props:
-        raise nv.AdapterError(f"{aircraft}: --surface-deg and --set belong to the generic adapter; with an adapter "
-                              "file, state surfaces and init_properties in it")
-    ad = nv.load_adapter(adapter if adapter is not None else aircraft)
-    if ad.aircraft != aircraft:
-        raise nv.AdapterError(f"{ad.source}: the adapter is for {ad.aircraft!r}, not {aircraft!r}")
-    root = nv.write_private_root(ad, root_dir)
+    ad, root, warns = open_loop_root(aircraft, float(altitude_ft), float(mach), root_dir, adapter=adapter,
+                                     jsbsim_root=jsbsim_root, generic=generic, surface_deg=surface_deg,
+                                     set_props=set_props)
     checks: list[Check] = []
     with quiet_jsbsim() as log:
         fdm = nv.build_native_fdm(ad, root, log=log)
@@ -456,6 +444,33 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
                                                      f"{aircraft} --altitude-ft {altitude_ft:g} --mach {mach:g}`; "
                                                      "do not edit by hand (see provenance).")
     return result
+
+
+def open_loop_root(aircraft: str, altitude_ft: float, mach: float, root_dir: str | Path, *, adapter=None,
+                   jsbsim_root: str | Path | None = None, generic: bool = False, surface_deg: dict | None = None,
+                   set_props: dict | None = None) -> tuple[nv.Adapter, Path, list[str]]:
+    """The adapter of ``aircraft`` (shipped, given, or generic) and its open-loop JSBSim root.
+
+    The first step of :func:`import_jsbsim`, as a plain function for whoever evaluates the original
+    model (``nv.build_native_fdm(adapter, root)`` then ``nv.trim_native(fdm, adapter, h, M, options)``
+    gives the trimmed open-loop model). Parameters as in :func:`import_jsbsim`; ``root_dir`` is the
+    folder that receives ``jsbsim_root/``. Returns (adapter, root, warnings of the generic adapter).
+    """
+    warns: list[str] = []
+    if adapter is None and (generic or jsbsim_root is not None or aircraft not in nv.adapter_names()):
+        require_axes(aircraft, jsbsim_root)  # six axes, and the XML checked, before JSBSim loads it
+        _inertia_only(aircraft, jsbsim_root)  # a clear inertia error first (A4)
+        path, gen_warns = generic_adapter(aircraft, float(altitude_ft), float(mach), root_dir, root=jsbsim_root,
+                                          surface_deg=surface_deg, set_props=set_props)
+        warns += gen_warns
+        adapter = path
+    elif surface_deg or set_props:
+        raise nv.AdapterError(f"{aircraft}: --surface-deg and --set belong to the generic adapter; with an adapter "
+                              "file, state surfaces and init_properties in it")
+    ad = nv.load_adapter(adapter if adapter is not None else aircraft)
+    if ad.aircraft != aircraft:
+        raise nv.AdapterError(f"{ad.source}: the adapter is for {ad.aircraft!r}, not {aircraft!r}")
+    return ad, nv.write_private_root(ad, root_dir), warns
 
 
 def write_airplane_yaml(data: dict, out: str | Path, header: str = "") -> Path:
