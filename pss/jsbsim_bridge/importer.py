@@ -170,15 +170,18 @@ def _parse_grid(alpha_deg) -> np.ndarray:
     if isinstance(alpha_deg, str):
         parts = alpha_deg.split(":")
         if len(parts) != 3:
-            raise ValueError(f"--alpha-deg must be LO:HI:STEP in degrees, got {alpha_deg!r}")
-        lo, hi, st = (float(x) for x in parts)
+            raise ImportRefused(f"--alpha-deg must be LO:HI:STEP in degrees, got {alpha_deg!r}")
+        try:
+            lo, hi, st = (float(x) for x in parts)
+        except ValueError:
+            raise ImportRefused(f"--alpha-deg must be LO:HI:STEP in degrees, got {alpha_deg!r}") from None
     else:
         lo, hi, st = (float(x) for x in alpha_deg)
     if not (st > 0 and hi > lo and math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError(f"alpha grid must have LO < HI and STEP > 0, got {alpha_deg!r}")
+        raise ImportRefused(f"alpha grid must have LO < HI and STEP > 0, got {alpha_deg!r}")
     n = int(math.floor((hi - lo) / st + 1e-9)) + 1
     if n < 2 or n > 400:
-        raise ValueError(f"alpha grid {alpha_deg!r} gives {n} points (2 .. 400 allowed)")
+        raise ImportRefused(f"alpha grid {alpha_deg!r} gives {n} points (2 .. 400 allowed)")
     return lo + st * np.arange(n)
 
 
@@ -269,9 +272,9 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
 
     t_start = time.perf_counter()
     if not (isinstance(altitude_ft, (int, float)) and math.isfinite(altitude_ft) and -1000 <= altitude_ft <= 100000):
-        raise ValueError(f"altitude_ft must be a number of feet between -1000 and 100000, got {altitude_ft!r}")
+        raise ImportRefused(f"altitude_ft must be a number of feet between -1000 and 100000, got {altitude_ft!r}")
     if not (isinstance(mach, (int, float)) and 0.01 <= mach < 5):
-        raise ValueError(f"mach must be from 0.01 to below 5, got {mach!r}")
+        raise ImportRefused(f"mach must be from 0.01 to below 5, got {mach!r}")
     grid_deg = _parse_grid(alpha_deg)
     options = trim if trim is not None else nv.TrimOptions()
     if root_dir is None:
@@ -659,6 +662,8 @@ def cli_import(args) -> None:
                             **options_from_args(args))
     except (JSBSimError, PssError) as err:
         raise ValueError(str(err)) from None
+    except ValueError as err:  # not a refusal of the input: an internal error, shown as one (exit 1)
+        raise RuntimeError(f"internal error of the import of {args.aircraft}: {err}") from err
     print(check_table(res))
     for w in res.warnings:
         print(f"warning: {w}")

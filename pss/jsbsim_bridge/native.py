@@ -48,7 +48,7 @@ from .common import (DEFAULT_INTEGRATOR, DEFAULT_RATE_HZ, INTEGRATOR_CODES, PLAN
                      WIND_FORWARD_X, JSBSimError, quiet_jsbsim)
 from .common import fmt_float as _f
 from .run import jsbsim_frame, sample_run
-from .xml_safety import check_aircraft, outside_root_entries
+from .xml_safety import check_aircraft, outside_root_entries, resolve_include
 
 #: Declared pss control properties of the open-loop variant (rad, from trim).
 NATIVE_CONTROL_PROPS = {"da": "pss/da-rad", "de": "pss/de-rad", "dr": "pss/dr-rad"}
@@ -364,6 +364,28 @@ def openloop_xml(adapter: Adapter, shipped_text: str) -> str:
     return t
 
 
+def inline_aerodynamics(text: str, aircraft_dir: Path, root: Path) -> str:
+    """``text`` with an ``<aerodynamics file="..."/>`` include replaced by the included file's element.
+
+    The open-loop variant rewrites the alpha-dot property inside ``<aerodynamics>``, so it must
+    hold it inline (Short_S23 keeps its aerodynamics in ``Systems/datcom_aero.xml``). The file is
+    resolved and confined as JSBSim would resolve it (:func:`~pss.jsbsim_bridge.xml_safety.resolve_include`;
+    :func:`write_private_root` has checked it before).
+    """
+    m = re.search(r"<aerodynamics\b[^>]*\bfile\s*=\s*\"([^\"]*)\"[^>]*/>", re.sub(r"<!--.*?-->", "", text, flags=re.S))
+    if not m:
+        return text
+    path = resolve_include("aerodynamics", m.group(1), Path(aircraft_dir).resolve(), Path(root).resolve(),
+                           f"aircraft/{Path(aircraft_dir).name}")
+    inner = path.read_text(encoding="utf-8", errors="replace")
+    inner = re.sub(r"<\?xml[^>]*\?>", "", re.sub(r"<\?xml-stylesheet[^>]*\?>", "", inner), count=1)
+    inner = re.sub(r"<!--.*?-->", "", inner, flags=re.S).strip()
+    if not inner.startswith("<aerodynamics"):
+        raise AdapterError(f"{path}: an <aerodynamics file=...> include must hold an <aerodynamics> element")
+    text = re.sub(r"<!--.*?-->", "", text, flags=re.S)
+    return text[:m.start()] + inner + text[m.end():]
+
+
 def write_private_root(adapter: Adapter, out_dir: str | Path) -> Path:
     """Write the open-loop variant into ``out_dir/jsbsim_root`` (a private JSBSim root) and return it.
 
@@ -379,7 +401,8 @@ def write_private_root(adapter: Adapter, out_dir: str | Path) -> Path:
     root = Path(out_dir) / "jsbsim_root"
     name = adapter.aircraft + VARIANT_SUFFIX
     folder = root / "aircraft" / name
-    text = openloop_xml(adapter, src.read_text(encoding="utf-8", errors="replace"))
+    text = openloop_xml(adapter, inline_aerodynamics(src.read_text(encoding="utf-8", errors="replace"), src_dir,
+                                                     adapter.root))
     target = folder / f"{name}.xml"
     try:
         if target.read_text(encoding="utf-8") == text:
