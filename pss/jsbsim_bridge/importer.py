@@ -48,8 +48,7 @@ from ..core.errors import PssError
 from ..paths import atomic_write_text
 from . import native as nv
 from .common import JSBSimError, quiet_jsbsim
-from .surfaces import afterburner_throttle, generic_adapter, require_axes
-from .xml_safety import check_aircraft
+from .surfaces import afterburner_throttle, generic_adapter
 
 #: Relative variation over the alpha grid above which a derivative becomes a table.
 VARIES = 0.02
@@ -97,15 +96,6 @@ class ImportResult:
     @property
     def source(self) -> dict:
         return json.loads(self.data["provenance"].split("jsbsim-source: ", 1)[1].splitlines()[0])
-
-
-def _inertia_tensor(fdm) -> np.ndarray:
-    """The inertia tensor (slug ft^2, JSBSim body axes) as a plain array (jsbsim returns np.matrix)."""
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", PendingDeprecationWarning)
-        return np.array(np.asarray(fdm.get_mass_balance().get_J()).tolist(), dtype=float)
 
 
 def principal_axes(J: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
@@ -287,7 +277,7 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
         fdm = nv.build_native_fdm(ad, root, log=log)
         trim = nv.trim_native(fdm, ad, float(altitude_ft), float(mach), options)
         fdm.set_trim_status(True)
-        J = _inertia_tensor(fdm)
+        J = nv.inertia_tensor(fdm)
         I, T, eps = principal_axes(J)
         why = check_inertia(*I)
         if why:
@@ -461,10 +451,11 @@ def open_loop_root(aircraft: str, altitude_ft: float, mach: float, root_dir: str
     """
     warns: list[str] = []
     if adapter is None and (generic or jsbsim_root is not None or aircraft not in nv.adapter_names()):
-        require_axes(aircraft, jsbsim_root)  # six axes, and the XML checked, before JSBSim loads it
-        _inertia_only(aircraft, jsbsim_root)  # a clear inertia error first (A4)
-        path, gen_warns = generic_adapter(aircraft, float(altitude_ft), float(mach), root_dir, root=jsbsim_root,
-                                          surface_deg=surface_deg, set_props=set_props)
+        # the six axes and the XML first, then the surfaces; the probe's model gives the inertia,
+        # checked before anything is trimmed (a clear error for the A4)
+        path, gen_warns, J = generic_adapter(aircraft, float(altitude_ft), float(mach), root_dir, root=jsbsim_root,
+                                             surface_deg=surface_deg, set_props=set_props)
+        require_rigid_body(aircraft, J)
         warns += gen_warns
         adapter = path
     elif surface_deg or set_props:
@@ -525,32 +516,8 @@ def _provenance(res: ImportResult, src: dict, grid_deg, tables, n_probe, linear)
     return "\n".join(lines)
 
 
-def _inertia_only(aircraft: str, jsbsim_root: str | Path | None = None) -> None:
-    """Load an aircraft as it is and raise ImportCheckError if its inertia is non-physical.
-
-    Its XML is checked first (:func:`~pss.jsbsim_bridge.xml_safety.check_aircraft`). A model that
-    JSBSim cannot initialise as it is (a FlightGear input it reads) is left to the generic adapter,
-    which says what is missing.
-    """
-    import jsbsim
-
-    root = Path(jsbsim_root).resolve() if jsbsim_root is not None else nv.shipped_root()
-    check_aircraft(root, aircraft)
-    with quiet_jsbsim() as log:
-        fdm = jsbsim.FGFDMExec(str(root))
-        fdm.set_debug_level(0)
-        try:
-            ok = fdm.load_model(aircraft)
-        except jsbsim.BaseError as err:
-            raise ImportRefused(f"JSBSim cannot load the aircraft {aircraft!r} of {root}: {str(err).strip()}") from None
-        if not ok:
-            raise ImportRefused(f"JSBSim cannot load the aircraft {aircraft!r} of {root}: "
-                                f"{log.errors().strip() or 'load_model failed'}")
-        try:
-            fdm.run_ic()
-        except jsbsim.BaseError:
-            return
-        J = _inertia_tensor(fdm)
+def require_rigid_body(aircraft: str, J: np.ndarray) -> None:
+    """Raise ImportCheckError if the inertia tensor ``J`` (after ``run_ic``, with fuel) is non-physical."""
     I, _, _ = principal_axes(J)
     why = check_inertia(*I)
     if why:

@@ -311,6 +311,10 @@ def openloop_xml(adapter: Adapter, shipped_text: str) -> str:
     be taken for a live one.
     """
     t = re.sub(r"<!--.*?-->", "", shipped_text, flags=re.S)
+    # no <output> of the shipped file: JSBSim opens (creates, truncates) its file at load time,
+    # and a user's aircraft file may name any path; the variant's runs are read through properties
+    # (the output directive has attributes; an FCS component's <output> has none and stays)
+    t = re.sub(r"<output\s[^>]*/>|<output\s[^>]*[^/]>.*?</output>", "", t, flags=re.S)
     if "<planet" in t:
         raise AdapterError(f"{adapter.source}: aircraft {adapter.aircraft!r} defines its own planet")
     m = re.search(r"<fdm_config[^>]*>", t)
@@ -690,6 +694,15 @@ def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float,
         udot=fdm["accelerations/udot-ft_sec2"], wdot=fdm["accelerations/wdot-ft_sec2"],
         pdot=fdm["accelerations/pdot-rad_sec2"], qdot=fdm["accelerations/qdot-rad_sec2"],
         rdot=fdm["accelerations/rdot-rad_sec2"], options=options)
+
+
+def inertia_tensor(fdm) -> np.ndarray:
+    """The inertia tensor (slug ft^2, JSBSim body axes) as a plain array (jsbsim returns np.matrix)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PendingDeprecationWarning)
+        return np.array(np.asarray(fdm.get_mass_balance().get_J()).tolist(), dtype=float)
 
 
 def hold_at_cg(fdm) -> None:

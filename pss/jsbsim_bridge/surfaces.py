@@ -42,6 +42,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from ..core.errors import PssError
 from ..paths import atomic_write_text
 from . import native as nv
@@ -253,6 +255,7 @@ def probe_signs(aircraft: str, root: Path, driven: list[Found], altitude_ft: flo
                 init[miss] = 0.0
                 filled.append(miss)
                 continue
+            J = nv.inertia_tensor(fdm)
             base = [fdm[m] for m in _MOMENTS]
             if not all(math.isfinite(x) for x in base):
                 raise SurfaceError(f"{aircraft}: the aerodynamic moments at {altitude_ft:g} ft, Mach {mach:g} are not "
@@ -285,7 +288,7 @@ def probe_signs(aircraft: str, root: Path, driven: list[Found], altitude_ft: flo
             else:
                 f.sign = 1.0
                 f.note = "moves no moment about its axis at the probe; driven with +1"
-    return {"init": init, "filled": filled}
+    return {"init": init, "filled": filled, "J": J}
 
 
 #: JSBSim's other names of the force axes.
@@ -306,8 +309,10 @@ def require_axes(aircraft: str, root: str | Path | None = None) -> CheckedAircra
 
 def generic_adapter(aircraft: str, altitude_ft: float, mach: float, work_dir: str | Path, *,
                     root: str | Path | None = None, surface_deg: dict | None = None,
-                    set_props: dict | None = None) -> tuple[Path, list[str]]:
-    """Write the generic adapter of ``aircraft`` (module docstring) and return (its path, warnings).
+                    set_props: dict | None = None) -> tuple[Path, list[str], np.ndarray]:
+    """Write the generic adapter of ``aircraft`` (module docstring).
+
+    Returns (its path, warnings, the inertia tensor after ``run_ic`` in slug ft^2, body axes).
 
     Parameters
     ----------
@@ -382,7 +387,7 @@ def generic_adapter(aircraft: str, altitude_ft: float, mach: float, work_dir: st
             "# read (pss/jsbsim_bridge/surfaces.py). Copy and edit it into an override (--adapter FILE).\n"
             + yaml.safe_dump(d, sort_keys=False, allow_unicode=True, width=120))
     atomic_write_text(path, text)
-    return path, warns
+    return path, warns, res["J"]
 
 
 def afterburner_throttle(aircraft: str, root: str | Path | None = None) -> float:

@@ -27,7 +27,7 @@ def test_generic_f16_adapter_finds_the_hand_written_gains_and_stops(tmp_path):
     # the hand-written adapter of the f16 (pss/jsbsim_bridge/adapters/f16.yaml) drives
     # aileron-pos-rad, elevator-pos-rad and rudder-pos-rad with gain +1, trim gains 0.375 / 0.436 /
     # 0.524 and stops of the same size; the generic adapter must find the same from the XML alone
-    path, _ = sf.generic_adapter("f16", 20000.0, 1.2, tmp_path)
+    path, _, _ = sf.generic_adapter("f16", 20000.0, 1.2, tmp_path)
     gen, hand = nv.load_adapter(path), nv.load_adapter("f16")
     for ctl in ("da", "de", "dr"):
         g, h = gen.primary(ctl), hand.primary(ctl)
@@ -132,11 +132,18 @@ def _user_root(tmp_path, aircraft="F80C"):
 
 def test_user_root_imports_and_a_hostile_one_is_refused_before_jsbsim(tmp_path, capsys):
     root = _user_root(tmp_path)
+    # an output directive naming a file anywhere: JSBSim would create it when loading the model
+    planted = tmp_path / "elsewhere" / "written-by-jsbsim.csv"
+    planted.parent.mkdir()
+    f = root / "aircraft" / "F80C" / "F80C.xml"
+    f.write_text(f.read_text().replace("</fdm_config>", f'<output name="{planted}" type="CSV" rate="10">'
+                                       "<velocities>ON</velocities></output>\n</fdm_config>"))
     res = imp.import_jsbsim("F80C", 20000, 0.6, jsbsim_root=root, alpha_deg="-4:8:4", step_checks=False,
                             root_dir=tmp_path / "out")
     assert res.adapter.root == root.resolve()
+    assert all(c.ok for c in res.checks), imp.check_table(res)
+    assert not planted.exists()
     # the same aircraft with a billion-laughs DOCTYPE: refused by the XML check, exit 2, naming the file
-    f = root / "aircraft" / "F80C" / "F80C.xml"
     text = f.read_text()
     f.write_text(text.replace("<fdm_config", '<!DOCTYPE x [<!ENTITY a "aaaa"><!ENTITY b "&a;&a;&a;">]>\n<fdm_config', 1))
     code, err = _run_cli(["import-jsbsim", "F80C", "--root", str(root), "--altitude-ft", "20000", "--mach", "0.6",
