@@ -12,7 +12,9 @@ exit; and a summary on stdout: counts per outcome and every refusal with its rea
 
 Outcomes: ``imported`` (exit 0, every import check passes), ``imported, checks failed`` (exit 0,
 some check says NO), ``refused`` (exit 2: a typed error, one line), ``internal error`` (any other
-exit, or a traceback), ``hung``.
+exit, or a traceback), ``hung``. Where the first attempt is a trim refusal whose advice is
+``--throttle 1`` (the engines cannot balance the drag, or the throttle moves nothing: propellers
+that JSBSim's trim cannot spin up, gliders), the advice is followed once and the outcome says so.
 """
 
 from __future__ import annotations
@@ -62,8 +64,9 @@ def wheel_aircraft() -> list[str]:
     return sorted(p.name for p in root.iterdir() if p.is_dir() and (p / f"{p.name}.xml").is_file())
 
 
-def run_one(aircraft: str, out: Path, timeout: float, generic: bool) -> dict:
+def run_one(aircraft: str, out: Path, timeout: float, generic: bool, extra_more=()) -> dict:
     h, m, extra = CONDITIONS.get(aircraft, DEFAULT)
+    extra = [*extra, *extra_more]
     label = aircraft + (" (generic)" if generic else "")
     folder = out / "imports" / (aircraft + ("_generic" if generic else ""))
     folder.mkdir(parents=True, exist_ok=True)
@@ -109,6 +112,15 @@ def main(argv=None) -> int:
     rows = []
     for a, generic in jobs:
         r = run_one(a, out, args.timeout, generic)
+        extra = CONDITIONS.get(a, DEFAULT)[2]
+        if (r["outcome"] == "refused" and "try --throttle 1" in r["reason"] and "--afterburner" not in extra
+                and "--throttle" not in extra):
+            # follow the trim's own advice once (the table says so): a fixed throttle, speed hold on
+            first = r["reason"]
+            r = run_one(a, out, args.timeout, generic, ["--throttle", "1"])
+            r["outcome"] += " (after the trim's advice --throttle 1)"
+            if r["outcome"].startswith("refused"):
+                r["reason"] += f" [first: {first}]"
         rows.append(r)
         print(f"{r['aircraft']:<22} {r['outcome']:<24} {r['import_s'] or '-':>6} s  {r['reason'][:110]}", flush=True)
     with open(out / "import_wheel.csv", "w", newline="") as fh:

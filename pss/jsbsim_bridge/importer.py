@@ -123,7 +123,8 @@ class _Probe:
         self.fdm, self.trim, self.T, self.V, self.m = fdm, trim, T, V, mass
         self.n = 0
         pm = fdm.get_property_manager()
-        self._get = [pm.get_node(p).get_double_value for p in (
+        # a model without engines (a glider) has no forces/*-prop-* nodes: those read as 0
+        self._get = [pm.get_node(p).get_double_value if pm.hasNode(p) else (lambda: 0.0) for p in (
             "forces/fbx-aero-lbs", "forces/fby-aero-lbs", "forces/fbz-aero-lbs",
             "forces/fbx-prop-lbs", "forces/fby-prop-lbs", "forces/fbz-prop-lbs",
             "moments/l-aero-lbsft", "moments/m-aero-lbsft", "moments/n-aero-lbsft",

@@ -584,13 +584,30 @@ def trim_failure(fdm, aircraft: str, altitude_ft: float, mach: float, options: T
         if not (abs(v) <= tol):
             bad.append((abs(v) / tol if v == v else float("inf"), prop, v, what, help_))
     bad.sort(reverse=True)
+    # JSBSim's trim says in its log when a control does not move its axis at all ("udot doesn't
+    # appear to be trimmable": the throttle changes no thrust); that axis is then the cause
+    said = " ".join(m for _, m in getattr(jsbsim_logger(), "records", ()))
+    stuck = re.findall(r"(\w+) doesn't appear to be trimmable", said)
+    for name in stuck:
+        hit = [b for b in bad if b[1].split("/")[-1].startswith(name)]
+        if hit:
+            bad.remove(hit[0])
+            bad.insert(0, hit[0][:2] + (f"{hit[0][2]:.3g}, and its control does not move it at all",) + hit[0][3:])
     cond = f"{altitude_ft:g} ft, Mach {mach:g} ({options.describe()})"
     if not bad:
         return TrimError(f"{aircraft}: JSBSim could not trim at {cond}: {why}")
     worst = bad[0]
     others = "; also " + ", ".join(f"{b[3]} ({b[1].split('/')[-1]} {b[2]:.3g})" for b in bad[1:]) if bad[1:] else ""
+    val = worst[2] if isinstance(worst[2], str) else f"{worst[2]:.3g}"
     return TrimError(f"{aircraft}: JSBSim could not trim at {cond}: the {worst[3]} axis failed "
-                     f"({worst[1].split('/')[-1]} {worst[2]:.3g}){others}; {worst[4]}")
+                     f"({worst[1].split('/')[-1]} {val}){others}; {worst[4]}")
+
+
+def jsbsim_logger():
+    """JSBSim's current logger (the collector of :func:`~pss.jsbsim_bridge.common.quiet_jsbsim` inside it)."""
+    import jsbsim
+
+    return jsbsim.get_logger()
 
 
 def missing_property(err) -> str | None:
