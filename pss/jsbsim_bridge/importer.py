@@ -1,9 +1,14 @@
-"""Extract a pss airplane file from one of JSBSim's own aircraft at one flight condition (issue 13).
+"""Extract a pss airplane file from a JSBSim aircraft (the wheel's or a user's own) at one flight condition.
 
 Recipe (each step recorded in the file's provenance):
 
-1. The open-loop variant of the shipped model (:mod:`pss.jsbsim_bridge.native`, through its
-   adapter) is trimmed in level flight (``do_trim(1)``) at the altitude and Mach number.
+1. The open-loop variant of the model (:mod:`pss.jsbsim_bridge.native`, through its adapter:
+   the shipped one of the f16, f104, F4N, f15, a given one, or else the generic adapter that
+   :mod:`pss.jsbsim_bridge.surfaces` writes from the surfaces the aerodynamics read) is trimmed
+   (``do_trim(1)``) at the altitude and Mach number, in level flight unless the trim options say
+   otherwise (:class:`~pss.jsbsim_bridge.native.TrimOptions`: flight-path angle, a fixed throttle
+   or full afterburner with the speed hold on, fuel, point masses; recorded in the provenance).
+   Before JSBSim reads any of it, the aircraft's XML is checked (:mod:`pss.jsbsim_bridge.xml_safety`).
 2. Inertia: ``get_mass_balance().get_J()`` after the trim (it includes fuel and pilot), rotated
    to principal axes. ``T`` (rows: the principal axes in JSBSim body coordinates, each pointing
    along the body axis it is closest to) maps body vectors to principal ones, ``v_p = T v_b``.

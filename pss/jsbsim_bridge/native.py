@@ -1,4 +1,4 @@
-"""JSBSim's own aircraft (f16, f104, F4N, f15, ...) run open loop through an adapter (issue 13).
+"""JSBSim aircraft (the wheel's f16, f104, F4N, f15, ... or a user's own) run open loop through an adapter.
 
 An *adapter* (one small YAML file per aircraft, :data:`ADAPTER_DIR`) says which surface
 properties the shipped aerodynamics read and how the pss controls drive them::
@@ -26,8 +26,18 @@ four additive changes, written to a private JSBSim root (the shipped files are n
    gain * aero/alphadot-rad_sec + bias (gain 1, bias 0 in a run: the shipped model unchanged;
    gain 0 for the importer, which sets the bias to difference the alpha-dot terms on their own).
 
+The variant is written from the shipped text with its comments and its ``<output>`` directives
+dropped (JSBSim opens an output's file or socket when it loads the model), and an
+``<aerodynamics file=...>`` include inlined; before any of it, the aircraft's XML is checked by
+:mod:`pss.jsbsim_bridge.xml_safety`. Adapters are shipped (f16, f104, F4N, f15), given, or
+written by :mod:`pss.jsbsim_bridge.surfaces` (the generic adapter); ``jsbsim_root`` names the
+JSBSim root of an aircraft that is not the wheel's.
+
 Trim: ``ic/h-sl-ft``, ``ic/mach``, ``ic/gamma-deg`` = 0, engines running, gear up, ``run_ic``,
 ``do_trim(1)`` (full trim), speed hold off; the hold is switched on for the run.
+:class:`TrimOptions` change the flight-path angle, fix the throttle (the speed hold then carries
+the thrust excess or deficit during the trim too), and set fuel and point masses; a failure
+raises :class:`TrimError` naming the axis that failed and what may help.
 """
 
 from __future__ import annotations
