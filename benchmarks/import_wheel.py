@@ -1,6 +1,7 @@
 """Try `pss import-jsbsim` on every aircraft of the jsbsim wheel, as a new user would, and tabulate.
 
     python benchmarks/import_wheel.py OUT [--only A,B,...] [--timeout S]
+    python benchmarks/import_wheel.py OUT --time F80C,f16     # in-process import times
 
 Each aircraft is imported by the command line in its own process (so a hang or a crash of one
 cannot stop the others; a process that outlives ``--timeout`` is killed and reported as hung) at
@@ -99,14 +100,38 @@ def run_one(aircraft: str, out: Path, timeout: float, generic: bool, extra_more=
                 import_s=m_s.group(1) if m_s else "", wall_s=f"{wall:.2f}", exit=p.returncode)
 
 
+def time_imports(names, out: Path, repeat: int = 3) -> None:
+    """In-process import times (the import's own ``seconds``; interpreter and jsbsim start excluded)
+    of each aircraft at its condition, default alpha grid, step checks on: min and median of
+    ``repeat`` runs, with and without the step checks (their share of the time)."""
+    import statistics
+
+    from pss.jsbsim_bridge import importer as imp
+
+    for a in names:
+        h, m, extra = CONDITIONS.get(a, DEFAULT)
+        if extra:
+            print(f"{a}: skipped for timing (its condition needs {' '.join(extra)})")
+            continue
+        for steps in (True, False):
+            t = [imp.import_jsbsim(a, h, m, root_dir=out / "timing" / a, step_checks=steps).seconds
+                 for _ in range(repeat)]
+            print(f"{a:<8} {h} ft, Mach {m:g}, step checks {'on ' if steps else 'off'}: min {min(t):.2f} s, "
+                  f"median {statistics.median(t):.2f} s over {repeat} runs")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", help="output folder")
     ap.add_argument("--only", default=None, help="comma-separated aircraft (default: the whole wheel)")
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds before an import counts as hung")
+    ap.add_argument("--time", default=None, help="comma-separated aircraft: time their imports in-process instead")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.time:
+        time_imports(args.time.split(","), out)
+        return 0
     names = args.only.split(",") if args.only else wheel_aircraft()
     jobs = [(a, False) for a in names] + [(a, True) for a in names if a in SHIPPED_ADAPTERS]
     rows = []
