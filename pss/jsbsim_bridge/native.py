@@ -604,6 +604,11 @@ def trim_failure(fdm, aircraft: str, altitude_ft: float, mach: float, options: T
             bad.remove(hit[0])
             bad.insert(0, hit[0][:2] + (f"{hit[0][2]:.3g}, and its control does not move it at all",) + hit[0][3:])
     cond = f"{altitude_ft:g} ft, Mach {mach:g} ({options.describe()})"
+    nan = [b[1].split("/")[-1] for b in bad if isinstance(b[2], float) and b[2] != b[2]]
+    if nan:
+        return TrimError(f"{aircraft}: JSBSim could not trim at {cond}: the model computes NaN ({', '.join(nan)}); "
+                         "a property it reads may need a value other than 0 (see the filled-in inputs, and give "
+                         "them with --set PROP=VALUE)")
     if not bad:
         return TrimError(f"{aircraft}: JSBSim could not trim at {cond}: {why}")
     worst = bad[0]
