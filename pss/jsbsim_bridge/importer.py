@@ -1,9 +1,14 @@
-"""Extract a pss airplane file from one of JSBSim's own aircraft at one flight condition (issue 13).
+"""Extract a pss airplane file from a JSBSim aircraft (the wheel's or a user's own) at one flight condition.
 
 Recipe (each step recorded in the file's provenance):
 
-1. The open-loop variant of the shipped model (:mod:`pss.jsbsim_bridge.native`, through its
-   adapter) is trimmed in level flight (``do_trim(1)``) at the altitude and Mach number.
+1. The open-loop variant of the model (:mod:`pss.jsbsim_bridge.native`, through its adapter:
+   the shipped one of the f16, f104, F4N, f15, a given one, or else the generic adapter that
+   :mod:`pss.jsbsim_bridge.surfaces` writes from the surfaces the aerodynamics read) is trimmed
+   (``do_trim(1)``) at the altitude and Mach number, in level flight unless the trim options say
+   otherwise (:class:`~pss.jsbsim_bridge.native.TrimOptions`: flight-path angle, a fixed throttle
+   or full afterburner with the speed hold on, fuel, point masses; recorded in the provenance).
+   Before JSBSim reads any of it, the aircraft's XML is checked (:mod:`pss.jsbsim_bridge.xml_safety`).
 2. Inertia: ``get_mass_balance().get_J()`` after the trim (it includes fuel and pilot), rotated
    to principal axes. ``T`` (rows: the principal axes in JSBSim body coordinates, each pointing
    along the body axis it is closest to) maps body vectors to principal ones, ``v_p = T v_b``.
@@ -44,9 +49,11 @@ from pathlib import Path
 import numpy as np
 
 from ..core.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
-from . import native as nv
-from .run import JSBSimError, quiet_jsbsim
+from ..core.errors import PssError
 from ..paths import atomic_write_text
+from . import native as nv
+from .common import JSBSimError, quiet_jsbsim
+from .surfaces import afterburner_throttle, generic_adapter
 
 #: Relative variation over the alpha grid above which a derivative becomes a table.
 VARIES = 0.02
@@ -58,8 +65,12 @@ STEPS = {"beta": math.radians(1.0), "control": math.radians(0.5), "rate_hat": 0.
 SIGNIFICANT = 0.05
 
 
-class ImportCheckError(ValueError):
+class ImportCheckError(PssError, ValueError):
     """The shipped model cannot be imported (e.g. non-physical inertia); the message says why."""
+
+
+class ImportRefused(PssError, ValueError):
+    """JSBSim cannot load or initialise the aircraft; the message carries JSBSim's reason."""
 
 
 @dataclass
@@ -92,15 +103,6 @@ class ImportResult:
         return json.loads(self.data["provenance"].split("jsbsim-source: ", 1)[1].splitlines()[0])
 
 
-def _inertia_tensor(fdm) -> np.ndarray:
-    """The inertia tensor (slug ft^2, JSBSim body axes) as a plain array (jsbsim returns np.matrix)."""
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", PendingDeprecationWarning)
-        return np.array(np.asarray(fdm.get_mass_balance().get_J()).tolist(), dtype=float)
-
-
 def principal_axes(J: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     """(I (3,), T (3, 3), eps): principal inertias, body-to-principal rotation, x-axis angle (rad).
 
@@ -126,7 +128,8 @@ class _Probe:
         self.fdm, self.trim, self.T, self.V, self.m = fdm, trim, T, V, mass
         self.n = 0
         pm = fdm.get_property_manager()
-        self._get = [pm.get_node(p).get_double_value for p in (
+        # a model without engines (a glider) has no forces/*-prop-* nodes: those read as 0
+        self._get = [pm.get_node(p).get_double_value if pm.hasNode(p) else (lambda: 0.0) for p in (
             "forces/fbx-aero-lbs", "forces/fby-aero-lbs", "forces/fbz-aero-lbs",
             "forces/fbx-prop-lbs", "forces/fby-prop-lbs", "forces/fbz-prop-lbs",
             "moments/l-aero-lbsft", "moments/m-aero-lbsft", "moments/n-aero-lbsft",
@@ -163,15 +166,18 @@ def _parse_grid(alpha_deg) -> np.ndarray:
     if isinstance(alpha_deg, str):
         parts = alpha_deg.split(":")
         if len(parts) != 3:
-            raise ValueError(f"--alpha-deg must be LO:HI:STEP in degrees, got {alpha_deg!r}")
-        lo, hi, st = (float(x) for x in parts)
+            raise ImportRefused(f"--alpha-deg must be LO:HI:STEP in degrees, got {alpha_deg!r}")
+        try:
+            lo, hi, st = (float(x) for x in parts)
+        except ValueError:
+            raise ImportRefused(f"--alpha-deg must be LO:HI:STEP in degrees, got {alpha_deg!r}") from None
     else:
         lo, hi, st = (float(x) for x in alpha_deg)
     if not (st > 0 and hi > lo and math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError(f"alpha grid must have LO < HI and STEP > 0, got {alpha_deg!r}")
+        raise ImportRefused(f"alpha grid must have LO < HI and STEP > 0, got {alpha_deg!r}")
     n = int(math.floor((hi - lo) / st + 1e-9)) + 1
     if n < 2 or n > 400:
-        raise ValueError(f"alpha grid {alpha_deg!r} gives {n} points (2 .. 400 allowed)")
+        raise ImportRefused(f"alpha grid {alpha_deg!r} gives {n} points (2 .. 400 allowed)")
     return lo + st * np.arange(n)
 
 
@@ -232,13 +238,17 @@ RATE_TERMS = ("z_q", "y_p", "y_r", "z_alphadot")
 
 def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=None, alpha_deg="-10:40:2",
                   out: str | Path | None = None, root_dir: str | Path | None = None, step_checks: bool = True,
-                  name: str | None = None, linear: bool = False, rate_terms: bool = True) -> ImportResult:
-    """Trim a shipped JSBSim aircraft and extract its pss airplane file (see the module docstring).
+                  name: str | None = None, linear: bool = False, rate_terms: bool = True,
+                  jsbsim_root: str | Path | None = None, generic: bool = False, surface_deg: dict | None = None,
+                  set_props: dict | None = None, trim: nv.TrimOptions | None = None) -> ImportResult:
+    """Trim a JSBSim aircraft and extract its pss airplane file (see the module docstring).
 
     Parameters
     ----------
-    aircraft : JSBSim aircraft name (``f16``); the adapter of that name is used unless ``adapter``.
-    altitude_ft, mach : level-flight condition.
+    aircraft : JSBSim aircraft name (``f16``); the adapter of that name is used unless ``adapter``;
+        an aircraft without a shipped adapter (or ``generic``, or one of ``jsbsim_root``) goes
+        through its generic adapter (:mod:`pss.jsbsim_bridge.surfaces`).
+    altitude_ft, mach : the flight condition (level flight unless ``trim`` says otherwise).
     adapter : adapter name or YAML path (default: the shipped adapter named ``aircraft``).
     alpha_deg : "LO:HI:STEP" (deg, principal-axis alpha) or a 3-tuple: the Appendix-B grid.
     out : airplane YAML to write (nothing is written when None). The private JSBSim root goes
@@ -247,33 +257,33 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     linear : write every derivative at its trim value (no tables), for comparison.
     rate_terms : write the measured z_q, y_p, y_r, z_alphadot (default); ``False`` writes them as 0
         (the equations of the paper, for comparison) and warns about them as missing terms.
+    jsbsim_root : a user's own JSBSim root (``aircraft/``, ``engine/``, ``systems/``); default the wheel's.
+    generic : use the generic adapter even where a shipped one exists.
+    surface_deg : generic adapter: property -> (min, max) deg, for surfaces whose range no FCS states.
+    set_props : generic adapter: property -> value set after loading (inputs FlightGear provides).
+    trim : :class:`~pss.jsbsim_bridge.native.TrimOptions` (flight-path angle, throttle, fuel, payload).
     """
     import jsbsim
     import tempfile
 
     t_start = time.perf_counter()
     if not (isinstance(altitude_ft, (int, float)) and math.isfinite(altitude_ft) and -1000 <= altitude_ft <= 100000):
-        raise ValueError(f"altitude_ft must be a number of feet between -1000 and 100000, got {altitude_ft!r}")
-    if not (isinstance(mach, (int, float)) and 0.05 < mach < 5):
-        raise ValueError(f"mach must be between 0.05 and 5, got {mach!r}")
+        raise ImportRefused(f"altitude_ft must be a number of feet between -1000 and 100000, got {altitude_ft!r}")
+    if not (isinstance(mach, (int, float)) and 0.01 <= mach < 5):
+        raise ImportRefused(f"mach must be from 0.01 to below 5, got {mach!r}")
     grid_deg = _parse_grid(alpha_deg)
-    if adapter is None and aircraft not in nv.adapter_names():
-        _inertia_only(aircraft)  # a clear inertia error first (A4), else "no adapter"
-        raise nv.AdapterError(f"{aircraft}: no shipped adapter (shipped: {', '.join(nv.adapter_names())}); "
-                              "write one (see pss/jsbsim_bridge/adapters/f16.yaml) and pass --adapter")
-    ad = nv.load_adapter(adapter if adapter is not None else aircraft)
-    if ad.aircraft != aircraft:
-        raise nv.AdapterError(f"{ad.source}: the adapter is for {ad.aircraft!r}, not {aircraft!r}")
+    options = trim if trim is not None else nv.TrimOptions()
     if root_dir is None:
         root_dir = Path(out).resolve().parent if out is not None else Path(tempfile.mkdtemp(prefix="pss-import-"))
-    root = nv.write_private_root(ad, root_dir)
+    ad, root, warns = open_loop_root(aircraft, float(altitude_ft), float(mach), root_dir, adapter=adapter,
+                                     jsbsim_root=jsbsim_root, generic=generic, surface_deg=surface_deg,
+                                     set_props=set_props)
     checks: list[Check] = []
-    warns: list[str] = []
     with quiet_jsbsim() as log:
         fdm = nv.build_native_fdm(ad, root, log=log)
-        trim = nv.trim_native(fdm, ad, float(altitude_ft), float(mach))
+        trim = nv.trim_native(fdm, ad, float(altitude_ft), float(mach), options)
         fdm.set_trim_status(True)
-        J = _inertia_tensor(fdm)
+        J = nv.inertia_tensor(fdm)
         I, T, eps = principal_axes(J)
         why = check_inertia(*I)
         if why:
@@ -403,6 +413,8 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     src = dict(aircraft=aircraft, altitude_ft=float(altitude_ft), mach=float(mach), adapter=ad.source,
                adapter_sha256=hashlib.sha256(Path(ad.source).read_bytes()).hexdigest()[:16],
                jsbsim=version, eps_rad=eps, T=T.tolist())
+    if not options.is_default:
+        src["trim"] = options.to_dict()
     ap = Airplane(
         name=airplane_name,
         title=f"JSBSim {aircraft} at {altitude_ft:g} ft, Mach {mach:g} (imported from the shipped model)",
@@ -433,6 +445,34 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     return result
 
 
+def open_loop_root(aircraft: str, altitude_ft: float, mach: float, root_dir: str | Path, *, adapter=None,
+                   jsbsim_root: str | Path | None = None, generic: bool = False, surface_deg: dict | None = None,
+                   set_props: dict | None = None) -> tuple[nv.Adapter, Path, list[str]]:
+    """The adapter of ``aircraft`` (shipped, given, or generic) and its open-loop JSBSim root.
+
+    The first step of :func:`import_jsbsim`, as a plain function for whoever evaluates the original
+    model (``nv.build_native_fdm(adapter, root)`` then ``nv.trim_native(fdm, adapter, h, M, options)``
+    gives the trimmed open-loop model). Parameters as in :func:`import_jsbsim`; ``root_dir`` is the
+    folder that receives ``jsbsim_root/``. Returns (adapter, root, warnings of the generic adapter).
+    """
+    warns: list[str] = []
+    if adapter is None and (generic or jsbsim_root is not None or aircraft not in nv.adapter_names()):
+        # the six axes and the XML first, then the surfaces; the probe's model gives the inertia,
+        # checked before anything is trimmed (a clear error for the A4)
+        path, gen_warns, J = generic_adapter(aircraft, float(altitude_ft), float(mach), root_dir, root=jsbsim_root,
+                                             surface_deg=surface_deg, set_props=set_props)
+        require_rigid_body(aircraft, J)
+        warns += gen_warns
+        adapter = path
+    elif surface_deg or set_props:
+        raise nv.AdapterError(f"{aircraft}: --surface-deg and --set belong to the generic adapter; with an adapter "
+                              "file, state surfaces and init_properties in it")
+    ad = nv.load_adapter(adapter if adapter is not None else aircraft)
+    if ad.aircraft != aircraft:
+        raise nv.AdapterError(f"{ad.source}: the adapter is for {ad.aircraft!r}, not {aircraft!r}")
+    return ad, nv.write_private_root(ad, root_dir), warns
+
+
 def write_airplane_yaml(data: dict, out: str | Path, header: str = "") -> Path:
     import yaml
 
@@ -449,7 +489,7 @@ def _provenance(res: ImportResult, src: dict, grid_deg, tables, n_probe, linear)
         f"Imported by pss.import_jsbsim from JSBSim {src['jsbsim']}'s shipped aircraft {src['aircraft']!r} "
         f"(open-loop variant through the adapter {ad.source}, sha256 {src['adapter_sha256']}).",
         "jsbsim-source: " + json.dumps(src, separators=(",", ":")),
-        f"TRIM (do_trim(1), level flight, speed hold off): h {tr.altitude_ft:g} ft, Mach {tr.mach:g}, V {tr.vt_fps:.3f} ft/s, "
+        f"TRIM (do_trim(1), {'level flight, speed hold off' if tr.options.is_default else tr.options.describe()}): h {tr.altitude_ft:g} ft, Mach {tr.mach:g}, V {tr.vt_fps:.3f} ft/s, "
         f"qbar {tr.qbar_psf:.3f} psf, weight {tr.weight_lb:.1f} lb, alpha_body {math.degrees(tr.alpha_body_rad):.4f} deg, "
         f"theta_body {math.degrees(tr.theta_rad):.4f} deg; commands " +
         ", ".join(f"{k} {v:.5f}" for k, v in tr.commands.items()) + "; surfaces " +
@@ -482,21 +522,8 @@ def _provenance(res: ImportResult, src: dict, grid_deg, tables, n_probe, linear)
     return "\n".join(lines)
 
 
-def _inertia_only(aircraft: str) -> None:
-    """Load a shipped aircraft as it is and raise ImportCheckError if its inertia is non-physical."""
-    import jsbsim
-
-    with quiet_jsbsim():
-        fdm = jsbsim.FGFDMExec(str(nv.shipped_root()))
-        fdm.set_debug_level(0)
-        try:
-            ok = fdm.load_model(aircraft)
-        except jsbsim.BaseError as err:
-            raise JSBSimError(f"JSBSim ships no loadable aircraft {aircraft!r}: {err}") from None
-        if not ok:
-            raise JSBSimError(f"JSBSim ships no loadable aircraft {aircraft!r}")
-        fdm.run_ic()
-        J = _inertia_tensor(fdm)
+def require_rigid_body(aircraft: str, J: np.ndarray) -> None:
+    """Raise ImportCheckError if the inertia tensor ``J`` (after ``run_ic``, with fuel) is non-physical."""
     I, _, _ = principal_axes(J)
     why = check_inertia(*I)
     if why:
@@ -550,15 +577,67 @@ def check_table(res: ImportResult) -> str:
     return "\n".join(lines)
 
 
+def _pairs(items, what: str, parse_value):
+    """``["KEY=VALUE", ...]`` -> {key: parse_value(value)}; a malformed item names the option."""
+    out = {}
+    for item in items or []:
+        key, sep, val = str(item).partition("=")
+        if not sep or not key.strip():
+            raise ImportRefused(f"{what} {item!r}: expected KEY=VALUE")
+        try:
+            out[key.strip()] = parse_value(val.strip())
+        except ValueError:
+            raise ImportRefused(f"{what} {item!r}: cannot read the value {val!r}") from None
+    return out
+
+
+def _deg_range(text: str) -> tuple[float, float]:
+    lo, hi = (float(x) for x in text.split(":"))
+    if not (math.isfinite(lo) and math.isfinite(hi) and -90.0 <= lo < hi <= 90.0):
+        raise ValueError(text)
+    return lo, hi
+
+
+def _finite(text: str) -> float:
+    v = float(text)
+    if not math.isfinite(v):
+        raise ValueError(text)
+    return v
+
+
+def options_from_args(args) -> dict:
+    """The generic-import and trim keywords of :func:`import_jsbsim` from ``pss import-jsbsim`` options."""
+    g = lambda k, d=None: getattr(args, k, d)  # noqa: E731 - options added to the parser may be absent
+    throttle = g("throttle")
+    if g("afterburner", False):
+        if throttle is not None:
+            raise ImportRefused("--afterburner and --throttle: give one of them")
+        throttle = afterburner_throttle(args.aircraft, g("root"))
+    points = _pairs(g("pointmass_lb"), "--pointmass-lb", _finite)
+    try:
+        pm = tuple(sorted((int(k), float(v)) for k, v in points.items()))
+    except ValueError:
+        raise ImportRefused(f"--pointmass-lb: the index must be an integer, got {sorted(points)}") from None
+    trim = nv.TrimOptions(gamma_deg=float(g("gamma_deg", 0.0) or 0.0), throttle=throttle,
+                          fuel_pct=g("fuel_pct"), pointmass_lb=pm)
+    return dict(jsbsim_root=g("root"), generic=bool(g("generic", False)),
+                surface_deg=_pairs(g("surface_deg"), "--surface-deg", _deg_range) or None,
+                set_props=_pairs(g("set"), "--set", _finite) or None, trim=trim)
+
+
 def cli_import(args) -> None:
-    """``pss import-jsbsim AIRCRAFT --altitude-ft H --mach M [--adapter FILE] [--alpha-deg LO:HI:STEP] --out FILE``."""
+    """``pss import-jsbsim AIRCRAFT --altitude-ft H --mach M [--adapter FILE] [--alpha-deg LO:HI:STEP] --out FILE``
+    with the generic-import and trim options of :func:`options_from_args`."""
     try:
         res = import_jsbsim(args.aircraft, args.altitude_ft, args.mach, adapter=args.adapter,
                             alpha_deg=args.alpha_deg, out=args.out, step_checks=not args.no_step_check,
-                            linear=args.linear, rate_terms=not getattr(args, "without_rate_terms", False))
-    except (JSBSimError, ImportCheckError, nv.AdapterError) as err:
+                            linear=args.linear, rate_terms=not getattr(args, "without_rate_terms", False),
+                            **options_from_args(args))
+    except (JSBSimError, PssError) as err:
         raise ValueError(str(err)) from None
+    except ValueError as err:  # not a refusal of the input: an internal error, shown as one (exit 1)
+        raise RuntimeError(f"internal error of the import of {args.aircraft}: {err}") from err
     print(check_table(res))
     for w in res.warnings:
         print(f"warning: {w}")
-    print(f"wrote {args.out} ({res.seconds:.2f} s; open-loop JSBSim root {res.root})")
+    print(f"wrote {args.out} ({res.seconds:.2f} s; open-loop JSBSim root {res.root}; adapter {res.adapter.source})")
