@@ -45,7 +45,7 @@ def acceptance_before_12b(legacy: bool = True):
     full critical_controls, no per-(airplane, de) cache). In-process only (inline runs). Caches cleared."""
     from numpy.polynomial import polynomial as npoly
 
-    import pss.calibrate as cal
+    import pss.calibration.measures as cal
     import pss.core.pss_equations as pe
     from pss.core import bifurcations as bif, branches as br
 
@@ -53,7 +53,7 @@ def acceptance_before_12b(legacy: bool = True):
     if legacy:
         pe._pmul, pe._add2 = npoly.polymul, npoly.polyadd
         cal.critical = lambda ap, de_deg: dict(cal._critical.__wrapped__(ap, float(de_deg)))
-        cal.basic_fold_deg = lambda ap, de_deg: cal.critical(ap, de_deg)["basic_fold_da"]
+        cal.basic_fold_deg = lambda ap, de_deg: cal.critical(ap, de_deg)["basic_fold_da_deg"]
     for f in (pe.polynomials, br.prepared_curve, br.solution_labels, bif.bifurcations, cal._critical):
         f.cache_clear()
     try:

@@ -20,11 +20,13 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+import yaml
 from pydantic import (BaseModel, ConfigDict, Field, ValidationError, create_model, field_validator,
                       model_validator)
 
 from .core.airplane import (DERIVATIVE_NAMES, AlphaPoly, AlphaTable, Airplane, Derivatives, Geometry,
                             check_inertia)
+from .paths import atomic_write_text
 from .yaml_io import excerpt, load_yaml
 
 
@@ -321,3 +323,41 @@ def _derivative_to_yaml(v):
     if isinstance(v, AlphaTable):
         return {"alpha_deg": [round(math.degrees(a), 12) for a in v.alpha], "value": list(v.values)}
     return v
+
+
+class _LiteralDumper(yaml.SafeDumper):
+    """The safe dumper, writing multi-line strings (the provenance) as readable literal blocks."""
+
+
+_LiteralDumper.add_representer(
+    str, lambda dumper, text: dumper.represent_scalar("tag:yaml.org,2002:str", text,
+                                                      style="|" if "\n" in text else None))
+
+
+def write_airplane_file(data: dict, path: str | Path, header: str = "", *, literal_blocks: bool = True,
+                        width: int = 110, allow_unicode: bool = False) -> Path:
+    """Write an airplane mapping (:func:`airplane_to_dict`, or one built like it) as YAML, atomically.
+
+    The one writer of airplane files: the calibration, the ensemble's picks and the JSBSim importer
+    call it. Keys keep their order.
+
+    Parameters
+    ----------
+    data : the mapping to write.
+    path : the file; its folder is created.
+    header : one comment line written first (without ``#``); empty: none.
+    literal_blocks : multi-line strings as ``|`` blocks (else PyYAML's default quoting).
+    width : PyYAML's preferred line width, characters.
+    allow_unicode : write non-ASCII characters as they are (else escaped).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = yaml.dump(data, Dumper=_LiteralDumper if literal_blocks else yaml.SafeDumper, sort_keys=False,
+                     width=width, allow_unicode=allow_unicode)
+    atomic_write_text(path, (f"# {header}\n" if header else "") + text)
+    return path

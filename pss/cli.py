@@ -218,7 +218,7 @@ def build_parser() -> argparse.ArgumentParser:
     _predictor_parser(sub, "critical", _cmd_critical,
                       "critical controls: basic-branch fold, first other stable branch, autorotation")
     # --- other rooms add their subcommands below (one block each) ---
-    # calibrate (pss/calibrate.py)
+    # calibrate (pss/calibration/command.py)
     cal = sub.add_parser("calibrate", help="regenerate the airplanes A-D from their calibration targets")
     cal.add_argument("airplanes", nargs="*", metavar="NAME", help="airplanes to calibrate (default: A B C D)")
     cal.add_argument("--out", help="output folder (default: the package's pss/airplanes/)")
@@ -226,11 +226,11 @@ def build_parser() -> argparse.ArgumentParser:
     cal.add_argument("--report", action="store_true", help="print the targets-vs-achieved table only")
 
     def _cmd_calibrate(args) -> None:
-        from . import calibrate
+        from .calibration import run_calibrate
 
         _folder("--out", args.out)
         try:
-            code = calibrate.run(args.airplanes, args.out, check=args.check, report=args.report)
+            code = run_calibrate(args.airplanes, args.out, check=args.check, report=args.report)
         except ValueError as err:
             raise UsageError(str(err)) from None
         if code:

@@ -108,3 +108,19 @@ def test_z_alphadot_of_one_or_more_is_a_clear_error(tmp_path, capsys, value, sho
     assert main(["export-jsbsim", str(path), "--out", str(out)]) == 2
     assert "derivatives.z_alphadot" in capsys.readouterr().err
     assert not out.exists() or not any(out.rglob("*.xml"))
+
+
+def test_write_airplane_file_round_trip_and_style(tmp_path):
+    """The one airplane-file writer: what it writes loads back to the same airplane, with the header
+    line first and the multi-line provenance as a literal block (or PyYAML's plain style if asked)."""
+    from pss.airplane_file import airplane_to_dict, load_airplane, write_airplane_file
+
+    ap = load_airplane("A")
+    p = write_airplane_file(airplane_to_dict(ap), tmp_path / "sub" / "A.yaml", "a header")
+    text = p.read_text()
+    assert text.startswith("# a header\nname: A\n")
+    assert "provenance: |" in text
+    back = load_airplane(p)
+    assert back.derivatives == ap.derivatives and back.provenance == ap.provenance
+    q = write_airplane_file(airplane_to_dict(ap), tmp_path / "B.yaml", literal_blocks=False)
+    assert "provenance: |" not in q.read_text() and load_airplane(q).provenance == ap.provenance

@@ -1,4 +1,4 @@
-"""The reconstructed airplanes A-D (pss/airplanes/*.yaml) and their calibration (pss.calibrate).
+"""The reconstructed airplanes A-D (pss/airplanes/*.yaml) and their calibration (pss.calibration).
 
 Expected values come from the paper (Schy & Hannah 1977: Table 1 and the PSS statements of the
 'Results and Discussion' section, typed here from the text, not from our code), from exact
@@ -16,7 +16,10 @@ import numpy as np
 import pytest
 import yaml
 
-from pss import calibrate as cal
+from pss import calibration as cal
+from pss.calibration import measures
+from pss.calibration.evidence import evidence_A
+from pss.calibration.files import same_file
 from pss.airplane_file import builtin_path, load_airplane
 from pss.cli import main as cli_main
 from pss.core import predictor as pr
@@ -34,6 +37,38 @@ PAPER_TABLE1 = {
     "C": (86.0, 269.0, 12000.0, 171000.0, 180000.0, 1.661, 1.01),
     "D": (75.3, 317.0, 13476.0, 58966.0, 67719.0, 1.713, 1.65),
 }
+
+
+def test_table1_data_file_is_the_paper():
+    """The data file pss/calibration/table1.csv holds Table 1 as typed here from the paper (equality),
+    and names its source."""
+    assert {k: tuple(vars(v).values()) for k, v in cal.TABLE1.items()} == PAPER_TABLE1
+    assert "Schy" in cal.CITATION and "Table 1" in cal.CITATION
+    text = (Path(cal.__file__).parent / "table1.csv").read_text()
+    assert "Journal of Aircraft 14(4), 1977" in text
+
+
+def test_target_names_a_measure_that_exists():
+    """A target is data: a misspelt measure name is refused when the target is made, not when it is fitted."""
+    with pytest.raises(ValueError, match="no_such_measure"):
+        cal.Target("X.t", "a statement", "equal", "no_such_measure", goal=1.0, tol=0.1)
+    for s in cal.SPECS.values():
+        for t in s.targets:
+            assert callable(getattr(measures, t.measure))
+
+
+def test_measure_keys_carry_their_units():
+    """The critical controls and the other stable branch are in deg and deg/s, and their keys say so:
+    the same numbers as the predictor's radians times 180/pi (exact conversion)."""
+    ap = load_airplane("A")
+    row = pr.critical_controls(ap, 0.0, 0.0, RANGE)[0]
+    c = measures.critical(ap, 0.0)
+    assert c["basic_fold_da_deg"] == row["basic_fold_da"] * (180.0 / math.pi)
+    assert c["basic_fold_p_degps"] == row["basic_fold_p"] * (180.0 / math.pi)
+    o = measures.other_stable(ap, 8.0)
+    s = pr.solve(ap, 8.0 * D2R, 0.0, 0.0)
+    i = int(np.argmin(np.abs(s.p * (180.0 / math.pi) - o["p_degps"])))
+    assert o["beta_deg"] == s.beta[i] * (180.0 / math.pi) and o["dalpha_deg"] == s.dalpha[i] * (180.0 / math.pi)
 
 
 @pytest.fixture(scope="module", params=["A", "B", "C", "D"])
@@ -234,7 +269,7 @@ def test_free_and_pinned_parameters_disjoint_and_complete():
 def test_regeneration_reproduces_shipped_file(name):
     """Regenerating the cheap airplanes (about 1 s each) reproduces the shipped files to 1e-9 relative."""
     res = cal.fit(cal.SPECS[name])
-    assert cal._same_file(builtin_path(name), res) == []
+    assert same_file(builtin_path(name), res) == []
     assert all(ok for _, _, ok in res.rows)
 
 
@@ -249,7 +284,7 @@ def test_regeneration_deterministic():
 def test_regeneration_reproduces_shipped_file_c():
     """Airplane C has five free parameters and three optimiser starts (about 30 s)."""
     res = cal.fit(cal.SPECS["C"])
-    assert cal._same_file(builtin_path("C"), res) == []
+    assert same_file(builtin_path("C"), res) == []
 
 
 def test_cli_calibrate_writes_loadable_file(tmp_path: Path, capsys):
@@ -297,14 +332,14 @@ def test_autorotation_onset_matches_direct_count():
             hi = mid
         else:
             lo = mid
-    assert abs(cal.autorotation_onset_de_deg(ap) - hi) < 1e-6
-    assert cal.autorotation_onset_de_deg(load_airplane("A")) == 0.0  # A autorotates at de = 0 already
+    assert abs(measures.autorotation_onset_de_deg(ap) - hi) < 1e-6
+    assert measures.autorotation_onset_de_deg(load_airplane("A")) == 0.0  # A autorotates at de = 0 already
 
 
 def test_evidence_a_pitch_up_needs_positive_dihedral_subset():
     """The NOTE in A's provenance (no C_lbeta < 0 set lets pitch-up lower the critical aileron), re-checked
     on the first 128 points of the same deterministic quasi-random design (the full 2048 take minutes)."""
-    ev = cal.evidence_A(n=128)
+    ev = evidence_A(n=128)
     assert ev["fold_below_20deg"] > 0  # the subset does contain candidate airplanes (3 of 128)
     assert ev["pitch_up_lowers"] == 0
 

@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 from pss.airplane_file import load_airplane
-from pss.calibrate import COEFFICIENTS, TABLE1
+from pss.calibration import COEFFICIENTS, TABLE1
 from pss.cli import main
 from pss.ensemble.claims import SIM_MODELS, claims_for
 from pss.ensemble.priors import PriorError, load_prior
@@ -133,7 +133,7 @@ def test_xv_pick_writes_a_loadable_airplane_with_provenance(ens_d, tmp_path):
     assert ap.name == "D_xv" and "[held out] D.fig12:" in ap.provenance and f"Member {s['member']}" in ap.provenance
     # the roles are machine-readable by the campaign (pss.campaign.plan.fitted_targets): every PSS statement
     # of pss.calibrate that is not information is fitted (the acceptance required it), no figure is
-    from pss.calibrate import SPECS
+    from pss.calibration import SPECS
     from pss.campaign.plan import fitted_targets
 
     assert fitted_targets(ap.provenance) == {t.key for t in SPECS["D"].targets if t.kind != "info"}

@@ -543,7 +543,7 @@ class Ensemble(BaseModel):
     @field_validator("airplane")
     @classmethod
     def _calibrated(cls, v):
-        from ..calibrate import SPECS
+        from ..calibration import SPECS
 
         if v not in SPECS:
             raise ValueError(f"ensembles exist for the calibrated airplanes {', '.join(SPECS)}, got {excerpt(v)}")

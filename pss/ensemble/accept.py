@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from ..calibrate import SPECS
+from ..calibration import SPECS
 from ..core.airplane import Airplane
 
 #: The PSS critical aileron the paper states for each airplane (deg, our sign convention) and where.
@@ -34,7 +34,7 @@ def accept(airplane: str, ap: Airplane) -> dict:
         out[feature_name(t.key)] = math.nan
     for t in SPECS[airplane].targets:
         try:
-            v = t.fn(ap)
+            v = t.value(ap)
         except (ValueError, ArithmeticError, RuntimeError, IndexError) as err:  # a degenerate member
             out.update(accepted=False, rejected_by=f"{t.key} ({type(err).__name__})")
             break
@@ -106,7 +106,7 @@ def condition(airplane: str, row: dict, lo: float, hi: float) -> tuple[dict, str
         r = dict(row)
         r[name] = x
         try:
-            v = t.fn(member_airplane(airplane, r))
+            v = t.value(member_airplane(airplane, r))
         except (ValueError, ArithmeticError, RuntimeError, IndexError):
             return math.nan
         return float(v) - t.goal if v is not None else math.nan

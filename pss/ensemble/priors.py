@@ -12,7 +12,7 @@ from importlib import resources
 from functools import lru_cache
 from pathlib import Path
 
-from ..calibrate import COEFFICIENTS, SPECS
+from ..calibration import COEFFICIENTS, SPECS
 
 DEFAULT_PRIORS = "fighter_1970s"
 

@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
-from ..calibrate import SPECS, build_airplane, coefficients
+from ..calibration import SPECS, build_airplane, coefficients
 from ..core.airplane import Airplane
 from .priors import AirplanePrior
 

@@ -46,7 +46,7 @@ import numpy as np
 from ..core.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
 from . import native as nv
 from .run import JSBSimError, quiet_jsbsim
-from ..paths import atomic_write_text
+from ..airplane_file import write_airplane_file
 
 #: Relative variation over the alpha grid above which a derivative becomes a table.
 VARIES = 0.02
@@ -434,13 +434,8 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
 
 
 def write_airplane_yaml(data: dict, out: str | Path, header: str = "") -> Path:
-    import yaml
-
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    text = (f"# {header}\n" if header else "") + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=120)
-    atomic_write_text(out, text)
-    return out
+    """Write an imported airplane's mapping to ``out`` (the one airplane-file writer, in PyYAML's plain style)."""
+    return write_airplane_file(data, out, header, literal_blocks=False, width=120, allow_unicode=True)
 
 
 def _provenance(res: ImportResult, src: dict, grid_deg, tables, n_probe, linear) -> str:

@@ -45,12 +45,12 @@ def _table(df: pd.DataFrame) -> str:
 def shipped_critical_deg(airplane: str) -> float:
     """The shipped airplane's PSS critical aileron (same statement as the members' column)."""
     from ..airplane_file import load_airplane
-    from .. import calibrate
+    from .. import calibration as calibrate
     from ..ensemble.accept import PAPER_PSS_CRITICAL
 
     key = PAPER_PSS_CRITICAL[airplane][2]
     t = next(t for t in calibrate.SPECS[airplane].targets if t.key == key)
-    return float(t.fn(load_airplane(airplane)))
+    return float(t.value(load_airplane(airplane)))
 
 
 def shipped_simulated_critical_deg(airplane: str) -> float:

@@ -31,7 +31,7 @@ def _resolve(ref: str, source: str | None) -> Path | None:
 def write_provenance(out: Path, man: dict) -> dict:
     """Copy the airplane files and write the calibration table; returns
     ``{airplane_name: {"file": rel, "builtin": bool}, "_calibration": rel or None}``."""
-    from .. import calibrate
+    from .. import calibration as calibrate
     from ..airplane_file import load_airplane
 
     adir = out / "airplanes"
