@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pss.campaign import run_campaign
+from pss.campaign.runner import run_campaign
 
 from tests.test_campaign_helpers import tiny_campaign
 

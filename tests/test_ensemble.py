@@ -168,7 +168,7 @@ def test_report_says_no_member_reproduces_c_fig9_when_none_is_accepted():
         dict(claim="PSS statements (all)", figure=None, model="pss", criterion=None, paper=None, n=4096, k=0),
         dict(claim="fig9_C_de3_da6", figure="fig9", model="appendix_a", criterion="window", paper="jump", n=0, k=0),
         dict(claim="fig9", figure="fig9", model="appendix_a", criterion="window", paper="all cases", n=0, k=0)])
-    lines = not_reproduced(tab, "C")
+    lines = not_reproduced(tab, "C", SAMPLERS_TRIED["C"])
     fig9 = [x for x in lines if x.startswith("fig9:")]
     assert len(fig9) == 1 and "no member reproduces it" in fig9[0] and "4096 samples" in fig9[0]
     assert LACKS["fig9"] in fig9[0] and "269 ft/s" in fig9[0]

@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 import pss
-from pss.campaign import run_campaign
+from pss.campaign.runner import run_campaign
 from pss.cli import main
 
 ENV = {"de_deg": [0, 1], "tol_deg": 2.0, "max_pieces": 100}

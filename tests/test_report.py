@@ -13,7 +13,7 @@ from urllib.parse import unquote, urlparse
 import pandas as pd
 import pytest
 
-from pss.campaign import run_campaign
+from pss.campaign.runner import run_campaign
 
 from tests.test_campaign_helpers import tiny_campaign
 

@@ -27,12 +27,12 @@ airplane C results with negative da appear mirrored, at positive da).
 """
 
 from .airplanes import SPECS
-from .command import CalibrationError, report_table, run_calibrate
+from .command import CalibrationError, report_table, run_calibrate, shipped_report
 from .fit import FitResult, evaluate, fit
 from .model import COEFFICIENTS, build_airplane, classical_clda, coefficients, implied_coefficients
 from .spec import Free, Pinned, Spec, Target, is_fitted
 from .table1 import CITATION, TABLE1, Table1
 
-__all__ = ["SPECS", "CalibrationError", "report_table", "run_calibrate", "FitResult", "evaluate", "fit",
+__all__ = ["SPECS", "CalibrationError", "report_table", "run_calibrate", "shipped_report", "FitResult", "evaluate", "fit",
            "COEFFICIENTS", "build_airplane", "classical_clda", "coefficients", "implied_coefficients", "Free",
            "Pinned", "Spec", "Target", "is_fitted", "CITATION", "TABLE1", "Table1"]

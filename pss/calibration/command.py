@@ -6,10 +6,11 @@ from pathlib import Path
 
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
+from ..airplane_file import builtin_names, load_airplane
 from ..core.errors import PssError
 from .airplanes import SPECS
 from .files import default_dir, fmt_value, same_file, write_airplane
-from .fit import MAX_NFEV, fit
+from .fit import MAX_NFEV, FitResult, evaluate, fit
 from .spec import is_fitted
 
 
@@ -91,3 +92,31 @@ def run_calibrate(names: list[str], out_dir: Path | None = None, check: bool = F
     if report or not check:
         echo(report_table(results))
     return code
+
+
+def shipped_report(names) -> str | None:
+    """The targets-vs-achieved table of the shipped built-in airplanes among ``names``, evaluated on their
+    files without re-fitting (about 1 s for all four; a re-fit takes minutes and ``pss calibrate --check``
+    already verifies that it reproduces the files), with a preface saying so.
+
+    Parameters
+    ----------
+    names : airplane references (built-in names or paths), in the order to report; repeats are skipped.
+
+    Returns
+    -------
+    str or None
+        The text of ``calibration_report.txt``; None when none of ``names`` is a calibrated built-in.
+    """
+    builtin = set(builtin_names())
+    results = []
+    for ref in dict.fromkeys(names):
+        if ref in builtin and ref in SPECS:
+            spec, ap = SPECS[ref], load_airplane(ref)
+            results.append(FitResult(spec, {}, ap, evaluate(spec, ap), 0, 0.0))
+    if not results:
+        return None
+    return ("Targets of the reconstruction (the paper's own PSS statements) against the values achieved by\n"
+            "the shipped airplane files, evaluated now without re-fitting (as `pss calibrate --report`\n"
+            "prints them after a re-fit; `optimiser evaluations: 0` because nothing was fitted here).\n\n"
+            + report_table(results))

@@ -24,6 +24,10 @@ import pandas as pd
 from rich.console import Console
 from rich.table import Table
 
+from ..calibration import shipped_report
+from ..ensemble.campaign import check_ensembles, run_ensembles
+from ..report import build_report
+from ..report.summary import rates_in_degps  # p in deg/s, as every plot shows it
 from . import adapters
 from .engine import default_workers, execute
 from .plan import Plan, build_plan, setting_id
@@ -188,8 +192,6 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
 
     check_envelopes(lc)
     if lc.campaign.ensemble:  # a declared ensemble's folder holding another ensemble: refused before any write
-        from ..ensemble.campaign import check_ensembles
-
         try:
             check_ensembles(lc, out)
         except ValueError as err:
@@ -230,8 +232,6 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     stats["damaged_recomputed"] = len(store.damaged)
     ensembles = []
     if lc.campaign.ensemble:  # the campaign's ensemble: block, on the same engine (pss.ensemble.campaign)
-        from ..ensemble.campaign import run_ensembles
-
         ensembles = run_ensembles(lc, out, workers=workers, scheduler=scheduler, console=console)
     stats["envelopes_computed"], stats["envelopes_reused"] = envelopes["computed"], envelopes["reused"]
     names = {k: ap.name for k, ap in lc.airplanes.items()}
@@ -249,10 +249,11 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     manifest = _manifest(lc, plan, pss_files, recs, stats, claims_list(plan, store))
     if ensembles:
         manifest["ensembles"] = ensembles
+    cal = shipped_report([st["airplane"] for st in manifest["studies"]])  # the report only writes it out
+    if cal:
+        manifest["calibration_report"] = cal
     _atomic_write_bytes(out / "manifest.json", json.dumps(_jsonable(manifest), indent=1).encode())
     if report:
-        from ..report import build_report
-
         manifest["report"] = str(build_report(out))
     stats["wall_s"] = time.perf_counter() - t0
     summary(console, out, manifest, cases)
@@ -306,8 +307,6 @@ def _verdict_text(res: dict) -> dict:
             text += f" at {onset:.2f} s"
         where = res.get("arrived") or (res.get("branch") if v != "no_jump" else "")
         if where:
-            from ..report.summary import rates_in_degps  # p in deg/s, as every plot shows it
-
             text += f" -> {rates_in_degps(where)}"
     return {"text": text, "onset_s": onset}
 

@@ -12,6 +12,7 @@ import math
 
 from ..calibration import SPECS
 from ..core.airplane import Airplane
+from .sample import member_airplane
 
 #: The PSS critical aileron the paper states for each airplane (deg, our sign convention) and where.
 PAPER_PSS_CRITICAL = {
@@ -96,8 +97,6 @@ def condition(airplane: str, row: dict, lo: float, hi: float) -> tuple[dict, str
     is returned (the member is then rejected by that statement).
     """
     from scipy.optimize import brentq
-
-    from .sample import member_airplane
 
     name, key = SOLVE_FOR[airplane]
     t = next(t for t in SPECS[airplane].targets if t.key == key)

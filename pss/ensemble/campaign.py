@@ -9,6 +9,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..campaign.schema import resolve_prior
+from .run import check_identity, identity, run_ensemble
+
 #: manifest fields per ensemble (the claims rows are those of the claims table, criterion "window" and the
 #: PSS acceptance row)
 SUMMARY_KEYS = ("name", "airplane", "n", "seed", "jsbsim", "critical", "n_accepted", "dir", "report", "claims")
@@ -20,9 +23,6 @@ def folder(out: Path, e) -> Path:
 
 def check_ensembles(lc, out) -> None:
     """Before anything runs: a declared ensemble's folder must not hold another ensemble (ValueError)."""
-    from ..campaign.schema import resolve_prior
-    from .run import check_identity, identity
-
     for i, e in enumerate(lc.campaign.ensemble):
         try:
             check_identity(folder(out, e), identity(e.airplane, e.n, e.seed, resolve_prior(e, lc.base_dir),
@@ -33,9 +33,6 @@ def check_ensembles(lc, out) -> None:
 
 def run_ensembles(lc, out, *, workers=None, scheduler=None, console=None) -> list[dict]:
     """Run every declared ensemble (resuming what is already in its folder); their summaries."""
-    from ..campaign.schema import resolve_prior
-    from .run import run_ensemble
-
     res = []
     for e in lc.campaign.ensemble:
         d = folder(out, e)

@@ -13,6 +13,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..calibration import COEFFICIENTS, SPECS
+from ..yaml_io import load_yaml
 
 DEFAULT_PRIORS = "fighter_1970s"
 
@@ -44,8 +45,6 @@ class AirplanePrior:
 
 def _read_yaml(path: Path):
     """The one place this package reads YAML: the project's safe reader (pss.yaml_io)."""
-    from ..yaml_io import load_yaml
-
     return load_yaml(path, what="prior file", error=PriorError)
 
 

@@ -18,6 +18,7 @@ Outputs: ``members.parquet`` (one row per sample), ``claims.csv``/``.parquet``, 
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import time
@@ -25,29 +26,30 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from rich.progress import Progress
 
-from .claims import SIM_MODELS, claims_for
+from ..airplane_file import airplane_to_dict, load_airplane
+from ..calibration import SPECS
+from ..campaign.engine import check_scheduler, executor
+from ..paths import atomic_write
+from ..report.ensemble import write_report
+from ..validation.paper_cases import critical_claims
+from .accept import PAPER_PSS_CRITICAL, SAMPLERS_TRIED, SOLVE_FOR, accept, condition
+from .claims import CRITICAL_GRID, SIM_MODELS, claims_for, nan_columns, run_claims, run_claims_jsbsim, simulated_critical
 from .priors import DEFAULT_PRIORS, load_prior
 from .sample import member_airplane, member_coefficients, sample
-from ..paths import atomic_write
+from .tables import add_run_end, claims_table, separation
+from .xv import pick
 
 DEFAULT_CHUNK = 32
 
 
 def _dimensional(ap) -> dict:
-    from ..airplane_file import airplane_to_dict
-
     return {k: float(v) for k, v in airplane_to_dict(ap)["derivatives"].items() if isinstance(v, (int, float))}
 
 
 def run_member(airplane: str, row: dict, claims, models=SIM_MODELS, prior=DEFAULT_PRIORS) -> dict:
     """One member: coefficients, dimensional derivatives (file names), PSS features, verdicts, timings."""
-    from .accept import accept
-    from .claims import nan_columns, run_claims
-
-    from .accept import SOLVE_FOR, condition
-    from .priors import load_prior
-
     t0 = time.perf_counter()
     mid = int(row["member"])
     name = SOLVE_FOR[airplane][0]
@@ -81,8 +83,6 @@ def run_chunk(job: tuple) -> list[dict]:
 
 def run_jsbsim_chunk(job: tuple) -> list[dict]:
     """Worker entry point for the JSBSim subsample: ``(airplane, chunk_id, rows)``."""
-    from .claims import run_claims_jsbsim
-
     airplane, _cid, rows, _prior = job
     claims = claims_for(airplane)
     out = []
@@ -98,8 +98,6 @@ def run_jsbsim_chunk(job: tuple) -> list[dict]:
 
 def run_critical_chunk(job: tuple) -> list[dict]:
     """Worker entry point: the simulated critical aileron (Appendix A) of a subsample of members."""
-    from .claims import simulated_critical
-
     airplane, _cid, rows, _prior = job
     out = []
     for r in rows:
@@ -112,8 +110,6 @@ def run_critical_chunk(job: tuple) -> list[dict]:
 
 # --- executors: the campaign engine's (one local pool / Dask implementation) -------------------------
 def _executor(workers, scheduler):
-    from ..campaign.engine import executor
-
     return executor(workers, scheduler)
 
 
@@ -162,8 +158,6 @@ def identity(airplane: str, n: int, seed: int, prior=DEFAULT_PRIORS, chunk: int 
     """What makes an ensemble run this one (``ensemble.json``'s ``identity``); the prior by name and by a hash of
     what is sampled (every range's bounds and every derived rule), so that editing a prior file's comments or
     sources does not orphan the ensembles already run from it, while changing a bound does."""
-    import hashlib
-
     pr = load_prior(airplane, prior)
     sampled = dict(ranges={k: [r.lo, r.hi] for k, r in pr.ranges.items()}, derived=pr.derived)
     digest = hashlib.sha256(json.dumps(sampled, sort_keys=True).encode()).hexdigest()[:16]
@@ -186,9 +180,6 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
                  chunk: int = DEFAULT_CHUNK, prior=DEFAULT_PRIORS, report: bool = True, echo=print,
                  show_progress: bool = True) -> dict:
     """The whole pipeline; returns a dict with the tables and the stage timings (s)."""
-    from .accept import SOLVE_FOR
-    from .tables import add_run_end, claims_table, separation
-
     out = Path(out_dir)
     pr = load_prior(airplane, prior)
     ident = identity(airplane, n, seed, prior, chunk, jsbsim, critical)
@@ -203,8 +194,6 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
     t_sample = time.perf_counter() - t0
     claims = claims_for(airplane)
     jobs = _chunks(airplane, members0, chunk, pr.file)
-
-    from rich.progress import Progress
 
     t1 = time.perf_counter()
     ex = _executor(workers, scheduler)
@@ -259,14 +248,37 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
               "jsbsim_cpu_s": float(members["t_jsbsim_s"].sum()) if "t_jsbsim_s" in members else 0.0}
     man.update(prior_file=pr.file, solved=dict(zip(("coefficient", "statement"), SOLVE_FOR[airplane])), priors={k: vars(r) for k, r in pr.ranges.items()}, derived=pr.derived,
                claims=[c.id for c in claims], models=jmodels, n_accepted=int(acc.sum()),
-               jsbsim_members=sub, critical_members=csub, timing=timing)
+               jsbsim_members=sub, critical_members=csub, timing=timing,
+               critical_aileron=critical_aileron_facts(airplane), samplers_tried=SAMPLERS_TRIED.get(airplane, ""))
     man_path.write_text(json.dumps(man, indent=1, default=float))
     res = dict(members=members, claims=ctab, separation=sep, manifest=man, out=out)
     if report:
-        from ..report.ensemble import write_report
-
-        res["report"] = write_report(out, airplane, members, ctab, sep, man)
+        res["report"] = write_report(out)
     return res
+
+
+def critical_aileron_facts(airplane: str) -> dict:
+    """What the report's critical-aileron plot shows besides the members, computed here for the manifest.
+
+    Returns
+    -------
+    dict
+        ``de_deg`` and ``grid_deg`` (deg) of the simulated critical aileron
+        (:data:`pss.ensemble.claims.CRITICAL_GRID`); the paper's PSS critical aileron (``paper_pss_da_deg``,
+        deg), its words and statement key (:data:`pss.ensemble.accept.PAPER_PSS_CRITICAL`); the range the
+        paper's time histories allow at that elevator (``paper_time_history_range_deg``, deg, or None); and
+        the shipped airplane's values of the same two quantities: ``shipped_pss_da_deg`` (the PSS statement,
+        deg) and ``shipped_simulated_da_deg`` (Appendix A on the grid, deg; NaN: no jump on the grid).
+    """
+    de, grid = CRITICAL_GRID[airplane]
+    paper, text, key = PAPER_PSS_CRITICAL[airplane]
+    rng = next((list(c.paper_range_deg) for c in critical_claims() if c.airplane == airplane and c.de_deg == de),
+               None)
+    shipped = load_airplane(airplane)
+    t = next(t for t in SPECS[airplane].targets if t.key == key)
+    return dict(de_deg=de, grid_deg=list(grid), paper_pss_da_deg=paper, paper_pss_text=text, paper_pss_statement=key,
+                paper_time_history_range_deg=rng, shipped_pss_da_deg=float(t.value(shipped)),
+                shipped_simulated_da_deg=simulated_critical(shipped, airplane))
 
 
 def cli_ensemble(args) -> None:
@@ -278,17 +290,12 @@ def cli_ensemble(args) -> None:
     if args.jsbsim < 0:
         raise ValueError(f"--jsbsim: must be >= 0, got {args.jsbsim}")
     if args.scheduler:
-        from ..campaign.engine import check_scheduler
-
         check_scheduler(args.scheduler)
     res = run_ensemble(args.airplane, args.n, args.seed, args.out, workers=args.workers, scheduler=args.scheduler,
                        jsbsim=args.jsbsim, critical=args.critical, chunk=args.chunk, prior=args.prior)
     if args.pick:
-        from ..report.ensemble import write_report
-        from .xv import pick
-
         s = pick(args.airplane, res["out"], out_dir=args.pick_out)
-        write_report(res["out"], args.airplane, res["members"], res["claims"], res["separation"], res["manifest"])
+        write_report(res["out"])
         print(f"cross-validated pick: member {s['member']} -> {s['file']} (fitted: {', '.join(s['fitted']) or 'PSS only'}; "
               if s["file"] else "cross-validated pick: none ("
               f"held out: {', '.join(s['held_out'])})" + (f"; {s['note']}" if s["note"] else ""))

@@ -16,6 +16,8 @@ import math
 import numpy as np
 import pandas as pd
 
+from .claims import figures_of
+
 CLAIMS_COLUMNS = ("claim", "figure", "model", "criterion", "paper", "n", "k", "fraction", "ci_low", "ci_high")
 
 
@@ -52,8 +54,6 @@ def claims_table(members: pd.DataFrame, claims, models) -> pd.DataFrame:
     criterion ``window``: jump inside the manoeuvre window (the paper's 360 deg of bank); ``run_end``: a jump
     anywhere in the 10-s run. Figure rows (claim ``fig3``) need every case of the figure.
     """
-    from .claims import figures_of
-
     rows = [_row("PSS statements (all)", "", "pss", "", "", members["accepted"].astype(bool))]
     acc = members[members["accepted"].astype(bool)]
     for m in models:
@@ -87,8 +87,6 @@ def add_run_end(members: pd.DataFrame, claims, models) -> pd.DataFrame:
 def separation(members: pd.DataFrame, claims, coefficients, models=("appendix_a",)) -> pd.DataFrame:
     """AUC of every coefficient for every figure-level claim (and case) among accepted simulated members."""
     from scipy.stats import mannwhitneyu
-
-    from .claims import figures_of
 
     acc = members[members["accepted"].astype(bool)]
     rows = []

@@ -24,7 +24,10 @@ import pandas as pd
 
 from ..airplane_file import airplane_to_dict, load_airplane, write_airplane_file
 from ..calibration import COEFFICIENTS, SPECS, TABLE1
+from .accept import accept, feature_name
 from .claims import SIM_MODELS, claims_for, figures_of
+from .priors import load_prior
+from .sample import member_airplane
 
 #: fitted figures per airplane (the rest are held out)
 PLAN = {"A": ("fig3",), "B": ("fig5",), "C": (), "D": ()}
@@ -85,9 +88,6 @@ def shortest_fig1_pulse(ap, pulses=PULSES_S, model: str = "appendix_a") -> float
 
 def pick(airplane: str, ens_dir, out_dir=None, write: bool = True) -> dict:
     """Choose, verify and (``write``) save the cross-validated airplane; returns the summary (also xv.json)."""
-    from .priors import load_prior
-    from .sample import member_airplane
-
     ens = Path(ens_dir)
     man = json.loads((ens / "ensemble.json").read_text())
     members = pd.read_parquet(ens / "members.parquet")
@@ -130,8 +130,6 @@ def pick(airplane: str, ens_dir, out_dir=None, write: bool = True) -> dict:
     ap = member_airplane(airplane, sample_row)
     v_pick = _verdicts(ap, claims)
     v_ship = _verdicts(load_airplane(airplane), claims)
-    from .accept import accept
-
     pss_ok = accept(airplane, ap)
     pss_rows = _pss_rows(airplane, pss_ok)
     pulse = shortest_fig1_pulse(ap) if airplane == "A" else math.nan
@@ -168,8 +166,6 @@ def _prior_of(man: dict) -> str:
 
 def _pss_rows(airplane: str, values: dict) -> list[dict]:
     """The pick's PSS statements (pss.calibration targets) with their achieved values (pss.ensemble.accept)."""
-    from .accept import feature_name
-
     rows = []
     for t in SPECS[airplane].targets:
         v = values.get(feature_name(t.key), math.nan)

@@ -1,8 +1,10 @@
 """The report page of one ``pss ensemble`` run: ``OUT/report.html`` and ``OUT/critical_aileron.png``.
 
-Built from the run's own tables (members, claims, separation, manifest); the simulators shown are the
+Built only from the run's own files: ``members.parquet``, ``claims.parquet``, ``separation.csv`` and
+``ensemble.json`` (which holds what the run computed for the page besides the tables: the critical-aileron
+grid, the paper's values, the shipped airplane's values, the samplers tried); the simulators shown are the
 models present in the claims table. If ``OUT/xv.json`` exists (``pss.ensemble.xv``), the cross-validated
-pick is shown with its fitted and held-out claims.
+pick is shown with its fitted and held-out claims. Nothing here simulates or asks the predictor.
 """
 
 from __future__ import annotations
@@ -12,10 +14,15 @@ import json
 import math
 from pathlib import Path
 
+import matplotlib
 import numpy as np
 import pandas as pd
 
-from ..paths import atomic_write_text
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
+
+from ..paths import atomic_write_text  # noqa: E402
 
 CSS = ("body{font-family:system-ui,sans-serif;margin:1.5em auto;max-width:1200px;color:#222;line-height:1.4}"
        "table{border-collapse:collapse;font-size:12px;margin:.5em 0}th,td{border:1px solid #ccc;padding:2px 6px;"
@@ -42,45 +49,22 @@ def _table(df: pd.DataFrame) -> str:
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
-def shipped_critical_deg(airplane: str) -> float:
-    """The shipped airplane's PSS critical aileron (same statement as the members' column)."""
-    from ..airplane_file import load_airplane
-    from .. import calibration as calibrate
-    from ..ensemble.accept import PAPER_PSS_CRITICAL
+def critical_plot(path: Path, airplane: str, members: pd.DataFrame, crit: dict) -> Path:
+    """The simulated critical aileron (Appendix A, on the grid of ``crit``) over the members of its subsample,
+    with the paper's time-history value, the paper's PSS value and the shipped airplane marked.
 
-    key = PAPER_PSS_CRITICAL[airplane][2]
-    t = next(t for t in calibrate.SPECS[airplane].targets if t.key == key)
-    return float(t.value(load_airplane(airplane)))
-
-
-def shipped_simulated_critical_deg(airplane: str) -> float:
-    from ..airplane_file import load_airplane
-    from ..ensemble.claims import simulated_critical
-
-    return simulated_critical(load_airplane(airplane), airplane)
-
-
-def critical_plot(path: Path, airplane: str, members: pd.DataFrame, claims=None) -> Path:
-    """The simulated critical aileron (Appendix A, grid of pss.ensemble.claims.CRITICAL_GRID) over the members of
-    its subsample, with the paper's time-history value, the paper's PSS value and the shipped airplane marked.
+    ``crit`` is the manifest's ``critical_aileron`` (:func:`pss.ensemble.run.critical_aileron_facts`):
+    ``de_deg``, ``grid_deg``, ``paper_pss_da_deg``, ``paper_time_history_range_deg`` (or None) and
+    ``shipped_simulated_da_deg`` (NaN: no jump on the grid; None: not computed).
 
     The members' PSS critical aileron is drawn as a rug: it is the statement the sampling is conditioned on, so
     its spread is only that statement's tolerance. Members with no jump on the whole grid sit in a bar at the
     right ("none").
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from ..ensemble.accept import PAPER_PSS_CRITICAL
-    from ..ensemble.claims import CRITICAL_GRID
-    from ..validation.paper_cases import critical_claims
-
     acc = members[members["accepted"].astype(bool)]
-    de, grid = CRITICAL_GRID[airplane]
+    de, grid = crit["de_deg"], crit["grid_deg"]
     step = grid[1] - grid[0]
-    paper, text, _ = PAPER_PSS_CRITICAL[airplane]
+    paper = crit["paper_pss_da_deg"]
     fig, ax = plt.subplots(figsize=(7.5, 3.8))
     none_x = grid[-1] + 2 * step
     done = acc["t_critical_s"].notna().to_numpy() if "t_critical_s" in acc else np.zeros(len(acc), bool)
@@ -89,17 +73,13 @@ def critical_plot(path: Path, airplane: str, members: pd.DataFrame, claims=None)
     ax.hist(np.where(np.isfinite(x), x, none_x), bins=bins, color="#888888",
             label="members (App. A, subsample): first jump on the grid; 'none' at right")
     ax.axvline(paper, color="k", ls="--", label=f"paper PSS critical: {paper:g} deg")
-    for c in critical_claims():
-        if c.airplane == airplane and c.de_deg == de:
-            ax.axvspan(*c.paper_range_deg, color="#1f77b4", alpha=0.15,
-                       label=f"paper time histories: {c.paper_range_deg[0]:g}-{c.paper_range_deg[1]:g} deg")
-            break
-    try:
-        s = shipped_simulated_critical_deg(airplane)
+    rng = crit.get("paper_time_history_range_deg")
+    if rng is not None:
+        ax.axvspan(*rng, color="#1f77b4", alpha=0.15, label=f"paper time histories: {rng[0]:g}-{rng[1]:g} deg")
+    s = crit.get("shipped_simulated_da_deg")
+    if s is not None:  # None: the shipped airplane's value was not computed (no marker)
         ax.axvline(s if np.isfinite(s) else none_x, color="#2ca02c", lw=2,
                    label=f"shipped {airplane} (App. A): {s:g} deg" if np.isfinite(s) else f"shipped {airplane}: none")
-    except Exception:  # noqa: BLE001 - a missing shipped file only removes the marker
-        pass
     pc = acc["pss_critical_da_deg"].to_numpy(float)
     ax.plot(pc, np.zeros_like(pc), "|", color="#d62728", ms=14, label="members' PSS critical (conditioned)")
     ticks = [t for t in np.linspace(grid[0], grid[-1], 5)] + [none_x]
@@ -109,8 +89,6 @@ def critical_plot(path: Path, airplane: str, members: pd.DataFrame, claims=None)
     ax.set_xlabel(f"critical aileron, deg (de = {de:g} deg)")
     ax.set_ylabel("members")
     ax.set_ylim(bottom=0, top=max(1.0, ax.get_ylim()[1]))  # no negative counts when nothing was accepted
-    from matplotlib.ticker import MaxNLocator
-
     ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # counts of members
     ns = int(done.sum())
     ax.set_title(f"Airplane {airplane}: {len(acc)} accepted of {len(members)} samples; simulated critical "
@@ -135,19 +113,17 @@ LACKS = {
 }
 
 
-def not_reproduced(claims_tab: pd.DataFrame, airplane: str | None = None) -> list[str]:
+def not_reproduced(claims_tab: pd.DataFrame, airplane: str | None = None, tried: str = "") -> list[str]:
     """One sentence per (claim, model) that no accepted member reproduces (window criterion); with no accepted
     member at all, one per figure: no member reproduces it, how many were tried, what else was tried
-    (:data:`pss.ensemble.accept.SAMPLERS_TRIED`) and what the model lacks (:data:`LACKS`)."""
-    from ..ensemble.accept import SAMPLERS_TRIED
-
+    (``tried``: the manifest's ``samplers_tried``, from :data:`pss.ensemble.accept.SAMPLERS_TRIED`) and what
+    the model lacks (:data:`LACKS`)."""
     out = []
     pss = claims_tab[claims_tab["model"] == "pss"]
     if len(pss) and int(pss["k"].iloc[0]) == 0:
         n = int(pss["n"].iloc[0])
         out.append(f"No sample of {n} meets every PSS statement, so no time-history claim "
                    "could be run on this ensemble (see the rejected_by column of members.parquet).")
-        tried = SAMPLERS_TRIED.get(airplane or "", "")
         if tried:
             out.append(f"Samplers tried to reach the PSS statements of {airplane}: {tried}.")
         figs = [f for f in dict.fromkeys(claims_tab["figure"].dropna()) if f]
@@ -164,13 +140,36 @@ def not_reproduced(claims_tab: pd.DataFrame, airplane: str | None = None) -> lis
     return out
 
 
-def write_report(out, airplane: str, members: pd.DataFrame, claims_tab: pd.DataFrame, sep: pd.DataFrame,
-                 manifest: dict) -> Path:
-    from ..ensemble.claims import claims_for
-
+def read_run(out) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, dict]:
+    """The files of an ensemble run folder: members, claims and separation tables, and the manifest."""
     out = Path(out)
-    png = critical_plot(out / "critical_aileron.png", airplane, members, claims_for(airplane))
+    members = pd.read_parquet(out / "members.parquet")
+    claims_tab = pd.read_parquet(out / "claims.parquet")
+    try:  # pandas' default float parser reads back exactly what to_csv wrote (shortest repr)
+        sep = pd.read_csv(out / "separation.csv")
+    except pd.errors.EmptyDataError:  # no separation rows: the file holds no columns
+        sep = pd.DataFrame()
+    manifest = json.loads((out / "ensemble.json").read_text())
+    return members, claims_tab, sep, manifest
+
+
+def write_report(out) -> Path:
+    """Write ``OUT/report.html`` and ``OUT/critical_aileron.png`` from the files of the run folder ``OUT``.
+
+    Parameters
+    ----------
+    out : the folder of one ensemble run (``pss ensemble ... --out OUT``).
+
+    Returns
+    -------
+    pathlib.Path
+        The page.
+    """
+    out = Path(out)
+    members, claims_tab, sep, manifest = read_run(out)
     ident = manifest["identity"]
+    airplane = ident["airplane"]
+    png = critical_plot(out / "critical_aileron.png", airplane, members, manifest["critical_aileron"])
     parts = [f"<!doctype html><meta charset=utf-8><title>Ensemble {airplane}</title><style>{CSS}</style>",
              f"<h1>Airplane {_e(airplane)} as an ensemble</h1>",
              f"<p>{ident['n']} samples (seed {ident['seed']}) from <code>{_e(ident['prior'])}</code>; "
@@ -186,7 +185,7 @@ def write_report(out, airplane: str, members: pd.DataFrame, claims_tab: pd.DataF
              "interval. criterion <i>window</i>: jump inside the paper's 360-deg manoeuvre window; <i>run_end</i>: "
              "a jump anywhere in the 10-s run. Fig. 1 uses a 1-s pulse (the text gives no length).</p>",
              _table(claims_tab)]
-    miss = not_reproduced(claims_tab, airplane)
+    miss = not_reproduced(claims_tab, airplane, manifest.get("samplers_tried", ""))
     if miss:
         parts += ["<h2>Claims no member reproduces</h2><ul>"] + [f"<li>{_e(x)}</li>" for x in miss] + ["</ul>"]
     if len(sep) and "n_yes" in sep:

@@ -13,6 +13,7 @@ from pathlib import Path
 import pandas as pd
 
 from . import claims, envelope, figures, summary
+from .ensemble import campaign_block
 from .provenance import write_provenance
 
 CSS = """
@@ -155,8 +156,6 @@ def build_report(out_dir: str | Path) -> Path:
     parts.append(_reconstruction_banner(man, links))
     parts.append(claims.claims_block(man))  # the paper's claims reproduced: k of n per simulator
     if man.get("ensembles"):  # the campaign's ensemble: block (pss.ensemble.campaign)
-        from .ensemble import campaign_block
-
         parts.append(campaign_block(man))
 
     # --- the summary: what a researcher reads first

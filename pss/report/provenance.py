@@ -2,11 +2,9 @@
 
 For every airplane of the run: a copy of its file (``airplanes/<name>.yaml``, provenance included) and,
 for the built-in reconstructions A-D, the ``pss calibrate --report`` table
-(``airplanes/calibration_report.txt``: every target, its goal and the value achieved).
-
-Choice: the table is *evaluated on the shipped airplane files* (each target's quantity computed from the
-file, about 1 s for all four) rather than re-fitted, because a re-fit takes minutes (``pss calibrate``,
-135-172 s measured) and ``pss calibrate --check`` already verifies that a re-fit reproduces the files.
+(``airplanes/calibration_report.txt``: every target, its goal and the value achieved). The table is
+the run's: ``pss run`` evaluates it on the shipped airplane files (:func:`pss.calibration.shipped_report`)
+and keeps it in the manifest (``calibration_report``); this module only writes it out.
 """
 
 from __future__ import annotations
@@ -29,15 +27,11 @@ def _resolve(ref: str, source: str | None) -> Path | None:
 
 
 def write_provenance(out: Path, man: dict) -> dict:
-    """Copy the airplane files and write the calibration table; returns
+    """Copy the airplane files and write the run's calibration table; returns
     ``{airplane_name: {"file": rel, "builtin": bool}, "_calibration": rel or None}``."""
-    from .. import calibration as calibrate
-    from ..airplane_file import load_airplane
-
     adir = out / "airplanes"
     adir.mkdir(exist_ok=True)
     links: dict = {}
-    results = []
     for s in man.get("studies", []):
         name, ref = s["airplane_name"], s["airplane"]
         if name in links:
@@ -47,18 +41,10 @@ def write_provenance(out: Path, man: dict) -> dict:
             continue
         dst = adir / f"{Path(path).stem}.yaml"
         shutil.copyfile(path, dst)
-        builtin = ref in builtin_names()
-        links[name] = {"file": f"airplanes/{dst.name}", "builtin": builtin}
-        if builtin and ref in calibrate.SPECS:
-            spec = calibrate.SPECS[ref]
-            ap = load_airplane(ref)
-            results.append(calibrate.FitResult(spec, {}, ap, calibrate.evaluate(spec, ap), 0, 0.0))
+        links[name] = {"file": f"airplanes/{dst.name}", "builtin": ref in builtin_names()}
     links["_calibration"] = None
-    if results:
-        text = ("Targets of the reconstruction (the paper's own PSS statements) against the values achieved by\n"
-                "the shipped airplane files, evaluated now without re-fitting (as `pss calibrate --report`\n"
-                "prints them after a re-fit; `optimiser evaluations: 0` because nothing was fitted here).\n\n"
-                + calibrate.report_table(results))
+    text = man.get("calibration_report")
+    if text:
         (adir / "calibration_report.txt").write_text(text)
         links["_calibration"] = "airplanes/calibration_report.txt"
     return links

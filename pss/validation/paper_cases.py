@@ -1,21 +1,21 @@
-"""The time-history cases of Schy & Hannah (1977), Figs. 1, 3, 5, 7, 9 and 12, as data, and their replay.
+"""The paper's claims (Schy & Hannah 1977), read from the paper campaign, and the replay of its time histories.
 
-Each case quotes what the paper says about it. The paper prints no numbers for its figures'
-curves, so the claims are the text's: jumped or not, a rough onset time or bank-angle interval,
-and the critical aileron. Where the text does not fix an input (pulse length, which "several"
-aileron values), the case states the assumption made here (``assumption``).
+The paper's verdicts are data in one place only: the claims of the paper campaign
+(``campaigns/schy_hannah_1977.yaml``, :data:`PAPER_CAMPAIGN`), which ``pss run`` and its alias
+``pss validate-paper`` check for every simulator. This module reads them from there (through the
+campaign schema, the one reader of campaign files) into :data:`CASES` (one :class:`PaperCase` per case
+claim: a time history with the paper's verdict) and :func:`critical_claims` (the critical-aileron
+claims); the ensembles (:mod:`pss.ensemble.claims`) and the quick single-run checks use them. What
+the campaign file does not hold is presentation, kept here per study (:data:`FIGURES`): the case ids
+of the tables, the figure number, the paper's words quoted and whether the paper discusses alpha and
+beta.
 
 Sign convention: our da > 0 always gives a positive rolling moment. Airplane C's paper cases use
 negative da for positive roll, so they appear mirrored (paper -24 deg is our +24 deg); the
-``paper_da_deg`` field keeps the paper's number.
+``paper_da_deg`` field keeps the paper's number (:data:`PAPER_AILERON_SIGN`).
 
-The paper's verdicts are data in one place only: the claims of the paper campaign
-(``campaigns/schy_hannah_1977.yaml``), which ``pss run`` and its alias ``pss validate-paper`` check for
-every simulator (cases, onset scans, "the paper's claims reproduced: k of n"). The cases here are the
-same time histories for quick single-run checks in tests; a test keeps their verdicts equal to the
-campaign's claims. :func:`run_cases` replays them (one table row per case and model: our detector's
-verdict beside the paper's), :func:`plot_cases` draws p(t) (and alpha, beta where the paper discusses
-them) to PNG files.
+:func:`run_cases` replays the cases (one table row per case and model: our detector's verdict beside
+the paper's), :func:`plot_cases` draws p(t) (and alpha, beta where the paper discusses them) to PNG files.
 """
 
 from __future__ import annotations
@@ -25,6 +25,12 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from ..airplane_file import builtin_names
+from ..campaign.schema import load_campaign
+
+#: The paper campaign: the one file holding the paper's claims (of the source tree this package is in).
+PAPER_CAMPAIGN = Path(__file__).resolve().parents[2] / "campaigns" / "schy_hannah_1977.yaml"
 
 
 @dataclass(frozen=True)
@@ -44,6 +50,9 @@ class PaperCase:
     claim : the paper's words about this case.
     assumption : what we had to assume (empty if nothing).
     plot_alpha_beta : the paper discusses alpha and beta for this figure.
+    t_end : s, length of the run.
+    study : the paper campaign's study holding the claim.
+    text : the claim's own text in the campaign.
     """
 
     case: str
@@ -59,17 +68,15 @@ class PaperCase:
     assumption: str = ""
     plot_alpha_beta: bool = False
     t_end: float = 10.0
+    study: str = ""
+    text: str = ""
 
 
 _FIG1 = ('"Even for the 5 deg aileron, the calculated response is substantially different; whereas for '
          'the 10 deg pulse the roll rate does not even return to zero, but \'jumps\' into an '
          'autorotational state." (Fig. 1)')
-_PULSE = ("pulse length not stated in the text (the figure is not reproduced in our copy): 1.0 s "
-          "assumed")
 _FIG3 = ('"the jumps predicted for all three variables are seen to occur, although the critical '
          'aileron magnitude is near 5 deg, rather than 6 deg." (Fig. 3)')
-_FIG3_VALUES = ("the three aileron values are not stated in the text: 4, 5 and 6 deg assumed "
-                "(around the critical ~5 deg); verdicts at 4 and 6 follow from 'critical near 5'")
 _FIG5 = ('"The time histories for 4 deg and 5 deg aileron are shown in Fig. 5, and they confirm the '
          'existence and nature of the jump phenomena at the predicted critical control input values." '
          '"a jump in the response can be expected at aileron values above 4 deg or 5 deg" (Fig. 5)')
@@ -82,31 +89,38 @@ _FIG9 = ('"The responses in Fig. 9 show that the jump occurs for da = -6 deg, ra
 _FIG12 = ('"both the PSS solutions and the time histories show that, while there are significant '
           'nonlinear coupling effects at large da, no sudden jump in the response occurs ... Multiple '
           'PSS solutions actually appear at da = 56 deg" (Fig. 12)')
-_FIG12_VALUES = "the aileron values are not stated in the text: 10, 20 and 30 deg assumed"
 
-CASES: tuple[PaperCase, ...] = (
-    PaperCase("fig1_A_pulse5", 1, "A", 5.0, 0.0, 5.0, 1.0, False, None, _FIG1, _PULSE),
-    PaperCase("fig1_A_pulse10", 1, "A", 10.0, 0.0, 10.0, 1.0, True, None, _FIG1, _PULSE),
-    PaperCase("fig3_A_da4", 3, "A", 4.0, 0.0, 4.0, None, False, None, _FIG3, _FIG3_VALUES, True),
-    PaperCase("fig3_A_da5", 3, "A", 5.0, 0.0, 5.0, None, True, None, _FIG3, _FIG3_VALUES, True),
-    PaperCase("fig3_A_da6", 3, "A", 6.0, 0.0, 6.0, None, True, None, _FIG3, _FIG3_VALUES, True),
-    PaperCase("fig5_B_da4", 5, "B", 4.0, 2.0, 4.0, None, True, None, _FIG5,
-              "the text reads as a jump at both 4 and 5 deg", True),
-    PaperCase("fig5_B_da5", 5, "B", 5.0, 2.0, 5.0, None, True, None, _FIG5,
-              "the text reads as a jump at both 4 and 5 deg", True),
-    PaperCase("fig7_C_da10", 7, "C", 10.0, 0.0, -10.0, None, False, None, _FIG7,
-              "no jump at -10 and -20 deg is implied (the new stable branch III appears at -24 deg)"),
-    PaperCase("fig7_C_da20", 7, "C", 20.0, 0.0, -20.0, None, False, None, _FIG7,
-              "no jump at -10 and -20 deg is implied (the new stable branch III appears at -24 deg)"),
-    PaperCase("fig7_C_da24", 7, "C", 24.0, 0.0, -24.0, None, True, (3.0, 4.0), _FIG7),
-    PaperCase("fig9_C_de3_da4", 9, "C", 4.0, 3.0, -4.0, None, False, None, _FIG9, "", True),
-    PaperCase("fig9_C_de3_da6", 9, "C", 6.0, 3.0, -6.0, None, True, (4.0, 6.0), _FIG9, "", True),
-    PaperCase("fig12_D_da10", 12, "D", 10.0, 0.0, 10.0, None, False, None, _FIG12, _FIG12_VALUES),
-    PaperCase("fig12_D_da20", 12, "D", 20.0, 0.0, 20.0, None, False, None, _FIG12, _FIG12_VALUES),
-    PaperCase("fig12_D_da30", 12, "D", 30.0, 0.0, 30.0, None, False, None, _FIG12, _FIG12_VALUES),
-)
 
-MODELS = ("appendix_a", "gravity_free")
+@dataclass(frozen=True)
+class Figure:
+    """How the case claims of one study of the paper campaign are presented.
+
+    Attributes
+    ----------
+    figure : the figure of the time histories.
+    case_prefix : the case id is this followed by our aileron in deg (``fig3_A_da`` -> ``fig3_A_da5``).
+    quote : the paper's words about the figure.
+    plot_alpha_beta : the paper discusses alpha and beta for this figure.
+    """
+
+    figure: int
+    case_prefix: str
+    quote: str
+    plot_alpha_beta: bool = False
+
+
+#: Presentation of each study of the paper campaign that has case claims (by study name).
+FIGURES = {
+    "fig1_A_pulse": Figure(1, "fig1_A_pulse", _FIG1),
+    "fig2_3_A": Figure(3, "fig3_A_da", _FIG3, True),
+    "fig4_5_B": Figure(5, "fig5_B_da", _FIG5, True),
+    "fig6_7_C": Figure(7, "fig7_C_da", _FIG7),
+    "fig8_9_C": Figure(9, "fig9_C_de3_da", _FIG9, True),
+    "fig11_12_D": Figure(12, "fig12_D_da", _FIG12),
+}
+
+#: The sign of the paper's aileron against ours (airplane C rolls positive for negative da in the paper).
+PAPER_AILERON_SIGN = {"C": -1.0}
 
 
 @dataclass(frozen=True)
@@ -125,26 +139,43 @@ class PaperCritical:
         return 0.5 * (self.paper_range_deg[0] + self.paper_range_deg[1])
 
 
-def critical_claims() -> tuple[PaperCritical, ...]:
-    """The paper's critical-aileron claims, from ``campaigns/schy_hannah_1977.yaml`` (the one place
-    where the paper's verdicts are written)."""
-    from ..campaign.runner import find_default_campaign
-    from ..campaign.schema import load_campaign
-
-    lc = load_campaign(find_default_campaign())
-    out = []
+def _read(path: Path = PAPER_CAMPAIGN) -> tuple[tuple[PaperCase, ...], tuple[PaperCritical, ...]]:
+    """The case and critical-aileron claims of the paper campaign, in the campaign's order."""
+    lc = load_campaign(path)
+    cases, crit = [], []
     for s in lc.campaign.studies:
+        st = s.settings(lc.campaign.settings)
         for c in s.claims:
+            de = float(c.de_deg if c.de_deg is not None else s.de_deg[0])
             if c.critical_da_deg is not None:
-                de = c.de_deg if c.de_deg is not None else s.de_deg[0]
-                out.append(PaperCritical(s.name, s.airplane, float(de), tuple(c.critical_da_deg), c.text))
-    return tuple(out)
+                crit.append(PaperCritical(s.name, s.airplane, de, tuple(c.critical_da_deg), c.text))
+                continue
+            f = FIGURES.get(s.name)
+            if f is None:
+                raise ValueError(f"{path}: study {s.name!r} has case claims but no presentation in "
+                                 "pss.validation.paper_cases.FIGURES (its figure, case ids and quote)")
+            da = float(c.da_deg)
+            cases.append(PaperCase(
+                case=f"{f.case_prefix}{da:g}", figure=f.figure, airplane=s.airplane, da_deg=da, de_deg=de,
+                paper_da_deg=PAPER_AILERON_SIGN.get(s.airplane, 1.0) * da, pulse_s=st.input.pulse_s,
+                paper_jumped=c.jump, paper_onset_s=c.onset_s, claim=f.quote, assumption=c.assumption,
+                plot_alpha_beta=f.plot_alpha_beta, t_end=float(st.t_end_s), study=s.name, text=c.text))
+    return tuple(cases), tuple(crit)
+
+
+#: Every case claim of the paper campaign (the paper's time histories with the paper's verdict).
+CASES, _CRITICAL = _read()
+
+MODELS = ("appendix_a", "gravity_free")
+
+
+def critical_claims() -> tuple[PaperCritical, ...]:
+    """The paper's critical-aileron claims, from the paper campaign (:data:`PAPER_CAMPAIGN`)."""
+    return _CRITICAL
 
 
 def available(cases=CASES) -> list:
     """The cases whose airplane file exists (built-in names)."""
-    from ..airplane_file import builtin_names
-
     have = set(builtin_names())
     return [c for c in cases if c.airplane in have]
 
