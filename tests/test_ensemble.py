@@ -192,3 +192,33 @@ def test_ensemble_identity_follows_the_sampled_ranges_not_the_prior_files_bytes(
     moved = tmp_path / "q.yaml"
     moved.write_text(yaml.safe_dump(data))
     assert identity("A", 8, 1, moved)["prior_ranges_sha256"] != same
+
+
+def test_report_imports_no_simulator_and_no_predictor():
+    """pss/report/ reads run folders: none of its modules imports a simulator, the predictor, the
+    calibration, the ensemble, the validation or the campaign (read from the source, imports inside
+    functions included)."""
+    import ast
+    from pathlib import Path
+
+    import pss
+
+    forbidden = ("pss.simulation", "pss.api", "pss.calibration", "pss.ensemble", "pss.validation", "pss.campaign",
+                 "pss.jsbsim_bridge", "pss.gravity_dominance", "pss.core.predictor", "pss.core.integrate",
+                 "pss.core.solutions", "pss.core.branches", "pss.core.bifurcations", "pss.core.critical",
+                 "pss.core.curve", "pss.core.grid", "pss.core.appendix_a", "pss.core.appendix_b",
+                 "pss.core.pss_equations", "pss.core.onset", "pss.core.stability")
+    root = Path(pss.__file__).parent
+    for f in sorted((root / "report").glob("*.py")):
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                mod = node.module or ""
+                if node.level:
+                    mod = "pss." + (mod if node.level == 2 else f"report.{mod}")
+                names = [mod] + [f"{mod}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            else:
+                continue
+            bad = [n for n in names for p in forbidden if n == p or n.startswith(p + ".")]
+            assert not bad, f"{f.name}:{node.lineno} imports {bad}"
