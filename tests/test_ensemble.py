@@ -97,9 +97,20 @@ def test_separation_auc_by_hand():
     assert s.iloc[0]["auc"] == pytest.approx(5 / 6)
 
 
+def _first_chunk(out):
+    """The store entry (JSON) of the first chunk of members of an ensemble folder."""
+    import json
+
+    for f in sorted((out / "cases").glob("*.json")):
+        spec = json.loads(f.read_text())["spec"]
+        if spec["stage"] == "members" and spec["chunk"] == 0:
+            return f
+    raise AssertionError(f"{out}: no entry of the first chunk")
+
+
 def test_resume_reuses_chunks_and_refuses_another_identity(ens_d):
     out = ens_d["out"]
-    chunk = sorted((out / "chunks").glob("members_*.parquet"))[0]
+    chunk = _first_chunk(out)
     before = chunk.stat().st_mtime_ns
     again = run_ensemble("D", 3, 1, out, workers=1, chunk=2, show_progress=False, report=False)
     assert chunk.stat().st_mtime_ns == before
@@ -109,6 +120,21 @@ def test_resume_reuses_chunks_and_refuses_another_identity(ens_d):
     # fewer samples: the first chunk (members 0, 1) is the same prefix and is reused as it is
     fewer = run_ensemble("D", 2, 1, out, workers=1, chunk=2, show_progress=False, report=False)
     assert chunk.stat().st_mtime_ns == before and len(fewer["members"]) == 2
+
+
+def test_damaged_chunk_is_recomputed_to_the_same_rows(ens_d, tmp_path):
+    """The chunks live in the campaign store: a chunk whose rows file was cut short fails its checksum, is
+    not used, and is computed again, giving the same members table as the first run (timings aside)."""
+    import shutil
+
+    out = tmp_path / "copy"
+    shutil.copytree(ens_d["out"], out)
+    rows = _first_chunk(out).with_suffix(".parquet")
+    rows.write_bytes(rows.read_bytes()[:-10])
+    again = run_ensemble("D", 3, 1, out, workers=1, chunk=2, show_progress=False, report=False)
+    assert pd.read_parquet(rows)["member"].tolist() == [0, 1]  # rewritten whole
+    t = [c for c in again["members"] if c.startswith("t_")]
+    pd.testing.assert_frame_equal(again["members"].drop(columns=t), ens_d["members"].drop(columns=t))
 
 
 def test_report_page_written(ens_d):

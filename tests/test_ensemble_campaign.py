@@ -61,7 +61,8 @@ def test_report_shows_the_ensemble_and_links_its_page(run):
 
 def test_rerun_resumes_the_ensemble(run):
     f, out, _ = run
-    chunk = out / "ensembles" / "D_tiny" / "chunks" / "members_00000.parquet"
+    chunk = next(f for f in sorted((out / "ensembles" / "D_tiny" / "cases").glob("*.json"))
+                 if json.loads(f.read_text())["spec"]["stage"] == "members")
     before = chunk.stat().st_mtime_ns
     run_campaign(f, out, workers=1, recordings=False, report=False)
     assert chunk.stat().st_mtime_ns == before

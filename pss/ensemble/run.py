@@ -2,18 +2,21 @@
 
 Work is cut into chunks of members (``chunk`` members per job). A worker (:func:`run_chunk`) builds each
 member, evaluates its PSS statements and, if it meets them all, runs every time-history claim of the
-airplane in the Appendix-A and gravity-free models (batched integrator). The parent writes each chunk's rows
-to ``OUT/chunks/members_NNNNN.parquet`` the moment it returns, so a killed run resumes where it stopped (the
-identity of a run -- airplane, seed, prior file and its hash, chunk size, JSBSim subsample size -- is in
-``OUT/ensemble.json`` and a different one in the same directory is refused; the number of samples may change,
-and the chunks of the common prefix of the seed's Sobol sequence are reused, checked member by member). Then JSBSim runs on a seeded
-random subsample of the accepted members (``jsbsim`` of them; chunks ``jsbsim_NNNNN.parquet``), the simulated
-critical aileron (:func:`pss.ensemble.claims.simulated_critical`, Appendix A) on another seeded subsample
-(``critical`` of them; ``critical_NNNNN.parquet``), and the
-tables and the report page are assembled from the chunk files, in member order, whatever the executor.
+airplane in the Appendix-A and gravity-free models (batched integrator). The parent puts each chunk's rows
+into the campaign store (:class:`pss.campaign.store.CaseStore`, ``OUT/cases/<key>.json`` and ``.parquet``,
+checksummed; the key is that of the chunk's spec, :func:`chunk_spec`) the moment it returns, so a killed run
+resumes where it stopped and a damaged entry is recomputed (the identity of a run -- airplane, seed, prior
+file and its hash, chunk size, JSBSim subsample size -- is in ``OUT/ensemble.json`` and a different one in
+the same directory is refused; the number of samples may change, and the chunks of the common prefix of the
+seed's Sobol sequence are reused: their specs hold the same rows). Then JSBSim runs on a seeded random
+subsample of the accepted members (``jsbsim`` of them; stage ``jsbsim``), the simulated critical aileron
+(:func:`pss.ensemble.claims.simulated_critical`, Appendix A) on another seeded subsample (``critical`` of
+them; stage ``critical``), and the tables and the report page are assembled from the store's entries, in
+member order, whatever the executor.
 
 Outputs: ``members.parquet`` (one row per sample), ``claims.csv``/``.parquet``, ``separation.csv``,
-``ensemble.json`` (identity, timings), ``report.html`` with its PNG.
+``ensemble.json`` (identity, timings, the facts the report page shows besides the tables), ``report.html``
+with its PNG (:func:`pss.report.ensemble.write_report`, from these files).
 """
 
 from __future__ import annotations
@@ -31,6 +34,8 @@ from rich.progress import Progress
 from ..airplane_file import airplane_to_dict, load_airplane
 from ..calibration import SPECS
 from ..campaign.engine import check_scheduler, executor
+from ..campaign.jobs import code_fingerprint, job_key
+from ..campaign.store import CaseStore, _jsonable
 from ..paths import atomic_write
 from ..report.ensemble import write_report
 from ..validation.paper_cases import critical_claims
@@ -113,24 +118,47 @@ def _executor(workers, scheduler):
     return executor(workers, scheduler)
 
 
-def _drive(ex, fn, jobs, path_of, progress_cb):
-    """Submit every job not yet persisted; write each result as it returns (atomic rename)."""
-    pending = {}
+def chunk_spec(stage: str, job: tuple, ranges_sha256: str) -> dict:
+    """The spec of one chunk as the campaign store keeps it (:class:`pss.campaign.store.CaseStore`).
+
+    Parameters
+    ----------
+    stage : ``"members"``, ``"jsbsim"`` or ``"critical"`` (the worker function that runs it).
+    job : ``(airplane, chunk_id, rows, prior)`` as :func:`_chunks` makes it.
+    ranges_sha256 : the prior's hash of what is sampled (``identity()["prior_ranges_sha256"]``).
+
+    Returns
+    -------
+    dict
+        What the chunk's result depends on: the stage, the airplane, the sampled rows exactly (member ids and
+        values), the prior's ranges and the simulators' code (:func:`pss.campaign.jobs.code_fingerprint`), in
+        the form JSON reads back (so that its key checks out when the entry is read).
+    """
+    airplane, cid, rows, _prior = job
+    spec = {"kind": "ensemble_chunk", "stage": stage, "airplane": airplane, "chunk": int(cid),
+            "prior_ranges_sha256": ranges_sha256, "code": code_fingerprint(), "rows": rows}
+    return json.loads(json.dumps(_jsonable(spec)))
+
+
+def _drive(ex, fn, jobs, stage: str, store: CaseStore, ranges_sha256: str, progress_cb) -> pd.DataFrame:
+    """Run every job whose chunk is not in the store yet; put each result in the store as it returns (its
+    rows as the entry's table, checksummed); return all chunks' rows in job order, read from the store."""
+    keys, pending = [], {}
     for job in jobs:
-        p = path_of(job[1])
-        if p.is_file():
-            ids = pd.read_parquet(p, columns=["member"])["member"].tolist()
-            if ids == [int(r["member"]) for r in job[2]]:  # same members: reuse (n may differ between runs)
-                progress_cb(len(job[2]))
-                continue
-        pending[ex.submit(fn, job)] = job
+        spec = chunk_spec(stage, job, ranges_sha256)
+        key = job_key(spec)
+        keys.append(key)
+        if store.done(key):  # the same rows of the same prior by the same code: reused
+            progress_cb(len(job[2]))
+            continue
+        pending[ex.submit(fn, job)] = (job, key, spec)
     while pending:
         for fut in ex.wait(set(pending)):
-            job = pending.pop(fut)
+            job, key, spec = pending.pop(fut)
             df = pd.DataFrame(fut.result())
-            p = path_of(job[1])
-            atomic_write(p, lambda tmp, df=df: df.to_parquet(tmp, index=False))
+            store.put(key, spec, {"members": [int(r["member"]) for r in job[2]]}, {"rows": df})
             progress_cb(len(job[2]))
+    return pd.concat([store.histories(k)["rows"] for k in keys], ignore_index=True)
 
 
 def _chunks(airplane, df: pd.DataFrame, size: int, prior=DEFAULT_PRIORS):
@@ -185,7 +213,8 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
     ident = identity(airplane, n, seed, prior, chunk, jsbsim, critical)
     check_identity(out, ident)
     man_path = out / "ensemble.json"
-    (out / "chunks").mkdir(parents=True, exist_ok=True)
+    out.mkdir(parents=True, exist_ok=True)
+    store = CaseStore(out)
     man = {"identity": ident}
     man_path.write_text(json.dumps(man, indent=1))
 
@@ -200,11 +229,10 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
     try:
         with Progress(transient=True, disable=not show_progress) as bar:
             task = bar.add_task(f"ensemble {airplane}", total=n)
-            _drive(ex, run_chunk, jobs, lambda c: out / "chunks" / f"members_{c:05d}.parquet",
-                   lambda k: bar.advance(task, k))
+            members = _drive(ex, run_chunk, jobs, "members", store, ident["prior_ranges_sha256"],
+                             lambda k: bar.advance(task, k))
             t2 = time.perf_counter()
-            members = pd.concat([pd.read_parquet(out / "chunks" / f"members_{j[1]:05d}.parquet") for j in jobs],
-                                ignore_index=True).sort_values("member").reset_index(drop=True)
+            members = members.sort_values("member").reset_index(drop=True)
 
             def stage(fn, members_chosen, size, prefix, title):
                 """Run ``fn`` on the chosen members (the solved coefficients as solved, not as drawn),
@@ -212,10 +240,7 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
                 rows = members.set_index("member").loc[members_chosen].reset_index()[["member"] + pr.names]
                 cj = _chunks(airplane, rows, size, pr.file)
                 tk = bar.add_task(title, total=len(members_chosen))
-                _drive(ex, fn, cj, lambda c: out / "chunks" / f"{prefix}_{c:05d}.parquet",
-                       lambda k: bar.advance(tk, k))
-                return pd.concat([pd.read_parquet(out / "chunks" / f"{prefix}_{j[1]:05d}.parquet") for j in cj],
-                                 ignore_index=True)
+                return _drive(ex, fn, cj, prefix, store, ident["prior_ranges_sha256"], lambda k: bar.advance(tk, k))
 
             sub = jsbsim_subsample(members.loc[members["accepted"], "member"], jsbsim, seed)
             jmodels = list(SIM_MODELS)
