@@ -124,3 +124,22 @@ def test_write_airplane_file_round_trip_and_style(tmp_path):
     assert back.derivatives == ap.derivatives and back.provenance == ap.provenance
     q = write_airplane_file(airplane_to_dict(ap), tmp_path / "B.yaml", literal_blocks=False)
     assert "provenance: |" not in q.read_text() and load_airplane(q).provenance == ap.provenance
+
+
+def test_write_airplane_file_reproduces_every_shipped_file():
+    """Every shipped airplane file (the calibrated A-D and the ensemble picks) was written by the style
+    this writer keeps: reading one and writing it again with its own header line gives the same bytes."""
+    import yaml
+
+    from pss.airplane_file import builtin_path, builtin_names, write_airplane_file
+
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as d:
+        for name in builtin_names():
+            text = builtin_path(name).read_text()
+            header, _, body = text.partition("\n")
+            assert header.startswith("# ")
+            again = write_airplane_file(yaml.safe_load(body), Path(d) / f"{name}.yaml", header[2:]).read_text()
+            assert again == text, name
