@@ -39,6 +39,8 @@ def test_case_ids_and_pulses():
         "fig12_D_da20", "fig12_D_da30"]
     for c in pc.CASES:
         assert c.pulse_s == (1.0 if c.figure == 1 else None)
+        # Fig. 9 alone ties its jump to a bank interval ("as the airplane banks from 180 deg to 360 deg")
+        assert c.window_bank_deg == (360.0 if c.figure == 9 else None)
         assert c.da_deg == abs(c.paper_da_deg)
         assert c.study and c.text.startswith(f"Fig. {c.figure}")
 

@@ -53,6 +53,7 @@ class PaperCase:
     t_end : s, length of the run.
     study : the paper campaign's study holding the claim.
     text : the claim's own text in the campaign.
+    window_s, window_bank_deg : the study's manoeuvre window, s and deg of bank (None: not limited).
     """
 
     case: str
@@ -70,6 +71,8 @@ class PaperCase:
     t_end: float = 10.0
     study: str = ""
     text: str = ""
+    window_s: float | None = None
+    window_bank_deg: float | None = None
 
 
 _FIG1 = ('"Even for the 5 deg aileron, the calculated response is substantially different; whereas for '
@@ -159,7 +162,8 @@ def _read(path: Path = PAPER_CAMPAIGN) -> tuple[tuple[PaperCase, ...], tuple[Pap
                 case=f"{f.case_prefix}{da:g}", figure=f.figure, airplane=s.airplane, da_deg=da, de_deg=de,
                 paper_da_deg=PAPER_AILERON_SIGN.get(s.airplane, 1.0) * da, pulse_s=st.input.pulse_s,
                 paper_jumped=c.jump, paper_onset_s=c.onset_s, claim=f.quote, assumption=c.assumption,
-                plot_alpha_beta=f.plot_alpha_beta, t_end=float(st.t_end_s), study=s.name, text=c.text))
+                plot_alpha_beta=f.plot_alpha_beta, t_end=float(st.t_end_s), study=s.name, text=c.text,
+                window_s=st.window.time_s, window_bank_deg=st.window.bank_deg))
     return tuple(cases), tuple(crit)
 
 
