@@ -14,13 +14,14 @@ from ..calibration import SPECS
 from ..core.airplane import Airplane
 from .sample import member_airplane
 
-#: The PSS critical aileron the paper states for each airplane (deg, our sign convention) and where.
-PAPER_PSS_CRITICAL = {
-    "A": (6.0, "basic fold at de = 0 near 6 deg (Fig. 2)", "A.fold_de0"),
-    "B": (4.5, "basic fold at de = +2 deg above 4-5 deg (Fig. 4)", "B.fold_de2"),
-    "C": (24.0, "new stable branch III at |da| = 24 deg (Fig. 6)", "C.III_onset"),
-    "D": (56.0, "multiple solutions first at 56 deg (Fig. 11)", "D.first_multiple"),
-}
+#: The PSS statement (calibration target) that is the paper's PSS critical aileron of each airplane; its goal
+#: is the value the paper states (deg, our sign convention) and its statement says where.
+PAPER_PSS_CRITICAL = {"A": "A.fold_de0", "B": "B.fold_de2", "C": "C.III_onset", "D": "D.first_multiple"}
+
+
+def critical_target(airplane: str):
+    """The :class:`pss.calibration.Target` of the paper's PSS critical aileron of ``airplane``."""
+    return next(t for t in SPECS[airplane].targets if t.key == PAPER_PSS_CRITICAL[airplane])
 
 
 def feature_name(key: str) -> str:
@@ -43,7 +44,7 @@ def accept(airplane: str, ap: Airplane) -> dict:
         if not t.met(v):
             out.update(accepted=False, rejected_by=t.key)
             break
-    crit_key = PAPER_PSS_CRITICAL[airplane][2]
+    crit_key = PAPER_PSS_CRITICAL[airplane]
     out["pss_critical_da_deg"] = out[feature_name(crit_key)]
     return out
 

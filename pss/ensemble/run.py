@@ -31,14 +31,13 @@ import pandas as pd
 from rich.progress import Progress
 
 from ..airplane_file import airplane_to_dict, load_airplane
-from ..calibration import SPECS
 from ..campaign.engine import check_scheduler, executor
 from ..campaign.jobs import code_fingerprint, job_key
 from ..campaign.store import CaseStore, _jsonable
 from ..paths import atomic_write
 from ..report.ensemble import write_report
 from ..validation.paper_cases import critical_claims
-from .accept import PAPER_PSS_CRITICAL, SAMPLERS_TRIED, SOLVE_FOR, accept, condition
+from .accept import SAMPLERS_TRIED, SOLVE_FOR, accept, condition, critical_target
 from .claims import CRITICAL_GRID, SIM_MODELS, claims_for, nan_columns, run_claims, run_claims_jsbsim, simulated_critical
 from .priors import DEFAULT_PRIORS, load_prior
 from .sample import member_airplane, member_coefficients, sample
@@ -289,18 +288,18 @@ def critical_aileron_facts(airplane: str) -> dict:
     dict
         ``de_deg`` and ``grid_deg`` (deg) of the simulated critical aileron
         (:data:`pss.ensemble.claims.CRITICAL_GRID`); the paper's PSS critical aileron (``paper_pss_da_deg``,
-        deg), its words and statement key (:data:`pss.ensemble.accept.PAPER_PSS_CRITICAL`); the range the
-        paper's time histories allow at that elevator (``paper_time_history_range_deg``, deg, or None); and
+        deg: the goal of its calibration target, :func:`pss.ensemble.accept.critical_target`), its words and
+        key; the range the paper's time histories allow at that elevator (``paper_time_history_range_deg``, deg, or None); and
         the shipped airplane's values of the same two quantities: ``shipped_pss_da_deg`` (the PSS statement,
         deg) and ``shipped_simulated_da_deg`` (Appendix A on the grid, deg; NaN: no jump on the grid).
     """
     de, grid = CRITICAL_GRID[airplane]
-    paper, text, key = PAPER_PSS_CRITICAL[airplane]
+    t = critical_target(airplane)
     rng = next((list(c.paper_range_deg) for c in critical_claims() if c.airplane == airplane and c.de_deg == de),
                None)
     shipped = load_airplane(airplane)
-    t = next(t for t in SPECS[airplane].targets if t.key == key)
-    return dict(de_deg=de, grid_deg=list(grid), paper_pss_da_deg=paper, paper_pss_text=text, paper_pss_statement=key,
+    return dict(de_deg=de, grid_deg=list(grid), paper_pss_da_deg=t.goal, paper_pss_text=t.statement,
+                paper_pss_statement=t.key,
                 paper_time_history_range_deg=rng, shipped_pss_da_deg=float(t.value(shipped)),
                 shipped_simulated_da_deg=simulated_critical(shipped, airplane))
 
