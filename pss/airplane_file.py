@@ -37,7 +37,7 @@ class AirplaneFileError(ValueError):
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
-#: Physical ranges (issue 16). Dimensional derivatives of the shipped airplanes are below 20 (1/s,
+#: Physical ranges. Dimensional derivatives of the shipped airplanes are below 20 (1/s,
 #: 1/s^2); 1e4 is far beyond any airplane and far below where the equations overflow.
 MAX_DERIVATIVE = 1.0e4
 MAX_POLY_TERMS = 16        # poly_alpha: degree 15 at most

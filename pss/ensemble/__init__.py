@@ -1,4 +1,4 @@
-"""Airplanes A-D as ensembles (issue 12): sample derivative sets from sourced priors, keep those that meet
+"""Airplanes A-D as ensembles: sample derivative sets from sourced priors, keep those that meet
 the paper's PSS statements, run every time-history claim on them, and tabulate what fraction reproduces it.
 
 Modules: :mod:`.priors` (the prior file), :mod:`.sample`, :mod:`.accept` (PSS statements),

@@ -1,6 +1,6 @@
-"""PSS acceptance: does a member meet every PSS statement of its airplane (the targets of pss.calibrate)?
+"""PSS acceptance: does a member meet every PSS statement of its airplane (the targets of pss.calibration)?
 
-The statements are exactly those the shipped calibration uses (:data:`pss.calibrate.SPECS`, ``targets``):
+The statements are exactly those the shipped calibration uses (:data:`pss.calibration.SPECS`, ``targets``):
 fitted ones ("equal"/"range" with their tolerance band) and checked ones; "info" targets are recorded, never
 required. Evaluation stops at the first statement not met (most samples fail the first one), so the
 features of a rejected member are NaN after the statement that rejected it.
@@ -50,13 +50,13 @@ def accept(airplane: str, ap: Airplane) -> dict:
 
 
 #: Conditioned sampling: one coefficient per airplane is not drawn but solved (within its prior range) so
-#: that the airplane's main "equal" PSS statement holds -- the coefficient pss.calibrate fits for it.
-#: (Issue 12b, measured: projecting C's members onto its statements -- a bounded least-squares fit of the five
-#: coefficients pss.calibrate fits for C, from the drawn values or from the shipped calibration, up to 20
+#: that the airplane's main "equal" PSS statement holds -- the coefficient pss.calibration fits for it.
+#: (Measured: projecting C's members onto its statements -- a bounded least-squares fit of the five
+#: coefficients pss.calibration fits for C, from the drawn values or from the shipped calibration, up to 20
 #: iterations, the checked ranges as hinges -- accepted none of the 7 members tried that pass the checks
 #: "single solution" and "p saturates": the fit trades "p saturates" (gain ratio <= 0.75, drifting to 0.76-0.81)
 #: or "basic p near 60 deg/s" (stuck at 53.9, C_lda at its prior bound) against the others. Not shipped.)
-#: What was tried to reach airplane C's PSS statements, measured (issue 12, seed 1, prior fighter_1970s unless
+#: What was tried to reach airplane C's PSS statements, measured (seed 1, prior fighter_1970s unless
 #: said); shown on the ensemble report page for every figure no member reproduces. Nothing below is shipped:
 #: the shipped sampler is the 1-D conditioning of SOLVE_FOR.
 SAMPLERS_TRIED = {

@@ -1,6 +1,6 @@
 """Prior ranges of the non-dimensional coefficients, read from a file shipped in ``pss/priors/``.
 
-A prior file lists, per coefficient of :data:`pss.calibrate.COEFFICIENTS`, a range ``lo``..``hi`` and its
+A prior file lists, per coefficient of :data:`pss.calibration.COEFFICIENTS`, a range ``lo``..``hi`` and its
 ``source``; per airplane, the range of the trim angle ``alpha0_deg`` and overrides of class ranges. Sampling is
 uniform in each range (:mod:`pss.ensemble.sample`).
 """

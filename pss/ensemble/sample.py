@@ -1,7 +1,7 @@
 """Derivative sets drawn from a prior: scrambled Sobol points (seeded) scaled to the prior's ranges.
 
 Table 1 (qbar, V, inertias) and omega_theta, omega_psi are never sampled: :func:`member_airplane` builds each
-member with :func:`pss.calibrate.build_airplane`, which carries Table 1 and solves M_alpha and N_beta from the
+member with :func:`pss.calibration.build_airplane`, which carries Table 1 and solves M_alpha and N_beta from the
 two omegas exactly.
 """
 
