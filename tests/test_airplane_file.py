@@ -108,3 +108,38 @@ def test_z_alphadot_of_one_or_more_is_a_clear_error(tmp_path, capsys, value, sho
     assert main(["export-jsbsim", str(path), "--out", str(out)]) == 2
     assert "derivatives.z_alphadot" in capsys.readouterr().err
     assert not out.exists() or not any(out.rglob("*.xml"))
+
+
+def test_write_airplane_file_round_trip_and_style(tmp_path):
+    """The one airplane-file writer: what it writes loads back to the same airplane, with the header
+    line first and the multi-line provenance as a literal block (or PyYAML's plain style if asked)."""
+    from pss.airplane_file import airplane_to_dict, load_airplane, write_airplane_file
+
+    ap = load_airplane("A")
+    p = write_airplane_file(airplane_to_dict(ap), tmp_path / "sub" / "A.yaml", "a header")
+    text = p.read_text()
+    assert text.startswith("# a header\nname: A\n")
+    assert "provenance: |" in text
+    back = load_airplane(p)
+    assert back.derivatives == ap.derivatives and back.provenance == ap.provenance
+    q = write_airplane_file(airplane_to_dict(ap), tmp_path / "B.yaml", literal_blocks=False)
+    assert "provenance: |" not in q.read_text() and load_airplane(q).provenance == ap.provenance
+
+
+def test_write_airplane_file_reproduces_every_shipped_file():
+    """Every shipped airplane file (the calibrated A-D and the ensemble picks) was written by the style
+    this writer keeps: reading one and writing it again with its own header line gives the same bytes."""
+    import yaml
+
+    from pss.airplane_file import builtin_path, builtin_names, write_airplane_file
+
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as d:
+        for name in builtin_names():
+            text = builtin_path(name).read_text()
+            header, _, body = text.partition("\n")
+            assert header.startswith("# ")
+            again = write_airplane_file(yaml.safe_load(body), Path(d) / f"{name}.yaml", header[2:]).read_text()
+            assert again == text, name

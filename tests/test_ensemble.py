@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 from pss.airplane_file import load_airplane
-from pss.calibrate import COEFFICIENTS, TABLE1
+from pss.calibration import COEFFICIENTS, TABLE1
 from pss.cli import main
 from pss.ensemble.claims import SIM_MODELS, claims_for
 from pss.ensemble.priors import PriorError, load_prior
@@ -97,9 +97,20 @@ def test_separation_auc_by_hand():
     assert s.iloc[0]["auc"] == pytest.approx(5 / 6)
 
 
+def _first_chunk(out):
+    """The store entry (JSON) of the first chunk of members of an ensemble folder."""
+    import json
+
+    for f in sorted((out / "cases").glob("*.json")):
+        spec = json.loads(f.read_text())["spec"]
+        if spec["stage"] == "members" and spec["chunk"] == 0:
+            return f
+    raise AssertionError(f"{out}: no entry of the first chunk")
+
+
 def test_resume_reuses_chunks_and_refuses_another_identity(ens_d):
     out = ens_d["out"]
-    chunk = sorted((out / "chunks").glob("members_*.parquet"))[0]
+    chunk = _first_chunk(out)
     before = chunk.stat().st_mtime_ns
     again = run_ensemble("D", 3, 1, out, workers=1, chunk=2, show_progress=False, report=False)
     assert chunk.stat().st_mtime_ns == before
@@ -109,6 +120,21 @@ def test_resume_reuses_chunks_and_refuses_another_identity(ens_d):
     # fewer samples: the first chunk (members 0, 1) is the same prefix and is reused as it is
     fewer = run_ensemble("D", 2, 1, out, workers=1, chunk=2, show_progress=False, report=False)
     assert chunk.stat().st_mtime_ns == before and len(fewer["members"]) == 2
+
+
+def test_damaged_chunk_is_recomputed_to_the_same_rows(ens_d, tmp_path):
+    """The chunks live in the campaign store: a chunk whose rows file was cut short fails its checksum, is
+    not used, and is computed again, giving the same members table as the first run (timings aside)."""
+    import shutil
+
+    out = tmp_path / "copy"
+    shutil.copytree(ens_d["out"], out)
+    rows = _first_chunk(out).with_suffix(".parquet")
+    rows.write_bytes(rows.read_bytes()[:-10])
+    again = run_ensemble("D", 3, 1, out, workers=1, chunk=2, show_progress=False, report=False)
+    assert pd.read_parquet(rows)["member"].tolist() == [0, 1]  # rewritten whole
+    t = [c for c in again["members"] if c.startswith("t_")]
+    pd.testing.assert_frame_equal(again["members"].drop(columns=t), ens_d["members"].drop(columns=t))
 
 
 def test_report_page_written(ens_d):
@@ -133,7 +159,7 @@ def test_xv_pick_writes_a_loadable_airplane_with_provenance(ens_d, tmp_path):
     assert ap.name == "D_xv" and "[held out] D.fig12:" in ap.provenance and f"Member {s['member']}" in ap.provenance
     # the roles are machine-readable by the campaign (pss.campaign.plan.fitted_targets): every PSS statement
     # of pss.calibrate that is not information is fitted (the acceptance required it), no figure is
-    from pss.calibrate import SPECS
+    from pss.calibration import SPECS
     from pss.campaign.plan import fitted_targets
 
     assert fitted_targets(ap.provenance) == {t.key for t in SPECS["D"].targets if t.kind != "info"}
@@ -168,7 +194,7 @@ def test_report_says_no_member_reproduces_c_fig9_when_none_is_accepted():
         dict(claim="PSS statements (all)", figure=None, model="pss", criterion=None, paper=None, n=4096, k=0),
         dict(claim="fig9_C_de3_da6", figure="fig9", model="appendix_a", criterion="window", paper="jump", n=0, k=0),
         dict(claim="fig9", figure="fig9", model="appendix_a", criterion="window", paper="all cases", n=0, k=0)])
-    lines = not_reproduced(tab, "C")
+    lines = not_reproduced(tab, "C", SAMPLERS_TRIED["C"])
     fig9 = [x for x in lines if x.startswith("fig9:")]
     assert len(fig9) == 1 and "no member reproduces it" in fig9[0] and "4096 samples" in fig9[0]
     assert LACKS["fig9"] in fig9[0] and "269 ft/s" in fig9[0]
@@ -192,3 +218,33 @@ def test_ensemble_identity_follows_the_sampled_ranges_not_the_prior_files_bytes(
     moved = tmp_path / "q.yaml"
     moved.write_text(yaml.safe_dump(data))
     assert identity("A", 8, 1, moved)["prior_ranges_sha256"] != same
+
+
+def test_report_imports_no_simulator_and_no_predictor():
+    """pss/report/ reads run folders: none of its modules imports a simulator, the predictor, the
+    calibration, the ensemble, the validation or the campaign (read from the source, imports inside
+    functions included)."""
+    import ast
+    from pathlib import Path
+
+    import pss
+
+    forbidden = ("pss.simulation", "pss.api", "pss.calibration", "pss.ensemble", "pss.validation", "pss.campaign",
+                 "pss.jsbsim_bridge", "pss.gravity_dominance", "pss.core.predictor", "pss.core.integrate",
+                 "pss.core.solutions", "pss.core.branches", "pss.core.bifurcations", "pss.core.critical",
+                 "pss.core.curve", "pss.core.grid", "pss.core.appendix_a", "pss.core.appendix_b",
+                 "pss.core.pss_equations", "pss.core.onset", "pss.core.stability")
+    root = Path(pss.__file__).parent
+    for f in sorted((root / "report").glob("*.py")):
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                mod = node.module or ""
+                if node.level:
+                    mod = "pss." + (mod if node.level == 2 else f"report.{mod}")
+                names = [mod] + [f"{mod}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            else:
+                continue
+            bad = [n for n in names for p in forbidden if n == p or n.startswith(p + ".")]
+            assert not bad, f"{f.name}:{node.lineno} imports {bad}"

@@ -24,6 +24,10 @@ import pandas as pd
 from rich.console import Console
 from rich.table import Table
 
+from ..calibration import shipped_report
+from ..ensemble.campaign import check_ensembles, run_ensembles
+from ..report import build_report
+from ..report.summary import rates_in_degps  # p in deg/s, as every plot shows it
 from . import adapters
 from .engine import default_workers, execute
 from .plan import Plan, build_plan, setting_id
@@ -188,8 +192,6 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
 
     check_envelopes(lc)
     if lc.campaign.ensemble:  # a declared ensemble's folder holding another ensemble: refused before any write
-        from ..ensemble.campaign import check_ensembles
-
         try:
             check_ensembles(lc, out)
         except ValueError as err:
@@ -230,8 +232,6 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     stats["damaged_recomputed"] = len(store.damaged)
     ensembles = []
     if lc.campaign.ensemble:  # the campaign's ensemble: block, on the same engine (pss.ensemble.campaign)
-        from ..ensemble.campaign import run_ensembles
-
         ensembles = run_ensembles(lc, out, workers=workers, scheduler=scheduler, console=console)
     stats["envelopes_computed"], stats["envelopes_reused"] = envelopes["computed"], envelopes["reused"]
     names = {k: ap.name for k, ap in lc.airplanes.items()}
@@ -250,6 +250,9 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     manifest = _manifest(lc, plan, pss_files, recs, stats, claims_list(plan, store))
     if ensembles:
         manifest["ensembles"] = ensembles
+    cal = shipped_report([st["airplane"] for st in manifest["studies"]])  # the report only writes it out
+    if cal:
+        manifest["calibration_report"] = cal
     _atomic_write_bytes(out / "manifest.json", json.dumps(_jsonable(manifest), indent=1).encode())
     if report:
         manifest["report"] = str(_report_up_to_date(out, manifest, console))
@@ -375,8 +378,6 @@ def _report_up_to_date(out: Path, manifest: dict, console: Console) -> Path:
     if up_to_date(out, "report", inputs) is not None:
         console.print("report: up to date (inputs unchanged), not rebuilt")
         return out / "index.html"
-    from ..report import build_report
-
     page = build_report(out)
     outputs = [page, out / "tables" / "columns.csv"] + [p for d in ("figures", "airplanes")
                                                        for p in (out / d).glob("*") if p.is_file()]
@@ -430,8 +431,6 @@ def _verdict_text(res: dict) -> dict:
             text += f" at {onset:.2f} s"
         where = res.get("arrived") or (res.get("branch") if v != "no_jump" else "")
         if where:
-            from ..report.summary import rates_in_degps  # p in deg/s, as every plot shows it
-
             text += f" -> {rates_in_degps(where)}"
     return {"text": text, "onset_s": onset}
 

@@ -1,6 +1,6 @@
-"""PSS acceptance: does a member meet every PSS statement of its airplane (the targets of pss.calibrate)?
+"""PSS acceptance: does a member meet every PSS statement of its airplane (the targets of pss.calibration)?
 
-The statements are exactly those the shipped calibration uses (:data:`pss.calibrate.SPECS`, ``targets``):
+The statements are exactly those the shipped calibration uses (:data:`pss.calibration.SPECS`, ``targets``):
 fitted ones ("equal"/"range" with their tolerance band) and checked ones; "info" targets are recorded, never
 required. Evaluation stops at the first statement not met (most samples fail the first one), so the
 features of a rejected member are NaN after the statement that rejected it.
@@ -10,16 +10,18 @@ from __future__ import annotations
 
 import math
 
-from ..calibrate import SPECS
+from ..calibration import SPECS
 from ..core.airplane import Airplane
+from .sample import member_airplane
 
-#: The PSS critical aileron the paper states for each airplane (deg, our sign convention) and where.
-PAPER_PSS_CRITICAL = {
-    "A": (6.0, "basic fold at de = 0 near 6 deg (Fig. 2)", "A.fold_de0"),
-    "B": (4.5, "basic fold at de = +2 deg above 4-5 deg (Fig. 4)", "B.fold_de2"),
-    "C": (24.0, "new stable branch III at |da| = 24 deg (Fig. 6)", "C.III_onset"),
-    "D": (56.0, "multiple solutions first at 56 deg (Fig. 11)", "D.first_multiple"),
-}
+#: The PSS statement (calibration target) that is the paper's PSS critical aileron of each airplane; its goal
+#: is the value the paper states (deg, our sign convention) and its statement says where.
+PAPER_PSS_CRITICAL = {"A": "A.fold_de0", "B": "B.fold_de2", "C": "C.III_onset", "D": "D.first_multiple"}
+
+
+def critical_target(airplane: str):
+    """The :class:`pss.calibration.Target` of the paper's PSS critical aileron of ``airplane``."""
+    return next(t for t in SPECS[airplane].targets if t.key == PAPER_PSS_CRITICAL[airplane])
 
 
 def feature_name(key: str) -> str:
@@ -34,7 +36,7 @@ def accept(airplane: str, ap: Airplane) -> dict:
         out[feature_name(t.key)] = math.nan
     for t in SPECS[airplane].targets:
         try:
-            v = t.fn(ap)
+            v = t.value(ap)
         except (ValueError, ArithmeticError, RuntimeError, IndexError) as err:  # a degenerate member
             out.update(accepted=False, rejected_by=f"{t.key} ({type(err).__name__})")
             break
@@ -42,19 +44,19 @@ def accept(airplane: str, ap: Airplane) -> dict:
         if not t.met(v):
             out.update(accepted=False, rejected_by=t.key)
             break
-    crit_key = PAPER_PSS_CRITICAL[airplane][2]
+    crit_key = PAPER_PSS_CRITICAL[airplane]
     out["pss_critical_da_deg"] = out[feature_name(crit_key)]
     return out
 
 
 #: Conditioned sampling: one coefficient per airplane is not drawn but solved (within its prior range) so
-#: that the airplane's main "equal" PSS statement holds -- the coefficient pss.calibrate fits for it.
-#: (Issue 12b, measured: projecting C's members onto its statements -- a bounded least-squares fit of the five
-#: coefficients pss.calibrate fits for C, from the drawn values or from the shipped calibration, up to 20
+#: that the airplane's main "equal" PSS statement holds -- the coefficient pss.calibration fits for it.
+#: (Measured: projecting C's members onto its statements -- a bounded least-squares fit of the five
+#: coefficients pss.calibration fits for C, from the drawn values or from the shipped calibration, up to 20
 #: iterations, the checked ranges as hinges -- accepted none of the 7 members tried that pass the checks
 #: "single solution" and "p saturates": the fit trades "p saturates" (gain ratio <= 0.75, drifting to 0.76-0.81)
 #: or "basic p near 60 deg/s" (stuck at 53.9, C_lda at its prior bound) against the others. Not shipped.)
-#: What was tried to reach airplane C's PSS statements, measured (issue 12, seed 1, prior fighter_1970s unless
+#: What was tried to reach airplane C's PSS statements, measured (seed 1, prior fighter_1970s unless
 #: said); shown on the ensemble report page for every figure no member reproduces. Nothing below is shipped:
 #: the shipped sampler is the 1-D conditioning of SOLVE_FOR.
 SAMPLERS_TRIED = {
@@ -97,8 +99,6 @@ def condition(airplane: str, row: dict, lo: float, hi: float) -> tuple[dict, str
     """
     from scipy.optimize import brentq
 
-    from .sample import member_airplane
-
     name, key = SOLVE_FOR[airplane]
     t = next(t for t in SPECS[airplane].targets if t.key == key)
 
@@ -106,7 +106,7 @@ def condition(airplane: str, row: dict, lo: float, hi: float) -> tuple[dict, str
         r = dict(row)
         r[name] = x
         try:
-            v = t.fn(member_airplane(airplane, r))
+            v = t.value(member_airplane(airplane, r))
         except (ValueError, ArithmeticError, RuntimeError, IndexError):
             return math.nan
         return float(v) - t.goal if v is not None else math.nan

@@ -1,6 +1,6 @@
 """Prior ranges of the non-dimensional coefficients, read from a file shipped in ``pss/priors/``.
 
-A prior file lists, per coefficient of :data:`pss.calibrate.COEFFICIENTS`, a range ``lo``..``hi`` and its
+A prior file lists, per coefficient of :data:`pss.calibration.COEFFICIENTS`, a range ``lo``..``hi`` and its
 ``source``; per airplane, the range of the trim angle ``alpha0_deg`` and overrides of class ranges. Sampling is
 uniform in each range (:mod:`pss.ensemble.sample`).
 """
@@ -12,7 +12,8 @@ from importlib import resources
 from functools import lru_cache
 from pathlib import Path
 
-from ..calibrate import COEFFICIENTS, SPECS
+from ..calibration import COEFFICIENTS, SPECS
+from ..yaml_io import load_yaml
 
 DEFAULT_PRIORS = "fighter_1970s"
 
@@ -44,8 +45,6 @@ class AirplanePrior:
 
 def _read_yaml(path: Path):
     """The one place this package reads YAML: the project's safe reader (pss.yaml_io)."""
-    from ..yaml_io import load_yaml
-
     return load_yaml(path, what="prior file", error=PriorError)
 
 

@@ -2,52 +2,57 @@
 
 Work is cut into chunks of members (``chunk`` members per job). A worker (:func:`run_chunk`) builds each
 member, evaluates its PSS statements and, if it meets them all, runs every time-history claim of the
-airplane in the Appendix-A and gravity-free models (batched integrator). The parent writes each chunk's rows
-to ``OUT/chunks/members_NNNNN.parquet`` the moment it returns, so a killed run resumes where it stopped (the
-identity of a run -- airplane, seed, prior file and its hash, chunk size, JSBSim subsample size -- is in
-``OUT/ensemble.json`` and a different one in the same directory is refused; the number of samples may change,
-and the chunks of the common prefix of the seed's Sobol sequence are reused, checked member by member). Then JSBSim runs on a seeded
-random subsample of the accepted members (``jsbsim`` of them; chunks ``jsbsim_NNNNN.parquet``), the simulated
-critical aileron (:func:`pss.ensemble.claims.simulated_critical`, Appendix A) on another seeded subsample
-(``critical`` of them; ``critical_NNNNN.parquet``), and the
-tables and the report page are assembled from the chunk files, in member order, whatever the executor.
+airplane in the Appendix-A and gravity-free models (batched integrator). The parent puts each chunk's rows
+into the campaign store (:class:`pss.campaign.store.CaseStore`, ``OUT/cases/<key>.json`` and ``.parquet``,
+checksummed; the key is that of the chunk's spec, :func:`chunk_spec`) the moment it returns, so a killed run
+resumes where it stopped and a damaged entry is recomputed (the identity of a run -- airplane, seed, prior
+file and its hash, chunk size, JSBSim subsample size -- is in ``OUT/ensemble.json`` and a different one in
+the same directory is refused; the number of samples may change, and the chunks of the common prefix of the
+seed's Sobol sequence are reused: their specs hold the same rows). Then JSBSim runs on a seeded random
+subsample of the accepted members (``jsbsim`` of them; stage ``jsbsim``), the simulated critical aileron
+(:func:`pss.ensemble.claims.simulated_critical`, Appendix A) on another seeded subsample (``critical`` of
+them; stage ``critical``), and the tables and the report page are assembled from the store's entries, in
+member order, whatever the executor.
 
 Outputs: ``members.parquet`` (one row per sample), ``claims.csv``/``.parquet``, ``separation.csv``,
-``ensemble.json`` (identity, timings), ``report.html`` with its PNG.
+``ensemble.json`` (identity, timings, the facts the report page shows besides the tables), ``report.html``
+with its PNG (:func:`pss.report.ensemble.write_report`, from these files).
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
-import math
 import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from rich.progress import Progress
 
-from .claims import SIM_MODELS, claims_for
+from ..airplane_file import airplane_to_dict, load_airplane
+from ..campaign.engine import check_scheduler, executor
+from ..campaign.jobs import code_fingerprint, job_key
+from ..campaign.store import CaseStore, _jsonable
+from ..paths import atomic_write
+from ..report.ensemble import write_report
+from ..validation.paper_cases import critical_claims
+from .accept import SAMPLERS_TRIED, SOLVE_FOR, accept, condition, critical_target
+from .claims import CRITICAL_GRID, SIM_MODELS, claims_for, nan_columns, run_claims, run_claims_jsbsim, simulated_critical
 from .priors import DEFAULT_PRIORS, load_prior
 from .sample import member_airplane, member_coefficients, sample
-from ..paths import atomic_write
+from .tables import add_run_end, claims_table, separation
+from .xv import pick
 
 DEFAULT_CHUNK = 32
 
 
 def _dimensional(ap) -> dict:
-    from ..airplane_file import airplane_to_dict
-
     return {k: float(v) for k, v in airplane_to_dict(ap)["derivatives"].items() if isinstance(v, (int, float))}
 
 
 def run_member(airplane: str, row: dict, claims, models=SIM_MODELS, prior=DEFAULT_PRIORS) -> dict:
     """One member: coefficients, dimensional derivatives (file names), PSS features, verdicts, timings."""
-    from .accept import accept
-    from .claims import nan_columns, run_claims
-
-    from .accept import SOLVE_FOR, condition
-    from .priors import load_prior
-
     t0 = time.perf_counter()
     mid = int(row["member"])
     name = SOLVE_FOR[airplane][0]
@@ -81,8 +86,6 @@ def run_chunk(job: tuple) -> list[dict]:
 
 def run_jsbsim_chunk(job: tuple) -> list[dict]:
     """Worker entry point for the JSBSim subsample: ``(airplane, chunk_id, rows)``."""
-    from .claims import run_claims_jsbsim
-
     airplane, _cid, rows, _prior = job
     claims = claims_for(airplane)
     out = []
@@ -98,8 +101,6 @@ def run_jsbsim_chunk(job: tuple) -> list[dict]:
 
 def run_critical_chunk(job: tuple) -> list[dict]:
     """Worker entry point: the simulated critical aileron (Appendix A) of a subsample of members."""
-    from .claims import simulated_critical
-
     airplane, _cid, rows, _prior = job
     out = []
     for r in rows:
@@ -112,29 +113,50 @@ def run_critical_chunk(job: tuple) -> list[dict]:
 
 # --- executors: the campaign engine's (one local pool / Dask implementation) -------------------------
 def _executor(workers, scheduler):
-    from ..campaign.engine import executor
-
     return executor(workers, scheduler)
 
 
-def _drive(ex, fn, jobs, path_of, progress_cb):
-    """Submit every job not yet persisted; write each result as it returns (atomic rename)."""
-    pending = {}
+def chunk_spec(stage: str, job: tuple, ranges_sha256: str) -> dict:
+    """The spec of one chunk as the campaign store keeps it (:class:`pss.campaign.store.CaseStore`).
+
+    Parameters
+    ----------
+    stage : ``"members"``, ``"jsbsim"`` or ``"critical"`` (the worker function that runs it).
+    job : ``(airplane, chunk_id, rows, prior)`` as :func:`_chunks` makes it.
+    ranges_sha256 : the prior's hash of what is sampled (``identity()["prior_ranges_sha256"]``).
+
+    Returns
+    -------
+    dict
+        What the chunk's result depends on: the stage, the airplane, the sampled rows exactly (member ids and
+        values), the prior's ranges and the simulators' code (:func:`pss.campaign.jobs.code_fingerprint`), in
+        the form JSON reads back (so that its key checks out when the entry is read).
+    """
+    airplane, cid, rows, _prior = job
+    spec = {"kind": "ensemble_chunk", "stage": stage, "airplane": airplane, "chunk": int(cid),
+            "prior_ranges_sha256": ranges_sha256, "code": code_fingerprint(), "rows": rows}
+    return json.loads(json.dumps(_jsonable(spec)))
+
+
+def _drive(ex, fn, jobs, stage: str, store: CaseStore, ranges_sha256: str, progress_cb) -> pd.DataFrame:
+    """Run every job whose chunk is not in the store yet; put each result in the store as it returns (its
+    rows as the entry's table, checksummed); return all chunks' rows in job order, read from the store."""
+    keys, pending = [], {}
     for job in jobs:
-        p = path_of(job[1])
-        if p.is_file():
-            ids = pd.read_parquet(p, columns=["member"])["member"].tolist()
-            if ids == [int(r["member"]) for r in job[2]]:  # same members: reuse (n may differ between runs)
-                progress_cb(len(job[2]))
-                continue
-        pending[ex.submit(fn, job)] = job
+        spec = chunk_spec(stage, job, ranges_sha256)
+        key = job_key(spec)
+        keys.append(key)
+        if store.done(key):  # the same rows of the same prior by the same code: reused
+            progress_cb(len(job[2]))
+            continue
+        pending[ex.submit(fn, job)] = (job, key, spec)
     while pending:
         for fut in ex.wait(set(pending)):
-            job = pending.pop(fut)
+            job, key, spec = pending.pop(fut)
             df = pd.DataFrame(fut.result())
-            p = path_of(job[1])
-            atomic_write(p, lambda tmp, df=df: df.to_parquet(tmp, index=False))
+            store.put(key, spec, {"members": [int(r["member"]) for r in job[2]]}, {"rows": df})
             progress_cb(len(job[2]))
+    return pd.concat([store.histories(k)["rows"] for k in keys], ignore_index=True)
 
 
 def _chunks(airplane, df: pd.DataFrame, size: int, prior=DEFAULT_PRIORS):
@@ -162,8 +184,6 @@ def identity(airplane: str, n: int, seed: int, prior=DEFAULT_PRIORS, chunk: int 
     """What makes an ensemble run this one (``ensemble.json``'s ``identity``); the prior by name and by a hash of
     what is sampled (every range's bounds and every derived rule), so that editing a prior file's comments or
     sources does not orphan the ensembles already run from it, while changing a bound does."""
-    import hashlib
-
     pr = load_prior(airplane, prior)
     sampled = dict(ranges={k: [r.lo, r.hi] for k, r in pr.ranges.items()}, derived=pr.derived)
     digest = hashlib.sha256(json.dumps(sampled, sort_keys=True).encode()).hexdigest()[:16]
@@ -186,15 +206,13 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
                  chunk: int = DEFAULT_CHUNK, prior=DEFAULT_PRIORS, report: bool = True, echo=print,
                  show_progress: bool = True) -> dict:
     """The whole pipeline; returns a dict with the tables and the stage timings (s)."""
-    from .accept import SOLVE_FOR
-    from .tables import add_run_end, claims_table, separation
-
     out = Path(out_dir)
     pr = load_prior(airplane, prior)
     ident = identity(airplane, n, seed, prior, chunk, jsbsim, critical)
     check_identity(out, ident)
     man_path = out / "ensemble.json"
-    (out / "chunks").mkdir(parents=True, exist_ok=True)
+    out.mkdir(parents=True, exist_ok=True)
+    store = CaseStore(out)
     man = {"identity": ident}
     man_path.write_text(json.dumps(man, indent=1))
 
@@ -204,18 +222,15 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
     claims = claims_for(airplane)
     jobs = _chunks(airplane, members0, chunk, pr.file)
 
-    from rich.progress import Progress
-
     t1 = time.perf_counter()
     ex = _executor(workers, scheduler)
     try:
         with Progress(transient=True, disable=not show_progress) as bar:
             task = bar.add_task(f"ensemble {airplane}", total=n)
-            _drive(ex, run_chunk, jobs, lambda c: out / "chunks" / f"members_{c:05d}.parquet",
-                   lambda k: bar.advance(task, k))
+            members = _drive(ex, run_chunk, jobs, "members", store, ident["prior_ranges_sha256"],
+                             lambda k: bar.advance(task, k))
             t2 = time.perf_counter()
-            members = pd.concat([pd.read_parquet(out / "chunks" / f"members_{j[1]:05d}.parquet") for j in jobs],
-                                ignore_index=True).sort_values("member").reset_index(drop=True)
+            members = members.sort_values("member").reset_index(drop=True)
 
             def stage(fn, members_chosen, size, prefix, title):
                 """Run ``fn`` on the chosen members (the solved coefficients as solved, not as drawn),
@@ -223,10 +238,7 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
                 rows = members.set_index("member").loc[members_chosen].reset_index()[["member"] + pr.names]
                 cj = _chunks(airplane, rows, size, pr.file)
                 tk = bar.add_task(title, total=len(members_chosen))
-                _drive(ex, fn, cj, lambda c: out / "chunks" / f"{prefix}_{c:05d}.parquet",
-                       lambda k: bar.advance(tk, k))
-                return pd.concat([pd.read_parquet(out / "chunks" / f"{prefix}_{j[1]:05d}.parquet") for j in cj],
-                                 ignore_index=True)
+                return _drive(ex, fn, cj, prefix, store, ident["prior_ranges_sha256"], lambda k: bar.advance(tk, k))
 
             sub = jsbsim_subsample(members.loc[members["accepted"], "member"], jsbsim, seed)
             jmodels = list(SIM_MODELS)
@@ -259,14 +271,37 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
               "jsbsim_cpu_s": float(members["t_jsbsim_s"].sum()) if "t_jsbsim_s" in members else 0.0}
     man.update(prior_file=pr.file, solved=dict(zip(("coefficient", "statement"), SOLVE_FOR[airplane])), priors={k: vars(r) for k, r in pr.ranges.items()}, derived=pr.derived,
                claims=[c.id for c in claims], models=jmodels, n_accepted=int(acc.sum()),
-               jsbsim_members=sub, critical_members=csub, timing=timing)
+               jsbsim_members=sub, critical_members=csub, timing=timing,
+               critical_aileron=critical_aileron_facts(airplane), samplers_tried=SAMPLERS_TRIED.get(airplane, ""))
     man_path.write_text(json.dumps(man, indent=1, default=float))
     res = dict(members=members, claims=ctab, separation=sep, manifest=man, out=out)
     if report:
-        from ..report.ensemble import write_report
-
-        res["report"] = write_report(out, airplane, members, ctab, sep, man)
+        res["report"] = write_report(out)
     return res
+
+
+def critical_aileron_facts(airplane: str) -> dict:
+    """What the report's critical-aileron plot shows besides the members, computed here for the manifest.
+
+    Returns
+    -------
+    dict
+        ``de_deg`` and ``grid_deg`` (deg) of the simulated critical aileron
+        (:data:`pss.ensemble.claims.CRITICAL_GRID`); the paper's PSS critical aileron (``paper_pss_da_deg``,
+        deg: the goal of its calibration target, :func:`pss.ensemble.accept.critical_target`), its words and
+        key; the range the paper's time histories allow at that elevator (``paper_time_history_range_deg``, deg, or None); and
+        the shipped airplane's values of the same two quantities: ``shipped_pss_da_deg`` (the PSS statement,
+        deg) and ``shipped_simulated_da_deg`` (Appendix A on the grid, deg; NaN: no jump on the grid).
+    """
+    de, grid = CRITICAL_GRID[airplane]
+    t = critical_target(airplane)
+    rng = next((list(c.paper_range_deg) for c in critical_claims() if c.airplane == airplane and c.de_deg == de),
+               None)
+    shipped = load_airplane(airplane)
+    return dict(de_deg=de, grid_deg=list(grid), paper_pss_da_deg=t.goal, paper_pss_text=t.statement,
+                paper_pss_statement=t.key,
+                paper_time_history_range_deg=rng, shipped_pss_da_deg=float(t.value(shipped)),
+                shipped_simulated_da_deg=simulated_critical(shipped, airplane))
 
 
 def cli_ensemble(args) -> None:
@@ -278,17 +313,12 @@ def cli_ensemble(args) -> None:
     if args.jsbsim < 0:
         raise ValueError(f"--jsbsim: must be >= 0, got {args.jsbsim}")
     if args.scheduler:
-        from ..campaign.engine import check_scheduler
-
         check_scheduler(args.scheduler)
     res = run_ensemble(args.airplane, args.n, args.seed, args.out, workers=args.workers, scheduler=args.scheduler,
                        jsbsim=args.jsbsim, critical=args.critical, chunk=args.chunk, prior=args.prior)
     if args.pick:
-        from ..report.ensemble import write_report
-        from .xv import pick
-
         s = pick(args.airplane, res["out"], out_dir=args.pick_out)
-        write_report(res["out"], args.airplane, res["members"], res["claims"], res["separation"], res["manifest"])
+        write_report(res["out"])
         print(f"cross-validated pick: member {s['member']} -> {s['file']} (fitted: {', '.join(s['fitted']) or 'PSS only'}; "
               if s["file"] else "cross-validated pick: none ("
               f"held out: {', '.join(s['held_out'])})" + (f"; {s['note']}" if s["note"] else ""))

@@ -54,6 +54,7 @@ from ..paths import atomic_write_text
 from . import native as nv
 from .common import JSBSimError, quiet_jsbsim
 from .surfaces import afterburner_throttle, generic_adapter
+from ..airplane_file import write_airplane_file
 
 #: Relative variation over the alpha grid above which a derivative becomes a table.
 VARIES = 0.02
@@ -474,13 +475,8 @@ def open_loop_root(aircraft: str, altitude_ft: float, mach: float, root_dir: str
 
 
 def write_airplane_yaml(data: dict, out: str | Path, header: str = "") -> Path:
-    import yaml
-
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    text = (f"# {header}\n" if header else "") + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=120)
-    atomic_write_text(out, text)
-    return out
+    """Write an imported airplane's mapping to ``out`` (the one airplane-file writer, in PyYAML's plain style)."""
+    return write_airplane_file(data, out, header, literal_blocks=False, width=120, allow_unicode=True)
 
 
 def _provenance(res: ImportResult, src: dict, grid_deg, tables, n_probe, linear) -> str:

@@ -13,6 +13,7 @@ from pathlib import Path
 import pandas as pd
 
 from . import claims, envelope, figures, summary
+from .ensemble import campaign_block
 from .provenance import write_provenance
 
 CSS = """
@@ -254,8 +255,6 @@ def build_report(out_dir: str | Path) -> Path:
                      "<b>disagrees</b>; <b>unresolved</b> runs apart. Beside them, how many of the same settings "
                      "meet the paper's own critical range.</p>" + summary.grades_table(agr))
     if man.get("ensembles"):  # the campaign's ensemble: block (pss.ensemble.campaign)
-        from .ensemble import campaign_block
-
         parts.append(campaign_block(man))
 
     # --- the summary: what a researcher reads first
