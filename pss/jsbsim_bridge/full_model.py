@@ -1,0 +1,380 @@
+"""The pseudosteady equations of a JSBSim aircraft with its own forces and moments (the full model).
+
+The imported airplane file (:mod:`pss.jsbsim_bridge.importer`) is a derivative extraction: tables
+in alpha, everything else linear, one Mach number. Here JSBSim itself evaluates the equations, so
+every table in alpha, beta, Mach, rates and surfaces counts as JSBSim evaluates it (no XML is
+interpreted). One evaluation at a principal-axis state (alpha, beta, p, q, r) and controls
+(da, de, dr, rad from trim) is:
+
+1. the state rotated to JSBSim body axes (``T``, rows = principal axes in body coordinates, from
+   ``get_mass_balance().get_J()``) and set through ``ic/u,v,w-fps`` and ``ic/p,q,r-rad_sec``, with
+   the altitude, attitude, engine commands (thrust at its trim setting) and trim status of the
+   trim, the controls through the open-loop variant's ``pss/d?-rad``, and alpha-dot through the
+   variant's ``pss/alphadot-rad_sec`` (gain 0, bias = the alpha-dot wanted: 0 for the residual);
+2. ``run_ic`` (it runs every model once with the trim status set: the FCS actuators sit at their
+   commands, the open-loop channels hold the surfaces, hysteresis and filters start at the state);
+3. the aerodynamic plus propulsive forces ``forces/fb?-{aero,prop}-lbs`` and moments
+   ``moments/?-{aero,prop}-lbsft`` read and rotated back to principal axes.
+
+The equations (speed V and altitude held, gravity dropped as in the paper: the weight is held at
+its trim value, which balances the trim lift, and its change with attitude is left out) are
+Euler's rigid-body equations in principal axes and the exact wind-axis kinematics at constant V:
+
+    p-dot = (L + (Iy - Iz) q r) / Ix,  q-dot = (M + (Iz - Ix) p r) / Iy,  r-dot = (N + (Ix - Iy) p q) / Iz
+    alpha-dot = q - (p cos a + r sin a) tan b + (F_z cos a - F_x sin a) / (m V cos b) + g cos(gamma0) / V
+    beta-dot  = p sin a - r cos a + (-F_x cos a sin b + F_y cos b - F_z sin a sin b) / (m V)
+
+(the speed-hold force of the native runs acts along the velocity and so enters neither). The
+alpha-dot terms of the aerodynamics vanish at a pseudosteady state (alpha-dot = 0 there) and enter
+only its stability: the Jacobian of :meth:`FullModel.jacobian` solves the implicit system
+``x-dot = f(x, alpha-dot)`` to first order. Neither the f16 nor the f15 reads
+``aero/betadot-rad_sec``; a model that does is refused (:class:`BetaDotNotHeld`), since the variant
+has no hook to hold it.
+
+Units: rad, rad/s, s inside; forces lb, moments lb ft, inertias slug ft^2.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..core.errors import NotSupported
+from . import native as nv
+from .importer import principal_axes
+from .run import quiet_jsbsim
+
+#: State order of the full model (principal axes): alpha is absolute (not alpha - alpha0).
+STATE = ("p", "q", "r", "alpha", "beta")
+#: Finite-difference steps of :meth:`FullModel.jacobian`: alpha, beta in rad; rates as the
+#: non-dimensional rates p b/2V (p, r) and q c/2V (q). A table breakpoint inside a step averages
+#: the two slopes; these steps (0.06 deg, 1e-4 of the rate scale) keep that averaging local.
+JAC_STEPS = {"angle": 1e-3, "rate_hat": 1e-4}
+
+_FORCE_PROPS = ("forces/fbx-aero-lbs", "forces/fby-aero-lbs", "forces/fbz-aero-lbs",
+                "forces/fbx-prop-lbs", "forces/fby-prop-lbs", "forces/fbz-prop-lbs",
+                "moments/l-aero-lbsft", "moments/m-aero-lbsft", "moments/n-aero-lbsft",
+                "moments/l-prop-lbsft", "moments/m-prop-lbsft", "moments/n-prop-lbsft")
+_STATE_PROPS = ("ic/u-fps", "ic/v-fps", "ic/w-fps", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec")
+
+
+class BetaDotNotHeld(NotSupported):
+    """The aircraft's aerodynamics read beta-dot, which the open-loop variant cannot hold at 0."""
+
+
+def _inertia_tensor(fdm) -> np.ndarray:
+    """The inertia tensor (slug ft^2, JSBSim body axes) as a plain array (jsbsim returns np.matrix)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PendingDeprecationWarning)
+        return np.array(np.asarray(fdm.get_mass_balance().get_J()).tolist(), dtype=float)
+
+
+@dataclass(frozen=True)
+class Trim:
+    """The trim state of the full model (principal axes), the point every branch set starts from.
+
+    Attributes
+    ----------
+    alpha0, theta0 : principal-axis angle of attack and pitch attitude at trim, rad.
+    V_fps, qbar_psf, mass_slug : airspeed ft/s, dynamic pressure psf, mass slug.
+    g_fps2 : JSBSim's gravity at the trim altitude, ft/s^2.
+    I : principal inertias (Ix, Iy, Iz), slug ft^2.
+    T : body-to-principal rotation (3, 3); ``eps_rad`` the principal x axis below body x.
+    span_ft, chord_ft : reference lengths (the rate scales of the finite differences).
+    """
+
+    alpha0: float
+    theta0: float
+    V_fps: float
+    qbar_psf: float
+    mass_slug: float
+    g_fps2: float
+    I: np.ndarray
+    T: np.ndarray
+    eps_rad: float
+    span_ft: float
+    chord_ft: float
+
+
+class FullModel:
+    """JSBSim as the evaluator of the pseudosteady equations of one aircraft at one flight condition.
+
+    One ``FGFDMExec`` per instance, loaded and trimmed once, reused for every evaluation (it cannot
+    be pickled: build one per process). Build it with :meth:`from_airplane` (an imported airplane
+    file) or :meth:`from_import` (an :class:`~pss.jsbsim_bridge.importer.ImportResult`).
+    """
+
+    def __init__(self, adapter: nv.Adapter, root: str | Path, altitude_ft: float, mach: float):
+        self.adapter, self.root = adapter, Path(root)
+        self.altitude_ft, self.mach = float(altitude_ft), float(mach)
+        self.n_evaluations = 0
+        with quiet_jsbsim() as log:
+            fdm = nv.build_native_fdm(adapter, self.root, log=log)
+            self.native_trim = nv.trim_native(fdm, adapter, self.altitude_ft, self.mach)
+            fdm.set_trim_status(True)
+            nv.restore_trim(fdm, self.native_trim)
+        self._fdm = fdm
+        self._check_betadot()
+        I, T, eps = principal_axes(_inertia_tensor(fdm))
+        tr = self.native_trim
+        self.trim = Trim(alpha0=tr.alpha_body_rad - eps, theta0=tr.theta_rad - eps, V_fps=tr.vt_fps,
+                         qbar_psf=tr.qbar_psf, mass_slug=fdm["inertia/mass-slugs"],
+                         g_fps2=fdm["accelerations/gravity-ft_sec2"], I=I, T=T, eps_rad=eps,
+                         span_ft=fdm["metrics/bw-ft"], chord_ft=fdm["metrics/cbarw-ft"])
+        # the weight normal to the velocity at trim, held (gravity dropped as in the paper)
+        gamma0 = tr.theta_rad - tr.alpha_body_rad
+        self._weight_alpha = self.trim.g_fps2 * math.cos(gamma0) / tr.vt_fps
+        pm = fdm.get_property_manager()
+        self._set_state = [pm.get_node(p).set_double_value for p in _STATE_PROPS]
+        self._set_ctl = [pm.get_node(p).set_double_value for p in nv.NATIVE_CONTROL_PROPS.values()]
+        self._set_alphadot = pm.get_node(nv.ALPHADOT_BIAS_PROP).set_double_value
+        pm.get_node(nv.ALPHADOT_GAIN_PROP).set_double_value(0.0)
+        self._get = [pm.get_node(p).get_double_value for p in _FORCE_PROPS]
+        self._run_ic = fdm.run_ic
+        self._quiet = 0
+
+    @contextlib.contextmanager
+    def session(self):
+        """A block of evaluations with JSBSim's console output collected, not printed (re-entrant).
+
+        Every ``run_ic`` prints a mass report at JSBSim's default debug level; the evaluation
+        methods open a session themselves when called outside one, which costs a little per call.
+        """
+        if self._quiet:
+            self._quiet += 1
+            try:
+                yield
+            finally:
+                self._quiet -= 1
+            return
+        with quiet_jsbsim():
+            self._quiet = 1
+            try:
+                yield
+            finally:
+                self._quiet = 0
+
+    @classmethod
+    def from_import(cls, res) -> "FullModel":
+        """The full model of an :class:`~pss.jsbsim_bridge.importer.ImportResult`."""
+        return cls(res.adapter, res.root, res.trim.altitude_ft, res.trim.mach)
+
+    @classmethod
+    def from_airplane(cls, ap, root_dir: str | Path | None = None) -> "FullModel":
+        """The full model of an imported airplane (its provenance names aircraft, condition, adapter)."""
+        m = nv.NativeModel.from_airplane(ap, root_dir)
+        return cls(m.adapter, m.root, m.altitude_ft, m.mach)
+
+    def _check_betadot(self) -> None:
+        name = self.adapter.aircraft + nv.VARIANT_SUFFIX
+        text = (self.root / "aircraft" / name / f"{name}.xml").read_text(encoding="utf-8", errors="replace")
+        if "aero/betadot" in text:
+            raise BetaDotNotHeld(f"{self.adapter.source}: the aerodynamics of {self.adapter.aircraft!r} read "
+                                 "aero/betadot-*, which the open-loop variant cannot hold at 0; the full-model "
+                                 "PSS would mix beta-dot terms into the steady state")
+
+    # --- one evaluation ------------------------------------------------------------------------
+    def forces_moments(self, alpha, beta, p, q, r, da, de, dr, alphadot=0.0):
+        """(F (3,), M (3,)): aerodynamic plus propulsive force (lb) and moment (lb ft), principal axes.
+
+        Parameters: principal-axis alpha, beta (rad), rates p, q, r (rad/s), controls da, de, dr
+        (rad from trim), and the alpha-dot the aerodynamics see (rad/s; 0 at a pseudosteady state).
+        """
+        V = self.trim.V_fps
+        T = self.trim.T
+        ca, cb = math.cos(alpha), math.cos(beta)
+        vb = T.T @ np.array([V * ca * cb, V * math.sin(beta), V * math.sin(alpha) * cb])
+        wb = T.T @ np.array([p, q, r])
+        s = self._set_state
+        s[0](vb[0]); s[1](vb[1]); s[2](vb[2]); s[3](wb[0]); s[4](wb[1]); s[5](wb[2])  # noqa: E702
+        c = self._set_ctl
+        c[0](da); c[1](de); c[2](dr)  # noqa: E702
+        self._set_alphadot(alphadot)
+        if self._quiet:
+            self._run_ic()
+        else:
+            with self.session():
+                self._run_ic()
+        self.n_evaluations += 1
+        x = [g() for g in self._get]
+        F = T @ np.array([x[0] + x[3], x[1] + x[4], x[2] + x[5]])
+        M = T @ np.array([x[6] + x[9], x[7] + x[10], x[8] + x[11]])
+        return F, M
+
+    def rates(self, x, u, alphadot: float = 0.0) -> np.ndarray:
+        """The five rates (p-dot, q-dot, r-dot, alpha-dot, beta-dot) of the module docstring.
+
+        ``x`` = (p, q, r, alpha, beta) (rad/s, rad; principal axes, alpha absolute), ``u`` = (da, de, dr)
+        rad from trim. ``alphadot`` is the alpha-dot the aerodynamics see (0 for the pseudosteady
+        residual; :meth:`jacobian` varies it).
+        """
+        p, q, r, a, b = (float(v) for v in x)
+        F, M = self.forces_moments(a, b, p, q, r, float(u[0]), float(u[1]), float(u[2]), alphadot)
+        tr = self.trim
+        Ix, Iy, Iz = tr.I
+        mV = tr.mass_slug * tr.V_fps
+        ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+        return np.array([
+            (M[0] + (Iy - Iz) * q * r) / Ix,
+            (M[1] + (Iz - Ix) * p * r) / Iy,
+            (M[2] + (Ix - Iy) * p * q) / Iz,
+            q - (p * ca + r * sa) * sb / cb + (F[2] * ca - F[0] * sa) / (mV * cb) + self._weight_alpha,
+            p * sa - r * ca + (-F[0] * ca * sb + F[1] * cb - F[2] * sa * sb) / mV,
+        ])
+
+    def residual_scale(self) -> np.ndarray:
+        """Scales of the five rates (rad/s^2, rad/s): qbar S b / I and g / V, to make residuals scale-free."""
+        tr = self.trim
+        S = self._fdm["metrics/Sw-sqft"]
+        return np.array([tr.qbar_psf * S * tr.span_ft / tr.I[0], tr.qbar_psf * S * tr.chord_ft / tr.I[1],
+                         tr.qbar_psf * S * tr.span_ft / tr.I[2], tr.g_fps2 / tr.V_fps, tr.g_fps2 / tr.V_fps])
+
+    # --- derivatives ---------------------------------------------------------------------------
+    def steps(self) -> np.ndarray:
+        """Finite-difference steps of the five states (rad/s for p, q, r; rad for alpha, beta)."""
+        tr = self.trim
+        hp = JAC_STEPS["rate_hat"] * 2 * tr.V_fps / tr.span_ft
+        hq = JAC_STEPS["rate_hat"] * 2 * tr.V_fps / tr.chord_ft
+        return np.array([hp, hq, hp, JAC_STEPS["angle"], JAC_STEPS["angle"]])
+
+    def jacobian_parts(self, x, u, controls: bool = False):
+        """Central differences at (x, u): (A, b_alphadot[, B]).
+
+        ``A`` (5, 5) = d rates / d x at alpha-dot = 0; ``b_alphadot`` (5,) = d rates / d(alpha-dot seen
+        by the aerodynamics); with ``controls``, ``B`` (5, 3) = d rates / d(da, de, dr).
+        """
+        with self.session():
+            return self._jacobian_parts(np.asarray(x, float), np.asarray(u, float), controls)
+
+    def _jacobian_parts(self, x, u, controls):
+        h = self.steps()
+        A = np.empty((5, 5))
+        for k in range(5):
+            e = np.zeros(5)
+            e[k] = h[k]
+            A[:, k] = (self.rates(x + e, u) - self.rates(x - e, u)) / (2 * h[k])
+        had = JAC_STEPS["rate_hat"] * 2 * self.trim.V_fps / self.trim.chord_ft
+        bad = (self.rates(x, u, had) - self.rates(x, u, -had)) / (2 * had)
+        if not controls:
+            return A, bad
+        B = np.empty((5, 3))
+        for k in range(3):
+            e = np.zeros(3)
+            e[k] = JAC_STEPS["angle"]
+            B[:, k] = (self.rates(x, u + e) - self.rates(x, u - e)) / (2 * JAC_STEPS["angle"])
+        return A, bad, B
+
+    @staticmethod
+    def stability_matrix(A: np.ndarray, b_alphadot: np.ndarray) -> np.ndarray:
+        """The Jacobian of x-dot = f(x, alpha-dot) with alpha-dot = x-dot[3]: (I - b e_4^T)^-1 A.
+
+        To first order x-dot = A x + b alpha-dot, and alpha-dot is the fourth component of x-dot,
+        so (I - b e_4^T) x-dot = A x (the alpha-dot analogue of M_alphadot and z_alphadot in (A2), (A4)).
+        """
+        E = np.eye(5)
+        E[:, 3] -= b_alphadot
+        return np.linalg.solve(E, A)
+
+    def jacobian(self, x, u) -> np.ndarray:
+        """The stability matrix (5, 5) at (x, u): :meth:`stability_matrix` of :meth:`jacobian_parts`."""
+        return self.stability_matrix(*self.jacobian_parts(x, u))
+
+    def trim_state(self) -> np.ndarray:
+        """(p, q, r, alpha, beta) of the trim: zero rates and sideslip, alpha = alpha0."""
+        return np.array([0.0, 0.0, 0.0, self.trim.alpha0, 0.0])
+
+    def close(self) -> None:
+        self._fdm = None
+
+
+# --- checks of a construction ----------------------------------------------------------------------
+#: The file's derivatives as entries of the full model's Jacobian parts at beta = 0 and zero rates:
+#: name -> (matrix, row, column, kinematic part). ``matrix`` is "A" (states p, q, r, alpha, beta),
+#: "b" (alpha-dot seen by the aerodynamics) or "B" (da, de, dr); the kinematic part (a function of
+#: alpha) is what the file's equations add to the derivative in that entry ((A4), (A5)).
+DERIVATIVE_ENTRIES = {
+    "L_beta": ("A", 0, 4, None), "L_p": ("A", 0, 0, None), "L_q": ("A", 0, 1, None), "L_r": ("A", 0, 2, None),
+    "M_alpha": ("A", 1, 3, None), "M_q": ("A", 1, 1, None), "M_alphadot": ("b", 1, 0, None),
+    "N_beta": ("A", 2, 4, None), "N_p": ("A", 2, 0, None), "N_q": ("A", 2, 1, None), "N_r": ("A", 2, 2, None),
+    "z_alpha": ("A", 3, 3, None), "z_q": ("A", 3, 1, lambda a: 1.0), "z_alphadot": ("b", 3, 0, None),
+    "y_beta": ("A", 4, 4, None), "y_p": ("A", 4, 0, math.sin), "y_r": ("A", 4, 2, lambda a: -math.cos(a)),
+    "L_da": ("B", 0, 0, None), "N_da": ("B", 2, 0, None), "y_da": ("B", 4, 0, None),
+    "M_de": ("B", 1, 1, None), "z_de": ("B", 3, 1, None),
+    "L_dr": ("B", 0, 2, None), "N_dr": ("B", 2, 2, None), "y_dr": ("B", 4, 2, None),
+}
+
+
+@dataclass(frozen=True)
+class DerivativeTable:
+    """The full model's derivatives beside an airplane file's, at one principal-axis alpha.
+
+    Attributes
+    ----------
+    alpha : principal-axis alpha, rad (beta = 0, zero rates and controls).
+    names : derivative names of the airplane file (:data:`DERIVATIVE_ENTRIES`).
+    full, file : (n,) the full model's central difference (steps :data:`JAC_STEPS`) and the file's value.
+    relative : (n,) (full - file) / |file| (NaN where the file's value is 0).
+    """
+
+    alpha: float
+    names: tuple
+    full: np.ndarray
+    file: np.ndarray
+    relative: np.ndarray
+
+    def to_frame(self):
+        import pandas as pd
+
+        return pd.DataFrame({"derivative": self.names, "full_model": self.full, "file": self.file,
+                             "relative": self.relative})
+
+
+def derivative_table(model: FullModel, ap, alpha: float | None = None) -> DerivativeTable:
+    """The Jacobian of ``model`` at ``alpha`` (default: trim), beta = 0 and zero rates, beside the
+    derivatives of the airplane file ``ap`` there (its tables interpolated at that alpha)."""
+    alpha = model.trim.alpha0 if alpha is None else float(alpha)
+    A, b, B = model.jacobian_parts([0.0, 0.0, 0.0, alpha, 0.0], [0.0, 0.0, 0.0], controls=True)
+    mats = {"A": A, "b": b[:, None], "B": B}
+    d = ap.derivatives_at(alpha - ap.alpha0)
+    names, full, fil = [], [], []
+    for n, (m, i, j, kin) in DERIVATIVE_ENTRIES.items():
+        names.append(n)
+        full.append(mats[m][i, j] - (kin(alpha) if kin else 0.0))
+        fil.append(float(getattr(d, n)))
+    full, fil = np.array(full), np.array(fil)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel = np.where(fil != 0.0, (full - fil) / np.abs(fil), np.nan)
+    return DerivativeTable(alpha, tuple(names), full, fil, rel)
+
+
+@dataclass(frozen=True)
+class TrimCheck:
+    """The trim state as a root of the full model's equations.
+
+    Attributes
+    ----------
+    state : (5,) the trim (p, q, r, alpha, beta), rad/s and rad.
+    residual : (5,) the five rates there (rad/s^2, rad/s).
+    scaled : (5,) ``residual`` over :meth:`FullModel.residual_scale` (dimensionless).
+    jsbsim_accelerations : (3,) JSBSim's own angular accelerations of its trim, rotated to principal
+        axes (rad/s^2): the first three residuals must equal them (same moments, zero rates).
+    """
+
+    state: np.ndarray
+    residual: np.ndarray
+    scaled: np.ndarray
+    jsbsim_accelerations: np.ndarray
+
+
+def trim_check(model: FullModel) -> TrimCheck:
+    """The residual of the full model at its trim state, with JSBSim's trim accelerations beside it."""
+    x0 = model.trim_state()
+    res = model.rates(x0, (0.0, 0.0, 0.0))
+    tr = model.native_trim
+    acc = model.trim.T @ np.array([tr.pdot, tr.qdot, tr.rdot])
+    return TrimCheck(x0, res, res / model.residual_scale(), acc)
