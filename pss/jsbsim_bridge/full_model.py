@@ -44,13 +44,15 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.appendix_a import STATE5
 from ..core.errors import NotSupported
 from . import native as nv
 from .importer import principal_axes
 from .run import quiet_jsbsim
 
-#: State order of the full model (principal axes): alpha is absolute (not alpha - alpha0).
-STATE = ("p", "q", "r", "alpha", "beta")
+#: State order of the full model (principal axes), that of :data:`pss.core.appendix_a.STATE5`:
+#: dalpha = alpha - alpha0 from the trim.
+STATE = STATE5
 #: Finite-difference steps of :meth:`FullModel.jacobian`: alpha, beta in rad; rates as the
 #: non-dimensional rates p b/2V (p, r) and q c/2V (q). A table breakpoint inside a step averages
 #: the two slopes; these steps (0.06 deg, 1e-4 of the rate scale) keep that averaging local.
@@ -209,11 +211,12 @@ class FullModel:
     def rates(self, x, u, alphadot: float = 0.0) -> np.ndarray:
         """The five rates (p-dot, q-dot, r-dot, alpha-dot, beta-dot) of the module docstring.
 
-        ``x`` = (p, q, r, alpha, beta) (rad/s, rad; principal axes, alpha absolute), ``u`` = (da, de, dr)
+        ``x`` = (p, q, r, dalpha, beta) (rad/s, rad; principal axes), ``u`` = (da, de, dr)
         rad from trim. ``alphadot`` is the alpha-dot the aerodynamics see (0 for the pseudosteady
         residual; :meth:`jacobian` varies it).
         """
-        p, q, r, a, b = (float(v) for v in x)
+        p, q, r, dal, b = (float(v) for v in x)
+        a = self.trim.alpha0 + dal
         F, M = self.forces_moments(a, b, p, q, r, float(u[0]), float(u[1]), float(u[2]), alphadot)
         tr = self.trim
         Ix, Iy, Iz = tr.I
@@ -236,7 +239,7 @@ class FullModel:
 
     # --- derivatives ---------------------------------------------------------------------------
     def steps(self) -> np.ndarray:
-        """Finite-difference steps of the five states (rad/s for p, q, r; rad for alpha, beta)."""
+        """Finite-difference steps of the five states (rad/s for p, q, r; rad for dalpha, beta)."""
         tr = self.trim
         hp = JAC_STEPS["rate_hat"] * 2 * tr.V_fps / tr.span_ft
         hq = JAC_STEPS["rate_hat"] * 2 * tr.V_fps / tr.chord_ft
@@ -285,8 +288,8 @@ class FullModel:
         return self.stability_matrix(*self.jacobian_parts(x, u))
 
     def trim_state(self) -> np.ndarray:
-        """(p, q, r, alpha, beta) of the trim: zero rates and sideslip, alpha = alpha0."""
-        return np.array([0.0, 0.0, 0.0, self.trim.alpha0, 0.0])
+        """(p, q, r, dalpha, beta) of the trim: zeros."""
+        return np.zeros(5)
 
     def close(self) -> None:
         self._fdm = None
@@ -294,7 +297,7 @@ class FullModel:
 
 # --- checks of a construction ----------------------------------------------------------------------
 #: The file's derivatives as entries of the full model's Jacobian parts at beta = 0 and zero rates:
-#: name -> (matrix, row, column, kinematic part). ``matrix`` is "A" (states p, q, r, alpha, beta),
+#: name -> (matrix, row, column, kinematic part). ``matrix`` is "A" (states p, q, r, dalpha, beta),
 #: "b" (alpha-dot seen by the aerodynamics) or "B" (da, de, dr); the kinematic part (a function of
 #: alpha) is what the file's equations add to the derivative in that entry ((A4), (A5)).
 DERIVATIVE_ENTRIES = {
@@ -338,7 +341,8 @@ def derivative_table(model: FullModel, ap, alpha: float | None = None) -> Deriva
     """The Jacobian of ``model`` at ``alpha`` (default: trim), beta = 0 and zero rates, beside the
     derivatives of the airplane file ``ap`` there (its tables interpolated at that alpha)."""
     alpha = model.trim.alpha0 if alpha is None else float(alpha)
-    A, b, B = model.jacobian_parts([0.0, 0.0, 0.0, alpha, 0.0], [0.0, 0.0, 0.0], controls=True)
+    A, b, B = model.jacobian_parts([0.0, 0.0, 0.0, alpha - model.trim.alpha0, 0.0], [0.0, 0.0, 0.0],
+                                   controls=True)
     mats = {"A": A, "b": b[:, None], "B": B}
     d = ap.derivatives_at(alpha - ap.alpha0)
     names, full, fil = [], [], []
@@ -358,7 +362,7 @@ class TrimCheck:
 
     Attributes
     ----------
-    state : (5,) the trim (p, q, r, alpha, beta), rad/s and rad.
+    state : (5,) the trim (p, q, r, dalpha, beta) = 0, rad/s and rad.
     residual : (5,) the five rates there (rad/s^2, rad/s).
     scaled : (5,) ``residual`` over :meth:`FullModel.residual_scale` (dimensionless).
     jsbsim_accelerations : (3,) JSBSim's own angular accelerations of its trim, rotated to principal
