@@ -57,6 +57,9 @@ STATE = STATE5
 #: non-dimensional rates p b/2V (p, r) and q c/2V (q). A table breakpoint inside a step averages
 #: the two slopes; these steps (0.06 deg, 1e-4 of the rate scale) keep that averaging local.
 JAC_STEPS = {"angle": 1e-3, "rate_hat": 1e-4}
+#: Steps of :meth:`FullModel.forward_jacobian` (same units): JSBSim evaluates in double precision, so
+#: the roundoff of a difference of 1e-6 is ~1e-10 relative.
+FORWARD_STEPS = {"angle": 1e-6, "rate_hat": 1e-7}
 
 _FORCE_PROPS = ("forces/fbx-aero-lbs", "forces/fby-aero-lbs", "forces/fbz-aero-lbs",
                 "forces/fbx-prop-lbs", "forces/fby-prop-lbs", "forces/fbz-prop-lbs",
@@ -139,6 +142,7 @@ class FullModel:
         self._get = [pm.get_node(p).get_double_value for p in _FORCE_PROPS]
         self._run_ic = fdm.run_ic
         self._quiet = 0
+        self.reads_alphadot = self._aero_reads_alphadot()
 
     @contextlib.contextmanager
     def session(self):
@@ -172,10 +176,16 @@ class FullModel:
         m = nv.NativeModel.from_airplane(ap, root_dir)
         return cls(m.adapter, m.root, m.altitude_ft, m.mach)
 
-    def _check_betadot(self) -> None:
+    def _variant_text(self) -> str:
         name = self.adapter.aircraft + nv.VARIANT_SUFFIX
-        text = (self.root / "aircraft" / name / f"{name}.xml").read_text(encoding="utf-8", errors="replace")
-        if "aero/betadot" in text:
+        return (self.root / "aircraft" / name / f"{name}.xml").read_text(encoding="utf-8", errors="replace")
+
+    def _aero_reads_alphadot(self) -> bool:
+        """Whether any aerodynamic function reads alpha-dot (the variant's hook defines it once)."""
+        return self._variant_text().count(nv.ALPHADOT_PROP) > 1
+
+    def _check_betadot(self) -> None:
+        if "aero/betadot" in self._variant_text():
             raise BetaDotNotHeld(f"{self.adapter.source}: the aerodynamics of {self.adapter.aircraft!r} read "
                                  "aero/betadot-*, which the open-loop variant cannot hold at 0; the full-model "
                                  "PSS would mix beta-dot terms into the steady state")
@@ -261,8 +271,11 @@ class FullModel:
             e = np.zeros(5)
             e[k] = h[k]
             A[:, k] = (self.rates(x + e, u) - self.rates(x - e, u)) / (2 * h[k])
-        had = JAC_STEPS["rate_hat"] * 2 * self.trim.V_fps / self.trim.chord_ft
-        bad = (self.rates(x, u, had) - self.rates(x, u, -had)) / (2 * had)
+        if self.reads_alphadot:
+            had = JAC_STEPS["rate_hat"] * 2 * self.trim.V_fps / self.trim.chord_ft
+            bad = (self.rates(x, u, had) - self.rates(x, u, -had)) / (2 * had)
+        else:  # no aerodynamic function reads alpha-dot: its column is exactly zero
+            bad = np.zeros(5)
         if not controls:
             return A, bad
         B = np.empty((5, 3))
@@ -271,6 +284,35 @@ class FullModel:
             e[k] = JAC_STEPS["angle"]
             B[:, k] = (self.rates(x, u + e) - self.rates(x, u - e)) / (2 * JAC_STEPS["angle"])
         return A, bad, B
+
+    def forward_jacobian(self, x, u, f0=None):
+        """Forward differences with the small steps :data:`FORWARD_STEPS`: (A (5, 5), b_alphadot (5,),
+        d rates / d da (5,)), 6 evaluations (7 without ``f0``, the rates at (x, u)).
+
+        For the continuation: the truncation error (~1e-6 relative) is far below what a tangent or an
+        eigenvalue needs, and the steps are small enough that only points within ~1e-6 rad of a table
+        breakpoint mix the slopes of its two sides.
+        """
+        x = np.asarray(x, float)
+        u = np.asarray(u, float)
+        with self.session():
+            f0 = self.rates(x, u) if f0 is None else f0
+            tr = self.trim
+            hp = FORWARD_STEPS["rate_hat"] * 2 * tr.V_fps / tr.span_ft
+            hq = FORWARD_STEPS["rate_hat"] * 2 * tr.V_fps / tr.chord_ft
+            h = (hp, hq, hp, FORWARD_STEPS["angle"], FORWARD_STEPS["angle"])
+            A = np.empty((5, 5))
+            for k in range(5):
+                e = np.zeros(5)
+                e[k] = h[k]
+                A[:, k] = (self.rates(x + e, u) - f0) / h[k]
+            if self.reads_alphadot:
+                bad = (self.rates(x, u, hq) - f0) / hq
+            else:
+                bad = np.zeros(5)
+            e = np.array([FORWARD_STEPS["angle"], 0.0, 0.0])
+            dda = (self.rates(x, u + e) - f0) / FORWARD_STEPS["angle"]
+        return A, bad, dda
 
     @staticmethod
     def stability_matrix(A: np.ndarray, b_alphadot: np.ndarray) -> np.ndarray:
