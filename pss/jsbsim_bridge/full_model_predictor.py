@@ -202,7 +202,8 @@ class FullModelPredictor:
     def _branches(self, de, dr, lo, hi) -> BranchSet:
         cont = Continuation(self.model, de, dr, self.box)
         traced = []  # (zs, ts, Ss, ends, basic)
-        counts = {"basic": 0, "extracted": 0, "box": 0, "new": 0, "failed": 0}
+        counts = {"basic": 0, "extracted": 0, "box": 0, "new": 0, "failed": 0, "new_basic": 0, "new_extracted": 0,
+                  "new_box": 0}
 
         def known(z):
             return any(_polyline_distance(z, np.array(t[0])) < SAME_BRANCH for t in traced)
@@ -220,6 +221,7 @@ class FullModelPredictor:
             if known(z):
                 return
             counts["new"] += 1
+            counts["new_" + kind] += 1
             zs, ts, Ss, ends = cont.branch_through(xs, da, (min(lo, 0.0) if basic else lo, max(hi, 0.0) if basic else hi))
             traced.append((zs, ts, Ss, ends, basic))
 
@@ -331,7 +333,8 @@ class FullModelPredictor:
         # the first other stable state: stable points off the basic branch, or on it beyond its fold
         other = []
         for i, br in enumerate(bs.branches):
-            mask = br.stable.copy()
+            lo_s, hi_s = sorted((0.0, side * max(abs(rng[0]), abs(rng[1]))))
+            mask = br.stable & (br.da >= lo_s) & (br.da <= hi_s)
             if i == ib:
                 if fold is None:
                     continue
