@@ -140,6 +140,7 @@ class FullModel:
         self._set_alphadot = pm.get_node(nv.ALPHADOT_BIAS_PROP).set_double_value
         pm.get_node(nv.ALPHADOT_GAIN_PROP).set_double_value(0.0)
         self._get = [pm.get_node(p).get_double_value for p in _FORCE_PROPS]
+        self._T = tuple(tuple(float(v) for v in row) for row in self.trim.T)
         self._run_ic = fdm.run_ic
         self._quiet = 0
         self.reads_alphadot = self._aero_reads_alphadot()
@@ -192,20 +193,26 @@ class FullModel:
 
     # --- one evaluation ------------------------------------------------------------------------
     def forces_moments(self, alpha, beta, p, q, r, da, de, dr, alphadot=0.0):
-        """(F (3,), M (3,)): aerodynamic plus propulsive force (lb) and moment (lb ft), principal axes.
+        """(F, M) (3-tuples): aerodynamic plus propulsive force (lb) and moment (lb ft), principal axes.
 
         Parameters: principal-axis alpha, beta (rad), rates p, q, r (rad/s), controls da, de, dr
         (rad from trim), and the alpha-dot the aerodynamics see (rad/s; 0 at a pseudosteady state).
         """
         V = self.trim.V_fps
-        T = self.trim.T
+        (t00, t01, t02), (t10, t11, t12), (t20, t21, t22) = self._T
         ca, cb = math.cos(alpha), math.cos(beta)
-        vb = T.T @ np.array([V * ca * cb, V * math.sin(beta), V * math.sin(alpha) * cb])
-        wb = T.T @ np.array([p, q, r])
-        s = self._set_state
-        s[0](vb[0]); s[1](vb[1]); s[2](vb[2]); s[3](wb[0]); s[4](wb[1]); s[5](wb[2])  # noqa: E702
+        vx, vy, vz = V * ca * cb, V * math.sin(beta), V * math.sin(alpha) * cb
+        s = self._set_state  # body = T^T principal
+        s[0](t00 * vx + t10 * vy + t20 * vz)
+        s[1](t01 * vx + t11 * vy + t21 * vz)
+        s[2](t02 * vx + t12 * vy + t22 * vz)
+        s[3](t00 * p + t10 * q + t20 * r)
+        s[4](t01 * p + t11 * q + t21 * r)
+        s[5](t02 * p + t12 * q + t22 * r)
         c = self._set_ctl
-        c[0](da); c[1](de); c[2](dr)  # noqa: E702
+        c[0](da)
+        c[1](de)
+        c[2](dr)
         self._set_alphadot(alphadot)
         if self._quiet:
             self._run_ic()
@@ -214,8 +221,10 @@ class FullModel:
                 self._run_ic()
         self.n_evaluations += 1
         x = [g() for g in self._get]
-        F = T @ np.array([x[0] + x[3], x[1] + x[4], x[2] + x[5]])
-        M = T @ np.array([x[6] + x[9], x[7] + x[10], x[8] + x[11]])
+        fx, fy, fz = x[0] + x[3], x[1] + x[4], x[2] + x[5]
+        mx, my, mz = x[6] + x[9], x[7] + x[10], x[8] + x[11]
+        F = (t00 * fx + t01 * fy + t02 * fz, t10 * fx + t11 * fy + t12 * fz, t20 * fx + t21 * fy + t22 * fz)
+        M = (t00 * mx + t01 * my + t02 * mz, t10 * mx + t11 * my + t12 * mz, t20 * mx + t21 * my + t22 * mz)
         return F, M
 
     def rates(self, x, u, alphadot: float = 0.0) -> np.ndarray:

@@ -116,17 +116,6 @@ class CriticalControls:
         return pd.DataFrame([self.to_dict()])
 
 
-def _polyline_distance(z, pts: np.ndarray) -> float:
-    """Distance (scaled) from z to the polyline through pts (n, 6)."""
-    if len(pts) == 1:
-        return float(np.linalg.norm(z - pts[0]))
-    a, b = pts[:-1], pts[1:]
-    d = b - a
-    L2 = np.einsum("ij,ij->i", d, d)
-    u = np.clip(np.einsum("ij,ij->i", z - a, d) / np.where(L2 > 0, L2, 1.0), 0.0, 1.0)
-    return float(np.min(np.linalg.norm(a + u[:, None] * d - z, axis=1)))
-
-
 class FullModelPredictor:
     """PSS predictor of a JSBSim aircraft from JSBSim's own forces and moments (see the module docstring).
 
@@ -205,15 +194,28 @@ class FullModelPredictor:
         counts = {"basic": 0, "extracted": 0, "box": 0, "new": 0, "failed": 0, "new_basic": 0, "new_extracted": 0,
                   "new_box": 0}
 
+        segs = []  # (a, d) of every traced branch's polyline, stacked
+
         def known(z):
-            return any(_polyline_distance(z, np.array(t[0])) < SAME_BRANCH for t in traced)
+            if not segs:
+                return False
+            a, d, L2 = segs[-1]
+            u = np.clip(np.einsum("ij,ij->i", z - a, d) / L2, 0.0, 1.0)
+            return float(np.min(np.einsum("ij,ij->i", a + u[:, None] * d - z, a + u[:, None] * d - z))) < SAME_BRANCH ** 2
+
+        def stack():
+            pts = [np.array(t[0]) for t in traced]
+            a = np.concatenate([q[:-1] if len(q) > 1 else q for q in pts])
+            d = np.concatenate([np.diff(q, axis=0) if len(q) > 1 else np.zeros((1, 6)) for q in pts])
+            L2 = np.einsum("ij,ij->i", d, d)
+            segs.append((a, d, np.where(L2 > 0, L2, 1.0)))
 
         def add(x, da, basic, kind):
             counts[kind] += 1
             z = np.append(np.asarray(x, float) / cont.w[:5], da)
             if known(z):
                 return
-            xs = cont.solve_at(x, da, iters=30 if kind != "box" else 12, known=known)
+            xs = cont.solve_at(x, da, iters=30 if kind != "box" else 8, known=known)
             if xs is None:
                 counts["failed"] += 1
                 return
@@ -224,6 +226,7 @@ class FullModelPredictor:
             counts["new_" + kind] += 1
             zs, ts, Ss, ends = cont.branch_through(xs, da, (min(lo, 0.0) if basic else lo, max(hi, 0.0) if basic else hi))
             traced.append((zs, ts, Ss, ends, basic))
+            stack()
 
         add(np.zeros(5), 0.0, True, "basic")
         for x, da in self._extracted_seeds(de, dr, lo, hi):
