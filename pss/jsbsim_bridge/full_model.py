@@ -133,7 +133,7 @@ class FullModel:
                          span_ft=fdm["metrics/bw-ft"], chord_ft=fdm["metrics/cbarw-ft"])
         # the weight normal to the velocity at trim, held (gravity dropped as in the paper)
         gamma0 = tr.theta_rad - tr.alpha_body_rad
-        self._weight_alpha = self.trim.g_fps2 * math.cos(gamma0) / tr.vt_fps
+        self.weight_alpha = self.trim.g_fps2 * math.cos(gamma0) / tr.vt_fps
         pm = fdm.get_property_manager()
         self._set_state = [pm.get_node(p).set_double_value for p in _STATE_PROPS]
         self._set_ctl = [pm.get_node(p).set_double_value for p in nv.NATIVE_CONTROL_PROPS.values()]
@@ -245,7 +245,7 @@ class FullModel:
             (M[0] + (Iy - Iz) * q * r) / Ix,
             (M[1] + (Iz - Ix) * p * r) / Iy,
             (M[2] + (Ix - Iy) * p * q) / Iz,
-            q - (p * ca + r * sa) * sb / cb + (F[2] * ca - F[0] * sa) / (mV * cb) + self._weight_alpha,
+            q - (p * ca + r * sa) * sb / cb + (F[2] * ca - F[0] * sa) / (mV * cb) + self.weight_alpha,
             p * sa - r * ca + (-F[0] * ca * sb + F[1] * cb - F[2] * sa * sb) / mV,
         ])
 

@@ -238,6 +238,8 @@ class Continuation:
         if not self.box.inside(z[:5] * self.w[:5]):
             return None
         fn = np.max(np.abs(self.F(z)))
+        if fn < NEWTON_TOL:
+            return z[:5] * self.w[:5]
         checkpoint = fn
         for it in range(1, iters + 1):
             J, _ = self.jac(z)

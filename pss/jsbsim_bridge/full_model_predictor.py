@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core import appendix_b
 from .full_model import FullModel
 from .full_model_branches import Box, Branch, BranchSet, Continuation, Fold, HopfPoint
 
@@ -141,8 +142,6 @@ class FullModelPredictor:
     def _extracted_seeds(self, de, dr, lo, hi):
         if self.extracted is None:
             return []
-        from ..core import appendix_b
-
         bs = appendix_b.branches(self.extracted, de, dr, (lo, hi), 9, 24)
         pts = bs.points
         out = []
