@@ -278,6 +278,13 @@ def _critical(model, de, rng):
     return pr.critical_controls(de, 0.0, rng)[0]
 
 
+def _what(c) -> str:
+    """The kind of a critical aileron, with the basic fold beside it when stability is lost before it."""
+    if c.critical_kind in ("fold", "corner") or not math.isfinite(c.da_fold):
+        return c.critical_kind or "none in range"
+    return f"{c.critical_kind} (basic fold {math.degrees(c.da_fold):.3f})"
+
+
 def error_budget(model: FullModel, ap, de_deg: float, da_max_deg: float, native_jump_deg: float | None = None,
                  sim_window_deg: float = 6.0, late_s: float = 2.0, t_end: float = 10.0) -> ErrorBudget:
     """The error budget of issue 23 for ``model`` (the full model) and ``ap`` (its extracted file) at one elevator.
@@ -292,14 +299,14 @@ def error_budget(model: FullModel, ap, de_deg: float, da_max_deg: float, native_
     rows = []
     with model.session():
         c_file = _critical(IngredientModel(model, ap, ()), de, rng)
-        rows.append(("extracted file", math.degrees(c_file.da_critical), c_file.critical_kind))
+        rows.append(("extracted file", math.degrees(c_file.da_critical), _what(c_file)))
         cc = next(r for r in appendix_b.critical_controls(ap, de, 0.0, rng, 9) if r["side"] == 1)
         rows.append(("extracted file (pss.core.appendix_b)", math.degrees(cc["basic_fold_da"]), "basic fold"))
         for ing in INGREDIENTS:
             c = _critical(IngredientModel(model, ap, (ing,)), de, rng)
-            rows.append((f"file + {ing}", math.degrees(c.da_critical), c.critical_kind))
+            rows.append((f"file + {ing}", math.degrees(c.da_critical), _what(c)))
         c_full = _critical(model, de, rng)
-        rows.append(("full model", math.degrees(c_full.da_critical), c_full.critical_kind))
+        rows.append(("full model", math.degrees(c_full.da_critical), _what(c_full)))
         thr = c_full.p_critical + 1.0
         lo = max(0.0, math.degrees(c_full.da_critical) - sim_window_deg)
         hi = min(da_max_deg, math.degrees(c_full.da_critical) + sim_window_deg)
