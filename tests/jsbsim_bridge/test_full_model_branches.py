@@ -16,7 +16,9 @@ import pytest
 
 jsbsim = pytest.importorskip("jsbsim")
 
+from pss.core.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import importer as imp  # noqa: E402
+from pss.jsbsim_bridge import native as nv  # noqa: E402
 from pss.jsbsim_bridge.full_model import FullModel  # noqa: E402
 from pss.jsbsim_bridge.full_model_branches import Continuation  # noqa: E402
 from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor  # noqa: E402
@@ -27,7 +29,9 @@ def f16(tmp_path_factory):
     out = tmp_path_factory.mktemp("f16b") / "f16.yaml"
     res = imp.import_jsbsim("f16", 20000, 1.2, alpha_deg="-4:12:4", out=out, step_checks=False)
     # seeded from the trim only: the CI test traces the basic branch alone
-    return FullModelPredictor(FullModel.from_import(res), extracted=None, multistart=False)
+    pr = FullModelPredictor(FullModel.from_import(res), extracted=None, multistart=False)
+    pr.native = nv.NativeModel.from_import(res)
+    return pr
 
 
 RANGE = (0.0, math.radians(40.0))
@@ -118,3 +122,18 @@ def test_solve_returns_the_basic_state_of_the_branch(f16):
     assert np.max(np.abs(r)) < 1e-9 and s.stable[s.basic][0]
     df = s.to_frame()
     assert list(df.columns)[:3] == ["branch", "basic", "p"]
+
+
+@pytest.mark.parametrize("de_deg", [-2.0, 0.0])
+def test_the_original_model_departs_within_1_deg_of_the_full_model_fold(f16, de_deg):
+    """Issue 23's target, checked in the original JSBSim model (open loop, speed held, with gravity): no
+    departure 1 deg below the predicted fold, a departure 1 deg above it. Departure: the rule-free test,
+    late roll rate (mean of the last 2 s of a 10-s step) above the fold's roll rate + 1 rad/s."""
+    de = math.radians(de_deg)
+    crit = f16.critical_controls(de, 0.0, RANGE)[0]
+    assert crit.critical_kind == "fold"
+    late = {}
+    for off in (-1.0, 1.0):
+        df = f16.native.simulate(Schedule.from_deg(math.degrees(crit.da_critical) + off, de_deg, 0.0, None), 10.0)
+        late[off] = float(df[df["t"] >= 8.0]["p"].mean())
+    assert late[-1.0] < crit.p_critical + 1.0 < late[1.0]
