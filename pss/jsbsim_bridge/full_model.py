@@ -417,7 +417,9 @@ class TrimCheck:
     residual : (5,) the five rates there (rad/s^2, rad/s).
     scaled : (5,) ``residual`` over :meth:`FullModel.residual_scale` (dimensionless).
     jsbsim_accelerations : (3,) JSBSim's own angular accelerations of its trim, rotated to principal
-        axes (rad/s^2): the first three residuals must equal them (same moments, zero rates).
+        axes (rad/s^2): the first three residuals equal them (same moments, zero rates) when the
+        aerodynamics read no alpha-dot; otherwise they differ by the alpha-dot terms of the trim's own
+        tiny alpha-dot (do_trim leaves |w-dot| ~ 1e-4 ft/s^2), which the residual holds at 0.
     """
 
     state: np.ndarray
@@ -433,3 +435,31 @@ def trim_check(model: FullModel) -> TrimCheck:
     tr = model.native_trim
     acc = model.trim.T @ np.array([tr.pdot, tr.qdot, tr.rdot])
     return TrimCheck(x0, res, res / model.residual_scale(), acc)
+
+
+@dataclass(frozen=True)
+class ConstructionChecks:
+    """What each construction of a full model reports: its trim as a root, and its Jacobian at trim beside
+    the extracted file's derivatives (``derivatives`` is None without a file)."""
+
+    trim: TrimCheck
+    derivatives: DerivativeTable | None
+
+    def to_text(self) -> str:
+        t = self.trim
+        lines = [f"trim residual (scaled by qbar S l / I, g / V): max {np.max(np.abs(t.scaled)):.2e}; "
+                 f"p-, q-, r-dot {np.array2string(t.residual[:3], precision=3)} rad/s^2 against JSBSim's trim "
+                 f"{np.array2string(t.jsbsim_accelerations, precision=3)}"]
+        d = self.derivatives
+        if d is not None:
+            lines.append(f"{'derivative':<12} {'full model':>12} {'file':>12} {'relative':>9}   "
+                         f"(alpha {math.degrees(d.alpha):.3f} deg)")
+            for n, a, b, r in zip(d.names, d.full, d.file, d.relative):
+                lines.append(f"{n:<12} {a:>12.5g} {b:>12.5g} {r:>+9.2%}" if np.isfinite(r) else
+                             f"{n:<12} {a:>12.5g} {b:>12.5g} {'':>9}")
+        return "\n".join(lines)
+
+
+def construction_checks(model: FullModel, ap=None) -> ConstructionChecks:
+    """:func:`trim_check` and, with the extracted airplane file ``ap``, :func:`derivative_table` at trim."""
+    return ConstructionChecks(trim_check(model), derivative_table(model, ap) if ap is not None else None)

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core import appendix_b
-from .full_model import FullModel
+from .full_model import FullModel, construction_checks
 from .full_model_branches import Box, Branch, BranchSet, Continuation, Fold, HopfPoint
 
 #: A corrected seed within this scaled distance of a traced branch's polyline lies on that branch
@@ -132,6 +132,8 @@ class FullModelPredictor:
     def __init__(self, model: FullModel, extracted=None, box: Box | None = None, multistart: bool = True):
         self.model, self.extracted, self.box, self.multistart = model, extracted, box or Box(), multistart
         self._memo: dict = {}
+        #: the construction's checks: trim residual, Jacobian at trim beside the extracted derivatives
+        self.checks = construction_checks(model, extracted if isinstance(model, FullModel) else None)
 
     @classmethod
     def from_airplane(cls, ap, **kw) -> "FullModelPredictor":
