@@ -133,7 +133,8 @@ class FullModelPredictor:
         self.model, self.extracted, self.box, self.multistart = model, extracted, box or Box(), multistart
         self._memo: dict = {}
         #: the construction's checks: trim residual, Jacobian at trim beside the extracted derivatives
-        self.checks = construction_checks(model, extracted if isinstance(model, FullModel) else None)
+        #: (None for another evaluator, e.g. the error budget's IngredientModel)
+        self.checks = construction_checks(model, extracted) if isinstance(model, FullModel) else None
 
     @classmethod
     def from_airplane(cls, ap, **kw) -> "FullModelPredictor":
