@@ -141,6 +141,8 @@ class FullModel:
         pm.get_node(nv.ALPHADOT_GAIN_PROP).set_double_value(0.0)
         self._get = [pm.get_node(p).get_double_value for p in _FORCE_PROPS]
         self._T = tuple(tuple(float(v) for v in row) for row in self.trim.T)
+        self._alpha0, self._I = self.trim.alpha0, tuple(float(v) for v in self.trim.I)
+        self._mV = self.trim.mass_slug * self.trim.V_fps
         self._run_ic = fdm.run_ic
         self._quiet = 0
         self.reads_alphadot = self._aero_reads_alphadot()
@@ -234,20 +236,21 @@ class FullModel:
         rad from trim. ``alphadot`` is the alpha-dot the aerodynamics see (0 for the pseudosteady
         residual; :meth:`jacobian` varies it).
         """
-        p, q, r, dal, b = (float(v) for v in x)
-        a = self.trim.alpha0 + dal
-        F, M = self.forces_moments(a, b, p, q, r, float(u[0]), float(u[1]), float(u[2]), alphadot)
-        tr = self.trim
-        Ix, Iy, Iz = tr.I
-        mV = tr.mass_slug * tr.V_fps
+        return np.array(self._rates(float(x[0]), float(x[1]), float(x[2]), float(x[3]), float(x[4]),
+                                    float(u[0]), float(u[1]), float(u[2]), alphadot))
+
+    def _rates(self, p, q, r, dal, b, da, de, dr, alphadot=0.0):
+        """:meth:`rates` on floats, as a tuple (the inner loop of the differences)."""
+        a = self._alpha0 + dal
+        F, M = self.forces_moments(a, b, p, q, r, da, de, dr, alphadot)
+        Ix, Iy, Iz = self._I
+        mV = self._mV
         ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
-        return np.array([
-            (M[0] + (Iy - Iz) * q * r) / Ix,
-            (M[1] + (Iz - Ix) * p * r) / Iy,
-            (M[2] + (Ix - Iy) * p * q) / Iz,
-            q - (p * ca + r * sa) * sb / cb + (F[2] * ca - F[0] * sa) / (mV * cb) + self.weight_alpha,
-            p * sa - r * ca + (-F[0] * ca * sb + F[1] * cb - F[2] * sa * sb) / mV,
-        ])
+        return ((M[0] + (Iy - Iz) * q * r) / Ix,
+                (M[1] + (Iz - Ix) * p * r) / Iy,
+                (M[2] + (Ix - Iy) * p * q) / Iz,
+                q - (p * ca + r * sa) * sb / cb + (F[2] * ca - F[0] * sa) / (mV * cb) + self.weight_alpha,
+                p * sa - r * ca + (-F[0] * ca * sb + F[1] * cb - F[2] * sa * sb) / mV)
 
     def residual_scale(self) -> np.ndarray:
         """Scales of the five rates (rad/s^2, rad/s): qbar S b / I and g / V, to make residuals scale-free."""
@@ -305,22 +308,23 @@ class FullModel:
         x = np.asarray(x, float)
         u = np.asarray(u, float)
         with self.session():
-            f0 = self.rates(x, u) if f0 is None else f0
+            f0 = self.rates(x, u) if f0 is None else np.asarray(f0, float)
             tr = self.trim
             hp = FORWARD_STEPS["rate_hat"] * 2 * tr.V_fps / tr.span_ft
             hq = FORWARD_STEPS["rate_hat"] * 2 * tr.V_fps / tr.chord_ft
-            h = (hp, hq, hp, FORWARD_STEPS["angle"], FORWARD_STEPS["angle"])
-            A = np.empty((5, 5))
-            for k in range(5):
-                e = np.zeros(5)
-                e[k] = h[k]
-                A[:, k] = (self.rates(x + e, u) - f0) / h[k]
+            ha = FORWARD_STEPS["angle"]
+            p, q, r, dal, b = (float(v) for v in x)
+            da, de, dr = (float(v) for v in u)
+            f = self._rates
+            cols = [f(p + hp, q, r, dal, b, da, de, dr), f(p, q + hq, r, dal, b, da, de, dr),
+                    f(p, q, r + hp, dal, b, da, de, dr), f(p, q, r, dal + ha, b, da, de, dr),
+                    f(p, q, r, dal, b + ha, da, de, dr)]
+            A = (np.array(cols).T - f0[:, None]) / np.array([hp, hq, hp, ha, ha])[None, :]
             if self.reads_alphadot:
-                bad = (self.rates(x, u, hq) - f0) / hq
+                bad = (np.array(f(p, q, r, dal, b, da, de, dr, hq)) - f0) / hq
             else:
                 bad = np.zeros(5)
-            e = np.array([FORWARD_STEPS["angle"], 0.0, 0.0])
-            dda = (self.rates(x, u + e) - f0) / FORWARD_STEPS["angle"]
+            dda = (np.array(f(p, q, r, dal, b, da + ha, de, dr)) - f0) / ha
         return A, bad, dda
 
     @staticmethod

@@ -199,7 +199,7 @@ class Continuation:
 
         Chord iterations with ``J`` (the last point's Jacobian), or with the Jacobian updated at every
         iterate (``update``: across a table breakpoint, where the chord converges slowly). Returns
-        (z, iterations), "box" when an iterate leaves the box, or None.
+        (z, iterations, unscaled rates at z), "box" when an iterate leaves the box, or None.
         """
         z = z_pred.copy()
         row = np.zeros(6)
@@ -226,7 +226,7 @@ class Continuation:
             if np.max(np.abs(dz)) < 1e-10:
                 break
         f = self.F(z)
-        return (z, it) if np.max(np.abs(f)) < NEWTON_TOL else None
+        return (z, it, f * self.fscale) if np.max(np.abs(f)) < NEWTON_TOL else None
 
     def solve_at(self, x0, da, iters: int = 30, known=None):
         """Damped Newton on the five states at fixed da from ``x0``: the converged state, or None.
@@ -237,14 +237,15 @@ class Continuation:
         z = np.append(np.asarray(x0, float) / self.w[:5], da)
         if not self.box.inside(z[:5] * self.w[:5]):
             return None
-        fn = np.max(np.abs(self.F(z)))
+        fz = self.F(z)
+        fn = np.max(np.abs(fz))
         if fn < NEWTON_TOL:
             return z[:5] * self.w[:5]
         checkpoint = fn
         for it in range(1, iters + 1):
-            J, _ = self.jac(z)
+            J, _ = self.jac(z, fz * self.fscale)
             try:
-                dx = np.linalg.solve(J[:, :5], -self.F(z))
+                dx = np.linalg.solve(J[:, :5], -fz)
             except np.linalg.LinAlgError:
                 return None
             lam = 1.0
@@ -252,13 +253,14 @@ class Continuation:
                 zn = z.copy()
                 zn[:5] += lam * dx
                 if self.box.inside(zn[:5] * self.w[:5]):
-                    fnn = np.max(np.abs(self.F(zn)))
+                    fzn = self.F(zn)
+                    fnn = np.max(np.abs(fzn))
                     if fnn < fn:
                         break
                 lam *= 0.5
             else:
                 return None
-            z, fn = zn, fnn
+            z, fz, fn = zn, fzn, fnn
             if fn < NEWTON_TOL:
                 return z[:5] * self.w[:5]
             if known is not None and known(z):
@@ -292,8 +294,8 @@ class Continuation:
                     break
                 res = None
             if res is not None:
-                zn, it = res
-                Jn, Sn = self.jac(zn)
+                zn, it, fn = res
+                Jn, Sn = self.jac(zn, fn)
                 tn = self.tangent(Jn, t)
                 turn = math.acos(min(1.0, max(-1.0, float(tn @ t))))
                 if turn > MAX_TURN and ds > DS["min"] * 1.01:
@@ -341,7 +343,7 @@ class Continuation:
         if res is None or isinstance(res, str):
             return None
         z = res[0]
-        J, S = self.jac(z)
+        J, S = self.jac(z, res[2])
         return z, J, S, self.tangent(J, t0)
 
     def _bisect(self, z0, t0, J0, s_hi, test, v_lo):
