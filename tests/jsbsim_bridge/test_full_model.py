@@ -95,3 +95,22 @@ def test_jacobian_at_trim_differs_from_the_file_by_its_alpha_interpolation_only(
         i = tab.names.index(n)
         interp = (1 - w) * lo.full[i] + w * hi.full[i]
         assert tab.file[i] == pytest.approx(interp, rel=1e-5), n
+
+
+def test_alphadot_terms_of_the_f15_equal_the_extracted_ones(tmp_path):
+    """The f15 reads alpha-dot; the file holds M_alphadot and z_alphadot at their trim values (they vary
+    by less than the importer's 2 % table threshold over alpha). At trim, the full model's b column (d rates
+    / d alpha-dot seen by the aerodynamics) must be them to roundoff (1e-6: JSBSim's alpha-dot terms are
+    linear in alpha-dot c/2V, so the importer's large step and this small one give one slope). The stability
+    matrix folds b in as (I - b e_4^T)^-1 A, whose fourth row is A's divided by 1 - z_alphadot, exactly
+    (A4)'s quotient, and whose second adds M_alphadot times that alpha-dot, as (A2) does."""
+    res = imp.import_jsbsim("f15", 20000, 1.2, alpha_deg="-4:8:4", out=tmp_path / "f15.yaml", step_checks=False)
+    fm = FullModel.from_import(res)
+    assert fm.reads_alphadot
+    d = res.airplane.derivatives_at(0.0)
+    A, b = fm.jacobian_parts(np.zeros(5), (0.0, 0.0, 0.0))
+    assert d.M_alphadot != 0 and b[1] == pytest.approx(d.M_alphadot, rel=1e-6)
+    assert d.z_alphadot != 0 and b[3] == pytest.approx(d.z_alphadot, rel=1e-6)
+    S = fm.stability_matrix(A, b)
+    assert np.allclose(S[3], A[3] / (1.0 - b[3]), rtol=1e-12, atol=1e-15)
+    assert np.allclose(S[1], A[1] + b[1] * S[3], rtol=1e-12, atol=1e-12)
