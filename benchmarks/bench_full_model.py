@@ -16,6 +16,18 @@ shipped adapter, whose authority extension for the f16 removes the aileron stop 
 Printed: CPU seconds of each, their ratio, the number of JSBSim evaluations (and CPU per evaluation),
 branches, folds and Hopf points found by each, and the full model's basic fold / loss of stability.
 
+Measured 2026-12-22 on the shared 2-core machine (load 11-13), min of 3 cold runs, CPU s:
+
+    aircraft, de, da range        full model   evaluations   extracted file   ratio
+    f16, de -2, 0 .. 45 deg          2.61         20951          0.363          7.2
+    f16, de  0, 0 .. 45 deg          1.98         15807          0.389          5.1
+    f16, de +2, 0 .. 45 deg          1.93         13508          0.413          4.7
+    f15 (stop removed), 0 .. 70      2.63         27138          0.450          5.8
+
+(the f15 with ``--adapter`` a copy of the shipped one with ``experiment: extend_authority:
+[fcs/left-aileron-pos-rad]``). The full model's time includes its seeds from the extracted file
+(about 0.4 s of Appendix-B tracing).
+
 Run:  python benchmarks/bench_full_model.py [--aircraft f16] [--altitude-ft 20000] [--mach 1.2] [--de 0]
       [--range 45] [--repeats 3] [--adapter FILE]
 """
