@@ -43,8 +43,19 @@ NEWTON_TOL = 1e-9
 NEWTON_ITER = 8
 #: Bisection of a test function stops when its arclength bracket is below this (scaled).
 LOCATE_TOL = 1e-6
+#: A branch is closed when a step passes this close (scaled) to its start: well above the chord's departure
+#: from the curve (ds^2 kappa / 8 < 1e-3 at the largest step), far below the distance between branches.
+CLOSED_TOL = 5e-3
 #: A complex eigenvalue has |imag| above this (rad/s).
 COMPLEX_IMAG = 1e-6
+
+
+def _segment_distance(z, a, b) -> float:
+    """Distance from z to the segment a-b (scaled units)."""
+    d = b - a
+    L2 = float(d @ d)
+    u = 0.0 if L2 == 0 else min(1.0, max(0.0, float((z - a) @ d) / L2))
+    return float(np.linalg.norm(a + u * d - z))
 
 
 @dataclass(frozen=True)
@@ -320,8 +331,8 @@ class Continuation:
             if da < lo - margin or da > hi + margin:
                 end = "range"
                 break
-            if len(zs) > 10 and np.max(np.abs(z - zs[0])) < 2 * ds:
-                end = "closed"  # back at the start: an isola
+            if len(zs) > 10 and _segment_distance(zs[0], zs[-2], z) < CLOSED_TOL:
+                end = "closed"  # the last step passed through the start: an isola
                 break
         return zs, ts, Ss, end
 
