@@ -287,6 +287,17 @@ class FullModelPredictor:
         return Solutions(float(da), float(de), float(dr), np.array(xs).reshape(-1, 5), np.array(eigs).reshape(-1, 5),
                          np.array(stab, bool), np.array(br, int), np.array(basic, bool))
 
+    def basic_state(self, da: float, de: float, dr: float = 0.0, **_ignored) -> np.ndarray | None:
+        """(p, q, r, dalpha, beta) on the basic branch at (da, de, dr) (rad), or None beyond its fold."""
+        s = self.solve(da, de, dr)
+        return s.x[s.basic][0] if s.basic.any() else None
+
+    @staticmethod
+    def supports(capability: str) -> bool:
+        """None of the predictor interface's optional capabilities (critical boundary, Phillips' rates,
+        certificate, Eq. (17) Jacobian) is provided by the full model."""
+        return False
+
     def critical_controls(self, de: float, dr: float = 0.0, da_range=(-math.radians(45.0), math.radians(45.0)),
                           **_ignored) -> list[CriticalControls]:
         """One :class:`CriticalControls` per side of ``da_range`` (rad) that holds aileron of that sign."""

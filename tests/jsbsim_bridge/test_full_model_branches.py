@@ -122,6 +122,9 @@ def test_solve_returns_the_basic_state_of_the_branch(f16):
     assert np.max(np.abs(r)) < 1e-9 and s.stable[s.basic][0]
     df = s.to_frame()
     assert list(df.columns)[:3] == ["branch", "basic", "p"]
+    # the same solve again: JSBSim repeats an evaluation to ~1e-14 only (its roundoff depends on the state
+    # it was set from), so the Newton iterates may differ below its 1e-9 residual tolerance
+    assert np.allclose(f16.basic_state(da, 0.0), x, rtol=0, atol=1e-9)
 
 
 @pytest.mark.parametrize("de_deg", [-2.0, 0.0])
