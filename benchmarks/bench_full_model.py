@@ -12,7 +12,7 @@ Side by side, in one process, CPU time (``time.process_time``: the machine is sh
   on the imported Appendix-B file, from a cold memo.
 
 The aircraft is imported in the run (``import_jsbsim(AIRCRAFT, ALT, MACH, step_checks=False)``, the
-shipped adapter, whose authority extension for the f16 removes the aileron stop as in issue 23).
+shipped adapter, whose authority extension for the f16 removes the aileron stop, flagged there as an experiment).
 Printed: CPU seconds of each, their ratio, the number of JSBSim evaluations (and CPU per evaluation),
 branches, folds and Hopf points found by each, and the full model's basic fold / loss of stability.
 

@@ -1,5 +1,5 @@
 """What separates a PSS prediction from the original JSBSim model's onset: step simulations of the full
-model and the rule-free departure test (issue 23, the error budget).
+model, the rule-free departure test, and the error budget built from them.
 
 - :func:`simulate_full_model`: the full model's equations (:class:`~pss.jsbsim_bridge.full_model.FullModel`,
   JSBSim as the evaluator) integrated in time under a step of the controls at t = 0, speed held; either
@@ -287,7 +287,8 @@ def _what(c) -> str:
 
 def error_budget(model: FullModel, ap, de_deg: float, da_max_deg: float, native_jump_deg: float | None = None,
                  sim_window_deg: float = 6.0, late_s: float = 2.0, t_end: float = 10.0) -> ErrorBudget:
-    """The error budget of issue 23 for ``model`` (the full model) and ``ap`` (its extracted file) at one elevator.
+    """The error budget of ``model`` (the full model) and ``ap`` (its extracted file) at one elevator: where
+    each ingredient, the step's transient and the weight terms move the prediction toward the onset.
 
     Predictions trace the basic branch only (seeded from the trim), over da 0 .. ``da_max_deg``. Onsets:
     the rule-free departure test (:func:`departure_onset_deg`, late roll rate above the full model's
