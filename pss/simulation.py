@@ -1,8 +1,9 @@
-"""Time histories as tables: ``simulate``, ``simulate_batch`` and ``detect_jump`` (degrees at the edge).
+"""Time histories: ``run`` (radians), ``simulate``, ``simulate_batch`` and ``detect_jump`` (degrees at the edge).
 
-The numerics live in :mod:`pss.core.integrate` and :mod:`pss.core.jump`; this room converts units,
-builds DataFrames and dispatches ``model="jsbsim"`` to :mod:`pss.jsbsim_bridge` (imported lazily,
-so jsbsim is only needed by those who ask for it).
+The numerics live in :mod:`pss.core.integrate` and :mod:`pss.core.jump`; this room dispatches the
+simulators (``model="jsbsim"`` and ``"jsbsim_native"`` to :mod:`pss.jsbsim_bridge`, imported lazily,
+so jsbsim is only needed by those who ask for it; the bridge converts JSBSim's states to the
+integrators' once), and builds the DataFrames in degrees (:meth:`SimulationResult.to_frame`).
 
 Columns of a run: ``t`` (s), ``p``, ``q``, ``r`` (rad/s, principal body axes), ``alpha_deg``
 (absolute, alpha0 + dalpha), ``beta_deg``, ``phi_deg``, ``theta_deg`` (Euler angles, phi not
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Sequence
 
 import numpy as np
@@ -26,6 +27,7 @@ from .core.airplane import Airplane
 from .core.inputs import Schedule
 from .core import integrate as _int
 from .core import jump as _jump
+from .core.jump import Verdict
 from .paths import atomic_write
 
 COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg")
@@ -69,6 +71,70 @@ def states_of(df: pd.DataFrame, ap: Airplane) -> tuple[np.ndarray, np.ndarray]:
     return df["t"].to_numpy(float), x
 
 
+@dataclass(frozen=True)
+class SimulationResult:
+    """One time history in radians, as the simulator gave it, and (from :func:`simulate`) its verdict.
+
+    Attributes
+    ----------
+    airplane : the airplane simulated.
+    trajectory : :class:`pss.core.integrate.Trajectory`: ``t`` (s), ``x`` (7, nt) in rad/s and rad
+        (p, q, r, dalpha, beta, phi, theta; phi not wrapped), ``success``, ``message``, ``t_diverged``.
+    columns : further outputs of the simulator by name (JSBSim: ``V_fps`` ft/s, ``h_ft`` ft).
+    attrs : what the run records beside its states (model, schedule, success, message, t_diverged,
+        and the simulator's own settings).
+    verdict : :class:`pss.core.jump.Verdict` of the run, or None where it was not judged.
+    """
+
+    airplane: Airplane
+    trajectory: _int.Trajectory
+    columns: dict = field(default_factory=dict)
+    attrs: dict = field(default_factory=dict)
+    verdict: Verdict | None = None
+
+    def to_frame(self) -> pd.DataFrame:
+        """The run as a DataFrame of :data:`COLUMNS` (degrees at this edge) and the extra columns."""
+        tr = self.trajectory
+        df = frame(self.airplane, tr.t, tr.x, **self.attrs)
+        for name, values in self.columns.items():
+            df[name] = values
+        return df
+
+
+def run(ap, schedule: Schedule, t_end: float = 10.0, model: str = "appendix_a", dt_out: float = 0.01,
+        **kw) -> SimulationResult:
+    """One time history of any simulator, in radians (no verdict): the one place that dispatches
+    ``model`` (see :func:`simulate` for the models and ``**kw``). A divergent run is flagged
+    (``trajectory.success`` False, ``t_diverged``) with a RuntimeWarning, never raised."""
+    ap = _airplane(ap)
+    if model == "jsbsim":
+        from .jsbsim_bridge import run as bridge  # lazy: only this model needs jsbsim
+
+        data, t_div = bridge.run_jsbsim(ap, schedule, t_end, dt_out=dt_out, **kw)
+        tr, extra = bridge.jsbsim_trajectory(data, ap, model, schedule, t_div)
+        attrs = {"speed_hold": bool(kw.get("speed_hold", True)),
+                 "rate_hz": float(kw.get("rate_hz", bridge.DEFAULT_RATE_HZ)),
+                 "integrator": kw.get("integrator", bridge.DEFAULT_INTEGRATOR)}
+    elif model == "jsbsim_native":  # the shipped JSBSim aircraft an imported file came from
+        from .jsbsim_bridge.native import NativeModel
+        from .jsbsim_bridge.run import jsbsim_trajectory
+
+        native = kw.pop("native", None) or NativeModel.from_airplane(ap)
+        data, t_div = native.run(schedule, t_end, dt_out=dt_out, **kw)
+        tr, extra = jsbsim_trajectory(data, ap, model, schedule, t_div)
+        attrs = {"speed_hold": bool(kw.get("speed_hold", True)), **native.attrs()}
+    elif model in MODELS:
+        tr = _int.integrate(ap, schedule, t_end, model, dt_out, **kw)
+        extra, attrs = {}, {}
+    else:
+        raise ValueError(f"model must be one of {MODELS + ('jsbsim_native',)}, got {model!r}")
+    if not tr.success:
+        warnings.warn(f"{ap.name}, {model}: {tr.message}", RuntimeWarning, stacklevel=2)
+    attrs = {"model": model, "schedule": schedule, "success": tr.success, "message": tr.message,
+             "t_diverged": tr.t_diverged, **attrs}
+    return SimulationResult(ap, tr, extra, attrs)
+
+
 def simulate(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, t_end: float = 10.0,
              model: str = "appendix_a", pulse_s: float | None = None, schedule: Schedule | None = None,
              dt_out: float = 0.01, **kw) -> pd.DataFrame:
@@ -96,24 +162,8 @@ def simulate(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, 
         A divergent run is not an exception: the table stops at the divergence, ``attrs["success"]``
         is False and ``attrs["t_diverged"]`` gives the time (a warning is issued).
     """
-    ap = _airplane(ap)
     sched = _schedule(da_deg, de_deg, dr_deg, pulse_s, schedule)
-    if model == "jsbsim":
-        from .jsbsim_bridge import simulate_jsbsim  # lazy: only this model needs jsbsim
-
-        return simulate_jsbsim(ap, sched, t_end, dt_out=dt_out, **kw)
-    if model == "jsbsim_native":  # the shipped JSBSim aircraft an imported file came from (issue 13)
-        from .jsbsim_bridge.native import NativeModel
-
-        native = kw.pop("native", None) or NativeModel.from_airplane(ap)
-        return native.simulate(sched, t_end, dt_out=dt_out, **kw)
-    if model not in MODELS:
-        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
-    tr = _int.integrate(ap, sched, t_end, model, dt_out, **kw)
-    if not tr.success:
-        warnings.warn(f"{ap.name}, {model}: {tr.message}", RuntimeWarning, stacklevel=2)
-    return frame(ap, tr.t, tr.x, model=model, schedule=sched, success=tr.success,
-                 message=tr.message, t_diverged=tr.t_diverged)
+    return run(ap, sched, t_end, model, dt_out, **kw).to_frame()
 
 
 @dataclass
@@ -183,86 +233,70 @@ def simulate_batch(ap, cases: Sequence, t_end: float = 10.0, model: str = "appen
     return BatchResult(ap, bt)
 
 
+def _trajectory(run_, ap):
+    """(trajectory in radians, schedule or None) of a DataFrame from :func:`simulate` (its degrees
+    converted back: the public edge for a user's table), a :class:`SimulationResult` or a
+    :class:`pss.core.integrate.Trajectory`."""
+    if isinstance(run_, pd.DataFrame):
+        t, x = states_of(run_, ap)
+        ok, t_div = run_.attrs.get("success", True), run_.attrs.get("t_diverged")
+        t_div = float("nan") if t_div is None else float(t_div)
+        return _int.Trajectory(t, x, bool(ok), "", t_div), run_.attrs.get("schedule")
+    if isinstance(run_, SimulationResult):
+        return run_.trajectory, run_.attrs.get("schedule")
+    return run_, getattr(run_, "schedule", None)
+
+
 def detect_jump(run, ap=None, schedule: Schedule | None = None, degree: int = 9, *,
                 window_s: float | None = None, window_bank_deg: float | None = None, **kw) -> dict:
-    """Jump verdict of one run by the rule of :mod:`pss.core.jump` (degrees at the edge).
+    """Jump verdict of one run by the rule of :mod:`pss.core.jump` (:func:`pss.core.jump.verdict`),
+    as a record (degrees at the edge).
 
     Parameters
     ----------
-    run : DataFrame from :func:`simulate` (its ``attrs`` carry the schedule), or a
-        :class:`pss.core.integrate.Trajectory`.
+    run : DataFrame from :func:`simulate` (its ``attrs`` carry the schedule), a
+        :class:`SimulationResult` or a :class:`pss.core.integrate.Trajectory`.
     ap : airplane, name or path (default: the DataFrame's ``attrs["airplane"]``).
     schedule : the controls, if ``run`` does not carry them.
     degree : PSS degree of the references (9: exact equilibria of the gravity-free model).
     window_s, window_bank_deg : end of the manoeuvre window: a time (s) and/or a bank angle |phi|
         (deg); either may be None (not used); both None: the whole run.
-    **kw : ``leave``, ``arrive``, ``envelope``, ``dwell``, ``average_s``, ``final_window``,
-        ``name_branches`` of :func:`pss.core.jump.detect`.
+    **kw : the numbers of :class:`pss.core.jump.Rule` (``leave``, ``arrive``, ``envelope``,
+        ``dwell``, ``average_s``, ``final_window``, ``fold_ghost``) and ``name_branches`` of
+        :class:`pss.core.jump.References`.
 
     Returns
     -------
     dict
-        verdict ("jump", "jump_after_window", "no_jump"), jumped (anywhere in the run), onset_s,
-        in_window (verdict == "jump"), window_end_s, bank_at_onset_deg, left_s, arrived,
-        arrived_branch, basic_missing, reason, and the PSS solution nearest the final state
-        (branch_p, branch_alpha_deg, branch_beta_deg, branch_basic, branch_stable,
-        branch_distance, branch_spread, branch_steady; None when there is none).
+        :meth:`pss.core.jump.Verdict.to_dict`: verdict ("jump", "jump_after_window", "no_jump"),
+        jumped (anywhere in the run), onset_s, in_window (verdict == "jump"), window_end_s,
+        bank_at_onset_deg, left_s, arrived, arrived_branch, basic_missing, reason, threshold, and the
+        PSS solution nearest the final state (branch_p, branch_alpha_deg, branch_beta_deg,
+        branch_basic, branch_stable, branch_distance, branch_spread, branch_steady; None when there
+        is none).
     """
-    if isinstance(run, pd.DataFrame):
-        ap = _airplane(ap if ap is not None else run.attrs.get("airplane_object", run.attrs.get("airplane")))
-        schedule = schedule if schedule is not None else run.attrs.get("schedule")
-        t, x = states_of(run, ap)
-        ok, t_div = run.attrs.get("success", True), run.attrs.get("t_diverged")
-    else:
-        ap = _airplane(ap)
-        schedule = schedule if schedule is not None else run.schedule
-        t, x = run.t, run.x
-        ok, t_div = getattr(run, "success", True), getattr(run, "t_diverged", None)
+    if isinstance(run, pd.DataFrame) and ap is None:
+        ap = run.attrs.get("airplane_object", run.attrs.get("airplane"))
+    elif isinstance(run, SimulationResult) and ap is None:
+        ap = run.airplane
+    ap = _airplane(ap)
+    tr, carried = _trajectory(run, ap)
+    schedule = schedule if schedule is not None else carried
     if schedule is None:
         raise ValueError("detect_jump needs the run's control schedule")
-    if not ok and t_div is not None and np.isfinite(t_div):
-        kw.setdefault("diverged_s", float(t_div))
-    r = _jump.detect(ap, t, x, schedule, degree, window_s=window_s, window_bank_deg=window_bank_deg, **kw)
-    out = {"verdict": r.verdict, "jumped": r.jumped, "onset_s": r.onset_s, "in_window": r.in_window,
-           "window_end_s": r.window_end_s, "bank_at_onset_deg": r.bank_at_onset_deg,
-           "left_s": r.left_s, "arrived": r.arrived, "arrived_branch": r.arrived_branch,
-           "basic_missing": r.basic_missing, "reason": r.reason}
-    b = r.branch
-    thr = kw.get("leave", kw.get("threshold", _jump.LEAVE))
-    out["threshold"] = thr
-    out.update({
-        "branch_p": b["p"] if b else float("nan"),
-        "branch_alpha_deg": math.degrees(ap.alpha0 + b["dalpha"]) if b else float("nan"),
-        "branch_beta_deg": math.degrees(b["beta"]) if b else float("nan"),
-        "branch_basic": b["basic"] if b else None,
-        "branch_stable": b["stable"] if b else None,
-        "branch_distance": b["distance"] if b else float("nan"),
-        "branch_spread": b["spread"] if b else float("nan"),
-        # a steady final state near a PSS solution, rather than an oscillation or a drift
-        "branch_steady": bool(b and b["distance"] < thr and b["spread"] < 0.5 * thr),
-    })
-    return out
+    name_branches = kw.pop("name_branches", True)
+    unknown = set(kw) - set(_jump.Rule.__dataclass_fields__)
+    if unknown:
+        raise TypeError(f"detect_jump: unknown option(s) {sorted(unknown)}")
+    return _jump.verdict(tr, schedule, _jump.Window(window_s, window_bank_deg),
+                         _jump.References(ap, degree, name_branches=name_branches),
+                         _jump.Rule(**kw)).to_dict()
 
 
 def branch_label(j: dict) -> str:
-    """Short text for the PSS solution nearest the final state, e.g. ``"p=5.20 rad/s (not basic,
-    stable)"``.
-
-    The mean state over the final window is compared with every PSS solution at the final
-    controls; "none near" when the nearest is farther than the leave distance, and "oscillating"
-    when the state swings by more than half of it about its mean (the weight terms of Appendix A,
-    or a limit cycle). An unstable solution is never a place the run settled on: "none steady".
-    """
-    if j["branch_basic"] is None:
-        return "none (run did not finish)"
-    thr = j.get("threshold", _jump.LEAVE)
-    kind = ("basic" if j["branch_basic"] else "not basic") + (", stable" if j["branch_stable"] else ", unstable")
-    swing = f", oscillating +-{j['branch_spread']:.2f}" if j["branch_spread"] >= 0.5 * thr else ""
-    if j["branch_distance"] >= thr:
-        return f"none near (nearest p={j['branch_p']:.2f} rad/s, {kind}, distance {j['branch_distance']:.2f}{swing})"
-    if not j["branch_stable"]:
-        return f"none steady (nearest p={j['branch_p']:.2f} rad/s, {kind}{swing})"
-    return f"p={j['branch_p']:.2f} rad/s ({kind}{swing})"
+    """Short text for the PSS solution nearest the final state of a :func:`detect_jump` record
+    (:func:`pss.core.jump.describe_final_state`)."""
+    return _jump.describe_final_state(j)
 
 
 def critical_da_deg(ap, da_lo_deg: float, da_hi_deg: float, de_deg: float = 0.0,
@@ -277,10 +311,10 @@ def critical_da_deg(ap, da_lo_deg: float, da_hi_deg: float, de_deg: float = 0.0,
     ``step_deg`` (plus ``extra_deg``), then every change of verdict is refined to ``tol_deg``. The
     integrators run each round as one batch; JSBSim runs one case at a time.
 
-    The verdict of each run is the campaign's (:func:`pss.campaign.adapters.detect_jump`): a jump
-    counts when its onset lies inside the window, which ends at the first of ``window_s`` (default:
-    the run's end) and |phi| reaching ``window_bank_deg`` (default: not used); a divergence inside
-    the window counts as a jump at its time.
+    Each run is judged by :func:`pss.core.jump.verdict`: a jump counts when its onset lies inside
+    the window, which ends at the first of ``window_s`` (default: ``t_end``) and |phi| reaching
+    ``window_bank_deg`` (default: not used); a divergence inside the window counts as a jump at its
+    time.
 
     Returns
     -------
@@ -289,53 +323,28 @@ def critical_da_deg(ap, da_lo_deg: float, da_hi_deg: float, de_deg: float = 0.0,
         intervals_deg [(low, high), ...], single_interval, converged, message, evaluations
         [(da deg, jumped bool or None, onset s), ...].
     """
-    from .campaign.adapters import detect_jump as _verdict
-
     ap = _airplane(ap)
     if not (isinstance(tol_deg, (int, float)) and math.isfinite(tol_deg) and tol_deg >= 1e-3):
         raise ValueError(f"tol_deg must be at least 1e-3 deg (a smaller search never ends), got {tol_deg!r}")
-    window_s = t_end if window_s is None else float(window_s)
+    window = _jump.Window(t_end if window_s is None else float(window_s), window_bank_deg)
     if model in ("jsbsim", "jsbsim_native"):  # same search, each point one JSBSim run (not batchable)
-        from .jsbsim_bridge import simulate_jsbsim
-
-        if model == "jsbsim_native":
+        if model == "jsbsim_native" and "native" not in kw:
             from .jsbsim_bridge.native import NativeModel
 
-            native = kw.pop("native", None) or NativeModel.from_airplane(ap)
-            sim = lambda ap_, sched, t_end_, dt_out: native.simulate(sched, t_end_, dt_out=dt_out)  # noqa: E731
-        else:
-            sim = simulate_jsbsim
+            kw["native"] = NativeModel.from_airplane(ap)
+        sim_kw = {k: kw.pop(k) for k in ("native",) if k in kw}
 
         def run_many(schedules):
-            out = []
-            for sched in schedules:
-                df = sim(ap, sched, t_end, dt_out=dt_out)
-                t, x = states_of(df, ap)
-                ok = bool(df.attrs.get("success", True))
-                out.append((t, x, ok, df.attrs.get("t_diverged", t[-1] if len(t) else 0.0)))
-            return out
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)  # a divergence is judged, not warned
+                return [run(ap, sched, t_end, model, dt_out, **sim_kw).trajectory for sched in schedules]
 
         kw["run_many"] = run_many
-
-    def judge(t, x, sched, success, t_div):
-        df = frame(ap, t, x, schedule=sched)
-        end = window_s
-        if window_bank_deg is not None:
-            hit = np.flatnonzero(np.abs(df["phi_deg"].to_numpy()) >= window_bank_deg)
-            if hit.size:
-                end = min(end, float(t[hit[0]]))
-        if not success and (not math.isfinite(t_div) or t_div <= end):
-            return True, float(t_div)  # a divergence inside the window: away from every steady state
-        if len(df) < 2:
-            return None, float("nan")
-        da, de, dr = (math.degrees(v) for v in sched.final())
-        r = _verdict(df, ap, da, de, dr, None, window_s, 9, window_bank_deg=window_bank_deg)
-        return r["jumped"], r["onset_s"]
 
     r = _jump.critical_da(ap, math.radians(da_lo_deg), math.radians(da_hi_deg), math.radians(de_deg),
                           math.radians(dr_deg), model, t_end, math.radians(tol_deg),
                           math.radians(step_deg), extra=[math.radians(e) for e in extra_deg],
-                          dt_out=dt_out, judge=judge, **kw)
+                          dt_out=dt_out, window=window, **kw)
     return {"da_critical_deg": math.degrees(r.da_critical), "da_below_deg": math.degrees(r.da_below),
             "da_above_deg": math.degrees(r.da_above),
             "intervals_deg": [(math.degrees(a), math.degrees(b)) for a, b in r.intervals],

@@ -8,17 +8,16 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pytest
 import yaml
 
 from pss.campaign import CampaignError, load_campaign, parse_campaign
-from pss.campaign import adapters, jobs
+from pss.campaign import jobs
 from pss.campaign.runner import find_default_campaign
 from pss.campaign.tables import _agree
 from pss.cli import main
 
-from tests.test_campaign_helpers import T1, tiny_campaign
+from tests.test_campaign_helpers import T1, planted_da_deg, planted_run, planted_verdict, tiny_campaign
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -183,13 +182,12 @@ def test_divergence_is_recorded_with_reason_and_time(monkeypatch):
     ap = load_airplane(T1)
     t = np.round(np.arange(0, 4.0 + 1e-9, 0.02), 10)
 
-    def nan_sim(*a, **k):
-        df = pd.DataFrame({c: np.zeros_like(t) for c in adapters.STATE_COLUMNS})
-        df.insert(0, "t", t)
-        df.loc[df["t"] >= 1.5, "p"] = np.nan
-        return df
+    def nan_sim(ap_, *a, **k):
+        x = np.zeros((7, t.size))
+        x[0, t >= 1.5] = np.nan
+        return planted_run(ap_, t, x)
 
-    monkeypatch.setattr(adapters, "simulate", nan_sim)
+    monkeypatch.setattr(jobs, "simulate", nan_sim)
     res, df = jobs.run_simulation(_spec(), ap)
     assert res["status"] == "diverged" and res["reason"] == "non-finite state"
     assert res["t_fail_s"] == pytest.approx(1.5, abs=1e-12)
@@ -199,7 +197,7 @@ def test_divergence_is_recorded_with_reason_and_time(monkeypatch):
     def boom(*a, **k):
         raise RuntimeError("FGFDMExec: simulation terminated")
 
-    monkeypatch.setattr(adapters, "simulate", boom)
+    monkeypatch.setattr(jobs, "simulate", boom)
     res, df = jobs.run_simulation(_spec(model="jsbsim"), ap)
     assert res["status"] == "diverged" and "FGFDMExec" in res["reason"] and df is None
 
@@ -214,19 +212,14 @@ def test_onset_bisection_finds_a_planted_threshold(monkeypatch, threshold, hint)
     ap = load_airplane(T1)
     t = np.arange(0, 1.0 + 1e-9, 0.1)
 
-    def sim(ap_, da_deg, *a, **k):
-        df = pd.DataFrame({c: np.zeros_like(t) for c in adapters.STATE_COLUMNS})
-        df.insert(0, "t", t)
-        df.attrs["da"] = da_deg
-        return df
+    def sim(ap_, schedule, *a, **k):
+        return planted_run(ap_, t)
 
-    def det(df, ap_, da_deg, *a, **k):
-        j = abs(da_deg) >= threshold
-        return {"jumped": j, "onset_s": 0.5 if j else math.nan, "branch": "x" if j else "basic",
-                "bank_at_onset_deg": math.nan, "basic_exists": True, "note": ""}
+    def det(trajectory, schedule, window, ap_):
+        return planted_verdict(abs(planted_da_deg(schedule)) >= threshold)
 
-    monkeypatch.setattr(adapters, "simulate", sim)
-    monkeypatch.setattr(adapters, "detect_jump", det)
+    monkeypatch.setattr(jobs, "simulate", sim)
+    monkeypatch.setattr(jobs, "judge", det)
     for side in (1, -1):
         spec = jobs.onset_spec(side=side, da_max_deg=30.0, extra_deg=[hint], tol_deg=0.1, step_deg=1.0,
                                airplane="T1",
@@ -279,3 +272,19 @@ def test_agreement_rule():
     assert not _agree(10.0, "ok", multi=math.nan, fold=math.nan, auto=False, tol=2.0)
     assert _agree(math.nan, "unavailable", 4.0, 6.0, False, 2.0) is None
     assert _agree(math.nan, "no verdict", 4.0, 6.0, False, 2.0) is None
+
+
+def test_a_degree_9_critical_boundary_is_refused_when_the_campaign_is_loaded(tmp_path):
+    """The (de, da) critical boundary is fifth-degree by design: a study asking for it with degree 9
+    (its own or the campaign's) is refused at load time, naming the key; degree 5 is accepted."""
+    ok = tiny_campaign(tmp_path / "ok.yaml", extra_study={"boundary_de_deg": [-2, 2], "degree": 5})
+    assert load_campaign(ok).campaign.studies[0].boundary_de_deg == (-2.0, 2.0)
+    bad = tiny_campaign(tmp_path / "bad.yaml", extra_study={"boundary_de_deg": [-2, 2], "degree": 9})
+    with pytest.raises(CampaignError, match=r"studies\[0\]\.boundary_de_deg: .*fifth-degree.*degree: 9"):
+        load_campaign(bad)
+    data = yaml.safe_load(ok.read_text())
+    data["settings"]["degree"] = 9
+    del data["studies"][0]["degree"]
+    (tmp_path / "bad2.yaml").write_text(yaml.safe_dump(data))
+    with pytest.raises(CampaignError, match="boundary_de_deg"):
+        load_campaign(tmp_path / "bad2.yaml")

@@ -8,7 +8,6 @@ tables are assembled in plan order, whatever the executor or the interruptions.
 from __future__ import annotations
 
 import json
-import math
 import os
 import signal
 import subprocess
@@ -110,26 +109,22 @@ def test_engine_runs_a_scan_round_as_one_batch(tmp_path, monkeypatch):
     in the same order, with a duplicate inside the batch run once and a spec finished earlier reused
     (oracle: the planted verdict 'jumps iff |da| >= 7', independent of the engine)."""
     from pss.airplane_file import load_airplane
-    from pss.campaign import adapters, engine, jobs
+    from pss.campaign import engine, jobs
     from pss.campaign.store import CaseStore
-    from tests.test_campaign_helpers import T1
+    from tests.test_campaign_helpers import T1, planted_da_deg, planted_run, planted_verdict
 
     t = np.arange(0, 1.0 + 1e-9, 0.1)
     calls = []
 
-    def sim(ap_, da_deg, *a, **k):
-        calls.append(da_deg)
-        df = pd.DataFrame({c: np.zeros_like(t) for c in adapters.STATE_COLUMNS})
-        df.insert(0, "t", t)
-        return df
+    def sim(ap_, schedule, *a, **k):
+        calls.append(planted_da_deg(schedule))
+        return planted_run(ap_, t)
 
-    def det(df, ap_, da_deg, *a, **k):
-        j = abs(da_deg) >= 7.0
-        return {"jumped": j, "verdict": "jump" if j else "no_jump", "onset_s": 0.5 if j else math.nan,
-                "branch": "", "bank_at_onset_deg": math.nan, "basic_exists": True, "note": ""}
+    def det(trajectory, schedule, window, ap_):
+        return planted_verdict(abs(planted_da_deg(schedule)) >= 7.0)
 
-    monkeypatch.setattr(adapters, "simulate", sim)
-    monkeypatch.setattr(adapters, "detect_jump", det)
+    monkeypatch.setattr(jobs, "simulate", sim)
+    monkeypatch.setattr(jobs, "judge", det)
     common = dict(airplane="T1", fingerprint="f", model="appendix_a", de_deg=0.0, dr_deg=0.0, pulse_s=None,
                   t_end_s=1.0, window_s=1.0, dt_out_s=0.1)
     specs = [jobs.sim_spec(da_deg=d, **common) for d in (3.0, 9.0, 3.0, 5.0)]

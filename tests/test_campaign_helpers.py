@@ -42,3 +42,31 @@ def test_code_fingerprint_covers_files_that_exist():
     assert all((root / name).exists() for name in jobs._CODE_FILES)
     jobs.code_fingerprint.cache_clear()
     assert len(jobs.code_fingerprint()) > 8
+
+
+def planted_run(ap, t, x=None):
+    """A stand-in simulation: zero states at times ``t`` (or the given (7, nt) states ``x``)."""
+    import numpy as np
+
+    from pss.core.integrate import Trajectory
+    from pss.simulation import SimulationResult
+
+    x = np.zeros((7, len(t))) if x is None else x
+    return SimulationResult(ap, Trajectory(np.asarray(t, float), x))
+
+
+def planted_verdict(jumped: bool, onset_s: float = 0.5):
+    """A stand-in verdict: a jump at ``onset_s`` inside the window, or no jump."""
+    import math
+
+    from pss.core.jump import Outcome, Verdict
+
+    return Verdict(Outcome.JUMP if jumped else Outcome.NO_JUMP, onset_s if jumped else math.nan, math.nan,
+                   1.0, math.nan, "", "", False, "")
+
+
+def planted_da_deg(schedule) -> float:
+    """The aileron (deg) of a constant stand-in schedule."""
+    import math
+
+    return round(math.degrees(float(schedule.controls(0.0)[0])), 9)

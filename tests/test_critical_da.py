@@ -33,7 +33,7 @@ def test_critical_aileron_bracket_and_pss_necessary_condition(weak):
     for da, expect in ((r.da_below, False), (r.da_above, True)):
         sched = Schedule((Channel("da", da),))
         tr = integrate(weak, sched, 10.0, "gravity_free")
-        assert jump.detect(weak, tr.t, tr.x, sched).in_window == expect
+        assert jump.verdict(tr, sched, jump.Window(), jump.References(weak)).in_window == expect
     first_multi = None
     for d in np.arange(10.0, 26.0, 0.25):
         s = predictor.solve(weak, np.radians(d), 0.0, 0.0, 9)
@@ -60,13 +60,11 @@ def test_jsbsim_critical_aileron_brackets_a_real_transition():
     """The JSBSim search (one 6-DOF run per point) returns a first-onset bracket of width <= 0.1 deg
     whose ends, re-simulated from scratch and judged with the same window, are no-jump and jump."""
     pytest.importorskip("jsbsim")
-    from pss.campaign.adapters import detect_jump
-
     r = sim.critical_da_deg("B", 4.0, 8.0, de_deg=2.0, model="jsbsim", step_deg=2.0, window_bank_deg=360.0)
     assert r["converged"] and r["da_above_deg"] - r["da_below_deg"] <= 0.1 + 1e-9
     b = load_airplane("B")
     verdicts = []
     for da in (r["da_below_deg"], r["da_above_deg"]):
         df = sim.simulate(b, da_deg=da, de_deg=2.0, t_end=10.0, model="jsbsim")
-        verdicts.append(detect_jump(df, b, da, 2.0, 0.0, None, 10.0, 9, window_bank_deg=360.0)["jumped"])
+        verdicts.append(sim.detect_jump(df, b, window_s=10.0, window_bank_deg=360.0)["in_window"])
     assert verdicts == [False, True]

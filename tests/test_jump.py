@@ -54,8 +54,15 @@ def history(p, phi_rate=0.5):
 SCHED = Schedule((Channel("da", 0.1),))
 
 
+def judge(ap, t, x, sched, basic_fn=None, solve_fn=None, window_s=None, window_bank_deg=None, **rule):
+    """:func:`pss.core.jump.verdict` on states ``x`` at times ``t`` (a run that did not diverge)."""
+    return jump.verdict(SimpleNamespace(t=t, x=x, success=True, t_diverged=float("nan")), sched,
+                        jump.Window(window_s, window_bank_deg),
+                        jump.References(ap, basic_fn=basic_fn, solve_fn=solve_fn), jump.Rule(**rule))
+
+
 def detect(x, basic=basic_const, **kw):
-    return jump.detect(None, T, x, SCHED, basic_fn=basic, solve_fn=solve_two, **kw)
+    return judge(None, T, x, SCHED, basic_fn=basic, solve_fn=solve_two, **kw)
 
 
 def test_step_away_from_basic_branch_is_a_jump_at_its_start():
@@ -153,7 +160,7 @@ def test_control_discontinuity_restarts_capture():
         return np.array([10 * da, 0, 0, 0, 0])
 
     p = np.where(T < 2.0, 1.0, np.exp(-(T - 2.0) / 0.3) * 1.9)  # 1.9 away right after the pulse
-    r = jump.detect(None, T, history(p), sched, basic_fn=basic_lin, solve_fn=solve_two)
+    r = judge(None, T, history(p), sched, basic_fn=basic_lin, solve_fn=solve_two)
     assert not r.jumped
 
 
@@ -173,7 +180,7 @@ def test_jump_to_stable_branch_iii_is_detected_and_named(weak):
     sol = predictor.solve(weak, da, 0.0, 0.0, 9)
     k = int(np.argmin(np.abs(sol.p - tr.x[0, -1])))
     assert abs(sol.p[k] - tr.x[0, -1]) < 0.05 and not sol.basic[k] and sol.stable[k]
-    r = jump.detect(weak, tr.t, tr.x, sched)
+    r = judge(weak, tr.t, tr.x, sched)
     assert r.jumped and r.in_window
     assert r.branch["index"] == k and not r.branch["basic"]
 
@@ -183,7 +190,7 @@ def test_small_aileron_is_not_a_jump(weak):
     sched = Schedule((Channel("da", np.radians(4.0)),))
     for model in ("appendix_a", "gravity_free"):
         tr = integrate(weak, sched, 10.0, model)
-        r = jump.detect(weak, tr.t, tr.x, sched)
+        r = judge(weak, tr.t, tr.x, sched)
         assert not r.jumped and r.branch["basic"]
 
 
@@ -203,7 +210,7 @@ def test_pulse_toward_another_state_needs_the_dwell(pulse_s, expect):
     is a jump at t = 0, toward the second branch. basic_missing either way."""
     sched = Schedule((Channel("da", 0.1, "pulse", 0.0, pulse_s),))
     p = np.where(T < pulse_s, 2.0, 0.0)
-    r = jump.detect(None, T, history(p), sched, basic_fn=_basic_only_at_zero, solve_fn=solve_two)
+    r = judge(None, T, history(p), sched, basic_fn=_basic_only_at_zero, solve_fn=solve_two)
     assert r.jumped == expect and r.basic_missing
     if expect:
         assert r.onset_s == 0.0 and r.arrived == "toward p = 3.00 rad/s"
@@ -229,10 +236,10 @@ def test_beyond_the_fold_onset_is_when_the_response_leaves_the_fold_state():
     linearly from 0.5 at 4 s to 3 at 6 s, comes within ARRIVE = 0.5 of p = 3 at 5.6 s."""
     p = np.where(T < 5.0 - 1e-9, 0.5, P_OTHER)
     x = history(p)
-    r = jump.detect(None, T, x, SCHED, basic_fn=_basic_with_fold, solve_fn=solve_two)
+    r = judge(None, T, x, SCHED, basic_fn=_basic_with_fold, solve_fn=solve_two)
     assert r.jumped and r.basic_missing and r.onset_s == pytest.approx(5.0, abs=1e-12)
     assert "fold" in r.reason
-    r0 = jump.detect(None, T, x, SCHED, basic_fn=_basic_with_fold, solve_fn=solve_two, fold_ghost=False)
+    r0 = judge(None, T, x, SCHED, basic_fn=_basic_with_fold, solve_fn=solve_two, fold_ghost=False)
     assert r0.jumped and r0.onset_s == pytest.approx(5.6, abs=0.011)  # one sample
 
 
@@ -275,7 +282,7 @@ def test_gravity_free_beyond_the_fold_jumps_and_arrives_at_the_named_attractor(c
     tr = integrate(c_plane, sched, 10.0, "gravity_free")
     sol, k, dist = _final_solution(c_plane, tr, da, de)
     assert dist < 0.1 and sol.stable[k] and not sol.basic[k]
-    r = jump.detect(c_plane, tr.t, tr.x, sched)
+    r = judge(c_plane, tr.t, tr.x, sched)
     assert r.verdict == "jump" and r.basic_missing
     # the detector rounds controls to 1e-8 rad to share predictor calls: the same solution to 1e-6
     assert r.target["p"] == pytest.approx(sol.p[k], abs=1e-6) and r.target["stable"]
@@ -305,10 +312,10 @@ def test_basic_state_with_a_large_superimposed_oscillation_is_no_jump(c_plane):
     x[5] = np.cumsum(x[0]) * 0.01
     raw = jump.scaled_distance(x[0], x[3], x[4], (b[0], b[3], b[4]))
     assert max(ln for _, ln in jump._runs(raw > jump.LEAVE)) * 0.01 >= jump.DWELL  # old trigger
-    r = jump.detect(c_plane, t, x, sched)
+    r = judge(c_plane, t, x, sched)
     assert r.verdict == "no_jump" and not r.jumped and r.arrived == ""
     tra = integrate(c_plane, sched, 10.0, "appendix_a")
-    assert jump.detect(c_plane, tra.t, tra.x, sched).verdict == "no_jump"
+    assert judge(c_plane, tra.t, tra.x, sched).verdict == "no_jump"
 
 
 def test_slow_passage_past_the_fold_jumps_after_the_window(c_plane):
@@ -323,7 +330,7 @@ def test_slow_passage_past_the_fold_jumps_after_the_window(c_plane):
     tr = integrate(c_plane, sched, 22.0, "gravity_free", 0.05)  # 0.05 s: 441 predictor calls
     sol, k, dist = _final_solution(c_plane, tr, amp, de)
     assert dist < 0.1 and sol.stable[k] and not sol.basic[k]
-    r = jump.detect(c_plane, tr.t, tr.x, sched, window_s=t_fold)
+    r = judge(c_plane, tr.t, tr.x, sched, window_s=t_fold)
     assert r.verdict == "jump_after_window" and not r.in_window and r.jumped
     assert r.window_end_s == pytest.approx(t_fold) and r.onset_s > t_fold
     assert r.bank_at_onset_deg == pytest.approx(np.degrees(abs(np.interp(r.onset_s, tr.t, tr.x[5]))))
@@ -362,3 +369,37 @@ def test_ninth_degree_target_is_named_after_its_fifth_degree_branch():
     end = df.iloc[-200:]
     k = ((other["p"] - end["p"].mean()) ** 2).idxmin()
     assert j["arrived_branch"] == other.loc[k, "branch"] == "III"
+
+
+# --- the Verdict object and the divergence clause ---------------------------------------------------
+def test_verdict_is_frozen_with_an_enum_outcome_and_a_record():
+    """The verdict of the step case above: an Outcome, a frozen object, and a record with the keys the
+    public detect_jump returns (the values read off the object itself)."""
+    import dataclasses
+
+    p = np.where(T < 4.0 - 1e-9, P_BASIC, P_OTHER)
+    r = detect(history(p))
+    assert r.outcome is jump.Outcome.JUMP and r.outcome == "jump" and r.verdict == "jump"
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        r.onset_s = 0.0
+    d = r.to_dict()
+    assert set(d) == {"verdict", "jumped", "onset_s", "in_window", "window_end_s", "bank_at_onset_deg",
+                      "left_s", "arrived", "arrived_branch", "basic_missing", "reason", "threshold",
+                      "branch_p", "branch_alpha_deg", "branch_beta_deg", "branch_basic", "branch_stable",
+                      "branch_distance", "branch_spread", "branch_steady"}
+    assert (d["onset_s"], d["left_s"], d["jumped"], d["branch_p"]) == (r.onset_s, r.left_s, True, P_OTHER)
+
+
+def test_a_divergence_inside_the_window_is_a_jump_at_its_time():
+    """A run on the basic branch that the simulator reports diverged at 3.00 s (planted): with the
+    window ending at 5 s it is a jump at 3.00 s that arrived at "diverged"; with the window ending at
+    2 s the rule judges it: it never left the basic state before the divergence, so the onset is the
+    divergence's time, after the window."""
+    n = 301  # 0..3 s
+    run = SimpleNamespace(t=T[:n], x=history(np.full(T.size, P_BASIC))[:, :n], success=False, t_diverged=3.0)
+    refs = jump.References(None, basic_fn=basic_const, solve_fn=solve_two)
+    inside = jump.verdict(run, SCHED, jump.Window(5.0), refs)
+    assert inside.outcome is jump.Outcome.JUMP and inside.onset_s == 3.0 and inside.arrived == "diverged"
+    after = jump.verdict(run, SCHED, jump.Window(2.0), refs)
+    assert after.outcome is jump.Outcome.JUMP_AFTER_WINDOW
+    assert after.onset_s == pytest.approx(3.0, abs=1e-12) and after.arrived == "diverged"

@@ -88,18 +88,30 @@ def test_airplane_by_name_or_path_and_bad_names(ap):
 
 
 def test_jsbsim_model_dispatches_lazily(ap, monkeypatch):
-    """model="jsbsim" calls pss.jsbsim_bridge.simulate_jsbsim(ap, schedule, t_end, dt_out=..., **kw)."""
+    """model="jsbsim" calls pss.jsbsim_bridge.run.run_jsbsim(ap, schedule, t_end, dt_out=..., **kw)
+    and converts its rows once (jsbsim_trajectory); the frame is built from that trajectory."""
+    from pss.core.integrate import Trajectory
+
     calls = {}
-    fake = types.ModuleType("pss.jsbsim_bridge")
+    fake = types.ModuleType("pss.jsbsim_bridge.run")
 
-    def simulate_jsbsim(a, schedule, t_end, dt_out=0.01, **kw):
+    def run_jsbsim(a, schedule, t_end, dt_out=0.01, **kw):
         calls.update(ap=a, schedule=schedule, t_end=t_end, dt_out=dt_out, kw=kw)
-        return "frame"
+        return "rows", float("nan")
 
-    fake.simulate_jsbsim = simulate_jsbsim
-    monkeypatch.setitem(sys.modules, "pss.jsbsim_bridge", fake)
+    def jsbsim_trajectory(data, a, model, schedule, t_div):
+        assert data == "rows" and a is ap and model == "jsbsim"
+        t = np.array([0.0, 0.02])
+        return Trajectory(t, np.zeros((7, 2)), schedule=schedule, model=model), {"V_fps": np.full(2, 691.0)}
+
+    fake.run_jsbsim = run_jsbsim
+    fake.jsbsim_trajectory = jsbsim_trajectory
+    fake.DEFAULT_RATE_HZ, fake.DEFAULT_INTEGRATOR = 100.0, "ab3"
+    import pss.jsbsim_bridge as bridge  # the package itself needs no jsbsim; its runner is replaced
+
+    monkeypatch.setattr(bridge, "run", fake)
     out = sim.simulate(ap, da_deg=5.0, t_end=3.0, model="jsbsim", dt_out=0.02, extra=1)
-    assert out == "frame"
+    assert list(out.columns) == list(sim.COLUMNS) + ["V_fps"] and out.attrs["model"] == "jsbsim"
     assert calls["ap"] is ap and calls["t_end"] == 3.0 and calls["dt_out"] == 0.02
     assert calls["schedule"] == Schedule.from_deg(5.0) and calls["kw"] == {"extra": 1}
 
@@ -128,7 +140,7 @@ def test_detect_jump_on_a_frame_equals_the_core(ap):
     df = sim.simulate(weak, da_deg=24.0)
     j = sim.detect_jump(df)
     tr = integrate(weak, Schedule.from_deg(24.0), 10.0)
-    r = jump.detect(weak, tr.t, tr.x, tr.schedule)
+    r = jump.verdict(tr, tr.schedule, jump.Window(), jump.References(weak))
     assert j["jumped"] == r.jumped and j["onset_s"] == r.onset_s
     assert j["jumped"] and not j["branch_basic"]
     assert (j["verdict"], j["left_s"], j["arrived"]) == (r.verdict, r.left_s, r.arrived)

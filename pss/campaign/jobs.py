@@ -12,9 +12,9 @@ Two kinds of job:
 
 A simulation that raises, or whose states become non-finite, or that the simulator itself reports as
 failed, is recorded as ``diverged`` with its reason and the time of failure; it never stops the
-campaign. A divergence inside the manoeuvre window counts as a departure from the basic branch (``jumped``,
-verdict "jump", branch "diverged"); one after the window leaves the verdict to the jump detector on the
-part of the run before it.
+campaign. Every run that produced a time history is judged by the one verdict,
+:func:`pss.core.jump.verdict`, on its states in radians (a divergence inside the manoeuvre window is a
+jump at its time there); the DataFrame in degrees is built once, for the store.
 """
 
 from __future__ import annotations
@@ -28,13 +28,17 @@ import traceback
 import warnings
 from pathlib import Path
 
+from dataclasses import replace
+
 import numpy as np
 import pandas as pd
 
-from . import adapters
+from .. import simulation
+from ..core import jump
+from ..core.inputs import Schedule
+from ..core.onset import onset_scan
 
 JOB_FORMAT = 2  # bump when the meaning of a job or of its result changes
-_STATE = adapters.STATE_COLUMNS
 
 
 def airplane_fingerprint(ap) -> str:
@@ -110,63 +114,73 @@ def onset_spec(*, side: int, da_max_deg: float, tol_deg: float, step_deg: float,
 
 
 # --- running --------------------------------------------------------------------------------------
+def simulate(ap, schedule, t_end: float, model: str, dt_out: float):
+    """One time history in radians (:func:`pss.simulation.run`, every simulator behind one call).
+    Exceptions propagate; :func:`run_simulation` turns them into recorded divergences."""
+    return simulation.run(ap, schedule, t_end, model, dt_out)
+
+
+def judge(trajectory, schedule, window, ap):
+    """The one verdict (:func:`pss.core.jump.verdict`) with the predictor's references (degree 9:
+    the exact equilibria of the gravity-free model, whatever the campaign's PSS degree)."""
+    return jump.verdict(trajectory, schedule, window, jump.References(ap))
+
+
 def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
-    """Run one ``sim`` spec. Returns (result, time history or None). Never raises for a failed run."""
+    """Run one ``sim`` spec. Returns (result, time history or None). Never raises for a failed run.
+
+    The result's verdict fields are read off :class:`pss.core.jump.Verdict`: ``jumped`` (a jump
+    inside the manoeuvre window), ``verdict``, ``onset_s``, ``left_s``, ``arrived``, ``branch``
+    (the PSS solution nearest the final state, or "diverged"), ``bank_at_onset_deg``,
+    ``basic_exists`` and ``note`` (the verdict's reason)."""
     res = {"status": "ok", "reason": "", "t_fail_s": math.nan, "jumped": None, "verdict": "",
            "onset_s": math.nan, "left_s": math.nan, "arrived": "",
-           "branch": "", "bank_at_onset_deg": math.nan, "basic_exists": None, "note": "",
-           "p_max": math.nan, "p_final": math.nan, "bank_360_s": math.nan}
+           "branch": "", "bank_at_onset_deg": math.nan, "basic_exists": None, "note": ""}
+    res.update({"p_max": math.nan, "p_final": math.nan, "bank_360_s": math.nan})
+    sched = Schedule.from_deg(spec["da_deg"], spec["de_deg"], spec["dr_deg"], spec["pulse_s"])
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # a divergence warning becomes this result's reason
-            df = adapters.simulate(ap, spec["da_deg"], spec["de_deg"], spec["dr_deg"], spec["t_end_s"],
-                                   spec["model"], spec["pulse_s"], spec["dt_out_s"])
+            sim = simulate(ap, sched, spec["t_end_s"], spec["model"], spec["dt_out_s"])
     except Exception as err:  # a simulator failure is a result, not a crash (JSBSim, overflow, ...)
         res.update(status="diverged", reason=f"{type(err).__name__}: {err}".strip(),
                    t_fail_s=float(getattr(err, "t", math.nan) or math.nan))
         res["note"] = traceback.format_exception_only(type(err), err)[-1].strip()
         return res, None
-    attrs = dict(getattr(df, "attrs", {}) or {})
-    df = pd.DataFrame(df)
-    cols = [c for c in _STATE if c in df]
-    vals = df[cols].to_numpy(dtype=float)
-    bad = ~np.isfinite(vals).all(axis=1)
-    t = df["t"].to_numpy(dtype=float)
+    tr = sim.trajectory
+    t, x = np.asarray(tr.t, dtype=float), np.asarray(tr.x, dtype=float)
+    bad = ~np.isfinite(x).all(axis=0) if x.size else np.zeros(t.size, dtype=bool)
     t_last = float(t[-1]) if len(t) else 0.0
     if bad.any():
         i = int(np.argmax(bad))
         res.update(status="diverged", reason="non-finite state", t_fail_s=float(t[i]))
-        df = df.iloc[:i].reset_index(drop=True)
-    elif attrs.get("success") is False or attrs.get("failure") or t_last < spec["t_end_s"] - 0.5 * spec["dt_out_s"]:
-        reason = attrs.get("message") or attrs.get("failure") or "integration stopped early"
-        t_fail = attrs.get("t_diverged", attrs.get("t_fail", t_last))
+        tr = replace(tr, t=t[:i], x=x[:, :i], success=False, t_diverged=float(t[i]))
+        sim = replace(sim, trajectory=tr)
+    elif not tr.success or t_last < spec["t_end_s"] - 0.5 * spec["dt_out_s"]:
+        reason = (tr.message if not tr.success else "") or "integration stopped early"
+        t_fail = tr.t_diverged if not tr.success else t_last
         res.update(status="diverged", reason=str(reason), t_fail_s=float(t_fail))
-    if len(df):
-        res["p_max"] = float(np.nanmax(np.abs(df["p"])))
-        res["p_final"] = float(df["p"].iloc[-1])
-    bt = attrs.get("bank_times")
-    if isinstance(bt, dict):
-        v = bt.get(360, bt.get("360", bt.get(360.0)))
-        if v is not None and np.isfinite(v):
-            res["bank_360_s"] = float(v)
-    window_end = spec["window_s"]
-    bank_w = spec.get("window_bank_deg")
-    if bank_w is not None and len(df):
-        hit = np.flatnonzero(np.abs(df["phi_deg"].to_numpy(float)) >= bank_w)
-        if hit.size:
-            window_end = min(window_end, float(t[hit[0]]))
-    if res["status"] == "diverged" and (math.isnan(res["t_fail_s"]) or res["t_fail_s"] <= window_end):
-        # a divergence inside the manoeuvre window is a departure from the basic branch (documented rule)
-        res.update(jumped=True, verdict="jump", onset_s=res["t_fail_s"], left_s=res["t_fail_s"],
-                   branch="diverged", arrived="diverged")
-    elif len(df) >= 2:  # a normal run, or one that failed only after the window: ask the detector
+        tr = replace(tr, success=False, t_diverged=float(t_fail))
+    if len(tr.t):
+        res["p_max"] = float(np.nanmax(np.abs(tr.x[0])))
+        res["p_final"] = float(tr.x[0, -1])
+    v360 = jump.bank_times(tr.t, tr.x[5], (360.0,))[360.0] if len(tr.t) else math.nan
+    if np.isfinite(v360):
+        res["bank_360_s"] = float(v360)
+    window = jump.Window(spec["window_s"], spec.get("window_bank_deg"))
+    if res["status"] == "diverged" or len(tr.t) >= 2:
         try:
-            res.update(adapters.detect_jump(df, ap, spec["da_deg"], spec["de_deg"], spec["dr_deg"],
-                                            spec["pulse_s"], spec["window_s"], 5, window_bank_deg=bank_w))
+            v = judge(tr, sched, window, ap)
         except Exception as err:
             res["note"] = f"jump detector failed: {type(err).__name__}: {err}"
+        else:
+            res.update(jumped=v.in_window, verdict=v.verdict,
+                       onset_s=v.onset_s if v.jumped else math.nan, left_s=v.left_s, arrived=v.arrived,
+                       branch=v.final_state(),
+                       bank_at_onset_deg=v.bank_at_onset_deg if v.jumped else math.nan,
+                       basic_exists=not v.basic_missing, note=v.reason)
     res["basic_exists"] = None if res["basic_exists"] is None else bool(res["basic_exists"])
-    return res, df
+    return res, sim.to_frame()
 
 
 def onset_steps(spec: dict):
@@ -179,8 +193,6 @@ def onset_steps(spec: dict):
     like the side), ``onset_da_deg`` (first onset, signed), ``single_interval``, the bracket of the first
     onset (lo/hi deg and keys) and every iterate.
     """
-    from ..core.onset import onset_scan
-
     side, da_max, tol, step = spec["side"], spec["da_max_deg"], spec["tol_deg"], spec["step_deg"]
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol >= 1e-3):  # else it never ends
         raise ValueError(f"onset search: tol_deg must be at least 1e-3 deg, got {tol!r}")

@@ -136,18 +136,13 @@ def _sides(da_range) -> list[int]:
 
 def candidates_for(lc: LoadedCampaign, study: Study, st: Settings, de: float, dr: float,
                    notes: list[str]) -> pd.DataFrame:
-    """The predictor's candidate critical controls, or one placeholder per side if it is unavailable."""
+    """The predictor's candidate critical controls, or one placeholder per side if it returns none."""
     ap = lc.airplanes[study.airplane]
-    if adapters.predictor_available():
-        df = adapters.critical_controls(ap, de, dr, study.da_range_deg, st.degree)
-        df = df[df["side"].isin(_sides(study.da_range_deg))].reset_index(drop=True)  # scanned sides only
-        if len(df):
-            return df
-        notes.append(f"{study.name} de={de:g} dr={dr:g}: the predictor returned no candidates")
-    else:
-        msg = "predictor not available: onset searches run without PSS hints, PSS columns are empty"
-        if msg not in notes:
-            notes.append(msg)
+    df = adapters.critical_controls(ap, de, dr, study.da_range_deg, st.degree)
+    df = df[df["side"].isin(_sides(study.da_range_deg))].reset_index(drop=True)  # scanned sides only
+    if len(df):
+        return df
+    notes.append(f"{study.name} de={de:g} dr={dr:g}: the predictor returned no candidates")
     return pd.DataFrame({"side": _sides(study.da_range_deg), "basic_fold_da_deg": np.nan,
                          "first_other_stable_da_deg": np.nan, "autorotation": False})
 

@@ -70,8 +70,6 @@ def _pss_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, console: Console, 
 
     for sid, cands in plan.candidates.items():
         files["candidates"][sid] = save(cands, f"candidates__{sid}")
-    if not adapters.predictor_available():
-        return files
     camp = lc.campaign
     for study in camp.studies:
         st = plan.settings[study.name]
@@ -92,7 +90,7 @@ def _pss_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, console: Console, 
             files["summary"][study.name] = save(pd.concat(parts, ignore_index=True), f"summary__{study.name}")
         if study.boundary_de_deg:
             files["boundary"][study.name] = save(
-                adapters.critical_boundary(ap, study.boundary_de_deg, study.dr_deg[0], st.degree),
+                adapters.critical_boundary(ap, study.boundary_de_deg, study.dr_deg[0]),
                 f"boundary__{study.name}")
     for c in plan.cases:
         st = plan.settings[c.study]
@@ -141,7 +139,6 @@ def _manifest(lc: LoadedCampaign, plan: Plan, pss_files: dict, recordings: dict,
         "models": models_of(plan), "claims": claims, "claims_summary": claims_summary(claims),
         "claims_summary_by_set": claims_summary_by_set(claims),
         "name": camp.name, "title": camp.title, "description": camp.description, "source": lc.source,
-        "predictor": adapters.predictor_available(),
         "studies": [{"name": s.name, "airplane": s.airplane, "airplane_name": lc.airplanes[s.airplane].name,
                      "de_deg": list(s.de_deg), "dr_deg": list(s.dr_deg), "da_range_deg": list(s.da_range_deg),
                      "cases_da_deg": list(s.cases_da_deg), "critical": s.critical, "paper": s.paper,
@@ -218,10 +215,9 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     with console.status("PSS: branches, summaries, boundaries, states of every case"):
         pss_files = _pss_artifacts(lc, plan, out, console)
     envelopes = {"computed": 0, "reused": 0}
-    if adapters.predictor_available():  # issue 15: certified no-jump envelopes (cached beside them)
-        from .envelope import write_envelopes
+    from .envelope import write_envelopes  # certified no-jump envelopes (cached beside them)
 
-        pss_files["envelope"], envelopes = write_envelopes(lc, plan, out, console)
+    pss_files["envelope"], envelopes = write_envelopes(lc, plan, out, console)
     store = CaseStore(out)
     stats = execute(plan.jobs, store, searches=plan.search_jobs, workers=workers, scheduler=scheduler,
                     console=console)

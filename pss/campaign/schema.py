@@ -707,6 +707,10 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
         raise CampaignError("\n".join(msgs)) from None
     airplanes = {}
     for i, s in enumerate(camp.studies):
+        if s.boundary_de_deg is not None and s.settings(camp.settings).degree == 9:
+            raise CampaignError(f"{source}: studies[{i}].boundary_de_deg: the (de, da) critical boundary is "
+                                "fifth-degree by design, and this study asks for degree: 9; give the study "
+                                "degree: 5 or drop boundary_de_deg")
         if s.jsbsim is not None:
             _check_jsbsim(s.jsbsim, base_dir, f"{source}: studies[{i}].jsbsim")
             continue  # imported at plan time (pss.campaign.imports), into the run's output folder

@@ -1,6 +1,6 @@
 """Objective jump detection on a time history ("a jump is an arrival"), and the critical aileron.
 
-A jump, as the paper uses the word (Schy & Hannah 1977, "Results and discussion"; issue 10), is the
+A jump, as the paper uses the word (Schy & Hannah 1977, "Results and discussion"), is the
 response *leaving the neighbourhood of the basic PSS branch I and arriving at another PSS state*:
 a second stable state or attractor (the autorotations of Figs. 1, 5, 7, 9), a large excursion
 heading for one (alpha running off toward branch III), growth beyond anything the airplane does
@@ -57,9 +57,12 @@ The rule, on the states (p, dalpha, beta) (rad/s, rad) of the run:
    before the onset (the start of the run's stretch if it never was inside it). Without a jump,
    ``left_s`` is the first time, after the response first came within ``LEAVE`` of ``b``, that
    it stayed out of it for ``DWELL`` (an oscillation that left but went nowhere), or NaN.
-6. **Verdict and window.** The manoeuvre window ends at the first of ``window_s`` (s) and the
-   time |phi| reaches ``window_bank_deg``; either may be None; both None is the whole run.
-   ``verdict`` is "jump" (onset inside the window), "jump_after_window", or "no_jump".
+6. **Verdict and window.** The manoeuvre window (:class:`Window`) ends at the first of
+   ``end_s`` (s; None: the run's last sample) and the time |phi| reaches ``bank_deg`` (linearly
+   interpolated between samples; None: no bank limit). The outcome (:class:`Outcome`) is "jump"
+   (onset inside the window), "jump_after_window", or "no_jump". A run that diverged (the
+   simulator says so) inside the window, or at an unknown time, is a jump at the divergence's
+   time, away from every steady state; one that diverged after the window is judged by the rule.
    ``arrived`` says what was reached ("III (stable)", "attractor III", "toward III", "beyond the
    sub-critical envelope", "diverged"), judged over the rest of the stretch after the onset.
 
@@ -71,12 +74,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import Enum
 from typing import Callable, Sequence
 
 import numpy as np
 
+from . import appendix_b, predictor
 from .airplane import Airplane
-from .inputs import Schedule
+from .inputs import Channel, Schedule
+from .integrate import DIVERGENCE_BOUND, integrate_batch
+from .onset import onset_scan, run_scan
 
 S_P = 1.0  # rad/s
 S_ALPHA = 0.2  # rad
@@ -86,49 +93,210 @@ ARRIVE = 0.5  # scaled units: at a target
 ENVELOPE = 3.0  # scaled units: beyond what a sub-critical run does
 AVERAGE_S = 2.0  # s, moving-average length
 DWELL = 1.0  # s
-THRESHOLD = LEAVE  # the name of LEAVE before issue 10
 FINAL_WINDOW = 2.0  # s, for the branch attracted to
 BANK_MARKS_DEG = (90.0, 180.0, 270.0, 360.0)
-VERDICTS = ("jump", "jump_after_window", "no_jump")
 
 
-@dataclass
-class JumpResult:
-    """Verdict of :func:`detect`.
+class Outcome(str, Enum):
+    """What a run did, by the rule of the module docstring (a ``str``, so stored values compare)."""
+
+    JUMP = "jump"  # a jump whose onset lies inside the manoeuvre window
+    JUMP_AFTER_WINDOW = "jump_after_window"  # a jump, but its onset is after the window's end
+    NO_JUMP = "no_jump"
+
+
+VERDICTS = tuple(o.value for o in Outcome)
+
+
+@dataclass(frozen=True)
+class Window:
+    """The manoeuvre window: it ends at the first of ``end_s`` (s) and the time |phi| reaches
+    ``bank_deg`` (deg, linearly interpolated between samples); ``end_s`` None is the run's last
+    sample, ``bank_deg`` None is no bank limit."""
+
+    end_s: float | None = None
+    bank_deg: float | None = None
+
+    def end(self, t: np.ndarray, phi: np.ndarray) -> float:
+        """s, the window's end on a run with times ``t`` (s) and bank ``phi`` (rad, not wrapped)."""
+        end = float(self.end_s) if self.end_s is not None else float(t[-1])
+        if self.bank_deg is not None and len(t):
+            tb = bank_times(t, phi, (float(self.bank_deg),))[float(self.bank_deg)]
+            if np.isfinite(tb):
+                end = min(end, tb)
+        return end
+
+
+@dataclass(frozen=True)
+class Rule:
+    """The numbers of the jump rule (module docstring): scaled distances ``leave``, ``arrive``,
+    ``envelope``; times ``dwell``, ``average_s``, ``final_window`` (s); ``fold_ghost``: beyond the
+    fold of branch I the basic reference is the fold state (``False``: there is none there, only
+    arrival at a target counts)."""
+
+    leave: float = LEAVE
+    arrive: float = ARRIVE
+    envelope: float = ENVELOPE
+    dwell: float = DWELL
+    average_s: float = AVERAGE_S
+    final_window: float = FINAL_WINDOW
+    fold_ghost: bool = True
+
+
+class References:
+    """The PSS states a run is compared with, supplied by the predictor (rad/s, rad; controls rad).
+
+    Parameters
+    ----------
+    ap : airplane (its trim incidence ``alpha0`` gives the absolute incidence in the record).
+    degree : PSS polynomial: 9 (default; its solutions are exactly the equilibria of the
+        gravity-free model) or 5.
+    basic_fn, solve_fn : replacements for the predictor's ``basic_state`` and ``solve`` (same
+        signatures ``f(ap, da, de, dr, degree)``), e.g. stand-ins in tests; without them the
+        predictor of the airplane's aerodynamics (linear, or Appendix B) answers.
+    name_branches : look up the branch numeral of a target in the predictor's branch diagram
+        (cached per airplane, de, dr and side); ``False`` skips it (``arrived_branch`` is "").
+    """
+
+    def __init__(self, ap: Airplane | None, degree: int = 9, *, basic_fn: Callable | None = None,
+                 solve_fn: Callable | None = None, name_branches: bool = True):
+        self.airplane = ap
+        self.degree = degree
+        self.name_branches = name_branches
+        self.core = None
+        if basic_fn is None or solve_fn is None:
+            core = predictor if ap.is_linear else appendix_b  # Appendix B for alpha-dependent aero
+            self.core = core
+            own_solve = solve_fn is None
+            solve_fn = solve_fn or core.solve
+            if basic_fn is None and own_solve:
+                self.fold_fn = core.basic_state  # for the fold bisection; the references use the solve list
+                self.basic_fn = None
+            else:
+                self.basic_fn = self.fold_fn = basic_fn or core.basic_state
+        else:
+            self.basic_fn = self.fold_fn = basic_fn
+        self.solve_fn = solve_fn
+
+    @property
+    def alpha0(self) -> float:
+        """rad, the airplane's trim incidence (NaN without an airplane)."""
+        return float(getattr(self.airplane, "alpha0", float("nan")))
+
+    def name(self, target: dict, de: float, dr: float, reach: tuple[float, float]) -> str:
+        """Branch numeral of a target PSS solution ("" when not looked up or unnamed)."""
+        if not self.name_branches or self.core is None:
+            return ""
+        return _name_of(self.airplane, target, de, dr, self.degree, reach, self.core)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The verdict of :func:`verdict` on one run (seconds, radians; the bank in degrees as named).
 
     Attributes
     ----------
-    jumped : a jump by the rule of the module docstring, anywhere in the run.
-    onset_s : s, onset of the first jump (NaN if none).
-    in_window : the onset is inside the manoeuvre window (``verdict == "jump"``).
-    window_end_s : s, end of that window.
-    bank_at_onset_deg : |phi| at onset, deg (NaN without a jump).
-    basic_missing : the basic branch does not exist at some controls of the run.
-    reason : one sentence: why it is (not) a jump.
-    branch : nearest PSS solution to the mean state over the final window (dict), or None.
-    distance : (nt,) scaled distance of the averaged state from the basic reference (inf where none).
-    verdict : "jump", "jump_after_window" or "no_jump".
+    outcome : :class:`Outcome`.
+    onset_s : s, onset of the first jump (NaN if none; for a divergence inside the window, its time).
     left_s : s, when the averaged state left the basic state's neighbourhood (NaN if never).
+    window_end_s : s, end of the manoeuvre window (:class:`Window`).
+    bank_at_onset_deg : |phi| at onset, deg (NaN without a jump).
     arrived : what it reached ("III (stable)", "attractor III", "toward III", "beyond the
         sub-critical envelope", "diverged"), "" without a jump.
     arrived_branch : branch numeral of the target ("" if none or unnamed).
-    target : the target PSS solution (dict: p, dalpha, beta, stable, attractor, da), or None.
+    basic_missing : the basic branch does not exist at some controls of the run.
+    reason : one sentence: why it is (not) a jump.
+    branch : nearest PSS solution to the mean state over the final window (dict: index, p,
+        dalpha, beta, basic, stable, attractor, distance, spread, near), or None.
+    target : the target PSS solution (dict: p, dalpha, beta, stable, attractor, da, distance, t), or None.
+    leave : the rule's leave distance (scaled units), which the final-state text measures against.
+    alpha0 : rad, the airplane's trim incidence (absolute incidence of ``branch`` in the record).
+    distance : (nt,) scaled distance of the averaged state from the basic reference (inf where none).
     """
 
-    jumped: bool
+    outcome: Outcome
     onset_s: float
-    in_window: bool
+    left_s: float
     window_end_s: float
     bank_at_onset_deg: float
+    arrived: str
+    arrived_branch: str
     basic_missing: bool
     reason: str
     branch: dict | None = None
-    distance: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
-    verdict: str = "no_jump"
-    left_s: float = float("nan")
-    arrived: str = ""
-    arrived_branch: str = ""
     target: dict | None = None
+    leave: float = LEAVE
+    alpha0: float = float("nan")
+    distance: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False, compare=False)
+
+    @property
+    def jumped(self) -> bool:
+        """A jump anywhere in the run (inside the window or after it)."""
+        return self.outcome in (Outcome.JUMP, Outcome.JUMP_AFTER_WINDOW)
+
+    @property
+    def in_window(self) -> bool:
+        """A jump whose onset is inside the manoeuvre window."""
+        return self.outcome is Outcome.JUMP
+
+    @property
+    def verdict(self) -> str:
+        """The outcome's name ("jump", "jump_after_window", "no_jump")."""
+        return self.outcome.value
+
+    @property
+    def branch_steady(self) -> bool:
+        """The final state is steady near a PSS solution (rather than an oscillation or a drift)."""
+        b = self.branch
+        return bool(b and b["distance"] < self.leave and b["spread"] < 0.5 * self.leave)
+
+    def final_state(self) -> str:
+        """Short text for the PSS solution nearest the final state (:func:`describe_final_state`)."""
+        return describe_final_state(self.to_dict())
+
+    def to_dict(self) -> dict:
+        """The record of the verdict: verdict, jumped, onset_s, in_window, window_end_s,
+        bank_at_onset_deg, left_s, arrived, arrived_branch, basic_missing, reason, threshold (the
+        leave distance), and the PSS solution nearest the final state (branch_p rad/s,
+        branch_alpha_deg and branch_beta_deg deg, branch_basic, branch_stable, branch_distance,
+        branch_spread, branch_steady; NaN/None when there is none)."""
+        b = self.branch
+        nan = float("nan")
+        return {"verdict": self.verdict, "jumped": self.jumped, "onset_s": self.onset_s,
+                "in_window": self.in_window, "window_end_s": self.window_end_s,
+                "bank_at_onset_deg": self.bank_at_onset_deg, "left_s": self.left_s,
+                "arrived": self.arrived, "arrived_branch": self.arrived_branch,
+                "basic_missing": self.basic_missing, "reason": self.reason, "threshold": self.leave,
+                "branch_p": b["p"] if b else nan,
+                "branch_alpha_deg": math.degrees(self.alpha0 + b["dalpha"]) if b else nan,
+                "branch_beta_deg": math.degrees(b["beta"]) if b else nan,
+                "branch_basic": b["basic"] if b else None,
+                "branch_stable": b["stable"] if b else None,
+                "branch_distance": b["distance"] if b else nan,
+                "branch_spread": b["spread"] if b else nan,
+                "branch_steady": self.branch_steady}
+
+
+def describe_final_state(j: dict) -> str:
+    """Short text for the PSS solution nearest the final state of a verdict record
+    (:meth:`Verdict.to_dict`), e.g. ``"p=5.20 rad/s (not basic, stable)"``.
+
+    The mean state over the final window is compared with every PSS solution at the final
+    controls; "none near" when the nearest is farther than the leave distance, and "oscillating"
+    when the state swings by more than half of it about its mean (the weight terms of Appendix A,
+    or a limit cycle). An unstable solution is never a place the run settled on: "none steady".
+    A run that diverged before its final window is "diverged".
+    """
+    if j["branch_basic"] is None:
+        return "diverged" if j.get("arrived") == "diverged" else "none (run did not finish)"
+    thr = j.get("threshold", LEAVE)
+    kind = ("basic" if j["branch_basic"] else "not basic") + (", stable" if j["branch_stable"] else ", unstable")
+    swing = f", oscillating +-{j['branch_spread']:.2f}" if j["branch_spread"] >= 0.5 * thr else ""
+    if j["branch_distance"] >= thr:
+        return f"none near (nearest p={j['branch_p']:.2f} rad/s, {kind}, distance {j['branch_distance']:.2f}{swing})"
+    if not j["branch_stable"]:
+        return f"none steady (nearest p={j['branch_p']:.2f} rad/s, {kind}{swing})"
+    return f"p={j['branch_p']:.2f} rad/s ({kind}{swing})"
 
 
 def bank_times(t: np.ndarray, phi: np.ndarray, marks_deg: Sequence[float] = BANK_MARKS_DEG) -> dict:
@@ -322,85 +490,54 @@ def _basic_of(sol):
     return sol.state(int(idx[np.argmin(np.abs(np.asarray(sol.p)[idx]))]))
 
 
-def _window_end(t, phi, window_s, window_bank_deg) -> float:
-    end = float(t[-1])
-    if window_s is not None:
-        end = min(end, float(window_s))
-    if window_bank_deg is not None:
-        tb = bank_times(t, phi, (float(window_bank_deg),))[float(window_bank_deg)]
-        if np.isfinite(tb):
-            end = min(end, tb)
-    return end
 
-
-def detect(ap: Airplane, t: np.ndarray, x: np.ndarray, schedule: Schedule, degree: int = 9, *,
-           window_s: float | None = None, window_bank_deg: float | None = None,
-           leave: float = LEAVE, arrive: float = ARRIVE, envelope: float = ENVELOPE,
-           dwell: float = DWELL, average_s: float = AVERAGE_S, final_window: float = FINAL_WINDOW,
-           fold_ghost: bool = True, diverged_s: float | None = None, name_branches: bool = True,
-           basic_fn: Callable | None = None, solve_fn: Callable | None = None,
-           threshold: float | None = None, window_deg: float | None = None) -> JumpResult:
-    """Apply the jump rule of the module docstring to one time history.
+def verdict(trajectory, schedule: Schedule, window: Window, references: References,
+            rule: Rule = Rule()) -> Verdict:
+    """Apply the jump rule of the module docstring to one time history: the one verdict.
 
     Parameters
     ----------
-    ap : airplane.
-    t : (nt,) uniform output times, s.
-    x : (7, nt) states (p, q, r, dalpha, beta, phi, theta), rad/s and rad.
+    trajectory : a run with ``t`` (nt,) uniform times (s), ``x`` (7, nt) states (p, q, r, dalpha,
+        beta, phi, theta) in rad/s and rad, ``success`` (False: it diverged or the simulator
+        failed) and ``t_diverged`` (s, NaN if unknown), as :class:`pss.core.integrate.Trajectory`.
     schedule : the controls of the run (rad).
-    degree : PSS polynomial of the references: 9 (default; its solutions are exactly the
-        equilibria of the gravity-free model) or 5.
-    window_s, window_bank_deg : end of the manoeuvre window (s; |phi| in deg), None = not used.
-    leave, arrive, envelope : scaled distances of the rule (module docstring).
-    dwell, average_s, final_window : s.
-    fold_ghost : beyond the fold of branch I, the basic reference is the fold state; ``False``:
-        there is no basic reference there (only arrival at a target counts).
-    diverged_s : s, the simulator's divergence time, if it reported one (the run ends there).
-    name_branches : look up the branch numeral of the target (one branch diagram per airplane,
-        de, dr and side, cached); ``False`` skips it (faster, ``arrived_branch`` is "").
-    basic_fn, solve_fn : replacements for :func:`pss.core.predictor.basic_state` and
-        :func:`pss.core.predictor.solve` (same signatures), e.g. for tests.
-    threshold, window_deg : former names of ``leave`` and ``window_bank_deg``.
+    window : the manoeuvre window.
+    references : the PSS states to compare with (:class:`References`).
+    rule : the numbers of the rule.
 
     Returns
     -------
-    JumpResult
+    Verdict
+        A divergence inside the window (or at an unknown time) is a jump at its time, away from
+        every steady state; one after the window leaves the verdict to the rule on the run before it.
     """
-    core = None
+    t = np.asarray(trajectory.t, dtype=float)
+    x = np.asarray(trajectory.x, dtype=float)
+    ok = bool(getattr(trajectory, "success", True))
+    t_fail = float(getattr(trajectory, "t_diverged", float("nan")))
+    if not ok:
+        end = window.end(t, x[5]) if t.size else (float(window.end_s) if window.end_s is not None else math.inf)
+        if not math.isfinite(t_fail) or t_fail <= end:
+            return Verdict(Outcome.JUMP, t_fail, t_fail, end, float("nan"), "diverged", "", False,
+                           f"diverged at t = {t_fail:.2f} s, inside the manoeuvre window (which ends at "
+                           f"{end:.2f} s): away from every steady state",
+                           leave=rule.leave, alpha0=references.alpha0)
+    diverged_s = t_fail if (not ok and math.isfinite(t_fail)) else None
+    ap, degree = references.airplane, references.degree
+    leave, arrive, envelope = rule.leave, rule.arrive, rule.envelope
     memo: dict = {}
-    if basic_fn is None or solve_fn is None:
-        from . import appendix_b, predictor
+    raw_solve = references.solve_fn
 
-        core = predictor if ap.is_linear else appendix_b  # Appendix B for alpha-dependent aero
-        own_solve = solve_fn is None
-        solve_fn = solve_fn or core.solve
-        if basic_fn is None and own_solve:
-            basic_fn = core.basic_state  # for the fold bisection; the references use _basic_of
-            ref_basic = None
-        else:
-            basic_fn = basic_fn or core.basic_state
-            ref_basic = basic_fn
-    else:
-        ref_basic = basic_fn
-    raw_solve = solve_fn
-
-    def solve_fn(ap_, a, e, r, deg):  # noqa: F811  one predictor call per setting and history
+    def solve_fn(ap_, a, e, r, deg):  # one predictor call per setting and history
         key = (round(a, 8), round(e, 8), round(r, 8))
         if key not in memo:
             memo[key] = raw_solve(ap_, a, e, r, deg)
         return memo[key]
-    if threshold is not None:
-        leave = float(threshold)
-    if window_deg is not None and window_bank_deg is None:
-        window_bank_deg = window_deg
-    t = np.asarray(t, dtype=float)
-    x = np.asarray(x, dtype=float)
     if t.size < 2:
         raise ValueError("a time history needs at least two samples")
     dt = float(t[1] - t[0])
-    need = max(1, int(round(dwell / dt)))
-    half = max(0, int(round(0.5 * average_s / dt)))
-    from .integrate import DIVERGENCE_BOUND
+    need = max(1, int(round(rule.dwell / dt)))
+    half = max(0, int(round(0.5 * rule.average_s / dt)))
 
     # divergence: non-finite, beyond the bound, or reported by the simulator
     bad = ~np.all(np.isfinite(x[:5]), axis=0) | (np.max(np.abs(np.nan_to_num(x[:5], nan=np.inf)), axis=0)
@@ -410,8 +547,8 @@ def detect(ap: Airplane, t: np.ndarray, x: np.ndarray, schedule: Schedule, degre
     n_ok = i_div if i_div is not None else t.size
     stretches = [(a, min(b, n_ok)) for a, b in _stretches(schedule, t) if a < n_ok]
 
-    ref, missing, inv, uniq, miss_u, targets = _references(ap, schedule, t, degree, ref_basic, solve_fn,
-                                                          fold_ghost, basic_fn)
+    ref, missing, inv, uniq, miss_u, targets = _references(ap, schedule, t, degree, references.basic_fn,
+                                                          solve_fn, rule.fold_ghost, references.fold_fn)
     s = x[[0, 3, 4]].copy()
     s[:, n_ok:] = np.nan
     m = np.full_like(s, np.nan)
@@ -519,11 +656,10 @@ def detect(ap: Airplane, t: np.ndarray, x: np.ndarray, schedule: Schedule, degre
                       "beta": float(tg["state"][2, j]), "stable": bool(tg["stable"][j]),
                       "attractor": bool(tg["attractor"][j]), "da": float(tg["da"]),
                       "distance": float(d_t[i]), "t": float(t[i])}
-            if name_branches and core is not None:
+            if references.name_branches and references.core is not None:
                 da_all = schedule.controls(t)[0]
                 reach = (float(np.min(da_all)), float(np.max(da_all)))
-                arrived_branch = _name_of(ap, target, float(uniq[1, inv[i]]), float(uniq[2, inv[i]]),
-                                          degree, reach, core)
+                arrived_branch = references.name(target, float(uniq[1, inv[i]]), float(uniq[2, inv[i]]), reach)
             nm = arrived_branch or f"p = {target['p']:.2f} rad/s"
             if kind == "at":
                 arrived = f"{nm} (stable)" if target["stable"] else f"attractor {nm}"
@@ -535,7 +671,7 @@ def detect(ap: Airplane, t: np.ndarray, x: np.ndarray, schedule: Schedule, degre
     basic_missing = bool(missing[:max(n_ok, 1)].any())
 
     # branch attracted to: nearest PSS solution to the mean state over the final window
-    fin = t >= t[-1] - final_window
+    fin = t >= t[-1] - rule.final_window
     branch = None
     xf = x[:, fin]
     if np.all(np.isfinite(xf)) and i_div is None:
@@ -552,14 +688,14 @@ def detect(ap: Airplane, t: np.ndarray, x: np.ndarray, schedule: Schedule, degre
                       "distance": float(dist[i]), "spread": spread,
                       "near": bool(dist[i] < leave)}
 
-    window_end = _window_end(t, x[5], window_s, window_bank_deg)
+    window_end = window.end(t, x[5])
     in_window = bool(jumped and onset <= window_end + 1e-9)
-    verdict = "jump" if in_window else ("jump_after_window" if jumped else "no_jump")
+    outcome = Outcome.JUMP if in_window else (Outcome.JUMP_AFTER_WINDOW if jumped else Outcome.NO_JUMP)
     bank = float(np.degrees(abs(np.interp(onset, t, x[5])))) if jumped else float("nan")
     if jumped:
         reason = (f"jump at t = {onset:.2f} s: left the basic state's neighbourhood at {left:.2f} s and "
                   f"{'diverged' if arrived == 'diverged' else 'reached: ' + arrived}")
-        if verdict == "jump_after_window":
+        if outcome is Outcome.JUMP_AFTER_WINDOW:
             reason += f" (after the manoeuvre window, which ends at {window_end:.2f} s)"
     elif overshoot is not None and not np.isfinite(left):
         reason = (f"the initial transient headed for another PSS state (from {overshoot:.2f} s) but then "
@@ -575,10 +711,10 @@ def detect(ap: Airplane, t: np.ndarray, x: np.ndarray, schedule: Schedule, degre
     if basic_missing:
         reason += "; basic branch missing at da = " + ", ".join(
             f"{np.degrees(v):.2f}" for v in uniq[0, miss_u][:5]) + " deg"
-        if fold_ghost:
+        if rule.fold_ghost:
             reason += " (its reference there is the basic state at the fold)"
-    return JumpResult(jumped, onset, in_window, window_end, bank, basic_missing, reason, branch, d_b,
-                      verdict, left, arrived, arrived_branch, target)
+    return Verdict(outcome, onset, left, window_end, bank, arrived, arrived_branch, basic_missing, reason,
+                   branch, target, leave, references.alpha0, d_b)
 
 
 @dataclass
@@ -610,13 +746,14 @@ class CriticalResult:
 def critical_da(ap: Airplane, da_lo: float, da_hi: float, de: float = 0.0, dr: float = 0.0,
                 model: str = "appendix_a", t_end: float = 10.0, tol: float = np.radians(0.1),
                 step: float = np.radians(0.5), per_round: int = 3, extra: Sequence[float] = (),
-                make_schedule: Callable | None = None, degree: int = 9, dt_out: float = 0.01,
-                run_many: Callable | None = None, judge: Callable | None = None,
-                **detect_kw) -> CriticalResult:
-    """The onset search of :mod:`pss.core.onset` over ``|da|`` in ``[|da_lo|, |da_hi|]``, driven by
-    the batched integrator: every scan or refinement round is one call of
-    :func:`pss.core.integrate.integrate_batch` (a batch costs little more than one run, hence the
-    default of 3 points per gap and round, which quarters each bracket).
+                make_schedule: Callable | None = None, dt_out: float = 0.01,
+                run_many: Callable | None = None, window: Window = Window(),
+                references: References | None = None, rule: Rule = Rule()) -> CriticalResult:
+    """The onset search of :mod:`pss.core.onset` over ``|da|`` in ``[|da_lo|, |da_hi|]``, each run
+    judged by :func:`verdict` (a jump counts when it is inside ``window``), driven by the batched
+    integrator: every scan or refinement round is one call of :func:`pss.core.integrate.integrate_batch`
+    (a batch costs little more than one run, hence the default of 3 points per gap and round, which
+    quarters each bracket).
 
     Parameters
     ----------
@@ -625,20 +762,13 @@ def critical_da(ap: Airplane, da_lo: float, da_hi: float, de: float = 0.0, dr: f
     step, tol : rad, grid spacing of the first scan and final width of each change of verdict.
     extra : rad, more scan points (e.g. PSS candidates).
     make_schedule : ``f(da) -> Schedule``; default constant controls from t = 0.
-    run_many : ``f(schedules) -> list of (t, x, success, t_diverged)`` with x the (7, nt) state of
-        :data:`pss.core.appendix_a.STATE7`; default the batched integrator of ``model``. This is how
-        a simulator outside the core (JSBSim) gets the same search.
-    judge : ``f(t, x, schedule, success, t_diverged) -> (jumped-in-window bool or None, onset s)``;
-        default: :func:`detect` (``**detect_kw``) and its ``in_window``, a divergence counting as a
-        jump at its time.
+    run_many : ``f(schedules) -> list of trajectories`` (``t`` s, ``x`` (7, nt) rad/s and rad,
+        ``success``, ``t_diverged`` s, as :class:`pss.core.integrate.Trajectory`); default the batched
+        integrator of ``model``. This is how a simulator outside the core (JSBSim) gets the same search.
+    window, references, rule : of :func:`verdict` (default references: the predictor's, degree 9).
     """
-    from .integrate import integrate_batch
-    from .onset import onset_scan
-
     if make_schedule is None:
         def make_schedule(da):
-            from .inputs import Channel
-
             chans = [Channel("da", da)]
             if de:
                 chans.append(Channel("de", de))
@@ -651,28 +781,24 @@ def critical_da(ap: Airplane, da_lo: float, da_hi: float, de: float = 0.0, dr: f
     if run_many is None:
         def run_many(schedules):
             bt = integrate_batch(ap, schedules, t_end, model, dt_out)
-            return [(tr.t, tr.x, tr.success, tr.t_diverged) for tr in (bt.case(j) for j in range(len(schedules)))]
-    if judge is None:
-        def judge(t, x, sched, success, t_div):
-            if not success:  # diverged: away from every steady state
-                return True, float(t_div)
-            r = detect(ap, t, x, sched, degree, **detect_kw)
-            return r.in_window, r.onset_s
+            return [bt.case(j) for j in range(len(schedules))]
+    refs = references if references is not None else References(ap)
 
-    evals, onset_of = [], {}
+    evals = []
 
     def evaluate(mags):
         das = [side * m for m in mags]
         scheds = [make_schedule(a) for a in das]
         out = []
-        for m, a, sched, (t, x, success, t_div) in zip(mags, das, scheds, run_many(scheds)):
-            j, onset = judge(t, x, sched, success, t_div)
+        for a, sched, tr in zip(das, scheds, run_many(scheds)):
+            if len(tr.t) < 2 and getattr(tr, "success", True):
+                j, onset = None, float("nan")  # no history to judge
+            else:
+                v = verdict(tr, sched, window, refs, rule)
+                j, onset = v.in_window, v.onset_s
             evals.append((float(a), None if j is None else bool(j), float(onset)))
-            onset_of[m] = float(onset)
             out.append(j)
         return out
-
-    from .onset import run_scan
 
     r = run_scan(onset_scan(abs(da_lo), abs(da_hi), step, tol, extra=[abs(e) for e in extra],
                             per_round=per_round), evaluate)

@@ -1,4 +1,4 @@
-"""One onset search: where, in |da|, a simulator jumps within the manoeuvre window (Issue 10).
+"""One onset search: where, in |da|, a simulator jumps within the manoeuvre window.
 
 Jumping is not monotonic in |da| (airplane C at de = 3 deg jumps at 4 deg, not at some larger
 values, and again beyond), so a bisection from one bracket finds *a* transition, not the set. This

@@ -1,12 +1,12 @@
 """The paper's time-history claims of one airplane (pss.validation.paper_cases.CASES) run on one member.
 
 A claim is one case of Figs. 1, 3, 5, 7, 9, 12 with a verdict in the text (``paper_jumped``). A member
-reproduces it when the detector's verdict equals the paper's: "jump" means a jump inside the manoeuvre
-window (``in_window``; the detector's ``verdict == "jump"`` when it provides one). A figure-level claim
+reproduces it when the verdict (:func:`pss.core.jump.verdict`) equals the paper's: "jump" means a jump
+inside the manoeuvre window (the whole run). A figure-level claim
 (``fig3``) is reproduced when every case of the figure is. The per-case columns of the members table:
 
 ``<case>__<model>__jump`` (bool, jump inside the window), ``__jumped`` (a jump anywhere in the run),
-``__onset_s``, ``__match`` (bool, ``jump == paper``), ``__verdict`` (text, when the detector gives one).
+``__onset_s``, ``__match`` (bool, ``jump == paper``), ``__verdict`` (the outcome's name).
 """
 
 from __future__ import annotations
@@ -16,6 +16,8 @@ from dataclasses import dataclass, replace
 
 from ..core.airplane import Airplane
 from ..core.inputs import Schedule
+from ..core.jump import References, Verdict, Window, verdict
+from ..simulation import run, simulate_batch
 from ..validation.paper_cases import CASES, PaperCase
 
 SIM_MODELS = ("appendix_a", "gravity_free")
@@ -57,40 +59,36 @@ def figures_of(claims) -> dict:
     return out
 
 
-def _verdict_columns(prefix: str, j: dict, paper_jump: bool) -> dict:
-    jump = bool(j["verdict"] == "jump") if "verdict" in j else bool(j["in_window"])
-    out = {f"{prefix}__jump": jump, f"{prefix}__jumped": bool(j["jumped"]),
-           f"{prefix}__onset_s": float(j["onset_s"]), f"{prefix}__match": jump == paper_jump}
-    if "verdict" in j:
-        out[f"{prefix}__verdict"] = str(j["verdict"])
-    return out
+def _verdict_columns(prefix: str, v: Verdict, paper_jump: bool) -> dict:
+    return {f"{prefix}__jump": v.in_window, f"{prefix}__jumped": v.jumped,
+            f"{prefix}__onset_s": float(v.onset_s), f"{prefix}__match": v.in_window == paper_jump,
+            f"{prefix}__verdict": v.verdict}
+
+
+def _judge(trajectory, schedule, ap: Airplane) -> Verdict:
+    """The one verdict on a claim's run: the whole run is the window, the predictor's references."""
+    return verdict(trajectory, schedule, Window(), References(ap))
 
 
 def run_claims(ap: Airplane, claims, models=SIM_MODELS, t_end: float = 10.0) -> dict:
     """All claims on one member with the batched integrator (one batch per model); verdict columns."""
-    from ..simulation import detect_jump, simulate_batch
-
     out = {}
     scheds = [c.schedule() for c in claims]
     for m in models:
         br = simulate_batch(ap, scheds, t_end=t_end, model=m)
         for k, c in enumerate(claims):
-            tr = br.trajectories.case(k)
-            j = detect_jump(tr, ap, schedule=scheds[k])
-            out.update(_verdict_columns(f"{c.id}__{m}", j, c.paper_jump))
+            v = _judge(br.trajectories.case(k), scheds[k], ap)
+            out.update(_verdict_columns(f"{c.id}__{m}", v, c.paper_jump))
     return out
 
 
 def run_claims_jsbsim(ap: Airplane, claims, t_end: float = 10.0) -> dict:
     """The same claims in JSBSim (one run at a time: JSBSim is not batched)."""
-    from ..simulation import detect_jump, simulate
-
     out = {}
     for c in claims:
         sched = c.schedule()
-        df = simulate(ap, t_end=t_end, model="jsbsim", schedule=sched)
-        j = detect_jump(df, ap, schedule=sched)
-        out.update(_verdict_columns(f"{c.id}__jsbsim", j, c.paper_jump))
+        tr = run(ap, sched, t_end, "jsbsim").trajectory
+        out.update(_verdict_columns(f"{c.id}__jsbsim", _judge(tr, sched, ap), c.paper_jump))
     return out
 
 
@@ -115,13 +113,10 @@ CRITICAL_GRID = {"A": (0.0, tuple(x / 4 for x in range(8, 41))),        # 2..10 
 def simulated_critical(ap: Airplane, airplane: str, model: str = "appendix_a", t_end: float = 10.0) -> float:
     """Smallest aileron of :data:`CRITICAL_GRID` whose constant-aileron run jumps inside the window (deg; NaN if
     none): the time-history critical aileron at the grid's resolution, batched (one batch per member)."""
-    from ..simulation import detect_jump, simulate_batch
-
     de, grid = CRITICAL_GRID[airplane]
     scheds = [Schedule.from_deg(da, de, 0.0, None) for da in grid]
     br = simulate_batch(ap, scheds, t_end=t_end, model=model)
     for k, da in enumerate(grid):
-        j = detect_jump(br.trajectories.case(k), ap, schedule=scheds[k])
-        if (j["verdict"] == "jump") if "verdict" in j else j["in_window"]:
+        if _judge(br.trajectories.case(k), scheds[k], ap).in_window:
             return float(da)
     return math.nan

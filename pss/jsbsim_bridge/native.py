@@ -606,6 +606,22 @@ class NativeModel:
     def simulate(self, schedule, t_end: float, dt_out: float = 0.01, speed_hold: bool = True,
                  rate_hz: float = DEFAULT_RATE_HZ, integrator: str = DEFAULT_INTEGRATOR):
         """Time history under ``schedule`` (rad from trim), columns :data:`NATIVE_COLUMNS` (principal axes)."""
+        data, t_div = self.run(schedule, t_end, dt_out, speed_hold, rate_hz, integrator)
+        ap = self.airplane
+        df = jsbsim_frame(data, ap.name if ap is not None else self.adapter.aircraft, ap, "jsbsim_native",
+                          schedule, t_div, speed_hold)
+        df.attrs.update(self.attrs())
+        return df
+
+    def attrs(self) -> dict:
+        """What a run of this model records beside its states (experiment, adapter source)."""
+        return {"experiment": self.adapter.experiment if self.adapter.is_experiment else "",
+                "adapter": self.adapter.source}
+
+    def run(self, schedule, t_end: float, dt_out: float = 0.01, speed_hold: bool = True,
+            rate_hz: float = DEFAULT_RATE_HZ, integrator: str = DEFAULT_INTEGRATOR):
+        """The run of :meth:`simulate` as rows (t s, p, q, r rad/s, alpha, beta, phi, theta rad in
+        principal axes, phi wrapped, V ft/s, h ft) and the divergence time (s, NaN if none)."""
         from ..core.integrate import DIVERGENCE_BOUND
 
         k = int(round(dt_out * rate_hz))
@@ -638,10 +654,4 @@ class NativeModel:
             out, t_div = sample_run(fdm, setters, values, getters, n_out, k, dt_out,
                                     lambda v: abs(v[0]) < b and abs(v[1]) < b and abs(v[2]) < b and v[9] > 0.0)
             del fdm
-        data = to_principal(out, self.T)
-        ap = self.airplane
-        df = jsbsim_frame(data, ap.name if ap is not None else self.adapter.aircraft, ap, "jsbsim_native",
-                          schedule, t_div, speed_hold)
-        df.attrs["experiment"] = self.adapter.experiment if self.adapter.is_experiment else ""
-        df.attrs["adapter"] = self.adapter.source
-        return df
+        return to_principal(out, self.T), t_div

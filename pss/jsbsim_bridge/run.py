@@ -29,7 +29,7 @@ import numpy as np
 
 from ..core.airplane import Airplane
 from ..core.inputs import Schedule
-from ..core.integrate import DIVERGENCE_BOUND
+from ..core.integrate import DIVERGENCE_BOUND, Trajectory
 from ..core.jump import bank_times
 from ..airplane_file import safe_name
 from ..paths import inside
@@ -269,6 +269,21 @@ def sample_run(fdm, setters, values, getters, n_out: int, k: int, dt_out: float,
     return out, float("nan")
 
 
+def jsbsim_trajectory(data: np.ndarray, ap: Airplane, model: str, schedule: Schedule,
+                      t_div: float) -> tuple[Trajectory, dict]:
+    """The one conversion of JSBSim rows (t, p, q, r, alpha, beta, phi, theta rad, V, h) to the
+    integrators' states: a :class:`pss.core.integrate.Trajectory` (x in rad/s and rad, dalpha =
+    alpha - ``ap.alpha0``, phi unwrapped so whole rolls count) and the extra outputs
+    {"V_fps": ..., "h_ft": ...} (ft/s, ft)."""
+    t = data[:, 0].copy()
+    x = data[:, 1:8].T.copy()
+    x[3] -= ap.alpha0
+    x[5] = np.unwrap(x[5])
+    ok = math.isnan(t_div)
+    tr = Trajectory(t, x, ok, "ok" if ok else f"diverged at t = {t_div:.3f} s", float(t_div), 0, model, schedule)
+    return tr, {"V_fps": data[:, 8].copy(), "h_ft": data[:, 9].copy()}
+
+
 def jsbsim_frame(data: np.ndarray, name: str, ap, model: str, schedule: Schedule, t_div: float,
                  speed_hold: bool) -> pd.DataFrame:
     """The simulators' common frame from JSBSim rows (t, p, q, r, alpha, beta, phi, theta rad, V, h):
@@ -295,6 +310,20 @@ def jsbsim_frame(data: np.ndarray, name: str, ap, model: str, schedule: Schedule
     return df
 
 
+def run_jsbsim(ap: Airplane, schedule: Schedule, t_end: float, dt_out: float = 0.01,
+               speed_hold: bool = True, rate_hz: float = DEFAULT_RATE_HZ,
+               integrator: str = DEFAULT_INTEGRATOR) -> tuple[np.ndarray, float]:
+    """The JSBSim run of :func:`simulate_jsbsim`, as rows (t s, p, q, r rad/s, alpha, beta, phi,
+    theta rad with phi wrapped as JSBSim gives it, V ft/s, h ft) and the divergence time (s, NaN)."""
+    with quiet_jsbsim() as log:
+        fdm = build_fdm(ap, rate_hz, integrator, speed_hold, log)
+        da0, de0, dr0 = (float(x) for x in schedule.controls(0.0))
+        set_trim_ic(fdm, (da0, de0, dr0))
+        data, t_div = run_loop(fdm, schedule, t_end, dt_out, rate_hz)
+        del fdm
+    return data, t_div
+
+
 def simulate_jsbsim(ap: Airplane, schedule: Schedule, t_end: float, dt_out: float = 0.01,
                     speed_hold: bool = True, rate_hz: float = DEFAULT_RATE_HZ,
                     integrator: str = DEFAULT_INTEGRATOR):
@@ -317,14 +346,7 @@ def simulate_jsbsim(ap: Airplane, schedule: Schedule, t_end: float, dt_out: floa
     ``df.attrs["bank_times"]`` maps 90, 180, 270, 360 to the first time |phi| reaches that many
     degrees, NaN if never (:func:`pss.core.jump.bank_times`, the integrators' definition).
     """
-    import pandas as pd
-
-    with quiet_jsbsim() as log:
-        fdm = build_fdm(ap, rate_hz, integrator, speed_hold, log)
-        da0, de0, dr0 = (float(x) for x in schedule.controls(0.0))
-        set_trim_ic(fdm, (da0, de0, dr0))
-        data, t_div = run_loop(fdm, schedule, t_end, dt_out, rate_hz)
-        del fdm
+    data, t_div = run_jsbsim(ap, schedule, t_end, dt_out, speed_hold, rate_hz, integrator)
     # JSBSim wraps phi to (-180, 180]; unwrap it so that whole rolls count, as the integrators do
     df = jsbsim_frame(data, ap.name, ap, "jsbsim", schedule, t_div, speed_hold)
     df.attrs["rate_hz"] = float(rate_hz)

@@ -4,7 +4,7 @@
 
 Every explicit time history of the paper (:data:`pss.validation.paper_cases.CASES`) is simulated
 once per model (Appendix A and gravity-free; JSBSim with ``--jsbsim``), then judged by
-:func:`pss.core.jump.detect` with the rule's defaults and with each of ``leave``, ``arrive``,
+:func:`pss.core.jump.verdict` with the rule's defaults and with each of ``leave``, ``arrive``,
 ``envelope``, ``dwell`` and ``average_s`` halved and doubled (the others at their defaults). The
 window is the one :func:`pss.validation.paper_cases.run_cases` uses (360 deg of bank for Fig. 9,
 the plotted run otherwise). The table has one row per (case, model): the default verdict and, per
@@ -27,9 +27,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..core import jump
+from ..airplane_file import builtin_names, load_airplane
+from ..core import jump, predictor
 from ..core.inputs import Schedule
+from ..core.integrate import integrate
 from ..paths import atomic_write
+from ..simulation import run
+from . import paper_cases
 
 PARAMS = ("leave", "arrive", "envelope", "dwell", "average_s")
 DEFAULTS = {"leave": jump.LEAVE, "arrive": jump.ARRIVE, "envelope": jump.ENVELOPE,
@@ -47,21 +51,15 @@ def variants() -> list[tuple[str, dict]]:
 
 
 def _runs(models, progress=None):
-    from ..airplane_file import load_airplane
-    from ..simulation import simulate, states_of
-    from .paper_cases import available
-
     out = []
-    for c in available():
+    for c in paper_cases.available():
         ap = load_airplane(c.airplane)
         sched = Schedule.from_deg(c.da_deg, c.de_deg, 0.0, c.pulse_s)
         for m in models:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                df = simulate(ap, t_end=c.t_end, model=m, schedule=sched)
-            t, x = states_of(df, ap)
-            div = None if df.attrs.get("success", True) else df.attrs.get("t_diverged")
-            out.append((c, m, ap, sched, t, x, div))
+                tr = run(ap, sched, c.t_end, m).trajectory
+            out.append((c, m, ap, sched, tr))
             if progress:
                 progress()
     return out
@@ -71,11 +69,12 @@ def table(models=("appendix_a", "gravity_free"), progress=None) -> tuple[pd.Data
     """(per-case table, per-variant summary) as described in the module docstring."""
     rows = []
     vs = variants()
-    for c, m, ap, sched, t, x, div in _runs(models, progress):
+    for c, m, ap, sched, tr in _runs(models, progress):
         row = {"case": c.case, "model": m, "paper_jumped": c.paper_jumped}
+        refs = jump.References(ap, name_branches=False)
+        window = jump.Window(None, 360.0 if c.figure == 9 else None)
         for name, kw in vs:
-            r = jump.detect(ap, t, x, sched, window_bank_deg=360.0 if c.figure == 9 else None,
-                            diverged_s=div, name_branches=False, **kw)
+            r = jump.verdict(tr, sched, window, refs, jump.Rule(**kw))
             row[name] = r.verdict
             if name == "default":
                 row["onset_s"] = r.onset_s
@@ -95,21 +94,16 @@ def envelope_evidence() -> pd.DataFrame:
     """Largest distances from the basic reference (scaled units) of Appendix-A runs at half the
     paper's critical aileron (the middle of the range the text allows), per critical claim of the
     paper campaign (:func:`paper_cases.critical_claims`)."""
-    from ..airplane_file import builtin_names, load_airplane
-    from ..core.integrate import integrate
-    from .paper_cases import critical_claims
-
     rows = []
     have = set(builtin_names())
-    for c in critical_claims():
+    for c in paper_cases.critical_claims():
         if c.airplane not in have:
             continue
         ap = load_airplane(c.airplane)
         da = 0.5 * c.paper_da_crit_deg
         sched = Schedule.from_deg(da, c.de_deg)
         tr = integrate(ap, sched, 10.0, "appendix_a")
-        r = jump.detect(ap, tr.t, tr.x, sched, name_branches=False)
-        from ..core import predictor
+        r = jump.verdict(tr, sched, jump.Window(), jump.References(ap, name_branches=False))
 
         # after the first capture (the initial transient from trim to the new basic state is
         # not what the envelope bounds)
@@ -133,12 +127,10 @@ def main(argv=None) -> int:
     ap.add_argument("--out", help="write the per-case table to this CSV file")
     args = ap.parse_args(argv)
     models = ("appendix_a", "gravity_free") + (("jsbsim",) if args.jsbsim else ())
-    from rich.progress import Progress
-
-    from .paper_cases import available
+    from rich.progress import Progress  # only the command line draws a progress bar
 
     with Progress(transient=True) as bar:
-        task = bar.add_task("paper cases", total=len(available()) * len(models))
+        task = bar.add_task("paper cases", total=len(paper_cases.available()) * len(models))
         df, summ = table(models, progress=lambda: bar.advance(task))
     show = df.copy()
     for name, _ in variants():

@@ -26,6 +26,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..airplane_file import builtin_names, load_airplane
+from ..core.inputs import Schedule
+from ..core.jump import References, Window, verdict
+from ..simulation import run
+
 
 @dataclass(frozen=True)
 class PaperCase:
@@ -143,8 +148,6 @@ def critical_claims() -> tuple[PaperCritical, ...]:
 
 def available(cases=CASES) -> list:
     """The cases whose airplane file exists (built-in names)."""
-    from ..airplane_file import builtin_names
-
     have = set(builtin_names())
     return [c for c in cases if c.airplane in have]
 
@@ -178,20 +181,18 @@ def run_cases(cases=None, models=MODELS, keep_runs: bool = False, progress=None)
         paper_onset_s, paper_claim, assumption, difference.
         ``progress``: optional callable, called once after each run.
     """
-    from ..airplane_file import load_airplane
-    from ..core.inputs import Schedule
-    from ..simulation import branch_label, detect_jump, simulate
-
     cases = available() if cases is None else cases
     rows, runs = [], {}
     for c in cases:
         for m in models:
             ap = load_airplane(c.airplane)
             sched = Schedule.from_deg(c.da_deg, c.de_deg, 0.0, c.pulse_s)
-            df = simulate(ap, t_end=c.t_end, model=m, schedule=sched)
+            res = run(ap, sched, c.t_end, m)
             # the paper states a bank limit only for Fig. 9 ("as the airplane banks from 180 deg to
-            # 360 deg"); Figs. 1, 3, 5, 7 and 12 are judged over the plotted run (issue 10)
-            j = detect_jump(df, ap, schedule=sched, window_bank_deg=360.0 if c.figure == 9 else None)
+            # 360 deg"); Figs. 1, 3, 5, 7 and 12 are judged over the plotted run
+            v = verdict(res.trajectory, sched, Window(None, 360.0 if c.figure == 9 else None), References(ap))
+            j = v.to_dict()
+            df = res.to_frame()
             runs[(c.case, m)] = df
             if progress is not None:
                 progress()
@@ -201,7 +202,7 @@ def run_cases(cases=None, models=MODELS, keep_runs: bool = False, progress=None)
                 "pulse_s": c.pulse_s, "jumped": j["jumped"], "in_window": j["in_window"],
                 "verdict": j["verdict"], "left_s": j["left_s"], "arrived": j["arrived"],
                 "onset_s": j["onset_s"], "window_end_s": j["window_end_s"],
-                "bank_at_onset_deg": j["bank_at_onset_deg"], "branch": branch_label(j),
+                "bank_at_onset_deg": j["bank_at_onset_deg"], "branch": v.final_state(),
                 "final_p": float(df["p"].iloc[-1]), "paper_jumped": c.paper_jumped,
                 "paper_onset_s": (f"{c.paper_onset_s[0]:g}-{c.paper_onset_s[1]:g}"
                                   if c.paper_onset_s else ""),
