@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, field
-from typing import Sequence
+import functools
+from dataclasses import dataclass, field, replace
+from typing import Callable, Sequence
 
 import numpy as np
 import pandas as pd
@@ -27,7 +28,7 @@ from .core.airplane import Airplane
 from .core.inputs import Schedule
 from .core import integrate as _int
 from .core import jump as _jump
-from .core.jump import Verdict
+from .core.jump import References, Verdict, Window
 from .paths import atomic_write
 
 COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg")
@@ -73,32 +74,57 @@ def states_of(df: pd.DataFrame, ap: Airplane) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass(frozen=True)
 class SimulationResult:
-    """One time history in radians, as the simulator gave it, and (from :func:`simulate`) its verdict.
+    """One time history in radians, as the simulator gave it, and its verdict.
 
     Attributes
     ----------
     airplane : the airplane simulated.
     trajectory : :class:`pss.core.integrate.Trajectory`: ``t`` (s), ``x`` (7, nt) in rad/s and rad
         (p, q, r, dalpha, beta, phi, theta; phi not wrapped), ``success``, ``message``, ``t_diverged``.
-    columns : further outputs of the simulator by name (JSBSim: ``V_fps`` ft/s, ``h_ft`` ft).
-    attrs : what the run records beside its states (model, schedule, success, message, t_diverged,
-        and the simulator's own settings).
-    verdict : :class:`pss.core.jump.Verdict` of the run, or None where it was not judged.
+    outputs : further outputs of the simulator by name (JSBSim: ``V_fps`` ft/s, ``h_ft`` ft).
+    meta : what the run records beside its states (model, schedule, success, message, t_diverged,
+        and the simulator's own settings); the frame's ``attrs``.
+    verdict : :class:`pss.core.jump.Verdict` of the run (from :func:`simulate`: judged over the whole
+        run on first use, the run extended up to three times its length while it is unresolved;
+        None from :func:`run`).
+
+    For one release the object also answers as the DataFrame :func:`simulate` used to return
+    (``res["p"]``, ``len(res)``, ``res.attrs``, ``res.to_csv``, ...); use :meth:`to_frame`.
     """
 
     airplane: Airplane
     trajectory: _int.Trajectory
-    columns: dict = field(default_factory=dict)
-    attrs: dict = field(default_factory=dict)
-    verdict: Verdict | None = None
+    outputs: dict = field(default_factory=dict)
+    meta: dict = field(default_factory=dict)
+    judge: Callable[[], Verdict] | None = field(default=None, repr=False, compare=False)
+
+    @functools.cached_property
+    def verdict(self) -> Verdict | None:
+        return self.judge() if self.judge is not None else None
 
     def to_frame(self) -> pd.DataFrame:
-        """The run as a DataFrame of :data:`COLUMNS` (degrees at this edge) and the extra columns."""
+        """The run as a DataFrame of :data:`COLUMNS` (degrees at this edge) and the extra outputs."""
         tr = self.trajectory
-        df = frame(self.airplane, tr.t, tr.x, **self.attrs)
-        for name, values in self.columns.items():
+        df = frame(self.airplane, tr.t, tr.x, **self.meta)
+        for name, values in self.outputs.items():
             df[name] = values
         return df
+
+    # --- the DataFrame of earlier releases (one release more) ------------------------------------
+    @functools.cached_property
+    def _frame(self) -> pd.DataFrame:
+        return self.to_frame()
+
+    def __getitem__(self, key):
+        return self._frame[key]
+
+    def __len__(self) -> int:
+        return len(self.trajectory.t)
+
+    def __getattr__(self, name: str):
+        if name.startswith("_"):  # pickling and dataclass machinery must not reach the frame
+            raise AttributeError(name)
+        return getattr(self._frame, name)
 
 
 def run(ap, schedule: Schedule, t_end: float = 10.0, model: str = "appendix_a", dt_out: float = 0.01,
@@ -135,6 +161,40 @@ def run(ap, schedule: Schedule, t_end: float = 10.0, model: str = "appendix_a", 
     return SimulationResult(ap, tr, extra, attrs)
 
 
+def judged(ap, schedule: Schedule, t_end: float, model: str = "appendix_a", dt_out: float = 0.01,
+           window: Window | None = None, references: References | None = None,
+           first: SimulationResult | None = None, **kw):
+    """Run and judge: :func:`run`, then :func:`pss.core.jump.verdict` (default window: the whole
+    run; default references: the predictor's, degree 9), the run extended up to three times its
+    length while it is unresolved (:func:`pss.core.jump.extend_until_resolved`).
+
+    Parameters
+    ----------
+    first : the requested run, if it was run already (only its extensions are simulated then).
+    **kw : the simulator's options, as for :func:`run`.
+
+    Returns
+    -------
+    (SimulationResult of the last run, Verdict or None when there is no history to judge)
+    """
+    ap = _airplane(ap)
+    refs = references if references is not None else _jump.References(ap)
+
+    def judge(res, w):
+        if len(res.trajectory.t) < 2 and res.trajectory.success:
+            return None
+        return _jump.verdict(res.trajectory, schedule, w, refs)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a divergence is judged, not warned
+
+        def run_for(t):
+            if first is not None and t == t_end:
+                return first
+            return run(ap, schedule, t, model, dt_out, **kw)
+
+        return _jump.extend_until_resolved(run_for, judge, t_end, window or _jump.Window())
+
+
 def simulate(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, t_end: float = 10.0,
              model: str = "appendix_a", pulse_s: float | None = None, schedule: Schedule | None = None,
              dt_out: float = 0.01, **kw) -> pd.DataFrame:
@@ -157,13 +217,22 @@ def simulate(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, 
 
     Returns
     -------
-    pandas.DataFrame
-        Columns :data:`COLUMNS`; ``attrs["bank_times"]`` = {90, 180, 270, 360 deg: first time, s}.
+    SimulationResult
+        ``.to_frame()``: the DataFrame of :data:`COLUMNS` (degrees at the edge);
+        ``attrs["bank_times"]`` = {90, 180, 270, 360 deg: first time, s}. ``.verdict``: the jump
+        verdict (:class:`pss.core.jump.Verdict`) over the whole run, computed on first use; a run
+        still departing at ``t_end`` is run on up to three times as long before it is called
+        unresolved (the result keeps the requested run). ``.trajectory``: the states in radians.
         A divergent run is not an exception: the table stops at the divergence, ``attrs["success"]``
-        is False and ``attrs["t_diverged"]`` gives the time (a warning is issued).
+        is False and ``attrs["t_diverged"]`` gives the time (a warning is issued). For one release
+        the result also answers as that DataFrame (``res["p"]``, ``len(res)``, ``res.attrs``).
     """
     sched = _schedule(da_deg, de_deg, dr_deg, pulse_s, schedule)
-    return run(ap, sched, t_end, model, dt_out, **kw).to_frame()
+    res = run(ap, sched, t_end, model, dt_out, **kw)
+
+    def judge():  # on first use of .verdict: the whole run, extended while unresolved
+        return judged(res.airplane, sched, t_end, model, dt_out, first=res, **kw)[1]
+    return replace(res, judge=judge)
 
 
 @dataclass
@@ -250,7 +319,8 @@ def _trajectory(run_, ap):
 def detect_jump(run, ap=None, schedule: Schedule | None = None, degree: int = 9, *,
                 window_s: float | None = None, window_bank_deg: float | None = None, **kw) -> dict:
     """Jump verdict of one run by the rule of :mod:`pss.core.jump` (:func:`pss.core.jump.verdict`),
-    as a record (degrees at the edge).
+    as a record (degrees at the edge). The run is judged as given: one still departing at its end is
+    "unresolved" here, where ``pss.simulate(...).verdict`` runs it on to resolve it.
 
     Parameters
     ----------
@@ -268,7 +338,8 @@ def detect_jump(run, ap=None, schedule: Schedule | None = None, degree: int = 9,
     Returns
     -------
     dict
-        :meth:`pss.core.jump.Verdict.to_dict`: verdict ("jump", "jump_after_window", "no_jump"),
+        :meth:`pss.core.jump.Verdict.to_dict`: verdict ("jump", "jump_after_window", "no_jump",
+        "unresolved"),
         jumped (anywhere in the run), onset_s, in_window (verdict == "jump"), window_end_s,
         bank_at_onset_deg, left_s, arrived, arrived_branch, basic_missing, reason, threshold, and the
         PSS solution nearest the final state (branch_p, branch_alpha_deg, branch_beta_deg,
@@ -334,10 +405,10 @@ def critical_da_deg(ap, da_lo_deg: float, da_hi_deg: float, de_deg: float = 0.0,
             kw["native"] = NativeModel.from_airplane(ap)
         sim_kw = {k: kw.pop(k) for k in ("native",) if k in kw}
 
-        def run_many(schedules):
+        def run_many(schedules, t_run):
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)  # a divergence is judged, not warned
-                return [run(ap, sched, t_end, model, dt_out, **sim_kw).trajectory for sched in schedules]
+                return [run(ap, sched, t_run, model, dt_out, **sim_kw).trajectory for sched in schedules]
 
         kw["run_many"] = run_many
 
@@ -372,7 +443,10 @@ def summary(df: pd.DataFrame, jump: dict | None = None) -> str:
 
 def verdict_line(j: dict) -> str:
     """One line: ``JUMP at t = 4.50 s (left I at 4.10 s, arrived at III (stable), bank 290 deg)``,
-    ``JUMP AFTER THE WINDOW ...`` (with the window's end), or ``no jump: <reason>``."""
+    ``JUMP AFTER THE WINDOW ...`` (with the window's end), ``UNRESOLVED ...: <reason>`` or
+    ``no jump: <reason>``."""
+    if j["verdict"] == _jump.Outcome.UNRESOLVED:
+        return "UNRESOLVED (neither jump nor no jump): " + j["reason"].removeprefix("unresolved: ")
     if not j["jumped"]:
         return "no jump: " + j["reason"]
     ref = "I's fold state" if j.get("basic_missing") else "I"  # beyond the fold I is gone

@@ -403,3 +403,70 @@ def test_a_divergence_inside_the_window_is_a_jump_at_its_time():
     after = jump.verdict(run, SCHED, jump.Window(2.0), refs)
     assert after.outcome is jump.Outcome.JUMP_AFTER_WINDOW
     assert after.onset_s == pytest.approx(3.0, abs=1e-12) and after.arrived == "diverged"
+
+
+# --- unresolved: still departing when the run ends ----------------------------------------------------
+def test_a_run_still_away_at_its_end_that_arrived_nowhere_is_unresolved():
+    """p leaves the basic branch at 4 s for p = P_BASIC - 1.5 (1.5 scaled units from it, 3.5 from
+    the other branch: away, but toward nothing) and is still there at 10 s: unresolved, with left_s
+    the time the averaged state is 1 unit out."""
+    p = np.where(T < 4.0 - 1e-9, P_BASIC, P_BASIC - 1.5)
+    r = detect(history(p))
+    assert r.outcome is jump.Outcome.UNRESOLVED and r.verdict == "unresolved"
+    assert not r.jumped and not r.in_window and np.isnan(r.onset_s)
+    # the centred 2-s mean of a 1.5-unit step reaches 1 unit where 2/3 of its window lies past the
+    # step: at 4 s - 1 s + 2 s * 2/3 = 4.33 s
+    assert r.left_s == pytest.approx(4.0 - 1.0 + 2.0 * 2.0 / 3.0, abs=0.011)
+    assert r.reason.startswith("unresolved: ")
+    back = np.where((T >= 4.0) & (T < 7.0), P_BASIC - 1.5, P_BASIC)  # the same excursion, back by 7 s
+    assert detect(history(back)).outcome is jump.Outcome.NO_JUMP
+
+
+def _planted(outcome, onset=float("nan")):
+    return jump.Verdict(outcome, onset, 8.0, 10.0, float("nan"), "", "", False, "planted")
+
+
+def test_an_unresolved_run_is_extended_up_to_three_times_its_length():
+    """The driver's rule: run again 2x, 3x as long while unresolved, with the window of the requested
+    run (its end stays 10 s); resolved at 20 s -> that verdict, said so; never -> unresolved at 30 s."""
+    asked, windows = [], []
+
+    def judge_at(resolve_at):
+        def judge(run, window):
+            windows.append(window)
+            return _planted(jump.Outcome.JUMP_AFTER_WINDOW, 12.0) if run >= resolve_at else \
+                _planted(jump.Outcome.UNRESOLVED)
+        return judge
+
+    def run_fn(t):
+        asked.append(t)
+        return t
+
+    run, v = jump.extend_until_resolved(run_fn, judge_at(20.0), 10.0, jump.Window())
+    assert asked == [10.0, 20.0] and run == 20.0 and v.outcome is jump.Outcome.JUMP_AFTER_WINDOW
+    assert all(w == jump.Window(10.0, None) for w in windows) and "running it to 20 s" in v.reason
+    asked.clear()
+    run, v = jump.extend_until_resolved(run_fn, judge_at(1e9), 10.0, jump.Window(None, 360.0))
+    assert asked == [10.0, 20.0, 30.0] and v.outcome is jump.Outcome.UNRESOLVED
+    assert windows[-1] == jump.Window(10.0, 360.0) and "still unresolved when run to 30 s" in v.reason
+    asked.clear()
+    run, v = jump.extend_until_resolved(run_fn, lambda r, w: _planted(jump.Outcome.NO_JUMP), 10.0, jump.Window())
+    assert asked == [10.0] and v.reason == "planted"  # resolved: never extended
+
+
+def test_airplane_a_at_6_deg_is_still_departing_at_10_s_and_arrives_later():
+    """The case of the report (A, da = 6 deg, Appendix A, 10 s): at 10 s the run is more than LEAVE
+    from the basic PSS state (computed here from the predictor, not the verdict) and p is still
+    climbing, so 10 s cannot tell: unresolved. Run on, it arrives at another state after 10 s."""
+    from pss import simulation
+
+    ap = load_airplane("A")
+    sched = Schedule.from_deg(6.0)
+    tr = integrate(ap, sched, 10.0, "appendix_a")
+    b = predictor.basic_state(ap, np.radians(6.0), 0.0, 0.0, 9)
+    d_end = jump.scaled_distance(tr.x[0, -1], tr.x[3, -1], tr.x[4, -1], (b[0], b[3], b[4]))
+    assert d_end > jump.LEAVE and tr.x[0, -1] > tr.x[0, -101] > tr.x[0, -201]  # away, p still rising
+    v10 = jump.verdict(tr, sched, jump.Window(), jump.References(ap))
+    assert v10.outcome is jump.Outcome.UNRESOLVED and v10.left_s < 10.0
+    last, v = simulation.judged(ap, sched, 10.0, "appendix_a")
+    assert v.outcome is jump.Outcome.JUMP_AFTER_WINDOW and v.onset_s > 10.0 and last.trajectory.t[-1] > 10.0

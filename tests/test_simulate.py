@@ -64,7 +64,7 @@ def test_pulse_and_schedule_arguments(ap):
     a = sim.simulate(ap, da_deg=8.0, pulse_s=1.0, t_end=4.0)
     s = Schedule((Channel("da", np.radians(8.0), "pulse", 0.0, 1.0),))
     b = sim.simulate(ap, schedule=s, t_end=4.0)
-    pd.testing.assert_frame_equal(a, b)
+    pd.testing.assert_frame_equal(a.to_frame(), b.to_frame())
     with pytest.raises(ValueError, match="pulse_s"):
         sim.simulate(ap, da_deg=8.0, pulse_s=-1.0)
     with pytest.raises(ValueError, match="model must be one of"):
@@ -300,3 +300,26 @@ def test_paper_cases_agree_with_the_campaign_claims():
         assert claims[(c.airplane, c.de_deg, c.da_deg, c.pulse_s)] == c.paper_jumped, c.case
 
 
+
+
+def test_simulate_returns_a_result_with_its_verdict_and_the_old_frame(ap):
+    """pss.simulate gives a frozen result: .to_frame() is the DataFrame of the columns (degrees),
+    .trajectory the radians it was built from, .verdict the one verdict on that trajectory (the
+    same as judging the trajectory directly); for one release it still answers as the DataFrame."""
+    import dataclasses
+
+    from pss.core import jump
+
+    weak = ap.with_derivatives(L_p=-1.0)
+    res = sim.simulate(weak, da_deg=24.0)
+    df = res.to_frame()
+    assert list(df.columns) == list(sim.COLUMNS) and len(res) == len(df) == 1001
+    assert np.array_equal(res["p"].to_numpy(), res.trajectory.x[0])
+    assert np.allclose(np.radians(df["alpha_deg"]) - weak.alpha0, res.trajectory.x[3], atol=1e-15)
+    assert res.attrs["model"] == "appendix_a" and res.attrs["bank_times"] == df.attrs["bank_times"]
+    assert res["t"].iloc[-1] == 10.0 and res.iloc[0]["p"] == 0.0
+    v = res.verdict
+    direct = jump.verdict(res.trajectory, Schedule.from_deg(24.0), jump.Window(), jump.References(weak))
+    assert v == direct and v.outcome is jump.Outcome.JUMP
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        res.trajectory = None

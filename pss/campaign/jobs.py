@@ -36,9 +36,9 @@ import pandas as pd
 from .. import simulation
 from ..core import jump
 from ..core.inputs import Schedule
-from ..core.onset import onset_scan
+from ..core.onset import DEPARTING, onset_scan
 
-JOB_FORMAT = 2  # bump when the meaning of a job or of its result changes
+JOB_FORMAT = 3  # bump when the meaning of a job or of its result changes
 
 
 def airplane_fingerprint(ap) -> str:
@@ -126,59 +126,94 @@ def judge(trajectory, schedule, window, ap):
     return jump.verdict(trajectory, schedule, window, jump.References(ap))
 
 
+def _checked(sim, t_end: float, dt_out: float) -> tuple[object, dict]:
+    """A run as the store records it: cut before its first non-finite state, and marked failed (with
+    the reason and time) when it has non-finite states, failed, or stopped before ``t_end``."""
+    tr = sim.trajectory
+    t, x = np.asarray(tr.t, dtype=float), np.asarray(tr.x, dtype=float)
+    bad = ~np.isfinite(x).all(axis=0) if x.size else np.zeros(t.size, dtype=bool)
+    t_last = float(t[-1]) if len(t) else 0.0
+    fail: dict = {}
+    if bad.any():
+        i = int(np.argmax(bad))
+        fail = {"reason": "non-finite state", "t_fail_s": float(t[i])}
+        tr = replace(tr, t=t[:i], x=x[:, :i], success=False, t_diverged=float(t[i]))
+    elif not tr.success or t_last < t_end - 0.5 * dt_out:
+        reason = (tr.message if not tr.success else "") or "integration stopped early"
+        t_fail = tr.t_diverged if not tr.success else t_last
+        fail = {"reason": str(reason), "t_fail_s": float(t_fail)}
+        tr = replace(tr, success=False, t_diverged=float(t_fail))
+    return replace(sim, trajectory=tr), fail
+
+
 def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
     """Run one ``sim`` spec. Returns (result, time history or None). Never raises for a failed run.
 
     The result's verdict fields are read off :class:`pss.core.jump.Verdict`: ``jumped`` (a jump
-    inside the manoeuvre window), ``verdict``, ``onset_s``, ``left_s``, ``arrived``, ``branch``
-    (the PSS solution nearest the final state, or "diverged"), ``bank_at_onset_deg``,
-    ``basic_exists`` and ``note`` (the verdict's reason)."""
+    inside the manoeuvre window; None for an unresolved run), ``verdict``, ``onset_s``, ``left_s``,
+    ``arrived``, ``branch`` (the PSS solution nearest the final state, or "diverged"),
+    ``bank_at_onset_deg``, ``basic_exists`` and ``note`` (the verdict's reason). A run that is
+    unresolved at ``t_end_s`` is run again up to :data:`pss.core.jump.EXTEND` times as long
+    (:func:`pss.core.jump.extend_until_resolved`); ``judged_to_s`` is the length of the run judged
+    and stored."""
     res = {"status": "ok", "reason": "", "t_fail_s": math.nan, "jumped": None, "verdict": "",
            "onset_s": math.nan, "left_s": math.nan, "arrived": "",
            "branch": "", "bank_at_onset_deg": math.nan, "basic_exists": None, "note": ""}
     res.update({"p_max": math.nan, "p_final": math.nan, "bank_360_s": math.nan})
     sched = Schedule.from_deg(spec["da_deg"], spec["de_deg"], spec["dr_deg"], spec["pulse_s"])
-    try:
+    t_end, dt_out = spec["t_end_s"], spec["dt_out_s"]
+
+    def attempt(t_run):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # a divergence warning becomes this result's reason
-            sim = simulate(ap, sched, spec["t_end_s"], spec["model"], spec["dt_out_s"])
+            sim = simulate(ap, sched, t_run, spec["model"], dt_out)
+        return _checked(sim, t_run, dt_out)
+
+    try:
+        first = attempt(t_end)
     except Exception as err:  # a simulator failure is a result, not a crash (JSBSim, overflow, ...)
         res.update(status="diverged", reason=f"{type(err).__name__}: {err}".strip(),
                    t_fail_s=float(getattr(err, "t", math.nan) or math.nan))
         res["note"] = traceback.format_exception_only(type(err), err)[-1].strip()
         return res, None
+
+    def run_for(t_run):  # the requested run, then its extensions (an extension that fails is not used)
+        if t_run == t_end:
+            return first
+        try:
+            return attempt(t_run)
+        except Exception:
+            return None
+
+    def verdict_of(run, window):
+        sim, fail = run
+        if not fail and len(sim.trajectory.t) < 2:
+            return None
+        return judge(sim.trajectory, sched, window, ap)
+
+    run, v = first, None
+    try:
+        run, v = jump.extend_until_resolved(run_for, verdict_of, t_end,
+                                            jump.Window(spec["window_s"], spec.get("window_bank_deg")))
+    except Exception as err:
+        res["note"] = f"jump detector failed: {type(err).__name__}: {err}"
+    sim, fail = run
+    if fail:
+        res.update(status="diverged", **fail)
     tr = sim.trajectory
-    t, x = np.asarray(tr.t, dtype=float), np.asarray(tr.x, dtype=float)
-    bad = ~np.isfinite(x).all(axis=0) if x.size else np.zeros(t.size, dtype=bool)
-    t_last = float(t[-1]) if len(t) else 0.0
-    if bad.any():
-        i = int(np.argmax(bad))
-        res.update(status="diverged", reason="non-finite state", t_fail_s=float(t[i]))
-        tr = replace(tr, t=t[:i], x=x[:, :i], success=False, t_diverged=float(t[i]))
-        sim = replace(sim, trajectory=tr)
-    elif not tr.success or t_last < spec["t_end_s"] - 0.5 * spec["dt_out_s"]:
-        reason = (tr.message if not tr.success else "") or "integration stopped early"
-        t_fail = tr.t_diverged if not tr.success else t_last
-        res.update(status="diverged", reason=str(reason), t_fail_s=float(t_fail))
-        tr = replace(tr, success=False, t_diverged=float(t_fail))
     if len(tr.t):
         res["p_max"] = float(np.nanmax(np.abs(tr.x[0])))
         res["p_final"] = float(tr.x[0, -1])
     v360 = jump.bank_times(tr.t, tr.x[5], (360.0,))[360.0] if len(tr.t) else math.nan
     if np.isfinite(v360):
         res["bank_360_s"] = float(v360)
-    window = jump.Window(spec["window_s"], spec.get("window_bank_deg"))
-    if res["status"] == "diverged" or len(tr.t) >= 2:
-        try:
-            v = judge(tr, sched, window, ap)
-        except Exception as err:
-            res["note"] = f"jump detector failed: {type(err).__name__}: {err}"
-        else:
-            res.update(jumped=v.in_window, verdict=v.verdict,
-                       onset_s=v.onset_s if v.jumped else math.nan, left_s=v.left_s, arrived=v.arrived,
-                       branch=v.final_state(),
-                       bank_at_onset_deg=v.bank_at_onset_deg if v.jumped else math.nan,
-                       basic_exists=not v.basic_missing, note=v.reason)
+    res["judged_to_s"] = float(tr.t[-1]) if len(tr.t) else math.nan
+    if v is not None:
+        res.update(jumped=None if v.outcome is jump.Outcome.UNRESOLVED else v.in_window, verdict=v.verdict,
+                   onset_s=v.onset_s if v.jumped else math.nan, left_s=v.left_s, arrived=v.arrived,
+                   branch=v.final_state(),
+                   bank_at_onset_deg=v.bank_at_onset_deg if v.jumped else math.nan,
+                   basic_exists=not v.basic_missing, note=v.reason)
     res["basic_exists"] = None if res["basic_exists"] is None else bool(res["basic_exists"])
     return res, sim.to_frame()
 
@@ -215,14 +250,16 @@ def onset_steps(spec: dict):
             for m, s, res in zip(degs, specs, results):
                 seen[m] = (job_key(s), res)
                 iterates.append({"key": job_key(s), "spec": s, **{k: v for k, v in res.items() if k != "wall_s"}})
-                value.append(None if res.get("jumped") is None else bool(res["jumped"]))
+                value.append(DEPARTING if res.get("verdict") == jump.Outcome.UNRESOLVED else
+                             None if res.get("jumped") is None else bool(res["jumped"]))
     except StopIteration as stop:
         r = stop.value
     ivs = [[side * _clean(math.degrees(a)), side * _clean(math.degrees(b))] for a, b in r.intervals]
     out = {"status": "ok" if ivs else "no jump", "reason": "", "onset_da_deg": math.nan, "onset_s": math.nan,
            "branch": "", "lo_deg": math.nan, "hi_deg": math.nan, "lo_key": None, "hi_key": None,
            "intervals_deg": ivs, "single_interval": bool(r.single_interval),
-           "unresolved_deg": [side * _clean(math.degrees(a)) for a in r.unresolved]}
+           "unresolved_deg": [side * _clean(math.degrees(a)) for a in r.unresolved],
+           "departing_deg": [side * _clean(math.degrees(a)) for a in r.departing]}
     if ivs:
         first = _clean(math.degrees(r.first_onset))
         k, res = seen[first]
@@ -242,6 +279,10 @@ def onset_steps(spec: dict):
     elif r.unresolved:
         out["reason"] = (out["reason"] + "; " if out["reason"] else "") + (
             f"{len(r.unresolved)} point(s) without a verdict left out")
+    if r.departing:
+        out["reason"] = (out["reason"] + "; " if out["reason"] else "") + (
+            f"{len(r.departing)} point(s) unresolved (still departing at {jump.EXTEND * spec['t_end_s']:g} s), "
+            "counted as no jump within the window")
     out["n_sims"] = len(iterates)
     out["iterates"] = iterates
     return out

@@ -60,7 +60,11 @@ The rule, on the states (p, dalpha, beta) (rad/s, rad) of the run:
 6. **Verdict and window.** The manoeuvre window (:class:`Window`) ends at the first of
    ``end_s`` (s; None: the run's last sample) and the time |phi| reaches ``bank_deg`` (linearly
    interpolated between samples; None: no bank limit). The outcome (:class:`Outcome`) is "jump"
-   (onset inside the window), "jump_after_window", or "no_jump". A run that diverged (the
+   (onset inside the window), "jump_after_window", "no_jump", or "unresolved": no jump, but the
+   response left the basic state (``left_s`` set) and is still at least ``LEAVE`` from it when the
+   run ends, so the run cannot tell; the driver that runs the simulation then runs it again up to
+   ``EXTEND`` = 3 times as long (:func:`extend_until_resolved`), and only a run still departing
+   then is reported unresolved. A run that diverged (the
    simulator says so) inside the window, or at an unknown time, is a jump at the divergence's
    time, away from every steady state; one that diverged after the window is judged by the rule.
    ``arrived`` says what was reached ("III (stable)", "attractor III", "toward III", "beyond the
@@ -72,6 +76,7 @@ input; branch numerals come from the predictor's branch diagram at the run's (de
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from enum import Enum
@@ -83,7 +88,7 @@ from . import appendix_b, predictor
 from .airplane import Airplane
 from .inputs import Channel, Schedule
 from .integrate import DIVERGENCE_BOUND, integrate_batch
-from .onset import onset_scan, run_scan
+from .onset import DEPARTING, onset_scan, run_scan
 
 S_P = 1.0  # rad/s
 S_ALPHA = 0.2  # rad
@@ -103,7 +108,13 @@ class Outcome(str, Enum):
     JUMP = "jump"  # a jump whose onset lies inside the manoeuvre window
     JUMP_AFTER_WINDOW = "jump_after_window"  # a jump, but its onset is after the window's end
     NO_JUMP = "no_jump"
+    #: left the basic state, arrived nowhere, and still at least LEAVE away from it when the run ends
+    #: (even after :func:`extend_until_resolved` ran it up to EXTEND times its length)
+    UNRESOLVED = "unresolved"
 
+
+#: an unresolved run is extended up to this many times its length before it is called unresolved
+EXTEND = 3
 
 VERDICTS = tuple(o.value for o in Outcome)
 
@@ -125,6 +136,42 @@ class Window:
             if np.isfinite(tb):
                 end = min(end, tb)
         return end
+
+
+def extend_until_resolved(run_fn: Callable, judge_fn: Callable, t_end: float, window: Window):
+    """The driver's rule for an unresolved run: run it again, 2, ..., :data:`EXTEND` times as long,
+    until :func:`verdict` resolves it.
+
+    Parameters
+    ----------
+    run_fn : ``f(t_end s) -> run`` (None: it could not be run; the last run is kept).
+    judge_fn : ``f(run, window) -> Verdict`` (or None: no verdict; nothing to extend).
+    t_end : s, the requested length.
+    window : the manoeuvre window of the requested run; the extended runs keep its end (``end_s``
+        None becomes ``t_end``), so a jump found in the extension is one after the window.
+
+    Returns
+    -------
+    (run, Verdict or None)
+        The last run and its verdict; its reason says when the run was extended, and an outcome
+        still :attr:`Outcome.UNRESOLVED` says to what length.
+    """
+    fixed = Window(float(t_end) if window.end_s is None else window.end_s, window.bank_deg)
+    run = run_fn(t_end)
+    v = judge_fn(run, fixed) if run is not None else None
+    k = 1
+    while v is not None and v.outcome is Outcome.UNRESOLVED and k < EXTEND:
+        longer = run_fn((k + 1) * t_end)
+        if longer is None:
+            break
+        k += 1
+        run, v = longer, judge_fn(longer, fixed)
+    if v is not None and k > 1:
+        tail = (f"; still unresolved when run to {k * t_end:g} s ({k} times its length)"
+                if v.outcome is Outcome.UNRESOLVED else
+                f" (resolved by running it to {k * t_end:g} s: it was unresolved at {t_end:g} s)")
+        v = dataclasses.replace(v, reason=v.reason + tail)
+    return run, v
 
 
 @dataclass(frozen=True)
@@ -241,7 +288,7 @@ class Verdict:
 
     @property
     def verdict(self) -> str:
-        """The outcome's name ("jump", "jump_after_window", "no_jump")."""
+        """The outcome's name ("jump", "jump_after_window", "no_jump", "unresolved")."""
         return self.outcome.value
 
     @property
@@ -701,8 +748,10 @@ def verdict(trajectory, schedule: Schedule, window: Window, references: Referenc
         reason = (f"the initial transient headed for another PSS state (from {overshoot:.2f} s) but then "
                   "settled near the basic state: an overshoot, not a jump")
     elif np.isfinite(left) and away[n_ok - 1]:
-        reason = (f"left the basic state's neighbourhood at {left:.2f} s and was still out of it at the "
-                  "end of the run, but had not come nearer any other PSS state than the basic one")
+        outcome = Outcome.UNRESOLVED  # still departing: neither a jump nor no jump (yet)
+        reason = (f"unresolved: left the basic state's neighbourhood at {left:.2f} s and was still "
+                  f"{d_b[n_ok - 1]:.2f} scaled units from it at the end of the run ({t[n_ok - 1]:.2f} s), "
+                  "but had not come nearer any other PSS state than the basic one")
     elif np.isfinite(left):
         reason = (f"left the basic state's neighbourhood at {left:.2f} s but arrived at no other "
                   "PSS state (a bounded excursion about the basic state)")
@@ -762,9 +811,12 @@ def critical_da(ap: Airplane, da_lo: float, da_hi: float, de: float = 0.0, dr: f
     step, tol : rad, grid spacing of the first scan and final width of each change of verdict.
     extra : rad, more scan points (e.g. PSS candidates).
     make_schedule : ``f(da) -> Schedule``; default constant controls from t = 0.
-    run_many : ``f(schedules) -> list of trajectories`` (``t`` s, ``x`` (7, nt) rad/s and rad,
-        ``success``, ``t_diverged`` s, as :class:`pss.core.integrate.Trajectory`); default the batched
-        integrator of ``model``. This is how a simulator outside the core (JSBSim) gets the same search.
+    run_many : ``f(schedules, t_end s) -> list of trajectories`` (``t`` s, ``x`` (7, nt) rad/s and
+        rad, ``success``, ``t_diverged`` s, as :class:`pss.core.integrate.Trajectory`); default the
+        batched integrator of ``model``. This is how a simulator outside the core (JSBSim) gets the
+        same search. Unresolved runs are run again up to :data:`EXTEND` times as long (the window
+        keeps its end); one still unresolved counts as no jump within the window and the message
+        says how many there were.
     window, references, rule : of :func:`verdict` (default references: the predictor's, degree 9).
     """
     if make_schedule is None:
@@ -779,25 +831,37 @@ def critical_da(ap: Airplane, da_lo: float, da_hi: float, de: float = 0.0, dr: f
         raise ValueError("da_lo and da_hi must have the same sign (or da_lo = 0) and |da_lo| < |da_hi|")
     side = 1.0 if da_hi > 0 else -1.0
     if run_many is None:
-        def run_many(schedules):
-            bt = integrate_batch(ap, schedules, t_end, model, dt_out)
+        def run_many(schedules, t_run):
+            bt = integrate_batch(ap, schedules, t_run, model, dt_out)
             return [bt.case(j) for j in range(len(schedules))]
     refs = references if references is not None else References(ap)
+    fixed = Window(float(t_end) if window.end_s is None else window.end_s, window.bank_deg)
 
     evals = []
+
+    def judge(tr, sched):
+        if len(tr.t) < 2 and getattr(tr, "success", True):
+            return None  # no history to judge
+        return verdict(tr, sched, fixed, refs, rule)
 
     def evaluate(mags):
         das = [side * m for m in mags]
         scheds = [make_schedule(a) for a in das]
+        vs = [judge(tr, sc) for tr, sc in zip(run_many(scheds, t_end), scheds)]
+        # the rule of extend_until_resolved, batched: the unresolved runs of a round run again together
+        for k in range(2, EXTEND + 1):
+            todo = [i for i, v in enumerate(vs) if v is not None and v.outcome is Outcome.UNRESOLVED]
+            if not todo:
+                break
+            for i, tr in zip(todo, run_many([scheds[i] for i in todo], k * t_end)):
+                vs[i] = judge(tr, scheds[i])
         out = []
-        for a, sched, tr in zip(das, scheds, run_many(scheds)):
-            if len(tr.t) < 2 and getattr(tr, "success", True):
-                j, onset = None, float("nan")  # no history to judge
-            else:
-                v = verdict(tr, sched, window, refs, rule)
-                j, onset = v.in_window, v.onset_s
-            evals.append((float(a), None if j is None else bool(j), float(onset)))
-            out.append(j)
+        for a, v in zip(das, vs):
+            j = None if v is None else v.in_window
+            onset = float("nan") if v is None else v.onset_s
+            evals.append((float(a), j, float(onset)))
+            # still departing at EXTEND times the length: no jump seen inside the window (listed apart)
+            out.append(DEPARTING if v is not None and v.outcome is Outcome.UNRESOLVED else j)
         return out
 
     r = run_scan(onset_scan(abs(da_lo), abs(da_hi), step, tol, extra=[abs(e) for e in extra],
@@ -813,6 +877,9 @@ def critical_da(ap: Airplane, da_lo: float, da_hi: float, de: float = 0.0, dr: f
                                              "intervals")
     if not below:
         msg += f"; jumps already at the lower end ({np.degrees(abs(da_lo)):.2f} deg)"
+    if r.departing:
+        msg += (f"; {len(r.departing)} point(s) unresolved (still departing at {EXTEND} times the run's "
+                "length), counted as no jump within the window")
     if r.unresolved:
         msg += f"; {len(r.unresolved)} point(s) without a verdict"
     return CriticalResult(side * first, side * below[0] if below else float("nan"), side * first, ivs,

@@ -18,8 +18,11 @@ contains no grid point is missed; every change of verdict *between* grid points 
 is located to ``tol``. The step is the caller's choice (the campaign's ``scan_step_deg``).
 
 The search is a generator and does no simulation itself: it yields lists of |da| values (rad) and
-receives, for each, True (jump within the window), False (no jump within it) or None (no verdict:
-the simulator failed; the point is left out and the result says so). Drivers: the batched
+receives, for each, True (jump within the window), False (no jump within it), :data:`DEPARTING`
+(the run left the basic state but arrived nowhere, even run three times as long: the verdict
+"unresolved"; no jump was seen inside the window, so for the set it counts as no jump, and the
+result lists it in ``departing``) or None (no verdict: the simulator failed; the point is left out
+and the result says so). Drivers: the batched
 integrator (:func:`pss.simulation.critical_da_deg`) and the campaign engine
 (:func:`pss.campaign.jobs.onset_steps`, every simulation persisted). Radians throughout.
 """
@@ -32,6 +35,9 @@ from typing import Generator, Sequence
 
 #: refusing grids with more points than this (a typo such as step = 0.001 deg over 60 deg)
 MAX_GRID = 2000
+
+#: the value a driver sends for a run whose verdict is "unresolved" (:class:`pss.core.jump.Outcome`)
+DEPARTING = "unresolved"
 
 
 @dataclass
@@ -46,6 +52,8 @@ class OnsetResult:
     brackets : [(no-jump value, jump value), ...] every located change of verdict (ascending).
     evaluations : [(|da|, verdict), ...] in the order asked (verdict True/False/None).
     unresolved : |da| values without a verdict (simulator failures), left out of the set.
+    departing : |da| values whose run was unresolved (still departing at its end): counted as no
+        jump within the window.
     """
 
     intervals: list[tuple[float, float]]
@@ -54,6 +62,7 @@ class OnsetResult:
     brackets: list[tuple[float, float]] = field(default_factory=list)
     evaluations: list[tuple[float, bool | None]] = field(default_factory=list)
     unresolved: list[float] = field(default_factory=list)
+    departing: list[float] = field(default_factory=list)
 
 
 def scan_grid(lo: float, hi: float, step: float, extra: Sequence[float] = ()) -> list[float]:
@@ -103,8 +112,8 @@ def onset_scan(lo: float, hi: float, step: float, tol: float, *, extra: Sequence
     per_round : points per gap and refinement round (1 = bisection; 3 quarters each gap, which
         suits a batched integrator whose batch of 3 costs little more than one run).
 
-    Yields lists of |da| (rad); send back a list of verdicts of the same length. Returns an
-    :class:`OnsetResult`.
+    Yields lists of |da| (rad); send back a list of verdicts of the same length (True, False,
+    :data:`DEPARTING` or None). Returns an :class:`OnsetResult`.
     """
     tol = float(tol)
     if not (math.isfinite(tol) and tol > 1e-9 * max(abs(float(hi)), 1e-3)):
@@ -113,6 +122,7 @@ def onset_scan(lo: float, hi: float, step: float, tol: float, *, extra: Sequence
         raise ValueError(f"onset scan: per_round must be at least 1, got {per_round!r}")
     verdict: dict[float, bool | None] = {}
     evaluations: list[tuple[float, bool | None]] = []
+    departing: set[float] = set()
 
     def ask(points):
         points = [p for p in dict.fromkeys(round(p, 12) for p in points) if p not in verdict]
@@ -123,6 +133,9 @@ def onset_scan(lo: float, hi: float, step: float, tol: float, *, extra: Sequence
         if len(got) != len(points):
             raise ValueError(f"onset scan: asked {len(points)} verdicts, got {len(got)}")
         for p, v in zip(points, got):
+            if isinstance(v, str) and v == DEPARTING:
+                departing.add(p)
+                v = False
             v = None if v is None else bool(v)
             verdict[p] = v
             evaluations.append((p, v))
@@ -144,7 +157,7 @@ def onset_scan(lo: float, hi: float, step: float, tol: float, *, extra: Sequence
     brackets = [(a0, a1) if v1 else (a1, a0)
                 for (a0, v0), (a1, v1) in zip(known, known[1:]) if v0 != v1]
     return OnsetResult(iv, iv[0][0] if iv else math.nan, len(iv) == 1, brackets, evaluations,
-                       sorted(a for a, v in verdict.items() if v is None))
+                       sorted(a for a, v in verdict.items() if v is None), sorted(departing))
 
 
 def run_scan(gen: Generator, evaluate) -> OnsetResult:

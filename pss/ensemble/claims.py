@@ -16,8 +16,8 @@ from dataclasses import dataclass, replace
 
 from ..core.airplane import Airplane
 from ..core.inputs import Schedule
-from ..core.jump import References, Verdict, Window, verdict
-from ..simulation import run, simulate_batch
+from ..core.jump import EXTEND, Outcome, References, Verdict, Window, verdict
+from ..simulation import judged, simulate_batch
 from ..validation.paper_cases import CASES, PaperCase
 
 SIM_MODELS = ("appendix_a", "gravity_free")
@@ -65,9 +65,21 @@ def _verdict_columns(prefix: str, v: Verdict, paper_jump: bool) -> dict:
             f"{prefix}__verdict": v.verdict}
 
 
-def _judge(trajectory, schedule, ap: Airplane) -> Verdict:
-    """The one verdict on a claim's run: the whole run is the window, the predictor's references."""
-    return verdict(trajectory, schedule, Window(), References(ap))
+def _judged_batch(ap: Airplane, scheds, t_end: float, model: str) -> list[Verdict]:
+    """The one verdict on each run of a batch (the requested run is the window, the predictor's
+    references); the unresolved runs run again together, up to EXTEND times as long (the rule of
+    :func:`pss.core.jump.extend_until_resolved`, batched)."""
+    refs, window = References(ap), Window(float(t_end))
+    br = simulate_batch(ap, scheds, t_end=t_end, model=model)
+    vs = [verdict(br.trajectories.case(k), s, window, refs) for k, s in enumerate(scheds)]
+    for f in range(2, EXTEND + 1):
+        todo = [k for k, v in enumerate(vs) if v.outcome is Outcome.UNRESOLVED]
+        if not todo:
+            break
+        longer = simulate_batch(ap, [scheds[k] for k in todo], t_end=f * t_end, model=model)
+        for j, k in enumerate(todo):
+            vs[k] = verdict(longer.trajectories.case(j), scheds[k], window, refs)
+    return vs
 
 
 def run_claims(ap: Airplane, claims, models=SIM_MODELS, t_end: float = 10.0) -> dict:
@@ -75,9 +87,7 @@ def run_claims(ap: Airplane, claims, models=SIM_MODELS, t_end: float = 10.0) -> 
     out = {}
     scheds = [c.schedule() for c in claims]
     for m in models:
-        br = simulate_batch(ap, scheds, t_end=t_end, model=m)
-        for k, c in enumerate(claims):
-            v = _judge(br.trajectories.case(k), scheds[k], ap)
+        for c, v in zip(claims, _judged_batch(ap, scheds, t_end, m)):
             out.update(_verdict_columns(f"{c.id}__{m}", v, c.paper_jump))
     return out
 
@@ -86,9 +96,8 @@ def run_claims_jsbsim(ap: Airplane, claims, t_end: float = 10.0) -> dict:
     """The same claims in JSBSim (one run at a time: JSBSim is not batched)."""
     out = {}
     for c in claims:
-        sched = c.schedule()
-        tr = run(ap, sched, t_end, "jsbsim").trajectory
-        out.update(_verdict_columns(f"{c.id}__jsbsim", _judge(tr, sched, ap), c.paper_jump))
+        _, v = judged(ap, c.schedule(), t_end, "jsbsim")
+        out.update(_verdict_columns(f"{c.id}__jsbsim", v, c.paper_jump))
     return out
 
 
@@ -115,8 +124,7 @@ def simulated_critical(ap: Airplane, airplane: str, model: str = "appendix_a", t
     none): the time-history critical aileron at the grid's resolution, batched (one batch per member)."""
     de, grid = CRITICAL_GRID[airplane]
     scheds = [Schedule.from_deg(da, de, 0.0, None) for da in grid]
-    br = simulate_batch(ap, scheds, t_end=t_end, model=model)
-    for k, da in enumerate(grid):
-        if _judge(br.trajectories.case(k), scheds[k], ap).in_window:
+    for da, v in zip(grid, _judged_batch(ap, scheds, t_end, model)):
+        if v.in_window:
             return float(da)
     return math.nan

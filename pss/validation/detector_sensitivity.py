@@ -38,7 +38,7 @@ from . import paper_cases
 PARAMS = ("leave", "arrive", "envelope", "dwell", "average_s")
 DEFAULTS = {"leave": jump.LEAVE, "arrive": jump.ARRIVE, "envelope": jump.ENVELOPE,
             "dwell": jump.DWELL, "average_s": jump.AVERAGE_S}
-SHORT = {"jump": "J", "jump_after_window": "A", "no_jump": "N"}
+SHORT = {"jump": "J", "jump_after_window": "A", "no_jump": "N", "unresolved": "U"}
 
 
 def variants() -> list[tuple[str, dict]]:
@@ -141,7 +141,8 @@ def main(argv=None) -> int:
     show["paper"] = df["paper_jumped"].map({True: "J", False: "N"}).fillna("-")
     cols = ["case", "model", "paper", "default"] + [n for n, _ in variants() if n != "default"]
     with pd.option_context("display.width", 250, "display.max_columns", 50):
-        print("verdicts: J jump (in the window), A jump after the window, N no jump; '.' = as default")
+        print("verdicts: J jump (in the window), A jump after the window, N no jump, U unresolved at the "
+              "run's end (not extended here); '.' = as default")
         print(show[cols].to_string(index=False))
         print()
         print(summ.to_string(index=False))

@@ -28,8 +28,8 @@ import pandas as pd
 
 from ..airplane_file import builtin_names, load_airplane
 from ..core.inputs import Schedule
-from ..core.jump import References, Window, verdict
-from ..simulation import run
+from ..core.jump import Window
+from ..simulation import judged, run
 
 
 @dataclass(frozen=True)
@@ -155,6 +155,8 @@ def available(cases=CASES) -> list:
 def _difference(c: PaperCase, j: dict) -> str:
     if c.paper_jumped is None:
         return "paper gives no verdict"
+    if j["verdict"] == "unresolved":
+        return f"UNRESOLVED: paper {'jump' if c.paper_jumped else 'no jump'}, ours neither ({j['reason']})"
     if bool(j["in_window"]) != c.paper_jumped:
         ours = (f"jump at {j['onset_s']:.2f} s" if j["in_window"] else
                 (f"jump only after the window (at {j['onset_s']:.2f} s)" if j["jumped"] else "no jump"))
@@ -189,8 +191,9 @@ def run_cases(cases=None, models=MODELS, keep_runs: bool = False, progress=None)
             sched = Schedule.from_deg(c.da_deg, c.de_deg, 0.0, c.pulse_s)
             res = run(ap, sched, c.t_end, m)
             # the paper states a bank limit only for Fig. 9 ("as the airplane banks from 180 deg to
-            # 360 deg"); Figs. 1, 3, 5, 7 and 12 are judged over the plotted run
-            v = verdict(res.trajectory, sched, Window(None, 360.0 if c.figure == 9 else None), References(ap))
+            # 360 deg"); Figs. 1, 3, 5, 7 and 12 are judged over the plotted run (an unresolved one
+            # extended up to three times its length; the plot keeps the plotted run)
+            _, v = judged(ap, sched, c.t_end, m, window=Window(None, 360.0 if c.figure == 9 else None), first=res)
             j = v.to_dict()
             df = res.to_frame()
             runs[(c.case, m)] = df

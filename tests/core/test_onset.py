@@ -61,6 +61,20 @@ def test_failed_points_are_left_out_and_reported():
     assert len(r.intervals) == 1
 
 
+def test_departing_points_count_as_no_jump_and_are_listed():
+    """Planted: jumps from 5 deg on, except that 5-6 deg is 'still departing' (unresolved): those
+    points count as no jump within the window, so the set starts at 6 deg (within tol), and every
+    one of them is listed, none as a point without a verdict."""
+    from pss.core.onset import DEPARTING
+
+    r = _scan(lambda a: DEPARTING if 5.0 <= a < 6.0 else a >= 5.0)
+    lo = math.degrees(r.intervals[0][0])
+    assert 6.0 <= lo <= 6.1 + 1e-9 and r.unresolved == []
+    assert r.departing and all(5.0 <= math.degrees(a) < 6.0 for a in r.departing)
+    assert {round(math.degrees(a), 6) for a, v in r.evaluations if 5.0 <= math.degrees(a) < 6.0} == \
+        {round(math.degrees(a), 6) for a in r.departing}
+
+
 def test_batches_and_guards():
     gen = onset_scan(D(0), D(10), D(2), D(0.1))
     first = next(gen)
