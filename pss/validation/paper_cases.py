@@ -26,8 +26,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..airplane_file import builtin_names
+from ..airplane_file import builtin_names, load_airplane
 from ..campaign.schema import load_campaign
+from ..core.inputs import Schedule
+from ..core.jump import Window
+from ..simulation import judged, run
 
 #: The paper campaign: the one file holding the paper's claims (of the source tree this package is in).
 PAPER_CAMPAIGN = Path(__file__).resolve().parents[2] / "campaigns" / "schy_hannah_1977.yaml"
@@ -187,6 +190,8 @@ def available(cases=CASES) -> list:
 def _difference(c: PaperCase, j: dict) -> str:
     if c.paper_jumped is None:
         return "paper gives no verdict"
+    if j["verdict"] == "unresolved":
+        return f"UNRESOLVED: paper {'jump' if c.paper_jumped else 'no jump'}, ours neither ({j['reason']})"
     if bool(j["in_window"]) != c.paper_jumped:
         ours = (f"jump at {j['onset_s']:.2f} s" if j["in_window"] else
                 (f"jump only after the window (at {j['onset_s']:.2f} s)" if j["jumped"] else "no jump"))
@@ -213,20 +218,19 @@ def run_cases(cases=None, models=MODELS, keep_runs: bool = False, progress=None)
         paper_onset_s, paper_claim, assumption, difference.
         ``progress``: optional callable, called once after each run.
     """
-    from ..airplane_file import load_airplane
-    from ..core.inputs import Schedule
-    from ..simulation import branch_label, detect_jump, simulate
-
     cases = available() if cases is None else cases
     rows, runs = [], {}
     for c in cases:
         for m in models:
             ap = load_airplane(c.airplane)
             sched = Schedule.from_deg(c.da_deg, c.de_deg, 0.0, c.pulse_s)
-            df = simulate(ap, t_end=c.t_end, model=m, schedule=sched)
+            res = run(ap, sched, c.t_end, m)
             # the paper states a bank limit only for Fig. 9 ("as the airplane banks from 180 deg to
-            # 360 deg"); Figs. 1, 3, 5, 7 and 12 are judged over the plotted run (issue 10)
-            j = detect_jump(df, ap, schedule=sched, window_bank_deg=360.0 if c.figure == 9 else None)
+            # 360 deg"); Figs. 1, 3, 5, 7 and 12 are judged over the plotted run (an unresolved one
+            # extended up to three times its length; the plot keeps the plotted run)
+            _, v = judged(ap, sched, c.t_end, m, window=Window(None, 360.0 if c.figure == 9 else None), first=res)
+            j = v.to_dict()
+            df = res.to_frame()
             runs[(c.case, m)] = df
             if progress is not None:
                 progress()
@@ -236,7 +240,7 @@ def run_cases(cases=None, models=MODELS, keep_runs: bool = False, progress=None)
                 "pulse_s": c.pulse_s, "jumped": j["jumped"], "in_window": j["in_window"],
                 "verdict": j["verdict"], "left_s": j["left_s"], "arrived": j["arrived"],
                 "onset_s": j["onset_s"], "window_end_s": j["window_end_s"],
-                "bank_at_onset_deg": j["bank_at_onset_deg"], "branch": branch_label(j),
+                "bank_at_onset_deg": j["bank_at_onset_deg"], "branch": v.final_state(),
                 "final_p": float(df["p"].iloc[-1]), "paper_jumped": c.paper_jumped,
                 "paper_onset_s": (f"{c.paper_onset_s[0]:g}-{c.paper_onset_s[1]:g}"
                                   if c.paper_onset_s else ""),

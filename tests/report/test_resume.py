@@ -9,7 +9,7 @@ import json
 import pytest
 from rich.console import Console
 
-from pss.campaign import run_campaign
+from pss.campaign.runner import run_campaign
 from pss.campaign.runner import UPTODATE_DIR
 
 from tests.test_campaign_helpers import tiny_campaign
