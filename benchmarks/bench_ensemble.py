@@ -47,14 +47,14 @@ def acceptance_before_12b(legacy: bool = True):
 
     import pss.calibrate as cal
     import pss.core.pss_equations as pe
-    from pss.core import bifurcations as bif, branches as br
+    from pss.core import bifurcations as bif
 
     saved = (pe._pmul, pe._add2, cal.basic_fold_deg, cal.critical)
     if legacy:
         pe._pmul, pe._add2 = npoly.polymul, npoly.polyadd
         cal.critical = lambda ap, de_deg: dict(cal._critical.__wrapped__(ap, float(de_deg)))
         cal.basic_fold_deg = lambda ap, de_deg: cal.critical(ap, de_deg)["basic_fold_da"]
-    for f in (pe.polynomials, br.prepared_curve, br.solution_labels, bif.bifurcations, cal._critical):
+    for f in (pe.polynomials, bif.prepared_curve, bif.solution_labels, bif.bifurcations, cal._critical):
         f.cache_clear()
     try:
         yield

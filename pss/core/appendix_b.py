@@ -72,12 +72,14 @@ import numpy as np
 from .airplane import ALPHA_FUNCTIONS, AlphaTable, Airplane, Derivatives
 from .appendix_b_rows import trace_rows
 from .appendix_a import rates5, residual_scale5
-from . import predictor as _pr
-from .bifurcations import FOLD_EIG_TOL
+from .bifurcations import hopf_table
+from .curve import _check_degree
+from .folds import FOLD_EIG_TOL
+from .labels import label_points
 from .roots import fujiwara_bound
 from .pss_equations import polynomials
-from .predictor import (DEFAULT_ATTRACTOR_GROWTH, Solutions, _check_degree, _label_segments, charpoly,
-                        classify, hurwitz_det)
+from .solutions import Solutions
+from .stability import DEFAULT_ATTRACTOR_GROWTH, charpoly, classify, hopf_frequency, hurwitz_det
 
 #: Angle-of-attack range searched, absolute alpha in degrees: a stated PHYSICAL range, not derived.
 #: Nothing in (B1)-(B5) bounds alpha by itself: tables hold their end values beyond their range
@@ -417,17 +419,12 @@ class Curve:
     def qr(self) -> float:
         return 0.0 if self.degree == 5 else 1.0
 
-    # the attributes the core's branch labelling reads (pss.core.predictor._label_segments)
     @property
-    def pieces(self) -> list:
-        from types import SimpleNamespace
-        return [SimpleNamespace(segment=s) for s in range(len(self.segments))]
-
-    @property
-    def fold_points(self) -> list:
-        # corners join their two segments for the labels too (the branch turns there), though
-        # they are not folds
-        return [(f["p"], f["da"], f["seg_a"], f["seg_b"]) for f in self.folds + self.corners if f["seg_b"] >= 0]
+    def fold_links(self) -> list:
+        """(da, segment_a, segment_b) of every fold and corner between two segments: the adjacency
+        :mod:`pss.core.labels` numbers the branches by. Corners join their two segments for the
+        labels too (the branch turns there), though they are not folds."""
+        return [(f["da"], f["seg_a"], f["seg_b"]) for f in self.folds + self.corners if f["seg_b"] >= 0]
 
 
 def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False):
@@ -848,7 +845,7 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
     pts["segment"] = pts["segment"].astype(int)
     if degree == 9:
         pts["near_q0"] = np.zeros(len(X), bool)
-    labels = _label_segments(curve, pts, (lo, hi))
+    labels = label_points(curve, pts["segment"], pts["p"], (lo, hi))
     rows = [f for f in curve.folds if lo <= f["da"] <= hi]
     fx = np.array([[f["p"], f["dalpha"], f["da"]] for f in rows]).reshape(-1, 3)
     red = reduce_pa(ap, fx[:, 0], fx[:, 1], de, dr, curve.qr)
@@ -927,7 +924,7 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
             da = float(red["da"][c])
             if not lo <= da <= hi:
                 continue
-            omega = _pr.hopf_frequency(np.linalg.eigvals(Jh[c]))
+            omega = hopf_frequency(np.linalg.eigvals(Jh[c]))
             if omega is None:
                 continue
             x = np.array([P[c], A[c], da])
@@ -935,7 +932,7 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
                    for r_ in rows):
                 continue  # the same point seen from two segments (comes once)
             rows.append((float(P[c]), da, int(S[c]), omega, red["q"][c], red["r"][c], red["beta"][c], float(A[c])))
-    return _pr.hopf_table(rows)
+    return hopf_table(rows)
 
 
 # --- critical controls (same dicts as pss.core.predictor.critical_controls) --------------------

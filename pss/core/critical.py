@@ -9,6 +9,7 @@ import numpy as np
 from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
+from .bifurcations import bifurcations
 from .branches import BranchSet, branches
 from .roots import fujiwara_bound
 from .pss_equations import polynomials
@@ -81,8 +82,6 @@ def basic_fold(ap: Airplane, de: float, dr: float, da_range: tuple[float, float]
                degree: int = 5) -> tuple[float, float]:
     """(da, p) where the basic branch disappears on one side: the ``basic_fold_*`` of :func:`critical_controls`
     from the folds alone (no branch sampling, no stability of other branches), for callers that need only it."""
-    from .bifurcations import bifurcations
-
     bif = bifurcations(ap, de, dr, (float(da_range[0]), float(da_range[1])), degree, DEFAULT_ATTRACTOR_GROWTH, "exact")
     return _basic_fold(bif.folds, bif.curve.basic_segment, side)
 

@@ -8,7 +8,7 @@ numerator A'B - AB', or the resultant of N and dN/dp in da), the poles (B = 0, o
 discriminant of the quadratic. On each interval, da(p) is smooth and monotone, so it is one
 *piece* of a branch. Pieces that continue each other are joined (where more than two ends meet, at
 a node of the curve, by their tangents); pieces that meet at a *verified* fold (a regular point of
-the curve with a zero eigenvalue of the exact Jacobian, :mod:`pss.core.bifurcations`) stay apart.
+the curve with a zero eigenvalue of the exact Jacobian, :mod:`pss.core.folds`) stay apart.
 The ninth-degree curve's nodes are the real roots of Q, where its two sheets cross (the
 discriminant's double roots): each is one exact breakpoint (:func:`_snap_to_nodes`), and its ends
 are evaluated just outside the rounding zone there (:data:`NODE_GAP`).
@@ -34,7 +34,8 @@ from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
 from .appendix_a import rates5, residual_scale5
-from .pss_equations import polynomials, pss_state
+from .folds import verified_folds, verified_folds_many
+from .pss_equations import polynomials, pss_state, roll_residual
 from .roots import (_horner_columns, _hval, _pder, _poly_scale, _polyadd, _polyder, _polymul, _polysub,
                     _sign_changes, _sign_changes_many, fujiwara_bound, real_roots, real_roots_many)
 
@@ -126,8 +127,6 @@ def polish_on_equations(ap, p, da, de, dr, degree) -> np.ndarray:
     |Q/Q'| (its error only scales the already tiny step); a step larger than 1e-9 (relative) is a
     jump, not a polish, and is not taken.
     """
-    from .pss_equations import roll_residual
-
     P = polynomials(ap)
     p = np.asarray(p, dtype=float)
     if not p.size:
@@ -171,7 +170,7 @@ class SolutionCurve:
         """The curves of one airplane for several (de, dr, degree) at once: ``[SolutionCurve(ap, de, dr,
         degree) for de, dr, degree in cases]``, the same curves bit for bit, with the root finding
         (:func:`real_roots_many`, :func:`_sign_changes_many`) and the fold verification
-        (:func:`pss.core.bifurcations.verified_folds_many`) done for all of them together."""
+        (:func:`pss.core.folds.verified_folds_many`) done for all of them together."""
         curves = []
         for de, dr, degree in cases:
             c = cls.__new__(cls)
@@ -228,8 +227,6 @@ class SolutionCurve:
                 c.breaks = _snap_to_nodes(c.breaks, c.nodes)
         for c, s0 in zip(curves, SolutionCurve._roots_at_many(curves, 0.0)):
             c._sol0 = s0  # the basic segment's da = 0 solutions (:meth:`_join_pieces`)
-        from .bifurcations import verified_folds_many
-
         for c, v in zip(curves, verified_folds_many(curves)):
             c._place_folds(v)
         for c in curves:
@@ -299,15 +296,13 @@ class SolutionCurve:
         self._join_pieces()
 
     def _place_folds(self, verified: dict | None = None) -> None:
-        """Verified folds (:func:`pss.core.bifurcations.verified_folds`, or ``verified`` if given: its
+        """Verified folds (:func:`pss.core.folds.verified_folds`, or ``verified`` if given: its
         result for this curve) become exact breakpoints.
 
         The companion-matrix root nearest each fold is replaced by the polished fold, so that two
         pieces meet exactly at it.
         """
         if verified is None:
-            from .bifurcations import verified_folds
-
             verified = verified_folds(self)
         self.verified = verified
         br = list(self.breaks)
@@ -411,7 +406,7 @@ class SolutionCurve:
         Ends meet where their p and da agree. Where more than two ends meet (two branches crossing
         at a node, or rounding-split pieces) each end is paired with the one whose inward tangent
         is most nearly opposite (a smooth continuation). A pair is a fold only if a verified fold
-        lies there (zero eigenvalue, regular point: see :mod:`pss.core.bifurcations`), never because
+        lies there (zero eigenvalue, regular point: see :mod:`pss.core.folds`), never because
         of the sign of a rounding-level difference of da.
         """
         n = len(self.pieces)
@@ -466,6 +461,12 @@ class SolutionCurve:
         if len(sol0):
             p0 = sol0[np.argmin(np.abs(sol0))]
             self.basic_segment = self.locate(p0, 0.0)
+
+    @property
+    def fold_links(self) -> list:
+        """(da, segment_a, segment_b) of every verified fold between two pieces: the fold adjacency
+        :mod:`pss.core.labels` numbers the branches by."""
+        return [(da, self.pieces[ia].segment, self.pieces[ib].segment) for _, da, ia, ib in self.fold_points]
 
     def _roots_at(self, da: float) -> np.ndarray:
         """p of every solution at aileron da (ninth degree: without those next to a root of Q)."""

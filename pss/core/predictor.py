@@ -27,10 +27,10 @@ from .safety_net import _split_nonmonotone  # noqa: F401
 from .spans import _spans, _solve_on_piece  # noqa: F401
 from .bifurcations import (  # noqa: F401
     Bifurcations, bifurcations, bifurcations_many, _folds, hopf_table,
+    prepared_curve, prepared_curves, solution_labels, solution_curve,
 )
-from .branches import (  # noqa: F401
-    ROMAN, LABEL_DA, prepared_curve, prepared_curves, solution_labels, solution_curve, _label_spans, _label_segments, BranchSet, branches,
-)
+from .labels import ROMAN, LABEL_DA  # noqa: F401
+from .branches import BranchSet, branches  # noqa: F401
 from .solutions import (  # noqa: F401
     Solutions, solve, basic_state,
 )
@@ -40,5 +40,6 @@ from .critical import (  # noqa: F401
 from .grid import (  # noqa: F401
     _brackets, _horner, _newton_affine, _state_from_numerators, solve_grid,
 )
-from .bifurcations import FOLD_EIG_TOL, NODE_TOL, hopf_points, verified_folds  # noqa: F401
+from .bifurcations import hopf_points  # noqa: F401
+from .folds import FOLD_EIG_TOL, NODE_TOL, verified_folds  # noqa: F401
 from .pss_equations import jacobian_eq17, jacobian_exact, jacobian_exact_entries, polynomials, pss_state  # noqa: F401

@@ -3,7 +3,7 @@
 The pieces of :class:`pss.core.curve.SolutionCurve` are monotone in da by construction (their ends
 are the real roots of the fold polynomial, the poles and the discriminant). The net samples every
 piece anyway; where da(p) reverses, it looks for a fold the polynomial roots missed there (polished
-and verified like every fold, :func:`pss.core.bifurcations.verified_folds`) and splits the piece.
+and verified like every fold, :func:`pss.core.folds.verified_folds`) and splits the piece.
 Expected to add nothing: a positive count means the roots missed a fold.
 """
 
@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .curve import SolutionCurve
+from .folds import verified_folds
 
 
 def _split_nonmonotone(curve: SolutionCurve, R: float, max_rounds: int = 2, da_max: float = np.inf) -> int:
@@ -32,8 +33,6 @@ def _split_nonmonotone_many(curves: list, Rs, da_max: float = np.inf, max_rounds
     every curve still refining and judges all their rows in one pass (:func:`_reversals`); the
     candidates are verified per curve. Each curve gets what it gets alone (its rows' samples and
     verdicts do not depend on the other rows). Returns the folds added per curve."""
-    from .bifurcations import verified_folds
-
     added, rejected = [0] * len(curves), [0] * len(curves)
     active = list(range(len(curves)))
     for _ in range(max_rounds):

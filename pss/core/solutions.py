@@ -9,7 +9,7 @@ import numpy as np
 from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
-from .branches import solution_curve
+from .bifurcations import solution_curve
 from .curve import NEAR_Q0_TOL, _check_degree, _defined_at_q0, polish_on_equations
 from .roots import _poly_scale, real_roots
 from .pss_equations import polynomials, pss_state

@@ -16,6 +16,7 @@ from numpy.polynomial import polynomial as npoly
 
 import pss
 from pss.core import bifurcations as bf
+from pss.core import folds as fv
 from pss.core import predictor as pr
 from pss.core.pss_equations import polynomials
 
@@ -156,7 +157,7 @@ def test_bifurcations_serves_folds_and_hopf(B):
 
 
 def test_fold_tolerances_are_stated():
-    assert 0 < bf.FOLD_EIG_TOL <= 1e-6 and 0 < bf.NODE_TOL <= 1e-6
+    assert 0 < fv.FOLD_EIG_TOL <= 1e-6 and 0 < fv.NODE_TOL <= 1e-6
 
 
 @pytest.mark.parametrize("name,degree", [("A", 5), ("B", 9)])

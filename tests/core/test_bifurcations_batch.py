@@ -16,7 +16,6 @@ import pytest
 
 import pss
 from pss.core import bifurcations as bf
-from pss.core import branches as br
 from pss.core import roots as cv
 from pss.core.memo import BatchMemo
 
@@ -26,8 +25,8 @@ DES = tuple(math.radians(d) for d in (-3.0, 0.0, 2.0, 3.0))
 
 def _clear():
     bf.bifurcations.cache_clear()
-    br.prepared_curve.cache_clear()
-    br.solution_labels.cache_clear()
+    bf.prepared_curve.cache_clear()
+    bf.solution_labels.cache_clear()
     cv._real_roots_cached.cache_clear()
     cv._sign_changes_cached.cache_clear()
 

@@ -14,7 +14,7 @@ import pytest
 
 from pss.airplane_file import load_airplane
 from pss.core import curve as C
-from pss.core.bifurcations import verified_folds, verified_folds_many
+from pss.core.folds import verified_folds, verified_folds_many
 from pss.core.curve import SolutionCurve
 from pss.core.roots import _real_roots, _sign_changes_many, _sign_changes_of, real_roots_many
 

@@ -15,7 +15,8 @@ import pytest
 
 import pss
 from pss.core import bifurcations as bf
-from pss.core.branches import LABEL_DA, prepared_curve
+from pss.core.bifurcations import prepared_curve
+from pss.core.labels import LABEL_DA
 from pss.core.curve import da_of_p_many
 from pss.core.spans import _spans
 

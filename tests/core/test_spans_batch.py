@@ -16,7 +16,8 @@ from pss.airplane_file import load_airplane
 from pss.core import curve as C
 from pss.core import safety_net as NET
 from pss.core import spans as S
-from pss.core.branches import LABEL_DA, prepared_curve
+from pss.core.bifurcations import prepared_curve
+from pss.core.labels import LABEL_DA
 
 DES_DEG = (-3.0, 0.0, 2.0, 3.0)
 RANGES = ((-LABEL_DA, LABEL_DA), (math.radians(-40.0), math.radians(40.0)))
