@@ -1,15 +1,16 @@
 """Public Python API of the predictor: degrees in argument names and columns, rates in rad/s.
 
-Thin wrappers around :mod:`pss.core.predictor` that convert units at the edge and return pandas
-DataFrames. ``ap`` may be an :class:`~pss.core.airplane.Airplane`, a built-in name or a YAML path.
+Thin wrappers around the airplane's predictor (:func:`pss.core.interface.predictor_for`: the
+polynomial one for linear aerodynamics, Appendix B's for alpha-dependent derivatives, with the same
+columns) that convert units at the edge. ``ap`` may be an :class:`~pss.core.airplane.Airplane`, a
+built-in name or a YAML path.
 
-Airplanes with alpha-dependent derivatives (``not ap.is_linear``, Appendix B) are dispatched to
-:mod:`pss.core.appendix_b` by :func:`solve`, :func:`branches`, :func:`folds`, :func:`hopf` and
-:func:`critical_controls`, with the same columns. There ``degree=9`` means the full equations
-(q r term included) and ``degree=5`` drops the q r term; solutions are those inside the search
-region of :mod:`pss.core.appendix_b` (every real p, |alpha| <= 90 deg), ``near_q0`` is
-always False, and the Phillips / classical columns of :func:`critical_controls` are those of the
-trim linearisation. :func:`critical_boundary` and :func:`phillips` need linear aerodynamics.
+For Appendix-B airplanes ``degree=9`` means the full equations (q r term included) and
+``degree=5`` drops the q r term; solutions are those inside the search region of
+:mod:`pss.core.appendix_b` (every real p, |alpha| <= 90 deg), ``near_q0`` is always False, and the
+Phillips / classical columns of :func:`critical_controls` are those of the trim linearisation.
+:func:`critical_boundary`, :func:`phillips`, :func:`certify` and ``jacobian="eq17"`` need linear
+aerodynamics: elsewhere they raise :class:`~pss.core.errors.NotSupported`.
 """
 
 from __future__ import annotations
@@ -21,10 +22,11 @@ import numpy as np
 import pandas as pd
 
 from .airplane_file import load_airplane as _load
-from .core import appendix_b as _apb
-from .core import predictor as _pr
 from .core.airplane import Airplane
-from .core.pss_equations import classical_critical_aileron, phillips_critical_rates
+from .core.errors import NotSupported
+from .core.interface import predictor_for
+from .core.pss_equations import classical_critical_aileron
+from .core.stability import DEFAULT_ATTRACTOR_GROWTH
 
 __all__ = ["load_airplane", "solve", "branches", "bifurcations", "folds", "hopf", "critical_controls",
            "critical_boundary", "phillips", "branch_summary", "certify", "certified_envelope"]
@@ -39,7 +41,7 @@ def load_airplane(ap) -> Airplane:
 
 
 def _check(*, growth=None, jacobian=None, points_per_branch=None, degree=None, **angles_deg) -> None:
-    """No API parameter is ignored or allowed to be NaN (issue 16)."""
+    """No API parameter is ignored or allowed to be NaN."""
     for name, v in angles_deg.items():
         if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or not math.isfinite(v):
             raise ValueError(f"{name} must be a finite number of degrees, got {v!r}")
@@ -68,61 +70,43 @@ def _range(da_deg) -> tuple[float, float]:
 
 
 def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, degree: int = 5,
-          growth: float = _pr.DEFAULT_ATTRACTOR_GROWTH, jacobian: str = "exact",
+          growth: float = DEFAULT_ATTRACTOR_GROWTH, jacobian: str = "exact",
           label: bool = False) -> pd.DataFrame:
     """All real PSS solutions at one control setting, with stability (Eqs. 9, 15/16, 17).
 
     Columns: p, q, r (rad/s), beta_deg, alpha_deg (absolute), dalpha_deg, stable, attractor,
     max_real_eig (1/s), basic (on branch I), near_q0 (ninth-degree extra root near Q = 0); with
-    ``label=True`` first a ``branch`` column (label as in :func:`branches`, whatever its range;
-    linear aerodynamics only).
+    ``label=True`` first a ``branch`` column (the numeral of the branch it lies on, numbered over
+    |da| <= 90 deg as :func:`branches` numbers them, whatever the range).
     """
     _check(growth=growth, jacobian=jacobian, degree=degree, da_deg=da_deg, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
-    if not ap.is_linear:  # Appendix B (degree 9: with the q r term; 5: without)
-        _linear_only_option(ap, jacobian=jacobian != "exact")
-        s = _apb.solve(ap, rad(da_deg), rad(de_deg), rad(dr_deg), degree, growth)
-    else:
-        s = _pr.solve(ap, rad(da_deg), rad(de_deg), rad(dr_deg), degree, growth, jacobian)
+    pred = predictor_for(ap)
+    s = pred.solve(rad(da_deg), rad(de_deg), rad(dr_deg), degree=degree, growth=growth, jacobian_kind=jacobian)
     df = pd.DataFrame({
         "p": s.p, "q": s.q, "r": s.r, "beta_deg": deg(s.beta), "alpha_deg": deg(ap.alpha0 + s.dalpha),
         "dalpha_deg": deg(s.dalpha), "stable": s.stable, "attractor": s.attractor,
         "max_real_eig": s.max_real_eig, "basic": s.basic, "near_q0": s.near_q0,
     })
     if label:  # the branch each solution lies on, labelled as by branches() whatever its range
-        # ("" for Appendix B airplanes, whose labels are not yet range-independent)
-        labels = _pr.solution_labels(ap, rad(de_deg), rad(dr_deg), degree) if ap.is_linear else {}
+        labels = pred.labels(rad(de_deg), rad(dr_deg), degree=degree)
         df.insert(0, "branch", [labels.get(int(k), "?") if labels else "" for k in s.segment])
     return df
 
 
-class LinearOnlyError(ValueError, NotImplementedError):
-    """A feature of the polynomial (linear-aerodynamics) predictor asked of an Appendix B airplane."""
+#: The former name of :class:`~pss.core.errors.NotSupported` (kept for one release).
+LinearOnlyError = NotSupported
 
 
-def _linear_only_option(ap: Airplane, what: str = "", **used: bool) -> None:
-    """Refuse, clearly, what only the polynomial (linear-aerodynamics) predictor provides."""
-    for name, flag in used.items():
-        if flag:
-            raise LinearOnlyError(f"airplane {ap.name!r} has alpha-dependent derivatives (Appendix B): "
-                             f"option {name!r} is available only for linear aerodynamics")
-    if what:
-        raise LinearOnlyError(f"airplane {ap.name!r} has alpha-dependent derivatives "
-                                  f"({', '.join(ap.derivatives.alpha_dependent)}): {what} is available "
-                                  "only for linear aerodynamics (the polynomial predictor)")
-
-
-def _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch=200, growth=_pr.DEFAULT_ATTRACTOR_GROWTH):
+def _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch=200, growth=DEFAULT_ATTRACTOR_GROWTH):
     _check(growth=growth, points_per_branch=points_per_branch, degree=degree, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
-    if not ap.is_linear:  # Appendix B: same BranchSet fields
-        return ap, _apb.branches(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree, points_per_branch,
-                                 growth)
-    return ap, _pr.branches(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree, points_per_branch, growth)
+    return ap, predictor_for(ap).branches(rad(de_deg), rad(dr_deg), _range(da_deg), degree=degree,
+                                          points_per_branch=points_per_branch, growth=growth)
 
 
 def branches(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5,
-             points_per_branch: int = 200, growth: float = _pr.DEFAULT_ATTRACTOR_GROWTH) -> pd.DataFrame:
+             points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> pd.DataFrame:
     """Every PSS branch over an aileron range, sampled along each branch, with stability.
 
     Columns: branch (I = basic, II, III, ... by increasing mean |p|; mirror images share a numeral),
@@ -165,10 +149,7 @@ def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degr
     _check(degree=degree, dr_deg=dr_deg, **{f"de_deg[{i}]" if many else "de_deg": v for i, v in enumerate(des)})
     lo, hi = _range(da_deg)
     ap = load_airplane(ap)
-    if not ap.is_linear:  # Appendix B: same fields, one elevator value at a time
-        bs = [_apb.branches(ap, rad(de), rad(dr_deg), (lo, hi), degree, 20) for de in des]
-    else:
-        bs = _pr.bifurcations_many(ap, [rad(de) for de in des], rad(dr_deg), (lo, hi), degree)
+    bs = predictor_for(ap).bifurcations_many([rad(de) for de in des], rad(dr_deg), (lo, hi), degree=degree)
     return {"folds": _table(ap, des if many else None, [_fold_columns(ap, b) for b in bs]),
             "hopf": _table(ap, des if many else None, [_hopf_columns(ap, b) for b in bs])}
 
@@ -240,13 +221,13 @@ def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.
     """
     _check(degree=degree, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
-    core = _pr if ap.is_linear else _apb  # Appendix B: same rows
-    rows = core.critical_controls(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree,
+    pred = predictor_for(ap)
+    rows = pred.critical_controls(rad(de_deg), rad(dr_deg), _range(da_deg), degree=degree,
                                   use_attractors=use_attractors)
     # Phillips' rate and the classical estimate are trim-point quantities: for alpha-dependent
     # derivatives, those of the trim linearisation
-    lin = ap if ap.is_linear else ap.linearised()
-    rates = phillips_critical_rates(lin)
+    lin = pred.trim_linear
+    rates = predictor_for(lin).phillips_rates()
     p_crit = float(rates[0]) if len(rates) else float("nan")
     out = []
     for r in rows:
@@ -273,18 +254,14 @@ def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0
     _range(de_deg)
     _check(dr_deg=dr_deg)
     ap = load_airplane(ap)
-    if not ap.is_linear:
-        _linear_only_option(ap, "critical_boundary")
-    b = _pr.critical_boundary(ap, (rad(de_deg[0]), rad(de_deg[1])), rad(dr_deg), _range(da_deg), n)
+    b = predictor_for(ap).critical_boundary((rad(de_deg[0]), rad(de_deg[1])), rad(dr_deg), _range(da_deg), n)
     return pd.DataFrame({"p": b["p"], "de_deg": deg(b["de"]), "da_deg": deg(b["da"])})
 
 
 def phillips(ap) -> pd.DataFrame:
     """Phillips' critical roll rates (positive real roots of Q, Eq. 11) and the classical estimates."""
     ap = load_airplane(ap)
-    if not ap.is_linear:
-        _linear_only_option(ap, "Phillips' critical rates (Eq. 11)")
-    rates = phillips_critical_rates(ap)
+    rates = predictor_for(ap).phillips_rates()
     return pd.DataFrame({
         "phillips_p": rates,
         "classical_da_deg": [deg(classical_critical_aileron(ap, float(p))) for p in rates],
@@ -307,7 +284,7 @@ def branch_summary(df: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-# --- certify (issue 15): a no-jump certificate over a box of controls ------------------------------
+# --- certify: a no-jump certificate over a box of controls ------------------------------
 @dataclass
 class CertifyResult:
     """Outcome of :func:`certify` (degrees at the edge; the core record is ``certificate``).
@@ -346,21 +323,17 @@ def _deg_range(v, name):
 
 
 def certify(ap, da_deg=(-25.0, 25.0), de_deg=0.0, dr_deg=0.0, degree: int = 5, level: str = "basic",
-            growth: float = _pr.DEFAULT_ATTRACTOR_GROWTH, max_pieces: int = 4000,
+            growth: float = DEFAULT_ATTRACTOR_GROWTH, max_pieces: int = 4000,
             progress=None) -> CertifyResult:
     """Prove or refute "no jump" over a box of controls (each argument a (lo, hi) range in degrees
     or a single value): see :mod:`pss.core.certify` for the statement of each ``level``.
 
-    Linear aerodynamics only: an Appendix B airplane raises :class:`LinearOnlyError`.
+    Linear aerodynamics only: an Appendix B airplane raises :class:`~pss.core.errors.NotSupported`.
     """
-    from .core import certify as _cert
-
     ap = load_airplane(ap)
-    if not ap.is_linear:
-        _linear_only_option(ap, "certify (the proof needs the polynomial structure of Eqs. 15-16)")
-    c = _cert.certify(ap, _deg_range(da_deg, "da_deg"), _deg_range(de_deg, "de_deg"),
-                      _deg_range(dr_deg, "dr_deg"), degree, level, growth, max_cells=max_pieces,
-                      progress=progress)
+    c = predictor_for(ap).certify(_deg_range(da_deg, "da_deg"), _deg_range(de_deg, "de_deg"),
+                                  _deg_range(dr_deg, "dr_deg"), degree, level, growth, max_cells=max_pieces,
+                                  progress=progress)
     rows = [{
         "da_lo_deg": deg(pc.box[0][0]), "da_hi_deg": deg(pc.box[0][1]),
         "de_lo_deg": deg(pc.box[1][0]), "de_hi_deg": deg(pc.box[1][1]),

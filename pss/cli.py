@@ -9,6 +9,8 @@ import argparse
 import re
 import sys
 
+from .core.errors import PssError
+
 #: an option's value that argparse would mistake for an option: a range with a negative low end
 _NEGATIVE_RANGE = re.compile(r"^-[0-9.]+:-?[0-9.]+$")
 
@@ -408,7 +410,7 @@ def main(argv: list[str] | None = None) -> int:
             _csv_target(args.csv)
             try:
                 args.func(args)
-            except ValueError as err:  # the predictor refusing an input (e.g. a range with no solution)
+            except (ValueError, PssError) as err:  # the predictor refusing an input (e.g. a range with no solution)
                 raise UsageError(str(err)) from None
         else:
             args.func(args)

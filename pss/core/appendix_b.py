@@ -75,7 +75,8 @@ from .appendix_a import rates5, residual_scale5
 from .bifurcations import hopf_table
 from .curve import _check_degree
 from .folds import FOLD_EIG_TOL
-from .labels import label_points
+from .errors import NotSupported
+from .labels import LABEL_DA, label_points
 from .roots import fujiwara_bound
 from .pss_equations import polynomials
 from .solutions import Solutions
@@ -1064,3 +1065,97 @@ def solve_grid(ap: Airplane, da, de, dr: float = 0.0, degree: int = 9,
     return dict(i_da=i_da, i_de=i_de, da=da[i_da], de=de[i_de], p=X[:, 0], q=X[:, 1], r=X[:, 2],
                 beta=X[:, 4], dalpha=X[:, 3], stable=np.asarray(stable, bool),
                 attractor=np.asarray(attractor, bool), basic=np.array(cols["basic"], bool))
+
+
+# --- the Appendix-B predictor (pss.core.interface.Predictor) ------------------------------------
+@functools.lru_cache(maxsize=256)
+def _labels(ap: Airplane, de: float, dr: float, degree: int) -> dict:
+    """Segment -> numeral of the traced curve, from its branches over |da| <= LABEL_DA (one range for
+    every call, so a segment's numeral does not depend on the range a caller looks at)."""
+    return branches(ap, de, dr, (-LABEL_DA, LABEL_DA), degree).labels
+
+
+class AppendixBPredictor:
+    """The :class:`pss.core.interface.Predictor` of an airplane with alpha-dependent derivatives.
+
+    Wraps this module's functions (radians, rad/s). ``degree`` 9 includes the q r term of (B5), 5
+    drops it; the default is 5, as for the polynomial predictor (the module's own functions keep
+    their default of 9). Solutions are those inside the search region (every real p,
+    |alpha| <= 90 deg); ``near_q0`` is always False. The critical boundary, Phillips' rates, the
+    certificate and the Eq. (17) Jacobian need linear aerodynamics: they raise
+    :class:`pss.core.errors.NotSupported`. ``trim_linear`` is the trim linearisation, whose
+    Phillips' rate and classical estimate the critical controls report.
+    """
+
+    kind = "appendix_b"
+
+    def __init__(self, ap: Airplane):
+        self.airplane = ap
+        self.trim_linear = ap.linearised()
+
+    def __repr__(self) -> str:
+        return f"AppendixBPredictor({self.airplane.name!r})"
+
+    def supports(self, capability: str) -> bool:
+        """None of the optional capabilities (they need the polynomial structure of Eqs. 15-16)."""
+        return False
+
+    def _refuse(self, what: str) -> NotSupported:
+        ap = self.airplane
+        return NotSupported(f"airplane {ap.name!r} has alpha-dependent derivatives "
+                            f"({', '.join(ap.derivatives.alpha_dependent)}): {what} is available "
+                            "only for linear aerodynamics (the polynomial predictor)")
+
+    def solve(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5,
+              growth: float = DEFAULT_ATTRACTOR_GROWTH, jacobian_kind: str = "exact") -> Solutions:
+        """All PSS solutions at controls (rad): :func:`solve`."""
+        if jacobian_kind != "exact":
+            raise NotSupported(f"airplane {self.airplane.name!r} has alpha-dependent derivatives (Appendix B): "
+                               "option 'jacobian' is available only for linear aerodynamics")
+        return solve(self.airplane, da, de, dr, degree, growth)
+
+    def basic_state(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5):
+        """(p, q, r, dalpha, beta) on branch I, or None beyond its fold: :func:`basic_state`."""
+        return basic_state(self.airplane, da, de, dr, degree)
+
+    def branches(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5,
+                 points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> BranchSetB:
+        """Every branch in ``da_range`` (rad): :func:`branches`."""
+        return branches(self.airplane, de, dr, da_range, degree, points_per_branch, growth)
+
+    def bifurcations(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> BranchSetB:
+        """Folds and Hopf points in ``da_range`` (rad): those of :func:`branches` (a few points per branch)."""
+        return branches(self.airplane, de, dr, da_range, degree, 20)
+
+    def bifurcations_many(self, des, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> list:
+        """:meth:`bifurcations` for each elevator value (rad), in order."""
+        return [self.bifurcations(de, dr, da_range, degree=degree) for de in des]
+
+    def critical_controls(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5,
+                          growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
+        """Critical aileron values, one dict per side: :func:`critical_controls`."""
+        return critical_controls(self.airplane, de, dr, da_range, degree, growth, use_attractors)
+
+    def grid(self, da, de, dr: float = 0.0, *, degree: int = 5, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> dict:
+        """Every solution on the grid da x de (rad): :func:`solve_grid`."""
+        return solve_grid(self.airplane, da, de, dr, degree, growth)
+
+    def labels(self, de: float, dr: float, *, degree: int = 5) -> dict:
+        """Segment -> numeral of the traced curve, numbered over |da| <= LABEL_DA (:mod:`pss.core.labels`)."""
+        return _labels(self.airplane, float(de), float(dr), int(degree))
+
+    def naming_degrees(self, degree: int) -> tuple[int, ...]:
+        """Only the degree asked for: there is no Q whose roots would add branches."""
+        return (degree,)
+
+    def critical_boundary(self, de_range, dr: float = 0.0, da_range=(-math.pi / 2, math.pi / 2), n: int = 4001):
+        """Not provided: the boundary is explicit in p only for the fifth-degree polynomial."""
+        raise self._refuse("critical_boundary")
+
+    def phillips_rates(self):
+        """Not provided: Q (Eq. 11) needs constant derivatives (see ``trim_linear``)."""
+        raise self._refuse("Phillips' critical rates (Eq. 11)")
+
+    def certify(self, *args, **kw):
+        """Not provided: the proof needs the polynomial structure of Eqs. (15)-(16)."""
+        raise self._refuse("certify (the proof needs the polynomial structure of Eqs. 15-16)")

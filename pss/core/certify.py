@@ -55,7 +55,9 @@ from flint import arb, arb_poly
 from .airplane import Airplane
 from .certify_poly import BoxPolynomial, ball, end_signs, fujiwara_bound, sign_of
 from .certify_stability import StabilityBalls
-from .predictor import DEFAULT_ATTRACTOR_GROWTH, NEAR_Q0_TOL, basic_state, solve
+from .curve import NEAR_Q0_TOL
+from .solutions import basic_state, solve
+from .stability import DEFAULT_ATTRACTOR_GROWTH
 from .pss_equations import polynomials
 
 LEVELS = ("basic", "unique")

@@ -1,12 +1,11 @@
-"""All PSS solutions on a (da, de) grid, vectorised (:func:`solve_grid`): fifth or ninth degree;
-Appendix-B airplanes are dispatched to :func:`pss.core.appendix_b.solve_grid`.
+"""All PSS solutions on a (da, de) grid, vectorised (:func:`solve_grid`): fifth or ninth degree,
+linear aerodynamics (the Appendix-B grid is :func:`pss.core.appendix_b.solve_grid`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numpy.polynomial import polynomial as npoly
-from scipy.optimize import brentq
 
 from .airplane import Airplane
 from .curve import SolutionCurve, _check_degree, _defined_at_q0, polish_on_equations
@@ -109,19 +108,10 @@ def solve_grid(ap: Airplane, da: np.ndarray, de: np.ndarray, dr: float = 0.0, de
     Lienard-Chipart test (:func:`classify_hurwitz`). Returns flat arrays: i_da, i_de, da, de, p, q,
     r, beta, dalpha, stable, attractor, basic.
 
-    An Appendix-B airplane (``not ap.is_linear``) is solved by :func:`pss.core.appendix_b.solve_grid`
-    (same keys).
+    Linear aerodynamics: an Appendix-B airplane's grid is :func:`pss.core.appendix_b.solve_grid`
+    (same keys); ``predictor_for(ap).grid(...)`` picks the right one.
     """
     _check_degree(degree)
-    if not ap.is_linear:
-        from . import appendix_b
-
-        fn = getattr(appendix_b, "solve_grid", None)
-        if fn is None:
-            raise NotImplementedError(
-                f"airplane {ap.name!r} has alpha-dependent derivatives: its grid solver "
-                "pss.core.appendix_b.solve_grid is not available in this version")
-        return fn(ap, da, de, dr, degree=degree, growth=growth)
     if degree == 9:
         return _solve_grid9(ap, np.asarray(da, dtype=float), np.asarray(de, dtype=float), dr, growth)
     da = np.asarray(da, dtype=float)
@@ -146,6 +136,10 @@ def solve_grid(ap: Airplane, da: np.ndarray, de: np.ndarray, dr: float = 0.0, de
     A = (P.V[0] + dr * P.V[3])[None, :] + de[i_de][:, None] * P.V[2][None, :]
     p, conv = _newton_affine(A, P.V[1], da[i_da], out["p"], out["pmin"], out["pmax"])
     for j in np.flatnonzero(~conv):  # rare: finish by bracketing on the explicit curve
+        # scipy.optimize is imported only here: it is the largest import of the predictor's start-up
+        # and this fallback is rarely taken
+        from scipy.optimize import brentq
+
         c, target = curves[i_de[j]], da[i_da[j]]
         try:
             p[j] = brentq(lambda x: float(c.da_of_p(x, 0)) - target, out["pmin"][j], out["pmax"][j],

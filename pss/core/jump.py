@@ -77,6 +77,7 @@ import numpy as np
 
 from .airplane import Airplane
 from .inputs import Schedule
+from .interface import predictor_for
 
 S_P = 1.0  # rad/s
 S_ALPHA = 0.2  # rad
@@ -230,15 +231,18 @@ def _runs(mask: np.ndarray):
     return list(zip(d[::2], d[1::2] - d[::2]))
 
 
-def _default_label(ap, de, dr, degree, side, reach, core):
+def _default_label(ap, de, dr, degree, side, reach, core=None):
     """{(segment-free) lookup} -> the predictor's branch diagram at (de, dr) on the side of the
-    aileron, over 0..``reach`` rad (cached per airplane, de, dr, side, reach)."""
-    key = (id(ap), round(de, 10), round(dr, 10), degree, side, reach, core.__name__)
+    aileron, over 0..``reach`` rad (cached per airplane, de, dr, side, reach), its branches numbered
+    by :mod:`pss.core.labels`. The airplane's predictor is asked (:func:`predictor_for`); ``core``,
+    the module :func:`detect` picked, is not needed."""
+    pred = predictor_for(ap)
+    key = (id(ap), round(de, 10), round(dr, 10), degree, side, reach, pred.kind)
 
     def make():
         lo, hi = (0.0, side * reach) if side > 0 else (side * reach, 0.0)
         try:
-            bs = core.branches(ap, de, dr, (lo, hi), degree)
+            bs = pred.branches(de, dr, (lo, hi), degree=degree)
         except Exception:  # no diagram, no numeral: the verdict does not depend on it
             return None
         pts = bs.points
@@ -250,20 +254,21 @@ def _default_label(ap, de, dr, degree, side, reach, core):
     return _cached(_LABEL_CACHE, key, ap, make)
 
 
-def _name_of(ap, target: dict, de, dr, degree, reach, core) -> str:
+def _name_of(ap, target: dict, de, dr, degree, reach, core=None) -> str:
     """Branch numeral of a PSS solution: the label of the nearest sample of the predictor's branch
     diagram (in da and the scaled state); "" when there is no diagram.
 
     The paper numbers the branches of its fifth-degree diagrams; the ninth degree adds branches near
     the roots of Q that would take numerals first (B's stable branch III would read VIII). So for a
     linear airplane a ninth-degree target is named after the fifth-degree branch it lies on, when one
-    lies within ``ARRIVE`` of it (the two are "practically coincident", Fig. 6), else by the ninth."""
+    lies within ``ARRIVE`` of it (the two are "practically coincident", Fig. 6), else by the ninth
+    (the predictor's :meth:`~pss.core.interface.Predictor.naming_degrees`)."""
     side = 1.0 if reach[1] >= 0 and target["da"] >= 0 else -1.0
     span = max(abs(reach[0]), abs(reach[1]), math.radians(45.0))
     span = math.radians(15.0) * math.ceil(math.degrees(span) / 15.0 - 1e-9)
-    degrees = (5, 9) if degree == 9 and ap.is_linear else (degree,)
+    degrees = predictor_for(ap).naming_degrees(degree)
     for k, deg in enumerate(degrees):
-        d = _default_label(ap, de, dr, deg, side, span, core)
+        d = _default_label(ap, de, dr, deg, side, span)
         if d is None:
             continue
         seg, da, p, dal, be, labels, width = d

@@ -1,45 +1,120 @@
-"""The PSS predictor (facade): every solution, its stability, every branch, folds, Hopf points,
-critical controls. The implementation is split by concept; this module re-exports every name:
+"""The polynomial predictor (linear aerodynamics): :class:`PolynomialPredictor`.
+
+It answers the :class:`pss.core.interface.Predictor` protocol from the explicit solution curve of
+the fifth- or ninth-degree PSS polynomial (Eqs. 15, 16). The implementation is split by concept,
+and each name is defined (and imported by its callers) in one of these modules:
 
 - :mod:`pss.core.curve`: the explicit solution curve da(p) for fixed (de, dr), its monotone pieces
   and segments (design: see that module's docstring);
 - :mod:`pss.core.roots`: real roots of polynomials (batched), the Fujiwara root bound, bracketing;
+- :mod:`pss.core.folds`: fold candidates, their polish and verification;
 - :mod:`pss.core.safety_net`: the sampled monotonicity check of every piece;
 - :mod:`pss.core.spans`: the part of each piece inside an aileron range;
-- :mod:`pss.core.bifurcations`: verified folds, Hopf points, :func:`bifurcations` (one computation);
-- :mod:`pss.core.branches`: branches over an aileron range and their range-independent labels;
+- :mod:`pss.core.bifurcations`: the shared (labelled) curve, Hopf points, :func:`bifurcations`;
+- :mod:`pss.core.labels`: the branch numerals I, II, ... (shared with Appendix B);
+- :mod:`pss.core.branches`: branches over an aileron range;
 - :mod:`pss.core.solutions`: all solutions at one control setting (:func:`solve`, :func:`basic_state`);
 - :mod:`pss.core.stability`: Jacobian, eigenvalue labels, characteristic polynomial, Hurwitz tests;
 - :mod:`pss.core.critical`: critical controls and the critical boundary;
 - :mod:`pss.core.grid`: :func:`solve_grid`.
+
+The module-level functions ``solve``, ``basic_state``, ``branches``, ``critical_controls``,
+``solve_grid``, ... are kept here for one release, for scripts that call
+``pss.core.predictor.solve``; new code asks ``predictor_for(ap)`` (:mod:`pss.core.interface`) or
+imports from the defining module.
 """
 
 from __future__ import annotations
 
-from .stability import (  # noqa: F401
-    DEFAULT_ATTRACTOR_GROWTH, classify, jacobian, _states_on, _stability, charpoly, hurwitz_det, hopf_frequency, _shift, hurwitz_stable, charpoly_sparse, classify_hurwitz,
-)
-from .curve import (  # noqa: F401
-    NEAR_Q0_TOL, _check_degree, _defined_at_q0, Piece, SolutionCurve, _mid,
-)
-from .roots import _hval, _poly_scale, real_roots, _sign_changes, illinois  # noqa: F401
-from .safety_net import _split_nonmonotone  # noqa: F401
-from .spans import _spans, _solve_on_piece  # noqa: F401
-from .bifurcations import (  # noqa: F401
-    Bifurcations, bifurcations, bifurcations_many, _folds, hopf_table,
-    prepared_curve, prepared_curves, solution_labels, solution_curve,
-)
-from .labels import ROMAN, LABEL_DA  # noqa: F401
-from .branches import BranchSet, branches  # noqa: F401
-from .solutions import (  # noqa: F401
-    Solutions, solve, basic_state,
-)
-from .critical import (  # noqa: F401
-    critical_controls, _refine_onset, critical_boundary,
-)
-from .grid import (  # noqa: F401
-    _brackets, _horner, _newton_affine, _state_from_numerators, solve_grid,
-)
-from .bifurcations import hopf_points  # noqa: F401
-from .folds import FOLD_EIG_TOL, NODE_TOL, verified_folds  # noqa: F401
-from .pss_equations import jacobian_eq17, jacobian_exact, jacobian_exact_entries, polynomials, pss_state  # noqa: F401
+import numpy as np
+
+from .airplane import Airplane
+from .bifurcations import bifurcations, bifurcations_many, prepared_curve, solution_labels
+from .branches import BranchSet, branches
+from .critical import critical_boundary, critical_controls
+from .curve import NEAR_Q0_TOL
+from .grid import solve_grid
+from .pss_equations import phillips_critical_rates
+from .solutions import Solutions, basic_state, solve
+from .stability import DEFAULT_ATTRACTOR_GROWTH, charpoly, classify, hurwitz_det, jacobian
+
+__all__ = ["PolynomialPredictor", "Solutions", "BranchSet", "solve", "basic_state", "branches", "bifurcations",
+           "bifurcations_many", "critical_controls", "critical_boundary", "solve_grid", "solution_labels",
+           "prepared_curve", "DEFAULT_ATTRACTOR_GROWTH", "NEAR_Q0_TOL", "charpoly", "classify", "hurwitz_det",
+           "jacobian"]
+
+
+class PolynomialPredictor:
+    """The :class:`pss.core.interface.Predictor` of a linear-aerodynamics airplane (radians, rad/s).
+
+    ``degree`` 5 is Eq. (16) (no q r term), 9 is Eq. (15). Every capability is provided.
+    """
+
+    kind = "polynomial"
+
+    def __init__(self, ap: Airplane):
+        self.airplane = ap
+        self.trim_linear = ap
+
+    def __repr__(self) -> str:
+        return f"PolynomialPredictor({self.airplane.name!r})"
+
+    def supports(self, capability: str) -> bool:
+        """Every optional capability (critical boundary, Phillips' rates, certificate, Eq. 17)."""
+        return True
+
+    def solve(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5,
+              growth: float = DEFAULT_ATTRACTOR_GROWTH, jacobian_kind: str = "exact") -> Solutions:
+        """All real PSS solutions at controls (rad): :func:`pss.core.solutions.solve`."""
+        return solve(self.airplane, da, de, dr, degree, growth, jacobian_kind)
+
+    def basic_state(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5):
+        """(p, q, r, dalpha, beta) on branch I, or None: :func:`pss.core.solutions.basic_state`."""
+        return basic_state(self.airplane, da, de, dr, degree)
+
+    def branches(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5,
+                 points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> BranchSet:
+        """Every branch in ``da_range`` (rad): :func:`pss.core.branches.branches`."""
+        return branches(self.airplane, de, dr, da_range, degree, points_per_branch, growth)
+
+    def bifurcations(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5):
+        """Folds and Hopf points in ``da_range`` (rad): :func:`pss.core.bifurcations.bifurcations`."""
+        return bifurcations(self.airplane, de, dr, da_range, degree)
+
+    def bifurcations_many(self, des, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> list:
+        """:meth:`bifurcations` for several elevator values in one batch (the same bits as one by one)."""
+        return bifurcations_many(self.airplane, list(des), dr, da_range, degree)
+
+    def critical_controls(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5,
+                          growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
+        """Critical aileron values, one dict per side: :func:`pss.core.critical.critical_controls`."""
+        return critical_controls(self.airplane, de, dr, da_range, degree, growth, use_attractors)
+
+    def grid(self, da, de, dr: float = 0.0, *, degree: int = 5, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> dict:
+        """Every solution on the grid da x de (rad): :func:`pss.core.grid.solve_grid`."""
+        return solve_grid(self.airplane, da, de, dr, degree, growth)
+
+    def labels(self, de: float, dr: float, *, degree: int = 5) -> dict:
+        """Segment -> numeral of the shared curve (:func:`pss.core.bifurcations.solution_labels`)."""
+        return solution_labels(self.airplane, float(de), float(dr), degree)
+
+    def naming_degrees(self, degree: int) -> tuple[int, ...]:
+        """A ninth-degree solution is named after the fifth-degree branch it lies on, if one is near:
+        the ninth degree adds branches next to the roots of Q that would take numerals first."""
+        return (5, 9) if degree == 9 else (degree,)
+
+    def critical_boundary(self, de_range, dr: float = 0.0, da_range=(-np.pi / 2, np.pi / 2), n: int = 4001) -> dict:
+        """The (de, da) multiple-solution boundary (fifth degree): :func:`pss.core.critical.critical_boundary`."""
+        return critical_boundary(self.airplane, de_range, dr, da_range, n)
+
+    def phillips_rates(self) -> np.ndarray:
+        """Phillips' critical roll rates (positive real roots of Q, Eq. 11), rad/s."""
+        return phillips_critical_rates(self.airplane)
+
+    def certify(self, da, de, dr, degree: int = 5, level: str = "basic", growth: float = DEFAULT_ATTRACTOR_GROWTH,
+                **kw):
+        """The no-jump certificate over a box of controls (:func:`pss.core.certify.certify`)."""
+        # imported on use: the certificate needs python-flint, which nothing else loads
+        from .certify import certify
+
+        return certify(self.airplane, da, de, dr, degree, level, growth, **kw)

@@ -10,7 +10,6 @@ fallbacks where rounding hides a root.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .curve import NODE_GAP, SolutionCurve
 from .roots import _polyadd, illinois, real_roots_many
@@ -264,6 +263,10 @@ def _crossings_many(jobs: list) -> list:
 
 def _solve_on_piece(curve, pc, target, a_in, b_in):
     """da(p) = target on a piece with NaNs inside (rounding at a discriminant root): bracket on samples."""
+    # scipy.optimize is imported only on this rare path: it is the largest import of the predictor's
+    # start-up, which the linear path does not otherwise need
+    from scipy.optimize import brentq
+
     g = lambda p: float(curve.da_of_p(p, pc.sheet)) - target  # noqa: E731
     xs = np.linspace(a_in, b_in, 4001)
     gs = curve.da_of_p(xs, pc.sheet) - target

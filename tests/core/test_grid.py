@@ -22,6 +22,7 @@ import pss
 from pss.core import appendix_a as eom
 from pss.core import appendix_b
 from pss.core import grid
+from pss.core.interface import predictor_for
 from pss.core import solutions
 from pss.core.pss_equations import polynomials
 
@@ -83,13 +84,12 @@ def test_solve_grid_rejects_a_bad_degree():
 
 
 def test_solve_grid_dispatches_appendix_b_airplanes():
-    """not ap.is_linear goes to pss.core.appendix_b.solve_grid, or says clearly that it is missing."""
+    """The grid of an Appendix-B airplane is its predictor's (pss.core.interface.predictor_for:
+    pss.core.appendix_b.solve_grid), with the keys of pss.core.grid.solve_grid."""
     ap = pss.load_airplane("tests/data/nonlinear_fighter.yaml")
     assert not ap.is_linear
-    if not hasattr(appendix_b, "solve_grid"):
-        with pytest.raises(NotImplementedError, match="appendix_b.solve_grid"):
-            grid.solve_grid(ap, DA[:2], DE[:1], 0.0, degree=9)
-        return
-    g = grid.solve_grid(ap, DA[:2], DE[:1], 0.0, degree=9)
+    pred = predictor_for(ap)
+    assert isinstance(pred, appendix_b.AppendixBPredictor)
+    g = pred.grid(DA[:2], DE[:1], 0.0, degree=9)
     assert {"i_da", "i_de", "da", "de", "p", "q", "r", "beta", "dalpha", "stable", "attractor",
             "basic"} <= set(g)
