@@ -46,6 +46,7 @@ from scipy.optimize import least_squares
 from .core import predictor as pr
 from .core.airplane import G_FPS2, Airplane, Derivatives, Geometry
 from .core.pss_equations import classical_critical_aileron, polynomials
+from .core.roots import real_roots
 from .paths import atomic_write_text
 
 D2R = math.pi / 180.0
@@ -291,7 +292,7 @@ def autorotation_onset_de_deg(ap: Airplane) -> float:
     if V0[0] == 0.0 and Ve[0] == 0.0:  # p = 0 solves V for every de: divide it out (keeps the pitchfork)
         V0, Ve = V0[1:], Ve[1:]
     W = npoly.polysub(npoly.polymul(npoly.polyder(V0), Ve), npoly.polymul(V0, npoly.polyder(Ve)))
-    ps = pr.real_roots(W)
+    ps = real_roots(W)
     with np.errstate(divide="ignore", invalid="ignore"):
         de = -npoly.polyval(ps, V0) / npoly.polyval(ps, Ve)
     de = de[np.isfinite(de) & (de > 0)]

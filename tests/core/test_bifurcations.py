@@ -18,6 +18,7 @@ import pss
 from pss.core import bifurcations as bf
 from pss.core import folds as fv
 from pss.core import predictor as pr
+from pss.core.curve import SolutionCurve
 from pss.core.pss_equations import polynomials
 
 R40 = (-40.0, 40.0)
@@ -50,7 +51,7 @@ def test_no_fold_at_a_root_of_Q_for_B_degree_9(B, de_deg):
 def test_the_points_at_roots_of_Q_are_nodes_not_folds(B):
     """What the old code took for folds: the curve's singular points at the roots of Q, where every
     numerator of Eq. (10) vanishes together (N = dN/dp = dN/dda = 0)."""
-    curve = pr.SolutionCurve(B, 0.0, 0.0, 9)
+    curve = SolutionCurve(B, 0.0, 0.0, 9)
     rej = curve.verified["rejected"]
     assert rej, "the resultant has (multiple) roots at the roots of Q"
     roots_q = np.sort(np.abs(np.roots(polynomials(B).Q[::-1]).real))
@@ -101,7 +102,7 @@ def test_nodes_are_the_breakpoints_at_the_real_roots_of_Q(B):
     from pss.core.roots import real_roots
 
     for de_deg in DE_DEG:
-        c = pr.SolutionCurve(B, math.radians(de_deg), 0.0, 9)
+        c = SolutionCurve(B, math.radians(de_deg), 0.0, 9)
         rq = real_roots(c.Q, 1e-9)
         assert len(rq) == 4 and np.array_equal(c.nodes, rq)
         for x in rq:

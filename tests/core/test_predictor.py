@@ -19,6 +19,8 @@ from numpy.polynomial import polynomial as npoly
 from pss.core import appendix_a as eom
 from pss.core import predictor as pr
 from pss.core import pss_equations as pe
+from pss.core.roots import real_roots
+from pss.core.stability import hurwitz_stable
 from tests.conftest import airplanes
 
 SETTINGS = settings(max_examples=25, deadline=None)
@@ -151,7 +153,7 @@ def test_ninth_degree_reduces_to_fifth_plus_Q_roots_when_qr_is_small(ap, eps):
     P = pe.polynomials(ap)
     da, de = 0.05, 0.02
     r9 = np.roots(P.N9(da, de, 0.0, qr=eps)[::-1])
-    for ref in np.concatenate([pr.real_roots(P.V5(da, de, 0.0)), pr.real_roots(P.Q)]):
+    for ref in np.concatenate([real_roots(P.V5(da, de, 0.0)), real_roots(P.Q)]):
         assert np.min(np.abs(r9 - ref)) <= 1e3 * eps * (1 + abs(ref)) + 1e-6
 
 
@@ -229,7 +231,7 @@ def test_characteristic_polynomial_and_hurwitz_test_against_eigenvalues():
     ref = np.array([np.poly(j) for j in J])
     assert np.max(np.abs(c - ref) / (1 + np.abs(ref))) < 1e-11
     stable = np.linalg.eigvals(J).real.max(axis=1) < 0
-    assert np.array_equal(pr.hurwitz_stable(c), stable) and 0 < stable.sum() < len(stable)
+    assert np.array_equal(hurwitz_stable(c), stable) and 0 < stable.sum() < len(stable)
 
 
 def test_ninth_degree_affine_case_finds_every_fold(t1):
