@@ -8,6 +8,9 @@ Public API (angles in degrees in argument names and columns, rates in rad/s)::
     pss.branches(ap, de_deg=0.0, dr_deg=0.0, da_deg=(-30, 30), degree=5)
     pss.folds(ap, de_deg=0.0, dr_deg=0.0, da_deg=(-30, 30), degree=5)
 
+They return result objects (:mod:`pss.results`: frozen dataclasses, ``.to_frame()`` for a
+DataFrame); angles in degrees at this edge, radians inside.
+
 The names are imported on first use (PEP 562 ``__getattr__``), so that ``import pss`` and the
 command line's ``pss --help`` do not pay for scipy, pandas and pydantic
 (``benchmarks/bench_startup.py`` measures it).
@@ -23,13 +26,17 @@ _LAZY = {
     "branch_summary": ".api", "branches": ".api", "critical_boundary": ".api", "critical_controls": ".api",
     "folds": ".api", "hopf": ".api", "bifurcations": ".api", "certify": ".api",
     "certified_envelope": ".api", "load_airplane": ".api", "phillips": ".api", "solve": ".api",
+    "SolutionTable": ".results", "BranchTable": ".results", "FoldTable": ".results", "HopfTable": ".results",
+    "Bifurcations": ".results", "CriticalControl": ".results", "CriticalControls": ".results",
+    "NotSupported": ".core.errors", "PssError": ".core.errors",
     "detect_jump": ".simulation", "import_jsbsim": ".jsbsim_bridge.importer", "simulate": ".simulation", "simulate_batch": ".simulation",
 }
 
 __all__ = ["load_airplane", "AirplaneFileError", "solve", "branches", "bifurcations", "folds", "hopf",
            "critical_controls", "critical_boundary", "phillips", "branch_summary", "simulate",
            "simulate_batch", "detect_jump", "certify", "certified_envelope", "import_jsbsim",
-           "__version__"]
+           "SolutionTable", "BranchTable", "FoldTable", "HopfTable", "Bifurcations", "CriticalControl",
+           "CriticalControls", "NotSupported", "PssError", "__version__"]
 
 
 def _version() -> str:

@@ -27,6 +27,8 @@ from .core.errors import NotSupported
 from .core.interface import predictor_for
 from .core.pss_equations import classical_critical_aileron
 from .core.stability import DEFAULT_ATTRACTOR_GROWTH
+from .results import (Bifurcations, BranchTable, CriticalControl, CriticalControls, FoldTable, HopfTable,
+                      SolutionTable)
 
 __all__ = ["load_airplane", "solve", "branches", "bifurcations", "folds", "hopf", "critical_controls",
            "critical_boundary", "phillips", "branch_summary", "certify", "certified_envelope"]
@@ -71,71 +73,68 @@ def _range(da_deg) -> tuple[float, float]:
 
 def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, degree: int = 5,
           growth: float = DEFAULT_ATTRACTOR_GROWTH, jacobian: str = "exact",
-          label: bool = False) -> pd.DataFrame:
-    """All real PSS solutions at one control setting, with stability (Eqs. 9, 15/16, 17).
+          label: bool = False) -> SolutionTable:
+    """All real PSS solutions at one control setting (Eqs. 9, 15/16, 17).
 
-    Columns: p, q, r (rad/s), beta_deg, alpha_deg (absolute), dalpha_deg, stable, attractor,
-    max_real_eig (1/s), basic (on branch I), near_q0 (ninth-degree extra root near Q = 0); with
-    ``label=True`` first a ``branch`` column (the numeral of the branch it lies on, numbered over
-    |da| <= 90 deg as :func:`branches` numbers them, whatever the range).
+    Returns a :class:`~pss.results.SolutionTable`; ``.to_frame()`` gives the DataFrame this function
+    returned before (for one release the result still answers ``res["p"]``, ``len(res)`` and the
+    DataFrame's methods). Columns: p, q, r (rad/s), beta_deg, alpha_deg (absolute), dalpha_deg,
+    stable, attractor, max_real_eig (1/s), basic (on branch I), near_q0 (ninth-degree extra root
+    near Q = 0); with ``label=True`` first a ``branch`` column (the numeral of the branch it lies
+    on, numbered over |da| <= 90 deg as :func:`branches` numbers them, whatever the range).
     """
     _check(growth=growth, jacobian=jacobian, degree=degree, da_deg=da_deg, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
     pred = predictor_for(ap)
     s = pred.solve(rad(da_deg), rad(de_deg), rad(dr_deg), degree=degree, growth=growth, jacobian_kind=jacobian)
-    df = pd.DataFrame({
-        "p": s.p, "q": s.q, "r": s.r, "beta_deg": deg(s.beta), "alpha_deg": deg(ap.alpha0 + s.dalpha),
-        "dalpha_deg": deg(s.dalpha), "stable": s.stable, "attractor": s.attractor,
-        "max_real_eig": s.max_real_eig, "basic": s.basic, "near_q0": s.near_q0,
-    })
+    branch = None
     if label:  # the branch each solution lies on, labelled as by branches() whatever its range
         labels = pred.labels(rad(de_deg), rad(dr_deg), degree=degree)
-        df.insert(0, "branch", [labels.get(int(k), "?") if labels else "" for k in s.segment])
-    return df
+        branch = [labels.get(int(k), "?") if labels else "" for k in s.segment]
+    return SolutionTable(ap.name, da_deg, de_deg, dr_deg, degree, branch, s.p, s.q, s.r, deg(s.beta),
+                         deg(ap.alpha0 + s.dalpha), deg(s.dalpha), s.stable, s.attractor, s.max_real_eig,
+                         s.basic, s.near_q0)
 
 
 #: The former name of :class:`~pss.core.errors.NotSupported` (kept for one release).
 LinearOnlyError = NotSupported
 
 
-def _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch=200, growth=DEFAULT_ATTRACTOR_GROWTH):
-    _check(growth=growth, points_per_branch=points_per_branch, degree=degree, de_deg=de_deg, dr_deg=dr_deg)
-    ap = load_airplane(ap)
-    return ap, predictor_for(ap).branches(rad(de_deg), rad(dr_deg), _range(da_deg), degree=degree,
-                                          points_per_branch=points_per_branch, growth=growth)
-
-
 def branches(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5,
-             points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> pd.DataFrame:
+             points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> BranchTable:
     """Every PSS branch over an aileron range, sampled along each branch, with stability.
 
-    Columns: branch (I = basic, II, III, ... by increasing mean |p|; mirror images share a numeral),
-    segment (unique id), basic, da_deg, p, q, r, beta_deg, alpha_deg, dalpha_deg, stable, attractor,
-    max_real_eig (and near_q0 for degree 9). Rows are ordered along each segment.
+    Returns a :class:`~pss.results.BranchTable` (``.to_frame()``: the DataFrame of the previous
+    release, which the result still stands in for). Columns: branch (I = basic, II, III, ... by
+    increasing mean |p|; mirror images share a numeral), segment (unique id), basic, da_deg, p, q,
+    r, beta_deg, alpha_deg, dalpha_deg, stable, attractor, max_real_eig (and near_q0 for degree 9).
+    Rows are ordered along each segment.
     """
-    ap, bs = _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch, growth)
+    _check(growth=growth, points_per_branch=points_per_branch, degree=degree, de_deg=de_deg, dr_deg=dr_deg)
+    ap = load_airplane(ap)
+    bs = predictor_for(ap).branches(rad(de_deg), rad(dr_deg), _range(da_deg), degree=degree,
+                                    points_per_branch=points_per_branch, growth=growth)
     pts = bs.points
     seg = pts["segment"].astype(int)
-    df = pd.DataFrame({
-        "branch": [bs.labels.get(s, "?") for s in seg], "segment": seg,
-        "basic": seg == (bs.curve.basic_segment if bs.curve.basic_segment is not None else -1),
-        "da_deg": deg(pts["da"]), "p": pts["p"], "q": pts["q"], "r": pts["r"],
-        "beta_deg": deg(pts["beta"]), "alpha_deg": deg(ap.alpha0 + pts["dalpha"]),
-        "dalpha_deg": deg(pts["dalpha"]), "stable": pts["stable"], "attractor": pts["attractor"],
-        "max_real_eig": pts["max_real_eig"],
-    })
-    if degree == 9:
-        df["near_q0"] = pts["near_q0"]
-    df.attrs.update(airplane=ap.name, de_deg=de_deg, dr_deg=dr_deg, degree=degree)
-    return df
+    return BranchTable(
+        ap.name, de_deg, dr_deg, degree, tuple(da_deg),
+        branch=[bs.labels.get(s, "?") for s in seg], segment=seg,
+        basic=seg == (bs.curve.basic_segment if bs.curve.basic_segment is not None else -1),
+        da_deg=deg(pts["da"]), p=pts["p"], q=pts["q"], r=pts["r"],
+        beta_deg=deg(pts["beta"]), alpha_deg=deg(ap.alpha0 + pts["dalpha"]),
+        dalpha_deg=deg(pts["dalpha"]), stable=pts["stable"], attractor=pts["attractor"],
+        max_real_eig=pts["max_real_eig"], near_q0=pts["near_q0"] if degree == 9 else None)
 
 
-def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> dict:
+def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> Bifurcations:
     """Every fold and Hopf point in the aileron range, from one branch computation.
 
-    Returns ``{"folds": DataFrame, "hopf": DataFrame}`` with the columns of :func:`folds` and
-    :func:`hopf` (which are views of this call). A fold is reported only if the exact Jacobian has a
-    zero eigenvalue there (``min_abs_eig``; see :mod:`pss.core.bifurcations` for the tolerances), once.
+    Returns a :class:`~pss.results.Bifurcations`: ``res.folds`` (a :class:`~pss.results.FoldTable`)
+    and ``res.hopf`` (a :class:`~pss.results.HopfTable`), with the columns of :func:`folds` and
+    :func:`hopf` (which are views of this call); for one release ``res["folds"]`` and
+    ``res["hopf"]`` still give the DataFrames of the previous release's dict. A fold is reported
+    only if the exact Jacobian has a zero eigenvalue there (``min_abs_eig``; see
+    :mod:`pss.core.folds` for the tolerances), once.
 
     ``de_deg`` may also be a sequence of elevator values: the tables then hold all of them, with a
     first column ``de_deg``, in the order given and by da_deg within each. Their curves are computed
@@ -150,20 +149,21 @@ def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degr
     lo, hi = _range(da_deg)
     ap = load_airplane(ap)
     bs = predictor_for(ap).bifurcations_many([rad(de) for de in des], rad(dr_deg), (lo, hi), degree=degree)
-    return {"folds": _table(ap, des if many else None, [_fold_columns(ap, b) for b in bs]),
-            "hopf": _table(ap, des if many else None, [_hopf_columns(ap, b) for b in bs])}
+    context = (ap.name, tuple(des) if many else de_deg, dr_deg, degree, tuple(da_deg))
+    return Bifurcations(FoldTable(*context, **_table(des if many else None, [_fold_columns(ap, b) for b in bs])),
+                        HopfTable(*context, **_table(des if many else None, [_hopf_columns(ap, b) for b in bs])))
 
 
-def _table(ap, des, parts: list) -> pd.DataFrame:
-    """One DataFrame of column dicts (one per elevator value), sorted by da_deg (stable) within each,
-    in numpy before it is built; with ``des``, a first column de_deg names each part's value."""
+def _table(des, parts: list) -> dict:
+    """The columns of one table from column dicts (one per elevator value), sorted by da_deg (stable)
+    within each, in numpy; ``de_deg`` names each part's value if ``des`` is given, else is None."""
     cols = {k: (sum((p[k] for p in parts), []) if isinstance(parts[0][k], list)
                 else np.concatenate([np.asarray(p[k]) for p in parts])) for k in parts[0]}
     block = np.repeat(np.arange(len(parts)), [len(p["da_deg"]) for p in parts])
     o = np.lexsort((cols["da_deg"], block))
-    out = {} if des is None else {"de_deg": np.asarray(des, dtype=float)[block[o]]}
+    out = {"de_deg": None if des is None else np.asarray(des, dtype=float)[block[o]]}
     out.update({k: ([v[i] for i in o] if isinstance(v, list) else v[o]) for k, v in cols.items()})
-    return pd.DataFrame(out)
+    return out
 
 
 def _fold_columns(ap, b) -> dict:
@@ -190,34 +190,40 @@ def _hopf_columns(ap, b) -> dict:
     }
 
 
-def folds(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> pd.DataFrame:
+def folds(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> FoldTable:
     """Fold points (d(da)/dp = 0) of every branch in the range: where solutions appear or disappear.
 
-    Columns: branch ("I/II": the two branches that meet), basic (one of them is branch I), da_deg,
-    p, q, r, beta_deg, alpha_deg, min_abs_eig (smallest |eigenvalue|: zero at a fold, verified),
-    near_q0 (ninth degree: next to a root of Q; no verified fold is). A view of :func:`bifurcations`.
+    Returns a :class:`~pss.results.FoldTable` (``.to_frame()``: the DataFrame of the previous
+    release, which the result still stands in for). Columns: branch ("I/II": the two branches that
+    meet), basic (one of them is branch I), da_deg, p, q, r, beta_deg, alpha_deg, min_abs_eig
+    (smallest |eigenvalue|: zero at a fold, verified), near_q0 (ninth degree: next to a root of Q;
+    no verified fold is). The ``folds`` of :func:`bifurcations`.
     """
-    return bifurcations(ap, de_deg, dr_deg, da_deg, degree)["folds"]
+    return bifurcations(ap, de_deg, dr_deg, da_deg, degree).folds
 
 
-def hopf(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> pd.DataFrame:
+def hopf(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> HopfTable:
     """Hopf points: where a complex pair of eigenvalues crosses the imaginary axis along a branch.
 
-    Columns: branch, da_deg, p, q, r, beta_deg, alpha_deg, omega (rad/s, frequency of the pair).
-    A view of :func:`bifurcations`.
+    Returns a :class:`~pss.results.HopfTable` (``.to_frame()``: the DataFrame of the previous
+    release, which the result still stands in for). Columns: branch, da_deg, p, q, r, beta_deg,
+    alpha_deg, omega (rad/s, frequency of the pair). The ``hopf`` of :func:`bifurcations`.
     """
-    return bifurcations(ap, de_deg, dr_deg, da_deg, degree)["hopf"]
+    return bifurcations(ap, de_deg, dr_deg, da_deg, degree).hopf
 
 
 def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5,
-                      use_attractors: bool = True) -> pd.DataFrame:
+                      use_attractors: bool = True) -> CriticalControls:
     """Critical aileron values for fixed (de, dr), one row per side (da > 0, da < 0).
 
-    Columns: side, de_deg, dr_deg, basic_fold_da_deg, basic_fold_p, first_other_stable_da_deg,
-    first_other_stable_p, first_other_stable_branch, autorotation, n_solutions_at_zero,
-    other_attractor_at_zero, phillips_p (lowest positive root of Q; NaN when Q has no real root),
-    classical_da_deg (the classical estimate with p = omega_psi, as the paper's text does) and
-    classical_phillips_da_deg (the same with Phillips' lowest rate).
+    Returns a :class:`~pss.results.CriticalControls` (``.rows``: one
+    :class:`~pss.results.CriticalControl` per side; ``.to_frame()``: the DataFrame of the previous
+    release, which the result still stands in for). Columns: side, de_deg, dr_deg,
+    basic_fold_da_deg, basic_fold_p, first_other_stable_da_deg, first_other_stable_p,
+    first_other_stable_branch, autorotation, n_solutions_at_zero, other_attractor_at_zero,
+    phillips_p (lowest positive root of Q; NaN when Q has no real root), classical_da_deg (the
+    classical estimate with p = omega_psi, as the paper's text does) and classical_phillips_da_deg
+    (the same with Phillips' lowest rate).
     """
     _check(degree=degree, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
@@ -231,19 +237,19 @@ def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.
     p_crit = float(rates[0]) if len(rates) else float("nan")
     out = []
     for r in rows:
-        out.append({
-            "side": r["side"], "de_deg": de_deg, "dr_deg": dr_deg, "degree": degree,
-            "basic_fold_da_deg": deg(r["basic_fold_da"]), "basic_fold_p": r["basic_fold_p"],
-            "first_other_stable_da_deg": deg(r["first_other_stable_da"]),
-            "first_other_stable_p": r["first_other_stable_p"],
-            "first_other_stable_branch": r["first_other_stable_branch"],
-            "autorotation": r["autorotation"], "n_solutions_at_zero": r["n_solutions_at_zero"],
-            "other_attractor_at_zero": r["other_attractor_at_zero"],
-            "phillips_p": p_crit,
-            "classical_da_deg": r["side"] * deg(classical_critical_aileron(lin, lin.omega_psi)),
-            "classical_phillips_da_deg": r["side"] * deg(classical_critical_aileron(lin, p_crit)),
-        })
-    return pd.DataFrame(out)
+        out.append(CriticalControl(
+            side=r["side"], de_deg=de_deg, dr_deg=dr_deg, degree=degree,
+            basic_fold_da_deg=deg(r["basic_fold_da"]), basic_fold_p=r["basic_fold_p"],
+            first_other_stable_da_deg=deg(r["first_other_stable_da"]),
+            first_other_stable_p=r["first_other_stable_p"],
+            first_other_stable_branch=r["first_other_stable_branch"],
+            autorotation=r["autorotation"], n_solutions_at_zero=r["n_solutions_at_zero"],
+            other_attractor_at_zero=r["other_attractor_at_zero"],
+            phillips_p=p_crit,
+            classical_da_deg=r["side"] * deg(classical_critical_aileron(lin, lin.omega_psi)),
+            classical_phillips_da_deg=r["side"] * deg(classical_critical_aileron(lin, p_crit)),
+        ))
+    return CriticalControls(ap.name, tuple(out))
 
 
 def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0, 90.0), n: int = 4001) -> pd.DataFrame:

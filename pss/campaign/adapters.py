@@ -116,20 +116,19 @@ def predictor_available() -> bool:
 
 def branches(ap, de_deg: float, dr_deg: float, da_range_deg, degree: int) -> pd.DataFrame:
     """``pss.branches``: columns branch, basic, da_deg, p, q, r, beta_deg, alpha_deg, stable, attractor."""
-    return _api().branches(ap, de_deg=de_deg, dr_deg=dr_deg, da_deg=tuple(da_range_deg), degree=degree)
+    return _api().branches(ap, de_deg=de_deg, dr_deg=dr_deg, da_deg=tuple(da_range_deg), degree=degree).to_frame()
 
 
 def solve(ap, da_deg: float, de_deg: float, dr_deg: float, degree: int) -> pd.DataFrame:
     """``pss.solve``: every PSS solution at one control setting."""
-    return _api().solve(ap, da_deg=da_deg, de_deg=de_deg, dr_deg=dr_deg, degree=degree)
+    return _api().solve(ap, da_deg=da_deg, de_deg=de_deg, dr_deg=dr_deg, degree=degree).to_frame()
 
 
 def critical_controls(ap, de_deg: float, dr_deg: float, da_range_deg, degree: int) -> pd.DataFrame:
     """``pss.critical_controls``: one row per candidate, with (at least) side, basic_fold_da_deg,
     first_other_stable_da_deg, autorotation. Missing columns are added as NaN so the tables keep shape."""
     df = _api().critical_controls(ap, de_deg=de_deg, dr_deg=dr_deg, da_deg=tuple(da_range_deg),
-                                  degree=degree)
-    df = pd.DataFrame(df).reset_index(drop=True)
+                                  degree=degree).to_frame()
     for col, fill in (("side", np.nan), ("basic_fold_da_deg", np.nan),
                       ("first_other_stable_da_deg", np.nan), ("autorotation", False)):
         if col not in df:

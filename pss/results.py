@@ -1,0 +1,339 @@
+"""Result objects of the public predictor API: frozen dataclasses, degrees at the edge.
+
+:func:`pss.solve`, :func:`pss.branches`, :func:`pss.folds`, :func:`pss.hopf`,
+:func:`pss.bifurcations` and :func:`pss.critical_controls` return these. Each holds its columns as
+arrays (angles in degrees, named ``*_deg``; rates in rad/s) with the controls it was computed for,
+and gives a table with ``.to_frame()`` (a :class:`pandas.DataFrame`), a readable ``repr`` and an
+HTML one for notebooks (``_repr_html_``).
+
+Until the next release they also stand in for the DataFrame (or dict) these functions returned
+before: ``res["da_deg"]``, ``len(res)``, iteration and the DataFrame's methods (``res.iloc``,
+``res.groupby``, ``res.to_csv``, ...) act on ``res.to_frame()``. New code should call
+``.to_frame()`` (or read the fields) explicitly.
+
+pandas is imported only when a table is built, so that the result objects cost nothing to import.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+import numpy as np
+
+#: Rows a repr shows (first and last halves) before it elides the rest.
+_REPR_ROWS = 20
+
+__all__ = ["SolutionTable", "BranchTable", "FoldTable", "HopfTable", "Bifurcations", "CriticalControl",
+           "CriticalControls"]
+
+
+class _Table:
+    """A result that reads as a table: its array fields listed in ``_COLUMNS`` (in column order;
+    a field that is None is not a column), the others its context."""
+
+    _COLUMNS: tuple = ()
+    _TITLE = "table"
+
+    def _columns(self) -> dict:
+        return {c: getattr(self, c) for c in self._COLUMNS if getattr(self, c) is not None}
+
+    def _attrs(self) -> dict:
+        """The frame's ``attrs`` (none by default)."""
+        return {}
+
+    def _context(self) -> str:
+        names = [f.name for f in fields(self) if f.name not in self._COLUMNS]
+        return ", ".join(f"{n}={getattr(self, n)!r}" for n in names)
+
+    def to_frame(self):
+        """The table as a new :class:`pandas.DataFrame`, one row per entry."""
+        import pandas as pd
+
+        df = pd.DataFrame(self._columns())
+        df.attrs.update(self._attrs())
+        return df
+
+    @functools.cached_property
+    def _frame(self):
+        """The frame the DataFrame-style access of the previous release reads (built once)."""
+        return self.to_frame()
+
+    def __len__(self) -> int:
+        cols = self._columns()
+        return len(next(iter(cols.values()))) if cols else 0
+
+    # --- the DataFrame of the previous release (one release): delegate to the frame ------------
+    def __getitem__(self, key):
+        return self._frame[key]
+
+    def __setitem__(self, key, value) -> None:
+        self._frame[key] = value
+
+    def __iter__(self):
+        return iter(self._frame)
+
+    def __contains__(self, key) -> bool:
+        return key in self._frame
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        return getattr(self._frame, name)
+
+    def __repr__(self) -> str:
+        n = len(self)
+        head = f"{type(self).__name__}({self._context()}): {n} {self._TITLE}{'' if n == 1 else 's'}"
+        return head if not n else head + "\n" + self._frame.to_string(index=False, max_rows=_REPR_ROWS)
+
+    def _repr_html_(self) -> str:
+        from html import escape
+
+        n = len(self)
+        return (f"<p><b>{type(self).__name__}</b> ({escape(self._context())}): {n} {self._TITLE}"
+                f"{'' if n == 1 else 's'}</p>" + self._frame._repr_html_())
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class SolutionTable(_Table):
+    """Every real PSS solution at one control setting (:func:`pss.solve`), with stability.
+
+    Columns: branch (with ``label=True``), p, q, r (rad/s), beta_deg, alpha_deg (absolute),
+    dalpha_deg, stable, attractor, max_real_eig (1/s), basic, near_q0.
+    """
+
+    airplane: str
+    da_deg: float
+    de_deg: float
+    dr_deg: float
+    degree: int
+    branch: list | None
+    p: np.ndarray
+    q: np.ndarray
+    r: np.ndarray
+    beta_deg: np.ndarray
+    alpha_deg: np.ndarray
+    dalpha_deg: np.ndarray
+    stable: np.ndarray
+    attractor: np.ndarray
+    max_real_eig: np.ndarray
+    basic: np.ndarray
+    near_q0: np.ndarray
+
+    _COLUMNS = ("branch", "p", "q", "r", "beta_deg", "alpha_deg", "dalpha_deg", "stable", "attractor",
+                "max_real_eig", "basic", "near_q0")
+    _TITLE = "solution"
+
+    def _context(self) -> str:
+        return (f"airplane={self.airplane!r}, da_deg={self.da_deg!r}, de_deg={self.de_deg!r}, "
+                f"dr_deg={self.dr_deg!r}, degree={self.degree}")
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class BranchTable(_Table):
+    """Every PSS branch over an aileron range (:func:`pss.branches`), sampled along each branch.
+
+    Columns: branch (I = basic, II, ...), segment, basic, da_deg, p, q, r (rad/s), beta_deg,
+    alpha_deg, dalpha_deg, stable, attractor, max_real_eig (1/s), near_q0 (degree 9). Rows are
+    ordered along each segment. :meth:`summary` gives one line per segment.
+    """
+
+    airplane: str
+    de_deg: float
+    dr_deg: float
+    degree: int
+    da_range_deg: tuple
+    branch: list
+    segment: np.ndarray
+    basic: np.ndarray
+    da_deg: np.ndarray
+    p: np.ndarray
+    q: np.ndarray
+    r: np.ndarray
+    beta_deg: np.ndarray
+    alpha_deg: np.ndarray
+    dalpha_deg: np.ndarray
+    stable: np.ndarray
+    attractor: np.ndarray
+    max_real_eig: np.ndarray
+    near_q0: np.ndarray | None = None
+
+    _COLUMNS = ("branch", "segment", "basic", "da_deg", "p", "q", "r", "beta_deg", "alpha_deg", "dalpha_deg",
+                "stable", "attractor", "max_real_eig", "near_q0")
+    _TITLE = "point"
+
+    def _context(self) -> str:
+        return (f"airplane={self.airplane!r}, de_deg={self.de_deg!r}, dr_deg={self.dr_deg!r}, "
+                f"degree={self.degree}, da_range_deg={self.da_range_deg!r}, "
+                f"{len(np.unique(self.segment))} segments")
+
+    def _attrs(self) -> dict:
+        return dict(airplane=self.airplane, de_deg=self.de_deg, dr_deg=self.dr_deg, degree=self.degree)
+
+    def summary(self):
+        """One line per branch segment: extent and stability (:func:`pss.branch_summary`)."""
+        from .api import branch_summary
+
+        return branch_summary(self.to_frame())
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class FoldTable(_Table):
+    """Fold points (d(da)/dp = 0) in an aileron range (:func:`pss.folds`): where branches appear
+    or disappear, each verified by a zero eigenvalue of the exact Jacobian.
+
+    Columns: de_deg (for several elevator values only), branch ("I/II": the two that meet), basic
+    (one of them is branch I), da_deg, p, q, r (rad/s), beta_deg, alpha_deg, min_abs_eig (1/s),
+    near_q0. ``elevator_deg``: the elevator value, or the tuple of them.
+    """
+
+    airplane: str
+    elevator_deg: Any
+    dr_deg: float
+    degree: int
+    da_range_deg: tuple
+    de_deg: np.ndarray | None
+    branch: list
+    basic: np.ndarray
+    da_deg: np.ndarray
+    p: np.ndarray
+    q: np.ndarray
+    r: np.ndarray
+    beta_deg: np.ndarray
+    alpha_deg: np.ndarray
+    min_abs_eig: np.ndarray
+    near_q0: np.ndarray
+
+    _COLUMNS = ("de_deg", "branch", "basic", "da_deg", "p", "q", "r", "beta_deg", "alpha_deg", "min_abs_eig",
+                "near_q0")
+    _TITLE = "fold"
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class HopfTable(_Table):
+    """Hopf points (:func:`pss.hopf`): a complex pair of eigenvalues crosses the imaginary axis.
+
+    Columns: de_deg (for several elevator values only), branch, da_deg, p, q, r (rad/s), beta_deg,
+    alpha_deg, omega (rad/s, the pair's frequency). ``elevator_deg``: the elevator value, or the
+    tuple of them.
+    """
+
+    airplane: str
+    elevator_deg: Any
+    dr_deg: float
+    degree: int
+    da_range_deg: tuple
+    de_deg: np.ndarray | None
+    branch: list
+    da_deg: np.ndarray
+    p: np.ndarray
+    q: np.ndarray
+    r: np.ndarray
+    beta_deg: np.ndarray
+    alpha_deg: np.ndarray
+    omega: np.ndarray
+
+    _COLUMNS = ("de_deg", "branch", "da_deg", "p", "q", "r", "beta_deg", "alpha_deg", "omega")
+    _TITLE = "Hopf point"
+
+
+@dataclass(frozen=True, eq=False)
+class Bifurcations:
+    """Folds and Hopf points from one branch computation (:func:`pss.bifurcations`).
+
+    ``res.folds`` and ``res.hopf`` are a :class:`FoldTable` and a :class:`HopfTable`. For one
+    release ``res["folds"]`` and ``res["hopf"]`` still give the DataFrames (the dict of the previous
+    release), as do ``keys()``, ``items()``, iteration and ``len``.
+    """
+
+    folds: FoldTable
+    hopf: HopfTable
+
+    def __repr__(self) -> str:
+        return f"Bifurcations:\n{self.folds!r}\n{self.hopf!r}"
+
+    def _repr_html_(self) -> str:
+        return self.folds._repr_html_() + self.hopf._repr_html_()
+
+    # --- the dict of the previous release (one release) ----------------------------------------
+    def __getitem__(self, key: str):
+        if key not in ("folds", "hopf"):
+            raise KeyError(key)
+        return getattr(self, key)._frame
+
+    def keys(self):
+        return ("folds", "hopf")
+
+    def items(self):
+        return [(k, self[k]) for k in self.keys()]
+
+    def values(self):
+        return [self[k] for k in self.keys()]
+
+    def __iter__(self):
+        return iter(self.keys())
+
+    def __len__(self) -> int:
+        return 2
+
+    def __contains__(self, key) -> bool:
+        return key in self.keys()
+
+
+@dataclass(frozen=True, eq=False)
+class CriticalControl:
+    """The critical aileron values on one side (``side`` +1: da > 0, -1: da < 0) for fixed (de, dr).
+
+    ``basic_fold_da_deg``: where branch I disappears (p there: ``basic_fold_p`` rad/s);
+    ``first_other_stable_da_deg``: the smallest |da| at which another branch has a stable (or
+    attractor) solution (p, branch there); ``autorotation``: more than one solution at da = 0
+    (``n_solutions_at_zero``), ``other_attractor_at_zero``; ``phillips_p`` (rad/s, NaN if Q has no
+    positive real root), ``classical_da_deg`` (p = omega_psi) and ``classical_phillips_da_deg``.
+    """
+
+    side: int
+    de_deg: float
+    dr_deg: float
+    degree: int
+    basic_fold_da_deg: float
+    basic_fold_p: float
+    first_other_stable_da_deg: float
+    first_other_stable_p: float
+    first_other_stable_branch: str
+    autorotation: bool
+    n_solutions_at_zero: int
+    other_attractor_at_zero: bool
+    phillips_p: float
+    classical_da_deg: float
+    classical_phillips_da_deg: float
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class CriticalControls(_Table):
+    """Critical controls for fixed (de, dr) (:func:`pss.critical_controls`): one
+    :class:`CriticalControl` per side, in ``rows`` (da > 0 first); the table has their fields as columns."""
+
+    airplane: str
+    rows: tuple
+
+    _TITLE = "side"
+
+    def _columns(self) -> dict:
+        return {f.name: [getattr(r, f.name) for r in self.rows] for f in fields(CriticalControl)}
+
+    def _context(self) -> str:
+        return f"airplane={self.airplane!r}"
+
+    def to_frame(self):
+        """The table as a new :class:`pandas.DataFrame`, one row per side."""
+        import pandas as pd
+
+        return pd.DataFrame([asdict(r) for r in self.rows])
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def on_side(self, side: int) -> CriticalControl:
+        """The row of one side (+1 or -1)."""
+        return next(r for r in self.rows if r.side == side)
