@@ -119,9 +119,9 @@ def branches(ap, de_deg: float, dr_deg: float, da_range_deg, degree: int) -> pd.
     return _api().branches(ap, de_deg=de_deg, dr_deg=dr_deg, da_deg=tuple(da_range_deg), degree=degree).to_frame()
 
 
-def solve(ap, da_deg: float, de_deg: float, dr_deg: float, degree: int) -> pd.DataFrame:
-    """``pss.solve``: every PSS solution at one control setting."""
-    return _api().solve(ap, da_deg=da_deg, de_deg=de_deg, dr_deg=dr_deg, degree=degree).to_frame()
+def solve(ap, da_deg: float, de_deg: float, dr_deg: float, degree: int, label: bool = False) -> pd.DataFrame:
+    """``pss.solve``: every PSS solution at one control setting (``label``: first a ``branch`` column)."""
+    return _api().solve(ap, da_deg=da_deg, de_deg=de_deg, dr_deg=dr_deg, degree=degree, label=label).to_frame()
 
 
 def critical_controls(ap, de_deg: float, dr_deg: float, da_range_deg, degree: int) -> pd.DataFrame:

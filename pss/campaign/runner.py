@@ -99,38 +99,14 @@ def _pss_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, console: Console, 
         ap = lc.airplanes[c.airplane]
         parts = []
         ats = [("held", c.da_deg)] + ([("after pulse", 0.0)] if c.pulse_s is not None else [])
-        sid = setting_id(c.study, c.de_deg, c.dr_deg)
-        br = pd.read_parquet(out / files["branches"][sid]) if sid in files["branches"] else None
         for at, da in ats:
-            s = adapters.solve(ap, da, c.de_deg, c.dr_deg, st.degree).copy()
+            # each solution with the numeral of its branch (pss.core.labels, as the branches tables)
+            s = adapters.solve(ap, da, c.de_deg, c.dr_deg, st.degree, label=True)
             s.insert(0, "at", at)
             s.insert(1, "da_deg", da)
-            s.insert(2, "branch", _branch_labels(s, br, da))
             parts.append(s)
         files["solve"][c.case_id] = save(pd.concat(parts, ignore_index=True), f"solve__{c.case_id}")
     return files
-
-
-def _branch_labels(sol: pd.DataFrame, branches: pd.DataFrame | None, da_deg: float) -> list[str]:
-    """Label each PSS solution with the branch numeral (I, II, ...) of the nearest sampled branch point.
-
-    Branch I is taken from the solver's own ``basic`` flag; the others from the branches table at the
-    nearest sampled aileron (within 1 deg and 0.1 rad/s in p), else "" (not identified)."""
-    labels = []
-    for _, r in sol.iterrows():
-        if bool(r.get("basic", False)):
-            labels.append("I")
-            continue
-        lab = ""
-        if branches is not None and len(branches):
-            near = branches[(branches["da_deg"] - da_deg).abs() <= 1.0]
-            if len(near):
-                d = (near["p"] - r["p"]).abs() + (near["da_deg"] - da_deg).abs() * 0.01
-                j = d.idxmin()
-                if abs(near.loc[j, "p"] - r["p"]) < 0.1:
-                    lab = str(near.loc[j, "branch"])
-        labels.append(lab)
-    return labels
 
 
 def _manifest(lc: LoadedCampaign, plan: Plan, pss_files: dict, recordings: dict, stats: dict,
