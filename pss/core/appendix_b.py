@@ -80,7 +80,7 @@ from .labels import LABEL_DA, label_points
 from .roots import fujiwara_bound
 from .pss_equations import polynomials
 from .solutions import Solutions
-from .stability import DEFAULT_ATTRACTOR_GROWTH, charpoly, classify, hopf_frequency, hurwitz_det
+from .stability import DEFAULT_ATTRACTOR_GROWTH, charpoly, classify, hopf_frequency, hurwitz_det, qr_factor
 
 #: Angle-of-attack range searched, absolute alpha in degrees: a stated PHYSICAL range, not derived.
 #: Nothing in (B1)-(B5) bounds alpha by itself: tables hold their end values beyond their range
@@ -418,7 +418,7 @@ class Curve:
 
     @property
     def qr(self) -> float:
-        return 0.0 if self.degree == 5 else 1.0
+        return qr_factor(self.degree)
 
     @property
     def fold_links(self) -> list:
@@ -1041,7 +1041,7 @@ def solve_grid(ap: Airplane, da, de, dr: float = 0.0, degree: int = 9,
     da = np.atleast_1d(np.asarray(da, dtype=float))
     de = np.atleast_1d(np.asarray(de, dtype=float))
     dmax = float(np.max(np.abs(da))) if da.size else 0.0
-    qr = 0.0 if degree == 5 else 1.0
+    qr = qr_factor(degree)
     cols = {k: [] for k in ("i_da", "i_de", "x", "basic")}
     for k, de_k in enumerate(de):
         curve = trace(ap, float(de_k), dr, degree, da_max=dmax)

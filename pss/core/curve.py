@@ -38,6 +38,7 @@ from .folds import verified_folds, verified_folds_many
 from .pss_equations import polynomials, pss_state, roll_residual
 from .roots import (_horner_columns, _hval, _pder, _poly_scale, _polyadd, _polyder, _polymul, _polysub,
                     _sign_changes, _sign_changes_many, fujiwara_bound, real_roots, real_roots_many)
+from .stability import qr_factor
 
 
 #: A ninth-degree root is "near Q = 0" (one of the paper's four extra, divergent solutions) when
@@ -106,7 +107,7 @@ def _defined_at_q0(ap, p, q, r, beta, dalpha, da, de, dr, degree) -> np.ndarray:
     ok = np.ones(p.shape, bool)
     near = qrel < 1e-6
     if np.any(near):
-        qr_ = 0.0 if degree == 5 else 1.0
+        qr_ = qr_factor(degree)
         sel = [np.asarray(v)[near] if np.ndim(v) else v for v in (p, q, r, dalpha, beta, da, de, dr)]
         with np.errstate(all="ignore"):
             res = np.max(np.abs(np.array(rates5(ap, *sel, qr_))) / np.array(residual_scale5(ap, *sel, qr_)), axis=0)
@@ -131,7 +132,7 @@ def polish_on_equations(ap, p, da, de, dr, degree) -> np.ndarray:
     p = np.asarray(p, dtype=float)
     if not p.size:
         return p
-    qr = 0.0 if degree == 5 else 1.0
+    qr = qr_factor(degree)
 
     def f(x):
         with np.errstate(all="ignore"):

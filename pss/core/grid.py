@@ -9,7 +9,7 @@ from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
 from .curve import SolutionCurve, _check_degree, _defined_at_q0, polish_on_equations
-from .roots import _poly_scale, illinois
+from .roots import _hval, _poly_scale, illinois
 from .spans import _spans_many
 from .pss_equations import jacobian_exact_entries, polynomials, pss_state
 from .stability import DEFAULT_ATTRACTOR_GROWTH, classify_hurwitz
@@ -54,13 +54,9 @@ def _brackets(curve: SolutionCurve, targets: np.ndarray, R: float):
 
 
 def _horner(c: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Polynomial values with shared coefficients c (deg+1,) or one row of c (n, deg+1) per point."""
-    if c.ndim == 1:
-        return npoly.polyval(x, c)
-    y = np.zeros_like(x)
-    for k in range(c.shape[1] - 1, -1, -1):
-        y = y * x + c[:, k]
-    return y
+    """Polynomial values with shared coefficients c (deg+1,) or one row of c (n, deg+1) per point
+    (:func:`pss.core.roots._hval` on the coefficient axis)."""
+    return _hval(c if c.ndim == 1 else c.T, x)
 
 
 def _newton_affine(A: np.ndarray, B: np.ndarray, t, p, pmin, pmax, iters: int = 8):

@@ -309,7 +309,7 @@ def jacobian_exact_entries(ap: Airplane, p, q, r, dalpha, beta, qr: float = 1.0)
     """The entries of :func:`jacobian_exact` as a 5x5 nested list of arrays (or constants).
 
     For batches, keeping the entries as separate flat arrays avoids building and re-slicing an
-    (n, 5, 5) stack (see ``predictor.charpoly_sparse``). Structural zeros are the float 0.0.
+    (n, 5, 5) stack (see :func:`pss.core.stability.charpoly_sparse`). Structural zeros are the float 0.0.
     """
     d = ap.derivatives
     p, q, r, dalpha, beta = (np.asarray(v, dtype=float) for v in (p, q, r, dalpha, beta))

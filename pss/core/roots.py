@@ -25,9 +25,20 @@ from .pss_equations import _add2
 
 
 def _hval(c: np.ndarray, x):
-    """Polynomial value by Horner's rule (low-to-high c), the same operations as npoly.polyval
-    without its per-call overhead."""
+    """Polynomial values by Horner's rule: the project's one Horner.
+
+    ``c`` holds the coefficients low to high along its first axis; its other axes broadcast against
+    x: one polynomial for every x (c of shape (n,)), one per point (c (n, m), x (m,)), several per
+    point (c (n, k, m)). Elementwise these are npoly.polyval's operations (``y = c[-1] + 0 x``, then
+    ``y = y x + c[k]``), hence its bits, without its per-call overhead; on arrays the loop updates y
+    in place (the same operations).
+    """
     y = c[-1] + 0.0 * x
+    if isinstance(y, np.ndarray) and y.ndim:
+        for k in range(len(c) - 2, -1, -1):
+            y *= x
+            y += c[k]
+        return y
     for k in range(len(c) - 2, -1, -1):
         y = y * x + c[k]
     return y
@@ -190,11 +201,7 @@ def _horner_columns(C: np.ndarray, x: np.ndarray) -> tuple:
     or (n, rows) + x.shape, a set per point. Per element the operations are the same either way
     (``y = c[-1] + 0 x``, then ``y = y x + c[k]``), hence the same bits."""
     Ct = C.reshape(C.shape + (1,) * x.ndim) if C.ndim == 2 else C  # long inner loops over the points
-    y = Ct[-1] + 0.0 * x  # a new array of the full shape: updated in place (the same operations)
-    for k in range(C.shape[0] - 2, -1, -1):
-        y *= x
-        y += Ct[k]
-    return tuple(y)
+    return tuple(_hval(Ct, x))
 
 
 def fujiwara_bound(N0: np.ndarray, N1: np.ndarray, N2: np.ndarray, da_max: float) -> float:
