@@ -28,7 +28,7 @@ from .core.interface import predictor_for
 from .core.pss_equations import classical_critical_aileron
 from .core.stability import DEFAULT_ATTRACTOR_GROWTH
 from .results import (Bifurcations, BranchTable, CriticalControl, CriticalControls, FoldTable, HopfTable,
-                      SolutionTable)
+                      SolutionTable, branch_summary)
 
 __all__ = ["load_airplane", "solve", "branches", "bifurcations", "folds", "hopf", "critical_controls",
            "critical_boundary", "phillips", "branch_summary", "certify", "certified_envelope"]
@@ -272,22 +272,6 @@ def phillips(ap) -> pd.DataFrame:
         "phillips_p": rates,
         "classical_da_deg": [deg(classical_critical_aileron(ap, float(p))) for p in rates],
     })
-
-
-def branch_summary(df: pd.DataFrame) -> pd.DataFrame:
-    """One line per branch segment of a :func:`branches` table: extent and stability."""
-    rows = []
-    for seg, g in df.groupby("segment", sort=False):
-        rows.append({
-            "branch": g["branch"].iloc[0], "basic": bool(g["basic"].iloc[0]),
-            "da_deg_min": g["da_deg"].min(), "da_deg_max": g["da_deg"].max(),
-            "p_min": g["p"].min(), "p_max": g["p"].max(),
-            "alpha_deg_min": g["alpha_deg"].min(), "alpha_deg_max": g["alpha_deg"].max(),
-            "beta_deg_min": g["beta_deg"].min(), "beta_deg_max": g["beta_deg"].max(),
-            "stable_fraction": g["stable"].mean(), "attractor_fraction": g["attractor"].mean(),
-            "points": len(g),
-        })
-    return pd.DataFrame(rows)
 
 
 # --- certify: a no-jump certificate over a box of controls ------------------------------

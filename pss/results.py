@@ -26,7 +26,7 @@ import numpy as np
 _REPR_ROWS = 20
 
 __all__ = ["SolutionTable", "BranchTable", "FoldTable", "HopfTable", "Bifurcations", "CriticalControl",
-           "CriticalControls"]
+           "CriticalControls", "branch_summary"]
 
 
 class _Table:
@@ -173,8 +173,6 @@ class BranchTable(_Table):
 
     def summary(self):
         """One line per branch segment: extent and stability (:func:`pss.branch_summary`)."""
-        from .api import branch_summary
-
         return branch_summary(self.to_frame())
 
 
@@ -337,3 +335,22 @@ class CriticalControls(_Table):
     def on_side(self, side: int) -> CriticalControl:
         """The row of one side (+1 or -1)."""
         return next(r for r in self.rows if r.side == side)
+
+
+def branch_summary(df):
+    """One line per branch segment of a :func:`pss.branches` table (a :class:`BranchTable` or its
+    DataFrame): extent and stability, as a DataFrame."""
+    import pandas as pd
+
+    rows = []
+    for seg, g in df.groupby("segment", sort=False):
+        rows.append({
+            "branch": g["branch"].iloc[0], "basic": bool(g["basic"].iloc[0]),
+            "da_deg_min": g["da_deg"].min(), "da_deg_max": g["da_deg"].max(),
+            "p_min": g["p"].min(), "p_max": g["p"].max(),
+            "alpha_deg_min": g["alpha_deg"].min(), "alpha_deg_max": g["alpha_deg"].max(),
+            "beta_deg_min": g["beta_deg"].min(), "beta_deg_max": g["beta_deg"].max(),
+            "stable_fraction": g["stable"].mean(), "attractor_fraction": g["attractor"].mean(),
+            "points": len(g),
+        })
+    return pd.DataFrame(rows)

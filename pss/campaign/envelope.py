@@ -23,6 +23,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from ..core.interface import predictor_for
 from .jobs import airplane_fingerprint, code_fingerprint
 from .store import _atomic_write_bytes, _sha256_file, atomic_write
 
@@ -132,7 +133,7 @@ def check_envelopes(lc) -> None:
                 f"{lc.source}: studies[{i}].certified_envelope: a study of a JSBSim aircraft is imported with "
                 "alpha-dependent derivatives; the certificate needs linear aerodynamics (Eqs. 15-16), so "
                 "remove the key from this study")
-        if not ap.is_linear:
+        if not predictor_for(ap).supports("certify"):
             raise CampaignError(
                 f"{lc.source}: studies[{i}].certified_envelope: airplane {study.airplane!r} has alpha-dependent "
                 f"derivatives ({', '.join(ap.derivatives.alpha_dependent)}); the certificate needs linear "
