@@ -784,7 +784,7 @@ def basic_state(ap: Airplane, da: float, de: float, dr: float = 0.0, degree: int
 
 @dataclass
 class BranchSetB:
-    """Every branch in an aileron range (same fields as :class:`pss.core.predictor.BranchSet`)."""
+    """Every branch in an aileron range (same fields as :class:`pss.core.branches.BranchSet`)."""
 
     curve: Curve
     da_range: tuple

@@ -272,7 +272,7 @@ def bifurcations_many(ap: Airplane, des, dr: float, da_range: tuple[float, float
     """:func:`bifurcations` for several elevator values ``des`` (rad) at once, one
     :class:`Bifurcations` each, identical bit for bit to the single calls' (and memoised with them).
 
-    The curves of the batch are prepared together (:func:`pss.core.branches.prepared_curves`), and
+    The curves of the batch are prepared together (:func:`prepared_curves`), and
     with ``hopf`` their in-range spans and Hopf points are found in one pass for all of them, so
     that one root finding, one fold verification and one Hopf refinement serve every elevator value.
     ``hopf=False`` leaves the Hopf points to be computed on first use, curve by curve (critical

@@ -115,6 +115,17 @@ def predictor_for(ap: Airplane) -> Predictor:
 
     Predictors hold no state of their own (the curves are memoised by the modules that build them,
     per airplane and controls), so a new one per call costs nothing.
+
+    Parameters
+    ----------
+    ap : Airplane
+        Any airplane (constant or alpha-dependent derivatives).
+
+    Returns
+    -------
+    Predictor
+        :class:`~pss.core.predictor.PolynomialPredictor` if ``ap.is_linear``, else
+        :class:`~pss.core.appendix_b.AppendixBPredictor`.
     """
     if ap.is_linear:
         return PolynomialPredictor(ap)

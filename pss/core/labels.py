@@ -95,9 +95,23 @@ def numerals(order: list, partners: list, mirror: Callable[[int, int], bool]) ->
 def label_extents(curve: LabelledCurve, extents: Iterable[tuple[int, float, float]], da_max: float) -> dict:
     """Segment -> numeral from the p-extent of each segment over |da| <= ``da_max`` (rad).
 
-    ``extents``: (segment, p_a, p_b) for every in-range part of a segment (the ends of its monotone
-    pieces, which do not depend on how rounding split a branch into pieces). Order: fold distance
-    from I (folds with |da| <= da_max), positive roll rate first, increasing mid-|p| of the extent.
+    Order: fold distance from I (folds with |da| <= da_max), positive roll rate first, increasing
+    mid-|p| of the extent.
+
+    Parameters
+    ----------
+    curve : LabelledCurve
+        Its ``basic_segment`` and ``fold_links``.
+    extents : iterable of (int, float, float)
+        (segment, p_a, p_b) rad/s for every in-range part of a segment (the ends of its monotone
+        pieces, which do not depend on how rounding split a branch into pieces).
+    da_max : float
+        rad; folds with |da| <= da_max join their segments.
+
+    Returns
+    -------
+    dict
+        segment -> numeral ("I", "II", ...).
     """
     ext: dict = {}
     for seg, a, b in extents:
@@ -122,10 +136,24 @@ def label_extents(curve: LabelledCurve, extents: Iterable[tuple[int, float, floa
 
 
 def label_points(curve: LabelledCurve, segment: np.ndarray, p: np.ndarray, da_range: tuple[float, float]) -> dict:
-    """Segment -> numeral from sample points (``segment``, ``p`` rad/s) of the branches in ``da_range``.
+    """Segment -> numeral from sample points of the branches in ``da_range``.
 
     Order: fold distance from I (folds inside the range), roll rate of the sign the range's aileron
     gives first, increasing mean |p|. Mirror images (the same mean |p|, opposite sign) share a numeral.
+
+    Parameters
+    ----------
+    curve : LabelledCurve
+        Its ``basic_segment`` and ``fold_links``.
+    segment, p : ndarray
+        The segment and roll rate (rad/s) of every sample point.
+    da_range : (float, float)
+        rad; folds inside it join their segments.
+
+    Returns
+    -------
+    dict
+        segment -> numeral ("I", "II", ...).
     """
     segs = [int(s) for s in np.unique(segment)]
     lo, hi = da_range
