@@ -1,15 +1,16 @@
 """Public Python API of the predictor: degrees in argument names and columns, rates in rad/s.
 
-Thin wrappers around :mod:`pss.core.predictor` that convert units at the edge and return pandas
-DataFrames. ``ap`` may be an :class:`~pss.core.airplane.Airplane`, a built-in name or a YAML path.
+Thin wrappers around the airplane's predictor (:func:`pss.core.interface.predictor_for`: the
+polynomial one for linear aerodynamics, Appendix B's for alpha-dependent derivatives, with the same
+columns) that convert units at the edge. ``ap`` may be an :class:`~pss.core.airplane.Airplane`, a
+built-in name or a YAML path.
 
-Airplanes with alpha-dependent derivatives (``not ap.is_linear``, Appendix B) are dispatched to
-:mod:`pss.core.appendix_b` by :func:`solve`, :func:`branches`, :func:`folds`, :func:`hopf` and
-:func:`critical_controls`, with the same columns. There ``degree=9`` means the full equations
-(q r term included) and ``degree=5`` drops the q r term; solutions are those inside the search
-region of :mod:`pss.core.appendix_b` (every real p, |alpha| <= 90 deg), ``near_q0`` is
-always False, and the Phillips / classical columns of :func:`critical_controls` are those of the
-trim linearisation. :func:`critical_boundary` and :func:`phillips` need linear aerodynamics.
+For Appendix-B airplanes ``degree=9`` means the full equations (q r term included) and
+``degree=5`` drops the q r term; solutions are those inside the search region of
+:mod:`pss.core.appendix_b` (every real p, |alpha| <= 90 deg), ``near_q0`` is always False, and the
+Phillips / classical columns of :func:`critical_controls` are those of the trim linearisation.
+:func:`critical_boundary`, :func:`phillips`, :func:`certify` and ``jacobian="eq17"`` need linear
+aerodynamics: elsewhere they raise :class:`~pss.core.errors.NotSupported`.
 """
 
 from __future__ import annotations
@@ -21,10 +22,13 @@ import numpy as np
 import pandas as pd
 
 from .airplane_file import load_airplane as _load
-from .core import appendix_b as _apb
-from .core import predictor as _pr
 from .core.airplane import Airplane
-from .core.pss_equations import classical_critical_aileron, phillips_critical_rates
+from .core.errors import NotSupported
+from .core.interface import predictor_for
+from .core.pss_equations import classical_critical_aileron
+from .core.stability import DEFAULT_ATTRACTOR_GROWTH
+from .results import (Bifurcations, BranchTable, CriticalControl, CriticalControls, FoldTable, HopfTable,
+                      SolutionTable, branch_summary)
 
 __all__ = ["load_airplane", "solve", "branches", "bifurcations", "folds", "hopf", "critical_controls",
            "critical_boundary", "phillips", "branch_summary", "certify", "certified_envelope"]
@@ -39,7 +43,7 @@ def load_airplane(ap) -> Airplane:
 
 
 def _check(*, growth=None, jacobian=None, points_per_branch=None, degree=None, **angles_deg) -> None:
-    """No API parameter is ignored or allowed to be NaN (issue 16)."""
+    """No API parameter is ignored or allowed to be NaN."""
     for name, v in angles_deg.items():
         if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or not math.isfinite(v):
             raise ValueError(f"{name} must be a finite number of degrees, got {v!r}")
@@ -68,90 +72,69 @@ def _range(da_deg) -> tuple[float, float]:
 
 
 def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, degree: int = 5,
-          growth: float = _pr.DEFAULT_ATTRACTOR_GROWTH, jacobian: str = "exact",
-          label: bool = False) -> pd.DataFrame:
-    """All real PSS solutions at one control setting, with stability (Eqs. 9, 15/16, 17).
+          growth: float = DEFAULT_ATTRACTOR_GROWTH, jacobian: str = "exact",
+          label: bool = False) -> SolutionTable:
+    """All real PSS solutions at one control setting (Eqs. 9, 15/16, 17).
 
-    Columns: p, q, r (rad/s), beta_deg, alpha_deg (absolute), dalpha_deg, stable, attractor,
-    max_real_eig (1/s), basic (on branch I), near_q0 (ninth-degree extra root near Q = 0); with
-    ``label=True`` first a ``branch`` column (label as in :func:`branches`, whatever its range;
-    linear aerodynamics only).
+    Returns a :class:`~pss.results.SolutionTable`; ``.to_frame()`` gives the DataFrame this function
+    returned before (for one release the result still answers ``res["p"]``, ``len(res)`` and the
+    DataFrame's methods). Columns: p, q, r (rad/s), beta_deg, alpha_deg (absolute), dalpha_deg,
+    stable, attractor, max_real_eig (1/s), basic (on branch I), near_q0 (ninth-degree extra root
+    near Q = 0); with ``label=True`` first a ``branch`` column (the numeral of the branch it lies
+    on, numbered over |da| <= 90 deg as :func:`branches` numbers them, whatever the range).
     """
     _check(growth=growth, jacobian=jacobian, degree=degree, da_deg=da_deg, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
-    if not ap.is_linear:  # Appendix B (degree 9: with the q r term; 5: without)
-        _linear_only_option(ap, jacobian=jacobian != "exact")
-        s = _apb.solve(ap, rad(da_deg), rad(de_deg), rad(dr_deg), degree, growth)
-    else:
-        s = _pr.solve(ap, rad(da_deg), rad(de_deg), rad(dr_deg), degree, growth, jacobian)
-    df = pd.DataFrame({
-        "p": s.p, "q": s.q, "r": s.r, "beta_deg": deg(s.beta), "alpha_deg": deg(ap.alpha0 + s.dalpha),
-        "dalpha_deg": deg(s.dalpha), "stable": s.stable, "attractor": s.attractor,
-        "max_real_eig": s.max_real_eig, "basic": s.basic, "near_q0": s.near_q0,
-    })
+    pred = predictor_for(ap)
+    s = pred.solve(rad(da_deg), rad(de_deg), rad(dr_deg), degree=degree, growth=growth, jacobian_kind=jacobian)
+    branch = None
     if label:  # the branch each solution lies on, labelled as by branches() whatever its range
-        # ("" for Appendix B airplanes, whose labels are not yet range-independent)
-        labels = _pr.solution_labels(ap, rad(de_deg), rad(dr_deg), degree) if ap.is_linear else {}
-        df.insert(0, "branch", [labels.get(int(k), "?") if labels else "" for k in s.segment])
-    return df
+        labels = pred.labels(rad(de_deg), rad(dr_deg), degree=degree)
+        branch = [labels.get(int(k), "?") if labels else "" for k in s.segment]
+    return SolutionTable(ap.name, da_deg, de_deg, dr_deg, degree, branch, s.p, s.q, s.r, deg(s.beta),
+                         deg(ap.alpha0 + s.dalpha), deg(s.dalpha), s.stable, s.attractor, s.max_real_eig,
+                         s.basic, s.near_q0)
 
 
-class LinearOnlyError(ValueError, NotImplementedError):
-    """A feature of the polynomial (linear-aerodynamics) predictor asked of an Appendix B airplane."""
-
-
-def _linear_only_option(ap: Airplane, what: str = "", **used: bool) -> None:
-    """Refuse, clearly, what only the polynomial (linear-aerodynamics) predictor provides."""
-    for name, flag in used.items():
-        if flag:
-            raise LinearOnlyError(f"airplane {ap.name!r} has alpha-dependent derivatives (Appendix B): "
-                             f"option {name!r} is available only for linear aerodynamics")
-    if what:
-        raise LinearOnlyError(f"airplane {ap.name!r} has alpha-dependent derivatives "
-                                  f"({', '.join(ap.derivatives.alpha_dependent)}): {what} is available "
-                                  "only for linear aerodynamics (the polynomial predictor)")
-
-
-def _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch=200, growth=_pr.DEFAULT_ATTRACTOR_GROWTH):
-    _check(growth=growth, points_per_branch=points_per_branch, degree=degree, de_deg=de_deg, dr_deg=dr_deg)
-    ap = load_airplane(ap)
-    if not ap.is_linear:  # Appendix B: same BranchSet fields
-        return ap, _apb.branches(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree, points_per_branch,
-                                 growth)
-    return ap, _pr.branches(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree, points_per_branch, growth)
+#: The former name of :class:`~pss.core.errors.NotSupported` (kept for one release).
+LinearOnlyError = NotSupported
 
 
 def branches(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5,
-             points_per_branch: int = 200, growth: float = _pr.DEFAULT_ATTRACTOR_GROWTH) -> pd.DataFrame:
+             points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> BranchTable:
     """Every PSS branch over an aileron range, sampled along each branch, with stability.
 
-    Columns: branch (I = basic, II, III, ... by increasing mean |p|; mirror images share a numeral),
-    segment (unique id), basic, da_deg, p, q, r, beta_deg, alpha_deg, dalpha_deg, stable, attractor,
-    max_real_eig (and near_q0 for degree 9). Rows are ordered along each segment.
+    Returns a :class:`~pss.results.BranchTable` (``.to_frame()``: the DataFrame of the previous
+    release, which the result still stands in for). Columns: branch (I = basic, II, III, ... by
+    increasing mean |p|; mirror images share a numeral), segment (unique id), basic, da_deg, p, q,
+    r, beta_deg, alpha_deg, dalpha_deg, stable, attractor, max_real_eig (and near_q0 for degree 9).
+    Rows are ordered along each segment.
     """
-    ap, bs = _branchset(ap, de_deg, dr_deg, da_deg, degree, points_per_branch, growth)
+    _check(growth=growth, points_per_branch=points_per_branch, degree=degree, de_deg=de_deg, dr_deg=dr_deg)
+    ap = load_airplane(ap)
+    bs = predictor_for(ap).branches(rad(de_deg), rad(dr_deg), _range(da_deg), degree=degree,
+                                    points_per_branch=points_per_branch, growth=growth)
     pts = bs.points
     seg = pts["segment"].astype(int)
-    df = pd.DataFrame({
-        "branch": [bs.labels.get(s, "?") for s in seg], "segment": seg,
-        "basic": seg == (bs.curve.basic_segment if bs.curve.basic_segment is not None else -1),
-        "da_deg": deg(pts["da"]), "p": pts["p"], "q": pts["q"], "r": pts["r"],
-        "beta_deg": deg(pts["beta"]), "alpha_deg": deg(ap.alpha0 + pts["dalpha"]),
-        "dalpha_deg": deg(pts["dalpha"]), "stable": pts["stable"], "attractor": pts["attractor"],
-        "max_real_eig": pts["max_real_eig"],
-    })
-    if degree == 9:
-        df["near_q0"] = pts["near_q0"]
-    df.attrs.update(airplane=ap.name, de_deg=de_deg, dr_deg=dr_deg, degree=degree)
-    return df
+    return BranchTable(
+        ap.name, de_deg, dr_deg, degree, tuple(da_deg),
+        branch=[bs.labels.get(s, "?") for s in seg], segment=seg,
+        basic=seg == (bs.curve.basic_segment if bs.curve.basic_segment is not None else -1),
+        da_deg=deg(pts["da"]), p=pts["p"], q=pts["q"], r=pts["r"],
+        beta_deg=deg(pts["beta"]), alpha_deg=deg(ap.alpha0 + pts["dalpha"]),
+        dalpha_deg=deg(pts["dalpha"]), stable=pts["stable"], attractor=pts["attractor"],
+        max_real_eig=pts["max_real_eig"], near_q0=pts["near_q0"] if degree == 9 else None)
 
 
-def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> dict:
+def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> Bifurcations:
     """Every fold and Hopf point in the aileron range, from one branch computation.
 
-    Returns ``{"folds": DataFrame, "hopf": DataFrame}`` with the columns of :func:`folds` and
-    :func:`hopf` (which are views of this call). A fold is reported only if the exact Jacobian has a
-    zero eigenvalue there (``min_abs_eig``; see :mod:`pss.core.bifurcations` for the tolerances), once.
+    Returns a :class:`~pss.results.Bifurcations`: ``res.folds`` (a :class:`~pss.results.FoldTable`)
+    and ``res.hopf`` (a :class:`~pss.results.HopfTable`), with the columns of :func:`folds` and
+    :func:`hopf` (which are views of this call); for one release ``res["folds"]`` and
+    ``res["hopf"]`` still give the DataFrames of the previous release's dict. A fold is reported
+    only if the exact Jacobian has a zero eigenvalue there (``min_abs_eig``; see
+    :mod:`pss.core.folds` for the tolerances), once.
 
     ``de_deg`` may also be a sequence of elevator values: the tables then hold all of them, with a
     first column ``de_deg``, in the order given and by da_deg within each. Their curves are computed
@@ -165,24 +148,22 @@ def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degr
     _check(degree=degree, dr_deg=dr_deg, **{f"de_deg[{i}]" if many else "de_deg": v for i, v in enumerate(des)})
     lo, hi = _range(da_deg)
     ap = load_airplane(ap)
-    if not ap.is_linear:  # Appendix B: same fields, one elevator value at a time
-        bs = [_apb.branches(ap, rad(de), rad(dr_deg), (lo, hi), degree, 20) for de in des]
-    else:
-        bs = _pr.bifurcations_many(ap, [rad(de) for de in des], rad(dr_deg), (lo, hi), degree)
-    return {"folds": _table(ap, des if many else None, [_fold_columns(ap, b) for b in bs]),
-            "hopf": _table(ap, des if many else None, [_hopf_columns(ap, b) for b in bs])}
+    bs = predictor_for(ap).bifurcations_many([rad(de) for de in des], rad(dr_deg), (lo, hi), degree=degree)
+    context = (ap.name, tuple(des) if many else de_deg, dr_deg, degree, tuple(da_deg))
+    return Bifurcations(FoldTable(*context, **_table(des if many else None, [_fold_columns(ap, b) for b in bs])),
+                        HopfTable(*context, **_table(des if many else None, [_hopf_columns(ap, b) for b in bs])))
 
 
-def _table(ap, des, parts: list) -> pd.DataFrame:
-    """One DataFrame of column dicts (one per elevator value), sorted by da_deg (stable) within each,
-    in numpy before it is built; with ``des``, a first column de_deg names each part's value."""
+def _table(des, parts: list) -> dict:
+    """The columns of one table from column dicts (one per elevator value), sorted by da_deg (stable)
+    within each, in numpy; ``de_deg`` names each part's value if ``des`` is given, else is None."""
     cols = {k: (sum((p[k] for p in parts), []) if isinstance(parts[0][k], list)
                 else np.concatenate([np.asarray(p[k]) for p in parts])) for k in parts[0]}
     block = np.repeat(np.arange(len(parts)), [len(p["da_deg"]) for p in parts])
     o = np.lexsort((cols["da_deg"], block))
-    out = {} if des is None else {"de_deg": np.asarray(des, dtype=float)[block[o]]}
+    out = {"de_deg": None if des is None else np.asarray(des, dtype=float)[block[o]]}
     out.update({k: ([v[i] for i in o] if isinstance(v, list) else v[o]) for k, v in cols.items()})
-    return pd.DataFrame(out)
+    return out
 
 
 def _fold_columns(ap, b) -> dict:
@@ -209,60 +190,66 @@ def _hopf_columns(ap, b) -> dict:
     }
 
 
-def folds(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> pd.DataFrame:
+def folds(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> FoldTable:
     """Fold points (d(da)/dp = 0) of every branch in the range: where solutions appear or disappear.
 
-    Columns: branch ("I/II": the two branches that meet), basic (one of them is branch I), da_deg,
-    p, q, r, beta_deg, alpha_deg, min_abs_eig (smallest |eigenvalue|: zero at a fold, verified),
-    near_q0 (ninth degree: next to a root of Q; no verified fold is). A view of :func:`bifurcations`.
+    Returns a :class:`~pss.results.FoldTable` (``.to_frame()``: the DataFrame of the previous
+    release, which the result still stands in for). Columns: branch ("I/II": the two branches that
+    meet), basic (one of them is branch I), da_deg, p, q, r, beta_deg, alpha_deg, min_abs_eig
+    (smallest |eigenvalue|: zero at a fold, verified), near_q0 (ninth degree: next to a root of Q;
+    no verified fold is). The ``folds`` of :func:`bifurcations`.
     """
-    return bifurcations(ap, de_deg, dr_deg, da_deg, degree)["folds"]
+    return bifurcations(ap, de_deg, dr_deg, da_deg, degree).folds
 
 
-def hopf(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> pd.DataFrame:
+def hopf(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> HopfTable:
     """Hopf points: where a complex pair of eigenvalues crosses the imaginary axis along a branch.
 
-    Columns: branch, da_deg, p, q, r, beta_deg, alpha_deg, omega (rad/s, frequency of the pair).
-    A view of :func:`bifurcations`.
+    Returns a :class:`~pss.results.HopfTable` (``.to_frame()``: the DataFrame of the previous
+    release, which the result still stands in for). Columns: branch, da_deg, p, q, r, beta_deg,
+    alpha_deg, omega (rad/s, frequency of the pair). The ``hopf`` of :func:`bifurcations`.
     """
-    return bifurcations(ap, de_deg, dr_deg, da_deg, degree)["hopf"]
+    return bifurcations(ap, de_deg, dr_deg, da_deg, degree).hopf
 
 
 def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5,
-                      use_attractors: bool = True) -> pd.DataFrame:
+                      use_attractors: bool = True) -> CriticalControls:
     """Critical aileron values for fixed (de, dr), one row per side (da > 0, da < 0).
 
-    Columns: side, de_deg, dr_deg, basic_fold_da_deg, basic_fold_p, first_other_stable_da_deg,
-    first_other_stable_p, first_other_stable_branch, autorotation, n_solutions_at_zero,
-    other_attractor_at_zero, phillips_p (lowest positive root of Q; NaN when Q has no real root),
-    classical_da_deg (the classical estimate with p = omega_psi, as the paper's text does) and
-    classical_phillips_da_deg (the same with Phillips' lowest rate).
+    Returns a :class:`~pss.results.CriticalControls` (``.rows``: one
+    :class:`~pss.results.CriticalControl` per side; ``.to_frame()``: the DataFrame of the previous
+    release, which the result still stands in for). Columns: side, de_deg, dr_deg,
+    basic_fold_da_deg, basic_fold_p, first_other_stable_da_deg, first_other_stable_p,
+    first_other_stable_branch, autorotation, n_solutions_at_zero, other_attractor_at_zero,
+    phillips_p (lowest positive root of Q; NaN when Q has no real root), classical_da_deg (the
+    classical estimate with p = omega_psi, as the paper's text does) and classical_phillips_da_deg
+    (the same with Phillips' lowest rate).
     """
     _check(degree=degree, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
-    core = _pr if ap.is_linear else _apb  # Appendix B: same rows
-    rows = core.critical_controls(ap, rad(de_deg), rad(dr_deg), _range(da_deg), degree,
+    pred = predictor_for(ap)
+    rows = pred.critical_controls(rad(de_deg), rad(dr_deg), _range(da_deg), degree=degree,
                                   use_attractors=use_attractors)
     # Phillips' rate and the classical estimate are trim-point quantities: for alpha-dependent
     # derivatives, those of the trim linearisation
-    lin = ap if ap.is_linear else ap.linearised()
-    rates = phillips_critical_rates(lin)
+    lin = pred.trim_linear
+    rates = predictor_for(lin).phillips_rates()
     p_crit = float(rates[0]) if len(rates) else float("nan")
     out = []
     for r in rows:
-        out.append({
-            "side": r["side"], "de_deg": de_deg, "dr_deg": dr_deg, "degree": degree,
-            "basic_fold_da_deg": deg(r["basic_fold_da"]), "basic_fold_p": r["basic_fold_p"],
-            "first_other_stable_da_deg": deg(r["first_other_stable_da"]),
-            "first_other_stable_p": r["first_other_stable_p"],
-            "first_other_stable_branch": r["first_other_stable_branch"],
-            "autorotation": r["autorotation"], "n_solutions_at_zero": r["n_solutions_at_zero"],
-            "other_attractor_at_zero": r["other_attractor_at_zero"],
-            "phillips_p": p_crit,
-            "classical_da_deg": r["side"] * deg(classical_critical_aileron(lin, lin.omega_psi)),
-            "classical_phillips_da_deg": r["side"] * deg(classical_critical_aileron(lin, p_crit)),
-        })
-    return pd.DataFrame(out)
+        out.append(CriticalControl(
+            side=r["side"], de_deg=de_deg, dr_deg=dr_deg, degree=degree,
+            basic_fold_da_deg=deg(r["basic_fold_da"]), basic_fold_p=r["basic_fold_p"],
+            first_other_stable_da_deg=deg(r["first_other_stable_da"]),
+            first_other_stable_p=r["first_other_stable_p"],
+            first_other_stable_branch=r["first_other_stable_branch"],
+            autorotation=r["autorotation"], n_solutions_at_zero=r["n_solutions_at_zero"],
+            other_attractor_at_zero=r["other_attractor_at_zero"],
+            phillips_p=p_crit,
+            classical_da_deg=r["side"] * deg(classical_critical_aileron(lin, lin.omega_psi)),
+            classical_phillips_da_deg=r["side"] * deg(classical_critical_aileron(lin, p_crit)),
+        ))
+    return CriticalControls(ap.name, tuple(out))
 
 
 def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0, 90.0), n: int = 4001) -> pd.DataFrame:
@@ -273,41 +260,21 @@ def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0
     _range(de_deg)
     _check(dr_deg=dr_deg)
     ap = load_airplane(ap)
-    if not ap.is_linear:
-        _linear_only_option(ap, "critical_boundary")
-    b = _pr.critical_boundary(ap, (rad(de_deg[0]), rad(de_deg[1])), rad(dr_deg), _range(da_deg), n)
+    b = predictor_for(ap).critical_boundary((rad(de_deg[0]), rad(de_deg[1])), rad(dr_deg), _range(da_deg), n)
     return pd.DataFrame({"p": b["p"], "de_deg": deg(b["de"]), "da_deg": deg(b["da"])})
 
 
 def phillips(ap) -> pd.DataFrame:
     """Phillips' critical roll rates (positive real roots of Q, Eq. 11) and the classical estimates."""
     ap = load_airplane(ap)
-    if not ap.is_linear:
-        _linear_only_option(ap, "Phillips' critical rates (Eq. 11)")
-    rates = phillips_critical_rates(ap)
+    rates = predictor_for(ap).phillips_rates()
     return pd.DataFrame({
         "phillips_p": rates,
         "classical_da_deg": [deg(classical_critical_aileron(ap, float(p))) for p in rates],
     })
 
 
-def branch_summary(df: pd.DataFrame) -> pd.DataFrame:
-    """One line per branch segment of a :func:`branches` table: extent and stability."""
-    rows = []
-    for seg, g in df.groupby("segment", sort=False):
-        rows.append({
-            "branch": g["branch"].iloc[0], "basic": bool(g["basic"].iloc[0]),
-            "da_deg_min": g["da_deg"].min(), "da_deg_max": g["da_deg"].max(),
-            "p_min": g["p"].min(), "p_max": g["p"].max(),
-            "alpha_deg_min": g["alpha_deg"].min(), "alpha_deg_max": g["alpha_deg"].max(),
-            "beta_deg_min": g["beta_deg"].min(), "beta_deg_max": g["beta_deg"].max(),
-            "stable_fraction": g["stable"].mean(), "attractor_fraction": g["attractor"].mean(),
-            "points": len(g),
-        })
-    return pd.DataFrame(rows)
-
-
-# --- certify (issue 15): a no-jump certificate over a box of controls ------------------------------
+# --- certify: a no-jump certificate over a box of controls ------------------------------
 @dataclass
 class CertifyResult:
     """Outcome of :func:`certify` (degrees at the edge; the core record is ``certificate``).
@@ -346,21 +313,17 @@ def _deg_range(v, name):
 
 
 def certify(ap, da_deg=(-25.0, 25.0), de_deg=0.0, dr_deg=0.0, degree: int = 5, level: str = "basic",
-            growth: float = _pr.DEFAULT_ATTRACTOR_GROWTH, max_pieces: int = 4000,
+            growth: float = DEFAULT_ATTRACTOR_GROWTH, max_pieces: int = 4000,
             progress=None) -> CertifyResult:
     """Prove or refute "no jump" over a box of controls (each argument a (lo, hi) range in degrees
     or a single value): see :mod:`pss.core.certify` for the statement of each ``level``.
 
-    Linear aerodynamics only: an Appendix B airplane raises :class:`LinearOnlyError`.
+    Linear aerodynamics only: an Appendix B airplane raises :class:`~pss.core.errors.NotSupported`.
     """
-    from .core import certify as _cert
-
     ap = load_airplane(ap)
-    if not ap.is_linear:
-        _linear_only_option(ap, "certify (the proof needs the polynomial structure of Eqs. 15-16)")
-    c = _cert.certify(ap, _deg_range(da_deg, "da_deg"), _deg_range(de_deg, "de_deg"),
-                      _deg_range(dr_deg, "dr_deg"), degree, level, growth, max_cells=max_pieces,
-                      progress=progress)
+    c = predictor_for(ap).certify(_deg_range(da_deg, "da_deg"), _deg_range(de_deg, "de_deg"),
+                                  _deg_range(dr_deg, "dr_deg"), degree, level, growth, max_cells=max_pieces,
+                                  progress=progress)
     rows = [{
         "da_lo_deg": deg(pc.box[0][0]), "da_hi_deg": deg(pc.box[0][1]),
         "de_lo_deg": deg(pc.box[1][0]), "de_hi_deg": deg(pc.box[1][1]),

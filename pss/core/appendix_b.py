@@ -72,12 +72,15 @@ import numpy as np
 from .airplane import ALPHA_FUNCTIONS, AlphaTable, Airplane, Derivatives
 from .appendix_b_rows import trace_rows
 from .appendix_a import rates5, residual_scale5
-from . import predictor as _pr
-from .bifurcations import FOLD_EIG_TOL
+from .bifurcations import hopf_table
+from .curve import _check_degree
+from .folds import FOLD_EIG_TOL
+from .errors import NotSupported
+from .labels import LABEL_DA, label_points
 from .roots import fujiwara_bound
 from .pss_equations import polynomials
-from .predictor import (DEFAULT_ATTRACTOR_GROWTH, Solutions, _check_degree, _label_segments, charpoly,
-                        classify, hurwitz_det)
+from .solutions import Solutions
+from .stability import DEFAULT_ATTRACTOR_GROWTH, charpoly, classify, hopf_frequency, hurwitz_det, qr_factor
 
 #: Angle-of-attack range searched, absolute alpha in degrees: a stated PHYSICAL range, not derived.
 #: Nothing in (B1)-(B5) bounds alpha by itself: tables hold their end values beyond their range
@@ -415,19 +418,14 @@ class Curve:
 
     @property
     def qr(self) -> float:
-        return 0.0 if self.degree == 5 else 1.0
-
-    # the attributes the core's branch labelling reads (pss.core.predictor._label_segments)
-    @property
-    def pieces(self) -> list:
-        from types import SimpleNamespace
-        return [SimpleNamespace(segment=s) for s in range(len(self.segments))]
+        return qr_factor(self.degree)
 
     @property
-    def fold_points(self) -> list:
-        # corners join their two segments for the labels too (the branch turns there), though
-        # they are not folds
-        return [(f["p"], f["da"], f["seg_a"], f["seg_b"]) for f in self.folds + self.corners if f["seg_b"] >= 0]
+    def fold_links(self) -> list:
+        """(da, segment_a, segment_b) of every fold and corner between two segments: the adjacency
+        :mod:`pss.core.labels` numbers the branches by. Corners join their two segments for the
+        labels too (the branch turns there), though they are not folds."""
+        return [(f["da"], f["seg_a"], f["seg_b"]) for f in self.folds + self.corners if f["seg_b"] >= 0]
 
 
 def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False):
@@ -786,7 +784,7 @@ def basic_state(ap: Airplane, da: float, de: float, dr: float = 0.0, degree: int
 
 @dataclass
 class BranchSetB:
-    """Every branch in an aileron range (same fields as :class:`pss.core.predictor.BranchSet`)."""
+    """Every branch in an aileron range (same fields as :class:`pss.core.branches.BranchSet`)."""
 
     curve: Curve
     da_range: tuple
@@ -848,7 +846,7 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
     pts["segment"] = pts["segment"].astype(int)
     if degree == 9:
         pts["near_q0"] = np.zeros(len(X), bool)
-    labels = _label_segments(curve, pts, (lo, hi))
+    labels = label_points(curve, pts["segment"], pts["p"], (lo, hi))
     rows = [f for f in curve.folds if lo <= f["da"] <= hi]
     fx = np.array([[f["p"], f["dalpha"], f["da"]] for f in rows]).reshape(-1, 3)
     red = reduce_pa(ap, fx[:, 0], fx[:, 1], de, dr, curve.qr)
@@ -927,7 +925,7 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
             da = float(red["da"][c])
             if not lo <= da <= hi:
                 continue
-            omega = _pr.hopf_frequency(np.linalg.eigvals(Jh[c]))
+            omega = hopf_frequency(np.linalg.eigvals(Jh[c]))
             if omega is None:
                 continue
             x = np.array([P[c], A[c], da])
@@ -935,7 +933,7 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
                    for r_ in rows):
                 continue  # the same point seen from two segments (comes once)
             rows.append((float(P[c]), da, int(S[c]), omega, red["q"][c], red["r"][c], red["beta"][c], float(A[c])))
-    return _pr.hopf_table(rows)
+    return hopf_table(rows)
 
 
 # --- critical controls (same dicts as pss.core.predictor.critical_controls) --------------------
@@ -1043,7 +1041,7 @@ def solve_grid(ap: Airplane, da, de, dr: float = 0.0, degree: int = 9,
     da = np.atleast_1d(np.asarray(da, dtype=float))
     de = np.atleast_1d(np.asarray(de, dtype=float))
     dmax = float(np.max(np.abs(da))) if da.size else 0.0
-    qr = 0.0 if degree == 5 else 1.0
+    qr = qr_factor(degree)
     cols = {k: [] for k in ("i_da", "i_de", "x", "basic")}
     for k, de_k in enumerate(de):
         curve = trace(ap, float(de_k), dr, degree, da_max=dmax)
@@ -1067,3 +1065,97 @@ def solve_grid(ap: Airplane, da, de, dr: float = 0.0, degree: int = 9,
     return dict(i_da=i_da, i_de=i_de, da=da[i_da], de=de[i_de], p=X[:, 0], q=X[:, 1], r=X[:, 2],
                 beta=X[:, 4], dalpha=X[:, 3], stable=np.asarray(stable, bool),
                 attractor=np.asarray(attractor, bool), basic=np.array(cols["basic"], bool))
+
+
+# --- the Appendix-B predictor (pss.core.interface.Predictor) ------------------------------------
+@functools.lru_cache(maxsize=256)
+def _labels(ap: Airplane, de: float, dr: float, degree: int) -> dict:
+    """Segment -> numeral of the traced curve, from its branches over |da| <= LABEL_DA (one range for
+    every call, so a segment's numeral does not depend on the range a caller looks at)."""
+    return branches(ap, de, dr, (-LABEL_DA, LABEL_DA), degree).labels
+
+
+class AppendixBPredictor:
+    """The :class:`pss.core.interface.Predictor` of an airplane with alpha-dependent derivatives.
+
+    Wraps this module's functions (radians, rad/s). ``degree`` 9 includes the q r term of (B5), 5
+    drops it; the default is 5, as for the polynomial predictor (the module's own functions keep
+    their default of 9). Solutions are those inside the search region (every real p,
+    |alpha| <= 90 deg); ``near_q0`` is always False. The critical boundary, Phillips' rates, the
+    certificate and the Eq. (17) Jacobian need linear aerodynamics: they raise
+    :class:`pss.core.errors.NotSupported`. ``trim_linear`` is the trim linearisation, whose
+    Phillips' rate and classical estimate the critical controls report.
+    """
+
+    kind = "appendix_b"
+
+    def __init__(self, ap: Airplane):
+        self.airplane = ap
+        self.trim_linear = ap.linearised()
+
+    def __repr__(self) -> str:
+        return f"AppendixBPredictor({self.airplane.name!r})"
+
+    def supports(self, capability: str) -> bool:
+        """None of the optional capabilities (they need the polynomial structure of Eqs. 15-16)."""
+        return False
+
+    def _refuse(self, what: str) -> NotSupported:
+        ap = self.airplane
+        return NotSupported(f"airplane {ap.name!r} has alpha-dependent derivatives "
+                            f"({', '.join(ap.derivatives.alpha_dependent)}): {what} is available "
+                            "only for linear aerodynamics (the polynomial predictor)")
+
+    def solve(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5,
+              growth: float = DEFAULT_ATTRACTOR_GROWTH, jacobian_kind: str = "exact") -> Solutions:
+        """All PSS solutions at controls (rad): :func:`solve`."""
+        if jacobian_kind != "exact":
+            raise NotSupported(f"airplane {self.airplane.name!r} has alpha-dependent derivatives (Appendix B): "
+                               "option 'jacobian' is available only for linear aerodynamics")
+        return solve(self.airplane, da, de, dr, degree, growth)
+
+    def basic_state(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5):
+        """(p, q, r, dalpha, beta) on branch I, or None beyond its fold: :func:`basic_state`."""
+        return basic_state(self.airplane, da, de, dr, degree)
+
+    def branches(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5,
+                 points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> BranchSetB:
+        """Every branch in ``da_range`` (rad): :func:`branches`."""
+        return branches(self.airplane, de, dr, da_range, degree, points_per_branch, growth)
+
+    def bifurcations(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> BranchSetB:
+        """Folds and Hopf points in ``da_range`` (rad): those of :func:`branches` (a few points per branch)."""
+        return branches(self.airplane, de, dr, da_range, degree, 20)
+
+    def bifurcations_many(self, des, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> list:
+        """:meth:`bifurcations` for each elevator value (rad), in order."""
+        return [self.bifurcations(de, dr, da_range, degree=degree) for de in des]
+
+    def critical_controls(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5,
+                          growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
+        """Critical aileron values, one dict per side: :func:`critical_controls`."""
+        return critical_controls(self.airplane, de, dr, da_range, degree, growth, use_attractors)
+
+    def grid(self, da, de, dr: float = 0.0, *, degree: int = 5, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> dict:
+        """Every solution on the grid da x de (rad): :func:`solve_grid`."""
+        return solve_grid(self.airplane, da, de, dr, degree, growth)
+
+    def labels(self, de: float, dr: float, *, degree: int = 5) -> dict:
+        """Segment -> numeral of the traced curve, numbered over |da| <= LABEL_DA (:mod:`pss.core.labels`)."""
+        return _labels(self.airplane, float(de), float(dr), int(degree))
+
+    def naming_degrees(self, degree: int) -> tuple[int, ...]:
+        """Only the degree asked for: there is no Q whose roots would add branches."""
+        return (degree,)
+
+    def critical_boundary(self, de_range, dr: float = 0.0, da_range=(-math.pi / 2, math.pi / 2), n: int = 4001):
+        """Not provided: the boundary is explicit in p only for the fifth-degree polynomial."""
+        raise self._refuse("critical_boundary")
+
+    def phillips_rates(self):
+        """Not provided: Q (Eq. 11) needs constant derivatives (see ``trim_linear``)."""
+        raise self._refuse("Phillips' critical rates (Eq. 11)")
+
+    def certify(self, *args, **kw):
+        """Not provided: the proof needs the polynomial structure of Eqs. (15)-(16)."""
+        raise self._refuse("certify (the proof needs the polynomial structure of Eqs. 15-16)")

@@ -84,10 +84,10 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from . import appendix_b, predictor
 from .airplane import Airplane
 from .inputs import Channel, Schedule
 from .integrate import DIVERGENCE_BOUND, integrate_batch
+from .interface import predictor_for
 from .onset import DEPARTING, onset_scan, run_scan
 
 S_P = 1.0  # rad/s
@@ -212,15 +212,22 @@ class References:
         self.name_branches = name_branches
         self.core = None
         if basic_fn is None or solve_fn is None:
-            core = predictor if ap.is_linear else appendix_b  # Appendix B for alpha-dependent aero
-            self.core = core
+            pred = predictor_for(ap)  # the airplane's predictor (linear or Appendix B)
+            self.core = pred
             own_solve = solve_fn is None
-            solve_fn = solve_fn or core.solve
+
+            def pred_solve(ap_, da, de, dr, degree):
+                return pred.solve(da, de, dr, degree=degree)
+
+            def pred_basic(ap_, da, de, dr, degree):
+                return pred.basic_state(da, de, dr, degree=degree)
+
+            solve_fn = solve_fn or pred_solve
             if basic_fn is None and own_solve:
-                self.fold_fn = core.basic_state  # for the fold bisection; the references use the solve list
+                self.fold_fn = pred_basic  # for the fold bisection; the references use the solve list
                 self.basic_fn = None
             else:
-                self.basic_fn = self.fold_fn = basic_fn or core.basic_state
+                self.basic_fn = self.fold_fn = basic_fn or pred_basic
         else:
             self.basic_fn = self.fold_fn = basic_fn
         self.solve_fn = solve_fn
@@ -445,15 +452,18 @@ def _runs(mask: np.ndarray):
     return list(zip(d[::2], d[1::2] - d[::2]))
 
 
-def _default_label(ap, de, dr, degree, side, reach, core):
+def _default_label(ap, de, dr, degree, side, reach, core=None):
     """{(segment-free) lookup} -> the predictor's branch diagram at (de, dr) on the side of the
-    aileron, over 0..``reach`` rad (cached per airplane, de, dr, side, reach)."""
-    key = (id(ap), round(de, 10), round(dr, 10), degree, side, reach, core.__name__)
+    aileron, over 0..``reach`` rad (cached per airplane, de, dr, side, reach), its branches numbered
+    by :mod:`pss.core.labels`. The airplane's predictor is asked (:func:`predictor_for`); ``core``,
+    the module :func:`detect` picked, is not needed."""
+    pred = predictor_for(ap)
+    key = (id(ap), round(de, 10), round(dr, 10), degree, side, reach, pred.kind)
 
     def make():
         lo, hi = (0.0, side * reach) if side > 0 else (side * reach, 0.0)
         try:
-            bs = core.branches(ap, de, dr, (lo, hi), degree)
+            bs = pred.branches(de, dr, (lo, hi), degree=degree)
         except Exception:  # no diagram, no numeral: the verdict does not depend on it
             return None
         pts = bs.points
@@ -465,20 +475,21 @@ def _default_label(ap, de, dr, degree, side, reach, core):
     return _cached(_LABEL_CACHE, key, ap, make)
 
 
-def _name_of(ap, target: dict, de, dr, degree, reach, core) -> str:
+def _name_of(ap, target: dict, de, dr, degree, reach, core=None) -> str:
     """Branch numeral of a PSS solution: the label of the nearest sample of the predictor's branch
     diagram (in da and the scaled state); "" when there is no diagram.
 
     The paper numbers the branches of its fifth-degree diagrams; the ninth degree adds branches near
     the roots of Q that would take numerals first (B's stable branch III would read VIII). So for a
     linear airplane a ninth-degree target is named after the fifth-degree branch it lies on, when one
-    lies within ``ARRIVE`` of it (the two are "practically coincident", Fig. 6), else by the ninth."""
+    lies within ``ARRIVE`` of it (the two are "practically coincident", Fig. 6), else by the ninth
+    (the predictor's :meth:`~pss.core.interface.Predictor.naming_degrees`)."""
     side = 1.0 if reach[1] >= 0 and target["da"] >= 0 else -1.0
     span = max(abs(reach[0]), abs(reach[1]), math.radians(45.0))
     span = math.radians(15.0) * math.ceil(math.degrees(span) / 15.0 - 1e-9)
-    degrees = (5, 9) if degree == 9 and ap.is_linear else (degree,)
+    degrees = predictor_for(ap).naming_degrees(degree)
     for k, deg in enumerate(degrees):
-        d = _default_label(ap, de, dr, deg, side, span, core)
+        d = _default_label(ap, de, dr, deg, side, span)
         if d is None:
             continue
         seg, da, p, dal, be, labels, width = d
