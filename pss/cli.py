@@ -370,6 +370,28 @@ def build_parser() -> argparse.ArgumentParser:
             raise UsageError(str(err)) from None
 
     p.set_defaults(func=_cmd_ensemble)
+    # --- diff (pss/campaign/diff.py) ---
+    p = sub.add_parser("diff", help="the cases and agreement rows whose verdict, onset or grade changed "
+                                    "between two run folders")
+    p.add_argument("run_a", metavar="RUN_A", help="output folder of the reference run")
+    p.add_argument("run_b", metavar="RUN_B", help="output folder of the new run")
+    p.add_argument("--csv", help="write the differences to this CSV file")
+
+    def _cmd_diff(args):
+        from .campaign.diff import diff_runs
+        from .core.errors import PssError
+
+        try:
+            d = diff_runs(args.run_a, args.run_b)
+        except PssError as err:
+            raise UsageError(str(err)) from None
+        if d.empty and not args.csv:
+            print(f"no differences between {args.run_a} and {args.run_b} (verdicts and grades equal, "
+                  "onsets within 1e-9 deg or s)")
+            return
+        _emit(d, args.csv)
+
+    p.set_defaults(func=_cmd_diff)
     return parser
 
 
