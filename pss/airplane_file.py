@@ -25,10 +25,11 @@ from pydantic import (BaseModel, ConfigDict, Field, ValidationError, create_mode
 
 from .core.airplane import (DERIVATIVE_NAMES, AlphaPoly, AlphaTable, Airplane, Derivatives, Geometry,
                             check_inertia)
+from .core.errors import PssError
 from .yaml_io import excerpt, load_yaml
 
 
-class AirplaneFileError(ValueError):
+class AirplaneFileError(PssError, ValueError):
     """A parameter file that cannot be used; the message names file, key and value."""
 
 

@@ -24,6 +24,7 @@ from .airplane_file import load_airplane as _load
 from .core import appendix_b as _apb
 from .core import predictor as _pr
 from .core.airplane import Airplane
+from .core.errors import NotSupported
 from .core.pss_equations import classical_critical_aileron, phillips_critical_rates
 
 __all__ = ["load_airplane", "solve", "branches", "bifurcations", "folds", "hopf", "critical_controls",
@@ -96,7 +97,7 @@ def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, deg
     return df
 
 
-class LinearOnlyError(ValueError, NotImplementedError):
+class LinearOnlyError(NotSupported, ValueError):
     """A feature of the polynomial (linear-aerodynamics) predictor asked of an Appendix B airplane."""
 
 

@@ -7,8 +7,10 @@ import os
 import secrets
 from pathlib import Path
 
+from .core.errors import PssError
 
-class UnsafePathError(ValueError):
+
+class UnsafePathError(PssError, ValueError):
     """A path built from data would lie outside the folder the user chose."""
 
 

@@ -26,7 +26,6 @@ from .core.airplane import Airplane
 from .core.inputs import Schedule
 from .core import integrate as _int
 from .core import jump as _jump
-from .paths import atomic_write
 
 COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg")
 MODELS = ("appendix_a", "gravity_free", "jsbsim")
@@ -373,36 +372,3 @@ def verdict_line(j: dict) -> str:
     head = "JUMP" if j["verdict"] == "jump" else "JUMP AFTER THE WINDOW"
     tail = "" if j["verdict"] == "jump" else f"; the window ended at {j['window_end_s']:.2f} s"
     return f"{head} at t = {j['onset_s']:.2f} s ({left}{what}, bank {j['bank_at_onset_deg']:.0f} deg{tail})"
-
-
-def cli_simulate(args) -> None:
-    """``pss simulate``: print the summary, or write the time history as CSV (never half-written)."""
-    from pathlib import Path
-
-    if not (args.t_end > 0 and math.isfinite(args.t_end)):
-        raise ValueError(f"--t-end must be a positive number of seconds, got {args.t_end!r}")
-    if args.pulse is not None and not args.pulse > 0:
-        raise ValueError(f"--pulse must be a positive number of seconds, got {args.pulse!r}")
-    for name in ("da", "de", "dr"):
-        v = getattr(args, name)
-        if not math.isfinite(v):
-            raise ValueError(f"--{name} must be a finite number of degrees, got {v!r}")
-    ap = _airplane(args.airplane)
-    if args.model == "jsbsim":
-        try:
-            from .jsbsim_bridge import simulate_jsbsim  # noqa: F401
-        except ImportError as err:
-            raise ValueError(f"--model jsbsim is not available: {err}") from None
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # divergence is printed in the summary
-        df = simulate(ap, args.da, args.de, args.dr, t_end=args.t_end, model=args.model,
-                      pulse_s=args.pulse, dt_out=args.dt_out)
-    sched = Schedule.from_deg(args.da, args.de, args.dr, args.pulse)
-    usable = len(df) > 1 and all(c in df.columns for c in COLUMNS)
-    jump = detect_jump(df, ap, schedule=sched) if usable else None
-    if args.csv:
-        path = Path(args.csv)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write(path, lambda tmp: df.to_csv(tmp, index=False))
-        print(f"wrote {len(df)} rows to {path}")
-    print(summary(df, jump))

@@ -26,12 +26,14 @@ from typing import Any
 import yaml
 from yaml.events import AliasEvent
 
+from .core.errors import PssError
+
 MAX_BYTES = 1_000_000   # the largest shipped input file is a few kB
 MAX_DEPTH = 32          # mappings and lists nested deeper than this are refused
 MAX_NODES = 200_000     # scalars + collections in one file
 
 
-class YamlError(ValueError):
+class YamlError(PssError, ValueError):
     """An input file that cannot be read as YAML; the message names the file."""
 
 

@@ -481,28 +481,3 @@ def restrict(lc: LoadedCampaign, checks=None, studies=None) -> LoadedCampaign:
             raise CampaignError(f"{lc.source}: unknown studies {bad or list(studies)}; known: {names}")
         camp = camp.model_copy(update={"studies": tuple(s for s in camp.studies if s.name in studies)})
     return LoadedCampaign(camp, lc.airplanes, lc.source, lc.base_dir)
-
-
-def cli_validate_paper(args) -> None:
-    """``pss validate-paper``: an alias of ``pss run`` on the paper campaign (one code path, one set of
-    numbers). ``--models`` restricts the campaign's checks, ``--cases`` its studies (names), ``--out`` is
-    the run folder. Raises :class:`CampaignError` (the command line exits with code 2)."""
-    lc = load_campaign(find_default_campaign())
-    models = None if not args.models else [m.strip() for m in args.models.split(",") if m.strip()]
-    studies = None if not args.cases else [s.strip() for s in args.cases.split(",") if s.strip()]
-    lc = restrict(lc, models, studies)
-    return run_campaign(lc, args.out, workers=getattr(args, "workers", None))
-
-
-def cli_run(args) -> None:
-    """Entry point of ``pss run`` (argparse namespace: file, out, workers, scheduler)."""
-    import sys
-
-    try:
-        path = Path(args.file) if args.file else find_default_campaign()
-        lc = load_campaign(path)
-        run_campaign(lc, args.out, workers=args.workers, scheduler=args.scheduler)
-    except CampaignError as err:
-        # exit here rather than through pss.cli.UsageError, so `python -m pss.cli` behaves the same
-        print(f"pss run: {err}", file=sys.stderr)
-        raise SystemExit(2) from None

@@ -76,6 +76,7 @@ from typing import Any, Literal
 from pydantic import (BaseModel, ConfigDict, Field, ValidationInfo, ValidationError, field_validator,
                       model_validator)
 
+from ..core.errors import PssError
 from ..yaml_io import excerpt, load_yaml
 
 MODELS = ("appendix_a", "gravity_free", "jsbsim")  # the default checks
@@ -88,7 +89,7 @@ MIN_DT_OUT_S = 1e-3       # output spacing: 600 s / 1e-3 s = 6e5 samples per cas
 DEFAULT_MAX_RUNS = 20_000  # declared cases + onset searches of one campaign (raise with max_runs:)
 
 
-class CampaignError(ValueError):
+class CampaignError(PssError, ValueError):
     """A campaign that cannot be run; the message names the file, the key path and the value."""
 
 

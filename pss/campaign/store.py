@@ -27,12 +27,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..core.errors import PssError
 from ..paths import atomic_write, temp_name  # noqa: F401  (atomic_write: re-exported for the campaign modules)
 
 STORE_FORMAT = 2  # 1: no checksums (pss before issue 16); entries of other formats are recomputed
 
 
-class StoreError(ValueError):
+class StoreError(PssError, ValueError):
     """A cached entry needed now is damaged, or the output folder is in use by another run."""
 
 

@@ -55,13 +55,14 @@ from flint import arb, arb_poly
 from .airplane import Airplane
 from .certify_poly import BoxPolynomial, ball, end_signs, fujiwara_bound, sign_of
 from .certify_stability import StabilityBalls
+from .errors import NotSupported
 from .predictor import DEFAULT_ATTRACTOR_GROWTH, NEAR_Q0_TOL, basic_state, solve
 from .pss_equations import polynomials
 
 LEVELS = ("basic", "unique")
 
 
-class NotCertifiable(ValueError, NotImplementedError):
+class NotCertifiable(NotSupported, ValueError):
     """The certificate's method does not apply to this airplane (alpha-dependent derivatives)."""
 
 

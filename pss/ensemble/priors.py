@@ -13,11 +13,12 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..calibrate import COEFFICIENTS, SPECS
+from ..core.errors import PssError
 
 DEFAULT_PRIORS = "fighter_1970s"
 
 
-class PriorError(ValueError):
+class PriorError(PssError, ValueError):
     """A malformed prior file: the message names the file, the key and the value."""
 
 

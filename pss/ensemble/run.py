@@ -267,33 +267,3 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
 
         res["report"] = write_report(out, airplane, members, ctab, sep, man)
     return res
-
-
-def cli_ensemble(args) -> None:
-    """``pss ensemble AIRPLANE``."""
-    if args.workers is not None and args.scheduler:
-        raise ValueError("--workers and --scheduler exclude each other")
-    if args.n < 1:
-        raise ValueError(f"--n: must be a positive number of samples, got {args.n}")
-    if args.jsbsim < 0:
-        raise ValueError(f"--jsbsim: must be >= 0, got {args.jsbsim}")
-    if args.scheduler:
-        from ..campaign.engine import check_scheduler
-
-        check_scheduler(args.scheduler)
-    res = run_ensemble(args.airplane, args.n, args.seed, args.out, workers=args.workers, scheduler=args.scheduler,
-                       jsbsim=args.jsbsim, critical=args.critical, chunk=args.chunk, prior=args.prior)
-    if args.pick:
-        from ..report.ensemble import write_report
-        from .xv import pick
-
-        s = pick(args.airplane, res["out"], out_dir=args.pick_out)
-        write_report(res["out"], args.airplane, res["members"], res["claims"], res["separation"], res["manifest"])
-        print(f"cross-validated pick: member {s['member']} -> {s['file']} (fitted: {', '.join(s['fitted']) or 'PSS only'}; "
-              if s["file"] else "cross-validated pick: none ("
-              f"held out: {', '.join(s['held_out'])})" + (f"; {s['note']}" if s["note"] else ""))
-    c = res["claims"]
-    with pd.option_context("display.width", 200, "display.float_format", "{:.3f}".format):
-        print(c[c["criterion"].isin(["window", ""])].to_string(index=False))
-    print(f"\nwrote {res['out'] / 'members.parquet'}, claims.csv, separation.csv"
-          + (f", {res['report']}" if res.get("report") else ""))

@@ -85,6 +85,7 @@ from functools import lru_cache
 from pathlib import Path
 from xml.sax.saxutils import escape
 
+from ..core.errors import PssError
 from ..core.airplane import G_FPS2, Airplane, AlphaPoly, AlphaTable
 
 #: Drag model used when the speed hold is off (documented above; not from the paper).
@@ -102,7 +103,7 @@ SPEED_HOLD_PROP = "pss/speed-hold"
 TRIM_PROPS = ("h-sl-ft", "vt-fps", "alpha-rad", "theta-rad", "qbar-psf", "gravity-ft_sec2")
 
 
-class ExportError(ValueError):
+class ExportError(PssError, ValueError):
     """An airplane that cannot be turned into a JSBSim model (message names the airplane)."""
 
 
@@ -611,9 +612,3 @@ def export_builtin_airplanes(out_dir: str | os.PathLike, names=None) -> list[Pat
         raise ExportError("no airplane given, and there is no built-in airplane (pss/airplanes/*.yaml) "
                           "to export")
     return export_jsbsim([load_airplane(n) for n in names], out_dir)  # load all before writing
-
-
-def cli_export(args) -> None:
-    """``pss export-jsbsim [AIRPLANE ...] --out DIR``."""
-    for path in export_builtin_airplanes(args.out, args.airplanes):
-        print(f"wrote {path}")

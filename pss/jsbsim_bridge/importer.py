@@ -43,6 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.errors import PssError
 from ..core.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
 from . import native as nv
 from .run import JSBSimError, quiet_jsbsim
@@ -58,7 +59,7 @@ STEPS = {"beta": math.radians(1.0), "control": math.radians(0.5), "rate_hat": 0.
 SIGNIFICANT = 0.05
 
 
-class ImportCheckError(ValueError):
+class ImportCheckError(PssError, ValueError):
     """The shipped model cannot be imported (e.g. non-physical inertia); the message says why."""
 
 
@@ -548,17 +549,3 @@ def check_table(res: ImportResult) -> str:
         if c.detail:
             lines.append(f"    {c.detail}")
     return "\n".join(lines)
-
-
-def cli_import(args) -> None:
-    """``pss import-jsbsim AIRCRAFT --altitude-ft H --mach M [--adapter FILE] [--alpha-deg LO:HI:STEP] --out FILE``."""
-    try:
-        res = import_jsbsim(args.aircraft, args.altitude_ft, args.mach, adapter=args.adapter,
-                            alpha_deg=args.alpha_deg, out=args.out, step_checks=not args.no_step_check,
-                            linear=args.linear, rate_terms=not getattr(args, "without_rate_terms", False))
-    except (JSBSimError, ImportCheckError, nv.AdapterError) as err:
-        raise ValueError(str(err)) from None
-    print(check_table(res))
-    for w in res.warnings:
-        print(f"warning: {w}")
-    print(f"wrote {args.out} ({res.seconds:.2f} s; open-loop JSBSim root {res.root})")

@@ -43,6 +43,7 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from ..core.errors import PssError
 from .export import PLANET_GM_FT3_S2, PLANET_RADIUS_FT, WIND_FORWARD_X, _f
 from .run import DEFAULT_INTEGRATOR, DEFAULT_RATE_HZ, INTEGRATOR_CODES, JSBSimError, jsbsim_frame, quiet_jsbsim, sample_run
 
@@ -55,7 +56,7 @@ ALPHADOT_PROP = "pss/alphadot-rad_sec"
 VARIANT_SUFFIX = "_pss_openloop"
 
 
-class AdapterError(ValueError):
+class AdapterError(PssError, ValueError):
     """An adapter file that cannot be used; the message names the file, the key and the value."""
 
 

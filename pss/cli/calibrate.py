@@ -1,0 +1,32 @@
+"""``pss calibrate [A B C D] [--check] [--report]``: regenerate the built-in airplanes from their targets."""
+
+from __future__ import annotations
+
+import sys
+
+from .common import output_folder
+
+HELP = "regenerate the airplanes A-D from their calibration targets"
+
+
+def add_arguments(p) -> None:
+    p.add_argument("airplanes", nargs="*", metavar="NAME", help="airplanes to calibrate (default: A B C D)")
+    p.add_argument("--out", help="output folder (default: the package's pss/airplanes/)")
+    p.add_argument("--check", action="store_true", help="verify the shipped files instead of writing them")
+    p.add_argument("--report", action="store_true", help="print the targets-vs-achieved table only")
+
+
+def run(args) -> None:
+    output_folder(args.out)
+    from .. import calibrate
+
+    known = set(calibrate.SPECS)
+    unknown = [n for n in args.airplanes if n not in known]
+    if unknown:  # checked here so that the domain's ValueError stays a programming error
+        from .common import UsageError
+
+        raise UsageError(f"unknown airplane(s) {', '.join(unknown)}; calibrated airplanes: "
+                         f"{', '.join(calibrate.SPECS)}")
+    code = calibrate.run(args.airplanes, args.out, check=args.check, report=args.report)
+    if code:
+        sys.exit(code)

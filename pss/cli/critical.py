@@ -1,0 +1,26 @@
+"""``pss critical A --de 0 --da=-30:30``: the critical aileron values, with Phillips' rate and the
+classical estimate."""
+
+from __future__ import annotations
+
+from .common import csv_target, emit, parse_range, predictor_arguments
+
+HELP = "critical controls: basic-branch fold, first other stable branch, autorotation"
+UNITS = {"basic_fold_p": "rad/s", "first_other_stable_p": "rad/s", "phillips_p": "rad/s"}
+
+
+def add_arguments(p) -> None:
+    predictor_arguments(p)
+
+
+def run(args) -> None:
+    csv_target(args.csv)
+    da = parse_range(args.da)
+    from .. import api
+
+    ap = api.load_airplane(args.airplane)
+    df = api.critical_controls(ap, de_deg=args.de, dr_deg=args.dr, da_deg=da, degree=args.degree)
+    emit(df, args.csv, units=UNITS)
+    if len(df) and df["phillips_p"].isna().all():
+        print("phillips_p and classical_phillips_da_deg are empty: Q(p) (Eq. 11) has no positive real root, "
+              "so there is no Phillips critical roll rate")

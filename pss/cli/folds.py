@@ -1,0 +1,26 @@
+"""``pss folds A --de 0 --da=-30:30``: the fold points of every branch over an aileron range."""
+
+from __future__ import annotations
+
+from .common import csv_target, emit, parse_range, predictor_arguments
+
+HELP = "fold points of every branch over an aileron range"
+UNITS = {"p": "rad/s", "q": "rad/s", "r": "rad/s", "min_abs_eig": "1/s"}
+
+
+def add_arguments(p) -> None:
+    predictor_arguments(p)
+
+
+def run(args) -> None:
+    csv_target(args.csv)
+    da = parse_range(args.da)
+    from .. import api
+
+    ap = api.load_airplane(args.airplane)
+    df = api.folds(ap, de_deg=args.de, dr_deg=args.dr, da_deg=da, degree=args.degree)
+    if len(df) or args.csv:
+        emit(df, args.csv, units=UNITS)
+    else:
+        print(f"no fold with da in {args.da} deg (a fold is reported only where the exact Jacobian has a "
+              "zero eigenvalue)")
