@@ -1,18 +1,24 @@
-"""Start-up time of the command line: ``pss --help`` (and ``pss --version``) against ``python -c pass``.
+"""Start-up time of the command line: ``pss --help`` (and ``pss --version``) against ``python -c pass``,
+and the two predictor commands a user runs first against ``python -c "import numpy"``.
 
 Side by side in one run (the machine's load affects every row alike): each command is started
 ``--repeat`` times as a fresh subprocess, and the median wall time is reported with its ratio to
-``python -c pass``. ``--before DIR`` adds the same rows for another checkout (e.g. the main branch
-before the lazy imports), run with ``PYTHONPATH=DIR``. ``--importtime`` prints the ten slowest imports
-of ``pss --help`` from ``python -X importtime``.
+``python -c pass``, together with the median CPU time (user + system of the child process, which a
+loaded machine inflates far less than the wall time). The predictor commands
+(``pss critical A --de 0 --da=-30:30``, ``pss solve A --da 6``) are also given as CPU seconds above
+the floor ``python -c "import numpy"``: issue 24 asks for at most 0.6 s. ``--before DIR`` adds the
+same rows for another checkout (e.g. the main branch before a change), run with ``PYTHONPATH=DIR``.
+``--importtime`` prints the slowest imports of ``pss --help`` and of the two predictor commands from
+``python -X importtime`` (cumulative, microseconds).
 
-    python benchmarks/bench_startup.py --before /work/main
+    python benchmarks/bench_startup.py --before /work/main --importtime
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -22,14 +28,30 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parents[1]
 
 
-def _time(cmd: list[str], env: dict, repeat: int, cwd: Path | None = None) -> float:
-    ts = []
+#: the predictor commands of issue 24, timed against :data:`FLOOR`
+PREDICTOR_COMMANDS = [("pss critical A --de 0 --da=-30:30", ["critical", "A", "--de", "0", "--da=-30:30"]),
+                      ("pss solve A --da 6", ["solve", "A", "--da", "6"])]
+FLOOR = ["-c", "import numpy"]
+#: CPU seconds above the floor that issue 24 allows a predictor command
+BUDGET_CPU_S = 0.6
+
+
+def _run(cmd: list[str], env: dict, repeat: int, cwd: Path | None = None) -> tuple[float, float]:
+    """Median wall and median CPU seconds (user + system of the child) of ``repeat`` fresh runs."""
+    walls, cpus = [], []
     for _ in range(repeat):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         # cwd = the tree: ``python -m`` puts the current directory first on sys.path
         subprocess.run(cmd, env=env, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts)
+        walls.append(time.perf_counter() - t0)
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append((r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime))
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def _time(cmd: list[str], env: dict, repeat: int, cwd: Path | None = None) -> float:
+    return _run(cmd, env, repeat, cwd)[0]
 
 
 def _env(root: Path) -> dict:
@@ -38,8 +60,8 @@ def _env(root: Path) -> dict:
     return env
 
 
-def _importtime(root: Path, n: int = 10) -> list[tuple[int, str]]:
-    r = subprocess.run([sys.executable, "-X", "importtime", "-m", "pss.cli", "--help"], env=_env(root), cwd=root,
+def _importtime(root: Path, n: int = 10, argv: tuple[str, ...] = ("--help",)) -> list[tuple[int, str]]:
+    r = subprocess.run([sys.executable, "-X", "importtime", "-m", "pss.cli", *argv], env=_env(root), cwd=root,
                        capture_output=True, text=True, check=True)
     rows = []
     for line in r.stderr.splitlines():
@@ -59,22 +81,33 @@ def main() -> None:
     ap.add_argument("--importtime", action="store_true")
     a = ap.parse_args()
     roots = [("this tree", HERE)] + ([("before", a.before.resolve())] if a.before else [])
-    base = _time([sys.executable, "-c", "pass"], dict(os.environ), a.repeat, cwd=HERE)
-    print(f"{'command':40} {'tree':10} {'median s':>9} {'x python -c pass':>17}")
-    print(f"{'python -c pass':40} {'':10} {base:9.3f} {1.0:17.1f}")
+    base, base_cpu = _run([sys.executable, "-c", "pass"], dict(os.environ), a.repeat, cwd=HERE)
+    print(f"{'command':40} {'tree':10} {'median s':>9} {'x python -c pass':>17} {'CPU s':>7}")
+    print(f"{'python -c pass':40} {'':10} {base:9.3f} {1.0:17.1f} {base_cpu:7.3f}")
     cmds = [("pss --help", ["-m", "pss.cli", "--help"]), ("pss --version", ["-m", "pss.cli", "--version"]),
             ("pss run --help", ["-m", "pss.cli", "run", "--help"]), ("import pss", ["-c", "import pss"])]
     for label, args in cmds:
         for tree, root in roots:
             if label == "pss --version" and tree == "before":
                 continue  # the option did not exist
-            t = _time([sys.executable, *args], _env(root), a.repeat, cwd=root)
-            print(f"{label:40} {tree:10} {t:9.3f} {t / base:17.1f}")
+            t, cpu = _run([sys.executable, *args], _env(root), a.repeat, cwd=root)
+            print(f"{label:40} {tree:10} {t:9.3f} {t / base:17.1f} {cpu:7.3f}")
+    floor, floor_cpu = _run([sys.executable, *FLOOR], dict(os.environ), a.repeat, cwd=HERE)
+    print(f"\npredictor commands against the floor `python {' '.join(FLOOR)}` "
+          f"(wall {floor:.3f} s, CPU {floor_cpu:.3f} s); budget {BUDGET_CPU_S} CPU s above it")
+    print(f"{'command':40} {'tree':10} {'median s':>9} {'CPU s':>7} {'CPU above floor':>16} {'within':>7}")
+    for label, argv in PREDICTOR_COMMANDS:
+        for tree, root in roots:
+            t, cpu = _run([sys.executable, "-m", "pss.cli", *argv], _env(root), a.repeat, cwd=root)
+            above = cpu - floor_cpu
+            print(f"{label:40} {tree:10} {t:9.3f} {cpu:7.3f} {above:16.3f} "
+                  f"{'yes' if above <= BUDGET_CPU_S else 'no':>7}")
     if a.importtime:
         for tree, root in roots:
-            print(f"\nslowest cumulative imports of `pss --help` ({tree}), microseconds:")
-            for us, name in _importtime(root):
-                print(f"  {us:>9}  {name}")
+            for label, argv in [("pss --help", ("--help",))] + [(lab, tuple(v)) for lab, v in PREDICTOR_COMMANDS]:
+                print(f"\nslowest cumulative imports of `{label}` ({tree}), microseconds:")
+                for us, name in _importtime(root, 15 if argv != ("--help",) else 10, argv):
+                    print(f"  {us:>9}  {name}")
 
 
 if __name__ == "__main__":

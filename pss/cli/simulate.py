@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import typing
-
 from .common import MAX_SAMPLES, UsageError, csv_target, write_csv
 
 HELP = "time history of Eqs. (A1)-(A7), with the jump verdict"
@@ -14,6 +12,8 @@ class SimulatorNames:
     first use: ``pss --help`` builds this parser without importing the schema (pydantic)."""
 
     def _names(self) -> tuple[str, ...]:
+        import typing
+
         from ..campaign.schema import Check
 
         return typing.get_args(Check)
