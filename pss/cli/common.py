@@ -138,6 +138,21 @@ def emit(df, csv: str | None, units: dict[str, str] | None = None) -> None:
     print(render(df, units=units))
 
 
+#: console width for rich output that goes into a file or a CI log (COLUMNS unset, not a terminal):
+#: wide enough that the run summary's table is never cut
+LOG_WIDTH = 200
+
+
+def run_console():
+    """The rich console of a campaign run: the terminal's (or ``COLUMNS``) width, and :data:`LOG_WIDTH`
+    when the output is piped, where rich would otherwise assume 80 columns and cut the table."""
+    from rich.console import Console
+
+    from .table import console_width
+
+    return Console(width=console_width() or LOG_WIDTH)
+
+
 def predictor_arguments(p, da_range: bool = True) -> None:
     """The options the predictor commands share (airplane, controls, degree, --csv)."""
     p.add_argument("airplane", help="built-in name (A, B, C, D) or path to an airplane YAML file")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import output_folder
+from .common import output_folder, run_console
 
 HELP = "run a campaign: PSS candidates, three-way onset search, tables, rerun recordings, HTML report"
 
@@ -25,4 +25,5 @@ def run(args) -> None:
     from ..campaign.schema import load_campaign
 
     path = Path(args.file) if args.file else find_default_campaign()
-    run_campaign(load_campaign(path), args.out, workers=args.workers, scheduler=args.scheduler)
+    run_campaign(load_campaign(path), args.out, workers=args.workers, scheduler=args.scheduler,
+                 console=run_console())

@@ -90,16 +90,23 @@ def _groups(widths: list[int], width: int) -> list[list[int]]:
 
 
 def _blocks(headers: list[str], cols: list[list[str]], width: int) -> list[str]:
+    """One block per row, ``key : value``; a value too long wraps onto further lines, and where the keys
+    leave less than 20 columns for it, each key stands on its own line above its value."""
     key_w = max(len(h) for h in headers)
-    room = max(width - key_w - 3, 20)
+    beside = width - key_w - 3 >= 20
+    room = width - key_w - 3 if beside else max(width - 2, 10)
     out = []
     for i in range(len(cols[0])):
         if out:
             out.append("")
         for h, col in zip(headers, cols):
             parts = textwrap.wrap(col[i], room, break_long_words=True, break_on_hyphens=False) or [""]
-            out.append(f"{h.ljust(key_w)} : {parts[0]}")
-            out.extend(f"{'':{key_w}}   {p}" for p in parts[1:])
+            if beside:
+                out.append(f"{h.ljust(key_w)} : {parts[0]}")
+                out.extend(f"{'':{key_w}}   {p}" for p in parts[1:])
+            else:
+                out.append(f"{h}:")
+                out.extend(f"  {p}" for p in parts)
     return out
 
 

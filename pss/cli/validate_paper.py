@@ -3,7 +3,7 @@ its checks and studies restricted by ``--models`` and ``--cases``."""
 
 from __future__ import annotations
 
-from .common import output_folder
+from .common import output_folder, run_console
 
 HELP = "alias of `pss run` on the paper campaign (campaigns/schy_hannah_1977.yaml)"
 
@@ -26,4 +26,4 @@ def run(args) -> None:
     from ..campaign.schema import load_campaign
 
     lc = restrict(load_campaign(find_default_campaign()), _names(args.models), _names(args.cases))
-    run_campaign(lc, args.out)
+    run_campaign(lc, args.out, console=run_console())
