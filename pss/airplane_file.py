@@ -26,6 +26,7 @@ from pydantic import (BaseModel, ConfigDict, Field, ValidationError, create_mode
 from .core.airplane import (DERIVATIVE_NAMES, AlphaPoly, AlphaTable, Airplane, Derivatives, Geometry,
                             check_inertia)
 from .core.errors import PssError
+from .suggest import did_you_mean
 from .yaml_io import excerpt, load_yaml
 
 
@@ -240,7 +241,8 @@ def _format_errors(path: str, err: ValidationError) -> str:
         loc = ".".join(str(x) for x in e["loc"]) or "(top level)"
         value = e.get("input")
         if e["type"] == "extra_forbidden":
-            msg = "unknown key"  # (a file that is not an airplane file never gets here: parse_airplane)
+            # (a file that is not an airplane file never gets here: parse_airplane)
+            msg = "unknown key" + did_you_mean(AirplaneFile, tuple(e["loc"]))
         elif e["type"] == "missing":
             msg = "missing required key"
             value = None

@@ -77,6 +77,7 @@ from pydantic import (BaseModel, ConfigDict, Field, ValidationInfo, ValidationEr
                       model_validator)
 
 from ..core.errors import PssError
+from ..suggest import did_you_mean
 from ..yaml_io import excerpt, load_yaml
 
 MODELS = ("appendix_a", "gravity_free", "jsbsim")  # the default checks
@@ -699,7 +700,7 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
                 loc = text.split(":", 1)[0],
                 text = text.split(":", 1)[1].strip()
             if e["type"] == "extra_forbidden":
-                msgs.append(f"{source}: {_key_path(loc)}: unknown key{got}")
+                msgs.append(f"{source}: {_key_path(loc)}: unknown key{did_you_mean(Campaign, loc)}{got}")
             else:
                 msgs.append(f"{source}: {_key_path(loc)}: {text}{got}")
             if len(msgs) >= 20:
