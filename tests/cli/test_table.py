@@ -91,3 +91,12 @@ def test_critical_prints_every_number_whole(columns):
         assert v in tokens, (v, columns)
     for name in ref.columns:
         assert name in out
+
+
+def test_run_console_is_wide_when_piped_and_follows_columns(monkeypatch):
+    from pss.cli.common import LOG_WIDTH, run_console
+
+    monkeypatch.delenv("COLUMNS", raising=False)
+    assert run_console().width == LOG_WIDTH  # pytest captures stdout: not a terminal
+    monkeypatch.setenv("COLUMNS", "80")
+    assert run_console().width == 80
