@@ -6,6 +6,7 @@ from __future__ import annotations
 from .common import csv_target, emit, parse_range, value_or_range
 
 HELP = "prove (ball arithmetic) or refute 'no jump' over a box of controls"
+UNITS = {"p_lo": "rad/s", "p_hi": "rad/s"}
 
 
 def add_arguments(p) -> None:
@@ -37,17 +38,21 @@ def run(args) -> None:
 
         res = api.certify(ap, da_deg=da, de_deg=de, dr_deg=dr, degree=args.degree, level=args.level,
                           max_pieces=args.max_pieces, progress=progress)
-    box = ", ".join(f"{k} {v[0]:g}..{v[1]:g} deg" if v[0] != v[1] else f"{k} {v[0]:g} deg"
-                    for k, v in res.box_deg.items())
+    box = ", ".join(f"{k.removesuffix('_deg')} {v[0]:g}..{v[1]:g} deg" if v[0] != v[1]
+                    else f"{k.removesuffix('_deg')} {v[0]:g} deg" for k, v in res.box_deg.items())
     print(f"{ap.name}: level {res.level}, degree {res.degree}, box {box}: {res.status.upper()}")
     if res.witness:
         w = res.witness
         print(f"  witness: da = {w['da_deg']:.6g} deg, de = {w['de_deg']:.6g} deg, dr = {w['dr_deg']:.6g} deg: "
               f"{w['reason']}")
     n_open = len(res.open_pieces)
-    print(f"  root bound |p| < {res.root_bound:.4g} rad/s; {res.cells_examined} pieces examined, "
+    import math
+
+    bound = (f"root bound |p| < {res.root_bound:.4g} rad/s" if math.isfinite(res.root_bound)
+             else "root bound not computed")  # a counterexample found before the first piece
+    print(f"  {bound}; {res.cells_examined} pieces examined, "
           f"{len(res.pieces) - n_open} proved, {n_open} open" + (f" ({res.reason})" if res.reason else ""))
     if args.csv:
         emit(res.pieces, args.csv)
     elif n_open:
-        emit(res.open_pieces.head(20), None)
+        emit(res.open_pieces.head(20), None, units=UNITS)
