@@ -6,7 +6,7 @@ Side by side in one run (the machine's load affects every row alike): each comma
 ``python -c pass``, together with the median CPU time (user + system of the child process, which a
 loaded machine inflates far less than the wall time). The predictor commands
 (``pss critical A --de 0 --da=-30:30``, ``pss solve A --da 6``) are also given as CPU seconds above
-the floor ``python -c "import numpy"``: issue 24 asks for at most 0.6 s. ``--before DIR`` adds the
+the floor ``python -c "import numpy"``, whose budget is 0.6 s. ``--before DIR`` adds the
 same rows for another checkout (e.g. the main branch before a change), run with ``PYTHONPATH=DIR``.
 ``--importtime`` prints the slowest imports of ``pss --help`` and of the two predictor commands from
 ``python -X importtime`` (cumulative, microseconds).
@@ -28,11 +28,11 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parents[1]
 
 
-#: the predictor commands of issue 24, timed against :data:`FLOOR`
+#: the predictor commands a user runs first, timed against :data:`FLOOR`
 PREDICTOR_COMMANDS = [("pss critical A --de 0 --da=-30:30", ["critical", "A", "--de", "0", "--da=-30:30"]),
                       ("pss solve A --da 6", ["solve", "A", "--da", "6"])]
 FLOOR = ["-c", "import numpy"]
-#: CPU seconds above the floor that issue 24 allows a predictor command
+#: CPU seconds above the floor that a predictor command may take (a sub-second answer)
 BUDGET_CPU_S = 0.6
 
 
