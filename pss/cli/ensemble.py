@@ -44,8 +44,13 @@ def run(args) -> None:
             check_scheduler(args.scheduler)
         except ConnectionError as err:  # nothing listening there: the address is the input
             raise UsageError(str(err)) from None
-    from ..ensemble.run import run_ensemble
+    from ..ensemble.run import check_identity, identity, run_ensemble
 
+    try:  # documented to raise ValueError when --out holds another ensemble: the folder is the input
+        check_identity(out, identity(args.airplane, args.n, args.seed, args.prior, args.chunk, args.jsbsim,
+                                     args.critical))
+    except ValueError as err:
+        raise UsageError(str(err)) from None
     res = run_ensemble(args.airplane, args.n, args.seed, out, workers=args.workers, scheduler=args.scheduler,
                        jsbsim=args.jsbsim, critical=args.critical, chunk=args.chunk, prior=args.prior)
     if args.pick:

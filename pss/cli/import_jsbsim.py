@@ -3,7 +3,14 @@ tables) extracted from one of JSBSim's own aircraft through its adapter, with th
 
 from __future__ import annotations
 
+import math
+
 HELP = "extract an airplane file from one of JSBSim's own aircraft"
+
+#: the trim condition the importer accepts (its own check raises a plain ValueError, which the command
+#: line would report as an internal error; checked here first so that bad input exits with code 2)
+ALTITUDE_FT = (-1000.0, 100000.0)
+MACH = (0.05, 5.0)  # open at both ends
 
 
 def add_arguments(p) -> None:
@@ -27,7 +34,23 @@ def _importer_kwargs(args) -> dict:
                 rate_terms=not args.without_rate_terms)
 
 
+def check_condition(args) -> None:
+    """``--altitude-ft``, ``--mach`` and ``--alpha-deg`` inside what the importer accepts."""
+    from .common import UsageError, check_number
+
+    check_number(args.altitude_ft, "--altitude-ft", *ALTITUDE_FT, "ft")
+    if not (math.isfinite(args.mach) and MACH[0] < args.mach < MACH[1]):
+        raise UsageError(f"--mach: must be in ({MACH[0]:g}, {MACH[1]:g}), got {args.mach!r}")
+    from ..jsbsim_bridge.importer import _parse_grid
+
+    try:
+        _parse_grid(args.alpha_deg)  # the importer's own parser of the grid (pure)
+    except ValueError as err:
+        raise UsageError(f"--alpha-deg: {err}") from None
+
+
 def run(args) -> None:
+    check_condition(args)
     from ..jsbsim_bridge.importer import check_table, import_jsbsim
     from ..jsbsim_bridge.run import JSBSimError
     from .common import UsageError

@@ -133,3 +133,26 @@ def test_simulate_model_choices_are_the_campaign_checks(capsys):
     # a built-in airplane has no original JSBSim model: a clear message, exit 2
     assert main(["simulate", "A", "--model", "jsbsim_native"]) == 2
     assert "pss import-jsbsim" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv,expect", [
+    (["--altitude-ft", "1e7", "--mach", "0.8"], "--altitude-ft: must be in [-1000, 100000] ft"),
+    (["--altitude-ft", "1000", "--mach", "6"], "--mach: must be in (0.05, 5)"),
+    (["--altitude-ft", "1000", "--mach", "0.8", "--alpha-deg", "5:1:1"], "--alpha-deg: alpha grid must have LO < HI"),
+    (["--altitude-ft", "1000", "--mach", "0.8", "--alpha-deg=-10:40:0.01"], "5001 points"),
+])
+def test_import_jsbsim_bad_condition_is_bad_input(argv, expect, capsys, tmp_path):
+    assert main(["import-jsbsim", "f16", *argv, "--out", str(tmp_path / "x" / "f.yaml")]) == 2
+    assert expect in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
+
+
+def test_ensemble_into_a_folder_of_another_ensemble_is_bad_input(capsys, tmp_path):
+    import json
+
+    out = tmp_path / "ens"
+    out.mkdir()
+    (out / "ensemble.json").write_text(json.dumps({"identity": {"airplane": "A", "seed": 7}}))
+    assert main(["ensemble", "D", "--n", "2", "--out", str(out)]) == 2
+    assert "holds a different ensemble" in capsys.readouterr().err
+    assert sorted(p.name for p in out.iterdir()) == ["ensemble.json"]  # nothing run, nothing written
