@@ -122,6 +122,14 @@ def test_no_domain_module_takes_an_argparse_namespace():
     assert offenders == []
 
 
+def test_imports_run_one_way_no_domain_module_imports_the_cli():
+    root = Path(importlib.import_module("pss").__file__).parent
+    pattern = re.compile(r"^\s*(from\s+(\.+cli|pss\.cli)\b|import\s+pss\.cli\b)", re.M)
+    offenders = [str(p.relative_to(root)) for p in root.rglob("*.py")
+                 if "cli" not in p.relative_to(root).parts and pattern.search(p.read_text())]
+    assert offenders == []
+
+
 def test_simulate_model_choices_are_the_campaign_checks(capsys):
     from pss.campaign.schema import Check
 
