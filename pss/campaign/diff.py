@@ -10,7 +10,8 @@ What is compared
 - verdict-like columns, exactly: a case's ``status``, ``verdict`` and ``jumped``; an agreement row's
   ``<model>_status``, ``<model>_agrees``, ``<model>_single_interval``, ``<model>_matches_paper`` and
   ``agree``;
-- grades, exactly: every column named ``*_grade`` (compared where either run has it);
+- grades, exactly: every column named ``*_grade`` where both runs have it (a compared column that only
+  one run has is one row, ``column only in A`` or ``column only in B``);
 - onsets and predicted critical controls, within :data:`ONSET_TOL` in their own unit (deg for
   ``*_da_deg``, s for ``*_s``): a case's ``onset_s``; an agreement row's ``<model>_onset_da_deg``,
   ``<model>_onset_s``, ``pss_fold_da_deg`` and ``pss_multi_stable_da_deg``;
@@ -156,6 +157,14 @@ def _keyed(df: pd.DataFrame, key: list[str]) -> dict[tuple, pd.Series]:
 def _diff_rows(table: str, a: pd.DataFrame, b: pd.DataFrame, key: list[str]) -> list[dict]:
     ka, kb = _keyed(a, key), _keyed(b, key)
     rows = []
+    compared = _compared_columns(table, a, b)
+    for col, _ in compared:  # a column one run lacks (e.g. grades added since): one row, not one per row
+        if (col in a.columns) != (col in b.columns):
+            rows.append(dict(table=table, row="(every row)", column=col,
+                             a="present" if col in a.columns else "absent",
+                             b="present" if col in b.columns else "absent",
+                             change="column only in " + ("A" if col in a.columns else "B")))
+    compared = [(c, t) for c, t in compared if c in a.columns and c in b.columns]
     for k in list(dict.fromkeys([*ka, *kb])):
         if k not in kb:
             rows.append(dict(table=table, row=_row_label(ka[k], key), column="", a="present", b="absent",
@@ -166,9 +175,8 @@ def _diff_rows(table: str, a: pd.DataFrame, b: pd.DataFrame, key: list[str]) -> 
                              change="only in B"))
             continue
         ra, rb = ka[k], kb[k]
-        for col, tol in _compared_columns(table, a, b):
-            va = ra[col] if col in ra.index else None
-            vb = rb[col] if col in rb.index else None
+        for col, tol in compared:
+            va, vb = ra[col], rb[col]
             if _same(va, vb, tol):
                 continue
             if tol is not None and not (_is_missing(va) or _is_missing(vb)):
@@ -223,7 +231,8 @@ def diff_runs(run_a: str | Path, run_b: str | Path) -> pd.DataFrame:
         Columns :data:`DIFF_COLUMNS`: ``table`` (cases, agreement, jump_sets), ``row`` (the row's key
         in words, e.g. ``fig2_3_A A de=0 dr=0 da=6 appendix_a case``), ``column``, ``a`` and ``b``
         (the values as text; onsets in the column's own unit, deg or s), ``change`` (``b - a`` for an
-        onset, else ``changed``, ``only in A`` or ``only in B``). Empty when the runs agree.
+        onset, else ``changed``, ``only in A`` or ``only in B`` for a row, ``column only in A`` or
+        ``column only in B`` for a compared column). Empty when the runs agree.
 
     Raises
     ------

@@ -87,6 +87,14 @@ def test_grades_jump_sets_and_missing_rows(tmp_path):
     assert d[d["table"] == "cases"].iloc[0]["change"] == "only in A"
 
 
+def test_a_grade_column_only_one_run_has_is_one_row(tmp_path):
+    b = _copy(tmp_path)
+    _edit(b, "agreement", lambda df: df.__setitem__("appendix_a_grade", "sharp"))
+    d = diff_runs(RUN, b)
+    assert d[["table", "row", "column", "change"]].values.tolist() == [
+        ["agreement", "(every row)", "appendix_a_grade", "column only in B"]]
+
+
 def test_missing_or_garbled_folder_is_a_clear_error(tmp_path, capsys):
     with pytest.raises(DiffError, match="not a folder"):
         diff_runs(tmp_path / "nowhere", RUN)
