@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from .common import csv_target, emit, parse_range, predictor_arguments
 
-HELP = "every PSS branch over an aileron range"
 UNITS = {"p": "rad/s", "q": "rad/s", "r": "rad/s", "p_min": "rad/s", "p_max": "rad/s",
          "max_real_eig": "1/s"}
 

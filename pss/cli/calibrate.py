@@ -6,8 +6,6 @@ import sys
 
 from .common import output_folder
 
-HELP = "regenerate the airplanes A-D from their calibration targets"
-
 
 def add_arguments(p) -> None:
     p.add_argument("airplanes", nargs="*", metavar="NAME", help="airplanes to calibrate (default: A B C D)")

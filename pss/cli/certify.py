@@ -5,7 +5,6 @@ from __future__ import annotations
 
 from .common import csv_target, emit, parse_range, value_or_range
 
-HELP = "prove (ball arithmetic) or refute 'no jump' over a box of controls"
 UNITS = {"p_lo": "rad/s", "p_hi": "rad/s"}
 
 

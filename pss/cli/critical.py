@@ -5,7 +5,6 @@ from __future__ import annotations
 
 from .common import csv_target, emit, parse_range, predictor_arguments
 
-HELP = "critical controls: basic-branch fold, first other stable branch, autorotation"
 UNITS = {"basic_fold_p": "rad/s", "first_other_stable_p": "rad/s", "phillips_p": "rad/s"}
 
 

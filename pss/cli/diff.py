@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from .common import csv_target, emit
 
-HELP = "the cases and agreement rows whose verdict, onset or grade changed between two run folders"
-
 
 def add_arguments(p) -> None:
     p.add_argument("run_a", metavar="RUN_A", help="output folder of the reference run")

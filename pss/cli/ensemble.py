@@ -4,9 +4,6 @@ from __future__ import annotations
 
 from .common import UsageError, output_folder
 
-HELP = ("airplane A-D as an ensemble: sample priors, accept PSS statements, run every time-history claim, "
-        "claims table + report")
-
 
 def add_arguments(p) -> None:
     p.add_argument("airplane", choices=("A", "B", "C", "D"), help="calibrated airplane")

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from .common import output_folder
 
-HELP = "write JSBSim models (aircraft/<name>/<name>.xml) of airplanes"
-
 
 def add_arguments(p) -> None:
     p.add_argument("airplanes", nargs="*", metavar="AIRPLANE",

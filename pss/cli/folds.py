@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from .common import csv_target, emit, parse_range, predictor_arguments
 
-HELP = "fold points of every branch over an aileron range"
 UNITS = {"p": "rad/s", "q": "rad/s", "r": "rad/s", "min_abs_eig": "1/s"}
 
 

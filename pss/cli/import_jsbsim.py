@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import math
 
-HELP = "extract an airplane file from one of JSBSim's own aircraft"
 
 #: the trim condition the importer accepts (its own check raises a plain ValueError, which the command
 #: line would report as an internal error; checked here first so that bad input exits with code 2)

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from .common import output_folder, run_console
 
-HELP = "run a campaign: PSS candidates, three-way onset search, tables, rerun recordings, HTML report"
-
 
 def add_arguments(p) -> None:
     p.add_argument("file", nargs="?", default=None,

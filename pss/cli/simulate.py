@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from .common import MAX_SAMPLES, UsageError, csv_target, write_csv
 
-HELP = "time history of Eqs. (A1)-(A7), with the jump verdict"
-
 
 class SimulatorNames:
     """The simulator names a campaign may name as checks (:data:`pss.campaign.schema.Check`), read on

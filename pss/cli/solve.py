@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from .common import csv_target, emit, predictor_arguments
 
-HELP = "all PSS solutions at one control setting"
 UNITS = {"p": "rad/s", "q": "rad/s", "r": "rad/s", "max_real_eig": "1/s"}
 
 

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from .common import output_folder, run_console
 
-HELP = "alias of `pss run` on the paper campaign (campaigns/schy_hannah_1977.yaml)"
-
 
 def add_arguments(p) -> None:
     p.add_argument("--out", default="paper_validation", help="output folder of the run")

@@ -107,9 +107,9 @@ def test_bad_input_is_one_line_and_exit_2(capsys):
 
 
 def test_every_command_has_a_module_with_help_arguments_and_run():
-    for name, module in COMMANDS.items():
+    for name, (module, help_) in COMMANDS.items():
         mod = importlib.import_module(f"pss.cli.{module}")
-        assert mod.HELP and mod.__doc__ and callable(mod.add_arguments)
+        assert help_ and mod.__doc__ and callable(mod.add_arguments)
         assert list(inspect.signature(mod.run).parameters) == ["args"]
     sub = next(a for a in build_parser()._actions if a.dest == "command")
     assert set(sub.choices) == set(COMMANDS)
@@ -164,3 +164,19 @@ def test_ensemble_into_a_folder_of_another_ensemble_is_bad_input(capsys, tmp_pat
     assert main(["ensemble", "D", "--n", "2", "--out", str(out)]) == 2
     assert "holds a different ensemble" in capsys.readouterr().err
     assert sorted(p.name for p in out.iterdir()) == ["ensemble.json"]  # nothing run, nothing written
+
+
+def test_only_the_command_being_run_has_its_module_imported():
+    import subprocess
+    import sys
+
+    probe = ("import sys\nfrom pss.cli import main\nfor argv in ({argv!r},):\n    try:\n        main(argv)\n"
+             "    except SystemExit:\n        pass\nprint(sorted(m for m in sys.modules if m.startswith('pss.cli.')))")
+
+    def loaded(argv):
+        r = subprocess.run([sys.executable, "-c", probe.format(argv=argv)], capture_output=True, text=True,
+                           check=True, cwd=Path(__file__).resolve().parents[2])
+        return r.stdout.strip().splitlines()[-1]
+
+    assert loaded(["--help"]) == "['pss.cli.common']"
+    assert loaded(["folds", "--help"]) == "['pss.cli.common', 'pss.cli.folds']"
