@@ -12,6 +12,16 @@ same rows for another checkout (e.g. the main branch before a change), run with 
 ``python -X importtime`` (cumulative, microseconds).
 
     python benchmarks/bench_startup.py --before /work/main --importtime
+
+Figures of 2026-12-22 (``--before`` the main branch at 9ea635e, ``--repeat 3``, a 2-core machine shared
+with other jobs, load average 8-14, so differences below about 0.15 CPU s are noise): ``pss --help``
+0.059 CPU s (1.6x ``python -c pass``) against 0.063 s before; CPU above the floor for
+``pss critical A --de 0 --da=-30:30`` 1.37 s (before 1.21 s) and ``pss solve A --da 6`` 1.18 s (before
+1.18 s): unchanged, over the 0.6 s budget. What remains is the import of ``pss.api``: pandas,
+scipy.optimize (``brentq`` imported at the top of ``pss/core/spans.py`` and ``pss/core/grid.py``, which
+also brings scipy.linalg) and ``pss/core/appendix_b.py``. A scratch copy with scipy.optimize and
+appendix_b imported on first use measured 0.74 s and 0.84 s above the floor on the same machine; pandas
+(about 0.45 s) is the rest.
 """
 
 from __future__ import annotations
