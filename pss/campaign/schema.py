@@ -76,6 +76,8 @@ from typing import Any, Literal
 from pydantic import (BaseModel, ConfigDict, Field, ValidationInfo, ValidationError, field_validator,
                       model_validator)
 
+from ..core.errors import PssError
+from ..suggest import did_you_mean
 from ..yaml_io import excerpt, load_yaml
 
 MODELS = ("appendix_a", "gravity_free", "jsbsim")  # the default checks
@@ -88,7 +90,7 @@ MIN_DT_OUT_S = 1e-3       # output spacing: 600 s / 1e-3 s = 6e5 samples per cas
 DEFAULT_MAX_RUNS = 20_000  # declared cases + onset searches of one campaign (raise with max_runs:)
 
 
-class CampaignError(ValueError):
+class CampaignError(PssError, ValueError):
     """A campaign that cannot be run; the message names the file, the key path and the value."""
 
 
@@ -698,7 +700,7 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
                 loc = text.split(":", 1)[0],
                 text = text.split(":", 1)[1].strip()
             if e["type"] == "extra_forbidden":
-                msgs.append(f"{source}: {_key_path(loc)}: unknown key{got}")
+                msgs.append(f"{source}: {_key_path(loc)}: unknown key{did_you_mean(Campaign, loc)}{got}")
             else:
                 msgs.append(f"{source}: {_key_path(loc)}: {text}{got}")
             if len(msgs) >= 20:

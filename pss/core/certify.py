@@ -58,12 +58,13 @@ from .certify_stability import StabilityBalls
 from .curve import NEAR_Q0_TOL
 from .solutions import basic_state, solve
 from .stability import DEFAULT_ATTRACTOR_GROWTH
+from .errors import NotSupported
 from .pss_equations import polynomials
 
 LEVELS = ("basic", "unique")
 
 
-class NotCertifiable(ValueError, NotImplementedError):
+class NotCertifiable(NotSupported, ValueError):
     """The certificate's method does not apply to this airplane (alpha-dependent derivatives)."""
 
 

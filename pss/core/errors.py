@@ -12,6 +12,7 @@ class PssError(Exception):
     """Bad input, or a request that pss refuses; the message names the file, key and value."""
 
 
-class NotSupported(PssError, NotImplementedError):
+class NotSupported(PssError, ValueError, NotImplementedError):
     """An optional capability (critical boundary, Phillips' rate, certificate, ...) that this
-    predictor does not provide."""
+    predictor does not provide (a ValueError too: callers that caught the former
+    ``LinearOnlyError`` as one keep working)."""

@@ -14,11 +14,12 @@ from pathlib import Path
 
 from ..calibration import COEFFICIENTS, SPECS
 from ..yaml_io import load_yaml
+from ..core.errors import PssError
 
 DEFAULT_PRIORS = "fighter_1970s"
 
 
-class PriorError(ValueError):
+class PriorError(PssError, ValueError):
     """A malformed prior file: the message names the file, the key and the value."""
 
 

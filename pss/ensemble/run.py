@@ -303,27 +303,3 @@ def critical_aileron_facts(airplane: str) -> dict:
                 paper_time_history_range_deg=rng, shipped_pss_da_deg=float(t.value(shipped)),
                 shipped_simulated_da_deg=simulated_critical(shipped, airplane))
 
-
-def cli_ensemble(args) -> None:
-    """``pss ensemble AIRPLANE``."""
-    if args.workers is not None and args.scheduler:
-        raise ValueError("--workers and --scheduler exclude each other")
-    if args.n < 1:
-        raise ValueError(f"--n: must be a positive number of samples, got {args.n}")
-    if args.jsbsim < 0:
-        raise ValueError(f"--jsbsim: must be >= 0, got {args.jsbsim}")
-    if args.scheduler:
-        check_scheduler(args.scheduler)
-    res = run_ensemble(args.airplane, args.n, args.seed, args.out, workers=args.workers, scheduler=args.scheduler,
-                       jsbsim=args.jsbsim, critical=args.critical, chunk=args.chunk, prior=args.prior)
-    if args.pick:
-        s = pick(args.airplane, res["out"], out_dir=args.pick_out)
-        write_report(res["out"])
-        print(f"cross-validated pick: member {s['member']} -> {s['file']} (fitted: {', '.join(s['fitted']) or 'PSS only'}; "
-              if s["file"] else "cross-validated pick: none ("
-              f"held out: {', '.join(s['held_out'])})" + (f"; {s['note']}" if s["note"] else ""))
-    c = res["claims"]
-    with pd.option_context("display.width", 200, "display.float_format", "{:.3f}".format):
-        print(c[c["criterion"].isin(["window", ""])].to_string(index=False))
-    print(f"\nwrote {res['out'] / 'members.parquet'}, claims.csv, separation.csv"
-          + (f", {res['report']}" if res.get("report") else ""))

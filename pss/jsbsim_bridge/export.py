@@ -85,6 +85,7 @@ from functools import lru_cache
 from pathlib import Path
 from xml.sax.saxutils import escape
 
+from ..core.errors import PssError
 from ..core.airplane import G_FPS2, Airplane, AlphaPoly, AlphaTable
 from .common import (CONTROL_PROPS, PLANET_GM_FT3_S2, PLANET_RADIUS_FT, SPEED_HOLD_PROP, TRIM_PROPS,  # noqa: F401
                      WIND_FORWARD_X, quiet_jsbsim)
@@ -97,7 +98,7 @@ OSWALD_E = 0.80
 JSBSIM_SLUGTOLB = 32.174049
 
 
-class ExportError(ValueError):
+class ExportError(PssError, ValueError):
     """An airplane that cannot be turned into a JSBSim model (message names the airplane)."""
 
 
@@ -589,9 +590,3 @@ def export_builtin_airplanes(out_dir: str | os.PathLike, names=None) -> list[Pat
         raise ExportError("no airplane given, and there is no built-in airplane (pss/airplanes/*.yaml) "
                           "to export")
     return export_jsbsim([load_airplane(n) for n in names], out_dir)  # load all before writing
-
-
-def cli_export(args) -> None:
-    """``pss export-jsbsim [AIRPLANE ...] --out DIR``."""
-    for path in export_builtin_airplanes(args.out, args.airplanes):
-        print(f"wrote {path}")

@@ -48,12 +48,13 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.errors import PssError
 from ..core.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
 from ..core.errors import PssError
 from ..paths import atomic_write_text
 from . import native as nv
 from .common import JSBSimError, quiet_jsbsim
-from .surfaces import afterburner_throttle, generic_adapter
+from .surfaces import generic_adapter
 from ..airplane_file import write_airplane_file
 
 #: Relative variation over the alpha grid above which a derivative becomes a table.
@@ -571,69 +572,3 @@ def check_table(res: ImportResult) -> str:
         if c.detail:
             lines.append(f"    {c.detail}")
     return "\n".join(lines)
-
-
-def _pairs(items, what: str, parse_value):
-    """``["KEY=VALUE", ...]`` -> {key: parse_value(value)}; a malformed item names the option."""
-    out = {}
-    for item in items or []:
-        key, sep, val = str(item).partition("=")
-        if not sep or not key.strip():
-            raise ImportRefused(f"{what} {item!r}: expected KEY=VALUE")
-        try:
-            out[key.strip()] = parse_value(val.strip())
-        except ValueError:
-            raise ImportRefused(f"{what} {item!r}: cannot read the value {val!r}") from None
-    return out
-
-
-def _deg_range(text: str) -> tuple[float, float]:
-    lo, hi = (float(x) for x in text.split(":"))
-    if not (math.isfinite(lo) and math.isfinite(hi) and -90.0 <= lo < hi <= 90.0):
-        raise ValueError(text)
-    return lo, hi
-
-
-def _finite(text: str) -> float:
-    v = float(text)
-    if not math.isfinite(v):
-        raise ValueError(text)
-    return v
-
-
-def options_from_args(args) -> dict:
-    """The generic-import and trim keywords of :func:`import_jsbsim` from ``pss import-jsbsim`` options."""
-    g = lambda k, d=None: getattr(args, k, d)  # noqa: E731 - options added to the parser may be absent
-    throttle = g("throttle")
-    if g("afterburner", False):
-        if throttle is not None:
-            raise ImportRefused("--afterburner and --throttle: give one of them")
-        throttle = afterburner_throttle(args.aircraft, g("root"))
-    points = _pairs(g("pointmass_lb"), "--pointmass-lb", _finite)
-    try:
-        pm = tuple(sorted((int(k), float(v)) for k, v in points.items()))
-    except ValueError:
-        raise ImportRefused(f"--pointmass-lb: the index must be an integer, got {sorted(points)}") from None
-    trim = nv.TrimOptions(gamma_deg=float(g("gamma_deg", 0.0) or 0.0), throttle=throttle,
-                          fuel_pct=g("fuel_pct"), pointmass_lb=pm)
-    return dict(jsbsim_root=g("root"), generic=bool(g("generic", False)),
-                surface_deg=_pairs(g("surface_deg"), "--surface-deg", _deg_range) or None,
-                set_props=_pairs(g("set"), "--set", _finite) or None, trim=trim)
-
-
-def cli_import(args) -> None:
-    """``pss import-jsbsim AIRCRAFT --altitude-ft H --mach M [--adapter FILE] [--alpha-deg LO:HI:STEP] --out FILE``
-    with the generic-import and trim options of :func:`options_from_args`."""
-    try:
-        res = import_jsbsim(args.aircraft, args.altitude_ft, args.mach, adapter=args.adapter,
-                            alpha_deg=args.alpha_deg, out=args.out, step_checks=not args.no_step_check,
-                            linear=args.linear, rate_terms=not getattr(args, "without_rate_terms", False),
-                            **options_from_args(args))
-    except (JSBSimError, PssError) as err:
-        raise ValueError(str(err)) from None
-    except ValueError as err:  # not a refusal of the input: an internal error, shown as one (exit 1)
-        raise RuntimeError(f"internal error of the import of {args.aircraft}: {err}") from err
-    print(check_table(res))
-    for w in res.warnings:
-        print(f"warning: {w}")
-    print(f"wrote {args.out} ({res.seconds:.2f} s; open-loop JSBSim root {res.root}; adapter {res.adapter.source})")
