@@ -19,6 +19,7 @@ from ..core import predictor as pr
 from ..core.airplane import Airplane
 from ..core.critical import basic_fold
 from ..core.pss_equations import classical_critical_aileron, polynomials
+from ..core.roots import real_roots
 
 D2R = math.pi / 180.0
 R2D = 180.0 / math.pi
@@ -151,7 +152,7 @@ def autorotation_onset_de_deg(ap: Airplane) -> float:
     if V0[0] == 0.0 and Ve[0] == 0.0:  # p = 0 solves V for every de: divide it out (keeps the pitchfork)
         V0, Ve = V0[1:], Ve[1:]
     W = npoly.polysub(npoly.polymul(npoly.polyder(V0), Ve), npoly.polymul(V0, npoly.polyder(Ve)))
-    ps = pr.real_roots(W)
+    ps = real_roots(W)
     with np.errstate(divide="ignore", invalid="ignore"):
         de = -npoly.polyval(ps, V0) / npoly.polyval(ps, Ve)
     de = de[np.isfinite(de) & (de > 0)]

@@ -144,12 +144,13 @@ def test_simulate_model_choices_are_the_campaign_checks(capsys):
 
 
 @pytest.mark.parametrize("argv,expect", [
-    (["--altitude-ft", "1e7", "--mach", "0.8"], "--altitude-ft: must be in [-1000, 100000] ft"),
-    (["--altitude-ft", "1000", "--mach", "6"], "--mach: must be in (0.05, 5)"),
-    (["--altitude-ft", "1000", "--mach", "0.8", "--alpha-deg", "5:1:1"], "--alpha-deg: alpha grid must have LO < HI"),
+    (["--altitude-ft", "1e7", "--mach", "0.8"], "altitude_ft must be a number of feet between -1000 and 100000"),
+    (["--altitude-ft", "1000", "--mach", "6"], "mach must be from 0.01 to below 5"),
+    (["--altitude-ft", "1000", "--mach", "0.8", "--alpha-deg", "5:1:1"], "alpha grid must have LO < HI"),
     (["--altitude-ft", "1000", "--mach", "0.8", "--alpha-deg=-10:40:0.01"], "5001 points"),
 ])
 def test_import_jsbsim_bad_condition_is_bad_input(argv, expect, capsys, tmp_path):
+    # the importer's own checks (ImportRefused), before anything is written
     assert main(["import-jsbsim", "f16", *argv, "--out", str(tmp_path / "x" / "f.yaml")]) == 2
     assert expect in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
