@@ -65,12 +65,13 @@ from __future__ import annotations
 
 import functools
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .airplane import ALPHA_FUNCTIONS, AlphaTable, Airplane, Derivatives
-from .appendix_b_rows import trace_rows
+from .appendix_b_rows import Budget, trace_rows
 from .appendix_a import rates5, residual_scale5
 from . import predictor as _pr
 from .bifurcations import FOLD_EIG_TOL
@@ -412,6 +413,10 @@ class Curve:
     folds: list = field(default_factory=list)
     corners: list = field(default_factory=list)
     basic_segment: int | None = None
+    #: False where the tracer's work budget (:class:`pss.core.appendix_b_rows.Budget`) was reached:
+    #: the curve is then coarser than asked and may miss a branch; ``reason`` says which cap.
+    complete: bool = True
+    reason: str = ""
 
     @property
     def qr(self) -> float:
@@ -514,8 +519,13 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
     breaks = _breakpoints(ap) - ap.alpha0
     h_p = 1.0 / grid[1]
     h_da = math.radians(GRID_DA_DEG) * DEFAULT_GRID[1] / grid[1]
+    budget = Budget()
     lines = trace_rows(ap, de, dr, qr, aileron_in_b1_b4(ap), alo, ahi, breaks, grid[0], h_p, h_da,
-                       da_lim, red)
+                       da_lim, red, budget)
+    if not budget.complete:
+        curve.complete, curve.reason = False, budget.reason
+        warnings.warn(f"{ap.name}, de = {de:.6g} rad, dr = {dr:.6g} rad, degree {degree}: {budget.reason}",
+                      RuntimeWarning, stacklevel=3)
     for pp, aa, closed in lines:
         red_ = red(pp, aa)
         state = dict(p=pp, dalpha=aa, q=red_["q"], r=red_["r"], beta=red_["beta"], da=red_["da"])

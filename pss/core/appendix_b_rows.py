@@ -25,8 +25,13 @@ What this guarantees, and what it does not:
   continues to a real root of the next, so every real solution at every row lies on a line;
 - a turning point in alpha (two real roots merging into a conjugate pair, e.g. the basic branch
   at p = 0) makes its band fail until it is W_MIN wide; there the two real roots without a
-  continuation are joined to each other (adjacent in p: two arcs cannot cross), spanning
-  ~sqrt(W_MIN) in p;
+  continuation are joined to each other (adjacent in p among all real roots of the row),
+  spanning ~sqrt(W_MIN) in p;
+- a node (two arcs of the curve crossing in the (p, alpha) plane: where the 4x4 system is
+  singular but consistent, da = 0/0, the two arcs carry different states and are different
+  branches that merely project onto one point) also fails its band down to W_MIN; there each root
+  is carried along its line's slope to the next row before matching, so both arcs go straight
+  through the node;
 - a component could be missed only if it lay wholly between two accepted rows: a conjugate pair
   that becomes real and complex again within the band although at both rows it moved less than a
   third of its distance to its conjugate (2 |Im|). That is not excluded by a proof (the root paths
@@ -56,6 +61,41 @@ MAX_PASSES = 40
 SPLIT = 8
 #: Coefficients below this fraction of the largest (over all rows) are structurally zero.
 STRUCT_TOL = 1e-11
+#: Narrowest sub-edge (rad of alpha) that :func:`_densify` creates: below it the chord of an edge
+#: cannot be told from the arc (p varies by ~1e-7 rad/s over it on any traced line here).
+W_DENSE = 1e-9
+#: Rows evaluated per call of the row-root solver (bounds the temporary arrays: ~10 kB per row).
+CHUNK = 20_000
+#: The last line of defence (:class:`Budget`): rows added by subdivision and vertices added by
+#: densification, at most, in one trace. The widths W_MIN and W_DENSE bound the work by
+#: construction; these caps are reached only if that reasoning fails, and then the trace says so.
+MAX_ROWS = 200_000
+MAX_VERTICES = 400_000
+
+
+class Budget:
+    """Work counter of one trace: ``charge(n, what)`` is False (and records why) once the cap of
+    ``what`` would be exceeded; ``complete`` and ``reason`` tell the caller."""
+
+    def __init__(self, rows=None, vertices=None):
+        self.caps = dict(rows=MAX_ROWS if rows is None else rows,
+                         vertices=MAX_VERTICES if vertices is None else vertices)
+        self.used = dict(rows=0, vertices=0)
+        self.reason = ""
+
+    @property
+    def complete(self) -> bool:
+        return not self.reason
+
+    def charge(self, n: int, what: str) -> bool:
+        if self.used[what] + n > self.caps[what]:
+            if not self.reason:
+                self.reason = (f"appendix_b tracer: the budget of {self.caps[what]} {what} was reached "
+                               f"({self.used[what]} used, {n} more asked); the traced curve is "
+                               f"incomplete there")
+            return False
+        self.used[what] += n
+        return True
 
 
 def _systems(ap, als, de, dr, qr, four):
@@ -186,7 +226,9 @@ class _Rows:
 
     def add(self, als):
         """Append rows; returns their indices."""
-        z, real = self.roots(als)
+        als = np.asarray(als, float)
+        parts = [self.roots(als[c:c + CHUNK]) for c in range(0, max(len(als), 1), CHUNK)]
+        z, real = np.concatenate([x[0] for x in parts]), np.concatenate([x[1] for x in parts])
         n0 = len(self.al)
         if self.z is None:
             self.al, self.z, self.real = np.asarray(als, float), z, real
@@ -233,14 +275,18 @@ def _band_ok(rows, k, l):
     return bij & np.all(ok & (rows.real[k] == rl), axis=1)
 
 
-def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim, reduce):
+def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim, reduce, budget=None):
     """Lines of the curve H = 0 over alpha - alpha0 in [alo, ahi] (rad): list of (p, dalpha, closed).
+
+    ``budget``: a :class:`Budget` charged with the rows and vertices added (a fresh one if None);
+    where it runs out the bands left are joined as they are and the lines are less dense.
 
     ``breaks``: dalpha values that must be rows (table breakpoints); ``reduce(p, dalpha)`` gives
     reduce_pa's dict (for the da of the vertices). Density: consecutive vertices of a line with
     |da| <= da_lim at either end are at most h_p (rad/s) and h_da (rad) apart (vertices are added
     on that line only, from the roots of intermediate rows).
     """
+    budget = Budget() if budget is None else budget
     rows = _Rows(ap, de, dr, qr, four)
     breaks = np.asarray(breaks, float)
     init = np.concatenate([np.linspace(alo, ahi, n_rows), [0.0], breaks[(breaks > alo) & (breaks < ahi)]])
@@ -255,6 +301,8 @@ def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim
         if not np.any(bad):
             break
         k, l = k[bad], l[bad]
+        if not budget.charge(len(k) * (SPLIT - 1), "rows"):
+            break
         # each failing band is cut into SPLIT equal bands (fewer passes than halving)
         t = np.arange(1, SPLIT) / SPLIT
         m = rows.add((rows.al[k][:, None] + t[None, :] * (rows.al[l] - rows.al[k])[:, None]).ravel())
@@ -262,13 +310,18 @@ def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim
         k, l = np.concatenate([k[:, None], m], axis=1).ravel(), np.concatenate([m, l[:, None]], axis=1).ravel()
     rows.sort()
     lines = _join(rows)
-    return _densify(rows, lines, h_p, h_da, da_lim, reduce)
+    return _densify(rows, lines, h_p, h_da, da_lim, reduce, budget)
 
 
-def _densify(rows, lines, h_p, h_da, da_lim, reduce, passes=4, cap=256):
+def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
     """Insert vertices between neighbours of a line farther apart than h_p or h_da (module doc),
     all lines at once. Each new vertex is the root of an intermediate row nearest the chord
-    (the band is accepted, so the path there is unambiguous)."""
+    (the band is accepted, so the path there is unambiguous); a root that is not clearly the
+    nearest (another root within twice its distance, as at a node where two arcs cross) is not
+    taken. Bounded by construction: no sub-edge narrower than :data:`W_DENSE` in alpha, at most
+    ``cap`` new vertices per edge and pass, rows evaluated in chunks of :data:`CHUNK`; the total
+    of new vertices is charged to ``budget`` (:class:`Budget`), which stops the refinement when
+    spent (the lines are then coarser than asked, and the budget says so)."""
     if not lines:
         return []
     n = np.array([len(l[0]) for l in lines])
@@ -281,18 +334,31 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, passes=4, cap=256):
         near = (np.abs(da[:-1]) <= da_lim) | (np.abs(da[1:]) <= da_lim)
         with np.errstate(invalid="ignore"):
             need = np.maximum(dp / h_p, np.where(np.isfinite(dd), dd / h_da, 0.0))
-        inner = (line[:-1] == line[1:]) & (np.diff(a) != 0)
-        m = np.where(near & inner, np.minimum(np.ceil(need) - 1, cap), 0).astype(int)
+        width = np.abs(np.diff(a))
+        inner = (line[:-1] == line[1:]) & (width > 0)
+        room = np.floor(width / W_DENSE) - 1  # sub-edges no narrower than W_DENSE
+        m = np.where(near & inner, np.minimum(np.minimum(np.ceil(need) - 1, cap), room), 0)
+        m = np.maximum(m, 0).astype(int)
         if not np.any(m > 0):
+            break
+        total = int(m.sum())
+        if not budget.charge(total, "vertices"):
             break
         e = np.repeat(np.arange(len(m)), m)
         t = (np.concatenate([np.arange(1, k + 1) for k in m[m > 0]]) / np.repeat(m[m > 0] + 1, m[m > 0]))
         at = a[e] + t * (a[e + 1] - a[e])
         pt = p[e] + t * (p[e + 1] - p[e])
-        z, real = rows.roots(at)
-        j = np.argmin(np.abs(_chart(z) - _chart(pt + 0j)[:, None]), axis=1)
-        zz = z[np.arange(len(j)), j]
-        keep = real[np.arange(len(j)), j]
+        zz = np.empty(len(at), complex)
+        keep = np.empty(len(at), bool)
+        for c0 in range(0, len(at), CHUNK):
+            sl = slice(c0, c0 + CHUNK)
+            z, real = rows.roots(at[sl])
+            dist = np.abs(_chart(z) - _chart(pt[sl] + 0j)[:, None])
+            o = np.argsort(dist, axis=1)
+            j, r = np.arange(len(o)), o[:, 0]
+            zz[sl] = z[j, r]
+            clear = dist[j, r] < 0.5 * dist[j, o[:, 1]] if z.shape[1] > 1 else np.ones(len(o), bool)
+            keep[sl] = real[j, r] & clear
         with np.errstate(all="ignore"):
             da_new = reduce(zz.real[keep], at[keep])["da"]
         pos = np.concatenate([np.arange(len(p)).astype(float), e[keep] + t[keep]])
@@ -325,11 +391,23 @@ def _join(rows):
     dst = ((K + 1) * d + f)[clean]
     up[src] = dst
     down[dst] = src
-    # bands that are not a clean bijection (W_MIN wide, at turning points): greedy, in Python
+    # bands that are not a clean bijection (W_MIN wide: turning points, and nodes, where two arcs
+    # cross): each root is carried to the next row along its line's slope before the nearest root
+    # is taken, so two arcs crossing at a node continue straight through it (the nearest root
+    # alone would send both to the same side); greedy by distance, in Python
     for k in np.flatnonzero(~bij):
+        pred = z[k].copy()
+        prev = down[k * d + np.arange(d)]
+        has = real[k] & (prev >= 0)
+        if k > 0 and np.any(has):
+            w = (al[k + 1] - al[k]) / (al[k] - al[k - 1])
+            pred[has] = z[k, has] + w * (z[k, has] - z.ravel()[prev[has]])
+        Dm = np.abs(_chart(pred)[:, None] - _chart(z[k + 1])[None, :])
+        fk = np.argmin(Dm, axis=1)
+        ck = real[k] & real[k + 1][fk]
         used = set()
-        for i in np.flatnonzero(cont[k]):
-            j = int(f[k, i])
+        for i in np.flatnonzero(ck)[np.argsort(Dm[np.flatnonzero(ck), fk[ck]], kind="stable")]:
+            j = int(fk[i])
             if j not in used:
                 used.add(j)
                 up[k * d + i] = (k + 1) * d + j
@@ -345,8 +423,12 @@ def _join(rows):
         for k in np.unique(loose // d):
             ids = loose[loose // d == k]
             ids = [i for i in ids[np.argsort(z.ravel()[ids].real)] if turn[i] < 0]
+            # adjacent among ALL real roots of the row, not only among the loose ones: a root of
+            # another line between the two would have to cross one of them
+            rank = {int(i): r_ for r_, i in enumerate(k * d + np.flatnonzero(real[k])[np.argsort(z[k, real[k]].real)])}
             for a_, b_ in zip(ids[0::2], ids[1::2]):
-                turn[a_], turn[b_] = b_, a_
+                if abs(rank[int(a_)] - rank[int(b_)]) == 1:
+                    turn[a_], turn[b_] = b_, a_
     zr, alr = z.ravel().real, np.repeat(al, d)
     seen = np.zeros(n * d, bool)
     nodes = np.flatnonzero(real.ravel())
