@@ -565,6 +565,30 @@ def _breakpoints(ap: Airplane) -> np.ndarray:
     return np.unique(np.concatenate(pts)) if pts else np.zeros(0)
 
 
+#: Two bifurcation points (p, dalpha, da) closer than this, relative to 1 + their size, are the
+#: same point (Newton-refined points agree to ~1e-13; two distinct folds this close would be a
+#: cusp, where the two have merged to this precision anyway).
+SAME_STATE_TOL = 1e-9
+
+
+def _first_of_same_state(X, mask=None):
+    """The one merge rule for folds and Hopf points: among the rows of X (n, m) (mask: the rows
+    taking part) that land on the same point (every coordinate within SAME_STATE_TOL (1 + |x|)),
+    only the first is kept. Returns the boolean keep mask (False outside ``mask``)."""
+    X = np.asarray(X, float).reshape(len(X), -1)
+    keep = np.ones(len(X), bool) if mask is None else np.array(mask, bool)
+    for i in np.flatnonzero(keep):
+        if not keep[i]:
+            continue
+        later = np.flatnonzero(keep)
+        later = later[later > i]
+        if len(later):
+            tol = SAME_STATE_TOL * (1.0 + np.abs(X[i]))
+            same = np.all(np.abs(X[later] - X[i]) <= tol, axis=1)
+            keep[later[same]] = False
+    return keep
+
+
 def _find_folds(curve: Curve) -> None:
     """Folds: extrema of da along each line, refined by Newton on (H, det J) = 0 and VERIFIED.
 
@@ -595,16 +619,30 @@ def _find_folds(curve: Curve) -> None:
     lam = np.full((len(P), 5), np.inf)
     if np.any(fin):
         lam[fin] = np.abs(np.linalg.eigvals(J[fin]))
+    # the fold of candidate c is the extremum of da on the arc between its neighbours k - 1 and
+    # k + 1 (da is smooth there, and larger/smaller at k than at both): Newton must land inside
+    # that bracket (its bounding box, widened by half its size for the arc's bulge). A result
+    # outside belongs to another candidate's bracket: two candidates must never give one fold.
+    inside = np.zeros(len(cands), bool)
+    for c, (li, k) in enumerate(cands):
+        ln = curve.lines[li]
+        n = len(ln["p"])
+        km, kp = (k - 1) % (n - 1 if ln["closed"] else n), (k + 1) % n  # a loop's last vertex is its first
+        for v, lo_hi in ((P[c], ln["p"][[km, k, kp]]), (A[c], ln["dalpha"][[km, k, kp]])):
+            w = lo_hi.max() - lo_hi.min()
+            if not lo_hi.min() - 0.5 * w - 1e-12 <= v <= lo_hi.max() + 0.5 * w + 1e-12:
+                break
+        else:
+            inside[c] = True
+    verified = OK & inside & (lam.min(axis=1) <= FOLD_EIG_TOL * np.maximum(1.0, np.where(np.isfinite(lam), lam, 0).max(axis=1)))
+    verified &= _first_of_same_state(np.column_stack([P, A, red["da"]]), verified)
     for c, (li, k) in enumerate(cands):
         ln = curve.lines[li]
         n = len(ln["p"])
         p0, a0, p, a = float(P0[c]), float(A0[c]), float(P[c]), float(A[c])
         km, kp = (k - 1) % n, (k + 1) % n
-        span_p = max(abs(ln["p"][kp] - ln["p"][km]), 1e-3)
         span_a = (min(ln["dalpha"][km], ln["dalpha"][kp], a0), max(ln["dalpha"][km], ln["dalpha"][kp], a0))
-        ok = bool(OK[c]) and abs(p - p0) <= 5 * span_p and abs(a - a0) <= 5 * max(span_a[1] - span_a[0], 1e-3)
-        ok = ok and bool(lam[c].min() <= FOLD_EIG_TOL * max(1.0, lam[c].max()))
-        if not ok:
+        if not verified[c]:
             al = ap.alpha0 + np.array(span_a)
             kind = "corner" if np.any((bps >= al[0] - 1e-12) & (bps <= al[1] + 1e-12)) else "turn"
             curve.corners.append(dict(p=p0, dalpha=a0, da=float(ln["da"][k]), line=li, index=k, kind=kind))
@@ -933,18 +971,17 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
         P0, A0, S = (np.concatenate(x) for x in (P0, A0, S))
         P, A, ok = _newton2v(fun, P0, A0)
         red, Jh = _state_jac(ap, de, dr, qr, P, A)
-        for c in np.flatnonzero(ok & np.all(np.isfinite(Jh), axis=(1, 2))):
-            da = float(red["da"][c])
-            if not lo <= da <= hi:
-                continue
-            omega = _pr.hopf_frequency(np.linalg.eigvals(Jh[c]))
-            if omega is None:
-                continue
-            x = np.array([P[c], A[c], da])
-            if any(np.max(np.abs(x - np.array([r_[0], r_[7], r_[1]]))) < 1e-9 * (1 + np.max(np.abs(x)))
-                   for r_ in rows):
-                continue  # the same point seen from two segments (comes once)
-            rows.append((float(P[c]), da, int(S[c]), omega, red["q"][c], red["r"][c], red["beta"][c], float(A[c])))
+        ok &= np.all(np.isfinite(Jh), axis=(1, 2))
+        with np.errstate(invalid="ignore"):
+            ok &= (red["da"] >= lo) & (red["da"] <= hi)
+        omegas = {}
+        for c in np.flatnonzero(ok):
+            omegas[c] = _pr.hopf_frequency(np.linalg.eigvals(Jh[c]))
+            ok[c] = omegas[c] is not None
+        # the same point seen from two segments (or two starts) comes once
+        for c in np.flatnonzero(_first_of_same_state(np.column_stack([P, A, red["da"]]), ok)):
+            rows.append((float(P[c]), float(red["da"][c]), int(S[c]), omegas[c], red["q"][c], red["r"][c],
+                         red["beta"][c], float(A[c])))
     return _pr.hopf_table(rows)
 
 

@@ -14,6 +14,7 @@ work (vertices added, rows added) stays far below the caps.
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import replace
 from pathlib import Path
@@ -87,3 +88,34 @@ def test_budget_counts_and_refuses():
     assert not b.complete and "5 rows" in b.reason
     assert b.charge(7, "vertices")  # another cap is still open; the first reason stays
     assert "rows" in b.reason
+
+
+def test_each_fold_once_where_a_fold_and_a_table_corner_are_close():
+    """nonlinear_fighter with y_p = -0.005 at degree 9: near da = -6.2468 deg the basic branch
+    folds (I/II) and, 2e-5 deg of aileron away, turns at the L_beta breakpoint alpha = alpha0 = 4
+    deg (a corner: the table's kink, no zero eigenvalue). Newton from the corner's vertex used to
+    converge to the fold, which was then reported twice (I/II and II/III, equal to 1e-14).
+    Each fold must come once, lie in the bracket of its own extremal vertex, and the corner stays a
+    corner at the breakpoint."""
+    ap = _with("nonlinear_fighter.yaml", y_p=-0.005)
+    curve = B.trace(ap, 0.0, 0.0, 9)
+    X = np.array([[f["p"], f["dalpha"], f["da"]] for f in curve.folds])
+    for i in range(len(X)):
+        for j in range(i):
+            assert np.max(np.abs(X[i] - X[j])) > 1e-6, (X[i], X[j])
+    near = [f for f in curve.folds if abs(math.degrees(f["da"]) + 6.2468) < 1e-3]
+    assert len(near) == 1
+    corners = [c for c in curve.corners if abs(math.degrees(c["da"]) + 6.2468) < 1e-3]
+    assert len(corners) == 1 and corners[0]["kind"] == "corner"
+    # the corner's vertex is the breakpoint row itself (alpha = alpha0, an exact row)
+    assert corners[0]["dalpha"] == 0.0
+    f = pss.folds(ap, de_deg=0, da_deg=(-40, 40), degree=9)
+    assert len(f) == len(f.drop_duplicates(subset=["da_deg", "p"]))
+    assert np.all(f["min_abs_eig"] <= 1e-8)
+
+
+def test_same_state_merge_rule():
+    X = np.array([[1.0, 0.1, 0.2], [1.0 + 1e-12, 0.1, 0.2], [1.0, 0.1, 0.2 + 1e-6], [1.0, 0.1, 0.2]])
+    assert B._first_of_same_state(X).tolist() == [True, False, True, False]
+    # rows outside the mask neither survive nor suppress others
+    assert B._first_of_same_state(X, [False, True, True, True]).tolist() == [False, True, True, False]
