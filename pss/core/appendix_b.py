@@ -185,6 +185,38 @@ def _solve_batch(A, rhs):
     return x, det
 
 
+#: Below this |det| / (product of the row norms) (a reciprocal condition bound) the square
+#: system's solution is replaced by the least-squares solution of all the affine equations
+#: (:func:`_consistent_state`); Cramer's rule there loses ~-log10 of it in digits.
+SINGULAR_RCOND = 1e-6
+
+
+def _consistent_state(A, b, x, D):
+    """The state where the square system (the first k rows of A x + b = 0) is singular or nearly.
+
+    At such a point on the curve (e.g. where a branch crosses the trim alpha at de = 0: the
+    right-hand sides of (B1)-(B3) vanish there with the determinant, so Cramer's rule gives 0/0 and
+    the solve returns q = r = beta = 0), the k + 1 affine equations (square rows and the one left
+    over, (B4) or (B5)) are consistent and of full column rank, so their least-squares solution is
+    the state, continuous through the point. Elsewhere x is returned unchanged (on the curve both
+    agree; off it Cramer keeps the square rows exact)."""
+    k = A.shape[-1]
+    Ak = A[..., :k, :]
+    with np.errstate(all="ignore"):
+        rc = np.abs(D) / np.prod(np.linalg.norm(Ak, axis=-1), axis=-1)
+    bad = ~(rc > SINGULAR_RCOND)
+    if not np.any(bad):
+        return x
+    x = np.array(x, float, copy=True)
+    Ab, bb = A[bad][..., : k + 1, :], b[bad][..., : k + 1]
+    ok = np.all(np.isfinite(Ab), axis=(-2, -1)) & np.all(np.isfinite(bb), axis=-1)
+    sol = np.full(bb.shape[:-1] + (k,), np.nan)
+    if np.any(ok):
+        sol[ok] = (np.linalg.pinv(Ab[ok]) @ -bb[ok][..., None])[..., 0]
+    x[bad] = sol
+    return x
+
+
 def B6(ap: Airplane, p, dalpha):
     """(B6) C(p, alpha): determinant of (B1)-(B3) as a linear system in (q, r, beta).
 
@@ -245,15 +277,18 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
     if aileron_in_b1_b4(ap):
         A, b = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS)
         x, D = _solve_batch(A[..., :4, :], -b[..., :4])
+        if qr == 0:  # (B5) is then affine too: the state of a singular-but-consistent point
+            x = _consistent_state(A, b, x, D)
         q, r, beta, da = (x[..., i] for i in range(4))
         G = B5(ap, p, q, r, dalpha, beta, da, de, dr, qr)
         H = G * D if qr == 0 else G * D * D / p
     else:
         A, b = _affine_system(ap, p, dalpha, de, dr, ("q", "r", "beta"))
         x, D = _solve_batch(A[..., :3, :], -b[..., :3])
-        q, r, beta = (x[..., i] for i in range(3))
-        G = B4(ap, p, q, r, dalpha, beta, 0.0, de, dr)
+        G = B4(ap, p, x[..., 0], x[..., 1], dalpha, x[..., 2], 0.0, de, dr)
         H = G * D
+        x = _consistent_state(A[..., :4, :], b[..., :4], x, D)
+        q, r, beta = (x[..., i] for i in range(3))
         # (B5) is affine in da with coefficient L_da(alpha): complex evaluation gives both parts
         g = B5(ap, p, q + 0j, r, dalpha, beta, 1j, de, dr, qr)
         da = -np.real(g) / np.imag(g)

@@ -403,13 +403,16 @@ def _join(rows):
             w = (al[k + 1] - al[k]) / (al[k] - al[k - 1])
             pred[has] = z[k, has] + w * (z[k, has] - z.ravel()[prev[has]])
         Dm = np.abs(_chart(pred)[:, None] - _chart(z[k + 1])[None, :])
-        fk = np.argmin(Dm, axis=1)
-        ck = real[k] & real[k + 1][fk]
-        used = set()
-        for i in np.flatnonzero(ck)[np.argsort(Dm[np.flatnonzero(ck), fk[ck]], kind="stable")]:
-            j = int(fk[i])
-            if j not in used:
-                used.add(j)
+        # the candidates of root i: the roots of the next row at its nearest distance (to
+        # rounding: a double root, e.g. p = 0 twice on the row through the trim point, offers
+        # both copies); real to real only (a real root nearest a complex one turns, below)
+        cand = (Dm <= Dm.min(axis=1, keepdims=True) * (1 + 1e-9) + 1e-15) & real[k][:, None] & real[k + 1][None, :]
+        used_i, used_j = set(), set()
+        ii, jj = np.nonzero(cand)
+        for i, j in zip(ii[np.argsort(Dm[ii, jj], kind="stable")], jj[np.argsort(Dm[ii, jj], kind="stable")]):
+            if i not in used_i and j not in used_j:
+                used_i.add(i)
+                used_j.add(j)
                 up[k * d + i] = (k + 1) * d + j
                 down[(k + 1) * d + j] = k * d + i
     # real roots without a continuation on one side pair up with their neighbour in p
