@@ -823,11 +823,16 @@ def _crossings_many(curve: Curve, targets: np.ndarray, segments=None) -> list[li
     X = _polish_many(ap, X, tg, de, dr, qr)
     good = np.all(np.isfinite(X), axis=1)
     good[good] &= _scaled_residuals(ap, X[good], tg[good], de, dr, qr) <= RESIDUAL_TOL
-    for c in np.flatnonzero(good)[np.argsort(X[good, 0], kind="stable")]:
-        # de-duplicate (a crossing exactly at a shared vertex is seen from both sides)
+    # de-duplicate (a crossing exactly at a shared vertex is seen from both sides; a start on a
+    # coarse edge may converge onto another segment's solution): the segment credited with a
+    # solution is the one whose start lay nearest it
+    moved = np.abs(X[:, 0] - P0) / (1 + np.abs(X[:, 0])) + np.abs(X[:, 3] - A0)
+    for c in np.flatnonzero(good)[np.argsort(moved[good], kind="stable")]:
         x, lst = X[c], out[T[c]]
         if not any(np.max(np.abs(x - u["x"])) < 1e-8 * (1 + np.max(np.abs(u["x"]))) for u in lst):
             lst.append(dict(x=x, segment=int(S[c])))
+    for lst in out:
+        lst.sort(key=lambda u: u["x"][0])
     return out
 
 
@@ -1025,13 +1030,16 @@ def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float,
                       growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
     """Critical aileron values for fixed (de, dr), one dict per side, as the core defines them.
 
-    ``basic_fold_da``: the fold of branch I nearest da = 0 on that side; ``first_other_stable_da``:
+    ``basic_fold_da``: where branch I ends nearest da = 0 on that side, at a fold or at a corner (a
+    table breakpoint where it turns back with no zero eigenvalue; ``basic_end`` is "fold" or
+    "corner"); ``first_other_stable_da``:
     smallest |da| on that side where another branch has a stable (or attractor) solution, refined
     by bisection on da along that branch to 1e-10 rad; ``autorotation``: more than one solution
     at da = 0 (inside the box).
     """
     bs = branches(ap, de, dr, da_range, degree, growth=growth)
     curve, pts, f = bs.curve, bs.points, bs.folds
+    lo, hi = da_range
     basic = curve.basic_segment if curve.basic_segment is not None else -99
     sol0 = solve(ap, 0.0, de, dr, degree, growth)
     good0 = sol0.attractor if use_attractors else sol0.stable
@@ -1040,12 +1048,19 @@ def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float,
     for side in (+1, -1):
         row = dict(side=side, de=de, dr=dr, degree=degree, autorotation=len(sol0) > 1,
                    n_solutions_at_zero=len(sol0), other_attractor_at_zero=bool(np.any(~sol0.basic & good0)))
-        m = ((f["seg_a"] == basic) | (f["seg_b"] == basic)) & (np.sign(f["da"]) == side)
-        if np.any(m):
-            j = np.flatnonzero(m)[np.argmin(np.abs(f["da"][m]))]
-            row.update(basic_fold_da=float(f["da"][j]), basic_fold_p=float(f["p"][j]))
+        # the basic branch ends where it turns back: at a fold, or at a corner (a table breakpoint
+        # where da turns with no zero eigenvalue); the nearer to da = 0 is its critical aileron,
+        # and ``basic_end`` says which kind it is
+        ends = [(float(f["da"][j]), float(f["p"][j]), "fold") for j in range(len(f["da"]))
+                if basic in (f["seg_a"][j], f["seg_b"][j])]
+        ends += [(c["da"], c["p"], "corner") for c in curve.corners
+                 if c["kind"] == "corner" and basic in (c["seg_a"], c["seg_b"]) and lo <= c["da"] <= hi]
+        ends = [e for e in ends if np.sign(e[0]) == side]
+        if ends:
+            da_e, p_e, kind = min(ends, key=lambda e: abs(e[0]))
+            row.update(basic_fold_da=da_e, basic_fold_p=p_e, basic_end=kind)
         else:
-            row.update(basic_fold_da=np.nan, basic_fold_p=np.nan)
+            row.update(basic_fold_da=np.nan, basic_fold_p=np.nan, basic_end="")
         sel = (pts["segment"] != basic) & okpts & (side * pts["da"] >= 0)
         if np.any(sel):
             j = np.flatnonzero(sel)[np.argmin(np.abs(pts["da"][sel]))]

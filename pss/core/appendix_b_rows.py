@@ -331,7 +331,10 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
         da = reduce(p, a)["da"]
     for _ in range(passes):
         dp, dd = np.abs(np.diff(p)), np.abs(np.diff(da))
-        near = (np.abs(da[:-1]) <= da_lim) | (np.abs(da[1:]) <= da_lim)
+        # an edge reaching into |da| <= da_lim, or straddling it (e.g. through a pole of da, from
+        # +1.6 to -1.6 rad between two vertices near p = 0: else it brackets every da between)
+        with np.errstate(invalid="ignore"):
+            near = (np.minimum(da[:-1], da[1:]) <= da_lim) & (np.maximum(da[:-1], da[1:]) >= -da_lim)
         with np.errstate(invalid="ignore"):
             need = np.maximum(dp / h_p, np.where(np.isfinite(dd), dd / h_da, 0.0))
         width = np.abs(np.diff(a))
