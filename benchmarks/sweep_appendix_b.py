@@ -24,7 +24,7 @@ z_*: 0.01; moments: 0.1). Each call (:func:`check_case`) traces the airplane at 
 
 Run the full sweep (about 25 keys x 3 airplanes x 2 degrees x ~6 values = 900 calls at the
 default levels; ``--levels fine`` multiplies the values by 4):
-    python benchmarks/sweep_appendix_b.py [--levels ci|default|fine] [--limit N] [--seed S] [--out FILE.csv]
+    python benchmarks/sweep_appendix_b.py [--levels ci|default|fine] [--limit N] [--seed S] [--grid N] [--out FILE.csv]
 tests/core/test_appendix_b_property.py runs a seeded sample of at most 60 of these calls in CI.
 """
 
@@ -236,13 +236,35 @@ def check_case(case, grid=DA_GRID_DEG):
     return row
 
 
+def yp_sweep(values=np.round(np.arange(0.0, -0.00651, -0.0005), 4), degree=9):
+    """Folds and corners of nonlinear_fighter in |da| <= 40 deg over a smooth sweep of y_p: a count
+    may change only at a cusp (two folds), at a table breakpoint (a fold becoming a corner, or a
+    fold and a corner born or dying together) or at a range end. Returns rows (y_p, folds, corners,
+    folds on the da > 0 side, their da in deg)."""
+    rows = []
+    for v in values:
+        ap = perturbed("poly", "y_p", "=", float(v))
+        c = B.trace(ap, 0.0, 0.0, degree)
+        f = sorted(math.degrees(x["da"]) for x in c.folds if abs(x["da"]) <= math.radians(DA_RANGE_DEG))
+        k = sorted(math.degrees(x["da"]) for x in c.corners if abs(x["da"]) <= math.radians(DA_RANGE_DEG))
+        rows.append((float(v), len(f), len(k), [round(x, 4) for x in f if x > 0], [round(x, 4) for x in k if x > 0]))
+    return rows
+
+
 def main(argv=None):
     ap_ = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap_.add_argument("--levels", default="default", choices=list(LEVELS))
     ap_.add_argument("--limit", type=int, default=0, help="run a seeded random sample of this many calls")
     ap_.add_argument("--seed", type=int, default=0)
     ap_.add_argument("--out", default="")
+    ap_.add_argument("--grid", type=int, default=len(DA_GRID_DEG),
+                     help="da values of the solution-count check per call (evenly spread over +-37 deg)")
+    ap_.add_argument("--yp-sweep", action="store_true", help="only the smooth y_p sweep of nonlinear_fighter")
     a = ap_.parse_args(argv)
+    if a.yp_sweep:
+        for r in yp_sweep():
+            print(f"y_p = {r[0]:+.4f}: {r[1]} folds, {r[2]} corners; da > 0: folds {r[3]} corners {r[4]}")
+        return 0
     mem0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     cs = cases(a.levels)
     if a.limit and a.limit < len(cs):
@@ -251,7 +273,7 @@ def main(argv=None):
     rows = []
     t0 = time.time()
     for n, c in enumerate(cs):
-        r = check_case(c)
+        r = check_case(c, grid=np.linspace(-37.0, 37.0, a.grid) + 0.123)
         rows.append(r)
         status = "ok" if not r["failures"] else "FAIL " + "; ".join(r["failures"])[:300]
         print(f"{n + 1}/{len(cs)} {c} cpu {r['cpu_s']:.2f} s {status}", flush=True)

@@ -21,7 +21,13 @@ is a POLYNOMIAL in p (degree <= 8; 4 or 6 for the test airplanes and the f16, ev
 dr = 0), so each row's real roots are computed exactly (companion eigenvalues, all rows at
 once) and joined between rows into lines by root matching, with bisection of every band where
 the matching is not unambiguous; table breakpoints are rows (:mod:`pss.core.appendix_b_rows`,
-whose docstring states why no branch is missed between rows). If the aileron enters
+whose docstring states why no branch is missed between rows). Where the square system is singular
+but consistent (a branch crossing the trim alpha at de = 0 on the 3x3 route, where the right-hand
+sides of (B1)-(B3) vanish with the determinant; or a singular point of the 4x4 route without the
+q r term), the state is the least-squares solution of all the affine equations, which are
+consistent and of full column rank there (:func:`_consistent_state`); with the q r term such a
+point of the 4x4 route is a node of the projected curve (two branches with different states).
+If the aileron enters
 neither (B1) nor (B4) (N_da = y_da = 0 at every alpha), the paper's 3x3 system is used instead,
 the curve is the numerator (B9) of (B7), and da follows from (B5).
 
