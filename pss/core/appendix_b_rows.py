@@ -61,8 +61,10 @@ MAX_PASSES = 40
 SPLIT = 8
 #: Coefficients below this fraction of the largest (over all rows) are structurally zero.
 STRUCT_TOL = 1e-11
-#: Narrowest sub-edge (rad of alpha) that :func:`_densify` creates: below it the chord of an edge
-#: cannot be told from the arc (p varies by ~1e-7 rad/s over it on any traced line here).
+#: Narrowest sub-edge (rad of alpha) that :func:`_densify` creates. The density it adds serves the
+#: starts of Newton refinements (crossings, folds, Hopf points), which converge from far coarser
+#: edges; what it bounds is the work near a node or a pole of da, where the gap test in da never
+#: stops asking (200 times finer than W_MIN, the rows' own limit).
 W_DENSE = 1e-9
 #: Rows evaluated per call of the row-root solver (bounds the temporary arrays: ~10 kB per row).
 CHUNK = 20_000
