@@ -254,7 +254,7 @@ def yp_sweep(values=np.round(np.arange(0.0, -0.00651, -0.0005), 4), degree=9):
 def main(argv=None):
     ap_ = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap_.add_argument("--levels", default="default", choices=list(LEVELS))
-    ap_.add_argument("--limit", type=int, default=0, help="run a seeded random sample of this many calls")
+    ap_.add_argument("--limit", type=int, default=0, help="run this many calls, in a seeded random order")
     ap_.add_argument("--seed", type=int, default=0)
     ap_.add_argument("--out", default="")
     ap_.add_argument("--grid", type=int, default=len(DA_GRID_DEG),
@@ -267,9 +267,9 @@ def main(argv=None):
         return 0
     mem0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     cs = cases(a.levels)
-    if a.limit and a.limit < len(cs):
-        idx = np.random.default_rng(a.seed).choice(len(cs), a.limit, replace=False)
-        cs = [cs[i] for i in sorted(idx)]
+    if a.limit:  # a seeded random order (a run cut short still covers every airplane and degree)
+        idx = np.random.default_rng(a.seed).permutation(len(cs))[: a.limit]
+        cs = [cs[i] for i in idx]
     rows = []
     t0 = time.time()
     for n, c in enumerate(cs):
