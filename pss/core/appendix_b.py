@@ -454,8 +454,9 @@ class Curve:
     folds: list = field(default_factory=list)
     corners: list = field(default_factory=list)
     basic_segment: int | None = None
-    #: False where the tracer's work budget (:class:`pss.core.appendix_b_rows.Budget`) was reached:
-    #: the curve is then coarser than asked and may miss a branch; ``reason`` says which cap.
+    #: False where the tracer's work budget (:class:`pss.core.appendix_b_rows.Budget`) was reached
+    #: (the curve is then coarser than asked and may miss a branch), or a row of constant alpha
+    #: lies wholly on the solution set (not traced); ``reason`` says which.
     complete: bool = True
     reason: str = ""
 

@@ -89,6 +89,10 @@ class Budget:
     def complete(self) -> bool:
         return not self.reason
 
+    def fail(self, reason: str) -> None:
+        """Record that the trace is incomplete for another reason than a cap (the first one stays)."""
+        self.reason = self.reason or reason
+
     def charge(self, n: int, what: str) -> bool:
         if self.used[what] + n > self.caps[what]:
             if not self.reason:
@@ -222,6 +226,14 @@ class _Rows:
         coef = row_coefficients(self.ap, np.asarray(als, float), self.de, self.dr, self.qr, self.four)
         if self.z is None:
             self.structure = row_structure(coef)
+            self.big = float(np.abs(coef).max())
+            self.degenerate = []
+        # a row whose polynomial vanishes identically lies wholly on the curve (e.g. alpha = alpha0
+        # with alpha0 = 0, de = 0 and no constant term in (B1)-(B4): pure rolling at zero alpha
+        # and sideslip solves them for every p); its roots mean nothing and that straight branch
+        # is not traced: recorded, and the trace reports itself incomplete
+        zero = np.abs(coef).max(axis=1) <= 1e-13 * self.big
+        self.degenerate += [float(a) for a in np.asarray(als, float)[zero]]
         z, self.even = row_roots(coef, self.structure)
         real = _is_real(z)
         return np.where(real, z.real + 0j, z), real
@@ -310,6 +322,10 @@ def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim
         m = rows.add((rows.al[k][:, None] + t[None, :] * (rows.al[l] - rows.al[k])[:, None]).ravel())
         m = m.reshape(len(k), SPLIT - 1)
         k, l = np.concatenate([k[:, None], m], axis=1).ravel(), np.concatenate([m, l[:, None]], axis=1).ravel()
+    if rows.degenerate:
+        budget.fail(f"appendix_b tracer: the row dalpha = {rows.degenerate[0]:.6g} rad lies wholly on the "
+                    "solution set (its polynomial in p vanishes identically); that straight branch and "
+                    "its crossings are not traced")
     rows.sort()
     lines = _join(rows)
     return _densify(rows, lines, h_p, h_da, da_lim, reduce, budget)

@@ -94,3 +94,17 @@ def test_trim_state_is_found_whatever_the_last_bit_of_alpha0(ap, ulps):
     trim = np.flatnonzero((np.abs(sol.p) < 1e-9) & (np.abs(sol.dalpha) < 1e-9))
     assert len(trim) == 1
     assert sol.basic[trim[0]]
+
+
+def test_a_row_wholly_on_the_solution_set_is_reported_not_hidden(ap):
+    """With alpha0 = 0 (and de = 0, N_p = 0) pure rolling at zero alpha and sideslip solves
+    (B1)-(B4) for every p: the row alpha = alpha0 lies wholly on the curve, which the row tracer
+    does not trace. The trace must say so (complete False, a RuntimeWarning naming the row) rather
+    than return an empty answer as if complete."""
+    ap0 = replace(ap, alpha0=0.0, theta0=0.0, name=f"{ap.name}-alpha0-0")
+    B._trace.cache_clear()
+    with pytest.warns(RuntimeWarning, match="lies wholly on the solution set"):
+        curve = B.trace(ap0, 0.0, 0.0, 9)
+    assert not curve.complete
+    # the same airplane one degree of elevator away has no such row: complete
+    assert B.trace(ap0, math.radians(1.0), 0.0, 9).complete
