@@ -70,9 +70,11 @@ W_DENSE = 1e-9
 CHUNK = 20_000
 #: The last line of defence (:class:`Budget`): rows added by subdivision and vertices added by
 #: densification, at most, in one trace. The widths W_MIN and W_DENSE bound the work by
-#: construction; these caps are reached only if that reasoning fails, and then the trace says so.
-MAX_ROWS = 200_000
-MAX_VERTICES = 400_000
+#: construction (a trace here needs ~1,000 rows and ~5,000 vertices); these caps are reached only
+#: if that reasoning fails, and then the trace says so (a trace forced onto the vertex cap, grid
+#: (361, 3000), peaked at ~100 MB of allocations and 3 s of CPU).
+MAX_ROWS = 100_000
+MAX_VERTICES = 200_000
 
 
 class Budget:

@@ -51,7 +51,7 @@ def test_side_force_from_aileron_node_is_traced_with_bounded_work(name, monkeypa
         warnings.simplefilter("error")  # reaching the budget would warn: it must not be needed
         curve = B.trace(ap, 0.0, 0.0, 9)
     assert curve.complete and curve.reason == ""
-    # the work: a few thousand vertices and rows, against caps of 4e5 and 2e5 (the failing run
+    # the work: a few thousand vertices and rows, against caps of 2e5 and 1e5 (the failing run
     # added 3.6 million vertices in its third pass before it ran out of memory)
     assert sum(n for w, n in used if w == "vertices") < 20_000
     assert sum(n for w, n in used if w == "rows") < 20_000
