@@ -108,3 +108,25 @@ def test_a_row_wholly_on_the_solution_set_is_reported_not_hidden(ap):
     assert not curve.complete
     # the same airplane one degree of elevator away has no such row: complete
     assert B.trace(ap0, math.radians(1.0), 0.0, 9).complete
+
+
+@pytest.mark.parametrize("name", ["nonlinear_fighter.yaml", "table_fighter.yaml", "trim_crossing_table.yaml",
+                                  "corner_table.yaml"])
+def test_folds_and_solution_counts_do_not_depend_on_the_last_bit_of_alpha0(name):
+    """One ulp of the trim alpha moves every fold by rounding only (1e-12 rad: folds are
+    Newton-refined to ~1e-15 here) and changes no solution count on a da grid away from the folds
+    (the grid's nearest approach to a fold or corner of these airplanes is 0.16 deg)."""
+    ap = load_airplane(DATA / name)
+    grid = np.radians(np.linspace(-37.0, 37.0, 13) + 0.373)
+    out = []
+    for k in (-1, 0, 1):
+        a0 = ap.alpha0 if k == 0 else float(np.nextafter(ap.alpha0, k * np.inf))
+        a = replace(ap, alpha0=a0, name=f"{ap.name}{k:+d}ulp")
+        c = B.trace(a, 0.0, 0.0, 9)
+        g = B.solve_grid(a, grid, np.zeros(1), 0.0, 9)
+        out.append((np.sort([f["da"] for f in c.folds if abs(f["da"]) < math.radians(40)]),
+                    np.bincount(g["i_da"], minlength=len(grid))))
+    for folds, counts in out:
+        assert len(folds) == len(out[1][0])
+        assert np.allclose(folds, out[1][0], atol=1e-12, rtol=0)
+        assert np.array_equal(counts, out[1][1])
