@@ -276,7 +276,8 @@ def main(argv=None):
         r = check_case(c, grid=np.linspace(-37.0, 37.0, a.grid) + 0.123)
         rows.append(r)
         status = "ok" if not r["failures"] else "FAIL " + "; ".join(r["failures"])[:300]
-        print(f"{n + 1}/{len(cs)} {c} cpu {r['cpu_s']:.2f} s {status}", flush=True)
+        counts = f"counts equal {r.get('grid_counts_equal', 0)}/{r.get('grid_checked', 0)}"
+        print(f"{n + 1}/{len(cs)} {c} cpu {r['cpu_s']:.2f} s {counts} {status}", flush=True)
     cpu = np.array([r["cpu_s"] for r in rows])
     nf = sum(bool(r["failures"]) for r in rows)
     eq = sum(r.get("grid_counts_equal", 0) for r in rows)
