@@ -21,7 +21,13 @@ is a POLYNOMIAL in p (degree <= 8; 4 or 6 for the test airplanes and the f16, ev
 dr = 0), so each row's real roots are computed exactly (companion eigenvalues, all rows at
 once) and joined between rows into lines by root matching, with bisection of every band where
 the matching is not unambiguous; table breakpoints are rows (:mod:`pss.core.appendix_b_rows`,
-whose docstring states why no branch is missed between rows). If the aileron enters
+whose docstring states why no branch is missed between rows). Where the square system is singular
+but consistent (a branch crossing the trim alpha at de = 0 on the 3x3 route, where the right-hand
+sides of (B1)-(B3) vanish with the determinant; or a singular point of the 4x4 route without the
+q r term), the state is the least-squares solution of all the affine equations, which are
+consistent and of full column rank there (:func:`_consistent_state`); with the q r term such a
+point of the 4x4 route is a node of the projected curve (two branches with different states).
+If the aileron enters
 neither (B1) nor (B4) (N_da = y_da = 0 at every alpha), the paper's 3x3 system is used instead,
 the curve is the numerator (B9) of (B7), and da follows from (B5).
 
@@ -65,12 +71,13 @@ from __future__ import annotations
 
 import functools
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .airplane import ALPHA_FUNCTIONS, AlphaTable, Airplane, Derivatives
-from .appendix_b_rows import trace_rows
+from .appendix_b_rows import Budget, trace_rows
 from .appendix_a import rates5, residual_scale5
 from .bifurcations import hopf_table
 from .curve import _check_degree
@@ -187,6 +194,38 @@ def _solve_batch(A, rhs):
     return x, det
 
 
+#: Below this |det| / (product of the row norms) (a reciprocal condition bound) the square
+#: system's solution is replaced by the least-squares solution of all the affine equations
+#: (:func:`_consistent_state`); Cramer's rule there loses ~-log10 of it in digits.
+SINGULAR_RCOND = 1e-6
+
+
+def _consistent_state(A, b, x, D):
+    """The state where the square system (the first k rows of A x + b = 0) is singular or nearly.
+
+    At such a point on the curve (e.g. where a branch crosses the trim alpha at de = 0: the
+    right-hand sides of (B1)-(B3) vanish there with the determinant, so Cramer's rule gives 0/0 and
+    the solve returns q = r = beta = 0), the k + 1 affine equations (square rows and the one left
+    over, (B4) or (B5)) are consistent and of full column rank, so their least-squares solution is
+    the state, continuous through the point. Elsewhere x is returned unchanged (on the curve both
+    agree; off it Cramer keeps the square rows exact)."""
+    k = A.shape[-1]
+    Ak = A[..., :k, :]
+    with np.errstate(all="ignore"):
+        rc = np.abs(D) / np.prod(np.linalg.norm(Ak, axis=-1), axis=-1)
+    bad = ~(rc > SINGULAR_RCOND)
+    if not np.any(bad):
+        return x
+    x = np.array(x, float, copy=True)
+    Ab, bb = A[bad][..., : k + 1, :], b[bad][..., : k + 1]
+    ok = np.all(np.isfinite(Ab), axis=(-2, -1)) & np.all(np.isfinite(bb), axis=-1)
+    sol = np.full(bb.shape[:-1] + (k,), np.nan)
+    if np.any(ok):
+        sol[ok] = (np.linalg.pinv(Ab[ok]) @ -bb[ok][..., None])[..., 0]
+    x[bad] = sol
+    return x
+
+
 def B6(ap: Airplane, p, dalpha):
     """(B6) C(p, alpha): determinant of (B1)-(B3) as a linear system in (q, r, beta).
 
@@ -247,15 +286,18 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
     if aileron_in_b1_b4(ap):
         A, b = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS)
         x, D = _solve_batch(A[..., :4, :], -b[..., :4])
+        if qr == 0:  # (B5) is then affine too: the state of a singular-but-consistent point
+            x = _consistent_state(A, b, x, D)
         q, r, beta, da = (x[..., i] for i in range(4))
         G = B5(ap, p, q, r, dalpha, beta, da, de, dr, qr)
         H = G * D if qr == 0 else G * D * D / p
     else:
         A, b = _affine_system(ap, p, dalpha, de, dr, ("q", "r", "beta"))
         x, D = _solve_batch(A[..., :3, :], -b[..., :3])
-        q, r, beta = (x[..., i] for i in range(3))
-        G = B4(ap, p, q, r, dalpha, beta, 0.0, de, dr)
+        G = B4(ap, p, x[..., 0], x[..., 1], dalpha, x[..., 2], 0.0, de, dr)
         H = G * D
+        x = _consistent_state(A[..., :4, :], b[..., :4], x, D)
+        q, r, beta = (x[..., i] for i in range(3))
         # (B5) is affine in da with coefficient L_da(alpha): complex evaluation gives both parts
         g = B5(ap, p, q + 0j, r, dalpha, beta, 1j, de, dr, qr)
         da = -np.real(g) / np.imag(g)
@@ -415,6 +457,11 @@ class Curve:
     folds: list = field(default_factory=list)
     corners: list = field(default_factory=list)
     basic_segment: int | None = None
+    #: False where the tracer's work budget (:class:`pss.core.appendix_b_rows.Budget`) was reached
+    #: (the curve is then coarser than asked and may miss a branch), or a row of constant alpha
+    #: lies wholly on the solution set (not traced); ``reason`` says which.
+    complete: bool = True
+    reason: str = ""
 
     @property
     def qr(self) -> float:
@@ -512,8 +559,13 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
     breaks = _breakpoints(ap) - ap.alpha0
     h_p = 1.0 / grid[1]
     h_da = math.radians(GRID_DA_DEG) * DEFAULT_GRID[1] / grid[1]
+    budget = Budget()
     lines = trace_rows(ap, de, dr, qr, aileron_in_b1_b4(ap), alo, ahi, breaks, grid[0], h_p, h_da,
-                       da_lim, red)
+                       da_lim, red, budget)
+    if not budget.complete:
+        curve.complete, curve.reason = False, budget.reason
+        warnings.warn(f"{ap.name}, de = {de:.6g} rad, dr = {dr:.6g} rad, degree {degree}: {budget.reason}",
+                      RuntimeWarning, stacklevel=3)
     for pp, aa, closed in lines:
         red_ = red(pp, aa)
         state = dict(p=pp, dalpha=aa, q=red_["q"], r=red_["r"], beta=red_["beta"], da=red_["da"])
@@ -553,6 +605,30 @@ def _breakpoints(ap: Airplane) -> np.ndarray:
     return np.unique(np.concatenate(pts)) if pts else np.zeros(0)
 
 
+#: Two bifurcation points (p, dalpha, da) closer than this, relative to 1 + their size, are the
+#: same point (Newton-refined points agree to ~1e-13; two distinct folds this close would be a
+#: cusp, where the two have merged to this precision anyway).
+SAME_STATE_TOL = 1e-9
+
+
+def _first_of_same_state(X, mask=None):
+    """The one merge rule for folds and Hopf points: among the rows of X (n, m) (mask: the rows
+    taking part) that land on the same point (every coordinate within SAME_STATE_TOL (1 + |x|)),
+    only the first is kept. Returns the boolean keep mask (False outside ``mask``)."""
+    X = np.asarray(X, float).reshape(len(X), -1)
+    keep = np.ones(len(X), bool) if mask is None else np.array(mask, bool)
+    for i in np.flatnonzero(keep):
+        if not keep[i]:
+            continue
+        later = np.flatnonzero(keep)
+        later = later[later > i]
+        if len(later):
+            tol = SAME_STATE_TOL * (1.0 + np.abs(X[i]))
+            same = np.all(np.abs(X[later] - X[i]) <= tol, axis=1)
+            keep[later[same]] = False
+    return keep
+
+
 def _find_folds(curve: Curve) -> None:
     """Folds: extrema of da along each line, refined by Newton on (H, det J) = 0 and VERIFIED.
 
@@ -583,16 +659,30 @@ def _find_folds(curve: Curve) -> None:
     lam = np.full((len(P), 5), np.inf)
     if np.any(fin):
         lam[fin] = np.abs(np.linalg.eigvals(J[fin]))
+    # the fold of candidate c is the extremum of da on the arc between its neighbours k - 1 and
+    # k + 1 (da is smooth there, and larger/smaller at k than at both): Newton must land inside
+    # that bracket (its bounding box, widened by half its size for the arc's bulge). A result
+    # outside belongs to another candidate's bracket: two candidates must never give one fold.
+    inside = np.zeros(len(cands), bool)
+    for c, (li, k) in enumerate(cands):
+        ln = curve.lines[li]
+        n = len(ln["p"])
+        km, kp = (k - 1) % (n - 1 if ln["closed"] else n), (k + 1) % n  # a loop's last vertex is its first
+        for v, lo_hi in ((P[c], ln["p"][[km, k, kp]]), (A[c], ln["dalpha"][[km, k, kp]])):
+            w = lo_hi.max() - lo_hi.min()
+            if not lo_hi.min() - 0.5 * w - 1e-12 <= v <= lo_hi.max() + 0.5 * w + 1e-12:
+                break
+        else:
+            inside[c] = True
+    verified = OK & inside & (lam.min(axis=1) <= FOLD_EIG_TOL * np.maximum(1.0, np.where(np.isfinite(lam), lam, 0).max(axis=1)))
+    verified &= _first_of_same_state(np.column_stack([P, A, red["da"]]), verified)
     for c, (li, k) in enumerate(cands):
         ln = curve.lines[li]
         n = len(ln["p"])
         p0, a0, p, a = float(P0[c]), float(A0[c]), float(P[c]), float(A[c])
         km, kp = (k - 1) % n, (k + 1) % n
-        span_p = max(abs(ln["p"][kp] - ln["p"][km]), 1e-3)
         span_a = (min(ln["dalpha"][km], ln["dalpha"][kp], a0), max(ln["dalpha"][km], ln["dalpha"][kp], a0))
-        ok = bool(OK[c]) and abs(p - p0) <= 5 * span_p and abs(a - a0) <= 5 * max(span_a[1] - span_a[0], 1e-3)
-        ok = ok and bool(lam[c].min() <= FOLD_EIG_TOL * max(1.0, lam[c].max()))
-        if not ok:
+        if not verified[c]:
             al = ap.alpha0 + np.array(span_a)
             kind = "corner" if np.any((bps >= al[0] - 1e-12) & (bps <= al[1] + 1e-12)) else "turn"
             curve.corners.append(dict(p=p0, dalpha=a0, da=float(ln["da"][k]), line=li, index=k, kind=kind))
@@ -738,11 +828,16 @@ def _crossings_many(curve: Curve, targets: np.ndarray, segments=None) -> list[li
     X = _polish_many(ap, X, tg, de, dr, qr)
     good = np.all(np.isfinite(X), axis=1)
     good[good] &= _scaled_residuals(ap, X[good], tg[good], de, dr, qr) <= RESIDUAL_TOL
-    for c in np.flatnonzero(good)[np.argsort(X[good, 0], kind="stable")]:
-        # de-duplicate (a crossing exactly at a shared vertex is seen from both sides)
+    # de-duplicate (a crossing exactly at a shared vertex is seen from both sides; a start on a
+    # coarse edge may converge onto another segment's solution): the segment credited with a
+    # solution is the one whose start lay nearest it
+    moved = np.abs(X[:, 0] - P0) / (1 + np.abs(X[:, 0])) + np.abs(X[:, 3] - A0)
+    for c in np.flatnonzero(good)[np.argsort(moved[good], kind="stable")]:
         x, lst = X[c], out[T[c]]
         if not any(np.max(np.abs(x - u["x"])) < 1e-8 * (1 + np.max(np.abs(u["x"]))) for u in lst):
             lst.append(dict(x=x, segment=int(S[c])))
+    for lst in out:
+        lst.sort(key=lambda u: u["x"][0])
     return out
 
 
@@ -921,18 +1016,17 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
         P0, A0, S = (np.concatenate(x) for x in (P0, A0, S))
         P, A, ok = _newton2v(fun, P0, A0)
         red, Jh = _state_jac(ap, de, dr, qr, P, A)
-        for c in np.flatnonzero(ok & np.all(np.isfinite(Jh), axis=(1, 2))):
-            da = float(red["da"][c])
-            if not lo <= da <= hi:
-                continue
-            omega = hopf_frequency(np.linalg.eigvals(Jh[c]))
-            if omega is None:
-                continue
-            x = np.array([P[c], A[c], da])
-            if any(np.max(np.abs(x - np.array([r_[0], r_[7], r_[1]]))) < 1e-9 * (1 + np.max(np.abs(x)))
-                   for r_ in rows):
-                continue  # the same point seen from two segments (comes once)
-            rows.append((float(P[c]), da, int(S[c]), omega, red["q"][c], red["r"][c], red["beta"][c], float(A[c])))
+        ok &= np.all(np.isfinite(Jh), axis=(1, 2))
+        with np.errstate(invalid="ignore"):
+            ok &= (red["da"] >= lo) & (red["da"] <= hi)
+        omegas = {}
+        for c in np.flatnonzero(ok):
+            omegas[c] = hopf_frequency(np.linalg.eigvals(Jh[c]))
+            ok[c] = omegas[c] is not None
+        # the same point seen from two segments (or two starts) comes once
+        for c in np.flatnonzero(_first_of_same_state(np.column_stack([P, A, red["da"]]), ok)):
+            rows.append((float(P[c]), float(red["da"][c]), int(S[c]), omegas[c], red["q"][c], red["r"][c],
+                         red["beta"][c], float(A[c])))
     return hopf_table(rows)
 
 
@@ -941,13 +1035,16 @@ def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float,
                       growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
     """Critical aileron values for fixed (de, dr), one dict per side, as the core defines them.
 
-    ``basic_fold_da``: the fold of branch I nearest da = 0 on that side; ``first_other_stable_da``:
+    ``basic_fold_da``: where branch I ends nearest da = 0 on that side, at a fold or at a corner (a
+    table breakpoint where it turns back with no zero eigenvalue; ``basic_end`` is "fold" or
+    "corner"); ``first_other_stable_da``:
     smallest |da| on that side where another branch has a stable (or attractor) solution, refined
     by bisection on da along that branch to 1e-10 rad; ``autorotation``: more than one solution
     at da = 0 (inside the box).
     """
     bs = branches(ap, de, dr, da_range, degree, growth=growth)
     curve, pts, f = bs.curve, bs.points, bs.folds
+    lo, hi = da_range
     basic = curve.basic_segment if curve.basic_segment is not None else -99
     sol0 = solve(ap, 0.0, de, dr, degree, growth)
     good0 = sol0.attractor if use_attractors else sol0.stable
@@ -956,12 +1053,19 @@ def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float,
     for side in (+1, -1):
         row = dict(side=side, de=de, dr=dr, degree=degree, autorotation=len(sol0) > 1,
                    n_solutions_at_zero=len(sol0), other_attractor_at_zero=bool(np.any(~sol0.basic & good0)))
-        m = ((f["seg_a"] == basic) | (f["seg_b"] == basic)) & (np.sign(f["da"]) == side)
-        if np.any(m):
-            j = np.flatnonzero(m)[np.argmin(np.abs(f["da"][m]))]
-            row.update(basic_fold_da=float(f["da"][j]), basic_fold_p=float(f["p"][j]))
+        # the basic branch ends where it turns back: at a fold, or at a corner (a table breakpoint
+        # where da turns with no zero eigenvalue); the nearer to da = 0 is its critical aileron,
+        # and ``basic_end`` says which kind it is
+        ends = [(float(f["da"][j]), float(f["p"][j]), "fold") for j in range(len(f["da"]))
+                if basic in (f["seg_a"][j], f["seg_b"][j])]
+        ends += [(c["da"], c["p"], "corner") for c in curve.corners
+                 if c["kind"] == "corner" and basic in (c["seg_a"], c["seg_b"]) and lo <= c["da"] <= hi]
+        ends = [e for e in ends if np.sign(e[0]) == side]
+        if ends:
+            da_e, p_e, kind = min(ends, key=lambda e: abs(e[0]))
+            row.update(basic_fold_da=da_e, basic_fold_p=p_e, basic_end=kind)
         else:
-            row.update(basic_fold_da=np.nan, basic_fold_p=np.nan)
+            row.update(basic_fold_da=np.nan, basic_fold_p=np.nan, basic_end="")
         sel = (pts["segment"] != basic) & okpts & (side * pts["da"] >= 0)
         if np.any(sel):
             j = np.flatnonzero(sel)[np.argmin(np.abs(pts["da"][sel]))]
