@@ -79,6 +79,7 @@ import numpy as np
 from .airplane import ALPHA_FUNCTIONS, AlphaTable, Airplane, Derivatives
 from .appendix_b_rows import Budget, trace_rows
 from .appendix_a import rates5, residual_scale5
+from .appendix_b_equations import B1, B2, B3, B4, B5, _UNKNOWNS, _affine_system, pss_residuals  # noqa: F401
 from .bifurcations import hopf_table
 from .curve import _check_degree
 from .folds import FOLD_EIG_TOL
@@ -113,74 +114,6 @@ DA_MAX = 10.0
 ONSET_SPLIT = 15
 #: Accepted scaled residual of the five equations for a reported solution.
 RESIDUAL_TOL = 1e-9
-
-
-# --- the equations -------------------------------------------------------------------------
-def pss_residuals(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
-    """(B1)-(B5) as residuals, in the paper's order (yaw, pitch, alpha, beta, roll).
-
-    (B1) is (A3), (B2) is (A2), (B3) is (A4), (B4) is (A5), (B5) is (A1), with derivatives at alpha.
-    """
-    pd_, qd, rd, ad, bd = rates5(ap, p, q, r, dalpha, beta, da, de, dr, qr)
-    return rd, qd, ad, bd, pd_
-
-
-def B1(ap, p, q, r, dalpha, beta, da, de, dr):
-    """(B1) yawing equation: pq - r n_r - beta n_beta = n(alpha, da, dr) + p n_p (as a residual)."""
-    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr)[0]
-
-
-def B2(ap, p, q, r, dalpha, beta, da, de, dr):
-    """(B2) pitching equation: q m_q + pr = -m(alpha, de) (as a residual)."""
-    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr)[1]
-
-
-def B3(ap, p, q, r, dalpha, beta, da, de, dr):
-    """(B3) angle-of-attack equation: -q + p beta = z(alpha, de) (as a residual), with the issue-13
-    z_q(alpha) q term on the left's q ((1 + z_q) q); the residual is (A4)'s alpha-dot, i.e. divided
-    by 1 - z_alphadot(alpha), which does not move its zeros."""
-    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr)[2]
-
-
-def B4(ap, p, q, r, dalpha, beta, da, de, dr):
-    """(B4) sideslip equation, with the (A5) kinematics -r cos alpha0 + p (sin alpha0 + dalpha) and
-    the issue-13 side force rate terms y_p(alpha) p + y_r(alpha) r."""
-    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr)[3]
-
-
-def B5(ap, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
-    """(B5) rolling equation, with the -Jx q r term scaled by ``qr`` (the paper drops it)."""
-    return pss_residuals(ap, p, q, r, dalpha, beta, da, de, dr, qr)[4]
-
-
-_UNKNOWNS = ("q", "r", "beta", "da")
-
-
-def _affine_system(ap: Airplane, p, dalpha, de, dr, unknowns, da=0.0):
-    """Coefficients of (B1)-(B5) (q r term dropped) in ``unknowns``, for fixed (p, dalpha).
-
-    Returns (A, b) with A (..., 5, k) and b (..., 5): residual = A @ x + b. Exact: complex
-    evaluation of affine functions (module docstring).
-    """
-    p, dalpha = np.broadcast_arrays(np.asarray(p, float), np.asarray(dalpha, float))
-    k = len(unknowns)
-    nd = p.ndim
-    vals = {}
-    for n in _UNKNOWNS:
-        v = np.zeros((k + 1,) + (1,) * nd, complex) + (da if n == "da" else 0.0)
-        if n in unknowns:
-            v[unknowns.index(n) + 1] += 1j
-        vals[n] = v
-    res = pss_residuals(ap, p[None], vals["q"], vals["r"], dalpha[None], vals["beta"], vals["da"],
-                        de, dr, 0.0)
-    A = np.empty(p.shape + (5, k))
-    b = np.empty(p.shape + (5,))
-    for i, x in enumerate(res):  # filled in place (np.stack of views was a third of the time)
-        x = np.broadcast_to(np.asarray(x), (k + 1,) + p.shape)
-        b[..., i] = x[0].real
-        for j in range(k):
-            A[..., i, j] = x[j + 1].imag
-    return A, b
 
 
 def _solve_batch(A, rhs):

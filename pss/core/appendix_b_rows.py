@@ -50,6 +50,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .appendix_b_equations import _UNKNOWNS, _affine_system, pss_residuals
+
 #: Nodes on the circle for the coefficient interpolation (> the degree bound 9 of G D^2).
 N_NODES = 10
 #: Radius (rad/s) of the interpolation circle and scale of the sphere chart.
@@ -108,8 +110,6 @@ class Budget:
 
 def _systems(ap, als, de, dr, qr, four):
     """Affine-in-p system of each row: A0, A1 (n, 5, k), b0, b1 (n, 5), c_qr (n,)."""
-    from .appendix_b import _UNKNOWNS, _affine_system, pss_residuals
-
     unknowns = _UNKNOWNS if four else ("q", "r", "beta")
     ps = np.array([0.0, 1.0, -2.5])[:, None]
     A, b = _affine_system(ap, ps, als[None, :], de, dr, unknowns)
