@@ -25,7 +25,7 @@ _LAZY = {
     "AirplaneFileError": ".airplane_file",
     "branch_summary": ".api", "branches": ".api", "critical_boundary": ".api", "critical_controls": ".api",
     "folds": ".api", "hopf": ".api", "bifurcations": ".api", "certify": ".api",
-    "certified_envelope": ".api", "load_airplane": ".api", "phillips": ".api", "solve": ".api",
+    "certified_envelope": ".api", "cycles": ".api", "Cycles": ".api", "load_airplane": ".api", "phillips": ".api", "solve": ".api",
     "SolutionTable": ".results", "BranchTable": ".results", "FoldTable": ".results", "HopfTable": ".results",
     "Bifurcations": ".results", "CriticalControl": ".results", "CriticalControls": ".results",
     "NotSupported": ".core.errors", "PssError": ".core.errors",
@@ -34,7 +34,7 @@ _LAZY = {
 
 __all__ = ["load_airplane", "AirplaneFileError", "solve", "branches", "bifurcations", "folds", "hopf",
            "critical_controls", "critical_boundary", "phillips", "branch_summary", "simulate",
-           "simulate_batch", "detect_jump", "certify", "certified_envelope", "import_jsbsim",
+           "simulate_batch", "detect_jump", "certify", "certified_envelope", "cycles", "Cycles", "import_jsbsim",
            "SolutionTable", "BranchTable", "FoldTable", "HopfTable", "Bifurcations", "CriticalControl",
            "CriticalControls", "NotSupported", "PssError", "__version__"]
 

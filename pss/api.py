@@ -23,6 +23,8 @@ import pandas as pd
 
 from .airplane_file import load_airplane as _load
 from .core.airplane import Airplane
+from .core.cycles import TRIVIAL_TOL
+from .core.cycles import airplane_cycles as _airplane_cycles
 from .core.errors import NotSupported
 from .core.interface import predictor_for
 from .core.pss_equations import classical_critical_aileron
@@ -31,7 +33,7 @@ from .results import (Bifurcations, BranchTable, CriticalControl, CriticalContro
                       SolutionTable, branch_summary)
 
 __all__ = ["load_airplane", "solve", "branches", "bifurcations", "folds", "hopf", "critical_controls",
-           "critical_boundary", "phillips", "branch_summary", "certify", "certified_envelope"]
+           "critical_boundary", "phillips", "branch_summary", "certify", "certified_envelope", "cycles", "Cycles"]
 
 rad = math.radians
 deg = np.degrees
@@ -379,3 +381,97 @@ def certified_envelope(ap, de_values_deg, da_max_deg: float = 60.0, level: str =
                 hi, hi_status = m, s
         out.append({"de_deg": float(de_v), "da_max_certified_deg": lo, "status": hi_status})
     return pd.DataFrame(out, columns=["de_deg", "da_max_certified_deg", "status"])
+
+
+# --- limit cycles: families of periodic orbits from every Hopf point -----------------------------
+@dataclass(frozen=True, eq=False)
+class Cycles:
+    """Families of periodic orbits of the gravity-free equations from every Hopf point in a range
+    (:func:`cycles`); degrees at the edge, rates rad/s, periods s.
+
+    ``orbits`` (a new DataFrame on each access): one row per orbit in order along its family, columns
+    family, hopf_da_deg, da_deg, period_s, p_min, p_max (rad/s), stable, floquet_max_abs (largest
+    nontrivial multiplier's modulus), trivial_multiplier_dev (|mu_trivial - 1|: the self-test),
+    floquet_ok (that deviation below :data:`pss.core.cycles.TRIVIAL_TOL`: where it is not, the
+    mesh is too coarse for the orbit, near a homoclinic one, and its multipliers and ``stable``
+    are not to be trusted).
+    ``events``: family, kind (fold, period_doubling, torus, end), hopf_da_deg, da_deg, period_s,
+    reason (for ``end``: range, hopf, homoclinic, budget or no_convergence). ``hopf``: one row per
+    Hopf point (family, hopf_da_deg, p, omega, lyapunov1, criticality). ``reason``: why there are no
+    families, if none. ``.to_frame()`` is ``orbits``.
+    """
+
+    airplane: str
+    de_deg: float
+    dr_deg: float
+    degree: int
+    da_range_deg: tuple
+    reason: str
+    _orbits: dict
+    _events: dict
+    _hopf: dict
+
+    @property
+    def orbits(self) -> pd.DataFrame:
+        return pd.DataFrame({k: list(v) for k, v in self._orbits.items()})
+
+    @property
+    def events(self) -> pd.DataFrame:
+        return pd.DataFrame({k: list(v) for k, v in self._events.items()})
+
+    @property
+    def hopf(self) -> pd.DataFrame:
+        return pd.DataFrame({k: list(v) for k, v in self._hopf.items()})
+
+    def to_frame(self) -> pd.DataFrame:
+        """The orbits as a new DataFrame."""
+        return self.orbits
+
+    def __repr__(self) -> str:
+        head = (f"Cycles(airplane={self.airplane!r}, de_deg={self.de_deg!r}, dr_deg={self.dr_deg!r}, "
+                f"degree={self.degree}, da_range_deg={self.da_range_deg!r}): {len(self._hopf['family'])} "
+                f"families, {len(self._orbits['family'])} orbits")
+        if self.reason:
+            return f"{head} ({self.reason})"
+        return (f"{head}\n{self.hopf.to_string(index=False)}\n"
+                f"{self.events.to_string(index=False)}")
+
+
+_CYCLE_ORBIT_COLUMNS = ("family", "hopf_da_deg", "da_deg", "period_s", "p_min", "p_max", "stable",
+                        "floquet_max_abs", "trivial_multiplier_dev", "floquet_ok")
+_CYCLE_EVENT_COLUMNS = ("family", "kind", "hopf_da_deg", "da_deg", "period_s", "reason")
+_CYCLE_HOPF_COLUMNS = ("family", "hopf_da_deg", "p", "omega", "lyapunov1", "criticality")
+
+
+def cycles(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5) -> Cycles:
+    """Limit cycles: the family of periodic orbits of the gravity-free equations (A1)-(A5) born at
+    every Hopf point with da in ``da_deg``, continued in da within it, with Floquet stability.
+
+    Orthogonal collocation with an integral phase condition and pseudo-arclength steps
+    (:mod:`pss.core.cycles`). Returns a :class:`Cycles` (``orbits``, ``events``, ``hopf`` with each
+    Hopf point's first Lyapunov coefficient). A range without Hopf points gives an empty result with
+    its ``reason``; every family has a step and a time budget.
+    """
+    _check(degree=degree, de_deg=de_deg, dr_deg=dr_deg)
+    lo, hi = _range(da_deg)
+    ap = load_airplane(ap)
+    res = _airplane_cycles(ap, rad(de_deg), rad(dr_deg), (lo, hi), degree)
+    orbits = {k: [] for k in _CYCLE_ORBIT_COLUMNS}
+    events = {k: [] for k in _CYCLE_EVENT_COLUMNS}
+    hopf = {k: [] for k in _CYCLE_HOPF_COLUMNS}
+    for i, (st, fam) in enumerate(zip(res.hopf, res.families)):
+        hda = float(deg(st.da))
+        for k, v in zip(_CYCLE_HOPF_COLUMNS, (i, hda, float(st.x[0]), st.omega, st.l1,
+                                              "subcritical" if st.l1 > 0 else "supercritical")):
+            hopf[k].append(v)
+        for o in fam.orbits:
+            for k, v in zip(_CYCLE_ORBIT_COLUMNS, (i, hda, float(deg(o.lam)), o.T, o.p_min, o.p_max, o.stable,
+                                                   o.floquet_max_abs, o.trivial_dev,
+                                                   o.trivial_dev < TRIVIAL_TOL)):
+                orbits[k].append(v)
+        for e in fam.events:
+            for k, v in zip(_CYCLE_EVENT_COLUMNS, (i, e.kind, hda, float(deg(e.lam)), e.T, e.reason)):
+                events[k].append(v)
+    freeze = (lambda d: {k: tuple(v) for k, v in d.items()})
+    return Cycles(ap.name, de_deg, dr_deg, degree, tuple(da_deg), res.reason, freeze(orbits), freeze(events),
+                  freeze(hopf))

@@ -1,0 +1,447 @@
+"""Limit cycles of the gravity-free equations: families of periodic orbits from every Hopf point.
+
+The gravity-free rates (A1)-(A5) (:func:`pss.core.appendix_a.rates5`) have the PSS states as their
+equilibria; where a branch of them has a Hopf point (:mod:`pss.core.bifurcations`), a family of
+periodic orbits is born. This module continues each family in the aileron da by orthogonal
+collocation with an integral phase condition and pseudo-arclength steps, the period an unknown
+(:mod:`pss.core.cycles_collocation`), starting from the Hopf point's eigenvector with a small
+amplitude, and reports along it:
+
+- every orbit: da, period, the range of p, its Floquet multipliers (from the collocation system),
+  ``stable`` (every nontrivial multiplier inside the unit circle) and the distance of the trivial
+  multiplier from 1 (the self-test of each orbit);
+- events, each located by a secant (Illinois) iteration on its test function along the arclength:
+  ``fold`` (the da-component of the tangent changes sign), ``period_doubling`` (det(M + I) changes
+  sign: a multiplier through -1), ``torus`` (prod_{i<j} (mu_i mu_j - 1) over the nontrivial
+  multipliers changes sign with a complex pair on the unit circle), and ``end`` with its reason:
+  ``range`` (da reaches an end of the range: the orbit there is solved with da fixed), ``hopf``
+  (the amplitude returns to zero: the secant root of amplitude^2 in da, matched to a Hopf point),
+  ``homoclinic`` (the period grows past :data:`T_BLOWUP` times the Hopf period), ``budget`` (the
+  step or time budget is spent) or ``no_convergence`` (the step size fell below its minimum).
+
+:func:`first_lyapunov` gives the first Lyapunov coefficient at a Hopf point by the multilinear
+formula (Kuznetsov, Elements of Applied Bifurcation Theory, 3rd ed., Eq. (3.20)), with the second
+and third derivatives of the rates by central differences of the analytic (complex) extension.
+
+Units: states (p, q, r rad/s; dalpha, beta rad), da rad, time and period s.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field as dc_field
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from .airplane import Airplane
+from .appendix_a import rates5
+from .cycles_collocation import Field, Mesh, Point, System, Tangent, floquet, transition_matrices, unpack
+from .interface import predictor_for
+from .stability import qr_factor
+
+#: Collocation mesh: intervals and Gauss points per interval (AUTO's defaults are 20 and 4). The
+#: mesh is uniform (not adapted), so its error grows as an orbit approaches a homoclinic one: on
+#: airplane C (degree 9) the trivial multiplier's distance from 1 is 2e-8 at 2x the Hopf period
+#: with 40 intervals and 2e-12 with 80; 60 is the compromise.
+NTST = 60
+NCOL = 4
+#: A family ends as homoclinic when its period exceeds this multiple of the Hopf period (the
+#: approach to a homoclinic orbit: da converges exponentially in T, so the last orbit's da is the
+#: homoclinic da to far better than the step).
+T_BLOWUP = 8.0
+#: The Floquet self-test: an orbit whose trivial multiplier is farther than this from 1 has
+#: multipliers too inaccurate to locate period-doubling or torus events by (they are skipped there).
+TRIVIAL_TOL = 1e-6
+#: Step and time budgets of one family.
+MAX_STEPS = 400
+TIME_BUDGET_S = 20.0
+#: Pseudo-arclength step sizes (the weighted L2 norm of (x, T, da), rad/s, rad, s).
+DS0, DS_MIN, DS_MAX = 0.01, 1e-6, 0.1
+#: Relative tolerance of the event location along the arclength.
+EVENT_TOL = 1e-9
+
+
+def airplane_field(ap: Airplane, de: float, dr: float, degree: int = 5) -> Field:
+    """The gravity-free rates (A1)-(A5) as a :class:`Field` in the state (p, q, r, dalpha, beta)
+    with the aileron da (rad) as parameter; degree 5 drops the q r term (as the PSS degree does)."""
+    qr = qr_factor(degree)
+
+    def f(X, da):
+        p, q, r, dalpha, beta = X
+        return np.array(rates5(ap, p, q, r, dalpha, beta, da, de, dr, qr))
+
+    return Field(f, 5)
+
+
+# --- the first Lyapunov coefficient ----------------------------------------------------------
+def _d2(field: Field, x, lam, u, h):
+    """D^2 f(x)[u, u] by the central second difference (u may be complex: the analytic extension)."""
+    return (field(x[:, None] + h * u[:, None], lam)[:, 0] - 2 * field(x[:, None] + 0j, lam)[:, 0]
+            + field(x[:, None] - h * u[:, None], lam)[:, 0]) / h ** 2
+
+
+def _d3(field: Field, x, lam, u, h):
+    """D^3 f(x)[u, u, u] by the central third difference."""
+    def F(s):
+        return field(x[:, None] + s * h * u[:, None], lam)[:, 0]
+
+    return (F(2) - 2 * F(1) + 2 * F(-1) - F(-2)) / (2 * h ** 3)
+
+
+def _B(field, x, lam, u, v, h):
+    """The symmetric bilinear form B(u, v) = D^2 f(x)[u, v] by polarisation."""
+    return (_d2(field, x, lam, u + v, h) - _d2(field, x, lam, u - v, h)) / 4
+
+
+def _C_uuv(field, x, lam, u, v, h):
+    """The trilinear form C(u, u, v) = D^3 f(x)[u, u, v] by polarisation."""
+    return (_d3(field, x, lam, u + v, h) - _d3(field, x, lam, u - v, h) - 2 * _d3(field, x, lam, v, h)) / 6
+
+
+def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: float = 1e-3) -> float:
+    """The first Lyapunov coefficient l1 at a Hopf point (x0, lam) with frequency ``omega`` (rad/s).
+
+    Kuznetsov (Elements of Applied Bifurcation Theory, 3rd ed., Eq. (3.20)):
+
+        l1 = Re[<p, C(q, q, qbar)> - 2 <p, B(q, A^-1 B(q, qbar))> + <p, B(qbar, (2 i omega - A)^-1 B(q, q))>] / (2 omega)
+
+    with A q = i omega q, A^T p = -i omega p, <p, q> = pbar . q = 1. l1 < 0: supercritical (stable
+    small cycles where the equilibrium is unstable), l1 > 0: subcritical. Units 1/s per (state
+    unit)^2 for |q| = 1. The derivatives are central differences of step ``h`` times |q| = 1
+    (exact for quadratic rates, such as those of linear aerodynamics, up to rounding ~eps/h^2).
+    """
+    x0 = np.asarray(x0, float)
+    n = len(x0)
+    A = field.jac_at(x0, lam)
+    w, V = np.linalg.eig(A)
+    k = int(np.argmin(np.abs(w - 1j * omega)))
+    q = V[:, k] / np.linalg.norm(V[:, k])
+    wl, W = np.linalg.eig(A.T)
+    kp = int(np.argmin(np.abs(wl + 1j * omega)))
+    p = W[:, kp]
+    p = p / np.conj(np.vdot(p, q))
+    qb = np.conj(q)
+    Bqqb = _B(field, x0, lam, q, qb, h).real  # real for real f
+    Bqq = _B(field, x0, lam, q, q, h)
+    a = np.linalg.solve(A, Bqqb)
+    b = np.linalg.solve(2j * omega * np.eye(n) - A, Bqq)
+    C = _C_uuv(field, x0, lam, q, qb, h)  # C(q, q, qbar)
+    val = np.vdot(p, C) - 2 * np.vdot(p, _B(field, x0, lam, q, a + 0j, h)) + np.vdot(p, _B(field, x0, lam, qb, b, h))
+    return float(val.real / (2 * omega))
+
+
+# --- one family ---------------------------------------------------------------------------------
+@dataclass
+class Orbit:
+    """One periodic orbit: parameter, period (s), node values, multipliers (trivial one removed)."""
+
+    lam: float
+    T: float
+    X: np.ndarray
+    multipliers: np.ndarray
+    trivial_dev: float
+    amplitude: float
+    stable: bool
+    p_min: float
+    p_max: float
+
+    @property
+    def floquet_max_abs(self) -> float:
+        return float(np.max(np.abs(self.multipliers))) if len(self.multipliers) else float("nan")
+
+
+@dataclass
+class Event:
+    """An event along a family: ``kind`` fold | period_doubling | torus | end; ``reason`` for an end."""
+
+    kind: str
+    lam: float
+    T: float
+    reason: str = ""
+
+
+@dataclass
+class Family:
+    """A family of periodic orbits from one Hopf point (lam_h, omega_h), in order along it."""
+
+    lam_h: float
+    omega_h: float
+    orbits: list = dc_field(default_factory=list)
+    events: list = dc_field(default_factory=list)
+    steps: int = 0
+    seconds: float = 0.0
+
+
+class _State:
+    """A converged point on the family with its tangent, Floquet data and test functions."""
+
+    def __init__(self, sysm: System, u, lu, Jg, T, prev_t: Tangent | None):
+        self.u = u
+        self.mesh = sysm.mesh
+        self.pt = unpack(sysm.mesh, u)
+        self.t = sysm.tangent(lu, prev_t)
+        x0 = self.pt.X[0]
+        flow0 = sysm.field(x0[:, None], self.pt.lam)[:, 0]
+        mu, k = floquet(transition_matrices(sysm.mesh, Jg, T), flow0)
+        self.trivial_dev = float(abs(mu[k] - 1))
+        self.mu = np.delete(mu, k)
+        m = sysm.mesh
+        dev = self.pt.X - np.mean(self.pt.X, axis=0)
+        self.amp = float(np.sqrt(max(m.ip(dev, dev), 0.0)))
+        self.stable = bool(np.all(np.abs(self.mu) < 1.0))
+        with np.errstate(over="ignore", invalid="ignore"):
+            pd_test = float(np.real(np.prod(mu + 1)))
+        self.g = {"fold": self.t.lam, "period_doubling": pd_test, "torus": _torus_test(self.mu)}
+        self.trusted = self.trivial_dev < TRIVIAL_TOL
+
+    def orbit(self) -> Orbit:
+        x = self.mesh.fine(self.pt.X)  # the collocation polynomials, 16 samples per interval
+        return Orbit(self.pt.lam, self.pt.T, self.pt.X, self.mu, self.trivial_dev, self.amp, self.stable,
+                     float(x[:, 0].min()), float(x[:, 0].max()))
+
+
+def _torus_test(mu: np.ndarray) -> float:
+    """prod_{i<j} (mu_i mu_j - 1) over the nontrivial multipliers (real: the set is closed under
+    conjugation); zero where a complex pair lies on the unit circle (or at a neutral saddle)."""
+    g = 1.0 + 0j
+    with np.errstate(over="ignore", invalid="ignore"):
+        for i in range(len(mu)):
+            for j in range(i + 1, len(mu)):
+                g *= mu[i] * mu[j] - 1
+    return float(g.real) if np.isfinite(g) else float("nan")
+
+
+def _has_unit_pair(mu: np.ndarray, tol: float = 1e-4) -> bool:
+    return bool(np.any((np.abs(mu.imag) > tol) & (np.abs(np.abs(mu) - 1) < tol)))
+
+
+class _Continuation:
+    def __init__(self, field: Field, mesh: Mesh, wT: float):
+        self.sys = System(field, mesh, wT)
+        self.mesh = mesh
+
+    def step(self, s: _State, ds: float):
+        """The corrector from s along its tangent by ds: a new _State or None."""
+        m = self.mesh
+        u_pred = s.u + ds * s.t.vector()
+        ref = m.deriv_gauss(unpack(m, u_pred).X)
+        out = self.sys.newton(u_pred, ref, ("arc", s.u, s.t, ds))
+        if out is None:
+            return None, 99
+        u, lu, Jg, T, it = out
+        return _State(self.sys, u, lu, Jg, T, s.t), it
+
+    def at_lam(self, s: _State, s_new: _State, lam: float):
+        """The orbit with the parameter fixed at ``lam`` between two states (linear predictor)."""
+        a = (lam - s.pt.lam) / (s_new.pt.lam - s.pt.lam)
+        u_pred = (1 - a) * s.u + a * s_new.u
+        u_pred[-1] = lam
+        ref = self.mesh.deriv_gauss(unpack(self.mesh, u_pred).X)
+        out = self.sys.newton(u_pred, ref, ("lam", lam))
+        if out is None:
+            return None
+        u, lu, Jg, T, _ = out
+        # the tangent needs the arclength row: one more factorisation with it
+        R, Jac, Jg, T = self.sys.assemble(u, ref, ("arc", u, s.t, 0.0))
+        return _State(self.sys, u, spla.splu(Jac), Jg, T, s.t)
+
+    def locate(self, s: _State, ds: float, kind: str, g1: float):
+        """The zero of test ``kind`` between s (arclength 0) and its step ds, by Illinois."""
+        a, b = 0.0, ds
+        ga, gb = s.g[kind], g1
+        best = None
+        side = 0
+        for _ in range(40):
+            c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
+            if not (min(a, b) < c < max(a, b)):
+                c = 0.5 * (a + b)
+            sc, _ = self.step(s, c)
+            if sc is None:
+                return best
+            best = sc
+            gc = sc.g[kind]
+            if gc == 0 or abs(b - a) <= EVENT_TOL * abs(ds):
+                return sc
+            if np.sign(gc) == np.sign(gb):
+                b, gb = c, gc
+                if side == -1:
+                    ga /= 2
+                side = -1
+            else:
+                a, ga = c, gc
+                if side == 1:
+                    gb /= 2
+                side = 1
+            if abs(b - a) <= EVENT_TOL * abs(ds):
+                return sc
+        return best
+
+
+def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, lam_range: tuple,
+                    hopf_lams=(), *, ntst: int = NTST, ncol: int = NCOL, ds0: float = DS0, ds_max: float = DS_MAX,
+                    max_steps: int = MAX_STEPS, time_budget: float = TIME_BUDGET_S) -> Family:
+    """Continue the family of periodic orbits born at the Hopf point (x_h, lam_h) of frequency omega.
+
+    Parameters
+    ----------
+    field : Field
+        The vector field, parameter lam.
+    x_h : ndarray (n,)
+        The equilibrium at the Hopf point, lam_h its parameter, omega (rad/s) the pair's frequency.
+    lam_range : (lo, hi)
+        The family ends where lam leaves it.
+    hopf_lams : sequence of float
+        The other Hopf points' parameters (to name a family's return to one).
+
+    Returns
+    -------
+    Family
+        Orbits in order from the Hopf point, and events (the last one an ``end``).
+    """
+    t0 = time.process_time()
+    n = field.n
+    mesh = Mesh(ntst, ncol, n)
+    T0 = 2 * np.pi / omega
+    wT = 1.0 / T0 ** 2
+    fam = Family(float(lam_h), float(omega))
+    cont = _Continuation(field, mesh, wT)
+    A = field.jac_at(x_h, lam_h)
+    w, V = np.linalg.eig(A)
+    v = V[:, int(np.argmin(np.abs(w - 1j * omega)))]
+    Phi = np.real(v[None, :] * np.exp(2j * np.pi * mesh.tau)[:, None])
+    Phi /= np.sqrt(mesh.ip(Phi, Phi))
+    X0 = np.tile(np.asarray(x_h, float), (mesh.nn, 1))
+    lo, hi = lam_range
+
+    class _Start:  # the stationary solution at the Hopf point, tangent along the eigenvector
+        pass
+
+    s = _Start()
+    s.u = Point(X0, T0, float(lam_h)).vector()
+    s.pt = unpack(mesh, s.u)
+    s.t = Tangent(Phi, 0.0, 0.0)
+    s.g = {}
+    ds = ds0
+    amp_seen = 0.0
+    history = []
+    while True:
+        if fam.steps >= max_steps or time.process_time() - t0 > time_budget:
+            last = history[-1] if history else None
+            fam.events.append(Event("end", last.pt.lam if last else lam_h, last.pt.T if last else T0,
+                                    f"budget ({fam.steps} steps, {time.process_time() - t0:.1f} s)"))
+            break
+        new, it = cont.step(s, ds)
+        fam.steps += 1
+        if new is None or (isinstance(s, _State) and _turned(cont.sys, s, new)):
+            ds /= 2
+            if ds < DS_MIN:
+                last = history[-1] if history else None
+                T_last = last.pt.T if last else T0
+                reason = ("homoclinic (period blow-up, T = %.3g s)" % T_last if T_last > 5 * T0 and _growing(history)
+                          else "no_convergence (step below %g)" % DS_MIN)
+                fam.events.append(Event("end", last.pt.lam if last else lam_h, T_last, reason))
+                break
+            continue
+        # events between s and new
+        if isinstance(s, _State):
+            for kind in ("fold", "period_doubling", "torus"):
+                if kind != "fold" and not (s.trusted and new.trusted):
+                    continue
+                g0, g1 = s.g[kind], new.g[kind]
+                if np.isfinite(g0) and np.isfinite(g1) and g0 != 0 and np.sign(g1) != np.sign(g0):
+                    e = cont.locate(s, ds, kind, g1)
+                    if e is None or (kind != "fold" and not e.trusted):
+                        continue
+                    if kind == "torus" and not _has_unit_pair(e.mu):
+                        continue  # a neutral saddle (mu_i mu_j = 1 with real multipliers): no bifurcation
+                    fam.events.append(Event(kind, e.pt.lam, e.pt.T))
+        if not lo <= new.pt.lam <= hi:
+            bound = hi if new.pt.lam > hi else lo
+            e = cont.at_lam(s, new, bound) if isinstance(s, _State) else None
+            if e is not None:
+                fam.orbits.append(e.orbit())
+                fam.events.append(Event("end", e.pt.lam, e.pt.T, "range"))
+            else:
+                fam.events.append(Event("end", bound, new.pt.T, "range"))
+            break
+        fam.orbits.append(new.orbit())
+        history.append(new)
+        amp_seen = max(amp_seen, new.amp)
+        if new.pt.T > T_BLOWUP * T0:
+            fam.events.append(Event("end", new.pt.lam, new.pt.T, "homoclinic (period blow-up)"))
+            break
+        if amp_seen > 20 * ds0 and new.amp < 0.5 * ds0 and isinstance(s, _State):
+            lam_end = _amp_root(s, new)
+            near = [lh for lh in hopf_lams if abs(lh - lam_end) < 1e-3]
+            lam_end = min(near, key=lambda lh: abs(lh - lam_end)) if near else lam_end
+            fam.events.append(Event("end", float(lam_end), new.pt.T, "hopf" if near else "hopf (unlisted)"))
+            break
+        ds = min(ds * (1.5 if it <= 3 else 1.0 if it <= 5 else 0.5), ds_max)
+        s = new
+    fam.seconds = time.process_time() - t0
+    return fam
+
+
+def _turned(sysm: System, s: _State, new: _State, cos_min: float = 0.5) -> bool:
+    """Whether the unit tangent turned by more than acos(cos_min) in one step (the corrector may
+    have jumped to another family): the step is then retried shorter."""
+    a, b = s.t, new.t
+    c = sysm.mesh.ip(a.X, b.X) + sysm.wT * a.T * b.T + a.lam * b.lam
+    return bool(c < cos_min)
+
+
+def _growing(history) -> bool:
+    return len(history) >= 3 and history[-1].pt.T > history[-2].pt.T > history[-3].pt.T
+
+
+def _amp_root(s: _State, new: _State) -> float:
+    """Where amplitude^2 (linear in lam near a Hopf point) reaches 0, by the secant through s and new."""
+    a0, a1 = s.amp ** 2, new.amp ** 2
+    if a1 == a0:
+        return new.pt.lam
+    return float(new.pt.lam - a1 * (new.pt.lam - s.pt.lam) / (a1 - a0))
+
+
+# --- every family of an airplane --------------------------------------------------------------
+@dataclass
+class HopfStart:
+    """A Hopf point of the gravity-free equations: da (rad), state x (p, q, r, dalpha, beta),
+    frequency omega (rad/s), its branch segment, and the first Lyapunov coefficient l1."""
+
+    da: float
+    x: np.ndarray
+    omega: float
+    segment: int
+    l1: float
+
+
+@dataclass
+class AirplaneCycles:
+    """The families of periodic orbits from every Hopf point in an aileron range (rad).
+
+    ``reason`` says why there are none (empty ``families``)."""
+
+    hopf: list
+    families: list
+    reason: str = ""
+
+
+def airplane_cycles(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int = 5, *,
+                    ntst: int = NTST, max_steps: int = MAX_STEPS, time_budget: float = TIME_BUDGET_S) -> AirplaneCycles:
+    """Continue the family of periodic orbits from every Hopf point the airplane's predictor finds
+    with da in ``da_range`` (rad), in the gravity-free equations of the same degree (5: no q r
+    term), each within ``da_range``; with each Hopf point's first Lyapunov coefficient."""
+    lo, hi = float(da_range[0]), float(da_range[1])
+    h = predictor_for(ap).bifurcations(de, dr, (lo, hi), degree=degree).hopf
+    field = airplane_field(ap, de, dr, degree)
+    starts = []
+    for k in range(len(h["da"])):
+        x = np.array([h["p"][k], h["q"][k], h["r"][k], h["dalpha"][k], h["beta"][k]], float)
+        lam, om = float(h["da"][k]), float(h["omega"][k])
+        starts.append(HopfStart(lam, x, om, int(h["segment"][k]), first_lyapunov(field, x, lam, om)))
+    if not starts:
+        return AirplaneCycles([], [], f"no Hopf point with da in [{np.degrees(lo):g}, {np.degrees(hi):g}] deg")
+    fams = [continue_family(field, st.x, st.da, st.omega, (lo, hi), [o.da for o in starts if o is not st],
+                            ntst=ntst, max_steps=max_steps, time_budget=time_budget) for st in starts]
+    return AirplaneCycles(starts, fams)

@@ -1,0 +1,324 @@
+"""Periodic orbits by orthogonal collocation (as in AUTO), and their Floquet multipliers.
+
+A periodic orbit x(t) = x(t + T) of x' = f(x, lam) is written on the unit interval, tau = t / T, as
+u'(tau) = T f(u(tau), lam), u(0) = u(1). The interval is cut into ``ntst`` mesh intervals; on each
+the solution is the polynomial of degree ``ncol`` through its values at ``ncol + 1`` equally spaced
+nodes, and the equation holds exactly at the ``ncol`` Gauss-Legendre points of the interval
+(orthogonal collocation: the mesh values are accurate to O(h^(2 ncol)), de Boor & Swartz 1973;
+Doedel, Keller & Kernevez 1991). Neighbouring intervals share their end node and the last node is
+the first (periodicity), so the unknowns are the ``ntst * ncol`` node values, T and lam.
+
+Two scalar equations close the system (Doedel et al. 1991):
+
+- the integral phase condition  int_0^1 u(tau) . v'(tau) dtau = 0, v a reference orbit (the
+  predicted one), which fixes the time shift by minimising the L2 distance to v;
+- the pseudo-arclength condition <u - u0, du0> + wT (T - T0) dT0 + (lam - lam0) dlam0 = ds, with
+  the same L2 inner product (Gauss quadrature on the mesh) and (du0, dT0, dlam0) the unit tangent.
+
+The Jacobian is sparse (a block-bidiagonal band plus two dense rows and two dense columns) and is
+factorised by SuperLU. Derivatives of f are complex-step derivatives (exact to rounding), so
+``f`` must accept complex states and parameter.
+
+Floquet multipliers. The linearised collocation equations of one mesh interval relate its
+``ncol + 1`` node values; eliminating the interior ones (a small, well-conditioned solve per
+interval) leaves x_end = M_j x_start, the interval's transition matrix, and the monodromy matrix is
+M = M_{ntst-1} ... M_0 (the condensation of the block-bidiagonal system, as AUTO does). Each M_j
+spans 1/ntst of the period, so it is close to the identity and well conditioned: the multipliers of
+modulus near one (the ones that decide stability) keep an absolute accuracy of a few machine epsilon
+times the largest multiplier. The trivial multiplier (eigenvector along the flow f(x(0))) is
+identified by that eigenvector and its distance from 1 is the self-test of each orbit.
+
+Everything here is dimension-free: time in the units of f, the parameter ``lam`` whatever f takes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.polynomial import legendre, polynomial as npoly
+
+#: Step of the complex-step derivatives (exact to rounding for any step below ~1e-8 of the scale).
+CSTEP = 1e-30
+
+
+class Field:
+    """A vector field x' = f(x, lam), vectorised over columns, with complex-step derivatives.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(X, lam)`` with ``X`` of shape (n, M) (real or complex) and ``lam`` a scalar (real or
+        complex) returning an array of shape (n, M): the rates at each column.
+    n : int
+        The state dimension.
+    """
+
+    def __init__(self, f, n: int):
+        self.f = f
+        self.n = n
+
+    def __call__(self, X, lam):
+        return np.asarray(self.f(X, lam))
+
+    def jac(self, X: np.ndarray, lam: float):
+        """f, its Jacobian and its lam-derivative at the columns of real X (n, M).
+
+        Returns (F (n, M), J (M, n, n), Flam (n, M)), each by one complex-step evaluation.
+        """
+        n, m = X.shape
+        Z = X[:, None, :] + 1j * CSTEP * np.eye(n)[:, :, None]  # (n, direction, M)
+        FZ = self(Z.reshape(n, n * m), lam).reshape(n, n, m)
+        J = np.moveaxis(FZ.imag / CSTEP, 2, 0)  # J[m, i, k] = d f_i / d x_k
+        F = FZ[:, 0, :].real  # the real part equals f(X) to O(CSTEP^2)
+        Flam = self(X.astype(complex), lam + 1j * CSTEP).imag / CSTEP
+        return F, J, Flam
+
+    def jac_at(self, x: np.ndarray, lam: float) -> np.ndarray:
+        """The n x n Jacobian at one state x (n,)."""
+        return self.jac(np.asarray(x, float)[:, None], lam)[1][0]
+
+
+def _lagrange(nodes: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Values L[c, k] = L_k(z_c) and derivatives D[c, k] = L_k'(z_c) of the Lagrange basis on ``nodes``."""
+    m = len(nodes)
+    L = np.empty((len(z), m))
+    D = np.empty((len(z), m))
+    for k in range(m):
+        others = np.delete(nodes, k)
+        c = npoly.polyfromroots(others) / np.prod(nodes[k] - others)
+        L[:, k] = npoly.polyval(z, c)
+        D[:, k] = npoly.polyval(z, npoly.polyder(c))
+    return L, D
+
+
+class Mesh:
+    """A uniform collocation mesh of ``ntst`` intervals with ``ncol`` Gauss points each, for n states.
+
+    Attributes
+    ----------
+    nn : int
+        Number of distinct nodes (``ntst * ncol``; node ``nn`` is node 0).
+    tau : ndarray (nn,)
+        The nodes' times on [0, 1).
+    G : ndarray (ntst, ncol + 1)
+        Node index of each interval's local node (the last one of the last interval is 0).
+    """
+
+    def __init__(self, ntst: int, ncol: int, n: int):
+        if ntst < 2 or not 1 <= ncol <= 7:
+            raise ValueError(f"collocation mesh needs ntst >= 2 and 1 <= ncol <= 7, got {ntst}, {ncol}")
+        self.ntst, self.ncol, self.n = ntst, ncol, n
+        self.nn = ntst * ncol
+        self.h = 1.0 / ntst
+        zg, wg = legendre.leggauss(ncol)
+        self.z = (zg + 1) / 2  # Gauss points on [0, 1]
+        self.w = wg / 2  # their weights
+        s = np.linspace(0.0, 1.0, ncol + 1)
+        self.L, self.D = _lagrange(s, self.z)
+        self.tau = (np.arange(self.nn) // ncol + (np.arange(self.nn) % ncol) / ncol) * self.h
+        self.G = (np.arange(ntst)[:, None] * ncol + np.arange(ncol + 1)[None, :]) % self.nn
+        # sparsity pattern of the collocation block: row (j, c, i), column (node G[j, k], l)
+        j, c, i, k, l = np.meshgrid(np.arange(ntst), np.arange(ncol), np.arange(n), np.arange(ncol + 1),
+                                    np.arange(n), indexing="ij")
+        self._rows = ((j * ncol + c) * n + i).ravel()
+        self._cols = (self.G[j, k] * n + l).ravel()
+        self.size = self.nn * n + 2
+
+    # --- quadrature on the mesh ------------------------------------------------------------
+    def at_gauss(self, X: np.ndarray) -> np.ndarray:
+        """Values at the Gauss points (ntst, ncol, n) of the piecewise polynomial with node values X (nn, n)."""
+        return np.einsum("ck,jkn->jcn", self.L, X[self.G])
+
+    def deriv_gauss(self, X: np.ndarray) -> np.ndarray:
+        """d/dtau at the Gauss points (ntst, ncol, n)."""
+        return np.einsum("ck,jkn->jcn", self.D, X[self.G]) / self.h
+
+    def weight_gauss(self, Y: np.ndarray) -> np.ndarray:
+        """The gradient with respect to the node values of int u . y dtau, y given at the Gauss
+        points (ntst, ncol, n): an array (nn, n) (the adjoint of :meth:`at_gauss` with weights)."""
+        g = np.einsum("ck,jcn->jkn", self.L, Y * (self.h * self.w)[None, :, None])
+        out = np.zeros((self.nn, self.n))
+        np.add.at(out, self.G, g)
+        return out
+
+    def ip(self, U: np.ndarray, V: np.ndarray) -> float:
+        """The L2 inner product int_0^1 u . v dtau of two node-value arrays (nn, n) (exact for the
+        piecewise polynomials: Gauss quadrature of degree 2 ncol - 1)."""
+        return float(np.sum(self.at_gauss(U) * self.at_gauss(V) * (self.h * self.w)[None, :, None]))
+
+    def fine(self, X: np.ndarray, per: int = 4) -> np.ndarray:
+        """The piecewise polynomial sampled at ``per * ncol`` equally spaced points per interval."""
+        s = np.linspace(0.0, 1.0, per * self.ncol, endpoint=False)
+        L, _ = _lagrange(np.linspace(0.0, 1.0, self.ncol + 1), s)
+        return np.einsum("ck,jkn->jcn", L, X[self.G]).reshape(-1, self.n)
+
+
+@dataclass
+class Point:
+    """One solution of the collocation system: node values X (nn, n), period T, parameter lam."""
+
+    X: np.ndarray
+    T: float
+    lam: float
+
+    def vector(self) -> np.ndarray:
+        return np.concatenate([self.X.ravel(), [self.T, self.lam]])
+
+
+def unpack(mesh: Mesh, u: np.ndarray) -> Point:
+    return Point(u[:-2].reshape(mesh.nn, mesh.n), float(u[-2]), float(u[-1]))
+
+
+@dataclass
+class Tangent:
+    """A unit tangent (dX, dT, dlam) of the family in the weighted norm (wT on the period)."""
+
+    X: np.ndarray
+    T: float
+    lam: float
+
+    def vector(self) -> np.ndarray:
+        return np.concatenate([self.X.ravel(), [self.T, self.lam]])
+
+
+class System:
+    """The collocation equations of periodic orbits of ``field`` on ``mesh``, with the phase and
+    one closing condition (pseudo-arclength, or a fixed parameter)."""
+
+    def __init__(self, field: Field, mesh: Mesh, wT: float = 1.0):
+        self.field, self.mesh, self.wT = field, mesh, wT
+
+    def norm2(self, t: Tangent) -> float:
+        return self.mesh.ip(t.X, t.X) + self.wT * t.T ** 2 + t.lam ** 2
+
+    def assemble(self, u: np.ndarray, ref_dX: np.ndarray, closing) -> tuple:
+        """Residual and sparse Jacobian at u.
+
+        ``ref_dX``: d/dtau of the phase reference at the Gauss points (ntst, ncol, n).
+        ``closing``: ("arc", u0, tangent, ds) or ("lam", value).
+        Returns (R, Jac (csc), J_gauss (ntst*ncol, n, n), T): the last two for :func:`monodromy`.
+        """
+        m, n = self.mesh, self.field.n
+        pt = unpack(m, u)
+        Xc = m.at_gauss(pt.X)
+        dXc = m.deriv_gauss(pt.X)
+        F, J, Flam = self.field.jac(Xc.reshape(-1, n).T, pt.lam)
+        Fg = F.T.reshape(m.ntst, m.ncol, n)
+        R = np.empty(m.size)
+        R[:-2] = (dXc - pt.T * Fg).ravel()
+        # collocation block: D[c,k]/h delta_il - T L[c,k] J[j,c,i,l]
+        Jg = J.reshape(m.ntst, m.ncol, n, n)
+        blk = (m.D[None, :, None, :, None] / m.h * np.eye(n)[None, None, :, None, :]
+               - pt.T * m.L[None, :, None, :, None] * Jg[:, :, :, None, :])
+        rows = [m._rows, np.arange(m.nn * n), np.arange(m.nn * n)]
+        cols = [m._cols, np.full(m.nn * n, m.size - 2), np.full(m.nn * n, m.size - 1)]
+        vals = [blk.ravel(), -Fg.ravel(), -pt.T * Flam.T.ravel()]
+        # phase condition: int u . v' = 0
+        R[-2] = float(np.sum(Xc * ref_dX * (m.h * m.w)[None, :, None]))
+        gph = m.weight_gauss(ref_dX).ravel()
+        rows.append(np.full(m.nn * n, m.size - 2))
+        cols.append(np.arange(m.nn * n))
+        vals.append(gph)
+        # closing condition
+        if closing[0] == "arc":
+            _, u0, t, ds = closing
+            p0 = unpack(m, u0)
+            gX = m.weight_gauss(m.at_gauss(t.X)).ravel()
+            R[-1] = (float(gX @ (pt.X - p0.X).ravel()) + self.wT * (pt.T - p0.T) * t.T
+                     + (pt.lam - p0.lam) * t.lam - ds)
+            rows.append(np.full(m.nn * n + 2, m.size - 1))
+            cols.append(np.arange(m.size))
+            vals.append(np.concatenate([gX, [self.wT * t.T, t.lam]]))
+        else:
+            R[-1] = pt.lam - closing[1]
+            rows.append(np.array([m.size - 1]))
+            cols.append(np.array([m.size - 1]))
+            vals.append(np.array([1.0]))
+        Jac = sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                            shape=(m.size, m.size))
+        return R, Jac, J, pt.T
+
+    def newton(self, u: np.ndarray, ref_dX: np.ndarray, closing, tol: float = 1e-10, max_iter: int = 8):
+        """Newton's method from u. Returns (u, lu, J_gauss, T, iterations) or None if it fails.
+
+        Converged when the step is below ``tol`` (relative to 1 + max|u|) and the residual below
+        ``tol`` times the scale of the rates; ``lu`` is the factorisation at the solution.
+        """
+        u = u.copy()
+        for it in range(1, max_iter + 1):
+            R, Jac, Jg, T = self.assemble(u, ref_dX, closing)
+            if not np.all(np.isfinite(R)):
+                return None
+            try:
+                lu = spla.splu(Jac)
+            except RuntimeError:  # exactly singular
+                return None
+            du = lu.solve(-R)
+            if not np.all(np.isfinite(du)):
+                return None
+            u += du
+            if np.max(np.abs(du)) <= tol * (1 + np.max(np.abs(u))):
+                R, Jac, Jg, T = self.assemble(u, ref_dX, closing)
+                try:
+                    lu = spla.splu(Jac)
+                except RuntimeError:
+                    return None
+                return u, lu, Jg, T, it
+            if u[-2] <= 0:  # a non-positive period: no orbit
+                return None
+        return None
+
+    def tangent(self, lu, prev: Tangent | None) -> Tangent:
+        """The unit tangent at a solution whose Jacobian (closing row = previous tangent) is ``lu``,
+        oriented along ``prev``."""
+        m = self.mesh
+        e = np.zeros(m.size)
+        e[-1] = 1.0
+        v = lu.solve(e)
+        t = Tangent(v[:-2].reshape(m.nn, m.n), float(v[-2]), float(v[-1]))
+        s = 1.0 / np.sqrt(self.norm2(t))
+        if prev is not None and (m.ip(t.X, prev.X) + self.wT * t.T * prev.T + t.lam * prev.lam) < 0:
+            s = -s
+        return Tangent(t.X * s, t.T * s, t.lam * s)
+
+
+def transition_matrices(mesh: Mesh, J: np.ndarray, T: float) -> np.ndarray:
+    """The transition matrix of each mesh interval, (ntst, n, n), from the linearised collocation
+    equations (the condensation of the block-bidiagonal system: interior nodes eliminated).
+
+    ``J``: the Jacobian of f at the Gauss points (ntst*ncol, n, n), T the period.
+    """
+    m, n = mesh, mesh.n
+    Jg = J.reshape(m.ntst, m.ncol, n, n)
+    blk = (m.D[None, :, None, :, None] / m.h * np.eye(n)[None, None, :, None, :]
+           - T * m.L[None, :, None, :, None] * Jg[:, :, :, None, :])  # (ntst, ncol, n, ncol+1, n)
+    A = blk.reshape(m.ntst, m.ncol * n, (m.ncol + 1) * n)
+    Y = np.linalg.solve(A[:, :, n:], -A[:, :, :n])  # interior and end nodes from the start node
+    return Y[:, -n:, :]
+
+
+def monodromy(Mj: np.ndarray) -> np.ndarray:
+    """The monodromy matrix M = M_{N-1} ... M_0 of the transition matrices Mj (N, n, n)."""
+    M = np.eye(Mj.shape[1])
+    for j in range(len(Mj)):
+        M = Mj[j] @ M
+    return M
+
+
+def _trivial_index(mu: np.ndarray, V: np.ndarray, flow0: np.ndarray) -> int:
+    """The multiplier whose eigenvector (columns of V) is most nearly parallel to ``flow0``; among
+    equally aligned ones (to rounding) the one nearest 1."""
+    f = flow0 / (np.linalg.norm(flow0) or 1.0)
+    Vn = V / np.linalg.norm(V, axis=0)
+    align = np.abs(np.conj(Vn).T @ f)
+    cand = np.flatnonzero(align >= align.max() - 1e-6)
+    return int(cand[np.argmin(np.abs(mu[cand] - 1))])
+
+
+def floquet(Mj: np.ndarray, flow0: np.ndarray) -> tuple[np.ndarray, int]:
+    """The multipliers of the orbit with transition matrices Mj, and the index of the trivial one."""
+    mu, V = np.linalg.eig(monodromy(Mj))
+    return mu, _trivial_index(mu, V, flow0)
