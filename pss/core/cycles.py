@@ -343,6 +343,11 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
                 fam.events.append(Event("end", last.pt.lam if last else lam_h, T_last, reason))
                 break
             continue
+        if isinstance(s, _State) and _through_zero(cont.mesh, s, new):
+            # the step went through zero amplitude (an equilibrium: a Hopf point) and back onto the
+            # same family half a period later (where da turns, as it is quadratic in the amplitude)
+            fam.events.append(_hopf_end(s, new, hopf_lams))
+            break
         # events between s and new
         if isinstance(s, _State):
             for kind in ("fold", "period_doubling", "torus"):
@@ -372,10 +377,7 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
             fam.events.append(Event("end", new.pt.lam, new.pt.T, "homoclinic (period blow-up)"))
             break
         if amp_seen > 20 * ds0 and new.amp < 0.5 * ds0 and isinstance(s, _State):
-            lam_end = _amp_root(s, new)
-            near = [lh for lh in hopf_lams if abs(lh - lam_end) < 1e-3]
-            lam_end = min(near, key=lambda lh: abs(lh - lam_end)) if near else lam_end
-            fam.events.append(Event("end", float(lam_end), new.pt.T, "hopf" if near else "hopf (unlisted)"))
+            fam.events.append(_hopf_end(s, new, hopf_lams))
             break
         ds = min(ds * (1.5 if it <= 3 else 1.0 if it <= 5 else 0.5), ds_max)
         s = new
@@ -393,6 +395,27 @@ def _turned(sysm: System, s: _State, new: _State, cos_min: float = 0.5) -> bool:
 
 def _growing(history) -> bool:
     return len(history) >= 3 and history[-1].pt.T > history[-2].pt.T > history[-3].pt.T
+
+
+def _through_zero(mesh: Mesh, s: _State, new: _State) -> bool:
+    """Whether the orbit's deviation from its mean changed sign between s and new (opposite
+    profiles: the corrector passed through an equilibrium)."""
+    ds_, dn = s.pt.X - s.pt.X.mean(axis=0), new.pt.X - new.pt.X.mean(axis=0)
+    return mesh.ip(ds_, dn) < 0
+
+
+#: A family's return to zero amplitude is named after a listed Hopf point within this da (rad).
+HOPF_MATCH = 1e-3
+
+
+def _hopf_end(s: _State, new: _State, hopf_lams) -> Event:
+    """The end of a family at zero amplitude, at the secant root of amplitude^2 in lam, named after
+    the nearest listed Hopf point within :data:`HOPF_MATCH` (whose lam it then reports)."""
+    lam_end = _amp_root(s, new)
+    near = [lh for lh in hopf_lams if abs(lh - lam_end) < HOPF_MATCH]
+    if near:
+        return Event("end", float(min(near, key=lambda lh: abs(lh - lam_end))), new.pt.T, "hopf")
+    return Event("end", float(lam_end), new.pt.T, "hopf (not a listed Hopf point)")
 
 
 def _amp_root(s: _State, new: _State) -> float:

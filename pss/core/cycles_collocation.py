@@ -244,8 +244,8 @@ class System:
     def newton(self, u: np.ndarray, ref_dX: np.ndarray, closing, tol: float = 1e-10, max_iter: int = 8):
         """Newton's method from u. Returns (u, lu, J_gauss, T, iterations) or None if it fails.
 
-        Converged when the step is below ``tol`` (relative to 1 + max|u|) and the residual below
-        ``tol`` times the scale of the rates; ``lu`` is the factorisation at the solution.
+        Converged when the step is below ``tol`` (relative to 1 + max|u|); ``lu`` is the
+        factorisation at the last iterate (within that step of the solution).
         """
         u = u.copy()
         for it in range(1, max_iter + 1):
@@ -261,11 +261,9 @@ class System:
                 return None
             u += du
             if np.max(np.abs(du)) <= tol * (1 + np.max(np.abs(u))):
-                R, Jac, Jg, T = self.assemble(u, ref_dX, closing)
-                try:
-                    lu = spla.splu(Jac)
-                except RuntimeError:
-                    return None
+                # the factorisation of the last iterate serves the tangent (its error is O(|du|));
+                # the Floquet matrices are those at the solution
+                _, _, Jg, T = self.assemble(u, ref_dX, closing)
                 return u, lu, Jg, T, it
             if u[-2] <= 0:  # a non-positive period: no orbit
                 return None
