@@ -153,12 +153,15 @@ class Orbit:
 
 @dataclass
 class Event:
-    """An event along a family: ``kind`` fold | period_doubling | torus | end; ``reason`` for an end."""
+    """An event along a family: ``kind`` fold | period_doubling | torus | end; ``reason`` for an end;
+    the orbit there (node values X, multipliers) where one was computed."""
 
     kind: str
     lam: float
     T: float
     reason: str = ""
+    X: np.ndarray | None = None
+    multipliers: np.ndarray | None = None
 
 
 @dataclass
@@ -360,7 +363,7 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
                         continue
                     if kind == "torus" and not _has_unit_pair(e.mu):
                         continue  # a neutral saddle (mu_i mu_j = 1 with real multipliers): no bifurcation
-                    fam.events.append(Event(kind, e.pt.lam, e.pt.T))
+                    fam.events.append(Event(kind, e.pt.lam, e.pt.T, "", e.pt.X, e.mu))
         if not lo <= new.pt.lam <= hi:
             bound = hi if new.pt.lam > hi else lo
             e = cont.at_lam(s, new, bound) if isinstance(s, _State) else None

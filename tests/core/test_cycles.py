@@ -206,3 +206,37 @@ def test_api_columns_and_empty_result():
         pss.cycles("A", degree=7)
     with pytest.raises(ValueError):
         pss.cycles("A", da_deg=(1.0, -1.0))
+
+
+def test_family_between_two_hopf_points_ends_at_the_other():
+    """C at de = 3 deg (degree 5): the family born at one Hopf point (-0.516 deg) dies at the other."""
+    res = airplane_cycles(pss.load_airplane("C"), math.radians(3.0), 0.0, (math.radians(-5), math.radians(5)), 5)
+    hopf = sorted(h.da for h in res.hopf)
+    assert len(hopf) == 2
+    for st, fam in zip(res.hopf, res.families):
+        end = fam.events[-1]
+        other = hopf[1] if st.da == hopf[0] else hopf[0]
+        assert end.kind == "end" and end.reason == "hopf" and end.lam == other
+
+
+def test_period_doubling_has_a_multiplier_at_minus_one():
+    """B at de = 3 deg (degree 5): the family from the Hopf point at -1.68 deg doubles its period at
+    about -0.78 deg. At the located event, the monodromy of the orbit integrated by solve_ivp
+    (independent of the collocation) has a real multiplier at -1 (to 1e-5: the event is located to
+    1e-9 of a step, and the integration and mesh errors are ~1e-9 for this orbit's multipliers ~O(1))."""
+    ap = pss.load_airplane("B")
+    de = math.radians(3.0)
+    h = pss.core.interface.predictor_for(ap).bifurcations(de, 0.0, (math.radians(-1.75), math.radians(-1.6)),
+                                                          degree=5).hopf
+    assert len(h["da"]) == 1
+    field = airplane_field(ap, de, 0.0, 5)
+    x = np.array([h["p"][0], h["q"][0], h["r"][0], h["dalpha"][0], h["beta"][0]])
+    fam = continue_family(field, x, h["da"][0], h["omega"][0], (math.radians(-1.75), math.radians(-0.6)))
+    pd = [e for e in fam.events if e.kind == "period_doubling"]
+    assert len(pd) == 1 and math.degrees(pd[0].lam) == pytest.approx(-0.78, abs=0.01)
+    e = pd[0]
+    y0 = np.concatenate([e.X[0], np.eye(5).ravel()])
+    sol = solve_ivp(_variational(field, e.lam), (0, e.T), y0, method="DOP853", rtol=1e-12, atol=1e-13)
+    mu = np.linalg.eigvals(sol.y[5:, -1].reshape(5, 5))
+    assert np.min(np.abs(mu + 1)) < 1e-5
+    assert np.min(np.abs(e.multipliers + 1)) < 1e-8
