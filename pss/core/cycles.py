@@ -57,7 +57,10 @@ TRIVIAL_TOL = 1e-6
 MAX_STEPS = 400
 TIME_BUDGET_S = 20.0
 #: Pseudo-arclength step sizes (the weighted L2 norm of (x, T, da), rad/s, rad, s).
-DS0, DS_MIN, DS_MAX = 0.01, 1e-6, 0.1
+DS0, DS_MIN, DS_MAX = 0.01, 1e-6, 0.2
+#: Weight of the period in the arclength norm, times 1/T_Hopf^2 (smaller: longer steps in T as the
+#: period grows toward a homoclinic orbit).
+T_WEIGHT = 0.1
 #: Relative tolerance of the event location along the arclength.
 EVENT_TOL = 1e-9
 
@@ -181,6 +184,7 @@ class _State:
 
     def __init__(self, sysm: System, u, lu, Jg, T, prev_t: Tangent | None):
         self.u = u
+        self.lu = lu
         self.mesh = sysm.mesh
         self.pt = unpack(sysm.mesh, u)
         self.t = sysm.tangent(lu, prev_t)
@@ -229,7 +233,7 @@ class _Continuation:
         m = self.mesh
         u_pred = s.u + ds * s.t.vector()
         ref = m.deriv_gauss(unpack(m, u_pred).X)
-        out = self.sys.newton(u_pred, ref, ("arc", s.u, s.t, ds))
+        out = self.sys.newton(u_pred, ref, ("arc", s.u, s.t, ds), lu0=getattr(s, "lu", None))
         if out is None:
             return None, 99
         u, lu, Jg, T, it = out
@@ -282,8 +286,9 @@ class _Continuation:
 
 
 def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, lam_range: tuple,
-                    hopf_lams=(), *, ntst: int = NTST, ncol: int = NCOL, ds0: float = DS0, ds_max: float = DS_MAX,
-                    max_steps: int = MAX_STEPS, time_budget: float = TIME_BUDGET_S) -> Family:
+                    hopf_lams=(), *, ntst: int | None = None, ncol: int = NCOL, ds0: float = DS0,
+                    ds_max: float | None = None, max_steps: int = MAX_STEPS,
+                    time_budget: float = TIME_BUDGET_S) -> Family:
     """Continue the family of periodic orbits born at the Hopf point (x_h, lam_h) of frequency omega.
 
     Parameters
@@ -303,10 +308,12 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
         Orbits in order from the Hopf point, and events (the last one an ``end``).
     """
     t0 = time.process_time()
+    ntst = NTST if ntst is None else ntst
+    ds_max = DS_MAX if ds_max is None else ds_max
     n = field.n
     mesh = Mesh(ntst, ncol, n)
     T0 = 2 * np.pi / omega
-    wT = 1.0 / T0 ** 2
+    wT = T_WEIGHT / T0 ** 2
     fam = Family(float(lam_h), float(omega))
     cont = _Continuation(field, mesh, wT)
     A = field.jac_at(x_h, lam_h)
@@ -382,7 +389,8 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
         if amp_seen > 20 * ds0 and new.amp < 0.5 * ds0 and isinstance(s, _State):
             fam.events.append(_hopf_end(s, new, hopf_lams))
             break
-        ds = min(ds * (1.5 if it <= 3 else 1.0 if it <= 5 else 0.5), ds_max)
+        # iterations counted as the chord's (about twice Newton's for the same contraction)
+        ds = min(ds * (1.5 if it <= 7 else 1.0 if it <= 10 else 0.5), ds_max)
         s = new
     fam.seconds = time.process_time() - t0
     return fam
@@ -454,7 +462,7 @@ class AirplaneCycles:
 
 
 def airplane_cycles(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int = 5, *,
-                    ntst: int = NTST, max_steps: int = MAX_STEPS, time_budget: float = TIME_BUDGET_S) -> AirplaneCycles:
+                    ntst: int | None = None, max_steps: int = MAX_STEPS, time_budget: float = TIME_BUDGET_S) -> AirplaneCycles:
     """Continue the family of periodic orbits from every Hopf point the airplane's predictor finds
     with da in ``da_range`` (rad), in the gravity-free equations of the same degree (5: no q r
     term), each within ``da_range``; with each Hopf point's first Lyapunov coefficient."""

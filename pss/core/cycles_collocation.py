@@ -241,12 +241,37 @@ class System:
                             shape=(m.size, m.size))
         return R, Jac, J, pt.T
 
-    def newton(self, u: np.ndarray, ref_dX: np.ndarray, closing, tol: float = 1e-10, max_iter: int = 8):
+    def residual(self, u: np.ndarray, ref_dX: np.ndarray, closing) -> np.ndarray:
+        """The residual of :meth:`assemble` alone (no derivatives)."""
+        m, n = self.mesh, self.field.n
+        pt = unpack(m, u)
+        Xc = m.at_gauss(pt.X)
+        F = self.field(Xc.reshape(-1, n).T, pt.lam)
+        R = np.empty(m.size)
+        R[:-2] = (m.deriv_gauss(pt.X) - pt.T * F.T.reshape(m.ntst, m.ncol, n)).ravel()
+        R[-2] = float(np.sum(Xc * ref_dX * (m.h * m.w)[None, :, None]))
+        if closing[0] == "arc":
+            _, u0, t, ds = closing
+            p0 = unpack(m, u0)
+            R[-1] = (m.ip(t.X, pt.X - p0.X) + self.wT * (pt.T - p0.T) * t.T + (pt.lam - p0.lam) * t.lam - ds)
+        else:
+            R[-1] = pt.lam - closing[1]
+        return R
+
+    def newton(self, u: np.ndarray, ref_dX: np.ndarray, closing, tol: float = 1e-10, max_iter: int = 8,
+               lu0=None):
         """Newton's method from u. Returns (u, lu, J_gauss, T, iterations) or None if it fails.
 
-        Converged when the step is below ``tol`` (relative to 1 + max|u|); ``lu`` is the
-        factorisation at the last iterate (within that step of the solution).
+        With ``lu0`` (the factorisation at a nearby solution) a chord iteration is tried first:
+        the residual is re-evaluated but the matrix is not re-factorised, as long as the steps
+        shrink by half or more; else (or without ``lu0``) full Newton. Converged when the step is
+        below ``tol`` (relative to 1 + max|u|). ``lu`` is a fresh factorisation at the solution
+        (for the tangent and the next chord iteration), J_gauss the Jacobian of f there.
         """
+        if lu0 is not None:
+            out = self._chord(u.copy(), ref_dX, closing, tol, lu0)
+            if out is not None:
+                return out
         u = u.copy()
         for it in range(1, max_iter + 1):
             R, Jac, Jg, T = self.assemble(u, ref_dX, closing)
@@ -261,13 +286,42 @@ class System:
                 return None
             u += du
             if np.max(np.abs(du)) <= tol * (1 + np.max(np.abs(u))):
-                # the factorisation of the last iterate serves the tangent (its error is O(|du|));
-                # the Floquet matrices are those at the solution
-                _, _, Jg, T = self.assemble(u, ref_dX, closing)
-                return u, lu, Jg, T, it
+                return self._finish(u, ref_dX, closing, it)
             if u[-2] <= 0:  # a non-positive period: no orbit
                 return None
         return None
+
+    def _chord(self, u, ref_dX, closing, tol, lu, max_iter: int = 12):
+        prev = np.inf
+        for it in range(1, max_iter + 1):
+            R = self.residual(u, ref_dX, closing)
+            if not np.all(np.isfinite(R)):
+                return None
+            du = lu.solve(-R)
+            nd = float(np.max(np.abs(du)))
+            if not np.isfinite(nd) or nd > 0.5 * prev:
+                return None
+            u += du
+            if nd <= tol * (1 + np.max(np.abs(u))):
+                return self._finish(u, ref_dX, closing, it)
+            if u[-2] <= 0:
+                return None
+            prev = nd
+        return None
+
+    def _finish(self, u, ref_dX, closing, it):
+        """A fresh factorisation at the converged u and one full Newton step with it (which makes
+        a chord iteration's linear convergence quadratic at the end); the Jacobian of f at the
+        Gauss points of the result."""
+        R, Jac, _, _ = self.assemble(u, ref_dX, closing)
+        try:
+            lu = spla.splu(Jac)
+        except RuntimeError:
+            return None
+        u = u + lu.solve(-R)
+        pt = unpack(self.mesh, u)
+        Xc = self.mesh.at_gauss(pt.X).reshape(-1, self.field.n).T
+        return u, lu, self.field.jac(Xc, pt.lam)[1], pt.T, it
 
     def tangent(self, lu, prev: Tangent | None) -> Tangent:
         """The unit tangent at a solution whose Jacobian (closing row = previous tangent) is ``lu``,

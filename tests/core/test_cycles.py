@@ -166,7 +166,7 @@ def test_orbits_close_under_solve_ivp_and_monodromy_agrees(c_cycles):
     field = airplane_field(ap, 0.0, 0.0, 9)
     checked = 0
     for fam in res.families:
-        for o in fam.orbits[::6]:
+        for o in fam.orbits[::3]:
             if o.floquet_max_abs > 50:
                 continue
             x0 = o.X[0]

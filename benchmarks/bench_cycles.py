@@ -1,0 +1,118 @@
+"""Benchmark: every family of periodic orbits of the 32 standard cases of A-D (degree 5 and 9, de in
+{-3, 0, 2, 3} deg, da over +-40 deg; 28 Hopf points), pss.cycles beside a plain solve_ivp shooting loop.
+
+- pss: ``pss.core.cycles.airplane_cycles`` per case (Hopf points, first Lyapunov coefficients,
+  collocation continuation of every family with Floquet multipliers and event location), CPU
+  seconds (``time.process_time``: the machine is shared), imports and the first call's set-up done
+  before the clock (a warm-up on a case outside the 32).
+- shooting: for every ``--every``-th orbit of the same families, single shooting polished from pss's
+  own orbit there (x(0), T at its da): Newton on (phi_T(x0) - x0, phase (x0 - x0_guess) . f(x0_guess))
+  with the monodromy from the variational equations, solve_ivp DOP853 at rtol 1e-10, to a step
+  below 1e-9; it starts from the answer, so its cost per orbit is a lower bound of a shooting
+  continuation's, and it locates no events. Its total is extrapolated to all orbits (per-orbit cost
+  times the number of orbits) and reported beside the measured part.
+
+Run: ``python benchmarks/bench_cycles.py [--every 8]``. Prints one line per case and the totals.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+import pss
+from pss.core.cycles import airplane_cycles, airplane_field
+
+CASES = [(a, d, de) for a in "ABCD" for d in (5, 9) for de in (-3.0, 0.0, 2.0, 3.0)]
+DA = (math.radians(-40.0), math.radians(40.0))
+
+
+def shoot(field, lam, x0, T, tol=1e-9, max_iter=8):
+    """Single shooting Newton from (x0, T); returns (x0, T, iterations) or None."""
+    n = len(x0)
+    xg, fg = x0.copy(), field(x0[:, None], lam)[:, 0]
+
+    def rhs(t, y):
+        x = y[:n]
+        J = field.jac_at(x, lam)
+        return np.concatenate([field(x[:, None], lam)[:, 0], (J @ y[n:].reshape(n, n)).ravel()])
+
+    x, Tc = x0.copy(), float(T)
+    for it in range(1, max_iter + 1):
+        sol = solve_ivp(rhs, (0, Tc), np.concatenate([x, np.eye(n).ravel()]), method="DOP853", rtol=1e-10,
+                        atol=1e-12)
+        if not sol.success:
+            return None
+        xT, M = sol.y[:n, -1], sol.y[n:, -1].reshape(n, n)
+        fT = field(xT[:, None], lam)[:, 0]
+        A = np.zeros((n + 1, n + 1))
+        A[:n, :n] = M - np.eye(n)
+        A[:n, n] = fT
+        A[n, :n] = fg
+        r = np.concatenate([xT - x, [(x - xg) @ fg]])
+        d = np.linalg.solve(A, -r)
+        x, Tc = x + d[:n], Tc + d[n]
+        if np.max(np.abs(d)) < tol * (1 + np.max(np.abs(x)) + Tc):
+            return x, Tc, it
+    return None
+
+
+def main() -> None:
+    ap_ = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap_.add_argument("--every", type=int, default=8, help="shoot every N-th orbit of each family")
+    ap_.add_argument("--no-shooting", action="store_true")
+    ap_.add_argument("--budget", type=float, default=150.0, help="CPU s for the shooting side (then stop)")
+    args = ap_.parse_args()
+    planes = {a: pss.load_airplane(a) for a in "ABCD"}
+    airplane_cycles(planes["C"], 0.0, 0.0, (math.radians(2), math.radians(4)), 9)  # warm-up: no Hopf point
+    airplane_cycles(planes["C"], math.radians(3.0), 0.0, (math.radians(-1), math.radians(1)), 5, max_steps=5)
+    total_pss, n_hopf, n_orbits = 0.0, 0, 0
+    results = []
+    for a, d, de in CASES:
+        t0 = time.process_time()
+        res = airplane_cycles(planes[a], math.radians(de), 0.0, DA, d)
+        dt = time.process_time() - t0
+        total_pss += dt
+        no = sum(len(f.orbits) for f in res.families)
+        n_hopf += len(res.hopf)
+        n_orbits += no
+        results.append((a, d, de, res))
+        ends = ", ".join(f"{f.events[-1].reason.split(' ')[0]}" for f in res.families)
+        print(f"{a} deg{d} de={de:+.0f}: {len(res.hopf)} Hopf, {no} orbits, {dt:.2f} s  [{ends}]", flush=True)
+    print(f"pss: {n_hopf} Hopf points, {n_orbits} orbits, {total_pss:.2f} CPU s")
+    if args.no_shooting:
+        return
+    t_shoot, shot, failed, iters = 0.0, 0, 0, 0
+    # the sample: every N-th orbit of each family, interleaved across families so that a budget
+    # cut leaves a sample of all of them
+    sample = []
+    for a, d, de, res in results:
+        field = airplane_field(planes[a], math.radians(de), 0.0, d)
+        for fam in res.families:
+            sample.append([(field, o) for o in fam.orbits[::args.every]])
+    queue = [s_[k] for k in range(max((len(s_) for s_ in sample), default=0)) for s_ in sample if k < len(s_)]
+    for field, o in queue:
+        if t_shoot > args.budget:
+            print(f"shooting: budget of {args.budget:g} CPU s spent after {shot} of {len(queue)} sampled orbits")
+            break
+        t0 = time.process_time()
+        out = shoot(field, o.lam, o.X[0], o.T)
+        t_shoot += time.process_time() - t0
+        shot += 1
+        if out is None:
+            failed += 1
+        else:
+            iters += out[2]
+    per = t_shoot / max(shot, 1)
+    print(f"shooting: {shot} orbits polished ({failed} failed, {iters / max(shot - failed, 1):.1f} Newton "
+          f"iterations each), {t_shoot:.2f} CPU s, {per * 1e3:.1f} ms per orbit; extrapolated to all "
+          f"{n_orbits} orbits {per * n_orbits:.1f} CPU s; pss {total_pss / max(n_orbits, 1) * 1e3:.1f} ms per "
+          f"orbit (ratio shooting/pss per orbit {per / (total_pss / max(n_orbits, 1)):.2f})")
+
+
+if __name__ == "__main__":
+    main()
