@@ -10,6 +10,7 @@ of the Hopf point from the predictor for the limit period 2 pi / omega.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -240,3 +241,22 @@ def test_period_doubling_has_a_multiplier_at_minus_one():
     mu = np.linalg.eigvals(sol.y[5:, -1].reshape(5, 5))
     assert np.min(np.abs(mu + 1)) < 1e-5
     assert np.min(np.abs(e.multipliers + 1)) < 1e-8
+
+
+def test_alpha_dependent_airplane_uses_the_same_cycles():
+    """An Appendix-B airplane (derivatives polynomial in alpha, tests/data/nonlinear_fighter.yaml) at
+    de = -5 deg, degree 9: its predictor's Hopf points start families of the same code; the family
+    from one Hopf point ends at the other, and its orbits close under solve_ivp (1e-8, as above)."""
+    ap = pss.load_airplane(Path(__file__).parents[1] / "data" / "nonlinear_fighter.yaml")
+    assert not ap.is_linear
+    de = math.radians(-5.0)
+    res = airplane_cycles(ap, de, 0.0, (math.radians(-10), math.radians(10)), 9)
+    assert len(res.hopf) == 2
+    field = airplane_field(ap, de, 0.0, 9)
+    fam = res.families[0]
+    assert fam.events[-1].reason == "hopf" and fam.events[-1].lam == pytest.approx(-res.hopf[0].da, abs=1e-12)
+    for o in fam.orbits[::4]:
+        assert o.trivial_dev < 1e-10
+        sol = solve_ivp(lambda t, x: field(x[:, None], o.lam)[:, 0], (0, o.T), o.X[0], method="DOP853",
+                        rtol=1e-12, atol=1e-13)
+        assert np.linalg.norm(sol.y[:, -1] - o.X[0]) / np.ptp(o.X, axis=0).max() < 1e-8
