@@ -23,6 +23,18 @@ amplitude, and reports along it:
 formula (Kuznetsov, Elements of Applied Bifurcation Theory, 3rd ed., Eq. (3.20)), with the second
 and third derivatives of the rates by central differences of the analytic (complex) extension.
 
+Steps: pseudo-arclength with step control (longer after a quick convergence, shorter after a slow
+one, halved after a failure or a tangent that turns by more than 60 deg); the corrector is a chord
+iteration on the previous point's factorisation with a final Newton step. A step that takes the
+orbit through zero amplitude (onto the same family half a period later) is a return to a Hopf point.
+
+Limits. The mesh is uniform (no adaptation as in AUTO): near a homoclinic orbit the collocation
+error grows with the period and shows in the trivial multiplier's self-test; orbits failing it
+(:data:`TRIVIAL_TOL`) get no period-doubling or torus events, and their ``stable`` is not reliable.
+Rates that are not smooth in the state (tabulated derivatives, interpolated piecewise) break the
+high order of the collocation and the complex-step derivatives: their orbits fail the self-test
+sooner.
+
 Units: states (p, q, r rad/s; dalpha, beta rad), da rad, time and period s.
 """
 
@@ -107,7 +119,8 @@ def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: fl
 
     Kuznetsov (Elements of Applied Bifurcation Theory, 3rd ed., Eq. (3.20)):
 
-        l1 = Re[<p, C(q, q, qbar)> - 2 <p, B(q, A^-1 B(q, qbar))> + <p, B(qbar, (2 i omega - A)^-1 B(q, q))>] / (2 omega)
+        l1 = Re[<p, C(q, q, qbar)> - 2 <p, B(q, A^-1 B(q, qbar))>
+                + <p, B(qbar, (2 i omega - A)^-1 B(q, q))>] / (2 omega)
 
     with A q = i omega q, A^T p = -i omega p, <p, q> = pbar . q = 1. l1 < 0: supercritical (stable
     small cycles where the equilibrium is unstable), l1 > 0: subcritical. Units 1/s per (state
@@ -462,7 +475,8 @@ class AirplaneCycles:
 
 
 def airplane_cycles(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int = 5, *,
-                    ntst: int | None = None, max_steps: int = MAX_STEPS, time_budget: float = TIME_BUDGET_S) -> AirplaneCycles:
+                    ntst: int | None = None, max_steps: int = MAX_STEPS,
+                    time_budget: float = TIME_BUDGET_S) -> AirplaneCycles:
     """Continue the family of periodic orbits from every Hopf point the airplane's predictor finds
     with da in ``da_range`` (rad), in the gravity-free equations of the same degree (5: no q r
     term), each within ``da_range``; with each Hopf point's first Lyapunov coefficient."""
