@@ -397,7 +397,8 @@ class Cycles:
     are not to be trusted).
     ``events``: family, kind (fold, period_doubling, torus, end), hopf_da_deg, da_deg, period_s,
     reason (for ``end``: range, hopf, homoclinic, budget or no_convergence). ``hopf``: one row per
-    Hopf point (family, hopf_da_deg, p, omega, lyapunov1, criticality). ``reason``: why there are no
+    Hopf point (family, hopf_da_deg, p, omega, lyapunov1, criticality); two Hopf points joined by
+    one family share its number (it is computed from the first, whose da is its hopf_da_deg). ``reason``: why there are no
     families, if none. ``.to_frame()`` is ``orbits``.
     """
 
@@ -429,7 +430,7 @@ class Cycles:
 
     def __repr__(self) -> str:
         head = (f"Cycles(airplane={self.airplane!r}, de_deg={self.de_deg!r}, dr_deg={self.dr_deg!r}, "
-                f"degree={self.degree}, da_range_deg={self.da_range_deg!r}): {len(self._hopf['family'])} "
+                f"degree={self.degree}, da_range_deg={self.da_range_deg!r}): {len(set(self._hopf['family']))} "
                 f"families, {len(self._orbits['family'])} orbits")
         if self.reason:
             return f"{head} ({self.reason})"
@@ -459,11 +460,16 @@ def cycles(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), d
     orbits = {k: [] for k in _CYCLE_ORBIT_COLUMNS}
     events = {k: [] for k in _CYCLE_EVENT_COLUMNS}
     hopf = {k: [] for k in _CYCLE_HOPF_COLUMNS}
-    for i, (st, fam) in enumerate(zip(res.hopf, res.families)):
-        hda = float(deg(st.da))
-        for k, v in zip(_CYCLE_HOPF_COLUMNS, (i, hda, float(st.x[0]), st.omega, st.l1,
+    ids: dict = {}  # a family joining two Hopf points is one family (one id, listed once)
+    for st, fam in zip(res.hopf, res.families):
+        new = id(fam) not in ids
+        i = ids.setdefault(id(fam), len(ids))
+        for k, v in zip(_CYCLE_HOPF_COLUMNS, (i, float(deg(st.da)), float(st.x[0]), st.omega, st.l1,
                                               "subcritical" if st.l1 > 0 else "supercritical")):
             hopf[k].append(v)
+        if not new:
+            continue
+        hda = float(deg(fam.lam_h))
         for o in fam.orbits:
             for k, v in zip(_CYCLE_ORBIT_COLUMNS, (i, hda, float(deg(o.lam)), o.T, o.p_min, o.p_max, o.stable,
                                                    o.floquet_max_abs, o.trivial_dev,

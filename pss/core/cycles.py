@@ -467,6 +467,8 @@ class HopfStart:
 class AirplaneCycles:
     """The families of periodic orbits from every Hopf point in an aileron range (rad).
 
+    ``families[i]`` is the family of ``hopf[i]``: a family that joins two Hopf points is computed
+    once, from the first, and is the same object for both (its ``lam_h`` is the first's).
     ``reason`` says why there are none (empty ``families``)."""
 
     hopf: list
@@ -479,7 +481,8 @@ def airplane_cycles(ap: Airplane, de: float, dr: float, da_range: tuple, degree:
                     time_budget: float = TIME_BUDGET_S) -> AirplaneCycles:
     """Continue the family of periodic orbits from every Hopf point the airplane's predictor finds
     with da in ``da_range`` (rad), in the gravity-free equations of the same degree (5: no q r
-    term), each within ``da_range``; with each Hopf point's first Lyapunov coefficient."""
+    term), each within ``da_range``; with each Hopf point's first Lyapunov coefficient. A family
+    that ends at another Hopf point is not computed again from that one."""
     lo, hi = float(da_range[0]), float(da_range[1])
     h = predictor_for(ap).bifurcations(de, dr, (lo, hi), degree=degree).hopf
     field = airplane_field(ap, de, dr, degree)
@@ -490,6 +493,11 @@ def airplane_cycles(ap: Airplane, de: float, dr: float, da_range: tuple, degree:
         starts.append(HopfStart(lam, x, om, int(h["segment"][k]), first_lyapunov(field, x, lam, om)))
     if not starts:
         return AirplaneCycles([], [], f"no Hopf point with da in [{np.degrees(lo):g}, {np.degrees(hi):g}] deg")
-    fams = [continue_family(field, st.x, st.da, st.omega, (lo, hi), [o.da for o in starts if o is not st],
-                            ntst=ntst, max_steps=max_steps, time_budget=time_budget) for st in starts]
+    fams: list = []
+    for st in starts:
+        # a family that ended at this Hopf point is this point's family too (traversed the other way)
+        same = [f for f in fams if f.events and f.events[-1].reason == "hopf" and f.events[-1].lam == st.da]
+        fams.append(same[0] if same else continue_family(
+            field, st.x, st.da, st.omega, (lo, hi), [o.da for o in starts if o is not st], ntst=ntst,
+            max_steps=max_steps, time_budget=time_budget))
     return AirplaneCycles(starts, fams)

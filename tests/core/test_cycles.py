@@ -214,10 +214,14 @@ def test_family_between_two_hopf_points_ends_at_the_other():
     res = airplane_cycles(pss.load_airplane("C"), math.radians(3.0), 0.0, (math.radians(-5), math.radians(5)), 5)
     hopf = sorted(h.da for h in res.hopf)
     assert len(hopf) == 2
-    for st, fam in zip(res.hopf, res.families):
-        end = fam.events[-1]
-        other = hopf[1] if st.da == hopf[0] else hopf[0]
-        assert end.kind == "end" and end.reason == "hopf" and end.lam == other
+    fam = res.families[0]
+    assert res.families[1] is fam  # one family joins both: computed once
+    end = fam.events[-1]
+    other = hopf[1] if fam.lam_h == hopf[0] else hopf[0]
+    assert end.kind == "end" and end.reason == "hopf" and end.lam == other
+    api = pss.cycles("C", de_deg=3.0, da_deg=(-5.0, 5.0), degree=5)
+    assert list(api.hopf["family"]) == [0, 0] and set(api.orbits["family"]) == {0}
+    assert len(api.orbits) == len(fam.orbits)
 
 
 def test_period_doubling_has_a_multiplier_at_minus_one():
