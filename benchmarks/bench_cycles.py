@@ -77,22 +77,25 @@ def main() -> None:
         res = airplane_cycles(planes[a], math.radians(de), 0.0, DA, d)
         dt = time.process_time() - t0
         total_pss += dt
-        no = sum(len(f.orbits) for f in res.families)
+        fams = list({id(f): f for f in res.families}.values())  # a family joining two Hopf points is one
+        no = sum(len(f.orbits) for f in fams)
         n_hopf += len(res.hopf)
         n_orbits += no
-        results.append((a, d, de, res))
-        ends = ", ".join(f"{f.events[-1].reason.split(' ')[0]}" for f in res.families)
-        print(f"{a} deg{d} de={de:+.0f}: {len(res.hopf)} Hopf, {no} orbits, {dt:.2f} s  [{ends}]", flush=True)
-    print(f"pss: {n_hopf} Hopf points, {n_orbits} orbits, {total_pss:.2f} CPU s")
+        results.append((a, d, de, fams))
+        ends = ", ".join(f"{f.events[-1].reason.split(' ')[0]}" for f in fams)
+        print(f"{a} deg{d} de={de:+.0f}: {len(res.hopf)} Hopf, {len(fams)} families, {no} orbits, {dt:.2f} s"
+              f"  [{ends}]", flush=True)
+    print(f"pss: {n_hopf} Hopf points, {sum(len(f) for *_, f in results)} families, {n_orbits} orbits, "
+          f"{total_pss:.2f} CPU s", flush=True)
     if args.no_shooting:
         return
     t_shoot, shot, failed, iters = 0.0, 0, 0, 0
     # the sample: every N-th orbit of each family, interleaved across families so that a budget
     # cut leaves a sample of all of them
     sample = []
-    for a, d, de, res in results:
+    for a, d, de, fams in results:
         field = airplane_field(planes[a], math.radians(de), 0.0, d)
-        for fam in res.families:
+        for fam in fams:
             sample.append([(field, o) for o in fam.orbits[::args.every]])
     queue = [s_[k] for k in range(max((len(s_) for s_ in sample), default=0)) for s_ in sample if k < len(s_)]
     for field, o in queue:
