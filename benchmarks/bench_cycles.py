@@ -110,6 +110,8 @@ def main() -> None:
             failed += 1
         else:
             iters += out[2]
+        if shot % 5 == 0:  # running figures, so that a cut run still reports
+            print(f"  shooting: {shot} orbits, {t_shoot:.2f} CPU s, {failed} failed", flush=True)
     per = t_shoot / max(shot, 1)
     print(f"shooting: {shot} orbits polished ({failed} failed, {iters / max(shot - failed, 1):.1f} Newton "
           f"iterations each), {t_shoot:.2f} CPU s, {per * 1e3:.1f} ms per orbit; extrapolated to all "
