@@ -30,6 +30,7 @@ COMMANDS = {
     "solve": ("solve", "all PSS solutions at one control setting"),
     "branches": ("branches", "every PSS branch over an aileron range"),
     "folds": ("folds", "fold points of every branch over an aileron range"),
+    "cycles": ("cycles", "limit cycles from every Hopf point: periodic orbits, Floquet stability, events"),
     "critical": ("critical",
                  "critical controls: basic-branch fold, first other stable branch, autorotation"),
     "calibrate": ("calibrate", "regenerate the airplanes A-D from their calibration targets"),
