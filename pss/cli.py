@@ -9,6 +9,7 @@ import argparse
 import re
 import sys
 
+from . import simulators
 from .core.errors import PssError
 
 #: an option's value that argparse would mistake for an option: a range with a negative low end
@@ -245,7 +246,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--da", type=float, default=0.0, help="aileron, deg")
     p.add_argument("--de", type=float, default=0.0, help="elevator, deg (positive = pitch-down)")
     p.add_argument("--dr", type=float, default=0.0, help="rudder, deg")
-    p.add_argument("--model", choices=("appendix_a", "gravity_free", "jsbsim"), default="appendix_a")
+    p.add_argument("--model", choices=simulators.DEFAULT_CHECKS, default="appendix_a")
     p.add_argument("--t-end", type=float, default=10.0, help="duration, s")
     p.add_argument("--dt-out", type=float, default=0.01, help="output spacing, s")
     p.add_argument("--pulse", type=float, default=None, help="aileron pulse length, s (Fig. 1)")

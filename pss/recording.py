@@ -27,6 +27,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .simulators import SIMULATORS, base_of
+
 VARS = {"p": "p", "q": "q", "r": "r", "alpha": "alpha_deg", "beta": "beta_deg", "phi": "phi_deg",
         "theta": "theta_deg"}
 UNITS = {"controls": "deg", "p": "deg/s", "q": "deg/s", "r": "deg/s", "alpha": "deg", "beta": "deg", "phi": "deg",
@@ -35,24 +37,21 @@ UNITS = {"controls": "deg", "p": "deg/s", "q": "deg/s", "r": "deg/s", "alpha": "
 PSS_VARS = {"p": "p", "q": "q", "r": "r", "alpha": "alpha_deg", "beta": "beta_deg"}
 #: factor from the history column to the logged value: rates are shown in deg/s, as the paper plots them
 SCALE = {"p": 180.0 / np.pi, "q": 180.0 / np.pi, "r": 180.0 / np.pi}
-COLORS = {"appendix_a": (31, 119, 180), "gravity_free": (44, 160, 44), "jsbsim": (214, 39, 40)}
+#: line colours (0-255) of the simulators (pss.simulators)
+COLORS = {s.name: s.recording_rgb for s in SIMULATORS}
 #: line widths (px): Appendix A wide, JSBSim narrow, so that where the two lie on top of each other both
 #: stay visible (the report's figures do the same with a dashed JSBSim line)
-WIDTHS = {"appendix_a": 3.5, "gravity_free": 2.0, "jsbsim": 1.2}
+WIDTHS = {s.name: s.rerun_width for s in SIMULATORS}
 
 
 def _width(name: str) -> float:
-    for k, w in WIDTHS.items():
-        if name.startswith(k):
-            return w
-    return 2.0
+    sim = base_of(name, sep="")
+    return sim.rerun_width if sim is not None else 2.0
 
 
 def _color(name: str) -> tuple[int, int, int]:
-    for k, c in COLORS.items():
-        if name.startswith(k):
-            return c
-    return (127, 127, 127)
+    sim = base_of(name, sep="")
+    return sim.recording_rgb if sim is not None else (127, 127, 127)
 
 
 def _attitude_quaternions(phi_rad: np.ndarray, theta_rad: np.ndarray) -> np.ndarray:

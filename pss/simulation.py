@@ -23,6 +23,7 @@ from typing import Callable, Sequence
 import numpy as np
 import pandas as pd
 
+from . import simulators
 from .api import load_airplane
 from .core.airplane import Airplane
 from .core.inputs import Schedule
@@ -32,7 +33,6 @@ from .core.jump import References, Verdict, Window
 from .paths import atomic_write
 
 COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg")
-MODELS = ("appendix_a", "gravity_free", "jsbsim")
 
 
 _airplane = load_airplane  # an Airplane, a built-in name or a YAML path
@@ -127,33 +127,45 @@ class SimulationResult:
         return getattr(self._frame, name)
 
 
+def _run_integrator(ap, schedule, t_end, model, dt_out, kw):
+    return _int.integrate(ap, schedule, t_end, model, dt_out, **kw), {}, {}
+
+
+def _run_jsbsim(ap, schedule, t_end, model, dt_out, kw):
+    from .jsbsim_bridge import run as bridge  # lazy: only this simulator needs jsbsim
+
+    data, t_div = bridge.run_jsbsim(ap, schedule, t_end, dt_out=dt_out, **kw)
+    tr, extra = bridge.jsbsim_trajectory(data, ap, model, schedule, t_div)
+    attrs = {"speed_hold": bool(kw.get("speed_hold", True)),
+             "rate_hz": float(kw.get("rate_hz", bridge.DEFAULT_RATE_HZ)),
+             "integrator": kw.get("integrator", bridge.DEFAULT_INTEGRATOR)}
+    return tr, extra, attrs
+
+
+def _run_native(ap, schedule, t_end, model, dt_out, kw):
+    """The shipped JSBSim aircraft an imported file came from."""
+    from .jsbsim_bridge.native import NativeModel  # lazy: only this simulator needs jsbsim
+    from .jsbsim_bridge.run import jsbsim_trajectory
+
+    native = kw.pop("native", None) or NativeModel.from_airplane(ap)
+    data, t_div = native.run(schedule, t_end, dt_out=dt_out, **kw)
+    tr, extra = jsbsim_trajectory(data, ap, model, schedule, t_div)
+    return tr, extra, {"speed_hold": bool(kw.get("speed_hold", True)), **native.attrs()}
+
+
+#: how :func:`run` runs each :attr:`pss.simulators.Simulator.runner`
+_RUNNERS = {"integrator": _run_integrator, "jsbsim": _run_jsbsim, "jsbsim_native": _run_native}
+
+
 def run(ap, schedule: Schedule, t_end: float = 10.0, model: str = "appendix_a", dt_out: float = 0.01,
         **kw) -> SimulationResult:
     """One time history of any simulator, in radians (no verdict): the one place that dispatches
-    ``model`` (see :func:`simulate` for the models and ``**kw``). A divergent run is flagged
-    (``trajectory.success`` False, ``t_diverged``) with a RuntimeWarning, never raised."""
+    ``model`` (a name of :data:`pss.simulators.SIMULATORS`; see :func:`simulate` for the models and
+    ``**kw``). A divergent run is flagged (``trajectory.success`` False, ``t_diverged``) with a
+    RuntimeWarning, never raised; an unknown model raises :class:`pss.simulators.UnknownSimulator`."""
     ap = _airplane(ap)
-    if model == "jsbsim":
-        from .jsbsim_bridge import run as bridge  # lazy: only this model needs jsbsim
-
-        data, t_div = bridge.run_jsbsim(ap, schedule, t_end, dt_out=dt_out, **kw)
-        tr, extra = bridge.jsbsim_trajectory(data, ap, model, schedule, t_div)
-        attrs = {"speed_hold": bool(kw.get("speed_hold", True)),
-                 "rate_hz": float(kw.get("rate_hz", bridge.DEFAULT_RATE_HZ)),
-                 "integrator": kw.get("integrator", bridge.DEFAULT_INTEGRATOR)}
-    elif model == "jsbsim_native":  # the shipped JSBSim aircraft an imported file came from
-        from .jsbsim_bridge.native import NativeModel
-        from .jsbsim_bridge.run import jsbsim_trajectory
-
-        native = kw.pop("native", None) or NativeModel.from_airplane(ap)
-        data, t_div = native.run(schedule, t_end, dt_out=dt_out, **kw)
-        tr, extra = jsbsim_trajectory(data, ap, model, schedule, t_div)
-        attrs = {"speed_hold": bool(kw.get("speed_hold", True)), **native.attrs()}
-    elif model in MODELS:
-        tr = _int.integrate(ap, schedule, t_end, model, dt_out, **kw)
-        extra, attrs = {}, {}
-    else:
-        raise ValueError(f"model must be one of {MODELS + ('jsbsim_native',)}, got {model!r}")
+    sim = simulators.get(model)
+    tr, extra, attrs = _RUNNERS[sim.runner](ap, schedule, t_end, model, dt_out, kw)
     if not tr.success:
         warnings.warn(f"{ap.name}, {model}: {tr.message}", RuntimeWarning, stacklevel=2)
     attrs = {"model": model, "schedule": schedule, "success": tr.success, "message": tr.message,
@@ -288,8 +300,8 @@ def simulate_batch(ap, cases: Sequence, t_end: float = 10.0, model: str = "appen
                                     c.get("pulse_s"), None))
         else:
             raise TypeError(f"case {i}: expected a Schedule or a dict, got {type(c).__name__}")
-    if model not in _int.MODELS:
-        raise ValueError(f"simulate_batch: model must be one of {tuple(_int.MODELS)}, got {model!r}")
+    if model not in simulators.BATCHABLE:
+        raise ValueError(f"simulate_batch: model must be one of {simulators.BATCHABLE}, got {model!r}")
     if progress:
         from rich.progress import Progress
 
@@ -398,8 +410,9 @@ def critical_da_deg(ap, da_lo_deg: float, da_hi_deg: float, de_deg: float = 0.0,
     if not (isinstance(tol_deg, (int, float)) and math.isfinite(tol_deg) and tol_deg >= 1e-3):
         raise ValueError(f"tol_deg must be at least 1e-3 deg (a smaller search never ends), got {tol_deg!r}")
     window = _jump.Window(t_end if window_s is None else float(window_s), window_bank_deg)
-    if model in ("jsbsim", "jsbsim_native"):  # same search, each point one JSBSim run (not batchable)
-        if model == "jsbsim_native" and "native" not in kw:
+    sim = simulators.get(model)
+    if not sim.batchable:  # same search, each point one run of the simulator
+        if sim.needs_native and "native" not in kw:
             from .jsbsim_bridge.native import NativeModel
 
             kw["native"] = NativeModel.from_airplane(ap)

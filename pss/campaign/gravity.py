@@ -15,10 +15,11 @@ from __future__ import annotations
 
 import math
 
+from ..simulators import GRAVITY_PAIR
 from .plan import Plan, setting_id
 from .store import CaseStore
 
-PAIR = ("gravity_free", "appendix_a")
+PAIR = GRAVITY_PAIR  # (without, with) the weight terms
 
 
 def _runs(res: dict) -> dict[float, dict]:

@@ -76,11 +76,12 @@ from typing import Any, Literal
 from pydantic import (BaseModel, ConfigDict, Field, ValidationInfo, ValidationError, field_validator,
                       model_validator)
 
+from ..simulators import DEFAULT_CHECKS, NAMES as SIMULATOR_NAMES
 from ..yaml_io import excerpt, load_yaml
 
-MODELS = ("appendix_a", "gravity_free", "jsbsim")  # the default checks
-#: every check a campaign may name (jsbsim_native: the original JSBSim aircraft, issue 13)
-Check = Literal["appendix_a", "gravity_free", "jsbsim", "jsbsim_native"]
+MODELS = DEFAULT_CHECKS  # the checks of a study that names none
+#: every check a campaign may name: a simulator of :data:`pss.simulators.SIMULATORS`
+Check = Literal[SIMULATOR_NAMES]
 SCHEMA_VERSION = 1        # campaign files may say `schema_version: 1`; any other value is refused
 MAX_ANGLE_DEG = 90.0      # control deflections and aileron ranges, deg
 MIN_ANGLE_STEP_DEG = 1e-3  # any *_tol_deg / *_step_deg: smaller rounds to nothing (keys round to 1e-9 deg)

@@ -18,9 +18,10 @@ from ..core.airplane import Airplane
 from ..core.inputs import Schedule
 from ..core.jump import EXTEND, Outcome, References, Verdict, Window, verdict
 from ..simulation import judged, simulate_batch
+from ..simulators import BATCHABLE
 from ..validation.paper_cases import CASES, PaperCase
 
-SIM_MODELS = ("appendix_a", "gravity_free")
+SIM_MODELS = BATCHABLE  # the claims run in batches
 
 
 @dataclass(frozen=True)

@@ -20,20 +20,13 @@ from matplotlib.lines import Line2D  # noqa: E402
 import matplotlib.patches  # noqa: E402,F401
 
 from ..core.jump import bank_times  # noqa: E402
+from ..simulators import SIMULATORS, base_of  # noqa: E402
 
 R2D = 180.0 / math.pi
 
-# Simulators: known ones get fixed styles; any other name found in the data gets the next free colour.
-# Appendix A and JSBSim often lie on top of each other: Appendix A is drawn wide and solid beneath,
-# JSBSim dashed and thinner above it, so that where the two coincide both stay visible (blue with red
-# dashes) and the legend says so; gravity-free dash-dotted.
-SIM_STYLE = {"appendix_a": dict(color="tab:blue", label="Appendix A (gravity; wide solid, beneath)", lw=2.6, ls="-",
-                                zorder=3),
-             "gravity_free": dict(color="tab:green", label="gravity-free", lw=1.3, ls="-.", zorder=4),
-             "jsbsim": dict(color="tab:red", label="JSBSim 6-DOF (dashed, on top)", lw=1.3, ls=(0, (5, 3)),
-                            zorder=5),
-             "jsbsim_native": dict(color="tab:purple", label="JSBSim native (dotted, on top)", lw=1.5,
-                                   ls=(0, (1.5, 1.5)), zorder=6)}
+# Simulators: the registered ones (pss.simulators) get their fixed styles; any other name found in the
+# data gets the next free colour.
+SIM_STYLE = {s.name: s.mpl_style() for s in SIMULATORS}
 _SPARE = ["tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan"]
 # the paper: "Solid lines and long dashed lines should be considered to be potential attractor states"
 STYLE = {"stable": dict(ls="-", lw=1.6), "attractor": dict(ls=(0, (8, 3)), lw=1.3),
@@ -44,11 +37,8 @@ PANELS = (("p", "p, deg/s", R2D), ("alpha_deg", "alpha, deg", 1.0), ("beta_deg",
 
 def sim_style(name: str, order: list[str] | None = None) -> dict:
     """Line style of a simulator (``appendix_a_onset`` etc. use their base model's colour)."""
-    base = name
-    for k in sorted(SIM_STYLE, key=len, reverse=True):
-        if name == k or name.startswith(k + "_"):
-            base = k
-            break
+    sim = base_of(name)
+    base = sim.name if sim is not None else name
     if base in SIM_STYLE:
         st = dict(SIM_STYLE[base])
         if base != name:

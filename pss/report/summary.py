@@ -30,9 +30,10 @@ import re
 
 import pandas as pd
 
+from ..simulators import SIMULATORS
+
 R2D = 180.0 / math.pi
-MODEL_NAMES = {"appendix_a": "Appendix A", "gravity_free": "gravity-free", "jsbsim": "JSBSim",
-               "jsbsim_native": "JSBSim native"}
+MODEL_NAMES = {s.name: s.label for s in SIMULATORS}
 
 
 def _e(x) -> str:

@@ -33,6 +33,7 @@ from ..core.inputs import Schedule
 from ..core.integrate import integrate
 from ..paths import atomic_write
 from ..simulation import run
+from ..simulators import BATCHABLE
 from . import paper_cases
 
 PARAMS = ("leave", "arrive", "envelope", "dwell", "average_s")
@@ -65,7 +66,7 @@ def _runs(models, progress=None):
     return out
 
 
-def table(models=("appendix_a", "gravity_free"), progress=None) -> tuple[pd.DataFrame, pd.DataFrame]:
+def table(models=BATCHABLE, progress=None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(per-case table, per-variant summary) as described in the module docstring."""
     rows = []
     vs = variants()
@@ -126,7 +127,7 @@ def main(argv=None) -> int:
     ap.add_argument("--jsbsim", action="store_true", help="also judge JSBSim runs (slow)")
     ap.add_argument("--out", help="write the per-case table to this CSV file")
     args = ap.parse_args(argv)
-    models = ("appendix_a", "gravity_free") + (("jsbsim",) if args.jsbsim else ())
+    models = BATCHABLE + (("jsbsim",) if args.jsbsim else ())
     from rich.progress import Progress  # only the command line draws a progress bar
 
     with Progress(transient=True) as bar:

@@ -31,6 +31,7 @@ from ..campaign.schema import load_campaign
 from ..core.inputs import Schedule
 from ..core.jump import Window
 from ..simulation import judged, run
+from ..simulators import BATCHABLE
 
 #: The paper campaign: the one file holding the paper's claims (of the source tree this package is in).
 PAPER_CAMPAIGN = Path(__file__).resolve().parents[2] / "campaigns" / "schy_hannah_1977.yaml"
@@ -173,7 +174,7 @@ def _read(path: Path = PAPER_CAMPAIGN) -> tuple[tuple[PaperCase, ...], tuple[Pap
 #: Every case claim of the paper campaign (the paper's time histories with the paper's verdict).
 CASES, _CRITICAL = _read()
 
-MODELS = ("appendix_a", "gravity_free")
+MODELS = BATCHABLE  # the simulators the paper cases run on
 
 
 def critical_claims() -> tuple[PaperCritical, ...]:
