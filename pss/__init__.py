@@ -19,6 +19,7 @@ command line's ``pss --help`` do not pay for scipy, pandas and pydantic
 from __future__ import annotations
 
 import importlib
+from importlib.util import find_spec
 
 #: public name -> module that defines it (relative to this package)
 _LAZY = {
@@ -56,8 +57,6 @@ def __getattr__(name: str):
         return v
     mod = _LAZY.get(name)
     if mod is None and not name.startswith("_"):
-        from importlib.util import find_spec
-
         if find_spec(f"{__name__}.{name}") is not None:
             # a submodule (``from pss import cli``): let the import system load it, not the API
             raise AttributeError(f"module 'pss' has no attribute {name!r}")

@@ -20,8 +20,11 @@ is no gravity dominance.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
+
+from .simulation import simulate
 
 #: Floors of the scales (rates rad/s, angles deg) so that a variable near zero is not amplified.
 SCALE_FLOOR = {"p": 0.1, "q": 0.1, "r": 0.1, "alpha_deg": 2.0, "beta_deg": 2.0}
@@ -79,10 +82,6 @@ def gravity_dominance(ap, da_deg: float, de_deg: float = 0.0, dr_deg: float = 0.
     ``parting_s`` (s, NaN if never; information), ``parting_variable``, ``tolerance``, and the final states of both runs (``gravity_free_end``,
     ``appendix_a_end``: p, q, r rad/s, alpha_deg, beta_deg, theta_deg).
     """
-    import warnings
-
-    from .simulation import simulate
-
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # a divergent run is a result here
         gf = simulate(ap, da_deg, de_deg, dr_deg, t_end=t_end, model="gravity_free")

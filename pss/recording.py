@@ -26,7 +26,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy.spatial.transform import Rotation
 
+from .core.jump import bank_times
 from .simulators import SIMULATORS, base_of
 
 VARS = {"p": "p", "q": "q", "r": "r", "alpha": "alpha_deg", "beta": "beta_deg", "phi": "phi_deg",
@@ -56,8 +58,6 @@ def _color(name: str) -> tuple[int, int, int]:
 
 def _attitude_quaternions(phi_rad: np.ndarray, theta_rad: np.ndarray) -> np.ndarray:
     """Body-to-local-level rotation, 3-2-1 Euler angles with psi = 0, as (x, y, z, w) quaternions."""
-    from scipy.spatial.transform import Rotation
-
     zeros = np.zeros_like(phi_rad)
     return Rotation.from_euler("ZYX", np.column_stack([zeros, theta_rad, phi_rad])).as_quat()
 
@@ -160,8 +160,6 @@ def write_campaign(path: str | Path, items: list[dict]) -> Path:
 
 
 def _log_case(rr, rec, root: str, ap, histories, pss_states, title, controls, verdicts) -> None:
-    from .core.jump import bank_times
-
     verdicts = verdicts or {}
     lines = [f"# {title}", "", f"airplane {ap.name}; simulators: {', '.join(histories)}"]
     if controls:

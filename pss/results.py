@@ -18,9 +18,11 @@ from __future__ import annotations
 
 import functools
 from dataclasses import asdict, dataclass, fields
+from html import escape
 from typing import Any
 
 import numpy as np
+import pandas as pd
 
 #: Rows a repr shows (first and last halves) before it elides the rest.
 _REPR_ROWS = 20
@@ -49,8 +51,6 @@ class _Table:
 
     def to_frame(self):
         """The table as a new :class:`pandas.DataFrame`, one row per entry."""
-        import pandas as pd
-
         df = pd.DataFrame(self._columns())
         df.attrs.update(self._attrs())
         return df
@@ -88,8 +88,6 @@ class _Table:
         return head if not n else head + "\n" + self._frame.to_string(index=False, max_rows=_REPR_ROWS)
 
     def _repr_html_(self) -> str:
-        from html import escape
-
         n = len(self)
         return (f"<p><b>{type(self).__name__}</b> ({escape(self._context())}): {n} {self._TITLE}"
                 f"{'' if n == 1 else 's'}</p>" + self._frame._repr_html_())
@@ -325,8 +323,6 @@ class CriticalControls(_Table):
 
     def to_frame(self):
         """The table as a new :class:`pandas.DataFrame`, one row per side."""
-        import pandas as pd
-
         return pd.DataFrame([asdict(r) for r in self.rows])
 
     def __len__(self) -> int:
@@ -340,8 +336,6 @@ class CriticalControls(_Table):
 def branch_summary(df):
     """One line per branch segment of a :func:`pss.branches` table (a :class:`BranchTable` or its
     DataFrame): extent and stability, as a DataFrame."""
-    import pandas as pd
-
     rows = []
     for seg, g in df.groupby("segment", sort=False):
         rows.append({

@@ -18,10 +18,12 @@ import math
 import warnings
 import functools
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Callable, Sequence
 
 import numpy as np
 import pandas as pd
+from rich.progress import Progress
 
 from . import simulators
 from .api import load_airplane
@@ -303,8 +305,6 @@ def simulate_batch(ap, cases: Sequence, t_end: float = 10.0, model: str = "appen
     if model not in simulators.BATCHABLE:
         raise ValueError(f"simulate_batch: model must be one of {simulators.BATCHABLE}, got {model!r}")
     if progress:
-        from rich.progress import Progress
-
         with Progress(transient=True) as bar:
             task = bar.add_task(f"{len(scheds)} runs of {ap.name}", total=1.0)
             bt = _int.integrate_batch(ap, scheds, t_end, model, dt_out,
@@ -473,8 +473,6 @@ def verdict_line(j: dict) -> str:
 
 def cli_simulate(args) -> None:
     """``pss simulate``: print the summary, or write the time history as CSV (never half-written)."""
-    from pathlib import Path
-
     if not (args.t_end > 0 and math.isfinite(args.t_end)):
         raise ValueError(f"--t-end must be a positive number of seconds, got {args.t_end!r}")
     if args.pulse is not None and not args.pulse > 0:

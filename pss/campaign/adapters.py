@@ -9,11 +9,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from .. import api
+
 
 # --- predictor ---------------------------------------------------------------------------------------
 def _api():
-    from .. import api  # the lead's public layer (degrees at the edges)
-
     return api
 
 

@@ -23,8 +23,11 @@ from pathlib import Path
 
 import pandas as pd
 
+from .. import api
 from ..core.interface import predictor_for
+from .engine import progress
 from .jobs import airplane_fingerprint, code_fingerprint
+from .schema import CampaignError
 from .store import _atomic_write_bytes, _sha256_file, atomic_write
 
 ENVELOPE_FORMAT = 1
@@ -63,8 +66,6 @@ def _cached(pq: Path, meta: Path, key: str) -> bool:
 
 def compute(ap, settings: dict, advance=None) -> pd.DataFrame:
     """The envelope table, one (level, elevator value) at a time (``advance(level, de_deg)`` after each)."""
-    from .. import api
-
     rows = []
     for level in settings["levels"]:
         for de in settings["de_deg"]:
@@ -85,8 +86,6 @@ def compute(ap, settings: dict, advance=None) -> pd.DataFrame:
 def write_envelopes(lc, plan, out: Path, console) -> tuple[dict, dict]:
     """Every study's envelope under ``<out>/pss/``; returns ({study: relative parquet path},
     {"computed": n, "reused": n}). Reuses a cached table whose key matches (see the module doc)."""
-    from .engine import progress
-
     pss_dir = out / "pss"
     pss_dir.mkdir(parents=True, exist_ok=True)
     files, counts, todo = {}, {"computed": 0, "reused": 0}, []
@@ -122,8 +121,6 @@ def write_envelopes(lc, plan, out: Path, console) -> tuple[dict, dict]:
 def check_envelopes(lc) -> None:
     """Refuse, before anything is written, a ``certified_envelope`` key on an airplane the
     certificate does not apply to (alpha-dependent derivatives, Appendix B)."""
-    from .schema import CampaignError
-
     for i, study in enumerate(lc.campaign.studies):
         if study.certified_envelope is None:
             continue

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 
+from ..gravity_dominance import end_difference
 from ..simulators import GRAVITY_PAIR
 from .plan import Plan, setting_id
 from .store import CaseStore
@@ -28,8 +29,6 @@ def _runs(res: dict) -> dict[float, dict]:
 
 def gravity_flag(store: CaseStore, res_gf: dict | None, res_aa: dict | None, limit_deg: float) -> dict:
     """{gravity_dominated: bool | None, gravity_da_deg: float, gravity_reason: str} of one side."""
-    from ..gravity_dominance import end_difference
-
     if res_gf is None or res_aa is None:
         return {"gravity_dominated": None, "gravity_da_deg": math.nan,
                 "gravity_reason": "needs both the gravity_free and the appendix_a checks"}

@@ -15,8 +15,10 @@ from __future__ import annotations
 import hashlib
 import json
 import time
+from importlib.metadata import version
 from pathlib import Path
 
+from ..airplane_file import load_airplane
 from .schema import CampaignError, JSBSimSource, LoadedCampaign, resolve_adapter
 from .store import _atomic_write_bytes
 
@@ -38,8 +40,6 @@ def _code_hash() -> str:
 
 def import_key(src: JSBSimSource, base_dir: Path | None) -> dict:
     """What an imported file depends on (a change of any of these imports again)."""
-    from importlib.metadata import version
-
     from ..jsbsim_bridge.native import load_adapter
 
     ad = load_adapter(resolve_adapter(src, base_dir))
@@ -60,7 +60,6 @@ def sources(lc: LoadedCampaign) -> dict[str, JSBSimSource]:
 def import_sources(lc: LoadedCampaign, out: Path, console) -> list[str]:
     """Import (or reuse) every JSBSim source of the campaign into ``out/imported`` and put the loaded
     airplanes into ``lc.airplanes``. Returns the run's notes (the imports' self-check warnings)."""
-    from ..airplane_file import load_airplane
     from ..jsbsim_bridge.importer import ImportCheckError, check_table, import_jsbsim
     from ..jsbsim_bridge.native import AdapterError
     from ..jsbsim_bridge.run import JSBSimError

@@ -26,6 +26,7 @@ import math
 import time
 import traceback
 import warnings
+from importlib.metadata import version
 from pathlib import Path
 
 from dataclasses import replace
@@ -66,8 +67,6 @@ def code_fingerprint() -> str:
                 h.update(f.relative_to(root).as_posix().encode())
                 h.update(f.read_bytes())
     try:
-        from importlib.metadata import version
-
         h.update(version("jsbsim").encode())
     except Exception:
         pass

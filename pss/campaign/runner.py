@@ -14,27 +14,33 @@ Output folder layout (everything the report needs, nothing else)::
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import shutil
+import sys
 import time
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import pandas as pd
 from rich.console import Console
 from rich.table import Table
 
+from .. import recording
 from ..calibration import shipped_report
 from ..ensemble.campaign import check_ensembles, run_ensembles
+from ..paths import UnsafePathError, output_folder
 from ..report import build_report
 from ..report.summary import rates_in_degps  # p in deg/s, as every plot shows it
-from . import adapters
-from .engine import default_workers, execute
-from .plan import Plan, build_plan, setting_id
+from . import adapters, imports
+from .engine import check_scheduler, default_workers, execute, progress
+from .plan import Plan, build_plan, paper_claims, setting_id
 from .schema import SCHEMA_VERSION, CampaignError, LoadedCampaign, load_campaign
 from .store import STORE_FORMAT, CaseStore, RunLock, StoreError, _atomic_write_bytes, _jsonable, atomic_write
 from .tables import (agreement_table, cases_table, claims_list, claims_summary, claims_summary_by_set,
                      grade_counts, jump_sets_table, models_of, summary_rows, write_table)
+from .envelope import check_envelopes, write_envelopes
 
 DEFAULT_CAMPAIGN = Path("campaigns") / "schy_hannah_1977.yaml"
 
@@ -51,8 +57,6 @@ def find_default_campaign(cwd: Path | None = None) -> Path:
 
 
 def output_dir(lc: LoadedCampaign, out: str | Path | None) -> Path:
-    from ..paths import UnsafePathError, output_folder
-
     what = "--out" if out is not None else "output"
     p = Path(out) if out is not None else Path(lc.campaign.output) if lc.campaign.output else Path("reports") / lc.name
     try:
@@ -153,15 +157,10 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     if workers is not None and workers < 1:
         raise CampaignError(f"--workers: must be at least 1, got {workers}")
     if scheduler:
-        from .engine import check_scheduler
-
         try:
             check_scheduler(scheduler)
         except ConnectionError as err:
             raise CampaignError(str(err)) from None
-    from . import imports
-    from .envelope import check_envelopes
-    from .plan import paper_claims
 
     check_envelopes(lc)
     if lc.campaign.ensemble:  # a declared ensemble's folder holding another ensemble: refused before any write
@@ -193,7 +192,6 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     with console.status("PSS: branches, summaries, boundaries, states of every case"):
         pss_files = _pss_artifacts(lc, plan, out, console)
     envelopes = {"computed": 0, "reused": 0}
-    from .envelope import write_envelopes  # certified no-jump envelopes (cached beside them)
 
     pss_files["envelope"], envelopes = write_envelopes(lc, plan, out, console)
     store = CaseStore(out)
@@ -246,8 +244,6 @@ UPTODATE_DIR = ".pss-uptodate"
 
 
 def _sha_file(path: Path) -> str:
-    import hashlib
-
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):
@@ -258,9 +254,6 @@ def _sha_file(path: Path) -> str:
 def _code_digest() -> str:
     """SHA-256 of every .py file of the pss package and the versions of the libraries that write the
     recordings and the report (rerun-sdk, matplotlib, pandas)."""
-    import hashlib
-    from importlib.metadata import PackageNotFoundError, version
-
     root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()
     for f in sorted(root.rglob("*.py")):
@@ -277,8 +270,6 @@ def _code_digest() -> str:
 def inputs_digest(out: Path, patterns: list[str], extra) -> str:
     """SHA-256 over the code (:func:`_code_digest`), ``extra`` (JSON) and every file of ``out`` matching
     ``patterns`` (names relative to ``out`` and contents)."""
-    import hashlib
-
     h = hashlib.sha256(_code_digest().encode())
     h.update(json.dumps(_jsonable(extra), sort_keys=True, default=str).encode())
     files = sorted({f for pat in patterns for f in out.glob(pat) if f.is_file()})
@@ -367,9 +358,6 @@ def _lock(out: Path) -> RunLock:
 def write_recordings(lc: LoadedCampaign, plan: Plan, store: CaseStore, out: Path, console: Console) -> dict:
     """One .rrd per explicit case (every simulator), per onset search (its bracketing cases, named by the
     aileron values they hold), and ``campaign.rrd`` with every explicit case, one viewer tab each."""
-    from .. import recording
-    from .engine import progress
-
     rec_dir = out / "recordings"
     rec_dir.mkdir(parents=True, exist_ok=True)
     done = {}
@@ -408,8 +396,6 @@ def _verdict_text(res: dict) -> dict:
 
 
 def _record_case(lc, c, store, out, rec_dir, done) -> dict:
-    from .. import recording
-
     hist, verdicts = {}, {}
     for model, key in c.keys.items():
         h = store.histories(key).get("case")
@@ -431,8 +417,6 @@ def _record_case(lc, c, store, out, rec_dir, done) -> dict:
 
 
 def _record_search(lc, s, store, rec_dir, done):
-    from .. import recording
-
     res = store.get(s.key)["result"]
     hist, verdicts, held = {}, {}, {}
     for lab, k in (("below", res.get("lo_key")), ("onset", res.get("hi_key"))):
@@ -579,8 +563,6 @@ def cli_validate_paper(args) -> None:
 
 def cli_run(args) -> None:
     """Entry point of ``pss run`` (argparse namespace: file, out, workers, scheduler)."""
-    import sys
-
     try:
         path = Path(args.file) if args.file else find_default_campaign()
         lc = load_campaign(path)

@@ -66,6 +66,7 @@ Schema (angles in degrees, times in seconds; the units are in the key names)::
 
 from __future__ import annotations
 
+import hashlib
 import math
 import re
 import types
@@ -76,6 +77,8 @@ from typing import Any, Literal
 from pydantic import (BaseModel, ConfigDict, Field, ValidationInfo, ValidationError, field_validator,
                       model_validator)
 
+from ..airplane_file import AirplaneFileError, builtin_names, load_airplane
+from ..core.onset import scan_grid
 from ..simulators import DEFAULT_CHECKS, NAMES as SIMULATOR_NAMES
 from ..yaml_io import excerpt, load_yaml
 
@@ -320,8 +323,6 @@ class JSBSimSource(BaseModel):
         stem = f"{self.aircraft}_h{self.altitude_ft:g}_M{self.mach:g}".replace(".", "p").replace("-", "m")
         extra = (self.adapter, self.alpha_deg) != (None, "-10:40:2")
         if extra:
-            import hashlib
-
             stem += "_" + hashlib.sha256(f"{self.adapter}|{self.alpha_deg}".encode()).hexdigest()[:8]
         return "jsbsim_" + stem
 
@@ -506,7 +507,6 @@ class Study(BaseModel):
         """Raise ``ValueError`` if this study's onset scan grid would be enormous (pss.core.onset)."""
         if not self.critical:
             return
-        from ..core.onset import scan_grid
 
         lo, hi = self.da_range_deg
         step = math.radians(st.scan_step_deg)
@@ -777,8 +777,6 @@ def _load_airplane(name: str, base_dir: Path | None, where: str):
     """A built-in name, else a path: absolute, or relative to the campaign file's folder (the current
     directory for an in-memory campaign). The loader refuses, without quoting it, a file that is not an
     airplane file."""
-    from ..airplane_file import AirplaneFileError, builtin_names, load_airplane
-
     if name in builtin_names():
         target = name
     else:

@@ -36,12 +36,13 @@ paper itself.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pandas as pd
 
 from .gravity import PAIR, gravity_flag, limit_deg
 from .plan import Plan, setting_id
-from .store import CaseStore
+from .store import CaseStore, atomic_write
 
 CASE_COLUMNS = ["study", "airplane", "de_deg", "dr_deg", "da_deg", "pulse_s", "model", "role", "case_id",
                 "key", "status", "reason", "t_fail_s", "jumped", "verdict", "outcome", "onset_s", "left_s", "arrived",
@@ -492,12 +493,8 @@ def claims_summary_by_set(claims: list[dict]) -> dict:
 
 def write_table(df: pd.DataFrame, stem) -> None:
     """CSV + Parquet, each written to a temporary name and moved into place."""
-    from pathlib import Path
-
     stem = Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
     for ext, writer in ((".csv", lambda p: df.to_csv(p, index=False)),
                         (".parquet", lambda p: df.to_parquet(p, index=False))):
-        from .store import atomic_write  # a temporary name unique to this process
-
         atomic_write(stem.with_name(stem.name + ext), writer)

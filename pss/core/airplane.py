@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from functools import cached_property
 
 import numpy as np
@@ -289,8 +289,6 @@ class Airplane:
 
     def linearised(self) -> "Airplane":
         """A copy with every alpha-dependent derivative frozen at its trim value (alpha = alpha0)."""
-        from dataclasses import replace
-
         if self.is_linear:
             return self
         d = self.derivatives.at(self.alpha0)
@@ -334,8 +332,6 @@ class Airplane:
 
     def with_derivatives(self, **changes: float) -> "Airplane":
         """A copy with some derivatives replaced (used by calibration and tests)."""
-        from dataclasses import replace
-
         return replace(self, derivatives=replace(self.derivatives, **changes))
 
     @property

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+from scipy.optimize import brentq
+
 from ..calibration import SPECS
 from ..core.airplane import Airplane
 from .sample import member_airplane
@@ -97,8 +99,6 @@ def condition(airplane: str, row: dict, lo: float, hi: float) -> tuple[dict, str
     Brent's method narrows it (x to 1e-3 of the range). No root: the row is unchanged, the reason
     is returned (the member is then rejected by that statement).
     """
-    from scipy.optimize import brentq
-
     name, key = SOLVE_FOR[airplane]
     t = next(t for t in SPECS[airplane].targets if t.key == key)
 

@@ -28,6 +28,7 @@ from .accept import accept, feature_name
 from .claims import SIM_MODELS, claims_for, figures_of
 from .priors import load_prior
 from .sample import member_airplane
+from ..simulation import detect_jump, simulate, simulate_batch
 
 #: fitted figures per airplane (the rest are held out)
 PLAN = {"A": ("fig3",), "B": ("fig5",), "C": (), "D": ()}
@@ -56,8 +57,6 @@ def shipped_coefficients(airplane: str) -> dict:
 
 def _verdicts(ap, claims, models=SIM_MODELS, t_end: float = 10.0) -> dict:
     """{(case, model): (jump in window, jumped, onset_s)} with the ordinary pss.simulate, one run at a time."""
-    from ..simulation import detect_jump, simulate
-
     out = {}
     for c in claims:
         for m in models:
@@ -71,8 +70,6 @@ def _verdicts(ap, claims, models=SIM_MODELS, t_end: float = 10.0) -> dict:
 
 def shortest_fig1_pulse(ap, pulses=PULSES_S, model: str = "appendix_a") -> float:
     """Shortest pulse (s) at which both Fig. 1 cases match the paper (5 deg: no jump; 10 deg: jump); NaN if none."""
-    from ..simulation import detect_jump, simulate_batch
-
     fig1 = [c for c in claims_for("A") if c.figure == "fig1"]
     cases = [c.with_pulse(float(p)) for p in pulses for c in fig1]
     scheds = [c.schedule() for c in cases]

@@ -85,10 +85,14 @@ from functools import lru_cache
 from pathlib import Path
 from xml.sax.saxutils import escape
 
+from scipy.optimize import brentq
+
 from ..core.airplane import G_FPS2, Airplane, AlphaPoly, AlphaTable
 from .common import (CONTROL_PROPS, PLANET_GM_FT3_S2, PLANET_RADIUS_FT, SPEED_HOLD_PROP, TRIM_PROPS,  # noqa: F401
                      WIND_FORWARD_X, quiet_jsbsim)
 from .common import fmt_float as _f
+from ..airplane_file import builtin_names, load_airplane, safe_name
+from ..paths import atomic_write, inside, output_folder
 
 #: Drag model used when the speed hold is off (documented above; not from the paper).
 CD0 = 0.020
@@ -219,8 +223,6 @@ def density_altitude_ft(rho_slug_ft3: float) -> float:
     JSBSim's own atmosphere is used (not a re-typed table), so the model's qbar at the trim
     altitude matches the file's qbar to the rounding of the altitude (~1e-8 relative).
     """
-    from scipy.optimize import brentq
-
     with tempfile.TemporaryDirectory(prefix="pss-probe-") as root, quiet_jsbsim():
         import jsbsim
 
@@ -562,9 +564,6 @@ def export_jsbsim(airplanes, out_dir: str | os.PathLike) -> list[Path]:
     Returns the written files. Each file is written to a temporary name and renamed, so no
     half-written model is ever left behind; all models are built before any is written.
     """
-    from ..airplane_file import load_airplane, safe_name
-    from ..paths import atomic_write, inside, output_folder
-
     aps = [ap if isinstance(ap, Airplane) else load_airplane(ap) for ap in airplanes]
     texts = [(safe_name(ap.name), aircraft_xml(ap)) for ap in aps]  # the file name is safe_name(name)
     output_folder(out_dir)
@@ -582,8 +581,6 @@ def export_builtin_airplanes(out_dir: str | os.PathLike, names=None) -> list[Pat
 
     All airplanes are loaded and their models built before anything is written.
     """
-    from ..airplane_file import builtin_names, load_airplane
-
     names = list(names) if names else builtin_names()
     if not names:
         raise ExportError("no airplane given, and there is no built-in airplane (pss/airplanes/*.yaml) "

@@ -42,19 +42,22 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import tempfile
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from ..core.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
 from ..core.errors import PssError
+from ..core.inputs import Schedule
 from ..paths import atomic_write_text
+from ..simulation import simulate_batch
 from . import native as nv
 from .common import JSBSimError, quiet_jsbsim
 from .surfaces import afterburner_throttle, generic_adapter
-from ..airplane_file import write_airplane_file
+from ..airplane_file import airplane_to_dict, parse_airplane, write_airplane_file
 
 #: Relative variation over the alpha grid above which a derivative becomes a table.
 VARIES = 0.02
@@ -265,7 +268,6 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     trim : :class:`~pss.jsbsim_bridge.native.TrimOptions` (flight-path angle, throttle, fuel, payload).
     """
     import jsbsim
-    import tempfile
 
     t_start = time.perf_counter()
     if not (isinstance(altitude_ft, (int, float)) and math.isfinite(altitude_ft) and -1000 <= altitude_ft <= 100000):
@@ -432,10 +434,8 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     seconds = time.perf_counter() - t_start
     result.seconds = seconds
     prov = _provenance(result, src, grid_deg, tables, n_probe, linear)
-    from dataclasses import replace
 
     result.airplane = replace(ap, provenance=prov)
-    from ..airplane_file import airplane_to_dict, parse_airplane
 
     result.data = airplane_to_dict(result.airplane)
     parse_airplane(result.data, f"<import of {aircraft}>")  # the schema accepts what we write
@@ -531,10 +531,6 @@ def require_rigid_body(aircraft: str, J: np.ndarray) -> None:
 # --- step responses against the original model -----------------------------------------------------
 def step_check(res: ImportResult, t_end: float = 3.0) -> list[Check]:
     """1 deg aileron step and 1 deg elevator step: imported file (Appendix A) vs the original model."""
-    from ..core.inputs import Schedule
-
-    from ..simulation import simulate_batch
-
     rows = []
     model = nv.NativeModel.from_import(res)
     specs = (("da", ("p", "r", "beta_deg"), Schedule.from_deg(1.0, 0.0, 0.0, None)),

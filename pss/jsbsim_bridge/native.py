@@ -42,9 +42,12 @@ raises :class:`TrimError` naming the axis that failed and what may help.
 
 from __future__ import annotations
 
+import json
 import math
 import re
 import shutil
+import tempfile
+import warnings
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -54,6 +57,8 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from ..core.errors import PssError
+from ..core.integrate import DIVERGENCE_BOUND
+from ..yaml_io import load_yaml
 from .common import (DEFAULT_INTEGRATOR, DEFAULT_RATE_HZ, INTEGRATOR_CODES, PLANET_GM_FT3_S2, PLANET_RADIUS_FT,
                      WIND_FORWARD_X, JSBSimError, quiet_jsbsim)
 from .common import fmt_float as _f
@@ -127,8 +132,6 @@ class Adapter:
 
 def _yaml_load(path: Path) -> Any:
     """The one place this module reads YAML: the project's safe reader (pss.yaml_io)."""
-    from ..yaml_io import load_yaml
-
     return load_yaml(path, what="adapter file", error=AdapterError)
 
 
@@ -423,7 +426,6 @@ def write_private_root(adapter: Adapter, out_dir: str | Path) -> Path:
             return root  # already there (campaign workers call this for every run)
     except OSError:
         pass
-    import tempfile
 
     (root / "aircraft").mkdir(parents=True, exist_ok=True)
     build = Path(tempfile.mkdtemp(prefix=f".{name}-", dir=root / "aircraft"))
@@ -730,8 +732,6 @@ def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float,
 
 def inertia_tensor(fdm) -> np.ndarray:
     """The inertia tensor (slug ft^2, JSBSim body axes) as a plain array (jsbsim returns np.matrix)."""
-    import warnings
-
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PendingDeprecationWarning)
         return np.array(np.asarray(fdm.get_mass_balance().get_J()).tolist(), dtype=float)
@@ -840,9 +840,6 @@ class NativeModel:
 
     @classmethod
     def _from_airplane(cls, ap, root_dir):
-        import json
-        import tempfile
-
         prov = getattr(ap, "provenance", "") or ""
         if "jsbsim-source: " not in prov:
             raise ValueError(f"airplane {ap.name!r} ({ap.source or 'no file'}) was not imported from a JSBSim "
@@ -882,8 +879,6 @@ class NativeModel:
             rate_hz: float = DEFAULT_RATE_HZ, integrator: str = DEFAULT_INTEGRATOR):
         """The run of :meth:`simulate` as rows (t s, p, q, r rad/s, alpha, beta, phi, theta rad in
         principal axes, phi wrapped, V ft/s, h ft) and the divergence time (s, NaN if none)."""
-        from ..core.integrate import DIVERGENCE_BOUND
-
         k = int(round(dt_out * rate_hz))
         if k < 1 or abs(dt_out * rate_hz - k) > 1e-9:
             raise ValueError(f"dt_out ({dt_out!r} s) must be a whole number of JSBSim steps (rate {rate_hz!r} Hz)")

@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from ..core.errors import PssError
 from ..paths import atomic_write_text
@@ -324,8 +325,6 @@ def generic_adapter(aircraft: str, altitude_ft: float, mach: float, work_dir: st
     surface_deg : property -> (min, max) deflection in deg, for surfaces whose range no FCS states.
     set_props : property -> value, set after loading (inputs that FlightGear would provide).
     """
-    import yaml  # lazily, as every writer of pss (start-up time of the command line)
-
     jroot = Path(root).resolve() if root is not None else nv.shipped_root()
     checked = require_axes(aircraft, jroot)
     found = find_surfaces(checked, surface_deg)

@@ -8,6 +8,7 @@ import html
 import json
 import math
 import os
+import re
 from pathlib import Path
 
 import pandas as pd
@@ -125,8 +126,6 @@ _NO_LINK = {"a", "code", "h1", "h2", "h3", "title", "style", "th", "dt", "dd", "
 def link_first_uses(page: str) -> str:
     """Each glossary term's first use in the page's text linked to its entry (``#g-<anchor>``): the first
     match of any of its words outside tags, attributes, links, code, headings and the glossary itself."""
-    import re
-
     parts = re.split(r"(<[^>]+>)", page)
     done: set = set()
     stack: list = []

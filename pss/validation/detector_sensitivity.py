@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from rich.progress import Progress
 
 from ..airplane_file import builtin_names, load_airplane
 from ..core import jump, predictor
@@ -128,7 +129,6 @@ def main(argv=None) -> int:
     ap.add_argument("--out", help="write the per-case table to this CSV file")
     args = ap.parse_args(argv)
     models = BATCHABLE + (("jsbsim",) if args.jsbsim else ())
-    from rich.progress import Progress  # only the command line draws a progress bar
 
     with Progress(transient=True) as bar:
         task = bar.add_task("paper cases", total=len(paper_cases.available()) * len(models))
