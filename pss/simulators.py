@@ -8,6 +8,10 @@ in the report's figures (matplotlib) and in the recordings (rerun). The campaign
 the default checks, the recording colours, the report styles and the ``--model`` choices are derived
 from :data:`SIMULATORS`.
 
+Each entry is a :class:`typing.NamedTuple` (immutable, like a frozen dataclass) because the command
+line reads this module to build ``pss simulate --model``: :mod:`dataclasses` would add its import of
+:mod:`inspect` (~40 ms, a quarter of ``pss --help``) to every start-up.
+
 The integrator's own switch between the two Appendix-A variants stays in
 :data:`pss.core.integrate.MODELS` (the core imports nothing from above); the entries whose runner is
 ``"integrator"`` are exactly its keys, with ``with_weight`` equal to its value (checked by
@@ -17,7 +21,7 @@ command line can read it at start-up.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from .core.errors import PssError
 
@@ -25,8 +29,7 @@ from .core.errors import PssError
 RUNNERS = ("integrator", "jsbsim", "jsbsim_native")
 
 
-@dataclass(frozen=True)
-class Simulator:
+class Simulator(NamedTuple):
     """One simulator and how it is run and drawn.
 
     Attributes
@@ -67,10 +70,6 @@ class Simulator:
     rerun_width: float
     rerun_rgb: tuple[int, int, int] | None = None
 
-    def __post_init__(self):
-        if self.runner not in RUNNERS:
-            raise ValueError(f"simulator {self.name!r}: runner must be one of {RUNNERS}, got {self.runner!r}")
-
     @property
     def hex(self) -> str:
         """``rgb`` as a ``#rrggbb`` string (what matplotlib is given)."""
@@ -89,7 +88,19 @@ class Simulator:
 # Appendix A and JSBSim often lie on top of each other: Appendix A is drawn wide and solid beneath,
 # JSBSim dashed and thinner above it, so that where the two coincide both stay visible (blue with red
 # dashes) and the legend says so; gravity-free dash-dotted. The colours are matplotlib's tab10.
-SIMULATORS: tuple[Simulator, ...] = (
+def checked(*simulators: Simulator) -> tuple[Simulator, ...]:
+    """The registry's entries, each with a known runner and a unique name; ValueError otherwise."""
+    seen = set()
+    for s in simulators:
+        if s.runner not in RUNNERS:
+            raise ValueError(f"simulator {s.name!r}: runner must be one of {RUNNERS}, got {s.runner!r}")
+        if s.name in seen:
+            raise ValueError(f"simulator {s.name!r} is registered twice")
+        seen.add(s.name)
+    return tuple(simulators)
+
+
+SIMULATORS: tuple[Simulator, ...] = checked(
     Simulator("appendix_a", "Appendix A", "integrator", batchable=True, with_weight=True, needs_jsbsim=False,
               needs_native=False, default_check=True, rgb=(31, 119, 180),
               legend="Appendix A (gravity; wide solid, beneath)", mpl_lw=2.6, mpl_ls="-", zorder=3,

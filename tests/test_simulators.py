@@ -14,6 +14,11 @@ from pss.report import figures, summary
 from pss.simulators import SIMULATORS
 
 
+def test_entries_are_immutable():
+    with pytest.raises(AttributeError):
+        SIMULATORS[0].rgb = (0, 0, 0)
+
+
 def test_integrator_entries_are_the_integrators_own_switch():
     # the core keeps its own appendix_a/gravity_free switch; the registry must agree with it exactly
     ours = {s.name: s.with_weight for s in SIMULATORS if s.runner == "integrator"}
@@ -25,9 +30,11 @@ def test_integrator_entries_are_the_integrators_own_switch():
 def test_names_are_unique_and_every_runner_known():
     assert len(simulators.NAMES) == len(SIMULATORS)
     assert {s.runner for s in SIMULATORS} <= set(simulators.RUNNERS)
+    bad = SIMULATORS[0]._replace(name="x", runner="nonsense")
     with pytest.raises(ValueError, match="runner must be one of"):
-        simulators.Simulator("x", "x", "nonsense", False, True, False, False, False, (0, 0, 0), "x", 1.0, "-",
-                             1, 1.0)
+        simulators.checked(bad)
+    with pytest.raises(ValueError, match="registered twice"):
+        simulators.checked(SIMULATORS[0], SIMULATORS[0])
 
 
 def test_unknown_name_is_bad_input_naming_the_choices():
