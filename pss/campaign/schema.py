@@ -66,6 +66,7 @@ Schema (angles in degrees, times in seconds; the units are in the key names)::
 
 from __future__ import annotations
 
+import hashlib
 import math
 import re
 import types
@@ -78,11 +79,14 @@ from pydantic import (BaseModel, ConfigDict, Field, ValidationInfo, ValidationEr
 
 from ..core.errors import PssError
 from ..suggest import did_you_mean
+from ..airplane_file import AirplaneFileError, builtin_names, load_airplane
+from ..core.onset import scan_grid
+from ..simulators import DEFAULT_CHECKS, NAMES as SIMULATOR_NAMES
 from ..yaml_io import excerpt, load_yaml
 
-MODELS = ("appendix_a", "gravity_free", "jsbsim")  # the default checks
-#: every check a campaign may name (jsbsim_native: the original JSBSim aircraft, issue 13)
-Check = Literal["appendix_a", "gravity_free", "jsbsim", "jsbsim_native"]
+MODELS = DEFAULT_CHECKS  # the checks of a study that names none
+#: every check a campaign may name: a simulator of :data:`pss.simulators.SIMULATORS`
+Check = Literal[SIMULATOR_NAMES]
 SCHEMA_VERSION = 1        # campaign files may say `schema_version: 1`; any other value is refused
 MAX_ANGLE_DEG = 90.0      # control deflections and aileron ranges, deg
 MIN_ANGLE_STEP_DEG = 1e-3  # any *_tol_deg / *_step_deg: smaller rounds to nothing (keys round to 1e-9 deg)
@@ -321,8 +325,6 @@ class JSBSimSource(BaseModel):
         stem = f"{self.aircraft}_h{self.altitude_ft:g}_M{self.mach:g}".replace(".", "p").replace("-", "m")
         extra = (self.adapter, self.alpha_deg) != (None, "-10:40:2")
         if extra:
-            import hashlib
-
             stem += "_" + hashlib.sha256(f"{self.adapter}|{self.alpha_deg}".encode()).hexdigest()[:8]
         return "jsbsim_" + stem
 
@@ -507,7 +509,6 @@ class Study(BaseModel):
         """Raise ``ValueError`` if this study's onset scan grid would be enormous (pss.core.onset)."""
         if not self.critical:
             return
-        from ..core.onset import scan_grid
 
         lo, hi = self.da_range_deg
         step = math.radians(st.scan_step_deg)
@@ -778,8 +779,6 @@ def _load_airplane(name: str, base_dir: Path | None, where: str):
     """A built-in name, else a path: absolute, or relative to the campaign file's folder (the current
     directory for an in-memory campaign). The loader refuses, without quoting it, a file that is not an
     airplane file."""
-    from ..airplane_file import AirplaneFileError, builtin_names, load_airplane
-
     if name in builtin_names():
         target = name
     else:

@@ -2,25 +2,8 @@
 
 from __future__ import annotations
 
+from ..simulators import NAMES as SIMULATORS  # the one registry (a light module: pss --help stays fast)
 from .common import MAX_SAMPLES, UsageError, csv_target, write_csv
-
-
-class SimulatorNames:
-    """The simulator names a campaign may name as checks (:data:`pss.campaign.schema.Check`), read on
-    first use: ``pss --help`` builds this parser without importing the schema (pydantic)."""
-
-    def _names(self) -> tuple[str, ...]:
-        import typing
-
-        from ..campaign.schema import Check
-
-        return typing.get_args(Check)
-
-    def __contains__(self, name) -> bool:
-        return name in self._names()
-
-    def __iter__(self):
-        return iter(self._names())
 
 
 def add_arguments(p) -> None:
@@ -28,7 +11,7 @@ def add_arguments(p) -> None:
     p.add_argument("--da", type=float, default=0.0, help="aileron, deg")
     p.add_argument("--de", type=float, default=0.0, help="elevator, deg (positive = pitch-down)")
     p.add_argument("--dr", type=float, default=0.0, help="rudder, deg")
-    p.add_argument("--model", choices=SimulatorNames(), default="appendix_a", metavar="MODEL",
+    p.add_argument("--model", choices=SIMULATORS, default="appendix_a", metavar="MODEL",
                    help="simulator: %(choices)s (jsbsim_native: airplanes made by `pss import-jsbsim`)")
     p.add_argument("--t-end", type=float, default=10.0, help="duration, s")
     p.add_argument("--dt-out", type=float, default=0.01, help="output spacing, s")
