@@ -64,7 +64,7 @@ def test_schema_recording_report_and_cli_read_the_registry():
     assert st["color"] == "#9467bd" and st["label"].endswith("onset")
     choices = next(a.choices for a in cli.build_parser()._subparsers._group_actions[0].choices["simulate"]._actions
                    if "--model" in a.option_strings)
-    assert tuple(choices) == simulators.DEFAULT_CHECKS
+    assert tuple(choices) == simulators.NAMES  # every simulator, jsbsim_native included (issue 24)
 
 
 def test_campaign_refuses_an_unknown_check():
