@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from .airplane_file import load_airplane as _load
 from .core.airplane import Airplane
@@ -28,7 +28,10 @@ from .core.interface import predictor_for
 from .core.pss_equations import classical_critical_aileron
 from .core.stability import DEFAULT_ATTRACTOR_GROWTH
 from .results import (Bifurcations, BranchTable, CriticalControl, CriticalControls, FoldTable, HopfTable,
-                      SolutionTable, branch_summary)
+                      SolutionTable, branch_summary, frame)
+
+if TYPE_CHECKING:  # the annotations only: pandas is imported where a frame is built (pss.results.frame)
+    import pandas as pd
 
 __all__ = ["load_airplane", "solve", "branches", "bifurcations", "folds", "hopf", "critical_controls",
            "critical_boundary", "phillips", "branch_summary", "certify", "certified_envelope"]
@@ -261,14 +264,14 @@ def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0
     _check(dr_deg=dr_deg)
     ap = load_airplane(ap)
     b = predictor_for(ap).critical_boundary((rad(de_deg[0]), rad(de_deg[1])), rad(dr_deg), _range(da_deg), n)
-    return pd.DataFrame({"p": b["p"], "de_deg": deg(b["de"]), "da_deg": deg(b["da"])})
+    return frame({"p": b["p"], "de_deg": deg(b["de"]), "da_deg": deg(b["da"])})
 
 
 def phillips(ap) -> pd.DataFrame:
     """Phillips' critical roll rates (positive real roots of Q, Eq. 11) and the classical estimates."""
     ap = load_airplane(ap)
     rates = predictor_for(ap).phillips_rates()
-    return pd.DataFrame({
+    return frame({
         "phillips_p": rates,
         "classical_da_deg": [deg(classical_critical_aileron(ap, float(p))) for p in rates],
     })
@@ -340,7 +343,7 @@ def certify(ap, da_deg=(-25.0, 25.0), de_deg=0.0, dr_deg=0.0, degree: int = 5, l
         witness = dict(da_deg=float(deg(w["da"])), de_deg=float(deg(w["de"])), dr_deg=float(deg(w["dr"])),
                        reason=w["reason"])
     box = {k: tuple(float(deg(x)) for x in b) for k, b in zip(("da_deg", "de_deg", "dr_deg"), c.box)}
-    return CertifyResult(c.status, level, degree, box, witness, pd.DataFrame(rows, columns=cols),
+    return CertifyResult(c.status, level, degree, box, witness, frame(rows, columns=cols),
                          c.root_bound, c.cells_examined, c.reason, c)
 
 
@@ -378,4 +381,4 @@ def certified_envelope(ap, de_values_deg, da_max_deg: float = 60.0, level: str =
             else:
                 hi, hi_status = m, s
         out.append({"de_deg": float(de_v), "da_max_certified_deg": lo, "status": hi_status})
-    return pd.DataFrame(out, columns=["de_deg", "da_max_certified_deg", "status"])
+    return frame(out, columns=["de_deg", "da_max_certified_deg", "status"])

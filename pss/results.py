@@ -11,7 +11,8 @@ before: ``res["da_deg"]``, ``len(res)``, iteration and the DataFrame's methods (
 ``res.groupby``, ``res.to_csv``, ...) act on ``res.to_frame()``. New code should call
 ``.to_frame()`` (or read the fields) explicitly.
 
-pandas is imported only when a table is built, so that the result objects cost nothing to import.
+pandas is imported only when a frame is built (:func:`frame`: ``.to_frame()``, the DataFrame-style
+access, the repr), so that computing a result and printing it from ``.to_columns()`` never loads it.
 """
 
 from __future__ import annotations
@@ -26,7 +27,22 @@ import numpy as np
 _REPR_ROWS = 20
 
 __all__ = ["SolutionTable", "BranchTable", "FoldTable", "HopfTable", "Bifurcations", "CriticalControl",
-           "CriticalControls", "branch_summary"]
+           "CriticalControls", "branch_summary", "frame"]
+
+
+def frame(data=None, columns=None, attrs: dict | None = None):
+    """A new :class:`pandas.DataFrame` from ``data`` (and ``columns``), with ``attrs``.
+
+    The one place the result objects and the API functions that return a DataFrame import pandas: on
+    the first frame built, so that a command that only prints a result never loads it (about 0.45 s of
+    start-up; ``benchmarks/bench_startup.py``).
+    """
+    import pandas as pd
+
+    df = pd.DataFrame(data, columns=columns)
+    if attrs:
+        df.attrs.update(attrs)
+    return df
 
 
 class _Table:
@@ -39,6 +55,11 @@ class _Table:
     def _columns(self) -> dict:
         return {c: getattr(self, c) for c in self._COLUMNS if getattr(self, c) is not None}
 
+    def to_columns(self) -> dict:
+        """The table as a new dict column name -> array (or list), in column order, without pandas
+        (what :func:`pss.console_table.render` prints)."""
+        return dict(self._columns())
+
     def _attrs(self) -> dict:
         """The frame's ``attrs`` (none by default)."""
         return {}
@@ -49,11 +70,7 @@ class _Table:
 
     def to_frame(self):
         """The table as a new :class:`pandas.DataFrame`, one row per entry."""
-        import pandas as pd
-
-        df = pd.DataFrame(self._columns())
-        df.attrs.update(self._attrs())
-        return df
+        return frame(self._columns(), attrs=self._attrs())
 
     @functools.cached_property
     def _frame(self):
@@ -325,9 +342,7 @@ class CriticalControls(_Table):
 
     def to_frame(self):
         """The table as a new :class:`pandas.DataFrame`, one row per side."""
-        import pandas as pd
-
-        return pd.DataFrame([asdict(r) for r in self.rows])
+        return frame([asdict(r) for r in self.rows])
 
     def __len__(self) -> int:
         return len(self.rows)
@@ -340,8 +355,6 @@ class CriticalControls(_Table):
 def branch_summary(df):
     """One line per branch segment of a :func:`pss.branches` table (a :class:`BranchTable` or its
     DataFrame): extent and stability, as a DataFrame."""
-    import pandas as pd
-
     rows = []
     for seg, g in df.groupby("segment", sort=False):
         rows.append({
@@ -353,4 +366,4 @@ def branch_summary(df):
             "stable_fraction": g["stable"].mean(), "attractor_fraction": g["attractor"].mean(),
             "points": len(g),
         })
-    return pd.DataFrame(rows)
+    return frame(rows)

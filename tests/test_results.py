@@ -79,3 +79,14 @@ def test_critical_controls_rows_and_table(A):
     df = res.to_frame()
     assert list(df.columns) == [f.name for f in dataclasses.fields(pss.CriticalControl)]
     assert df["first_other_stable_branch"].tolist() == [r["first_other_stable_branch"] for r in core]
+
+
+def test_to_columns_holds_the_frame_columns_without_building_it(A):
+    for res in (pss.solve(A, da_deg=6.0, label=True), pss.folds(A, da_deg=(-30, 30)),
+                pss.critical_controls(A, da_deg=(-30, 30))):
+        cols = res.to_columns()
+        assert "_frame" not in vars(res)  # no DataFrame was built for it
+        df = res.to_frame()
+        assert list(cols) == list(df.columns) and all(len(v) == len(res) for v in cols.values())
+        for name, values in cols.items():
+            pd.testing.assert_series_equal(pd.Series(list(values), name=name), df[name], check_dtype=False)

@@ -2,7 +2,8 @@
 output targets, and printing or writing a table.
 
 Importing this module costs nothing beyond the standard library (``pss --help`` loads every command's
-module); numpy, pandas and the domain are imported by the commands when they run.
+module); numpy and the domain are imported by the commands when they run, pandas only where a table is
+written to a file (``--csv``) or a command's domain call builds a DataFrame.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import math
 import re
 from pathlib import Path
 
+from ..console_table import console_width, render
 from ..core.errors import PssError
 
 #: an option's value that argparse would mistake for an option: a range with a negative low end
@@ -127,15 +129,14 @@ def write_csv(df, path) -> None:
     print(f"wrote {len(df)} rows to {path}")
 
 
-def emit(df, csv: str | None, units: dict[str, str] | None = None) -> None:
-    """Write ``df`` to ``csv``, or print it to the console (:func:`pss.cli.table.render`: a number is
-    never cut; below 100 columns the table turns into key/value blocks)."""
+def emit(table, csv: str | None, units: dict[str, str] | None = None) -> None:
+    """Write ``table`` (a result object of :mod:`pss.results` or a DataFrame) to ``csv``, or print it to
+    the console (:func:`pss.console_table.render`, from its columns without pandas: a number is never
+    cut; below 100 columns the table turns into key/value blocks)."""
     if csv:
-        write_csv(df, csv)
+        write_csv(table.to_frame() if hasattr(table, "to_frame") else table, csv)
         return
-    from .table import render
-
-    print(render(df, units=units))
+    print(render(table, units=units))
 
 
 #: console width for rich output that goes into a file or a CI log (COLUMNS unset, not a terminal):
@@ -147,8 +148,6 @@ def run_console():
     """The rich console of a campaign run: the terminal's (or ``COLUMNS``) width, and :data:`LOG_WIDTH`
     when the output is piped, where rich would otherwise assume 80 columns and cut the table."""
     from rich.console import Console
-
-    from .table import console_width
 
     return Console(width=console_width() or LOG_WIDTH)
 

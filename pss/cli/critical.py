@@ -3,6 +3,8 @@ classical estimate."""
 
 from __future__ import annotations
 
+import math
+
 from .common import csv_target, emit, parse_range, predictor_arguments
 
 UNITS = {"basic_fold_p": "rad/s", "first_other_stable_p": "rad/s", "phillips_p": "rad/s"}
@@ -18,8 +20,8 @@ def run(args) -> None:
     from .. import api
 
     ap = api.load_airplane(args.airplane)
-    df = api.critical_controls(ap, de_deg=args.de, dr_deg=args.dr, da_deg=da, degree=args.degree)
-    emit(df, args.csv, units=UNITS)
-    if len(df) and df["phillips_p"].isna().all():
+    res = api.critical_controls(ap, de_deg=args.de, dr_deg=args.dr, da_deg=da, degree=args.degree)
+    emit(res, args.csv, units=UNITS)
+    if res.rows and all(math.isnan(r.phillips_p) for r in res.rows):
         print("phillips_p and classical_phillips_da_deg are empty: Q(p) (Eq. 11) has no positive real root, "
               "so there is no Phillips critical roll rate")

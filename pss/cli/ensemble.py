@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..console_table import render
 from .common import UsageError, output_folder
 
 
@@ -62,8 +63,6 @@ def run(args) -> None:
         else:
             line = f"cross-validated pick: none (held out: {', '.join(s['held_out'])})"
         print(line + (f"; {s['note']}" if s["note"] else ""))
-    from .table import render
-
     c = res["claims"]
     print(render(c[c["criterion"].isin(["window", ""])]))
     print(f"\nwrote {res['out'] / 'members.parquet'}, claims.csv, separation.csv"

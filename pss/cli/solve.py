@@ -16,7 +16,7 @@ def run(args) -> None:
     from .. import api
 
     ap = api.load_airplane(args.airplane)
-    df = api.solve(ap, da_deg=args.da, de_deg=args.de, dr_deg=args.dr, degree=args.degree, label=True)
-    emit(df, args.csv, units=UNITS)
+    res = api.solve(ap, da_deg=args.da, de_deg=args.de, dr_deg=args.dr, degree=args.degree, label=True)
+    emit(res, args.csv, units=UNITS)
     if not args.csv:
         print("*_deg in degrees; branch: label as in `pss branches` (I = basic)")

@@ -1,4 +1,4 @@
-"""Console tables never cut a value: at 80 columns (key/value blocks), at 200 (one table), between (column
+"""Console tables (pss.console_table) never cut a value: at 80 columns (key/value blocks), at 200 (one table), between (column
 groups), and piped into a file as in a CI log (no width limit). The reference values come from the
 Python API, printed with the six significant digits the commands promise."""
 
@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 import pss
-from pss.cli.table import NARROW, cell, render
+from pss.console_table import NARROW, cell, render
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -1,6 +1,7 @@
-"""Console tables that never cut a value.
+"""Console tables that never cut a value: the command line's tables and the run summary of a campaign.
 
-:func:`render` lays a DataFrame out in one of three ways, chosen by the console width (``COLUMNS``, else
+:func:`render` lays a table (a mapping column name -> values, a result object of :mod:`pss.results`, or
+a DataFrame) out in one of three ways, chosen by the console width (``COLUMNS``, else
 the terminal; output piped into a file or a CI log has no width limit):
 
 - the whole table, aligned, when it fits;
@@ -10,6 +11,9 @@ the terminal; output piped into a file or a CI log has no width limit):
 
 A value is printed in full in every layout: floats with 6 significant digits (the precision the
 commands have always printed), missing values as ``-``.
+
+Standard library only (a table given as columns is rendered without pandas), so that a command that
+prints a table does not pay for importing pandas.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ import os
 import shutil
 import sys
 import textwrap
+from collections.abc import Mapping
 
 #: below this console width, a table too wide to fit becomes key/value blocks
 NARROW = 100
@@ -110,16 +115,41 @@ def _blocks(headers: list[str], cols: list[list[str]], width: int) -> list[str]:
     return out
 
 
-def render(df, width: int | None = None, units: dict[str, str] | None = None, stream=None) -> str:
+def columns_of(table) -> dict[str, list]:
+    """The columns of ``table`` as lists of plain values.
+
+    Parameters
+    ----------
+    table : mapping, result object or pandas.DataFrame
+        A mapping column name -> sequence (numpy arrays are read with ``tolist``), an object with a
+        ``to_columns()`` method (the result objects of :mod:`pss.results`), or anything with
+        ``columns`` and ``table[name].tolist()`` (a DataFrame).
+
+    Returns
+    -------
+    dict
+        Column name -> list of values, in column order.
+    """
+    if hasattr(table, "to_columns"):
+        table = table.to_columns()
+    if isinstance(table, Mapping):
+        return {str(k): (v.tolist() if hasattr(v, "tolist") else list(v)) for k, v in table.items()}
+    return {str(c): table[c].tolist() for c in table.columns}
+
+
+def render(table, width: int | None = None, units: dict[str, str] | None = None, stream=None) -> str:
     """The table as text for the console.
 
     Parameters
     ----------
-    df : pandas.DataFrame
+    table : mapping, result object or pandas.DataFrame
+        The columns (see :func:`columns_of`), all of one length.
     width : int, optional
         Console columns; default :func:`console_width` (None: no limit).
     units : dict, optional
         Column -> unit, written into the header (``p [rad/s]``) where the name does not carry it.
+    stream : file, optional
+        Where the text goes (default ``sys.stdout``): its width if it is a terminal.
 
     Returns
     -------
@@ -128,10 +158,14 @@ def render(df, width: int | None = None, units: dict[str, str] | None = None, st
     """
     width = console_width(stream) if width is None else width
     units = units or {}
-    headers = [f"{c} [{units[c]}]" if c in units else str(c) for c in df.columns]
-    n = len(df)
-    rows = df if n <= MAX_ROWS else df.iloc[list(range(HALF)) + list(range(n - HALF, n))]
-    raw = [rows[c].tolist() for c in df.columns]
+    data = columns_of(table)
+    headers = [f"{c} [{units[c]}]" if c in units else c for c in data]
+    lengths = {len(v) for v in data.values()}
+    if len(lengths) > 1:
+        raise ValueError(f"columns of unequal length: { {c: len(v) for c, v in data.items()} }")
+    n = lengths.pop() if lengths else 0
+    shown = slice(None) if n <= MAX_ROWS else None
+    raw = [v[shown] if shown else v[:HALF] + v[n - HALF:] for v in data.values()]
     cols = [[cell(v) for v in col] for col in raw]
     right = [_numeric(col) for col in raw]
     note = [f"... {n - MAX_ROWS} rows not shown between row {HALF} and row {n - HALF + 1} "
