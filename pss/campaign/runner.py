@@ -22,9 +22,9 @@ from pathlib import Path
 
 import pandas as pd
 from rich.console import Console
-from rich.table import Table
 
 from ..calibration import shipped_report
+from ..console_table import console_width, render
 from ..ensemble.campaign import check_ensembles, run_ensembles
 from ..report import build_report
 from ..report.summary import rates_in_degps  # p in deg/s, as every plot shows it
@@ -509,15 +509,18 @@ def summary(console: Console, out: Path, manifest: dict, cases: pd.DataFrame) ->
                   f"simulations run {st.get('sims_run', 0)} on {st.get('engine', '?')}; simulated cases "
                   f"{len(cases)}, diverged {n_div}; wall {st['wall_s']:.1f} s")
     if len(agr):
-        t = Table(show_edge=False, pad_edge=False)
         models = [m for m in manifest.get("models", []) if f"{m}_onset_da_deg" in agr]
         grav = "gravity_dominated" in agr
         cols, rows = summary_rows(agr.head(20), models)
-        for col in cols:
-            t.add_column(col, justify="right")
-        for cells in rows:
-            t.add_row(*cells)
-        console.print(t)
+        # the simulators' columns by their full names: the table is never cut, and two shortened names
+        # can coincide ("gravity" of gravity_free and of the gravity column)
+        n0 = cols.index("paper") + 1
+        cols = cols[:n0] + models + cols[n0 + len(models):]
+        table = {c: [r[i] for r in rows] for i, c in enumerate(cols)}
+        # every value whole: one aligned table when it fits (always when piped into a log), column
+        # groups from 100 columns, key/value blocks below; printed as is (rich neither wraps nor crops it)
+        console.print(render(table, width=console_width(console.file)), markup=False, highlight=False,
+                      soft_wrap=True)
         for m, d in grade_counts(agr, models).items():
             console.print(f"  {m}: {d['sharp']} sharp, {d['inside_band']} inside the band, {d['disagrees']} "
                           f"disagree" + (f", {d['unresolved']} unresolved" if d["unresolved"] else "")

@@ -1,0 +1,67 @@
+"""``pss run``'s console summary never cuts a value: its agreement table goes through the console-table
+renderer of the command line (pss.console_table). Checked on the agreement table of a real paper run
+(tests/cli/data/paper_run) at COLUMNS=80 (key/value blocks), COLUMNS=200 (one table) and with the
+output piped as in a CI log, through the console ``pss run`` makes (:func:`pss.cli.common.run_console`)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from pss.campaign.tables import summary_rows
+
+ROOT = Path(__file__).resolve().parents[2]
+RUN = Path(__file__).parent / "data" / "paper_run"
+MODELS = ["appendix_a", "gravity_free", "jsbsim"]
+
+SCRIPT = f"""
+import pandas as pd
+from pathlib import Path
+from pss.campaign.runner import summary
+from pss.cli.common import run_console
+run = Path({str(RUN)!r})
+manifest = {{"name": "paper", "models": {MODELS!r},
+            "stats": {{"total": 63, "ran": 63, "skipped": 0, "wall_s": 18.4}}}}
+summary(run_console(), run, manifest, pd.read_parquet(run / "tables" / "cases.parquet"))
+"""
+
+
+def _summary(columns: str | None) -> str:
+    env = {k: v for k, v in os.environ.items() if k != "COLUMNS"}
+    if columns:
+        env["COLUMNS"] = columns
+    env["PYTHONPATH"] = str(ROOT)
+    r = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True,
+                       check=True)  # stdout piped
+    return r.stdout
+
+
+def _cells() -> list[list[str]]:
+    agr = pd.read_parquet(RUN / "tables" / "agreement.parquet")
+    return summary_rows(agr.head(20), MODELS)[1]
+
+
+@pytest.mark.parametrize("columns", ["80", "200", None])
+def test_run_summary_never_cuts_a_value(columns):
+    out = _summary(columns)
+    assert "…" not in out and "..." not in out  # rich's ellipsis, and the three-dot form
+    lines = out.splitlines()
+    if columns:
+        assert all(len(line) <= int(columns) for line in lines)
+    cells = _cells()
+    assert len(cells) == 5  # the run's five agreement rows
+    if columns == "80":  # key/value blocks: one per row, each value whole after its key
+        values = [line.split(" : ", 1)[1].strip() for line in lines if " : " in line]
+        blocks = [values[i:i + len(cells[0])] for i in range(0, len(values), len(cells[0]))]
+        assert blocks == cells
+    else:  # one aligned table: a header naming every simulator in full, then each row's cells
+        header = next(i for i, line in enumerate(lines) if line.startswith("airplane"))
+        assert lines[header].split() == ["airplane", "de", "dr", "side", "fold", "multi", "paper", *MODELS,
+                                         "agree", "gravity"]
+        for row, line in zip(cells, lines[header + 1:header + 1 + len(cells)]):
+            assert line.split() == " ".join(row).split()
