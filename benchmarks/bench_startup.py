@@ -13,15 +13,16 @@ same rows for another checkout (e.g. the main branch before a change), run with 
 
     python benchmarks/bench_startup.py --before /work/main --importtime
 
-Figures of 2026-12-22 (``--before`` the main branch at 9ea635e, ``--repeat 3``, a 2-core machine shared
-with other jobs, load average 8-14, so differences below about 0.15 CPU s are noise): ``pss --help``
-0.059 CPU s (1.6x ``python -c pass``) against 0.063 s before; CPU above the floor for
-``pss critical A --de 0 --da=-30:30`` 1.37 s (before 1.21 s) and ``pss solve A --da 6`` 1.18 s (before
-1.18 s): unchanged, over the 0.6 s budget. What remains is the import of ``pss.api``: pandas,
-scipy.optimize (``brentq`` imported at the top of ``pss/core/spans.py`` and ``pss/core/grid.py``, which
-also brings scipy.linalg) and ``pss/core/appendix_b.py``. A scratch copy with scipy.optimize and
-appendix_b imported on first use measured 0.74 s and 0.84 s above the floor on the same machine; pandas
-(about 0.45 s) is the rest.
+Figures of 2026-12-22, 08:29-08:31 (``--before /work/main`` at 5273f84, ``--repeat 5``, a 2-core machine
+shared with seven other jobs, load average 9.8-10.5, so differences below about 0.15 CPU s are noise):
+CPU above the floor for ``pss critical A --de 0 --da=-30:30`` 0.365 s (before 0.771 s) and
+``pss solve A --da 6`` 0.335 s (before 0.708 s): within the 0.6 s budget. ``pss --help`` 0.066 CPU s
+(before 0.063 s). What went: pandas, which the predictor commands no longer import (they print the
+result objects' columns through :mod:`pss.console_table`; pandas loads in :func:`pss.results.frame`, for
+``--csv``, ``.to_frame()`` and the DataFrame-style access). What remains of ``import pss.api`` (by
+``--importtime``, wall on that load, which varies by a factor 2 between runs): numpy, the core predictor
+modules, and :mod:`pss.airplane_file` (0.45-0.6 s cumulative, of which pydantic 0.08-0.17 s and yaml
+0.05-0.09 s); with the commands inside the budget, airplane-file validation is left exactly as it is.
 """
 
 from __future__ import annotations
