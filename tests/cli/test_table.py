@@ -1,6 +1,6 @@
-"""Console tables (pss.console_table) never cut a value: at 80 columns (key/value blocks), at 200 (one table), between (column
-groups), and piped into a file as in a CI log (no width limit). The reference values come from the
-Python API, printed with the six significant digits the commands promise."""
+"""Console tables (pss.console_table) never cut a value: at 80 columns (key/value blocks), at 200 (one
+table), between (column groups), and piped into a file as in a CI log (no width limit). The reference
+values come from the Python API, printed with the six significant digits the commands promise."""
 
 from __future__ import annotations
 
