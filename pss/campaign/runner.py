@@ -498,7 +498,8 @@ def claims_lines(manifest: dict) -> list[str]:
 
 
 def summary(console: Console, out: Path, manifest: dict, cases: pd.DataFrame) -> None:
-    """One screen: counts, divergences, the agreement table (compact), where the outputs are."""
+    """One screen: counts, divergences, the agreement table (its first 20 rows, every value whole:
+    :func:`pss.console_table.render` at the console's width, none when piped), where the outputs are."""
     st = manifest["stats"]
     agr = pd.read_parquet(out / "tables" / "agreement.parquet") if (out / "tables" / "agreement.parquet").exists() else pd.DataFrame()
     console.rule(f"[bold]{manifest['name']}[/bold]")
