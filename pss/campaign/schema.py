@@ -274,24 +274,66 @@ class Claim(BaseModel):
         return "case" if self.critical_da_deg is None else "critical"
 
 
-class JSBSimSource(BaseModel):
-    """A shipped JSBSim aircraft at one level-flight condition, imported at plan time (issue 13)."""
+class JSBSimTrim(BaseModel):
+    """Trim options of an import (:class:`pss.jsbsim_bridge.native.TrimOptions`; the same as ``pss
+    import-jsbsim --gamma-deg/--throttle/--afterburner/--fuel-pct/--pointmass-lb``)."""
 
     model_config = _STRICT
-    aircraft: str = Field(min_length=1)
-    altitude_ft: float = Field(ge=-1000, le=100000)
-    mach: float = Field(gt=0.05, lt=5)
+    gamma_deg: float = Field(default=0.0, ge=-30, le=30)    # flight-path angle (negative: descending)
+    throttle: float | None = Field(default=None, ge=0, le=2)  # fixed throttle, speed hold on (None: trimmed)
+    afterburner: bool = False                                 # fixed at full afterburner (instead of throttle)
+    fuel_pct: float | None = Field(default=None, ge=0, le=100)
+    pointmass_lb: dict[int, float] = Field(default_factory=dict)  # point mass index -> weight, lb
+
+    _strict = field_validator("gamma_deg", "throttle", "afterburner", "fuel_pct",
+                              mode="before")(classmethod(_strict_scalar))
+
+    @field_validator("pointmass_lb", mode="before")
+    @classmethod
+    def _masses(cls, v):
+        if not isinstance(v, dict):
+            raise ValueError(f"must map point mass indices to weights in lb ({{0: 180}}), got {excerpt(v)}")
+        out = {}
+        for k, w in v.items():
+            if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < 1000:
+                raise ValueError(f"point mass index must be a whole number 0 .. 999, got {excerpt(k)}")
+            w = _number(w)
+            if not 0 <= w < 1e7:
+                raise ValueError(f"point mass {k}: weight must be 0 .. 1e7 lb, got {w!r}")
+            out[k] = w
+        return out
+
+    @model_validator(mode="after")
+    def _one_throttle(self):
+        if self.afterburner and self.throttle is not None:
+            raise ValueError("give throttle or afterburner: true, not both")
+        return self
+
+    def options(self, aircraft: str, root: str | None):
+        """The import's :class:`~pss.jsbsim_bridge.native.TrimOptions` (afterburner resolved per aircraft)."""
+        from ..jsbsim_bridge.native import TrimOptions
+        from ..jsbsim_bridge.surfaces import afterburner_throttle
+
+        throttle = afterburner_throttle(aircraft, root) if self.afterburner else self.throttle
+        return TrimOptions(gamma_deg=self.gamma_deg, throttle=throttle, fuel_pct=self.fuel_pct,
+                           pointmass_lb=tuple(sorted(self.pointmass_lb.items())))
+
+
+class JSBSimImport(BaseModel):
+    """How a JSBSim aircraft is imported (every key optional): the adapter or the generic import's
+    surface ranges and inputs, a user's own JSBSim root, the Appendix-B grid and the trim options."""
+
+    model_config = _STRICT
     adapter: str | None = None       # adapter name or YAML path (relative to the campaign file)
     alpha_deg: str = "-10:40:2"      # Appendix-B grid LO:HI:STEP, deg
+    root: str | None = None          # a user's own JSBSim root (relative to the campaign file)
+    generic: bool = False            # the generic adapter even where a shipped one exists
+    surface_deg: dict[str, tuple[float, float]] = Field(default_factory=dict)  # PROP: [MIN, MAX] deg
+    set: dict[str, float] = Field(default_factory=dict)  # PROP: VALUE set after loading (missing inputs)
+    trim: JSBSimTrim = JSBSimTrim()
 
-    _strict = field_validator("*", mode="before")(classmethod(_strict_scalar))
-
-    @field_validator("aircraft")
-    @classmethod
-    def _aircraft(cls, v):
-        if not re.fullmatch(r"[A-Za-z0-9_\-]+", v):
-            raise ValueError(f"must be a JSBSim aircraft name (letters, digits, _ and -), got {excerpt(v)}")
-        return v
+    _strict = field_validator("adapter", "alpha_deg", "root", "generic",
+                              mode="before")(classmethod(_strict_scalar))
 
     @field_validator("alpha_deg")
     @classmethod
@@ -304,25 +346,98 @@ class JSBSimSource(BaseModel):
             raise ValueError(f"must be LO:HI:STEP in degrees ({err})") from None
         return v
 
+    @field_validator("surface_deg", mode="before")
+    @classmethod
+    def _surfaces(cls, v):
+        if not isinstance(v, dict):
+            raise ValueError(f"must map surface properties to [MIN, MAX] in deg, got {excerpt(v)}")
+        out = {}
+        for prop, rng in v.items():
+            if not isinstance(prop, str) or not re.fullmatch(r"[A-Za-z0-9_\-/\[\]\.]+", prop):
+                raise ValueError(f"must name a JSBSim property (fcs/left-aileron-pos-norm), got {excerpt(prop)}")
+            if not isinstance(rng, (list, tuple)) or len(rng) != 2:
+                raise ValueError(f"{prop}: must be [MIN, MAX] in deg, got {excerpt(rng)}")
+            lo, hi = (_number(x) for x in rng)
+            if not -MAX_ANGLE_DEG <= lo < hi <= MAX_ANGLE_DEG:
+                raise ValueError(f"{prop}: must be -90 <= MIN < MAX <= 90 deg, got {excerpt(rng)}")
+            out[prop] = (lo, hi)
+        return out
+
+    @field_validator("set", mode="before")
+    @classmethod
+    def _props(cls, v):
+        if not isinstance(v, dict):
+            raise ValueError(f"must map JSBSim properties to numbers, got {excerpt(v)}")
+        for prop in v:
+            if not isinstance(prop, str) or not re.fullmatch(r"[A-Za-z0-9_\-/\[\]\.]+", prop):
+                raise ValueError(f"must name a JSBSim property, got {excerpt(prop)}")
+        return {k: _number(x) for k, x in v.items()}
+
     @model_validator(mode="after")
-    def _adapter(self):
+    def _generic_keys(self):
+        if self.adapter is not None and (self.surface_deg or self.set or self.generic):
+            raise ValueError("surface_deg, set and generic belong to the generic import; with an adapter file, "
+                             "state surfaces and init_properties in it")
+        return self
+
+    def import_options(self, aircraft: str, base_dir: Path | None) -> dict:
+        """Keywords of :func:`pss.import_jsbsim` beyond the condition (paths resolved against the
+        campaign file's folder)."""
+        root = None if self.root is None else str(_resolve(self.root, base_dir))
+        return dict(jsbsim_root=root, generic=self.generic, surface_deg=dict(self.surface_deg) or None,
+                    set_props=dict(self.set) or None, trim=self.trim.options(aircraft, root))
+
+    def _extra_key(self) -> str:
+        """'' for the defaults, else a hash of every import option (part of the imported file's name)."""
+        d = self.model_dump(mode="json", include=set(JSBSimImport.model_fields))
+        if d == JSBSimImport().model_dump(mode="json"):
+            return ""
+        import hashlib
+        import json
+
+        legacy = {k: v for k, v in d.items() if k not in ("adapter", "alpha_deg")}
+        if legacy == {k: v for k, v in JSBSimImport().model_dump(mode="json").items()
+                      if k not in ("adapter", "alpha_deg")}:  # the names of files imported before these keys
+            return hashlib.sha256(f"{self.adapter}|{self.alpha_deg}".encode()).hexdigest()[:8]
+        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:8]
+
+
+def _resolve(path: str, base_dir: Path | None) -> Path:
+    p = Path(path)
+    return p if p.is_absolute() or base_dir is None else base_dir / p
+
+
+class JSBSimSource(JSBSimImport):
+    """A JSBSim aircraft (the wheel's, or of ``root``) at one flight condition, imported at plan time:
+    through its shipped adapter, the given ``adapter``, or else the generic import."""
+
+    aircraft: str = Field(min_length=1)
+    altitude_ft: float = Field(ge=-1000, le=100000)
+    mach: float = Field(gt=0.05, lt=5)
+
+    _strict2 = field_validator("aircraft", "altitude_ft", "mach", mode="before")(classmethod(_strict_scalar))
+
+    @field_validator("aircraft")
+    @classmethod
+    def _aircraft(cls, v):
+        if not re.fullmatch(r"[A-Za-z0-9_\-]+", v):
+            raise ValueError(f"must be a JSBSim aircraft name (letters, digits, _ and -), got {excerpt(v)}")
+        return v
+
+    @property
+    def uses_adapter(self) -> bool:
+        """True when a shipped or given adapter file is used (else: the generic import)."""
         from ..jsbsim_bridge.native import adapter_names
 
-        if self.adapter is None and self.aircraft not in adapter_names():
-            raise ValueError(f"aircraft {self.aircraft!r} has no shipped adapter (shipped: "
-                             f"{', '.join(adapter_names())}); give adapter: FILE")
-        return self
+        return self.adapter is not None or (not self.generic and self.root is None
+                                            and self.aircraft in adapter_names())
 
     @property
     def ref(self) -> str:
         """The airplane reference this source stands for in a study (and its imported file's stem)."""
         stem = f"{self.aircraft}_h{self.altitude_ft:g}_M{self.mach:g}".replace(".", "p").replace("-", "m")
-        extra = (self.adapter, self.alpha_deg) != (None, "-10:40:2")
-        if extra:
-            import hashlib
-
-            stem += "_" + hashlib.sha256(f"{self.adapter}|{self.alpha_deg}".encode()).hexdigest()[:8]
-        return "jsbsim_" + stem
+        extra = self._extra_key()
+        return "jsbsim_" + stem + (f"_{extra}" if extra else "")
 
 
 class Settings(BaseModel):
@@ -740,28 +855,49 @@ def _check_prior(e: "Ensemble", base_dir: Path | None, where: str) -> None:
 
 
 def _check_jsbsim(src: JSBSimSource, base_dir: Path | None, where: str) -> None:
-    """The adapter of a ``jsbsim:`` source loads and is for that aircraft; JSBSim ships the aircraft.
-    Reads files only (nothing is written before the whole campaign is valid)."""
+    """The aircraft exists and, through an adapter, the adapter loads and is for that aircraft; through
+    the generic import, its XML passes the safety checks and its aerodynamics define all six axes; the
+    trim options resolve (an afterburner exists). Reads files only (nothing is written before the whole
+    campaign is valid)."""
+    from ..core.errors import PssError
     from ..jsbsim_bridge.native import AdapterError, load_adapter, shipped_root
 
+    if src.root is not None and not _resolve(src.root, base_dir).is_dir():
+        raise CampaignError(f"{where}.root: no such JSBSim root folder (value: {excerpt(src.root)})")
+    root = shipped_root() if src.root is None else _resolve(src.root, base_dir)
+    if not (root / "aircraft" / src.aircraft / f"{src.aircraft}.xml").is_file():
+        raise CampaignError(f"{where}.aircraft: {'JSBSim ships' if src.root is None else 'the root holds'} no "
+                            f"aircraft {excerpt(src.aircraft)} (no aircraft/{src.aircraft}/{src.aircraft}.xml)")
+    if src.uses_adapter:
+        try:
+            ad = load_adapter(resolve_adapter(src, base_dir))
+        except (AdapterError, OSError, ValueError) as err:
+            raise CampaignError(f"{where}.adapter: cannot load adapter (value: "
+                                f"{excerpt(src.adapter or src.aircraft)}): {err}") from None
+        if ad.aircraft != src.aircraft:
+            raise CampaignError(f"{where}.adapter: the adapter is for {ad.aircraft!r}, not aircraft "
+                                f"{src.aircraft!r} (value: {excerpt(src.adapter)})")
+    else:
+        from ..jsbsim_bridge.surfaces import require_axes
+
+        try:
+            require_axes(src.aircraft, None if src.root is None else root)
+        except (PssError, OSError) as err:
+            raise CampaignError(f"{where}.aircraft: {excerpt(src.aircraft)} cannot be imported without an adapter: "
+                                f"{err}") from None
     try:
-        ad = load_adapter(resolve_adapter(src, base_dir))
-    except (AdapterError, OSError, ValueError) as err:
-        raise CampaignError(f"{where}.adapter: cannot load adapter (value: {excerpt(src.adapter or src.aircraft)}): "
-                            f"{err}") from None
-    if ad.aircraft != src.aircraft:
-        raise CampaignError(f"{where}.adapter: the adapter is for {ad.aircraft!r}, not aircraft "
-                            f"{src.aircraft!r} (value: {excerpt(src.adapter)})")
-    if not (shipped_root() / "aircraft" / src.aircraft / f"{src.aircraft}.xml").is_file():
-        raise CampaignError(f"{where}.aircraft: JSBSim ships no aircraft {excerpt(src.aircraft)}")
+        src.trim.options(src.aircraft, None if src.root is None else str(root))
+    except (PssError, OSError) as err:
+        raise CampaignError(f"{where}.trim: {err}") from None
 
 
-def resolve_adapter(src: JSBSimSource, base_dir: Path | None) -> str:
-    """The adapter to load: a shipped name, or a path (relative to the campaign file's folder)."""
+def resolve_adapter(src: JSBSimSource, base_dir: Path | None) -> str | None:
+    """The adapter to load: a shipped name, or a path (relative to the campaign file's folder); None: the
+    generic import."""
     from ..jsbsim_bridge.native import adapter_names
 
     if src.adapter is None:
-        return src.aircraft
+        return None if not src.uses_adapter else src.aircraft
     if src.adapter in adapter_names():
         return src.adapter
     p = Path(src.adapter)
