@@ -233,6 +233,11 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
         from ..ensemble.campaign import run_ensembles
 
         ensembles = run_ensembles(lc, out, workers=workers, scheduler=scheduler, console=console)
+    jump_maps = []
+    if lc.campaign.jump_map:  # the campaign's jump_map: block, on the same engine (pss.campaign.jump_map)
+        from .jump_map import run_jump_maps
+
+        jump_maps = run_jump_maps(lc, out, workers=workers, scheduler=scheduler, console=console)
     stats["envelopes_computed"], stats["envelopes_reused"] = envelopes["computed"], envelopes["reused"]
     names = {k: ap.name for k, ap in lc.airplanes.items()}
     try:  # every table is built (every entry checked) before any is written
@@ -250,6 +255,8 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     manifest = _manifest(lc, plan, pss_files, recs, stats, claims_list(plan, store))
     if ensembles:
         manifest["ensembles"] = ensembles
+    if jump_maps:
+        manifest["jump_maps"] = jump_maps
     _atomic_write_bytes(out / "manifest.json", json.dumps(_jsonable(manifest), indent=1).encode())
     if report:
         manifest["report"] = str(_report_up_to_date(out, manifest, console))

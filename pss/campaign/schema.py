@@ -295,6 +295,8 @@ class JSBSimTrim(BaseModel):
             raise ValueError(f"must map point mass indices to weights in lb ({{0: 180}}), got {excerpt(v)}")
         out = {}
         for k, w in v.items():
+            if isinstance(k, str) and k.isdigit():  # a mapping read back from JSON
+                k = int(k)
             if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < 1000:
                 raise ValueError(f"point mass index must be a whole number 0 .. 999, got {excerpt(k)}")
             w = _number(w)
@@ -674,6 +676,126 @@ class Ensemble(BaseModel):
         return self.name or f"{self.airplane}_n{self.n}_seed{self.seed}"
 
 
+def grid_values(v: Any, what: str = "a number") -> tuple[float, ...]:
+    """A number, a list of numbers, or "LO:HI:STEP" (both ends included when on the step) -> sorted
+    distinct values."""
+    if isinstance(v, str):
+        parts = v.split(":")
+        try:
+            lo, hi, step = (float(x) for x in parts) if len(parts) == 3 else (None, None, None)
+        except ValueError:
+            lo = None
+        if lo is None or not all(math.isfinite(x) for x in (lo, hi, step)) or step <= 0 or hi < lo:
+            raise ValueError(f"must be {what}, a list of them, or LO:HI:STEP with LO <= HI and STEP > 0, "
+                             f"got {excerpt(v)}")
+        n = int(math.floor((hi - lo) / step + 1e-9)) + 1
+        if n > 1000:
+            raise ValueError(f"{excerpt(v)} gives {n} values, more than 1000")
+        vals = [round(lo + i * step, 9) for i in range(n)]
+    else:
+        vals = list(_number_list(v))
+    if len(set(vals)) != len(vals):
+        raise ValueError(f"duplicate values in {excerpt(v)}")
+    return tuple(sorted(vals))
+
+
+class JumpMap(JSBSimImport):
+    """A jump map (pss.campaign.jump_map): the predicted critical aileron of one JSBSim aircraft over
+    altitude x Mach, the stop beside it, trim failures and gravity dominance marked, the native onset
+    checked at a sample of the conditions. The import keys are those of a ``jsbsim:`` study."""
+
+    name: str
+    aircraft: str = Field(min_length=1)
+    altitude_ft: tuple[float, ...]
+    mach: tuple[float, ...]
+    de_deg: tuple[float, ...] = (0.0,)
+    da_max_deg: float = Field(default=40.0, gt=0, le=MAX_ANGLE_DEG)
+    degree: Literal[5, 9] = 5
+    gravity: bool = True
+    gravity_margin_deg: float = Field(default=2.0, ge=0, le=30)
+    check_every: int = Field(default=0, ge=0, le=100_000)
+    check: tuple[tuple[float, float], ...] = ()
+    scan_step_deg: float = Field(default=4.0, gt=0, le=30)
+    bisection_tol_deg: float = Field(default=0.5, gt=0, le=5)
+    t_end_s: float = Field(default=10.0, gt=0, le=600)
+    max_conditions: int = Field(default=2000, ge=1)
+
+    _strict2 = field_validator("name", "aircraft", "da_max_deg", "degree", "gravity", "gravity_margin_deg",
+                               "check_every", "scan_step_deg", "bisection_tol_deg", "t_end_s", "max_conditions",
+                               mode="before")(classmethod(_strict_scalar))
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v):
+        return Study._name(v)
+
+    @field_validator("aircraft")
+    @classmethod
+    def _aircraft(cls, v):
+        return JSBSimSource._aircraft(v)
+
+    @field_validator("altitude_ft", mode="before")
+    @classmethod
+    def _alts(cls, v):
+        vals = grid_values(v, "an altitude in ft")
+        bad = [x for x in vals if not -1000 <= x <= 100000]
+        if bad:
+            raise ValueError(f"altitudes must be -1000 .. 100000 ft, got {bad[0]!r}")
+        return vals
+
+    @field_validator("mach", mode="before")
+    @classmethod
+    def _machs(cls, v):
+        vals = grid_values(v, "a Mach number")
+        bad = [x for x in vals if not 0.05 < x < 5]
+        if bad:
+            raise ValueError(f"Mach numbers must be above 0.05 and below 5, got {bad[0]!r}")
+        return vals
+
+    @field_validator("de_deg", mode="before")
+    @classmethod
+    def _des(cls, v):
+        vals = grid_values(v, "an elevator angle in deg")
+        bad = [x for x in vals if abs(x) > MAX_ANGLE_DEG]
+        if bad:
+            raise ValueError(f"{bad[0]!r} deg is beyond the physical range [-90, 90] deg")
+        return vals
+
+    @field_validator("check", mode="before")
+    @classmethod
+    def _check(cls, v):
+        if not isinstance(v, (list, tuple)):
+            raise ValueError(f"must be a list of [ALTITUDE_FT, MACH] pairs, got {excerpt(v)}")
+        out = []
+        for item in v:
+            if not isinstance(item, (list, tuple)) or len(item) != 2:
+                raise ValueError(f"each entry must be [ALTITUDE_FT, MACH], got {excerpt(item)}")
+            out.append((_number(item[0]), _number(item[1])))
+        return tuple(out)
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        _check_steps(self)
+        if self.bisection_tol_deg > self.scan_step_deg:
+            raise ValueError(f"bisection_tol_deg ({self.bisection_tol_deg}) must not exceed scan_step_deg "
+                             f"({self.scan_step_deg})")
+        n = len(self.altitude_ft) * len(self.mach)
+        if n > self.max_conditions:
+            raise ValueError(f"the grid has {n} conditions (altitude x Mach), above max_conditions = "
+                             f"{self.max_conditions}; set max_conditions: {n} if you mean it")
+        for h, m in self.check:
+            if h not in self.altitude_ft or m not in self.mach:
+                raise ValueError(f"check: [{h:g}, {m:g}] is not a condition of the grid (altitude_ft "
+                                 f"{list(self.altitude_ft)}, mach {list(self.mach)})")
+        return self
+
+    def source(self, altitude_ft: float, mach: float) -> JSBSimSource:
+        """The ``jsbsim:`` source of one condition (paths as written, relative to the campaign file)."""
+        d = self.model_dump(include=set(JSBSimImport.model_fields))
+        return JSBSimSource.model_validate({**d, "aircraft": self.aircraft, "altitude_ft": altitude_ft,
+                                            "mach": mach})
+
+
 class Campaign(BaseModel):
     model_config = _STRICT
     name: str
@@ -681,8 +803,9 @@ class Campaign(BaseModel):
     description: str = ""
     output: str | None = None
     settings: Settings = Settings()
-    studies: tuple[Study, ...] = Field(min_length=1)
+    studies: tuple[Study, ...] = ()
     ensemble: tuple[Ensemble, ...] = ()
+    jump_map: tuple[JumpMap, ...] = ()
     schema_version: int = SCHEMA_VERSION
     max_runs: int = Field(default=DEFAULT_MAX_RUNS, ge=1)
 
@@ -732,6 +855,25 @@ class Campaign(BaseModel):
         if not isinstance(v, (list, tuple)):
             raise ValueError(f"must be a list of ensembles ({{airplane: A, n: 64}}), got {excerpt(v)}")
         return v
+
+    @field_validator("jump_map", mode="before")
+    @classmethod
+    def _maps(cls, v):
+        if isinstance(v, dict):  # one map may be given as a mapping
+            return [v]
+        if not isinstance(v, (list, tuple)):
+            raise ValueError(f"must be a list of jump maps ({{name: m, aircraft: f16, altitude_ft: ..., "
+                             f"mach: ...}}), got {excerpt(v)}")
+        return v
+
+    @model_validator(mode="after")
+    def _something(self):
+        if not self.studies and not self.jump_map:
+            raise ValueError("studies: the campaign needs at least one study (or a jump_map: block)")
+        names = [m.name for m in self.jump_map]
+        if len(set(names)) != len(names):
+            raise ValueError(f"jump_map: duplicate names in {names}")
+        return self
 
     @model_validator(mode="after")
     def _unique_ensembles(self):
@@ -788,9 +930,9 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
     """Validate a campaign mapping; resolve and load its airplanes. Raises :class:`CampaignError`."""
     if not isinstance(data, dict):
         raise CampaignError(f"{source}: the file must hold a mapping of keys, got {type(data).__name__}")
-    if not {"studies", "settings"} & set(data):
+    if not {"studies", "settings", "jump_map"} & set(data):
         # some other YAML file: say so, and print nothing of what it holds
-        raise CampaignError(f"{source}: not a campaign file (it has neither 'studies' nor 'settings')")
+        raise CampaignError(f"{source}: not a campaign file (it has none of 'studies', 'settings', 'jump_map')")
     try:
         camp = Campaign.model_validate(data)
     except ValidationError as err:
@@ -834,6 +976,8 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
                                 f"{excerpt(s.airplane)} has no JSBSim source (no 'jsbsim-source:' provenance line)")
     for i, e in enumerate(camp.ensemble):
         _check_prior(e, base_dir, f"{source}: ensemble[{i}].prior")
+    for i, m in enumerate(camp.jump_map):
+        _check_jsbsim(m.source(m.altitude_ft[0], m.mach[0]), base_dir, f"{source}: jump_map[{i}]")
     return LoadedCampaign(camp, airplanes, source, base_dir)
 
 

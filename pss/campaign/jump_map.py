@@ -1,0 +1,368 @@
+"""A jump map over the flight envelope: the predicted critical aileron of a JSBSim aircraft over
+altitude x Mach (issue 23, item 4), run as a campaign's ``jump_map:`` block or by :func:`run_jump_map`.
+
+Per condition (altitude, Mach) of the grid, one job (:func:`evaluate_condition`, on the campaign's
+engine: process pool or Dask, persisted in a :class:`~pss.campaign.store.CaseStore` the moment it
+finishes, so a killed map resumes where it stopped):
+
+1. **Import.** The aircraft is trimmed and its Appendix-B file extracted (:func:`pss.import_jsbsim`
+   through the campaign's import cache, :func:`pss.campaign.imports.cached_import`), into its own
+   folder ``<out>/jump_map/<name>/<ref>/`` (each condition its own open-loop root, so that parallel
+   workers never write the same file). A condition that does not trim is a result (``no_trim``, with
+   the trim's reason: which axis failed and what would help), as is an aircraft the import refuses.
+2. **Prediction**, per elevator value, on the aileron side da > 0 up to ``da_max_deg`` (the aircraft
+   are near-symmetric; the map shows one side): by a *predictor*, a plain function
+   ``predictor(ap, de_deg, da_max_deg, degree) -> dict`` whose default, :func:`extracted_predictor`,
+   reads the extracted file with :func:`pss.critical_controls`. Another predictor (one of the full
+   JSBSim model) plugs in as the ``predictor`` argument; its qualified name enters the job keys and the
+   table. The predicted critical aileron is the basic branch's fold, or, where the basic branch has no
+   fold in the range, the aileron where it first loses stability; the first other stable branch stands
+   beside it (where a jump becomes possible).
+3. **Surface limit.** The aileron stop of the adapter (its primary da surface's range, the real
+   airplane's even where the adapter extends the authority as an experiment): a critical aileron past
+   it is *not reachable*, which is the answer for a pilot.
+4. **Gravity dominance** (:func:`pss.gravity_dominance.gravity_dominance`): the gravity-free and
+   Appendix-A runs of the imported file at one aileron below the prediction (``gravity_margin_deg``
+   below the critical aileron, or at the stop when that is lower or no critical aileron exists) end
+   apart: the weight drives the motion there, and no PSS verdict applies.
+
+Then the **native check** at a sample of the conditions (every ``check_every``-th of the grid in
+altitude-major order, and the explicit ``check`` list): the campaign's onset search
+(:func:`pss.campaign.jobs.onset_spec`, scan ``scan_step_deg`` refined to ``bisection_tol_deg``) in
+the original JSBSim model (``jsbsim_native``), on the same engine and store; the table gives its first
+onset and ``native_minus_predicted_deg``.
+
+Table ``tables/jump_map__<name>.{csv,parquet}``: one row per (condition, elevator value), the columns of
+:data:`COLUMNS` (units in the names).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import traceback
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import pandas as pd
+
+from .jobs import airplane_fingerprint, code_fingerprint, job_key, onset_spec
+from .schema import JSBSimSource, JumpMap
+from .store import CaseStore
+
+#: Columns of the jump-map table, in order.
+COLUMNS = ("aircraft", "altitude_ft", "mach", "de_deg", "status", "reason", "critical_da_deg", "critical_kind",
+           "basic_fold_da_deg", "stability_loss_da_deg", "first_other_stable_da_deg", "first_other_stable_branch",
+           "da_limit_deg", "reachable", "gravity_dominated", "gravity_da_deg", "gravity_reason", "checked",
+           "native_status", "native_onset_da_deg", "native_minus_predicted_deg", "native_reason", "predictor",
+           "import_file", "import_warnings", "condition_s")
+#: Status of a condition: the prediction stands; no trim; the import refused the aircraft; an
+#: internal error (its type and message in ``reason``; a defect to report, never a verdict).
+STATUSES = ("ok", "no_trim", "refused", "error")
+JUMP_MAP_FORMAT = 1
+
+Predictor = Callable[..., dict]
+
+
+def extracted_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> dict:
+    """The prediction from the extracted Appendix-B file (the default predictor of the map).
+
+    Parameters
+    ----------
+    ap : the imported airplane. de_deg : elevator, deg. da_max_deg : the aileron range 0 .. this, deg.
+    degree : PSS polynomial degree (5: Eq. 16, 9: Eq. 15).
+
+    Returns
+    -------
+    dict: ``basic_fold_da_deg`` (NaN: no fold in the range), ``stability_loss_da_deg`` (the first
+    aileron at which the basic branch is unstable, NaN: stable throughout; only looked for without a
+    fold), ``first_other_stable_da_deg`` and ``first_other_stable_branch``, all deg and for da > 0.
+    """
+    from .. import api
+
+    cc = api.critical_controls(ap, de_deg=de_deg, da_deg=(0.0, da_max_deg), degree=degree)
+    row = cc[cc["side"] == 1].iloc[0]
+    out = {"basic_fold_da_deg": float(row["basic_fold_da_deg"]), "stability_loss_da_deg": math.nan,
+           "first_other_stable_da_deg": float(row["first_other_stable_da_deg"]),
+           "first_other_stable_branch": str(row["first_other_stable_branch"] or "")}
+    if not math.isfinite(out["basic_fold_da_deg"]):
+        br = api.branches(ap, de_deg=de_deg, dr_deg=0.0, da_deg=(0.0, da_max_deg), degree=degree)
+        basic = br[br["basic"].astype(bool) & (br["da_deg"] >= 0)].sort_values("da_deg")
+        unstable = basic[~basic["stable"].astype(bool)]
+        if len(unstable):
+            out["stability_loss_da_deg"] = float(unstable["da_deg"].iloc[0])
+    return out
+
+
+def code_key() -> str:
+    """The simulators' code fingerprint and this map's own code (the predictor's API, the gravity test,
+    the import cache): an edit of any of them evaluates the conditions again."""
+    import hashlib
+
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256(code_fingerprint().encode())
+    for name in ("campaign/jump_map.py", "campaign/imports.py", "api.py", "gravity_dominance.py"):
+        h.update((root / name).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def predictor_name(predictor: Predictor) -> str:
+    return f"{predictor.__module__}.{predictor.__qualname__}"
+
+
+def critical_of(pred: dict) -> tuple[float, str]:
+    """(critical aileron deg, kind): the basic fold, else the basic branch's loss of stability."""
+    if math.isfinite(pred["basic_fold_da_deg"]):
+        return pred["basic_fold_da_deg"], "basic fold"
+    if math.isfinite(pred["stability_loss_da_deg"]):
+        return pred["stability_loss_da_deg"], "loss of stability"
+    return math.nan, "none in range"
+
+
+def gravity_aileron_deg(critical_deg: float, limit_deg: float, margin_deg: float) -> float:
+    """The aileron of the gravity-dominance test: ``margin_deg`` below the prediction (half of it when
+    that leaves less than half), at most the stop; the stop (capped by the range) without a prediction."""
+    if not math.isfinite(critical_deg):
+        return limit_deg
+    da = critical_deg - margin_deg if critical_deg - margin_deg >= 0.5 * critical_deg else 0.5 * critical_deg
+    return min(da, limit_deg)
+
+
+# --- planning -------------------------------------------------------------------------------------
+def grid(block: JumpMap) -> list[tuple[float, float]]:
+    """The conditions (altitude_ft, mach), altitude-major, each axis in ascending order."""
+    return [(float(h), float(m)) for h in sorted(block.altitude_ft) for m in sorted(block.mach)]
+
+
+def checked_conditions(block: JumpMap) -> set[tuple[float, float]]:
+    """The conditions of the native check: every ``check_every``-th of :func:`grid` (from the first)
+    and the explicit ``check`` list (each must be on the grid; the schema says so)."""
+    conds = grid(block)
+    out = set(conds[::block.check_every]) if block.check_every else set()
+    return out | {(float(h), float(m)) for h, m in block.check}
+
+
+def source_of(block: JumpMap, altitude_ft: float, mach: float, base_dir: Path | None) -> JSBSimSource:
+    """The import of one condition, with the adapter file and root made absolute (a worker has no
+    campaign folder)."""
+    src = block.source(altitude_ft, mach)
+    upd = {}
+    if base_dir is not None and src.root is not None and not Path(src.root).is_absolute():
+        upd["root"] = str((base_dir / src.root).resolve())
+    if base_dir is not None and src.adapter is not None and src.adapter.endswith((".yaml", ".yml")) \
+            and not Path(src.adapter).is_absolute():
+        upd["adapter"] = str((base_dir / src.adapter).resolve())
+    return src.model_copy(update=upd) if upd else src
+
+
+def condition_spec(block: JumpMap, altitude_ft: float, mach: float, base_dir: Path | None,
+                   predictor: Predictor) -> dict:
+    """The job spec of one condition (plain values; its key names the cached result)."""
+    src = source_of(block, altitude_ft, mach, base_dir)
+    return {"kind": "jump_map_condition", "format": JUMP_MAP_FORMAT, "block": block.name,
+            "source": src.model_dump(mode="json"), "de_deg": [float(x) for x in block.de_deg],
+            "da_max_deg": float(block.da_max_deg), "degree": int(block.degree), "gravity": bool(block.gravity),
+            "gravity_margin_deg": float(block.gravity_margin_deg), "t_end_s": float(block.t_end_s),
+            "predictor": predictor_name(predictor), "code": code_key()}
+
+
+# --- evaluation of one condition (a worker's job) --------------------------------------------------
+def evaluate_condition(job: tuple[str, dict, str, Predictor]) -> tuple[str, dict, dict]:
+    """Worker entry point: (key, spec, folder, predictor) -> (key, result, {}). Never raises for a
+    condition: a trim failure, a refusal or an internal error is the condition's result."""
+    from ..airplane_file import load_airplane
+    from ..core.errors import PssError
+    from ..jsbsim_bridge.common import JSBSimError
+    from ..jsbsim_bridge.native import TrimError
+    from .imports import cached_import
+
+    key, spec, folder, predictor = job
+    t0 = time.perf_counter()
+    src = JSBSimSource.model_validate(spec["source"])
+    res = {"status": "ok", "reason": "", "import_file": "", "import_warnings": "", "da_limit_deg": math.nan,
+           "rows": [], "seconds": math.nan}
+    try:
+        path, meta, _ = cached_import(src, None, Path(folder) / src.ref, src.ref)
+    except TrimError as err:
+        res.update(status="no_trim", reason=str(err))
+    except (JSBSimError, PssError) as err:
+        res.update(status="refused", reason=str(err))
+    except Exception as err:  # noqa: BLE001 - an internal error is shown as one, the map goes on
+        res.update(status="error", reason=traceback.format_exception_only(type(err), err)[-1].strip())
+    if res["status"] != "ok":
+        res["seconds"] = time.perf_counter() - t0
+        return key, res, {}
+    res["import_file"] = str(path)
+    res["import_warnings"] = "; ".join(meta["warnings"] + [f"self-checks failed: {c}" for c in meta["failed_checks"]])
+    lim = meta.get("limits_rad", {}).get("da")
+    res["da_limit_deg"] = float(np.degrees(max(abs(lim[0]), abs(lim[1])))) if lim else math.nan
+    try:
+        ap = load_airplane(str(path))
+        for de in spec["de_deg"]:
+            res["rows"].append(_predict_one(ap, de, spec, predictor, res["da_limit_deg"]))
+    except Exception as err:  # noqa: BLE001
+        res.update(status="error", reason="prediction failed: " +
+                   traceback.format_exception_only(type(err), err)[-1].strip(), rows=[])
+    res["seconds"] = time.perf_counter() - t0
+    return key, res, {}
+
+
+def _predict_one(ap, de: float, spec: dict, predictor: Predictor, limit_deg: float) -> dict:
+    from ..gravity_dominance import gravity_dominance
+
+    pred = dict(predictor(ap, de, spec["da_max_deg"], spec["degree"]))
+    crit, kind = critical_of(pred)
+    row = {"de_deg": float(de), **pred, "critical_da_deg": crit, "critical_kind": kind,
+           "gravity_dominated": None, "gravity_da_deg": math.nan, "gravity_reason": "not checked"}
+    if spec["gravity"]:
+        lim = min(limit_deg, spec["da_max_deg"]) if math.isfinite(limit_deg) else spec["da_max_deg"]
+        da_g = gravity_aileron_deg(crit, lim, spec["gravity_margin_deg"])
+        g = gravity_dominance(ap, da_g, de, 0.0, t_end=spec["t_end_s"])
+        row.update(gravity_dominated=bool(g["dominated"]), gravity_da_deg=float(da_g),
+                   gravity_reason=g["why"] or "the gravity-free and Appendix-A runs end together")
+    return row
+
+
+# --- the native check ------------------------------------------------------------------------------
+def native_search(block: JumpMap, ap, ref: str, de: float, pred_row: dict) -> tuple[str, dict, object]:
+    """The onset search of the original model at one checked condition and elevator (side da > 0)."""
+    extra = [x for x in (pred_row.get("critical_da_deg"), pred_row.get("first_other_stable_da_deg"))
+             if x is not None and math.isfinite(x)]
+    spec = onset_spec(side=1, da_max_deg=block.da_max_deg, tol_deg=block.bisection_tol_deg,
+                      step_deg=block.scan_step_deg, extra_deg=extra, model="jsbsim_native", de_deg=de, dr_deg=0.0,
+                      airplane=ref, fingerprint=airplane_fingerprint(ap), t_end_s=block.t_end_s,
+                      window_s=block.t_end_s, window_bank_deg=None, dt_out_s=0.02, degree=block.degree,
+                      pulse_s=None)
+    return job_key(spec), spec, ap
+
+
+# --- the whole map ---------------------------------------------------------------------------------
+def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, workers: int | None = None,
+              scheduler=None, console=None, predictor: Predictor = extracted_predictor) -> pd.DataFrame:
+    """Evaluate (or reuse) every condition of ``block`` and its native checks; returns the table.
+
+    Everything lives under ``out/jump_map/<name>/`` (imports, ``cases/`` of the store); the caller
+    writes the table. ``workers``/``scheduler`` as for :func:`pss.campaign.engine.execute`.
+    """
+    from ..airplane_file import load_airplane
+    from .engine import default_workers, execute, executor, progress
+
+    folder = (Path(out) / "jump_map" / block.name).resolve()
+    store = CaseStore(folder)
+    store.ensure()
+    conds = grid(block)
+    specs = [(h, m, condition_spec(block, h, m, base_dir, predictor)) for h, m in conds]
+    keys = [job_key(s) for _, _, s in specs]
+    todo = [(k, s) for k, (_, _, s) in zip(keys, specs) if not store.done(k)]
+    if todo:
+        ex = executor(workers if scheduler is None else None, scheduler)
+        try:
+            with progress(console) as prog:
+                task = prog.add_task(f"jump map {block.name}", total=len(conds), completed=len(conds) - len(todo))
+                inflight = {ex.submit(evaluate_condition, (k, s, str(folder), predictor)): (k, s) for k, s in todo}
+                while inflight:
+                    for fut in ex.wait(list(inflight)):
+                        k, s = inflight.pop(fut)
+                        _, res, _ = fut.result()
+                        store.put(k, s, res, {})
+                        prog.advance(task)
+        finally:
+            ex.close()
+    results = {k: store.get(k)["result"] for k in keys}
+    # native checks: one onset search per checked, predicted condition and elevator value
+    checked = checked_conditions(block)
+    searches, where = [], {}
+    for (h, m, s), k in zip(specs, keys):
+        r = results[k]
+        if (h, m) not in checked or r["status"] != "ok":
+            continue
+        ap = load_airplane(r["import_file"])
+        ref = JSBSimSource.model_validate(s["source"]).ref
+        for row in r["rows"]:
+            sk, sspec, sap = native_search(block, ap, ref, row["de_deg"], row)
+            searches.append((sk, sspec, sap))
+            where[(h, m, row["de_deg"])] = sk
+    if searches:
+        execute([], store, searches=searches, workers=workers or (None if scheduler else default_workers()),
+                scheduler=scheduler, console=console)
+    rows = []
+    for (h, m, s), k in zip(specs, keys):
+        r = results[k]
+        base = {"aircraft": block.aircraft, "altitude_ft": h, "mach": m, "status": r["status"],
+                "reason": r["reason"], "da_limit_deg": r["da_limit_deg"], "predictor": s["predictor"],
+                "import_file": _rel(r["import_file"], out), "import_warnings": r["import_warnings"],
+                "condition_s": r["seconds"]}
+        per_de = r["rows"] or [{"de_deg": float(de)} for de in block.de_deg]
+        for row in per_de:
+            d = {**base, **row}
+            crit = d.get("critical_da_deg", math.nan)
+            d["reachable"] = (None if r["status"] != "ok" else
+                              bool(math.isfinite(crit) and not (crit > r["da_limit_deg"])))
+            d["checked"] = (h, m, d["de_deg"]) in where
+            d.update(native_status="", native_onset_da_deg=math.nan, native_minus_predicted_deg=math.nan,
+                     native_reason="")
+            if d["checked"]:
+                nr = store.get(where[(h, m, d["de_deg"])])["result"]
+                onset = nr["onset_da_deg"] if nr["onset_da_deg"] is not None else math.nan
+                d.update(native_status=nr["status"], native_onset_da_deg=float(onset),
+                         native_minus_predicted_deg=float(onset - crit) if math.isfinite(crit) else math.nan,
+                         native_reason=nr["reason"])
+            rows.append(d)
+    df = pd.DataFrame(rows)
+    for c in COLUMNS:
+        if c not in df:
+            df[c] = math.nan
+    df = df[list(COLUMNS)]
+    for c in COLUMNS:
+        if c.endswith(("_deg", "_ft", "_s")) or c == "mach":  # JSON keeps NaN as null
+            df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
+    for c in ("reachable", "gravity_dominated"):
+        df[c] = df[c].astype("boolean")
+    df["checked"] = df["checked"].astype(bool)
+    return df
+
+
+def _rel(path: str, out) -> str:
+    if not path:
+        return ""
+    try:
+        return str(Path(path).resolve().relative_to(Path(out).resolve()))
+    except ValueError:
+        return str(path)
+
+
+def summary(df: pd.DataFrame) -> dict:
+    """Counts of a map (conditions = altitude x Mach; rows = conditions x elevator values) and the native
+    check's |error| median and worst over the checked rows where both onset and prediction exist."""
+    cond = df.drop_duplicates(["altitude_ft", "mach"])
+    err = df.loc[df["checked"], "native_minus_predicted_deg"].abs().dropna()
+    ok = df[df["status"] == "ok"]
+    return {"conditions": int(len(cond)), "trimmed": int((cond["status"] == "ok").sum()),
+            "no_trim": int((cond["status"] == "no_trim").sum()), "refused": int((cond["status"] == "refused").sum()),
+            "errors": int((cond["status"] == "error").sum()), "rows": int(len(df)),
+            "predicted": int(ok["critical_da_deg"].notna().sum()),
+            "reachable": int(ok["reachable"].fillna(False).astype(bool).sum()),
+            "gravity_dominated": int(ok["gravity_dominated"].fillna(False).astype(bool).sum()),
+            "checked": int(df["checked"].sum()), "native_compared": int(len(err)),
+            "native_abs_error_median_deg": float(err.median()) if len(err) else math.nan,
+            "native_abs_error_worst_deg": float(err.max()) if len(err) else math.nan}
+
+
+def write_block(block: JumpMap, df: pd.DataFrame, out: Path) -> str:
+    """Write ``tables/jump_map__<name>.{csv,parquet}``; returns the Parquet path relative to ``out``."""
+    from .tables import write_table
+
+    write_table(df, Path(out) / "tables" / f"jump_map__{block.name}")
+    return f"tables/jump_map__{block.name}.parquet"
+
+
+def run_jump_maps(lc, out: Path, *, workers=None, scheduler=None, console=None) -> list[dict]:
+    """Every ``jump_map:`` block of a campaign; returns the manifest's entries (name, aircraft, table,
+    summary, the block's settings)."""
+    entries = []
+    for block in lc.campaign.jump_map:
+        df = run_block(block, out, base_dir=lc.base_dir, workers=workers, scheduler=scheduler, console=console)
+        entries.append({"name": block.name, "aircraft": block.aircraft, "table": write_block(block, df, out),
+                        "summary": summary(df), "settings": block.model_dump(mode="json")})
+    return entries
