@@ -366,3 +366,45 @@ def run_jump_maps(lc, out: Path, *, workers=None, scheduler=None, console=None) 
         entries.append({"name": block.name, "aircraft": block.aircraft, "table": write_block(block, df, out),
                         "summary": summary(df), "settings": block.model_dump(mode="json")})
     return entries
+
+
+def run_jump_map(aircraft: str, altitude_ft, mach, de_deg=(0.0,), out: str | Path = "reports/jump_map", *,
+                 name: str | None = None, workers: int | None = None, scheduler=None, console=None,
+                 predictor: Predictor = extracted_predictor, draw: bool = True, **keys) -> tuple[pd.DataFrame, dict]:
+    """A jump map without a campaign file (``pss jump-map``): the block ``{aircraft, altitude_ft, mach,
+    de_deg, **keys}`` (keys and defaults of :class:`~pss.campaign.schema.JumpMap`; axes as lists or
+    ``"LO:HI:STEP"``) into ``out`` (``tables/jump_map__<name>.*``, ``figures/jump_map__<name>.png``,
+    the imports and the store under ``jump_map/<name>/``; resumable, locked while it runs).
+
+    Returns (the table, its :func:`summary`). Bad input raises
+    :class:`~pss.campaign.schema.CampaignError` naming the option and the value, before anything is written.
+    """
+    import re
+
+    from .schema import parse_campaign
+    from .store import RunLock
+
+    name = name or re.sub(r"[^A-Za-z0-9_\-]", "_", str(aircraft)) or "map"
+    block = {"name": name, "aircraft": aircraft, "altitude_ft": _plain(altitude_ft), "mach": _plain(mach),
+             "de_deg": _plain(de_deg), **{k: v for k, v in keys.items() if v is not None}}
+    lc = parse_campaign({"name": name, "jump_map": [block]}, source="pss jump-map", base_dir=Path.cwd())
+    blk = lc.campaign.jump_map[0]
+    out = Path(out)
+    with RunLock(out):
+        t0 = time.perf_counter()
+        df = run_block(blk, out, base_dir=Path.cwd(), workers=workers, scheduler=scheduler, console=console,
+                       predictor=predictor)
+        write_block(blk, df, out)
+        s = summary(df)
+        s["wall_s"] = time.perf_counter() - t0
+        if draw:
+            from ..report.jump_map import figure
+
+            figure(df, out / "figures" / f"jump_map__{blk.name}.png",
+                   f"{aircraft}: predicted critical aileron over the flight envelope")
+    return df, s
+
+
+def _plain(v):
+    """Tuples (from a caller) as lists, the schema's spelling."""
+    return list(v) if isinstance(v, tuple) else v

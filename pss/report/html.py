@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import claims, envelope, figures, summary
+from . import claims, envelope, figures, jump_map, summary
 from .provenance import write_provenance
 
 CSS = """
@@ -257,6 +257,7 @@ def build_report(out_dir: str | Path) -> Path:
         from .ensemble import campaign_block
 
         parts.append(campaign_block(man))
+    parts.append(jump_map.section(out, man))  # the campaign's jump_map: blocks (pss.campaign.jump_map)
 
     # --- the summary: what a researcher reads first
     parts.append("<h2 id=summary>Summary</h2>")

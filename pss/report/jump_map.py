@@ -1,0 +1,153 @@
+"""The jump map drawn as a map (altitude vs Mach) and its report section (:mod:`pss.campaign.jump_map`).
+
+One panel per elevator value. Each condition is a cell of the altitude x Mach grid, coloured by the
+predicted critical aileron (deg; the basic fold, or the basic branch's loss of stability). Marked on
+top: ``//`` hatching where that aileron lies past the stop (not reachable), a grey cell with ``xx``
+where the aircraft does not trim (or the import refused it), ``..`` where gravity dominates (no PSS
+verdict applies), an empty cell where no critical aileron lies in the range; each checked condition
+carries a black ring with the native onset's error (native minus predicted, deg) or what the original
+model did instead.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+
+def _edges(values: np.ndarray) -> np.ndarray:
+    """Cell edges around sorted grid values (midpoints; half a step beyond the ends)."""
+    v = np.asarray(values, float)
+    if len(v) == 1:
+        d = max(abs(v[0]) * 0.1, 0.05 if v[0] < 10 else 1000.0)
+        return np.array([v[0] - d, v[0] + d])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+
+
+def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
+    """Draw the map of one block's table into ``path`` (PNG); returns the path."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch, Rectangle
+
+    des = sorted(df["de_deg"].unique())
+    alts = np.array(sorted(df["altitude_ft"].unique()))
+    machs = np.array(sorted(df["mach"].unique()))
+    xe, ye = _edges(machs), _edges(alts)
+    crit = df["critical_da_deg"].to_numpy(float)
+    finite = crit[np.isfinite(crit)]
+    vmin, vmax = (float(finite.min()), float(finite.max())) if len(finite) else (0.0, 1.0)
+    if vmax - vmin < 1e-6:
+        vmin, vmax = vmin - 1.0, vmax + 1.0
+    n = len(des)
+    fig, axes = plt.subplots(1, n, figsize=(1.6 + 4.6 * n, 5.0), squeeze=False, constrained_layout=True)
+    cmap = plt.get_cmap("viridis")
+    mesh = None
+    for ax, de in zip(axes[0], des):
+        sub = df[df["de_deg"] == de]
+        Z = np.full((len(alts), len(machs)), np.nan)
+        for _, r in sub.iterrows():
+            i, j = int(np.searchsorted(alts, r["altitude_ft"])), int(np.searchsorted(machs, r["mach"]))
+            Z[i, j] = r["critical_da_deg"]
+        mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(Z), cmap=cmap, vmin=vmin, vmax=vmax)
+        for _, r in sub.iterrows():
+            i, j = int(np.searchsorted(alts, r["altitude_ft"])), int(np.searchsorted(machs, r["mach"]))
+            x0, w, y0, h = xe[j], xe[j + 1] - xe[j], ye[i], ye[i + 1] - ye[i]
+            cx, cy = x0 + w / 2, y0 + h / 2
+            if r["status"] != "ok":
+                ax.add_patch(Rectangle((x0, y0), w, h, facecolor="0.8", edgecolor="0.4", hatch="xx", lw=0.5))
+                ax.text(cx, cy, "no trim" if r["status"] == "no_trim" else r["status"], ha="center", va="center",
+                        fontsize=8, color="0.1")
+                continue
+            if r["reachable"] is False or (pd.notna(r["reachable"]) and not bool(r["reachable"])):
+                ax.add_patch(Rectangle((x0, y0), w, h, fill=False, edgecolor="white", hatch="//", lw=0))
+            if pd.notna(r["gravity_dominated"]) and bool(r["gravity_dominated"]):
+                ax.add_patch(Rectangle((x0, y0), w, h, fill=False, edgecolor="orange", hatch="..", lw=1.5))
+            text = f"{r['critical_da_deg']:.1f}" if math.isfinite(r["critical_da_deg"]) else "none"
+            if math.isfinite(r["da_limit_deg"]):
+                text += f"\nstop {r['da_limit_deg']:.1f}"
+            ax.text(cx, cy + 0.22 * h, text, ha="center", va="center", fontsize=8,
+                    color="black" if not math.isfinite(r["critical_da_deg"]) else "white",
+                    bbox=dict(boxstyle="round,pad=0.15", fc=(0, 0, 0, 0.35), lw=0))
+            if bool(r["checked"]):
+                err = r["native_minus_predicted_deg"]
+                if math.isfinite(err):
+                    lab = f"{err:+.1f}"
+                elif math.isfinite(r["native_onset_da_deg"]):
+                    lab = f"onset {r['native_onset_da_deg']:.1f}"
+                else:
+                    lab = r["native_status"] or "?"
+                ax.plot([cx], [cy - 0.18 * h], "o", ms=20, mfc="white", mec="black", mew=1.5)
+                ax.text(cx, cy - 0.18 * h, lab, ha="center", va="center", fontsize=6.5, color="black")
+        ax.set_xlim(xe[0], xe[-1])
+        ax.set_ylim(ye[0], ye[-1])
+        ax.set_xticks(machs)
+        ax.set_yticks(alts)
+        ax.set_xlabel("Mach number")
+        ax.set_ylabel("altitude, ft")
+        ax.set_title(f"\u03b4e = {de:g} deg")
+    cb = fig.colorbar(mesh, ax=axes[0].tolist(), shrink=0.9)
+    cb.set_label("predicted critical aileron \u03b4a, deg")
+    handles = [Patch(facecolor="0.5", edgecolor="white", hatch="//", label="past the stop: not reachable"),
+               Patch(facecolor="0.8", edgecolor="0.4", hatch="xx", label="no trim / refused"),
+               Patch(facecolor="white", edgecolor="orange", hatch="..", label="gravity dominates"),
+               plt.Line2D([], [], marker="o", ls="", ms=10, mfc="white", mec="black",
+                          label="native onset checked: native \u2212 predicted, deg")]
+    fig.legend(handles=handles, loc="outside lower center", ncol=2 if n == 1 else 4, fontsize=8, frameon=False)
+    fig.suptitle(title, fontsize=10)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def summary_text(s: dict) -> str:
+    """One sentence of a map's counts (pss.campaign.jump_map.summary)."""
+    med, worst = s["native_abs_error_median_deg"], s["native_abs_error_worst_deg"]
+    native = (f"native onset checked on {s['checked']} rows, compared on {s['native_compared']}: |native "
+              f"\u2212 predicted| median {med:.2f} deg, worst {worst:.2f} deg" if s["native_compared"] else
+              f"native onset checked on {s['checked']} rows, none with both an onset and a prediction")
+    return (f"{s['conditions']} conditions: {s['trimmed']} trimmed, {s['no_trim']} without trim, {s['refused']} "
+            f"refused, {s['errors']} internal errors; of {s['rows']} rows (conditions x \u03b4e) {s['predicted']} "
+            f"with a predicted critical aileron, {s['reachable']} of them reachable within the stop, "
+            f"{s['gravity_dominated']} gravity-dominated; {native}.")
+
+
+def section(out: Path, man: dict) -> str:
+    """The report's jump-map section (empty when the run has no jump_map: block); draws the figures."""
+    maps = man.get("jump_maps") or []
+    if not maps:
+        return ""
+    parts = ["<h2 id=jump-maps>Jump maps over the flight envelope</h2><p class=note>Each cell is one flight "
+             "condition of the JSBSim aircraft, imported (trimmed and extracted) there; its colour is the "
+             "predicted critical aileron (the basic branch's fold, or where it loses stability without one), "
+             "with the aileron stop beside it: hatched <code>//</code> past the stop (not reachable: no jump "
+             "the pilot can command), grey <code>xx</code> where the aircraft does not trim, orange dots where "
+             "the gravity-free and Appendix-A runs end apart (the weight drives the motion; no PSS verdict "
+             "applies). Ringed cells: the original JSBSim model's onset search, native minus predicted, deg. "
+             "One side (\u03b4a &gt; 0).</p>"]
+    for m in maps:
+        df = pd.read_parquet(out / m["table"])
+        png = figure(df, out / "figures" / f"jump_map__{m['name']}.png",
+                     f"{m['aircraft']}: predicted critical aileron over the flight envelope ({m['name']})")
+        rel = png.relative_to(out).as_posix()
+        csv = m["table"].removesuffix(".parquet") + ".csv"
+        parts.append(f"<h3 id=\"jump-map-{html.escape(m['name'])}\">{html.escape(m['aircraft'])}: "
+                     f"{html.escape(m['name'])}</h3><img src=\"{html.escape(rel)}\" alt=\"jump map "
+                     f"{html.escape(m['name'])}\" style=\"max-width:100%\"><p>{html.escape(summary_text(m['summary']))}"
+                     f" Table: <a href=\"{html.escape(csv)}\">{html.escape(csv)}</a> (one row per condition and "
+                     "\u03b4e, the trim's reason where there is none).</p>")
+        bad = df[df["status"] != "ok"].drop_duplicates(["altitude_ft", "mach"])
+        if len(bad):
+            parts.append("<ul class=note>" + "".join(
+                f"<li>{r['altitude_ft']:g} ft, Mach {r['mach']:g}: {html.escape(r['status'])}: "
+                f"{html.escape(str(r['reason']))}</li>" for _, r in bad.iterrows()) + "</ul>")
+    return "\n".join(parts)
