@@ -34,6 +34,9 @@ onset and ``native_minus_predicted_deg``.
 
 Table ``tables/jump_map__<name>.{csv,parquet}``: one row per (condition, elevator value), the columns of
 :data:`COLUMNS` (units in the names).
+
+On Dask, the workers write the imports into the output folder as the local pool does: the native
+checks (run by this process's engine) and the table's ``import_file`` need that folder shared.
 """
 
 from __future__ import annotations
@@ -246,7 +249,7 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
     writes the table. ``workers``/``scheduler`` as for :func:`pss.campaign.engine.execute`.
     """
     from ..airplane_file import load_airplane
-    from .engine import default_workers, execute, executor, progress
+    from .engine import execute, executor, progress
 
     folder = (Path(out) / "jump_map" / block.name).resolve()
     store = CaseStore(folder)
@@ -284,8 +287,7 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
             searches.append((sk, sspec, sap))
             where[(h, m, row["de_deg"])] = sk
     if searches:
-        execute([], store, searches=searches, workers=workers or (None if scheduler else default_workers()),
-                scheduler=scheduler, console=console)
+        execute([], store, searches=searches, workers=workers, scheduler=scheduler, console=console)
     rows = []
     for (h, m, s), k in zip(specs, keys):
         r = results[k]
@@ -357,14 +359,21 @@ def write_block(block: JumpMap, df: pd.DataFrame, out: Path) -> str:
     return f"tables/jump_map__{block.name}.parquet"
 
 
-def run_jump_maps(lc, out: Path, *, workers=None, scheduler=None, console=None) -> list[dict]:
+def run_jump_maps(lc, out: Path, *, workers=None, scheduler=None, console=None,
+                  predictor: Predictor = extracted_predictor) -> list[dict]:
     """Every ``jump_map:`` block of a campaign; returns the manifest's entries (name, aircraft, table,
-    summary, the block's settings)."""
+    summary, the block's settings, the predictor's name)."""
     entries = []
     for block in lc.campaign.jump_map:
-        df = run_block(block, out, base_dir=lc.base_dir, workers=workers, scheduler=scheduler, console=console)
+        df = run_block(block, out, base_dir=lc.base_dir, workers=workers, scheduler=scheduler, console=console,
+                       predictor=predictor)
+        s = summary(df)
         entries.append({"name": block.name, "aircraft": block.aircraft, "table": write_block(block, df, out),
-                        "summary": summary(df), "settings": block.model_dump(mode="json")})
+                        "summary": s, "settings": block.model_dump(mode="json"),
+                        "predictor": predictor_name(predictor)})
+        if console is not None:
+            console.print(f"jump map {block.name} ({block.aircraft}): {s['conditions']} conditions, {s['trimmed']} "
+                          f"trimmed, {s['checked']} native checks -> {entries[-1]['table']}")
     return entries
 
 
