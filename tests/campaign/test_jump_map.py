@@ -124,3 +124,20 @@ def test_one_native_check_at_the_condition_of_issue_23(tmp_path):
     assert r["checked"] and r["native_status"] == "ok", r["native_reason"]
     assert 31.98 - 0.05 <= r["native_onset_da_deg"] <= 31.98 + 2.0 + 0.05
     assert r["native_minus_predicted_deg"] == pytest.approx(r["native_onset_da_deg"] - r["critical_da_deg"])
+
+
+def test_campaign_block_runs_in_pss_run_and_the_report_draws_it(tmp_path):
+    """A campaign of a jump_map: block alone (no studies): pss run writes the table, the manifest entry
+    and the report's section with its figure."""
+    from pss.campaign.runner import run_campaign
+
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump({"name": "map_only", "jump_map": [
+        {"name": "f16_one", "aircraft": "f16", "altitude_ft": [20000], "mach": [1.2], "gravity": False,
+         "alpha_deg": "-4:24:4"}]}))
+    man = run_campaign(path, tmp_path / "out", workers=1, recordings=False)
+    entry = man["jump_maps"][0]
+    assert entry["table"] == "tables/jump_map__f16_one.parquet" and entry["summary"]["trimmed"] == 1
+    page = (tmp_path / "out" / "index.html").read_text()
+    assert "id=jump-maps" in page and "figures/jump_map__f16_one.png" in page
+    assert (tmp_path / "out" / "figures" / "jump_map__f16_one.png").stat().st_size > 0
