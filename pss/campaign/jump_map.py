@@ -336,19 +336,25 @@ def _rel(path: str, out) -> str:
 
 def summary(df: pd.DataFrame) -> dict:
     """Counts of a map (conditions = altitude x Mach; rows = conditions x elevator values) and the native
-    check's |error| median and worst over the checked rows where both onset and prediction exist."""
+    check's |native - predicted| median and worst over the checked rows where both exist, over all of
+    them (``native_abs_error_*``) and over those where gravity does not dominate (``pss_abs_error_*``:
+    where a PSS verdict applies at all)."""
     cond = df.drop_duplicates(["altitude_ft", "mach"])
-    err = df.loc[df["checked"], "native_minus_predicted_deg"].abs().dropna()
+    both = df[df["checked"] & df["native_minus_predicted_deg"].notna()]
+    err = both["native_minus_predicted_deg"].abs()
+    err_pss = both.loc[~both["gravity_dominated"].fillna(False).astype(bool), "native_minus_predicted_deg"].abs()
     ok = df[df["status"] == "ok"]
-    return {"conditions": int(len(cond)), "trimmed": int((cond["status"] == "ok").sum()),
-            "no_trim": int((cond["status"] == "no_trim").sum()), "refused": int((cond["status"] == "refused").sum()),
-            "errors": int((cond["status"] == "error").sum()), "rows": int(len(df)),
-            "predicted": int(ok["critical_da_deg"].notna().sum()),
-            "reachable": int(ok["reachable"].fillna(False).astype(bool).sum()),
-            "gravity_dominated": int(ok["gravity_dominated"].fillna(False).astype(bool).sum()),
-            "checked": int(df["checked"].sum()), "native_compared": int(len(err)),
-            "native_abs_error_median_deg": float(err.median()) if len(err) else math.nan,
-            "native_abs_error_worst_deg": float(err.max()) if len(err) else math.nan}
+    out = {"conditions": int(len(cond)), "trimmed": int((cond["status"] == "ok").sum()),
+           "no_trim": int((cond["status"] == "no_trim").sum()), "refused": int((cond["status"] == "refused").sum()),
+           "errors": int((cond["status"] == "error").sum()), "rows": int(len(df)),
+           "predicted": int(ok["critical_da_deg"].notna().sum()),
+           "reachable": int(ok["reachable"].fillna(False).astype(bool).sum()),
+           "gravity_dominated": int(ok["gravity_dominated"].fillna(False).astype(bool).sum()),
+           "checked": int(df["checked"].sum()), "native_compared": int(len(err)), "pss_compared": int(len(err_pss))}
+    for name, e in (("native", err), ("pss", err_pss)):
+        out[f"{name}_abs_error_median_deg"] = float(e.median()) if len(e) else math.nan
+        out[f"{name}_abs_error_worst_deg"] = float(e.max()) if len(e) else math.nan
+    return out
 
 
 def write_block(block: JumpMap, df: pd.DataFrame, out: Path) -> str:

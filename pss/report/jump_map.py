@@ -71,6 +71,8 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
             if pd.notna(r["gravity_dominated"]) and bool(r["gravity_dominated"]):
                 ax.add_patch(Rectangle((x0, y0), w, h, fill=False, edgecolor="orange", hatch="..", lw=1.5))
             text = f"{r['critical_da_deg']:.1f}" if math.isfinite(r["critical_da_deg"]) else "none"
+            if r["critical_kind"] == "loss of stability":
+                text += " (unstable)"
             if math.isfinite(r["da_limit_deg"]):
                 text += f"\nstop {r['da_limit_deg']:.1f}"
             ax.text(cx, cy + 0.22 * h, text, ha="center", va="center", fontsize=8,
@@ -83,7 +85,7 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
                 elif math.isfinite(r["native_onset_da_deg"]):
                     lab = f"onset {r['native_onset_da_deg']:.1f}"
                 else:
-                    lab = r["native_status"] or "?"
+                    lab = (r["native_status"] or "?").replace(" ", "\n")
                 ax.plot([cx], [cy - 0.18 * h], "o", ms=20, mfc="white", mec="black", mew=1.5)
                 ax.text(cx, cy - 0.18 * h, lab, ha="center", va="center", fontsize=6.5, color="black")
         ax.set_xlim(xe[0], xe[-1])
@@ -115,6 +117,10 @@ def summary_text(s: dict) -> str:
     native = (f"native onset checked on {s['checked']} rows, compared on {s['native_compared']}: |native "
               f"\u2212 predicted| median {med:.2f} deg, worst {worst:.2f} deg" if s["native_compared"] else
               f"native onset checked on {s['checked']} rows, none with both an onset and a prediction")
+    if s.get("pss_compared", 0) != s["native_compared"]:
+        native += (f"; where gravity does not dominate ({s['pss_compared']} rows): median "
+                   f"{s['pss_abs_error_median_deg']:.2f} deg, worst {s['pss_abs_error_worst_deg']:.2f} deg"
+                   if s.get("pss_compared") else "; none where gravity does not dominate")
     return (f"{s['conditions']} conditions: {s['trimmed']} trimmed, {s['no_trim']} without trim, {s['refused']} "
             f"refused, {s['errors']} internal errors; of {s['rows']} rows (conditions x \u03b4e) {s['predicted']} "
             f"with a predicted critical aileron, {s['reachable']} of them reachable within the stop, "
