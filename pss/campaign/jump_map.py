@@ -298,16 +298,16 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
         per_de = r["rows"] or [{"de_deg": float(de)} for de in block.de_deg]
         for row in per_de:
             d = {**base, **row}
-            crit = d.get("critical_da_deg", math.nan)
+            crit, limit = _num(d.get("critical_da_deg")), _num(r["da_limit_deg"])
             d["reachable"] = (None if r["status"] != "ok" else
-                              bool(math.isfinite(crit) and not (crit > r["da_limit_deg"])))
+                              bool(math.isfinite(crit) and not (crit > limit)))
             d["checked"] = (h, m, d["de_deg"]) in where
             d.update(native_status="", native_onset_da_deg=math.nan, native_minus_predicted_deg=math.nan,
                      native_reason="")
             if d["checked"]:
                 nr = store.get(where[(h, m, d["de_deg"])])["result"]
-                onset = nr["onset_da_deg"] if nr["onset_da_deg"] is not None else math.nan
-                d.update(native_status=nr["status"], native_onset_da_deg=float(onset),
+                onset = _num(nr["onset_da_deg"])
+                d.update(native_status=nr["status"], native_onset_da_deg=onset,
                          native_minus_predicted_deg=float(onset - crit) if math.isfinite(crit) else math.nan,
                          native_reason=nr["reason"])
             rows.append(d)
@@ -323,6 +323,11 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
         df[c] = df[c].astype("boolean")
     df["checked"] = df["checked"].astype(bool)
     return df
+
+
+def _num(x) -> float:
+    """A number read back from the store (JSON keeps NaN as null)."""
+    return math.nan if x is None else float(x)
 
 
 def _rel(path: str, out) -> str:

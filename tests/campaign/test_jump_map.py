@@ -141,3 +141,16 @@ def test_campaign_block_runs_in_pss_run_and_the_report_draws_it(tmp_path):
     page = (tmp_path / "out" / "index.html").read_text()
     assert "id=jump-maps" in page and "figures/jump_map__f16_one.png" in page
     assert (tmp_path / "out" / "figures" / "jump_map__f16_one.png").stat().st_size > 0
+
+
+def no_jump_predictor(ap, de_deg, da_max_deg, degree):
+    """A stand-in predictor (the seam a full-model predictor plugs into): no fold, stable throughout."""
+    return {"basic_fold_da_deg": math.nan, "stability_loss_da_deg": math.nan, "first_other_stable_da_deg": math.nan,
+            "first_other_stable_branch": ""}
+
+
+def test_the_predictor_is_a_parameter_and_no_critical_aileron_is_not_reachable(tmp_path):
+    df = run_block(_map(gravity=False, alpha_deg="-4:24:4"), tmp_path, workers=1, predictor=no_jump_predictor)
+    r = df.iloc[0]
+    assert r["status"] == "ok" and r["critical_kind"] == "none in range" and math.isnan(r["critical_da_deg"])
+    assert r["reachable"] == False and r["predictor"].endswith("no_jump_predictor")  # noqa: E712
