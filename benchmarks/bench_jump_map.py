@@ -5,7 +5,9 @@
                                         [--workers 1,2] [--no-gravity]
 
 The default grid is 10 altitudes x 10 Mach numbers = 100 conditions (at de = 0). A smaller grid prints
-the per-condition time and the figure extrapolated to 100 conditions, marked "extrapolated". The counts
+the per-condition time and the figure extrapolated to 100 conditions, marked "extrapolated"; the
+inline run (1 worker) also gives the CPU per condition, hence the figure on 2 idle cores (on a shared,
+loaded machine the wall times mostly measure the load). The counts
 of the map (trimmed, predicted, reachable, gravity-dominated) are printed beside the times, since a
 condition that does not trim costs far less than one that does.
 """
@@ -41,6 +43,9 @@ def main() -> None:
               f"CPU {cpu:.1f} s); trimmed {s['trimmed']}, no trim {s['no_trim']}, refused {s['refused']}, "
               f"errors {s['errors']}, predicted {s['predicted']}, reachable {s['reachable']}, gravity-dominated "
               f"{s['gravity_dominated']}")
+        if w == 1:  # inline: this process's CPU is the map's whole CPU
+            print(f"  CPU per condition {cpu / n:.2f} s: 100 conditions on 2 idle cores about "
+                  f"{100 * cpu / n / 2 / 60:.1f} min (extrapolated from CPU time, perfect sharing assumed)")
         if n != 100:
             print(f"  100 conditions: {100 * wall / n / 60:.1f} min (extrapolated from {n}, same mix of trimmed "
                   "and untrimmed assumed)")
