@@ -28,6 +28,8 @@ Schema (angles in degrees, times in seconds; the units are in the key names)::
         # or, instead of airplane, one of JSBSim's own aircraft, imported at plan time into
         # <out>/imported/ (cached; pss.import_jsbsim) with its open-loop original as check jsbsim_native:
         # jsbsim: {aircraft: f16, altitude_ft: 20000, mach: 1.2, adapter: FILE, alpha_deg: "-10:40:2"}
+        # (any aircraft the generic import takes; also root: DIR, generic: true, surface_deg: {PROP: [MIN,
+        # MAX]}, set: {PROP: VALUE}, trim: {gamma_deg, throttle, afterburner, fuel_pct, pointmass_lb})
         de_deg: 0.0                  # a number or a list
         dr_deg: 0.0
         da_range_deg: [-30, 30]      # aileron range for the PSS diagrams and the onset search
@@ -62,6 +64,19 @@ Schema (angles in degrees, times in seconds; the units are in the key names)::
         prior: fighter_1970s         #   built-in prior name or a path (relative to the campaign file)
         workers: 2                   #   local processes for this ensemble (default: the run's --workers)
         name: A_4096                 #   folder name (default: <airplane>_n<n>_seed<seed>)
+    jump_map:                        # optional (studies may then be left out): pss.campaign.jump_map
+      - name: f16_envelope           #   tables/jump_map__<name>.*, folder <out>/jump_map/<name>/
+        aircraft: f16                #   any JSBSim aircraft; the import keys of a jsbsim: study apply
+        altitude_ft: 0:40000:5000    #   a list or LO:HI:STEP
+        mach: [0.6, 0.9, 1.2]
+        de_deg: [0]
+        da_max_deg: 40               #   the aileron side da > 0 up to this
+        degree: 5
+        gravity: true                #   gravity-dominance test, gravity_margin_deg (2) below the prediction
+        check_every: 4               #   native onset search at every 4th condition (0: none) ...
+        check: [[20000, 1.2]]        #   ... and at these conditions of the grid
+        scan_step_deg: 4.0           #   the native onset search's scan and refinement, t_end_s
+        bisection_tol_deg: 0.5
 """
 
 from __future__ import annotations
