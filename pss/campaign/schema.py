@@ -28,6 +28,8 @@ Schema (angles in degrees, times in seconds; the units are in the key names)::
         # or, instead of airplane, one of JSBSim's own aircraft, imported at plan time into
         # <out>/imported/ (cached; pss.import_jsbsim) with its open-loop original as check jsbsim_native:
         # jsbsim: {aircraft: f16, altitude_ft: 20000, mach: 1.2, adapter: FILE, alpha_deg: "-10:40:2"}
+        # (any aircraft the generic import takes; also root: DIR, generic: true, surface_deg: {PROP: [MIN,
+        # MAX]}, set: {PROP: VALUE}, trim: {gamma_deg, throttle, afterburner, fuel_pct, pointmass_lb})
         de_deg: 0.0                  # a number or a list
         dr_deg: 0.0
         da_range_deg: [-30, 30]      # aileron range for the PSS diagrams and the onset search
@@ -62,6 +64,19 @@ Schema (angles in degrees, times in seconds; the units are in the key names)::
         prior: fighter_1970s         #   built-in prior name or a path (relative to the campaign file)
         workers: 2                   #   local processes for this ensemble (default: the run's --workers)
         name: A_4096                 #   folder name (default: <airplane>_n<n>_seed<seed>)
+    jump_map:                        # optional (studies may then be left out): pss.campaign.jump_map
+      - name: f16_envelope           #   tables/jump_map__<name>.*, folder <out>/jump_map/<name>/
+        aircraft: f16                #   any JSBSim aircraft; the import keys of a jsbsim: study apply
+        altitude_ft: 0:40000:5000    #   a list or LO:HI:STEP
+        mach: [0.6, 0.9, 1.2]
+        de_deg: [0]
+        da_max_deg: 40               #   the aileron side da > 0 up to this
+        degree: 5
+        gravity: true                #   gravity-dominance test, gravity_margin_deg (2) below the prediction
+        check_every: 4               #   native onset search at every 4th condition (0: none) ...
+        check: [[20000, 1.2]]        #   ... and at these conditions of the grid
+        scan_step_deg: 4.0           #   the native onset search's scan and refinement, t_end_s
+        bisection_tol_deg: 0.5
 """
 
 from __future__ import annotations
@@ -280,24 +295,68 @@ class Claim(BaseModel):
         return "case" if self.critical_da_deg is None else "critical"
 
 
-class JSBSimSource(BaseModel):
-    """A shipped JSBSim aircraft at one level-flight condition, imported at plan time (issue 13)."""
+class JSBSimTrim(BaseModel):
+    """Trim options of an import (:class:`pss.jsbsim_bridge.native.TrimOptions`; the same as ``pss
+    import-jsbsim --gamma-deg/--throttle/--afterburner/--fuel-pct/--pointmass-lb``)."""
 
     model_config = _STRICT
-    aircraft: str = Field(min_length=1)
-    altitude_ft: float = Field(ge=-1000, le=100000)
-    mach: float = Field(gt=0.05, lt=5)
+    gamma_deg: float = Field(default=0.0, ge=-30, le=30)    # flight-path angle (negative: descending)
+    throttle: float | None = Field(default=None, ge=0, le=2)  # fixed throttle, speed hold on (None: trimmed)
+    afterburner: bool = False                                 # fixed at full afterburner (instead of throttle)
+    fuel_pct: float | None = Field(default=None, ge=0, le=100)
+    pointmass_lb: dict[int, float] = Field(default_factory=dict)  # point mass index -> weight, lb
+
+    _strict = field_validator("gamma_deg", "throttle", "afterburner", "fuel_pct",
+                              mode="before")(classmethod(_strict_scalar))
+
+    @field_validator("pointmass_lb", mode="before")
+    @classmethod
+    def _masses(cls, v):
+        if not isinstance(v, dict):
+            raise ValueError(f"must map point mass indices to weights in lb ({{0: 180}}), got {excerpt(v)}")
+        out = {}
+        for k, w in v.items():
+            if isinstance(k, str) and k.isdigit():  # a mapping read back from JSON
+                k = int(k)
+            if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < 1000:
+                raise ValueError(f"point mass index must be a whole number 0 .. 999, got {excerpt(k)}")
+            w = _number(w)
+            if not 0 <= w < 1e7:
+                raise ValueError(f"point mass {k}: weight must be 0 .. 1e7 lb, got {w!r}")
+            out[k] = w
+        return out
+
+    @model_validator(mode="after")
+    def _one_throttle(self):
+        if self.afterburner and self.throttle is not None:
+            raise ValueError("give throttle or afterburner: true, not both")
+        return self
+
+    def options(self, aircraft: str, root: str | None):
+        """The import's :class:`~pss.jsbsim_bridge.native.TrimOptions` (afterburner resolved per aircraft)."""
+        from ..jsbsim_bridge.native import TrimOptions
+        from ..jsbsim_bridge.surfaces import afterburner_throttle
+
+        throttle = afterburner_throttle(aircraft, root) if self.afterburner else self.throttle
+        return TrimOptions(gamma_deg=self.gamma_deg, throttle=throttle, fuel_pct=self.fuel_pct,
+                           pointmass_lb=tuple(sorted(self.pointmass_lb.items())))
+
+
+class JSBSimImport(BaseModel):
+    """How a JSBSim aircraft is imported (every key optional): the adapter or the generic import's
+    surface ranges and inputs, a user's own JSBSim root, the Appendix-B grid and the trim options."""
+
+    model_config = _STRICT
     adapter: str | None = None       # adapter name or YAML path (relative to the campaign file)
     alpha_deg: str = "-10:40:2"      # Appendix-B grid LO:HI:STEP, deg
+    root: str | None = None          # a user's own JSBSim root (relative to the campaign file)
+    generic: bool = False            # the generic adapter even where a shipped one exists
+    surface_deg: dict[str, tuple[float, float]] = Field(default_factory=dict)  # PROP: [MIN, MAX] deg
+    set: dict[str, float] = Field(default_factory=dict)  # PROP: VALUE set after loading (missing inputs)
+    trim: JSBSimTrim = JSBSimTrim()
 
-    _strict = field_validator("*", mode="before")(classmethod(_strict_scalar))
-
-    @field_validator("aircraft")
-    @classmethod
-    def _aircraft(cls, v):
-        if not re.fullmatch(r"[A-Za-z0-9_\-]+", v):
-            raise ValueError(f"must be a JSBSim aircraft name (letters, digits, _ and -), got {excerpt(v)}")
-        return v
+    _strict = field_validator("adapter", "alpha_deg", "root", "generic",
+                              mode="before")(classmethod(_strict_scalar))
 
     @field_validator("alpha_deg")
     @classmethod
@@ -310,23 +369,97 @@ class JSBSimSource(BaseModel):
             raise ValueError(f"must be LO:HI:STEP in degrees ({err})") from None
         return v
 
+    @field_validator("surface_deg", mode="before")
+    @classmethod
+    def _surfaces(cls, v):
+        if not isinstance(v, dict):
+            raise ValueError(f"must map surface properties to [MIN, MAX] in deg, got {excerpt(v)}")
+        out = {}
+        for prop, rng in v.items():
+            if not isinstance(prop, str) or not re.fullmatch(r"[A-Za-z0-9_\-/\[\]\.]+", prop):
+                raise ValueError(f"must name a JSBSim property (fcs/left-aileron-pos-norm), got {excerpt(prop)}")
+            if not isinstance(rng, (list, tuple)) or len(rng) != 2:
+                raise ValueError(f"{prop}: must be [MIN, MAX] in deg, got {excerpt(rng)}")
+            lo, hi = (_number(x) for x in rng)
+            if not -MAX_ANGLE_DEG <= lo < hi <= MAX_ANGLE_DEG:
+                raise ValueError(f"{prop}: must be -90 <= MIN < MAX <= 90 deg, got {excerpt(rng)}")
+            out[prop] = (lo, hi)
+        return out
+
+    @field_validator("set", mode="before")
+    @classmethod
+    def _props(cls, v):
+        if not isinstance(v, dict):
+            raise ValueError(f"must map JSBSim properties to numbers, got {excerpt(v)}")
+        for prop in v:
+            if not isinstance(prop, str) or not re.fullmatch(r"[A-Za-z0-9_\-/\[\]\.]+", prop):
+                raise ValueError(f"must name a JSBSim property, got {excerpt(prop)}")
+        return {k: _number(x) for k, x in v.items()}
+
     @model_validator(mode="after")
-    def _adapter(self):
+    def _generic_keys(self):
+        if self.adapter is not None and (self.surface_deg or self.set or self.generic):
+            raise ValueError("surface_deg, set and generic belong to the generic import; with an adapter file, "
+                             "state surfaces and init_properties in it")
+        return self
+
+    def import_options(self, aircraft: str, base_dir: Path | None) -> dict:
+        """Keywords of :func:`pss.import_jsbsim` beyond the condition (paths resolved against the
+        campaign file's folder)."""
+        root = None if self.root is None else str(_resolve(self.root, base_dir))
+        return dict(jsbsim_root=root, generic=self.generic, surface_deg=dict(self.surface_deg) or None,
+                    set_props=dict(self.set) or None, trim=self.trim.options(aircraft, root))
+
+    def _extra_key(self) -> str:
+        """'' for the defaults, else a hash of every import option (part of the imported file's name)."""
+        d = self.model_dump(mode="json", include=set(JSBSimImport.model_fields))
+        if d == JSBSimImport().model_dump(mode="json"):
+            return ""
+        import json
+
+        legacy = {k: v for k, v in d.items() if k not in ("adapter", "alpha_deg")}
+        if legacy == {k: v for k, v in JSBSimImport().model_dump(mode="json").items()
+                      if k not in ("adapter", "alpha_deg")}:  # the names of files imported before these keys
+            return hashlib.sha256(f"{self.adapter}|{self.alpha_deg}".encode()).hexdigest()[:8]
+        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:8]
+
+
+def _resolve(path: str, base_dir: Path | None) -> Path:
+    p = Path(path)
+    return p if p.is_absolute() or base_dir is None else base_dir / p
+
+
+class JSBSimSource(JSBSimImport):
+    """A JSBSim aircraft (the wheel's, or of ``root``) at one flight condition, imported at plan time:
+    through its shipped adapter, the given ``adapter``, or else the generic import."""
+
+    aircraft: str = Field(min_length=1)
+    altitude_ft: float = Field(ge=-1000, le=100000)
+    mach: float = Field(gt=0.05, lt=5)
+
+    _strict2 = field_validator("aircraft", "altitude_ft", "mach", mode="before")(classmethod(_strict_scalar))
+
+    @field_validator("aircraft")
+    @classmethod
+    def _aircraft(cls, v):
+        if not re.fullmatch(r"[A-Za-z0-9_\-]+", v):
+            raise ValueError(f"must be a JSBSim aircraft name (letters, digits, _ and -), got {excerpt(v)}")
+        return v
+
+    @property
+    def uses_adapter(self) -> bool:
+        """True when a shipped or given adapter file is used (else: the generic import)."""
         from ..jsbsim_bridge.native import adapter_names
 
-        if self.adapter is None and self.aircraft not in adapter_names():
-            raise ValueError(f"aircraft {self.aircraft!r} has no shipped adapter (shipped: "
-                             f"{', '.join(adapter_names())}); give adapter: FILE")
-        return self
+        return self.adapter is not None or (not self.generic and self.root is None
+                                            and self.aircraft in adapter_names())
 
     @property
     def ref(self) -> str:
         """The airplane reference this source stands for in a study (and its imported file's stem)."""
         stem = f"{self.aircraft}_h{self.altitude_ft:g}_M{self.mach:g}".replace(".", "p").replace("-", "m")
-        extra = (self.adapter, self.alpha_deg) != (None, "-10:40:2")
-        if extra:
-            stem += "_" + hashlib.sha256(f"{self.adapter}|{self.alpha_deg}".encode()).hexdigest()[:8]
-        return "jsbsim_" + stem
+        extra = self._extra_key()
+        return "jsbsim_" + stem + (f"_{extra}" if extra else "")
 
 
 class Settings(BaseModel):
@@ -562,6 +695,126 @@ class Ensemble(BaseModel):
         return self.name or f"{self.airplane}_n{self.n}_seed{self.seed}"
 
 
+def grid_values(v: Any, what: str = "a number") -> tuple[float, ...]:
+    """A number, a list of numbers, or "LO:HI:STEP" (both ends included when on the step) -> sorted
+    distinct values."""
+    if isinstance(v, str):
+        parts = v.split(":")
+        try:
+            lo, hi, step = (float(x) for x in parts) if len(parts) == 3 else (None, None, None)
+        except ValueError:
+            lo = None
+        if lo is None or not all(math.isfinite(x) for x in (lo, hi, step)) or step <= 0 or hi < lo:
+            raise ValueError(f"must be {what}, a list of them, or LO:HI:STEP with LO <= HI and STEP > 0, "
+                             f"got {excerpt(v)}")
+        n = int(math.floor((hi - lo) / step + 1e-9)) + 1
+        if n > 1000:
+            raise ValueError(f"{excerpt(v)} gives {n} values, more than 1000")
+        vals = [round(lo + i * step, 9) for i in range(n)]
+    else:
+        vals = list(_number_list(v))
+    if len(set(vals)) != len(vals):
+        raise ValueError(f"duplicate values in {excerpt(v)}")
+    return tuple(sorted(vals))
+
+
+class JumpMap(JSBSimImport):
+    """A jump map (pss.campaign.jump_map): the predicted critical aileron of one JSBSim aircraft over
+    altitude x Mach, the stop beside it, trim failures and gravity dominance marked, the native onset
+    checked at a sample of the conditions. The import keys are those of a ``jsbsim:`` study."""
+
+    name: str
+    aircraft: str = Field(min_length=1)
+    altitude_ft: tuple[float, ...]
+    mach: tuple[float, ...]
+    de_deg: tuple[float, ...] = (0.0,)
+    da_max_deg: float = Field(default=40.0, gt=0, le=MAX_ANGLE_DEG)
+    degree: Literal[5, 9] = 5
+    gravity: bool = True
+    gravity_margin_deg: float = Field(default=2.0, ge=0, le=30)
+    check_every: int = Field(default=0, ge=0, le=100_000)
+    check: tuple[tuple[float, float], ...] = ()
+    scan_step_deg: float = Field(default=4.0, gt=0, le=30)
+    bisection_tol_deg: float = Field(default=0.5, gt=0, le=5)
+    t_end_s: float = Field(default=10.0, gt=0, le=600)
+    max_conditions: int = Field(default=2000, ge=1)
+
+    _strict2 = field_validator("name", "aircraft", "da_max_deg", "degree", "gravity", "gravity_margin_deg",
+                               "check_every", "scan_step_deg", "bisection_tol_deg", "t_end_s", "max_conditions",
+                               mode="before")(classmethod(_strict_scalar))
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v):
+        return Study._name(v)
+
+    @field_validator("aircraft")
+    @classmethod
+    def _aircraft(cls, v):
+        return JSBSimSource._aircraft(v)
+
+    @field_validator("altitude_ft", mode="before")
+    @classmethod
+    def _alts(cls, v):
+        vals = grid_values(v, "an altitude in ft")
+        bad = [x for x in vals if not -1000 <= x <= 100000]
+        if bad:
+            raise ValueError(f"altitudes must be -1000 .. 100000 ft, got {bad[0]!r}")
+        return vals
+
+    @field_validator("mach", mode="before")
+    @classmethod
+    def _machs(cls, v):
+        vals = grid_values(v, "a Mach number")
+        bad = [x for x in vals if not 0.05 < x < 5]
+        if bad:
+            raise ValueError(f"Mach numbers must be above 0.05 and below 5, got {bad[0]!r}")
+        return vals
+
+    @field_validator("de_deg", mode="before")
+    @classmethod
+    def _des(cls, v):
+        vals = grid_values(v, "an elevator angle in deg")
+        bad = [x for x in vals if abs(x) > MAX_ANGLE_DEG]
+        if bad:
+            raise ValueError(f"{bad[0]!r} deg is beyond the physical range [-90, 90] deg")
+        return vals
+
+    @field_validator("check", mode="before")
+    @classmethod
+    def _check(cls, v):
+        if not isinstance(v, (list, tuple)):
+            raise ValueError(f"must be a list of [ALTITUDE_FT, MACH] pairs, got {excerpt(v)}")
+        out = []
+        for item in v:
+            if not isinstance(item, (list, tuple)) or len(item) != 2:
+                raise ValueError(f"each entry must be [ALTITUDE_FT, MACH], got {excerpt(item)}")
+            out.append((_number(item[0]), _number(item[1])))
+        return tuple(out)
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        _check_steps(self)
+        if self.bisection_tol_deg > self.scan_step_deg:
+            raise ValueError(f"bisection_tol_deg ({self.bisection_tol_deg}) must not exceed scan_step_deg "
+                             f"({self.scan_step_deg})")
+        n = len(self.altitude_ft) * len(self.mach)
+        if n > self.max_conditions:
+            raise ValueError(f"the grid has {n} conditions (altitude x Mach), above max_conditions = "
+                             f"{self.max_conditions}; set max_conditions: {n} if you mean it")
+        for h, m in self.check:
+            if h not in self.altitude_ft or m not in self.mach:
+                raise ValueError(f"check: [{h:g}, {m:g}] is not a condition of the grid (altitude_ft "
+                                 f"{list(self.altitude_ft)}, mach {list(self.mach)})")
+        return self
+
+    def source(self, altitude_ft: float, mach: float) -> JSBSimSource:
+        """The ``jsbsim:`` source of one condition (paths as written, relative to the campaign file)."""
+        d = self.model_dump(include=set(JSBSimImport.model_fields))
+        return JSBSimSource.model_validate({**d, "aircraft": self.aircraft, "altitude_ft": altitude_ft,
+                                            "mach": mach})
+
+
 class Campaign(BaseModel):
     model_config = _STRICT
     name: str
@@ -569,8 +822,9 @@ class Campaign(BaseModel):
     description: str = ""
     output: str | None = None
     settings: Settings = Settings()
-    studies: tuple[Study, ...] = Field(min_length=1)
+    studies: tuple[Study, ...] = ()
     ensemble: tuple[Ensemble, ...] = ()
+    jump_map: tuple[JumpMap, ...] = ()
     schema_version: int = SCHEMA_VERSION
     max_runs: int = Field(default=DEFAULT_MAX_RUNS, ge=1)
 
@@ -620,6 +874,25 @@ class Campaign(BaseModel):
         if not isinstance(v, (list, tuple)):
             raise ValueError(f"must be a list of ensembles ({{airplane: A, n: 64}}), got {excerpt(v)}")
         return v
+
+    @field_validator("jump_map", mode="before")
+    @classmethod
+    def _maps(cls, v):
+        if isinstance(v, dict):  # one map may be given as a mapping
+            return [v]
+        if not isinstance(v, (list, tuple)):
+            raise ValueError(f"must be a list of jump maps ({{name: m, aircraft: f16, altitude_ft: ..., "
+                             f"mach: ...}}), got {excerpt(v)}")
+        return v
+
+    @model_validator(mode="after")
+    def _something(self):
+        if not self.studies and not self.jump_map:
+            raise ValueError("studies: the campaign needs at least one study (or a jump_map: block)")
+        names = [m.name for m in self.jump_map]
+        if len(set(names)) != len(names):
+            raise ValueError(f"jump_map: duplicate names in {names}")
+        return self
 
     @model_validator(mode="after")
     def _unique_ensembles(self):
@@ -676,9 +949,9 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
     """Validate a campaign mapping; resolve and load its airplanes. Raises :class:`CampaignError`."""
     if not isinstance(data, dict):
         raise CampaignError(f"{source}: the file must hold a mapping of keys, got {type(data).__name__}")
-    if not {"studies", "settings"} & set(data):
+    if not {"studies", "settings", "jump_map"} & set(data):
         # some other YAML file: say so, and print nothing of what it holds
-        raise CampaignError(f"{source}: not a campaign file (it has neither 'studies' nor 'settings')")
+        raise CampaignError(f"{source}: not a campaign file (it has none of 'studies', 'settings', 'jump_map')")
     try:
         camp = Campaign.model_validate(data)
     except ValidationError as err:
@@ -726,6 +999,8 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
                                 f"{excerpt(s.airplane)} has no JSBSim source (no 'jsbsim-source:' provenance line)")
     for i, e in enumerate(camp.ensemble):
         _check_prior(e, base_dir, f"{source}: ensemble[{i}].prior")
+    for i, m in enumerate(camp.jump_map):
+        _check_jsbsim(m.source(m.altitude_ft[0], m.mach[0]), base_dir, f"{source}: jump_map[{i}]")
     return LoadedCampaign(camp, airplanes, source, base_dir)
 
 
@@ -747,28 +1022,49 @@ def _check_prior(e: "Ensemble", base_dir: Path | None, where: str) -> None:
 
 
 def _check_jsbsim(src: JSBSimSource, base_dir: Path | None, where: str) -> None:
-    """The adapter of a ``jsbsim:`` source loads and is for that aircraft; JSBSim ships the aircraft.
-    Reads files only (nothing is written before the whole campaign is valid)."""
+    """The aircraft exists and, through an adapter, the adapter loads and is for that aircraft; through
+    the generic import, its XML passes the safety checks and its aerodynamics define all six axes; the
+    trim options resolve (an afterburner exists). Reads files only (nothing is written before the whole
+    campaign is valid)."""
+    from ..core.errors import PssError
     from ..jsbsim_bridge.native import AdapterError, load_adapter, shipped_root
 
+    if src.root is not None and not _resolve(src.root, base_dir).is_dir():
+        raise CampaignError(f"{where}.root: no such JSBSim root folder (value: {excerpt(src.root)})")
+    root = shipped_root() if src.root is None else _resolve(src.root, base_dir)
+    if not (root / "aircraft" / src.aircraft / f"{src.aircraft}.xml").is_file():
+        raise CampaignError(f"{where}.aircraft: {'JSBSim ships' if src.root is None else 'the root holds'} no "
+                            f"aircraft {excerpt(src.aircraft)} (no aircraft/{src.aircraft}/{src.aircraft}.xml)")
+    if src.uses_adapter:
+        try:
+            ad = load_adapter(resolve_adapter(src, base_dir))
+        except (AdapterError, OSError, ValueError) as err:
+            raise CampaignError(f"{where}.adapter: cannot load adapter (value: "
+                                f"{excerpt(src.adapter or src.aircraft)}): {err}") from None
+        if ad.aircraft != src.aircraft:
+            raise CampaignError(f"{where}.adapter: the adapter is for {ad.aircraft!r}, not aircraft "
+                                f"{src.aircraft!r} (value: {excerpt(src.adapter)})")
+    else:
+        from ..jsbsim_bridge.surfaces import require_axes
+
+        try:
+            require_axes(src.aircraft, None if src.root is None else root)
+        except (PssError, OSError) as err:
+            raise CampaignError(f"{where}.aircraft: {excerpt(src.aircraft)} cannot be imported without an adapter: "
+                                f"{err}") from None
     try:
-        ad = load_adapter(resolve_adapter(src, base_dir))
-    except (AdapterError, OSError, ValueError) as err:
-        raise CampaignError(f"{where}.adapter: cannot load adapter (value: {excerpt(src.adapter or src.aircraft)}): "
-                            f"{err}") from None
-    if ad.aircraft != src.aircraft:
-        raise CampaignError(f"{where}.adapter: the adapter is for {ad.aircraft!r}, not aircraft "
-                            f"{src.aircraft!r} (value: {excerpt(src.adapter)})")
-    if not (shipped_root() / "aircraft" / src.aircraft / f"{src.aircraft}.xml").is_file():
-        raise CampaignError(f"{where}.aircraft: JSBSim ships no aircraft {excerpt(src.aircraft)}")
+        src.trim.options(src.aircraft, None if src.root is None else str(root))
+    except (PssError, OSError) as err:
+        raise CampaignError(f"{where}.trim: {err}") from None
 
 
-def resolve_adapter(src: JSBSimSource, base_dir: Path | None) -> str:
-    """The adapter to load: a shipped name, or a path (relative to the campaign file's folder)."""
+def resolve_adapter(src: JSBSimSource, base_dir: Path | None) -> str | None:
+    """The adapter to load: a shipped name, or a path (relative to the campaign file's folder); None: the
+    generic import."""
     from ..jsbsim_bridge.native import adapter_names
 
     if src.adapter is None:
-        return src.aircraft
+        return None if not src.uses_adapter else src.aircraft
     if src.adapter in adapter_names():
         return src.adapter
     p = Path(src.adapter)

@@ -42,6 +42,8 @@ COMMANDS = {
     "export-jsbsim": ("export_jsbsim", "write JSBSim models (aircraft/<name>/<name>.xml) of airplanes"),
     "certify": ("certify", "prove (ball arithmetic) or refute 'no jump' over a box of controls"),
     "import-jsbsim": ("import_jsbsim", "extract an airplane file from one of JSBSim's own aircraft"),
+    "jump-map": ("jump_map", "predicted critical aileron of a JSBSim aircraft over altitude x Mach, the stop "
+                             "beside it, native onset at a sample"),
     "ensemble": ("ensemble", "airplane A-D as an ensemble: sample priors, accept PSS statements, run every "
                              "time-history claim, claims table + report"),
     "diff": ("diff", "the cases and agreement rows whose verdict, onset or grade changed between two "

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import claims, envelope, figures, summary
+from . import claims, envelope, figures, jump_map, summary
 from .ensemble import campaign_block
 from .provenance import write_provenance
 
@@ -255,6 +255,7 @@ def build_report(out_dir: str | Path) -> Path:
                      "meet the paper's own critical range.</p>" + summary.grades_table(agr))
     if man.get("ensembles"):  # the campaign's ensemble: block (pss.ensemble.campaign)
         parts.append(campaign_block(man))
+    parts.append(jump_map.section(out, man))  # the campaign's jump_map: blocks (pss.campaign.jump_map)
 
     # --- the summary: what a researcher reads first
     parts.append("<h2 id=summary>Summary</h2>")
