@@ -64,7 +64,7 @@ def test_settled_state_is_not_an_equilibrium_of_the_trim_linearisation(nl):
 def test_batch_integrator_honours_alpha_dependence(nl):
     """The batch integrator (own RK scheme, same rhs7) agrees with the single-case DOP853 run.
 
-    Tolerance 1e-6: both integrators' documented accuracy on a 10 s run (tests/test_integrate.py).
+    Tolerance 1e-6: both integrators' documented accuracy on a 10 s run (tests/core/test_integrate.py).
     """
     scheds = [Schedule((Channel("da", math.radians(a)),)) for a in (4.0, 10.0)]
     batch = integrate_batch(nl, scheds, 10.0, "gravity_free")

@@ -15,7 +15,7 @@ from pss.campaign.runner import run_campaign
 from pss.campaign.schema import CampaignError
 from pss.campaign.store import STORE_FORMAT, CaseStore, RunLock, StoreError, temp_name
 
-from .test_campaign_helpers import T1
+from tests.campaign.test_campaign_helpers import T1
 
 
 def _campaign(path):

@@ -14,7 +14,7 @@ import pandas as pd
 from pss import recording
 from pss.airplane_file import load_airplane
 
-from tests.test_campaign_helpers import T1
+from tests.campaign.test_campaign_helpers import T1
 
 DEG_PER_RAD = 180.0 / math.pi  # recordings show rates in deg/s, as the paper plots them
 

@@ -118,7 +118,7 @@ def test_jsbsim_model_dispatches_lazily(ap, monkeypatch):
 
 def test_simulate_batch_matches_simulate(ap):
     """Batch (vectorised DOP853) against single runs (solve_ivp): both within ~1e-9 of the truth
-    (tests/test_integrate.py), compared here to 1e-7 in rad/s and 1e-5 deg."""
+    (tests/core/test_integrate.py), compared here to 1e-7 in rad/s and 1e-5 deg."""
     cases = [{"da_deg": 4.0}, {"da_deg": 9.0, "pulse_s": 1.0}, Schedule.from_deg(3.0, 1.0)]
     br = sim.simulate_batch(ap, cases, t_end=5.0)
     assert len(br) == 3

@@ -3,7 +3,7 @@
 Expected values come from exact identities (the five PSS equations, a zero eigenvalue at a fold,
 odd symmetry of the equations), from independent computations (per-point numpy roots against
 the explicit branch curve; eigenvalues against the Lienard-Chipart test) or, for the built-in
-airplanes, from the paper (tests/test_calibrate.py).
+airplanes, from the paper (tests/calibration/test_calibrate.py).
 """
 
 from __future__ import annotations

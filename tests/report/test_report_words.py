@@ -1,7 +1,7 @@
 """What the report says about each case is what the tables hold, for every case of the paper campaign.
 
 The paper campaign (campaigns/schy_hannah_1977.yaml: its studies, windows, cases and claims) is run as in
-tests/test_campaign_paper.py (the two fast integrators, the studies that simulate, a coarse 4-deg scan:
+tests/campaign/test_campaign_paper.py (the two fast integrators, the studies that simulate, a coarse 4-deg scan:
 the property does not depend on the resolution), the HTML report is built and parsed, and every cell of
 the two summary tables is compared with the rows of tables/agreement, tables/cases and
 tables/jump_sets: a cell says "no jump" exactly where the search found no interval, names the

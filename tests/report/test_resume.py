@@ -12,7 +12,7 @@ from rich.console import Console
 from pss.campaign.runner import run_campaign
 from pss.campaign.runner import UPTODATE_DIR
 
-from tests.test_campaign_helpers import tiny_campaign
+from tests.campaign.test_campaign_helpers import tiny_campaign
 
 
 def _run(camp, out):

@@ -1,7 +1,7 @@
 """The issue-13 force rate terms (z_q, z_alphadot, y_p, y_r) in the generated JSBSim model.
 
 Expected values: the independent (A1)-(A7) integration of the same airplane (scipy DOP853 on rhs7
-at rtol 1e-11), as tests/test_jsbsim_run.py and tests/test_appendix_b_jsbsim.py do. The JSBSim
+at rtol 1e-11), as tests/jsbsim_bridge/test_jsbsim_run.py and tests/jsbsim_bridge/test_appendix_b_jsbsim.py do. The JSBSim
 model carries the terms as aerodynamic functions (CY_p, CY_r in the side force, CL_q, CL_alphadot
 in the lift; pss.jsbsim_bridge.export) and integrates the full 6-DOF equations, so the comparison
 checks the export's mapping of every term, its sign and its scaling, on a real time history.
@@ -25,10 +25,10 @@ from pss.core.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import export as ex  # noqa: E402
 from pss.jsbsim_bridge import simulate_jsbsim  # noqa: E402
 
-T1 = Path(__file__).resolve().parent / "data" / "fighter_test.yaml"
+T1 = Path(__file__).resolve().parents[1] / "data" / "fighter_test.yaml"
 #: f16-like sizes (the f16 import at 20,000 ft measures |z_q| ~ 0.05), as tests/core/test_rate_terms.py.
 TERMS = dict(z_q=-0.06, z_alphadot=-0.03, y_p=0.02, y_r=0.05)
-#: 1 % of each channel's peak. Reasoning of tests/test_jsbsim_run.py (SMALL_DA_TOL: small-angle
+#: 1 % of each channel's peak. Reasoning of tests/jsbsim_bridge/test_jsbsim_run.py (SMALL_DA_TOL: small-angle
 #: weight term of (A4), JSBSim's gravity at altitude, second-order kinematics, AB3 at 200 Hz), plus
 #: for the elevator step the weight term acting on alpha-dot directly and JSBSim's alpha-dot of the
 #: previous step in CL_alphadot and Cm_alphadot. Measured on T1 WITHOUT the terms: 0.06 % (p), 0.18 %
@@ -87,7 +87,7 @@ def test_alpha_table_rate_terms_are_jsbsim_functions_of_alpha():
     enters alpha-dot as -lift/(m V)) and
     m V y_r(alpha) r at JSBSim's alpha (scaled by its qbar / qbar0 and V0 / V, which the
     coefficients hold fixed). Tolerance 1e-9 relative: rounding in the coefficient scaling and in
-    JSBSim's table lookup only (as tests/test_appendix_b_jsbsim.py)."""
+    JSBSim's table lookup only (as tests/jsbsim_bridge/test_appendix_b_jsbsim.py)."""
     from pss.core.airplane import G_FPS2, AlphaTable
     from pss.jsbsim_bridge.run import build_fdm, quiet_jsbsim, set_trim_ic
 
@@ -114,6 +114,6 @@ def test_alpha_table_rate_terms_are_jsbsim_functions_of_alpha():
     _, yr, a_r, _, _, _ = forces(0.0, r)
     assert a_q == a_js == a_r
     s = qbar / ap.qbar_psf * ap.speed_fps / V  # coefficient scaling at JSBSim's qbar and V
-    # forces/fwz-aero-lbs is the lift (as in tests/test_jsbsim_export.py); that of CL_q is -m V0 z_q q
+    # forces/fwz-aero-lbs is the lift (as in tests/jsbsim_bridge/test_jsbsim_export.py); that of CL_q is -m V0 z_q q
     assert zq - z0 == pytest.approx(-m * ap.speed_fps * ap.derivatives.z_q(a_js) * q * s, rel=1e-9)
     assert yr - y0 == pytest.approx(m * ap.speed_fps * ap.derivatives.y_r(a_js) * r * s, rel=1e-9)

@@ -20,7 +20,7 @@ from pss.core.airplane import G_FPS2  # noqa: E402
 from pss.jsbsim_bridge import export as ex  # noqa: E402
 from pss.jsbsim_bridge.run import build_fdm, quiet_jsbsim, set_trim_ic  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 T1 = REPO / "tests" / "data" / "fighter_test.yaml"
 COMMITTED = REPO / "jsbsim_models"
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import yaml
 
-T1 = str(Path(__file__).parent / "data" / "fighter_test.yaml")
+T1 = str(Path(__file__).resolve().parents[1] / "data" / "fighter_test.yaml")
 
 
 def tiny_campaign(path: Path, *, n_cases: int = 2, t_end_s: float = 4.0, critical: bool = True,

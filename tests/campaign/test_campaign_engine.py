@@ -21,9 +21,9 @@ import pytest
 
 from pss.campaign.runner import run_campaign
 
-from tests.test_campaign_helpers import tiny_campaign
+from tests.campaign.test_campaign_helpers import tiny_campaign
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 def _tables(out: Path) -> dict[str, pd.DataFrame]:
@@ -111,7 +111,7 @@ def test_engine_runs_a_scan_round_as_one_batch(tmp_path, monkeypatch):
     from pss.airplane_file import load_airplane
     from pss.campaign import engine, jobs
     from pss.campaign.store import CaseStore
-    from tests.test_campaign_helpers import T1, planted_da_deg, planted_run, planted_verdict
+    from tests.campaign.test_campaign_helpers import T1, planted_da_deg, planted_run, planted_verdict
 
     t = np.arange(0, 1.0 + 1e-9, 0.1)
     calls = []

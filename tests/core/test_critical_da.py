@@ -12,7 +12,7 @@ from pss.core import jump, predictor
 from pss.core.inputs import Channel, Schedule
 from pss.core.integrate import integrate
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 
 
 @pytest.fixture(scope="module")

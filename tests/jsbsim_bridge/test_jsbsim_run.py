@@ -26,7 +26,7 @@ from pss.jsbsim_bridge import export as ex  # noqa: E402
 from pss.jsbsim_bridge.run import COLUMNS, build_fdm, quiet_jsbsim, set_trim_ic  # noqa: E402
 
 
-T1 = str(Path(__file__).resolve().parent / "data" / "fighter_test.yaml")
+T1 = str(Path(__file__).resolve().parents[1] / "data" / "fighter_test.yaml")
 AIRPLANES = [T1] + builtin_names()
 
 

@@ -17,9 +17,9 @@ from pss.campaign.runner import find_default_campaign
 from pss.campaign.tables import _agree
 from pss.cli import main
 
-from tests.test_campaign_helpers import T1, planted_da_deg, planted_run, planted_verdict, tiny_campaign
+from tests.campaign.test_campaign_helpers import T1, planted_da_deg, planted_run, planted_verdict, tiny_campaign
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 def _run_cli(argv) -> int:

@@ -12,7 +12,7 @@ from pss.campaign.tables import claims_summary_by_set
 from pss.report.claims import claims_block
 from pss.yaml_io import load_yaml
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 XV = REPO / "campaigns" / "schy_hannah_1977_xv.yaml"
 PAPER = REPO / "campaigns" / "schy_hannah_1977.yaml"
 

@@ -15,7 +15,7 @@ import pytest
 
 from pss.campaign.runner import run_campaign
 
-from tests.test_campaign_helpers import tiny_campaign
+from tests.campaign.test_campaign_helpers import tiny_campaign
 
 CHROMIUM = "/usr/bin/chromium"
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

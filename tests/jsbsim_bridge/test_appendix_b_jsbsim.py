@@ -2,7 +2,7 @@
 
 Expected values: the core's derivative functions (pss.core.airplane.AlphaTable / AlphaPoly) times
 the export's documented non-dimensionalisation, and the independent (A1)-(A7) integration of the
-same airplane (scipy DOP853 on rhs7) for a small-amplitude run, as in tests/test_jsbsim_run.py.
+same airplane (scipy DOP853 on rhs7) for a small-amplitude run, as in tests/jsbsim_bridge/test_jsbsim_run.py.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from pss.jsbsim_bridge import simulate_jsbsim  # noqa: E402
 from pss.jsbsim_bridge import export as ex  # noqa: E402
 from pss.jsbsim_bridge.run import build_fdm, quiet_jsbsim, set_trim_ic  # noqa: E402
 
-NL = Path(__file__).resolve().parent / "data" / "nonlinear_fighter.yaml"
+NL = Path(__file__).resolve().parents[1] / "data" / "nonlinear_fighter.yaml"
 
 
 @pytest.fixture(scope="module")
@@ -66,7 +66,7 @@ def test_jsbsim_moments_follow_the_alpha_functions(nl, alpha_deg):
 def test_trim_holds_and_small_aileron_agrees_with_appendix_a(nl):
     """Trim (zero inputs, 5 s) stays put; a 0.5 deg aileron step gives p within 1 % of the peak
     of the (A1)-(A7) integration of the same nonlinear airplane (the tolerance of
-    tests/test_jsbsim_run.py, reasoned there)."""
+    tests/jsbsim_bridge/test_jsbsim_run.py, reasoned there)."""
     df0 = simulate_jsbsim(nl, Schedule(), 5.0)
     assert df0[["p", "q", "r"]].abs().to_numpy().max() < 1e-4
     da = math.radians(0.5)

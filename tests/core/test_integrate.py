@@ -22,7 +22,7 @@ from pss.core.inputs import Channel, Schedule
 from pss.core.integrate import (ATOL, RTOL, initial_state, integrate, integrate_batch,
                                 output_grid)
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 
 
 @pytest.fixture(scope="module")

@@ -18,7 +18,7 @@ import pytest
 from pss.campaign.runner import restrict, run_campaign
 from pss.campaign.schema import load_campaign
 
-PAPER = Path(__file__).parents[1] / "campaigns" / "schy_hannah_1977.yaml"
+PAPER = Path(__file__).resolve().parents[2] / "campaigns" / "schy_hannah_1977.yaml"
 
 
 @pytest.fixture(scope="module")

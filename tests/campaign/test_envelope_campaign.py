@@ -142,7 +142,7 @@ def test_bad_envelope_key_exits_2_naming_file_key_and_value(tmp_path, capsys, en
 
 def test_envelope_on_a_nonlinear_airplane_is_refused_before_writing(tmp_path, capsys):
     path = tmp_path / "nl.yaml"
-    nl = str(Path(__file__).parent / "data" / "nonlinear_fighter.yaml")
+    nl = str(Path(__file__).resolve().parents[1] / "data" / "nonlinear_fighter.yaml")
     path.write_text(yaml.safe_dump({"name": "nl", "studies": [
         {"name": "s", "airplane": nl, "critical": False, "certified_envelope": {"tol_deg": 1.0}}]}))
     out = tmp_path / "out"

@@ -11,7 +11,7 @@ import pytest
 
 from pss import cli
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 HEAVY = ("scipy", "pandas", "pydantic", "matplotlib", "rerun", "jsbsim")
 
 

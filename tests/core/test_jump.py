@@ -18,7 +18,7 @@ from pss.core import jump, predictor
 from pss.core.inputs import Channel, Schedule
 from pss.core.integrate import integrate
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 T = np.arange(1001) * 0.01  # 0..10 s
 P_BASIC = 1.0  # rad/s, the stand-in basic branch
 P_OTHER = 3.0  # rad/s, the stand-in second branch
@@ -194,7 +194,7 @@ def test_small_aileron_is_not_a_jump(weak):
         assert not r.jumped and r.branch["basic"]
 
 
-# the critical-aileron search (core.jump.critical_da over core.onset) is tested in tests/test_critical_da.py
+# the critical-aileron search (core.jump.critical_da over core.onset) is tested in tests/core/test_critical_da.py
 
 
 def _basic_only_at_zero(ap, da, de, dr, degree):
