@@ -4,7 +4,7 @@ the extracted file's.
 Side by side, in one process, CPU time (``time.process_time``: the machine is shared), min over
 ``--repeats``, each repeat cold (a new predictor, so nothing is memoised):
 
-- full model: :meth:`pss.jsbsim_bridge.full_model_predictor.FullModelPredictor.branches` over the da
+- full model: :meth:`pss.jsbsim_bridge.full_model_predictor.FullModelPredictor.trace` over the da
   range: seeds from the trim, from the extracted file's branches and from the box multi-start,
   pseudo-arclength continuation with JSBSim as the evaluator, folds and Hopf points located and
   verified. The FGFDMExec is built once, outside the timing (one per process, reused);
@@ -70,7 +70,7 @@ def main() -> None:
         B._trace.cache_clear()  # its extracted-file seeds start cold too
         B._search_region.cache_clear()
         t0 = time.process_time()
-        bs = pr.branches(de, 0.0, rng)
+        bs = pr.trace(de, 0.0, rng)
         crit = pr.critical_controls(de, 0.0, rng)[0]  # from the memoised branch set: no new evaluations
         t_full.append(time.process_time() - t0)
         B._trace.cache_clear()  # the Appendix-B curve's memos (functools.lru_cache): a cold run

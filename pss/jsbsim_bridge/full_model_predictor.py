@@ -20,11 +20,16 @@ lies on a branch already traced:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..core import appendix_b
+from ..core import solutions as core_solutions
+from ..core.errors import NotSupported
+from ..core.labels import label_points
+from ..core.stability import DEFAULT_ATTRACTOR_GROWTH, classify
 from .full_model import FullModel, construction_checks
 from .full_model_branches import Box, Branch, BranchSet, Continuation, Fold, HopfPoint
 
@@ -34,48 +39,119 @@ SAME_BRANCH = 1e-2
 #: Multi-start grid (fractions of the box): roll rates, alpha levels, sideslip levels.
 MULTISTART = {"p": (-0.7, -0.45, -0.2, 0.2, 0.45, 0.7), "dalpha": (0.0, 0.15, 0.4), "beta": (-0.3, 0.0, 0.3),
               "da": (0.5, 1.0)}
+#: :meth:`FullModelPredictor.solve` and :meth:`FullModelPredictor.labels` read the branches traced over
+#: |da| <= SOLVE_DA (rad; widened to the aileron asked for), one trace per (de, dr): every solve at that
+#: elevator reuses it, and a segment has one number (and one numeral) whatever aileron is solved for.
+SOLVE_DA = math.radians(45.0)
 
 
-@dataclass(frozen=True)
-class Solutions:
-    """Every solution found at one control setting.
+@dataclass
+class Solutions(core_solutions.Solutions):
+    """Every solution found at one control setting: a :class:`pss.core.solutions.Solutions` (arrays p, q,
+    r, beta, dalpha, eig, stable, attractor, max_real_eig, near_q0, basic, segment; ``degree`` is 0, the
+    full model has no polynomial degree) with ``branch``, the traced branch each lies on, and ``x``."""
 
-    Attributes: ``da``, ``de``, ``dr`` rad; ``x`` (n, 5) states (p, q, r, dalpha, beta); ``eig`` (n, 5);
-    ``stable`` (n,); ``branch`` (n,) the branch each lies on; ``basic`` (n,).
-    """
+    branch: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
 
-    da: float
-    de: float
-    dr: float
-    x: np.ndarray
-    eig: np.ndarray
-    stable: np.ndarray
-    branch: np.ndarray
-    basic: np.ndarray
+    @property
+    def x(self) -> np.ndarray:
+        """(n, 5) states (p, q, r, dalpha, beta), rad/s and rad."""
+        return np.column_stack([self.p, self.q, self.r, self.dalpha, self.beta]).reshape(-1, 5)
 
     def to_frame(self):
         import pandas as pd
 
-        return pd.DataFrame({"branch": self.branch, "basic": self.basic, "p": self.x[:, 0], "q": self.x[:, 1],
-                             "r": self.x[:, 2], "dalpha_deg": np.degrees(self.x[:, 3]),
-                             "beta_deg": np.degrees(self.x[:, 4]), "stable": self.stable,
-                             "max_real_eig": self.eig.real.max(axis=1) if len(self.eig) else np.zeros(0)})
+        return pd.DataFrame({"branch": self.branch, "basic": self.basic, "p": self.p, "q": self.q,
+                             "r": self.r, "dalpha_deg": np.degrees(self.dalpha),
+                             "beta_deg": np.degrees(self.beta), "stable": self.stable,
+                             "max_real_eig": self.max_real_eig})
 
 
 @dataclass(frozen=True)
-class Bifurcations:
-    """Folds and Hopf points of every branch (tuples of :class:`Fold`, :class:`HopfPoint`)."""
+class Curve:
+    """The traced branches cut into segments at their turning points, as :mod:`pss.core.labels` reads a curve.
 
-    folds: tuple
-    hopf: tuple
+    Attributes
+    ----------
+    basic_segment : the segment holding the basic state at da = 0 (None without a basic branch).
+    segments : (branch, start, stop) per segment: the slice of that traced branch's points it holds
+        (a turning point's neighbours lie on the two segments it joins).
+    links : (da rad, segment_a, segment_b) of every fold and corner, in the order of the traced folds.
+    """
 
-    def to_frame(self):
-        return BranchSet(0.0, 0.0, (0.0, 0.0), (), self.folds, self.hopf).bifurcation_frame()
+    basic_segment: int | None
+    segments: tuple
+    links: tuple
+
+    @property
+    def fold_links(self) -> list:
+        """(da, segment_a, segment_b) of every fold and corner joining two segments (rad)."""
+        return list(self.links)
+
+    def segment_of(self, branch: int, index: int) -> int:
+        """The segment of point ``index`` of traced branch ``branch`` (-1 if none)."""
+        for s, (b, a, z) in enumerate(self.segments):
+            if b == branch and a <= index < z:
+                return s
+        return -1
+
+
+def curve_of(bs: BranchSet) -> Curve:
+    """The segments of a traced branch set: each branch cut at its folds and corners (where da turns)."""
+    segments, links, first = [], [], {}
+    basic = None
+    for i, b in enumerate(bs.branches):
+        cuts = sorted({f.index for f in bs.folds if f.branch == i})
+        bounds = [0] + cuts + [len(b.da)]
+        first[i] = len(segments)
+        for a, z in zip(bounds[:-1], bounds[1:]):
+            segments.append((i, a, z))
+        if b.basic and basic is None and len(b.da):
+            k0 = int(np.argmin(np.abs(b.da)))  # the basic seed at da = 0, as the critical controls find it
+            basic = first[i] + int(np.searchsorted(cuts, k0, side="right"))
+    for f in bs.folds:
+        cuts = sorted({g.index for g in bs.folds if g.branch == f.branch})
+        j = first[f.branch] + cuts.index(f.index)
+        links.append((float(f.da), j, j + 1))
+    return Curve(basic, tuple(segments), tuple(links))
 
 
 @dataclass(frozen=True)
-class CriticalControls:
+class FullBranchSet:
+    """Every branch in an aileron range with the fields of :class:`pss.core.branches.BranchSet` (rad, rad/s).
+
+    Attributes
+    ----------
+    curve : :class:`Curve` (``basic_segment``, ``fold_links``).
+    da_range : (low, high) rad.
+    labels : segment -> numeral (:func:`pss.core.labels.label_points`).
+    points : columns segment, branch, da, p, q, r, beta, dalpha, stable, attractor, max_real_eig of the
+        traced points inside the range.
+    folds : arrays p, da, q, r, beta, dalpha, seg_a, seg_b, min_abs_eig (1/s, the smallest |eigenvalue| of
+        the stability matrix there: a fold has a zero eigenvalue of the 5 x 5 Jacobian, not necessarily of
+        the stability matrix with the alpha-dot terms), near_q0 (always False), kind ("fold", "corner").
+    hopf : arrays p, da, segment, omega, q, r, beta, dalpha, kind ("smooth", "kink").
+    traced : the continuation's own :class:`~pss.jsbsim_bridge.full_model_branches.BranchSet`.
+    """
+
+    curve: Curve
+    da_range: tuple
+    labels: dict
+    points: dict
+    folds: dict
+    hopf: dict
+    traced: BranchSet
+
+
+@dataclass(frozen=True)
+class CriticalControls(Mapping):
     """Critical aileron of one side (rad): where the basic branch ends or loses stability.
+
+    A mapping with the keys of :func:`pss.core.critical.critical_controls` (``side``, ``de``, ``dr``,
+    ``degree``, ``autorotation``, ``n_solutions_at_zero``, ``other_attractor_at_zero``,
+    ``basic_fold_da``, ``basic_fold_p``, ``first_other_stable_da``, ``first_other_stable_p``,
+    ``first_other_stable_branch``) plus ``critical_da``, ``critical_kind``, ``critical_p`` and
+    ``loss_of_stability_da``; the attributes below are the same numbers by their own names.
 
     Attributes
     ----------
@@ -86,7 +162,9 @@ class CriticalControls:
         (a fold or a Hopf point; NaN if it stays stable).
     da_critical : the first of the two (the predicted onset), with ``critical_kind`` ("fold", "corner",
         "hopf-smooth", "hopf-kink", "unstable") and the state ``x_critical`` (5,) there.
-    da_other_stable : the smallest |da| on this side with a stable state off the basic branch (NaN if none).
+    da_other_stable : the smallest |da| on this side with a stable state off the basic branch (NaN if none),
+        with its roll rate ``p_other_stable`` (rad/s) and branch numeral ``branch_other_stable``.
+    n_at_zero : solutions found at da = 0, of which ``stable_other_at_zero`` are stable off the basic branch.
     """
 
     side: int
@@ -99,10 +177,33 @@ class CriticalControls:
     critical_kind: str
     x_critical: np.ndarray
     da_other_stable: float
+    p_other_stable: float = math.nan
+    branch_other_stable: str = ""
+    n_at_zero: int = 0
+    stable_other_at_zero: int = 0
+    p_fold: float = math.nan
 
     @property
     def p_critical(self) -> float:
         return float(self.x_critical[0]) if len(self.x_critical) else math.nan
+
+    def _row(self) -> dict:
+        return dict(side=self.side, de=self.de, dr=self.dr, degree=0, autorotation=self.n_at_zero > 1,
+                    n_solutions_at_zero=self.n_at_zero, other_attractor_at_zero=self.stable_other_at_zero > 0,
+                    basic_fold_da=self.da_fold, basic_fold_p=self.p_fold,
+                    first_other_stable_da=self.da_other_stable, first_other_stable_p=self.p_other_stable,
+                    first_other_stable_branch=self.branch_other_stable, critical_da=self.da_critical,
+                    critical_kind=self.critical_kind, critical_p=self.p_critical,
+                    loss_of_stability_da=self.da_loss_of_stability)
+
+    def __getitem__(self, key):
+        return self._row()[key]
+
+    def __iter__(self):
+        return iter(self._row())
+
+    def __len__(self) -> int:
+        return len(self._row())
 
     def to_dict(self) -> dict:
         return dict(side=self.side, de_deg=math.degrees(self.de), dr_deg=math.degrees(self.dr),
@@ -120,6 +221,13 @@ class CriticalControls:
 class FullModelPredictor:
     """PSS predictor of a JSBSim aircraft from JSBSim's own forces and moments (see the module docstring).
 
+    A :class:`pss.core.interface.Predictor`: ``solve`` returns a :class:`Solutions` (a
+    :class:`pss.core.solutions.Solutions`), ``branches``/``bifurcations`` a :class:`FullBranchSet`,
+    ``critical_controls`` one :class:`CriticalControls` mapping per side; :meth:`trace` is the
+    continuation's own branch set. ``degree`` and ``growth`` are accepted and ignored (no polynomial;
+    stability is every eigenvalue with a negative real part, ``attractor`` uses the core's growth rule on
+    the same eigenvalues). The optional capabilities raise :class:`pss.core.errors.NotSupported`.
+
     Parameters
     ----------
     model : the evaluator (one FGFDMExec, reused).
@@ -132,6 +240,7 @@ class FullModelPredictor:
     def __init__(self, model: FullModel, extracted=None, box: Box | None = None, multistart: bool = True):
         self.model, self.extracted, self.box, self.multistart = model, extracted, box or Box(), multistart
         self._memo: dict = {}
+        self._sets: dict = {}
         #: the construction's checks: trim residual, Jacobian at trim beside the extracted derivatives
         #: (None for another evaluator, e.g. the error budget's IngredientModel)
         self.checks = construction_checks(model, extracted) if isinstance(model, FullModel) else None
@@ -171,10 +280,25 @@ class FullModelPredictor:
                         out.append((np.array([p, p * b, p * math.tan(a0 + dal), dal, b]), da))
         return out
 
+    kind = "full_model"
+
+    def __repr__(self) -> str:
+        return f"FullModelPredictor({self.model.adapter.aircraft!r}, {self.model.altitude_ft:g} ft, M {self.model.mach:g})"
+
+    @property
+    def airplane(self):
+        """The extracted airplane file (None when built without one)."""
+        return self.extracted
+
+    @property
+    def trim_linear(self):
+        """The extracted file's trim linearisation (None without a file)."""
+        return self.extracted.linearised() if self.extracted is not None else None
+
     # --- branches ------------------------------------------------------------------------------
-    def branches(self, de: float, dr: float = 0.0, da_range: tuple[float, float] = (0.0, math.radians(45.0)),
-                 **_ignored) -> BranchSet:
-        """Every branch found for aileron in ``da_range`` (rad) at (de, dr) (rad), with verified folds and Hopf points."""
+    def trace(self, de: float, dr: float = 0.0, da_range: tuple[float, float] = (0.0, math.radians(45.0))) -> BranchSet:
+        """Every branch found for aileron in ``da_range`` (rad) at (de, dr) (rad), with verified folds and Hopf
+        points: the continuation's own result (memoised per (de, dr, range))."""
         lo, hi = (float(v) for v in da_range)
         if not lo < hi:
             raise ValueError(f"da_range must be (low, high) with low < high, got {da_range!r}")
@@ -257,40 +381,151 @@ class FullModelPredictor:
                         hopf.append(HopfPoint(h[0], h[1], i, h[2], h[3], h[4], h[5], k))
         return BranchSet(de, dr, (lo, hi), tuple(branches), tuple(folds), tuple(hopf), 0, counts)
 
-    def bifurcations(self, de: float, dr: float = 0.0, da_range=(0.0, math.radians(45.0)), **_ignored) -> Bifurcations:
-        """Folds (and corners) and Hopf points of every branch in ``da_range`` (rad)."""
-        b = self.branches(de, dr, da_range)
-        return Bifurcations(b.folds, b.hopf)
+    def branches(self, de: float, dr: float = 0.0, da_range: tuple[float, float] = (0.0, math.radians(45.0)), *,
+                 degree: int = 5, points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> FullBranchSet:
+        """Every branch for aileron in ``da_range`` (rad) at (de, dr) (rad): the traced points (all of them:
+        ``points_per_branch`` is ignored), stability, folds and Hopf points, segments numbered as every
+        predictor's (:class:`FullBranchSet`)."""
+        lo, hi = (float(v) for v in da_range)
+        key = (float(de), float(dr), lo, hi, float(growth))
+        if key not in self._sets:
+            self._sets[key] = self._branch_set(self.trace(de, dr, (lo, hi)), float(de), float(dr), growth)
+        return self._sets[key]
 
-    def solve(self, da: float, de: float, dr: float = 0.0, **_ignored) -> Solutions:
-        """Every solution found at (da, de, dr) (rad): where the branches over [min(0, da), max(0, da)] (widened
-        by 1 deg) cross da, each corrected there by Newton."""
-        lo, hi = min(0.0, da) - math.radians(1.0), max(0.0, da) + math.radians(1.0)
-        bs = self.branches(de, dr, (lo, hi))
+    def _branch_set(self, bs: BranchSet, de, dr, growth) -> FullBranchSet:
+        lo, hi = bs.da_range
+        curve = curve_of(bs)
+        cols = {k: [] for k in ("segment", "branch", "da", "x", "eig")}
+        for s, (i, a, z) in enumerate(curve.segments):
+            b = bs.branches[i]
+            # a segment holds its end points (a turning point's neighbours lie on both segments it joins)
+            idx = np.arange(max(a - 1, 0) if a else 0, z)
+            idx = idx[(b.da[idx] >= lo) & (b.da[idx] <= hi)]
+            cols["segment"].append(np.full(len(idx), s))
+            cols["branch"].append(np.full(len(idx), i))
+            cols["da"].append(b.da[idx])
+            cols["x"].append(b.x[idx])
+            cols["eig"].append(b.eig[idx])
+        cat = {k: (np.concatenate(v) if v else np.zeros(0)) for k, v in cols.items()}
+        X = cat["x"].reshape(-1, 5)
+        eig = cat["eig"].reshape(-1, 5)
+        stable, attractor, max_re = classify(eig, growth) if len(eig) else (np.zeros(0, bool),) * 2 + (np.zeros(0),)
+        pts = dict(segment=cat["segment"].astype(int), branch=cat["branch"].astype(int), da=cat["da"],
+                   p=X[:, 0], q=X[:, 1], r=X[:, 2], dalpha=X[:, 3], beta=X[:, 4], stable=np.asarray(stable, bool),
+                   attractor=np.asarray(attractor, bool), max_real_eig=np.asarray(max_re, float))
+        labels = label_points(curve, pts["segment"], pts["p"], (lo, hi))
+        fsel = [(f, curve.links[n]) for n, f in enumerate(bs.folds) if lo <= f.da <= hi]
+        min_eig = []
+        with self.model.session():
+            for f, _ in fsel:
+                S = Continuation(self.model, de, dr, self.box).jac(np.append(f.x / self._w(de, dr), f.da))[1]
+                min_eig.append(float(np.abs(np.linalg.eigvals(S)).min()))
+        FX = np.array([f.x for f, _ in fsel]).reshape(-1, 5)
+        folds = dict(p=FX[:, 0], da=np.array([f.da for f, _ in fsel]), q=FX[:, 1], r=FX[:, 2], beta=FX[:, 4],
+                     dalpha=FX[:, 3], seg_a=np.array([ln[1] for _, ln in fsel], int),
+                     seg_b=np.array([ln[2] for _, ln in fsel], int), min_abs_eig=np.array(min_eig),
+                     near_q0=np.zeros(len(fsel), bool), kind=np.array([f.kind for f, _ in fsel], dtype=object))
+        hsel = [h for h in bs.hopf if lo <= h.da <= hi]
+        HX = np.array([h.x for h in hsel]).reshape(-1, 5)
+        hopf = dict(p=HX[:, 0], da=np.array([h.da for h in hsel]),
+                    segment=np.array([curve.segment_of(h.branch, max(h.index - 1, 0)) for h in hsel], int),
+                    omega=np.array([h.omega for h in hsel]), q=HX[:, 1], r=HX[:, 2], beta=HX[:, 4], dalpha=HX[:, 3],
+                    kind=np.array([h.kind for h in hsel], dtype=object))
+        return FullBranchSet(curve, (lo, hi), labels, pts, folds, hopf, bs)
+
+    def _w(self, de, dr) -> np.ndarray:
+        """The continuation's rate scaling of the five states (the same for every (de, dr))."""
+        return Continuation(self.model, de, dr, self.box).w[:5]
+
+    def bifurcations(self, de: float, dr: float = 0.0, da_range=(0.0, math.radians(45.0)), *,
+                     degree: int = 5) -> FullBranchSet:
+        """Folds (and corners) and Hopf points of every branch in ``da_range`` (rad): :meth:`branches`
+        (``.folds``, ``.hopf``, ``.labels``)."""
+        return self.branches(de, dr, da_range)
+
+    def bifurcations_many(self, des, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> list:
+        """:meth:`bifurcations` for each elevator value (rad), in order."""
+        return [self.bifurcations(de, dr, da_range) for de in des]
+
+    def _solve_range(self, da: float) -> tuple[float, float]:
+        m = max(SOLVE_DA, abs(float(da)) + math.radians(1.0))
+        return (-m, m)
+
+    def solve(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5,
+              growth: float = DEFAULT_ATTRACTOR_GROWTH, jacobian_kind: str = "exact") -> Solutions:
+        """Every solution found at (da, de, dr) (rad): where the branches over |da| <= :data:`SOLVE_DA`
+        (widened to this da) cross da, each corrected there by Newton, with the eigenvalues of its stability
+        matrix (alpha-dot terms included); ``segment`` numbers as :meth:`labels`."""
+        if jacobian_kind != "exact":
+            raise NotSupported(f"{self!r}: option 'jacobian' {jacobian_kind!r} is available only for linear "
+                               "aerodynamics (the full model has its own Jacobian)")
+        fb = self.branches(de, dr, self._solve_range(da), growth=growth)
+        return self._crossings(fb, float(da), float(de), float(dr), growth)
+
+    def _crossings(self, fb: FullBranchSet, da, de, dr, growth) -> Solutions:
+        bs, curve = fb.traced, fb.curve
         cont = Continuation(self.model, de, dr, self.box)
-        xs, eigs, stab, br, basic = [], [], [], [], []
+        xs, eigs, seg, br, basic = [], [], [], [], []
         with self.model.session():
             for i, b in enumerate(bs.branches):
                 s = b.da - da
-                for k in np.flatnonzero(np.sign(s[:-1]) != np.sign(s[1:])):
+                # one crossing per sign change; a point exactly at da counts once (with the point after it)
+                hits = np.flatnonzero(((s[:-1] <= 0) & (s[1:] > 0)) | ((s[:-1] > 0) & (s[1:] <= 0)))
+                for k in hits:
                     w = s[k] / (s[k] - s[k + 1])
                     x = cont.solve_at((1 - w) * b.x[k] + w * b.x[k + 1], da)
                     if x is None or any(np.max(np.abs((x - y) / cont.w[:5])) < 1e-6 for y in xs):
                         continue
                     S = cont.jac(np.append(x / cont.w[:5], da))[1]
-                    ev = np.linalg.eigvals(S)
                     xs.append(x)
-                    eigs.append(ev)
-                    stab.append(bool(ev.real.max() < 0))
+                    eigs.append(np.linalg.eigvals(S))
+                    seg.append(curve.segment_of(i, int(k) + (1 if w > 0.5 else 0)))
                     br.append(i)
-                    basic.append(b.basic)
-        return Solutions(float(da), float(de), float(dr), np.array(xs).reshape(-1, 5), np.array(eigs).reshape(-1, 5),
-                         np.array(stab, bool), np.array(br, int), np.array(basic, bool))
+                    basic.append(b.basic and seg[-1] == curve.basic_segment)
+        X = np.array(xs).reshape(-1, 5)
+        E = np.array(eigs).reshape(-1, 5)
+        stable, attractor, max_re = classify(E, growth) if len(E) else (np.zeros(0, bool),) * 2 + (np.zeros(0),)
+        n = len(X)
+        return Solutions(da, de, dr, 0, X[:, 0], X[:, 1], X[:, 2], X[:, 4], X[:, 3], E, np.asarray(stable, bool),
+                         np.asarray(attractor, bool), np.asarray(max_re, float), np.zeros(n, bool),
+                         np.array(basic, bool), np.array(seg, int), [], np.array(br, int))
 
-    def basic_state(self, da: float, de: float, dr: float = 0.0, **_ignored) -> np.ndarray | None:
+    def basic_state(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5) -> np.ndarray | None:
         """(p, q, r, dalpha, beta) on the basic branch at (da, de, dr) (rad), or None beyond its fold."""
         s = self.solve(da, de, dr)
         return s.x[s.basic][0] if s.basic.any() else None
+
+    def grid(self, da, de, dr: float = 0.0, *, degree: int = 5, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> dict:
+        """Every solution on the grid da x de (rad): flat arrays i_da, i_de, da, de, p, q, r, beta, dalpha,
+        stable, attractor, basic (:meth:`solve` at each point)."""
+        da = np.atleast_1d(np.asarray(da, float))
+        de = np.atleast_1d(np.asarray(de, float))
+        keys = ("i_da", "i_de", "da", "de", "p", "q", "r", "beta", "dalpha", "stable", "attractor", "basic")
+        cols = {k: [] for k in keys}
+        for j, e in enumerate(de):
+            for i, a in enumerate(da):
+                s = self.solve(float(a), float(e), dr, growth=growth)
+                n = len(s.p)
+                for k, v in (("i_da", np.full(n, i)), ("i_de", np.full(n, j)), ("da", np.full(n, a)),
+                             ("de", np.full(n, e)), ("p", s.p), ("q", s.q), ("r", s.r), ("beta", s.beta),
+                             ("dalpha", s.dalpha), ("stable", s.stable), ("attractor", s.attractor),
+                             ("basic", s.basic)):
+                    cols[k].append(v)
+        out = {k: np.concatenate(v) if v else np.zeros(0) for k, v in cols.items()}
+        for k in ("i_da", "i_de"):
+            out[k] = out[k].astype(int)
+        for k in ("stable", "attractor", "basic"):
+            out[k] = out[k].astype(bool)
+        return out
+
+    def labels(self, de: float, dr: float = 0.0, *, degree: int = 5) -> dict:
+        """Segment -> numeral of the branches :meth:`solve` reports segments on (|da| <= :data:`SOLVE_DA`)."""
+        return self.branches(de, dr, self._solve_range(0.0)).labels
+
+    @staticmethod
+    def naming_degrees(degree: int) -> tuple[int, ...]:
+        """Only the degree asked for: the full model has no polynomial whose degree would add branches."""
+        return (degree,)
 
     @staticmethod
     def supports(capability: str) -> bool:
@@ -298,9 +533,28 @@ class FullModelPredictor:
         certificate, Eq. (17) Jacobian) is provided by the full model."""
         return False
 
-    def critical_controls(self, de: float, dr: float = 0.0, da_range=(-math.radians(45.0), math.radians(45.0)),
-                          **_ignored) -> list[CriticalControls]:
-        """One :class:`CriticalControls` per side of ``da_range`` (rad) that holds aileron of that sign."""
+    def _refuse(self, what: str) -> NotSupported:
+        return NotSupported(f"{self!r}: {what} needs the polynomial structure of linear aerodynamics "
+                            "(Eqs. 11, 15-16); the full model has none")
+
+    def critical_boundary(self, de_range, dr: float = 0.0, da_range=(-math.pi / 2, math.pi / 2), n: int = 4001):
+        """Not provided (see :meth:`supports`)."""
+        raise self._refuse("the critical boundary")
+
+    def phillips_rates(self):
+        """Not provided (see :meth:`supports`)."""
+        raise self._refuse("Phillips' critical rates (Eq. 11)")
+
+    def certify(self, *args, **kw):
+        """Not provided (see :meth:`supports`)."""
+        raise self._refuse("certify")
+
+    def critical_controls(self, de: float, dr: float = 0.0, da_range=(-math.radians(45.0), math.radians(45.0)), *,
+                          degree: int = 5, growth: float = DEFAULT_ATTRACTOR_GROWTH,
+                          use_attractors: bool = True) -> list[CriticalControls]:
+        """One :class:`CriticalControls` per side of ``da_range`` (rad) that holds aileron of that sign (a
+        mapping with the keys of :func:`pss.core.critical.critical_controls`). The first other stable state
+        is a stable one (every eigenvalue with negative real part) whatever ``use_attractors`` says."""
         lo, hi = (float(v) for v in da_range)
         out = []
         for side, rng in ((+1, (0.0, hi)), (-1, (lo, 0.0))):
@@ -310,7 +564,7 @@ class FullModelPredictor:
         return out
 
     def _critical_side(self, side, de, dr, rng) -> CriticalControls:
-        bs = self.branches(de, dr, rng)
+        bs = self.trace(de, dr, rng)
         nan = math.nan
         ib = next((i for i, b in enumerate(bs.branches) if b.basic), None)
         if ib is None:
@@ -361,6 +615,15 @@ class FullModelPredictor:
                     past[:fold.index] = True
                 mask &= past
             if mask.any():
-                other.append(np.min(side * br.da[mask]))
-        da_other = side * min(other) if other else nan
-        return CriticalControls(side, de, dr, da_fold, fold.kind if fold else "", loss, crit, kind, xc, da_other)
+                j = np.flatnonzero(mask)[np.argmin(side * br.da[mask])]
+                other.append((float(side * br.da[j]), i, int(j)))
+        fb = self.branches(de, dr, rng)
+        da_other, p_other, name_other = nan, nan, ""
+        if other:
+            m, i, j = min(other)
+            da_other, p_other = side * m, float(bs.branches[i].x[j, 0])
+            name_other = fb.labels.get(fb.curve.segment_of(i, j), "")
+        zero = self._crossings(fb, 0.0, de, dr, DEFAULT_ATTRACTOR_GROWTH)
+        return CriticalControls(side, de, dr, da_fold, fold.kind if fold else "", loss, crit, kind, xc, da_other,
+                                p_other, name_other, len(zero.p), int(np.sum(zero.stable & ~zero.basic)),
+                                float(fold.x[0]) if fold else nan)

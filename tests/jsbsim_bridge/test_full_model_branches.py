@@ -57,7 +57,7 @@ def test_basic_fold_de0_is_a_turning_point_where_two_solutions_merge(f16):
     assert crit.critical_kind == "fold" and crit.fold_kind == "fold"
     # the issue's prototype: 32.54 deg (printed to 0.01 deg); the same fold, located to ~1e-6 here
     assert math.degrees(crit.da_fold) == pytest.approx(32.54, abs=0.02)
-    bs = f16.branches(0.0, 0.0, RANGE)
+    bs = f16.trace(0.0, 0.0, RANGE)
     fold = next(f for f in bs.folds if f.branch == 0 and f.kind == "fold")
     assert fold.residual < 1e-8
     cont = Continuation(f16.model, 0.0, 0.0)
@@ -94,7 +94,7 @@ def test_basic_branch_de_plus2_loses_stability_at_a_hopf_point_without_a_fold(f1
     # the issue's prototype: "no fold up to 45 deg but loses stability at 36.13 deg, where a complex pair
     # crosses the axis at a table breakpoint": printed to 0.01 deg
     assert math.degrees(crit.da_critical) == pytest.approx(36.13, abs=0.02)
-    bs = f16.branches(de, 0.0, RANGE)
+    bs = f16.trace(de, 0.0, RANGE)
     h = next(h for h in bs.hopf if h.branch == 0 and abs(h.da - crit.da_critical) < 1e-12)
     b = bs.branches[0]
     fm = f16.model
@@ -140,3 +140,71 @@ def test_the_original_model_departs_within_1_deg_of_the_full_model_fold(f16, de_
         df = f16.native.simulate(Schedule.from_deg(math.degrees(crit.da_critical) + off, de_deg, 0.0, None), 10.0)
         late[off] = float(df[df["t"] >= 8.0]["p"].mean())
     assert late[-1.0] < crit.p_critical + 1.0 < late[1.0]
+
+
+# --- behind the predictor interface -----------------------------------------------------------------
+def test_the_full_model_is_a_predictor_and_refuses_the_polynomial_capabilities(f16):
+    from pss.core.errors import NotSupported
+    from pss.core.interface import CAPABILITIES, Predictor
+
+    assert isinstance(f16, Predictor)
+    assert not any(f16.supports(c) for c in CAPABILITIES)
+    for call in (lambda: f16.phillips_rates(), lambda: f16.certify(0, 0, 0),
+                 lambda: f16.critical_boundary((-0.1, 0.1)), lambda: f16.solve(0.1, 0.0, jacobian_kind="eq17")):
+        with pytest.raises(NotSupported):
+            call()
+
+
+def test_solve_is_a_core_solution_list_numbered_like_the_branch_diagram(f16):
+    from pss.core.solutions import Solutions as CoreSolutions
+
+    da = math.radians(20.0)
+    s = f16.solve(da, 0.0)
+    assert isinstance(s, CoreSolutions) and len(s) == len(s.p) >= 1
+    i = int(np.flatnonzero(s.basic)[0])
+    # the basic state is a root of the full model's equations (independent of the continuation's scaling)
+    r = f16.model.rates(s.state(i), (da, 0.0, 0.0)) / f16.model.residual_scale()
+    assert np.max(np.abs(r)) < 1e-9
+    # its segment is the one the labels call I, and the one of the solution at da = 0 nearest the trim
+    assert f16.labels(0.0, 0.0)[int(s.segment[i])] == "I"
+    s0 = f16.solve(0.0, 0.0)
+    j = int(np.argmin(np.abs(s0.p)))
+    assert s0.basic[j] and abs(s0.p[j]) < 1e-6  # no aileron, no roll: the trim itself
+
+
+def test_branch_set_has_the_interface_fields_and_the_basic_fold_joins_I_to_II(f16):
+    bs = f16.branches(0.0, 0.0, RANGE)
+    crit = f16.critical_controls(0.0, 0.0, RANGE)[0]
+    pts, folds, curve = bs.points, bs.folds, bs.curve
+    for k in ("segment", "da", "p", "q", "r", "beta", "dalpha", "stable", "attractor", "max_real_eig"):
+        assert len(pts[k]) == len(pts["p"]) > 0
+    for k in ("p", "da", "q", "r", "beta", "dalpha", "seg_a", "seg_b", "min_abs_eig", "near_q0"):
+        assert len(folds[k]) == len(folds["da"])
+    for k in ("p", "da", "segment", "omega", "q", "r", "beta", "dalpha"):
+        assert len(bs.hopf[k]) == len(bs.hopf["da"])
+    assert np.all((pts["da"] >= RANGE[0]) & (pts["da"] <= RANGE[1]))
+    # the basic fold ends segment I and begins the segment it folds into, which pss.core.labels calls II
+    j = int(np.argmin(np.abs(folds["da"] - crit.da_fold)))
+    assert folds["da"][j] == crit.da_fold
+    assert curve.basic_segment in (folds["seg_a"][j], folds["seg_b"][j])
+    other = folds["seg_b"][j] if folds["seg_a"][j] == curve.basic_segment else folds["seg_a"][j]
+    assert bs.labels[curve.basic_segment] == "I" and bs.labels[int(other)] == "II"
+    # at the fold the 5 x 5 Jacobian is singular; the stability matrix (E^-1 A) is too, E being regular
+    assert folds["min_abs_eig"][j] < 1e-3
+    # every point of segment I below the fold is stable (the basic branch loses stability at the fold)
+    on_I = (pts["segment"] == curve.basic_segment) & (pts["da"] < crit.da_fold - 1e-6)
+    assert pts["stable"][on_I].all()
+
+
+def test_critical_controls_answer_with_the_core_keys(f16):
+    from pss.core import appendix_b
+
+    crit = f16.critical_controls(0.0, 0.0, RANGE)[0]
+    assert crit["side"] == 1 and crit["basic_fold_da"] == crit.da_fold
+    assert crit["critical_da"] == crit.da_critical and crit["basic_fold_p"] == crit.p_critical
+    # one solution at da = 0 (the trim): no autorotation
+    assert crit["n_solutions_at_zero"] == 1 and crit["autorotation"] is False
+    # the keys every other predictor's rows have (Appendix B's rows for the file of the same aircraft)
+    ap = imp.import_jsbsim("f16", 20000, 1.2, alpha_deg="-4:12:4", step_checks=False).airplane
+    ref = appendix_b.critical_controls(ap, 0.0, 0.0, (0.0, math.radians(10.0)), 9)[0]
+    assert set(ref) <= set(crit)
