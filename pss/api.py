@@ -23,7 +23,7 @@ import pandas as pd
 
 from .airplane_file import load_airplane as _load
 from .core.airplane import Airplane
-from .core.errors import NotSupported
+from .core.errors import NotSupported, PssError
 from .core.interface import predictor_for
 from .core.pss_equations import classical_critical_aileron
 from .core.stability import DEFAULT_ATTRACTOR_GROWTH
@@ -31,7 +31,7 @@ from .results import (Bifurcations, BranchTable, CriticalControl, CriticalContro
                       SolutionTable, branch_summary)
 
 __all__ = ["load_airplane", "solve", "branches", "bifurcations", "folds", "hopf", "critical_controls",
-           "critical_boundary", "phillips", "branch_summary", "certify", "certified_envelope"]
+           "critical_boundary", "phillips", "branch_summary", "certify", "certified_envelope", "predictor"]
 
 rad = math.radians
 deg = np.degrees
@@ -379,3 +379,39 @@ def certified_envelope(ap, de_values_deg, da_max_deg: float = 60.0, level: str =
                 hi, hi_status = m, s
         out.append({"de_deg": float(de_v), "da_max_certified_deg": lo, "status": hi_status})
     return pd.DataFrame(out, columns=["de_deg", "da_max_certified_deg", "status"])
+
+
+#: The models :func:`predictor` knows: the airplane file's equations, or a JSBSim aircraft's full model.
+PREDICTOR_MODELS = ("file", "full")
+
+
+def predictor(ap, model: str = "file"):
+    """The PSS predictor of an airplane (a :class:`pss.core.interface.Predictor`, radians and rad/s).
+
+    Parameters
+    ----------
+    ap : Airplane, built-in name or YAML path.
+    model : "file" (default): the equations of the airplane file (:func:`pss.core.interface.predictor_for`:
+        polynomial for linear aerodynamics, Appendix B otherwise); "full": for an airplane imported from
+        JSBSim (``pss import-jsbsim``), the pseudosteady equations with JSBSim's own forces and moments
+        (:class:`pss.jsbsim_bridge.full_model_predictor.FullModelPredictor`, one per airplane and process).
+
+    Raises
+    ------
+    PssError
+        An unknown ``model``.
+    NotSupported
+        ``model="full"`` for an airplane that was not imported from JSBSim.
+    """
+    ap = load_airplane(ap)
+    if model == "file":
+        return predictor_for(ap)
+    if model != "full":
+        raise PssError(f"predictor: model must be one of {', '.join(PREDICTOR_MODELS)}, got {model!r}")
+    if "jsbsim-source: " not in (getattr(ap, "provenance", "") or ""):
+        raise NotSupported(f"predictor: model 'full' needs an airplane imported from JSBSim (pss import-jsbsim); "
+                           f"{ap.name!r} ({ap.source or 'no file'}) has no 'jsbsim-source:' line in its provenance")
+    # JSBSim is loaded only when its full model is asked for: the file predictors never need it
+    from .jsbsim_bridge.full_model_predictor import FullModelPredictor
+
+    return FullModelPredictor.shared(ap)

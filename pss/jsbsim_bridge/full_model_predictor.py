@@ -43,6 +43,8 @@ MULTISTART = {"p": (-0.7, -0.45, -0.2, 0.2, 0.45, 0.7), "dalpha": (0.0, 0.15, 0.
 #: |da| <= SOLVE_DA (rad; widened to the aileron asked for), one trace per (de, dr): every solve at that
 #: elevator reuses it, and a segment has one number (and one numeral) whatever aileron is solved for.
 SOLVE_DA = math.radians(45.0)
+#: :meth:`FullModelPredictor.shared`: one predictor per imported airplane and process.
+_SHARED: dict = {}
 
 
 @dataclass
@@ -249,6 +251,19 @@ class FullModelPredictor:
     def from_airplane(cls, ap, **kw) -> "FullModelPredictor":
         """The predictor of an imported airplane file (its JSBSim model, seeded by the file itself)."""
         return cls(FullModel.from_airplane(ap), extracted=ap, **kw)
+
+    @classmethod
+    def shared(cls, ap) -> "FullModelPredictor":
+        """This process's one predictor of an imported airplane file (:meth:`from_airplane`, default options),
+        kept per airplane provenance and file: loading and trimming JSBSim, and every branch trace, happen
+        once per process however many callers (the jump rule's references of every run) ask."""
+        key = (getattr(ap, "provenance", ""), getattr(ap, "source", ""), repr(ap))
+        hit = _SHARED.get(key)
+        if hit is None:
+            if len(_SHARED) >= 8:
+                _SHARED.pop(next(iter(_SHARED))).model.close()
+            hit = _SHARED[key] = cls.from_airplane(ap)
+        return hit
 
     # --- seeds ---------------------------------------------------------------------------------
     def _extracted_seeds(self, de, dr, lo, hi):
