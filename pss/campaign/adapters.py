@@ -39,6 +39,28 @@ def critical_controls(ap, de_deg: float, dr_deg: float, da_range_deg, degree: in
     return df
 
 
+#: Columns of :func:`full_critical_controls` (degrees as named, rad/s).
+FULL_CANDIDATE_COLUMNS = ["side", "basic_fold_da_deg", "first_other_stable_da_deg", "autorotation",
+                          "critical_da_deg", "critical_kind", "critical_p", "loss_of_stability_da_deg",
+                          "first_other_stable_branch", "n_solutions_at_zero"]
+
+
+def full_critical_controls(ap, de_deg: float, dr_deg: float, da_range_deg) -> pd.DataFrame:
+    """``pss.predictor(ap, model="full").critical_controls``: one row per side, columns
+    :data:`FULL_CANDIDATE_COLUMNS` (the full model of the JSBSim aircraft ``ap`` was imported from)."""
+    pr = _api().predictor(ap, model="full")
+    rows = pr.critical_controls(np.radians(de_deg), np.radians(dr_deg), tuple(np.radians(da_range_deg)))
+    deg = np.degrees
+    return pd.DataFrame([{"side": c["side"], "basic_fold_da_deg": deg(c["basic_fold_da"]),
+                          "first_other_stable_da_deg": deg(c["first_other_stable_da"]),
+                          "autorotation": bool(c["autorotation"]), "critical_da_deg": deg(c["critical_da"]),
+                          "critical_kind": c["critical_kind"], "critical_p": c["critical_p"],
+                          "loss_of_stability_da_deg": deg(c["loss_of_stability_da"]),
+                          "first_other_stable_branch": c["first_other_stable_branch"],
+                          "n_solutions_at_zero": c["n_solutions_at_zero"]} for c in rows],
+                        columns=FULL_CANDIDATE_COLUMNS)
+
+
 def critical_boundary(ap, de_range_deg, dr_deg: float) -> pd.DataFrame:
     """``pss.critical_boundary``: columns de_deg, da_deg, p (the (de, da) multiple-solution boundary).
 

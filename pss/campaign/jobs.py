@@ -39,6 +39,8 @@ from ..core.inputs import Schedule
 from ..core.onset import DEPARTING, onset_scan
 
 JOB_FORMAT = 3  # bump when the meaning of a job or of its result changes
+#: Whose PSS states a verdict uses (:func:`judge`).
+REFERENCES = ("file", "full")
 
 
 def airplane_fingerprint(ap) -> str:
@@ -87,17 +89,25 @@ def _clean(x: float) -> float:
 
 def sim_spec(*, airplane: str, fingerprint: str, model: str, da_deg: float, de_deg: float,
              dr_deg: float, pulse_s: float | None, t_end_s: float, window_s: float, dt_out_s: float,
-             degree: int = 5, window_bank_deg: float | None = None) -> dict:
+             degree: int = 5, window_bank_deg: float | None = None, references: str = "file") -> dict:
     # ``degree`` (the campaign's PSS degree) is accepted but not part of a simulation: the time
     # history and the detector (which uses its own degree) do not depend on it, so studies that
     # differ only in PSS degree share their simulations.
-    return {"kind": "sim", "airplane": airplane, "fingerprint": fingerprint, "code": code_fingerprint(),
+    # ``references``: whose PSS states the jump rule compares the run with ("file": the airplane file's
+    # predictor; "full": the JSBSim full model's, :func:`judge`); in the spec only when not "file", so
+    # the keys of every other run are those they always were.
+    spec = {"kind": "sim", "airplane": airplane, "fingerprint": fingerprint, "code": code_fingerprint(),
             "model": model,
             "da_deg": _clean(da_deg), "de_deg": _clean(de_deg), "dr_deg": _clean(dr_deg),
             "pulse_s": None if pulse_s is None else _clean(pulse_s), "t_end_s": _clean(t_end_s),
             "window_s": _clean(window_s),
             "window_bank_deg": None if window_bank_deg is None else _clean(window_bank_deg),
             "dt_out_s": _clean(dt_out_s)}
+    if references not in REFERENCES:
+        raise ValueError(f"references must be one of {REFERENCES}, got {references!r}")
+    if references != "file":
+        spec["references"] = references
+    return spec
 
 
 def onset_spec(*, side: int, da_max_deg: float, tol_deg: float, step_deg: float,
@@ -120,9 +130,22 @@ def simulate(ap, schedule, t_end: float, model: str, dt_out: float):
     return simulation.run(ap, schedule, t_end, model, dt_out)
 
 
-def judge(trajectory, schedule, window, ap):
-    """The one verdict (:func:`pss.core.jump.verdict`) with the predictor's references (degree 9:
-    the exact equilibria of the gravity-free model, whatever the campaign's PSS degree)."""
+def judge(trajectory, schedule, window, ap, references: str = "file"):
+    """The one verdict (:func:`pss.core.jump.verdict`) with the predictor's references.
+
+    ``references`` "file": the airplane file's predictor (degree 9: the exact equilibria of the
+    gravity-free model, whatever the campaign's PSS degree); "full": the full model of the JSBSim
+    aircraft the file was imported from (its basic state, and its stable states as destinations; one
+    predictor per airplane and process). Branch names are those of the file's diagrams, which the full
+    model's states do not lie on, so the full model's references name none."""
+    if references == "full":
+        # JSBSim's full model is loaded only for the runs that ask for it
+        from ..jsbsim_bridge.full_model_predictor import FullModelPredictor
+
+        pr = FullModelPredictor.shared(ap)
+        refs = jump.References(ap, basic_fn=lambda ap_, da, de, dr, degree: pr.basic_state(da, de, dr),
+                               solve_fn=lambda ap_, da, de, dr, degree: pr.solve(da, de, dr), name_branches=False)
+        return jump.verdict(trajectory, schedule, window, refs)
     return jump.verdict(trajectory, schedule, window, jump.References(ap))
 
 
@@ -189,7 +212,10 @@ def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
         sim, fail = run
         if not fail and len(sim.trajectory.t) < 2:
             return None
-        return judge(sim.trajectory, sched, window, ap)
+        refs = spec.get("references", "file")
+        # judge's four-argument form for the file's references (the form stand-ins of judge take)
+        return judge(sim.trajectory, sched, window, ap) if refs == "file" else \
+            judge(sim.trajectory, sched, window, ap, refs)
 
     run, v = first, None
     try:
@@ -233,6 +259,7 @@ def onset_steps(spec: dict):
         raise ValueError(f"onset search: tol_deg must be at least 1e-3 deg, got {tol!r}")
     base = {k: spec[k] for k in ("airplane", "fingerprint", "model", "de_deg", "dr_deg", "pulse_s",
                                  "t_end_s", "window_s", "window_bank_deg", "dt_out_s")}
+    base["references"] = spec.get("references", "file")
     if spec.get("code") != code_fingerprint():
         raise RuntimeError("onset search planned with another version of the simulation code")
     iterates: list[dict] = []

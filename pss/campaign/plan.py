@@ -127,6 +127,8 @@ class Plan:
     settings: dict[str, Settings]        # study name -> effective settings
     notes: list[str]
     claims: list[PaperClaim] = field(default_factory=list)
+    #: setting_id -> the full model's critical controls (one row per side), for studies with predictor: [file, full]
+    candidates_full: dict[str, pd.DataFrame] = field(default_factory=dict)
 
 
 def _sides(da_range) -> list[int]:
@@ -157,10 +159,11 @@ def _hint(cands: pd.DataFrame, side: int) -> float | None:
     return None
 
 
-def _candidate_values(cands: pd.DataFrame, side: int) -> list[float]:
+def _candidate_values(cands: pd.DataFrame, side: int,
+                      cols=("basic_fold_da_deg", "first_other_stable_da_deg")) -> list[float]:
     sub = cands[cands["side"] == side] if "side" in cands else cands
     vals = []
-    for col in ("basic_fold_da_deg", "first_other_stable_da_deg"):
+    for col in cols:
         if col in sub:
             vals += [float(v) for v in pd.to_numeric(sub[col], errors="coerce").abs().dropna()]
     return vals
@@ -170,6 +173,7 @@ def build_plan(lc: LoadedCampaign) -> Plan:
     camp = lc.campaign
     claims = paper_claims(lc)  # first: a bad claim fails before the predictor runs
     cases, searches, jobs, sjobs, cands_all, settings, notes = [], [], {}, {}, {}, {}, unnamed_fitted_figures(lc)
+    full_all = {}
     for study in camp.studies:
         st = study.settings(camp.settings)
         settings[study.name] = st
@@ -178,13 +182,18 @@ def build_plan(lc: LoadedCampaign) -> Plan:
         common = dict(airplane=study.airplane, fingerprint=fp, t_end_s=st.t_end_s,
                       window_s=st.window_time_s, window_bank_deg=st.window_bank_deg,
                       dt_out_s=st.dt_out_s, degree=st.degree, pulse_s=st.input.pulse_s)
+        full = "full" in study.predictor
+
+        def refs(model):  # the original JSBSim model is judged against the full model's states
+            return "full" if full and model == "jsbsim_native" else "file"
         for de in study.de_deg:
             for dr in study.dr_deg:
                 for da in study.cases_da_deg:
                     c = Case(case_id(study.name, de, dr, da), study.name, study.airplane, de, dr, da,
                              st.input.pulse_s, st.t_end_s)
                     for model in st.checks:
-                        spec = sim_spec(model=model, da_deg=da, de_deg=de, dr_deg=dr, **common)
+                        spec = sim_spec(model=model, da_deg=da, de_deg=de, dr_deg=dr, references=refs(model),
+                                        **common)
                         k = job_key(spec)
                         c.keys[model] = k
                         jobs.setdefault(k, (k, spec, ap))
@@ -195,6 +204,9 @@ def build_plan(lc: LoadedCampaign) -> Plan:
                 cands = cands.copy()
                 cands.insert(0, "candidate", range(len(cands)))
                 cands_all[setting_id(study.name, de, dr)] = cands
+                if full:
+                    full_all[setting_id(study.name, de, dr)] = adapters.full_critical_controls(
+                        ap, de, dr, study.da_range_deg)
                 lo, hi = study.da_range_deg
                 for side in _sides(study.da_range_deg):
                     hint = _hint(cands, side)
@@ -202,11 +214,16 @@ def build_plan(lc: LoadedCampaign) -> Plan:
                     # cases of this side, so that every case is one of its search's own evaluations
                     extra = _candidate_values(cands, side) + [abs(da) for da in study.cases_da_deg
                                                               if da * side > 0]
+                    full_extra = _candidate_values(full_all[setting_id(study.name, de, dr)], side,
+                                                   ("critical_da_deg", "first_other_stable_da_deg")) if full else []
                     for model in st.checks:
+                        # the run judged against the full model also scans the full model's candidates
                         spec = onset_spec(side=side, da_max_deg=hi if side > 0 else -lo,
                                           tol_deg=st.bisection_tol_deg, step_deg=st.scan_step_deg,
-                                          extra_deg=extra, model=model, de_deg=de, dr_deg=dr, **common)
+                                          extra_deg=extra + (full_extra if refs(model) == "full" else []),
+                                          model=model, de_deg=de, dr_deg=dr, references=refs(model), **common)
                         k = job_key(spec)
                         sjobs.setdefault(k, (k, spec, ap))
                         searches.append(OnsetSearch(study.name, study.airplane, de, dr, side, model, k, hint))
-    return Plan(cases, searches, list(jobs.values()), list(sjobs.values()), cands_all, settings, notes, claims)
+    return Plan(cases, searches, list(jobs.values()), list(sjobs.values()), cands_all, settings, notes, claims,
+                full_all)

@@ -74,6 +74,8 @@ def _pss_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, console: Console, 
 
     for sid, cands in plan.candidates.items():
         files["candidates"][sid] = save(cands, f"candidates__{sid}")
+    for sid, cands in plan.candidates_full.items():  # the full model's (predictor: [file, full])
+        files.setdefault("candidates_full", {})[sid] = save(cands, f"candidates_full__{sid}")
     camp = lc.campaign
     for study in camp.studies:
         st = plan.settings[study.name]

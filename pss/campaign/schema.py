@@ -412,6 +412,9 @@ class Study(BaseModel):
     paper: str = ""
     claims: tuple[Claim, ...] = ()
     airplane_set: str | None = None  # label: claims are counted per set, side by side, in the report
+    # the PSS predictions: "file" (the airplane file's equations, always) and, for an airplane imported from
+    # JSBSim, "full" (its full model: pss.jsbsim_bridge.full_model_predictor), against which jsbsim_native is judged
+    predictor: tuple[Literal["file", "full"], ...] = ("file",)
     # per-study overrides of Settings (None: use the campaign's settings)
     checks: tuple[Check, ...] | None = None
     input: InputShape | None = None
@@ -481,6 +484,14 @@ class Study(BaseModel):
     @classmethod
     def _checks(cls, v):
         return Settings._checks(v)
+
+    @field_validator("predictor", mode="before")
+    @classmethod
+    def _predictor(cls, v):
+        v = [v] if isinstance(v, str) else v
+        if not isinstance(v, (list, tuple)) or "file" not in v or len(set(v)) != len(v):
+            raise ValueError(f"must list \"file\" and optionally \"full\", each once (e.g. [file, full]), got {v!r}")
+        return tuple(v)
 
     @model_validator(mode="after")
     def _cases_in_range(self):
@@ -711,6 +722,10 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
             raise CampaignError(f"{source}: studies[{i}].boundary_de_deg: the (de, da) critical boundary is "
                                 "fifth-degree by design, and this study asks for degree: 9; give the study "
                                 "degree: 5 or drop boundary_de_deg")
+        if "full" in s.predictor and s.jsbsim is None:
+            raise CampaignError(f"{source}: studies[{i}].predictor: full needs an airplane imported from JSBSim "
+                                f"(give jsbsim: {{aircraft: ...}}); study {excerpt(s.name)} names airplane "
+                                f"{excerpt(s.airplane)}")
         if s.jsbsim is not None:
             _check_jsbsim(s.jsbsim, base_dir, f"{source}: studies[{i}].jsbsim")
             continue  # imported at plan time (pss.campaign.imports), into the run's output folder

@@ -27,6 +27,12 @@ A simulator's onset is graded (:func:`grade`, the one function that does it)
 is the rule of the tables before the grades, unchanged wherever branch I folds or never stops being an
 attractor.
 
+For a JSBSim study with ``predictor: [file, full]`` the row also holds the full model's prediction
+(``pss_full_fold_da_deg``, ``pss_full_critical_da_deg`` with ``pss_full_critical_kind``: its basic fold, or
+where the basic branch loses stability without one, ``pss_full_multi_stable_da_deg``), and the original
+model (``jsbsim_native``) is graded against it (``jsbsim_native_judged_against`` = "full",
+``jsbsim_native_minus_full_critical_deg``); the integrators of the file stay graded against the file's.
+
 ``tol`` is the campaign's ``agreement_tol_deg`` (default 2 deg): the paper's own PSS-versus-time-history
 differences are 1 deg (airplane A: fold near 6 deg, time-history onset near 5 deg) and 2 deg (airplane C
 at de = 3 deg: -4 deg predicted, -6 deg in the time history), so a tolerance below 2 deg would fail the
@@ -294,6 +300,7 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
                     band_lo = 0.0 if auto else multi
                     da_end = study.da_range_deg[1] if side > 0 else study.da_range_deg[0]
                     claim = critical_claim(plan, study.name, de)
+                    full = _full_row(plan.candidates_full.get(sid), side)
                     row = {"study": study.name, "airplane": names.get(study.airplane, study.airplane), "de_deg": de, "dr_deg": dr,
                            "candidate": int(cand["candidate"]), "side": side,
                            "pss_fold_da_deg": fold, "pss_multi_stable_da_deg": multi, "autorotation": auto,
@@ -307,6 +314,8 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
                            "paper_critical_lo_deg": math.nan if claim is None else claim.critical_lo_deg,
                            "paper_critical_hi_deg": math.nan if claim is None else claim.critical_hi_deg,
                            "claim_role": "" if claim is None else claim.role}
+                    if full is not None:
+                        row.update({f"pss_full_{k}": v for k, v in full.items()})
                     flags = []
                     for model in models:
                         res = by.get((sid, side, model))
@@ -320,7 +329,13 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
                         row[f"{model}_minus_fold_deg"] = onset - fold
                         row[f"{model}_minus_multi_deg"] = onset - multi
                         outcome = search_outcome(res)
-                        g = grade(outcome, onset, crit, band_lo, st.agreement_tol_deg)
+                        m_crit, m_band = crit, band_lo
+                        if full is not None and model == "jsbsim_native":  # judged against the full model
+                            m_crit = full["critical_da_deg"]
+                            m_band = 0.0 if full["autorotation"] else full["multi_stable_da_deg"]
+                            row[f"{model}_judged_against"] = "full"
+                            row[f"{model}_minus_full_critical_deg"] = onset - m_crit
+                        g = grade(outcome, onset, m_crit, m_band, st.agreement_tol_deg)
                         a = agrees(g)
                         n_iv = len(res.get("intervals_deg") or [])
                         row[f"{model}_outcome"] = outcome
@@ -349,6 +364,22 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
               or c == "gravity_dominated"]:
         df[c] = df[c].astype("boolean")
     return df
+
+
+def _full_row(cands: pd.DataFrame | None, side: int) -> dict | None:
+    """The full model's prediction on one side (deg; keys become ``pss_full_*`` columns), or None."""
+    if cands is None or not len(cands):
+        return None
+    sub = cands[cands["side"] == side]
+    if not len(sub):
+        return None
+    c = sub.iloc[0]
+    return {"fold_da_deg": _num(c["basic_fold_da_deg"]), "critical_da_deg": _num(c["critical_da_deg"]),
+            "critical_kind": str(c["critical_kind"] or ""), "critical_p": _num(c["critical_p"]),
+            "loss_of_stability_da_deg": _num(c["loss_of_stability_da_deg"]),
+            "multi_stable_da_deg": _num(c["first_other_stable_da_deg"]),
+            "multi_stable_branch": str(c["first_other_stable_branch"] or ""),
+            "autorotation": bool(c["autorotation"])}
 
 
 GRADE_WORDS = {"sharp": "sharp", "inside_band": "inside the band", "disagrees": "disagrees",
