@@ -1,9 +1,14 @@
 """The PSS predictor of a JSBSim aircraft's full model: every branch, its folds and Hopf points, critical controls.
 
-:class:`FullModelPredictor` answers with the names of the predictor interface (radians, rad/s):
-``solve(da, de, dr)``, ``branches(de, dr, da_range)``, ``bifurcations(de, dr, da_range)`` and
-``critical_controls(de, dr, da_range)``, returning the frozen dataclasses of
-:mod:`pss.jsbsim_bridge.full_model_branches` and of this module.
+:class:`FullModelPredictor` is a :class:`pss.core.interface.Predictor` (radians, rad/s): ``solve`` returns
+a :class:`pss.core.solutions.Solutions`, ``branches``/``bifurcations`` a :class:`FullBranchSet` whose
+:class:`Curve` cuts every traced branch into segments at its folds and corners, so that
+:mod:`pss.core.labels` numbers them as every other predictor's (I the basic branch, II the one it folds
+into, ...), ``critical_controls`` one :class:`CriticalControls` mapping per side with the keys of
+:func:`pss.core.critical.critical_controls`; the polynomial capabilities raise
+:class:`pss.core.errors.NotSupported`. :meth:`FullModelPredictor.trace` is the continuation's own
+:class:`~pss.jsbsim_bridge.full_model_branches.BranchSet`. The public way in is
+``pss.predictor(ap, model="full")``.
 
 So that no branch is missed, branches are traced (:class:`~pss.jsbsim_bridge.full_model_branches.Continuation`)
 from three kinds of seed, each first corrected onto the full model at its aileron and skipped when it
