@@ -29,13 +29,13 @@ _LAZY = {
     "certified_envelope": ".api", "cycles": ".api", "Cycles": ".api", "load_airplane": ".api", "phillips": ".api", "solve": ".api",
     "SolutionTable": ".results", "BranchTable": ".results", "FoldTable": ".results", "HopfTable": ".results",
     "Bifurcations": ".results", "CriticalControl": ".results", "CriticalControls": ".results",
-    "NotSupported": ".core.errors", "PssError": ".core.errors",
+    "predictor": ".predictors", "NotSupported": ".core.errors", "PssError": ".core.errors",
     "detect_jump": ".simulation", "import_jsbsim": ".jsbsim_bridge.importer", "simulate": ".simulation", "simulate_batch": ".simulation",
 }
 
 __all__ = ["load_airplane", "AirplaneFileError", "solve", "branches", "bifurcations", "folds", "hopf",
            "critical_controls", "critical_boundary", "phillips", "branch_summary", "simulate",
-           "simulate_batch", "detect_jump", "certify", "certified_envelope", "cycles", "Cycles", "import_jsbsim",
+           "simulate_batch", "detect_jump", "predictor", "certify", "certified_envelope", "cycles", "Cycles", "import_jsbsim",
            "SolutionTable", "BranchTable", "FoldTable", "HopfTable", "Bifurcations", "CriticalControl",
            "CriticalControls", "NotSupported", "PssError", "__version__"]
 

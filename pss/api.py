@@ -484,3 +484,4 @@ def cycles(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), d
     freeze = (lambda d: {k: tuple(v) for k, v in d.items()})
     return Cycles(ap.name, de_deg, dr_deg, degree, tuple(da_deg), res.reason, freeze(orbits), freeze(events),
                   freeze(hopf))
+
