@@ -42,6 +42,8 @@ COMMANDS = {
     "export-jsbsim": ("export_jsbsim", "write JSBSim models (aircraft/<name>/<name>.xml) of airplanes"),
     "certify": ("certify", "prove (ball arithmetic) or refute 'no jump' over a box of controls"),
     "import-jsbsim": ("import_jsbsim", "extract an airplane file from one of JSBSim's own aircraft"),
+    "full-model": ("full_model", "the PSS of a JSBSim aircraft's full model: checks, branches, folds, Hopf "
+                                 "points, critical controls"),
     "jump-map": ("jump_map", "predicted critical aileron of a JSBSim aircraft over altitude x Mach, the stop "
                              "beside it, native onset at a sample"),
     "ensemble": ("ensemble", "airplane A-D as an ensemble: sample priors, accept PSS statements, run every "

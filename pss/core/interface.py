@@ -3,7 +3,7 @@
 A *predictor* finds the pseudosteady states of one airplane: every solution of the PSS equations at
 a control setting, the branches they lie on as the aileron sweeps, the folds and Hopf points of those
 branches, and the critical controls at which a jump becomes possible (Schy & Hannah 1977). Two
-implementations exist today:
+implementations live in the core:
 
 - :class:`pss.core.predictor.PolynomialPredictor`, for linear aerodynamics: the explicit solution
   curve of the fifth- or ninth-degree polynomial in p (Eqs. 15, 16);
@@ -12,9 +12,12 @@ implementations exist today:
 
 :func:`predictor_for` picks one for an airplane; it is the one place that asks whether the
 aerodynamics are linear. Everything above the core (the public API, the jump detector's branch
-names, the campaign) asks the predictor, never the airplane's aerodynamics type.
+names, the campaign) asks the predictor, never the airplane's aerodynamics type. A third, JSBSim's
+full model of an imported aircraft (:class:`pss.jsbsim_bridge.full_model_predictor.FullModelPredictor`),
+lives above the core, which cannot import JSBSim; :func:`pss.predictors.predictor` chooses between
+the file's and the full model by name.
 
-Writing a new predictor (planned: JSBSim's full aerodynamics, periodic orbits). Implement the
+Writing a new predictor (periodic orbits are the next). Implement the
 methods of :class:`Predictor` on radians and rad/s:
 
 - ``solve`` returns a :class:`pss.core.solutions.Solutions` (one entry per solution, with its
