@@ -8,7 +8,7 @@ above both.
 
 from __future__ import annotations
 
-from .airplane_file import load_airplane
+from .api import load_airplane  # an Airplane passes through; a name or path is loaded
 from .core.errors import NotSupported, PssError
 from .core.interface import predictor_for
 

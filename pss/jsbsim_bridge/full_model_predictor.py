@@ -157,7 +157,7 @@ class CriticalControls(Mapping):
     A mapping with the keys of :func:`pss.core.critical.critical_controls` (``side``, ``de``, ``dr``,
     ``degree``, ``autorotation``, ``n_solutions_at_zero``, ``other_attractor_at_zero``,
     ``basic_fold_da``, ``basic_fold_p``, ``first_other_stable_da``, ``first_other_stable_p``,
-    ``first_other_stable_branch``) plus ``critical_da``, ``critical_kind``, ``critical_p`` and
+    ``first_other_stable_branch``, and Appendix B's ``basic_end``: "fold", "corner" or "") plus ``critical_da``, ``critical_kind``, ``critical_p`` and
     ``loss_of_stability_da``; the attributes below are the same numbers by their own names.
 
     Attributes
@@ -197,7 +197,7 @@ class CriticalControls(Mapping):
     def _row(self) -> dict:
         return dict(side=self.side, de=self.de, dr=self.dr, degree=0, autorotation=self.n_at_zero > 1,
                     n_solutions_at_zero=self.n_at_zero, other_attractor_at_zero=self.stable_other_at_zero > 0,
-                    basic_fold_da=self.da_fold, basic_fold_p=self.p_fold,
+                    basic_fold_da=self.da_fold, basic_fold_p=self.p_fold, basic_end=self.fold_kind,
                     first_other_stable_da=self.da_other_stable, first_other_stable_p=self.p_other_stable,
                     first_other_stable_branch=self.branch_other_stable, critical_da=self.da_critical,
                     critical_kind=self.critical_kind, critical_p=self.p_critical,
