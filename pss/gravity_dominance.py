@@ -1,4 +1,4 @@
-"""Gravity-dominance flag: where the PSS method does not apply (issue 13).
+"""Gravity-dominance flag: where the PSS method does not apply.
 
 The pseudosteady states are the equilibria of the *gravity-free* equations. When the weight
 terms of (A4)-(A5) drive the motion (a slow airplane that tumbles nose-down once it banks, as

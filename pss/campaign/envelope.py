@@ -1,4 +1,4 @@
-"""A study's certified no-jump envelope (issue 15), computed once per campaign and cached.
+"""A study's certified no-jump envelope, computed once per campaign and cached.
 
 For each elevator value of the study's ``certified_envelope`` key, :func:`pss.certified_envelope`
 bisects on symmetric boxes |da| <= A to find the largest A for which ``pss.certify`` proves, in ball

@@ -1,4 +1,4 @@
-"""Studies that name one of JSBSim's own aircraft (``jsbsim: {aircraft, altitude_ft, mach}``, issue 13).
+"""Studies that name one of JSBSim's own aircraft (``jsbsim: {aircraft, altitude_ft, mach}``).
 
 At plan time, after the whole campaign is valid and the run folder is locked, every such source is
 imported by :func:`pss.import_jsbsim` into ``<out>/imported/<ref>.yaml``; the private open-loop JSBSim

@@ -1,5 +1,5 @@
 """A jump map over the flight envelope: the predicted critical aileron of a JSBSim aircraft over
-altitude x Mach (issue 23, item 4), run as a campaign's ``jump_map:`` block or by :func:`run_jump_map`.
+altitude x Mach, run as a campaign's ``jump_map:`` block or by :func:`run_jump_map`.
 
 Per condition (altitude, Mach) of the grid, one job (:func:`evaluate_condition`, on the campaign's
 engine: process pool or Dask, persisted in a :class:`~pss.campaign.store.CaseStore` the moment it

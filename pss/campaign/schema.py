@@ -149,7 +149,7 @@ def _scalar_kinds(annotation) -> set:
 
 
 def _strict_scalar(cls, v, info: ValidationInfo):
-    """No silent coercion (issue 16): '2' is not a number, 5.0 is not an integer, 'no' is not a bool."""
+    """No silent coercion: '2' is not a number, 5.0 is not an integer, 'no' is not a bool."""
     field = cls.model_fields.get(info.field_name)
     if v is None or field is None:
         return v

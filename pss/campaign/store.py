@@ -6,7 +6,7 @@ POSIX). The JSON is the completion marker: a job whose JSON exists *and checks o
 restarted run skips it. A kill at any instant leaves either a complete job or none (a stray ``*.tmp``
 is ignored).
 
-A cache that cannot lie (issue 16): each JSON holds the job's spec, its result, the store format
+A cache that cannot lie: each JSON holds the job's spec, its result, the store format
 (:data:`STORE_FORMAT`), the SHA-256 of its Parquet file and a SHA-256 of all of that. An entry is
 used only if it parses, its format is this one, its key is the key of its spec, its checksum matches
 and its Parquet file (if it has time histories) exists with the recorded hash. Anything else (a
@@ -30,7 +30,7 @@ import pandas as pd
 from ..core.errors import PssError
 from ..paths import atomic_write, temp_name  # noqa: F401  (atomic_write: re-exported for the campaign modules)
 
-STORE_FORMAT = 2  # 1: no checksums (pss before issue 16); entries of other formats are recomputed
+STORE_FORMAT = 2  # 1: no checksums; entries of other formats are recomputed
 
 
 class StoreError(PssError, ValueError):

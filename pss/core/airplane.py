@@ -31,9 +31,9 @@ G_FPS2 = 32.174  # standard gravity, ft/s^2
 #: Every derivative an airplane file may give, in the order of Appendix A.
 DERIVATIVE_NAMES: tuple[str, ...] = (
     "y_beta", "y_da", "y_dr",                                # (A5), 1/s
-    "y_p", "y_r",                                            # (A5), dimensionless (issue 13)
+    "y_p", "y_r",                                            # (A5), dimensionless
     "z_alpha", "z_de",                                       # (A4), 1/s
-    "z_q", "z_alphadot",                                     # (A4), dimensionless (issue 13)
+    "z_q", "z_alphadot",                                     # (A4), dimensionless
     "L_beta", "L_p", "L_q", "L_r", "L_da", "L_dr",           # (A1)
     "M_alpha", "M_alphadot", "M_q", "M_de",                  # (A2)
     "N_beta", "N_p", "N_q", "N_r", "N_da", "N_dr",           # (A3)
@@ -166,7 +166,7 @@ class Derivatives:
     ``L_*``, ``M_*``, ``N_*`` are moment/inertia (1/s^2 per rad, or 1/s for rate derivatives);
     ``y_*`` and ``z_*`` are the force terms of the beta-dot and alpha-dot equations (1/s).
 
-    Generalisation beyond the paper (issue 13; zero by default, so the paper's equations are
+    Generalisation beyond the paper (zero by default, so the paper's equations are
     unchanged): the rate terms of the aerodynamic forces, dimensionless,
     ``y_p = Y_p/(m V)``, ``y_r = Y_r/(m V)`` (beta-dot gains y_p p + y_r r, (A5)) and
     ``z_q = Z_q/(m V)``, ``z_alphadot = Z_alphadot/(m V)`` (alpha-dot gains z_q q + z_alphadot

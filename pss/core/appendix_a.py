@@ -24,7 +24,7 @@ every equation takes its derivatives at the current alpha = alpha0 + dalpha thro
 - (B3) z(alpha, de) = z_alpha(alpha) dalpha + z_de(alpha) de;
 - (B4) y(alpha, da, dr) = y_da(alpha) da + y_dr(alpha) dr, y_beta(alpha).
 
-Force rate terms beyond the paper (issue 13; zero by default, dimensionless, any of them may be a
+Force rate terms beyond the paper (zero by default, dimensionless, any of them may be a
 function of alpha like the others): z_q q and z_alphadot alpha-dot in (A4), y_p p and y_r r in
 (A5); see :func:`alpha_dot` and :func:`beta_dot`. They are added after the paper's terms, so with
 zero values every equation is bit-for-bit the paper's.
@@ -85,7 +85,7 @@ def p_dot(ap: Airplane, p, q, r, beta, da, dr, qr: float = 1.0, dalpha=None, d=N
 
 def alpha_dot(ap: Airplane, p, q, beta, dalpha, de, gravity=0.0, d=None):
     """(A4) alpha-dot = q - p beta + z_alpha dalpha + z_de de + (g/V)(cos theta cos phi - cos theta0),
-    generalised with the lift due to pitch rate and to alpha-dot (issue 13, zero by default):
+    generalised with the lift due to pitch rate and to alpha-dot (zero by default):
 
         alpha-dot = q - p beta + z_alpha dalpha + z_de de + z_q q + z_alphadot alpha-dot + gravity,
 
@@ -124,7 +124,7 @@ def r_dot(ap: Airplane, p, q, r, beta, da, dr, dalpha=None, d=None):
 
 def beta_dot(ap: Airplane, p, r, beta, dalpha, da, dr, gravity=0.0, d=None):
     """(A5) beta-dot = -r cos alpha0 + p(sin alpha0 + dalpha) + y_beta beta + y_da da + y_dr dr + (g/V) cos theta sin phi,
-    generalised with the side force due to roll and yaw rate (issue 13, zero by default):
+    generalised with the side force due to roll and yaw rate (zero by default):
     + y_p p + y_r r, with y_p = Y_p/(m V), y_r = Y_r/(m V) (dimensionless, signs as y_beta =
     Y_beta/(m V): the side force Y enters beta-dot as Y/(m V)). Added last, so zero terms leave the
     paper's arithmetic bit-identical.

@@ -175,7 +175,7 @@ class StabilityBalls:
         q, r, beta, dalpha = x
         c, qr = self.c, self.qr
         mad, k = c["M_ad"], c["k"]
-        # (A4) alpha-dot row, with z_q and z_alphadot (issue 13)
+        # (A4) alpha-dot row, with z_q and z_alphadot
         ad = [p * (-k), c["z_alpha"] * k, beta * (-k), (1 + c["z_q"]) * k, None]
         ent = [  # jacobian_exact_entries, states ordered (beta, alpha, p, q, r)
             [c["y_beta"], p, dalpha + (c["sa"] + c["y_p"]), None, c["y_r"] - c["ca"]],  # (A5), y_p, y_r

@@ -7,7 +7,7 @@ equation becomes the fifth-degree V(p)  (Eq. 16) or, with the q r term, the nint
 
 Generalisation beyond the paper: the cross derivatives N_q and L_q of the airplane file enter M and
 the rolling equation, so M is general rather than sparse and Q has odd powers of p. The force rate
-terms of issue 13 (zero by default) enter too: z_q in the alpha-dot row of M (1 + z_q), y_r in the
+terms beyond the paper (zero by default) enter too: z_q in the alpha-dot row of M (1 + z_q), y_r in the
 beta-dot row (cos alpha0 - y_r) and y_p in b (-sin alpha0 - y_p); z_alphadot multiplies alpha-dot,
 which is zero at a PSS, so it changes only the Jacobian.
 
@@ -68,7 +68,7 @@ def control_vector(ap: Airplane, da: float, de: float, dr: float) -> np.ndarray:
 
 def roll_rate_vector(ap: Airplane) -> np.ndarray:
     """Eq. (8): b = (nhat_p, 0, 0, -sin alpha0), generalised with the side force due to roll rate
-    (issue 13): b[3] = -sin alpha0 - y_p ((A5); the paper's entry when y_p = 0)."""
+    b[3] = -sin alpha0 - y_p ((A5); the paper's entry when y_p = 0)."""
     return np.array([ap.hat("N_p"), 0.0, 0.0, -math.sin(ap.alpha0) - ap.derivatives.y_p])
 
 

@@ -1,4 +1,4 @@
-"""JSBSim bridge: export airplane files as JSBSim models and run them (issue 5).
+"""JSBSim bridge: export airplane files as JSBSim models and run them.
 
 - :func:`export_jsbsim` writes ``<root>/aircraft/<name>/<name>.xml``;
 - :func:`simulate_jsbsim` runs a model through a :class:`pss.core.inputs.Schedule` and returns

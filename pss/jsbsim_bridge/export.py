@@ -1,4 +1,4 @@
-"""Write a JSBSim model of an airplane from its parameter file (issue 5).
+"""Write a JSBSim model of an airplane from its parameter file.
 
 The model is the airplane file's linear derivatives, non-dimensionalised with the file's
 geometry at the file's flight condition (speed V0, dynamic pressure qbar0), in principal body
@@ -21,7 +21,7 @@ with JSBSim's ``aero/bi2vel`` = b/(2V) and ``aero/ci2vel`` = c/(2V))::
     CL_q = -z_q m V0 2V0/(qS c)        CL_alphadot = -z_alphadot m V0 2V0/(qS c)
                                        (times aero/ci2vel q and aero/ci2vel aero/alphadot-rad_sec)
 
-The last four are the optional force rate terms of (A4), (A5) (issue 13); each is written into
+The last four are the optional force rate terms of (A4), (A5); each is written into
 the model only where the airplane has it (a derivative that is not zero), so the models of
 airplanes without them are byte-identical to before.
 
@@ -152,7 +152,7 @@ def coefficients(ap: Airplane) -> dict[str, float]:
         "CY_dr": d.y_dr * m * V / qS,
         "CL_alpha": -d.z_alpha * m * V / qS,
         "CL_de": -d.z_de * m * V / qS,
-        # force rate terms of (A5) and (A4) (issue 13), per unit b/2V or c/2V of the rate
+        # force rate terms of (A5) and (A4), per unit b/2V or c/2V of the rate
         "CY_p": d.y_p * m * V * 2 * V / (qS * b),
         "CY_r": d.y_r * m * V * 2 * V / (qS * b),
         "CL_q": -d.z_q * m * V * 2 * V / (qS * c),
@@ -185,7 +185,7 @@ def dimensional_from_coefficients(coefs: dict[str, float], ap: Airplane) -> dict
     out["y_dr"] = coefs["CY_dr"] * qS / (m * V)
     out["z_alpha"] = -coefs["CL_alpha"] * qS / (m * V)
     out["z_de"] = -coefs["CL_de"] * qS / (m * V)
-    # force rate terms (issue 13); absent from a coefficient set means zero
+    # force rate terms; absent from a coefficient set means zero
     out["y_p"] = coefs.get("CY_p", 0.0) * qS * b / (2 * V * m * V)
     out["y_r"] = coefs.get("CY_r", 0.0) * qS * b / (2 * V * m * V)
     out["z_q"] = -coefs.get("CL_q", 0.0) * qS * c / (2 * V * m * V)
@@ -340,7 +340,7 @@ _SIDE_TERMS = [
     ("CY_da", "side force due to aileron", _QS + [CONTROL_PROPS["da"]]),
     ("CY_dr", "side force due to rudder", _QS + [CONTROL_PROPS["dr"]]),
 ]
-#: Optional side-force rate terms (A5), written only when the derivative is not zero (issue 13).
+#: Optional side-force rate terms (A5), written only when the derivative is not zero.
 _SIDE_RATE_TERMS = [
     ("CY_p", "side force due to roll rate", _QS + ["aero/bi2vel", "velocities/p-aero-rad_sec"]),
     ("CY_r", "side force due to yaw rate", _QS + ["aero/bi2vel", "velocities/r-aero-rad_sec"]),

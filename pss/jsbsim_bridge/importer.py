@@ -27,7 +27,7 @@ Recipe (each step recorded in the file's provenance):
    Z = (F_z cos a - F_x sin a)/(m V) and Y = (-F_x cos a sin b + F_y cos b - F_z sin a sin b)/(m V).
 5. A derivative whose values over the grid vary by more than :data:`VARIES` of its largest
    magnitude is written as an Appendix-B table (``{alpha_deg: [...], value: [...]}``); otherwise
-   as its trim value. This includes the optional force rate terms of (A4), (A5) (issue 13):
+   as its trim value. This includes the optional force rate terms of (A4), (A5):
    z_q = dZ/dq and z_alphadot = dZ/d(alpha-dot) of the alpha-dot force term, y_p = dY/dp and
    y_r = dY/dr of the beta-dot one (dimensionless); ``rate_terms=False`` zeroes them (for
    comparison), and they are then reported among the missing terms as before.
@@ -235,7 +235,7 @@ def _local(probe: _Probe, a: float, I: np.ndarray, h: dict, b: float, c: float, 
 
 #: The equations' derivatives, and the extra terms measured for the report.
 EXTRA_TERMS = ("z_q", "y_p", "y_r", "z_alphadot", "z_da", "M_da")
-#: The optional force rate terms of (A4), (A5) that the equations hold since issue 13.
+#: The optional force rate terms of (A4), (A5) that the equations hold beyond the paper's.
 RATE_TERMS = ("z_q", "y_p", "y_r", "z_alphadot")
 
 
@@ -381,7 +381,7 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     # missing terms: sizes relative to the term of the equations they would join
     sa, ca = math.sin(a0), math.cos(a0)
     # the rate terms, sized against the kinematic term of the equation they join; held in the file
-    # (issue 13) unless rate_terms is False
+    # unless rate_terms is False
     rate_sizes = {
         "z_q": dict(value=at0["z_q"], relative=abs(at0["z_q"]), against="the q of alpha-dot = q + ... (1)"),
         "y_p": dict(value=at0["y_p"], relative=abs(at0["y_p"]) / max(abs(sa), 0.05),

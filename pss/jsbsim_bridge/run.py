@@ -1,4 +1,4 @@
-"""Run an exported JSBSim model through an input schedule (issue 5).
+"""Run an exported JSBSim model through an input schedule.
 
 Integration: JSBSim's fixed-step integrators at ``rate_hz`` (default 200 Hz, dt = 5 ms), with
 third-order Adams-Bashforth (AB3) for the body rates and velocities and AB3 for position and

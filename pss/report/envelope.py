@@ -1,4 +1,4 @@
-"""The report's text for a study's certified no-jump envelope (issue 15): the caption under the figure
+"""The report's text for a study's certified no-jump envelope: the caption under the figure
 that shows it and the small table (de, certified |da| per level, verdict just beyond it)."""
 
 from __future__ import annotations

@@ -70,7 +70,7 @@ def _stability_handles(color="k"):
     return [Line2D([], [], color=color, label=k, **st) for k, st in STYLE.items()]
 
 
-#: the certified no-jump region (issue 15): a shaded band per certificate level (unique lies inside
+#: the certified no-jump region: a shaded band per certificate level (unique lies inside
 #: basic, so it shows darker); the verdict just beyond the band marked by its kind
 CERT_COLOR = "#2ca02c"
 CERT_ALPHA = 0.2
