@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import csv_target, emit, parse_range, predictor_arguments
+from .common import emit, predictor_arguments, range_query
 
 UNITS = {"p": "rad/s", "q": "rad/s", "r": "rad/s", "p_min": "rad/s", "p_max": "rad/s",
          "max_real_eig": "1/s"}
@@ -13,14 +13,11 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> None:
-    csv_target(args.csv)
-    da = parse_range(args.da)
-    from .. import api
-
-    ap = api.load_airplane(args.airplane)
-    df = api.branches(ap, de_deg=args.de, dr_deg=args.dr, da_deg=da, degree=args.degree)
+    df = range_query(args, "branches")
     if args.csv:
         emit(df, args.csv)
     else:  # thousands of points: one line per branch, the full table goes to --csv
-        emit(api.branch_summary(df), None, units=UNITS)
+        from ..api import branch_summary
+
+        emit(branch_summary(df), None, units=UNITS)
         print(f"({len(df)} points on {df['segment'].nunique()} branch segments; --csv FILE writes them all)")

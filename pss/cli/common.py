@@ -164,3 +164,15 @@ def predictor_arguments(p, da_range: bool = True) -> None:
     p.add_argument("--degree", type=int, choices=(5, 9), default=5,
                    help="5: Eq. (16), qr term dropped; 9: Eq. (15), with qr")
     p.add_argument("--csv", help="write the table to this CSV file instead of printing")
+
+
+def range_query(args, function: str):
+    """Run the public API's ``function`` (``branches``, ``folds``, ``critical_controls``, ``cycles``) on the
+    options of :func:`predictor_arguments` with an aileron range: the --csv target and the range are
+    checked before the airplane is loaded."""
+    csv_target(args.csv)
+    da = parse_range(args.da)
+    from .. import api
+
+    ap = api.load_airplane(args.airplane)
+    return getattr(api, function)(ap, de_deg=args.de, dr_deg=args.dr, da_deg=da, degree=args.degree)

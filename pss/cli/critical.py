@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-from .common import csv_target, emit, parse_range, predictor_arguments
+from .common import emit, predictor_arguments, range_query
 
 UNITS = {"basic_fold_p": "rad/s", "first_other_stable_p": "rad/s", "phillips_p": "rad/s"}
 
@@ -15,12 +15,7 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> None:
-    csv_target(args.csv)
-    da = parse_range(args.da)
-    from .. import api
-
-    ap = api.load_airplane(args.airplane)
-    res = api.critical_controls(ap, de_deg=args.de, dr_deg=args.dr, da_deg=da, degree=args.degree)
+    res = range_query(args, "critical_controls")
     emit(res, args.csv, units=UNITS)
     if res.rows and all(math.isnan(r.phillips_p) for r in res.rows):
         print("phillips_p and classical_phillips_da_deg are empty: Q(p) (Eq. 11) has no positive real root, "

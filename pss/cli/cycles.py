@@ -4,7 +4,7 @@ Lyapunov coefficient (sub- or supercritical)."""
 
 from __future__ import annotations
 
-from .common import csv_target, emit, parse_range, predictor_arguments
+from .common import emit, predictor_arguments, range_query
 
 UNITS = {"p_min": "rad/s", "p_max": "rad/s", "p": "rad/s", "omega": "rad/s", "period_s": "s"}
 
@@ -14,12 +14,7 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> None:
-    csv_target(args.csv)
-    da = parse_range(args.da)
-    from .. import api
-
-    ap = api.load_airplane(args.airplane)
-    res = api.cycles(ap, de_deg=args.de, dr_deg=args.dr, da_deg=da, degree=args.degree)
+    res = range_query(args, "cycles")
     if args.csv:  # every computed orbit, in order along its family
         emit(res.orbits, args.csv)
         return

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import csv_target, emit, parse_range, predictor_arguments
+from .common import emit, predictor_arguments, range_query
 
 UNITS = {"p": "rad/s", "q": "rad/s", "r": "rad/s", "min_abs_eig": "1/s"}
 
@@ -12,12 +12,7 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> None:
-    csv_target(args.csv)
-    da = parse_range(args.da)
-    from .. import api
-
-    ap = api.load_airplane(args.airplane)
-    df = api.folds(ap, de_deg=args.de, dr_deg=args.dr, da_deg=da, degree=args.degree)
+    df = range_query(args, "folds")
     if len(df) or args.csv:
         emit(df, args.csv, units=UNITS)
     else:
