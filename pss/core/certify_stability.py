@@ -2,9 +2,10 @@
 
 On the cell the states are x_i = N_i(p, u) / Q(p) (Eq. 10, exact numerator polynomials of
 :mod:`pss.core.pss_equations`), the stability matrix is the exact Jacobian of the gravity-free
-equations (the same entries as :func:`pss.core.pss_equations.jacobian_exact_entries`, ``qr = 0``
-for degree 5 and 1 for degree 9, as the predictor uses), and its characteristic polynomial is the
-sum of principal minors. Each quantity tested is enclosed by the mean-value form: its value at the
+equations (:func:`pss.core.pss_equations.jacobian_entries`, the predictor's entries, in balls; no
+q r term for degree 5 and factor 1 for degree 9, as the predictor uses), and its characteristic
+polynomial is the sum of principal minors (not the predictor's Faddeev-LeVerrier, whose ball
+enclosures are wider: see :func:`_charpoly`). Each quantity tested is enclosed by the mean-value form: its value at the
 cell's centre (balls) plus its gradient over the cell (forward derivatives in balls) times the
 half-widths, intersected with the plain ball evaluation; naive ball evaluation alone overestimates
 far too much (the matrix entries repeat in the minors). The project's attractor rule
@@ -26,7 +27,9 @@ from flint import arb, arb_poly
 
 from .airplane import Airplane
 from .certify_poly import ball
-from .pss_equations import polynomials
+from .pss_equations import jacobian_coefficients, jacobian_entries, polynomials
+from .roots import _hval
+from .stability import qr_factor
 
 
 class _Dual:
@@ -68,16 +71,15 @@ class _Dual:
         return _Dual(self.v / o, [a / o for a in self.g])
 
 
-def _horner(coefs, x):
-    out = coefs[-1]
-    for c in coefs[-2::-1]:
-        out = out * x + c
-    return out
-
-
 def _charpoly(ent):
     """Characteristic polynomial coefficients (low to high, monic) of a 5x5 matrix of generic
-    scalars (None = structural zero), by sums of principal minors."""
+    scalars (None = structural zero), by sums of principal minors.
+
+    In balls this is tighter than Faddeev-LeVerrier (:func:`pss.core.stability.charpoly`, whose
+    c_k re-enter every later product, so the forward derivatives over a cell repeat each entry
+    more often): with Faddeev-LeVerrier on the same entries, ``pss certify D --da=-50:50 --de=-3:3
+    --level unique`` still certifies but needs 195 pieces instead of 39 (1.9x the CPU time).
+    """
     n = len(ent)
     memo = {}
 
@@ -146,17 +148,10 @@ class StabilityBalls:
         self.Q = arb_poly([arb(float(c)) for c in P.Q])
         self.Qc = [arb(float(c)) for c in P.Q]
         self.numc = [[[arb(float(c)) for c in P.numer[k, i]] for i in range(4)] for k in range(4)]
-        self.qr = 0.0 if degree == 5 else 1.0
+        # the q r term of (A1): none for degree 5 (no arithmetic on it), factor 1 for degree 9
+        self.qr = None if degree == 5 else qr_factor(degree)
         self.growth = arb(float(growth))
-        d = ap.derivatives
-        self.c = {k: arb(float(v)) for k, v in dict(
-            y_beta=d.y_beta, z_alpha=d.z_alpha, L_beta=d.L_beta, L_p=d.L_p, L_q=d.L_q, L_r=d.L_r,
-            M_alpha=d.M_alpha, M_q=d.M_q, M_ad=d.M_alphadot, N_beta=d.N_beta, N_p=d.N_p, N_q=d.N_q,
-            N_r=d.N_r, Jx=ap.Jx, Jy=ap.Jy, Jz=ap.Jz, sa=math.sin(ap.alpha0), ca=math.cos(ap.alpha0),
-            y_p=d.y_p, y_r=d.y_r, z_q=d.z_q, z_ad=d.z_alphadot).items()}
-        # (A4): alpha-dot (1 - z_alphadot) = (1 + z_q) q - p beta + ...: the factor k = 1/(1 - z_ad),
-        # enclosed in balls (1 exactly when z_alphadot = 0)
-        self.c["k"] = 1 / (1 - self.c["z_ad"])
+        self.c = jacobian_coefficients(ap, arb)
 
     def q_excludes_zero(self, a: float, b: float) -> bool:
         return not self.Q(ball(a, b)).contains(0)
@@ -164,28 +159,16 @@ class StabilityBalls:
     def _quantities(self, p, u):
         """Charpoly coefficients (low to high), LC quantities, shifted LC quantities, at (p, u):
         generic scalars (arb at a point, or _Dual over a cell)."""
-        Qp = _horner(self.Qc, p)
+        Qp = _hval(self.Qc, p)
         w = [None, u[0], u[1], u[2]]
         x = []
         for i in range(4):
-            acc = _horner(self.numc[0][i], p)
+            acc = _hval(self.numc[0][i], p)
             for k in range(1, 4):
-                acc = acc + w[k] * _horner(self.numc[k][i], p)
+                acc = acc + w[k] * _hval(self.numc[k][i], p)
             x.append(acc / Qp)
         q, r, beta, dalpha = x
-        c, qr = self.c, self.qr
-        mad, k = c["M_ad"], c["k"]
-        # (A4) alpha-dot row, with z_q and z_alphadot
-        ad = [p * (-k), c["z_alpha"] * k, beta * (-k), (1 + c["z_q"]) * k, None]
-        ent = [  # jacobian_exact_entries, states ordered (beta, alpha, p, q, r)
-            [c["y_beta"], p, dalpha + (c["sa"] + c["y_p"]), None, c["y_r"] - c["ca"]],  # (A5), y_p, y_r
-            ad,
-            [c["L_beta"], None, c["L_p"], (r * (-qr * c["Jx"]) + c["L_q"]) if qr else c["L_q"],
-             (q * (-qr * c["Jx"]) + c["L_r"]) if qr else c["L_r"]],
-            [ad[0] * mad, c["M_alpha"] + mad * ad[1], r * c["Jy"] + ad[2] * mad, c["M_q"] + mad * ad[3],
-             p * c["Jy"]],  # (A2): M_alphadot times the alpha-dot row
-            [c["N_beta"], None, q * (-c["Jz"]) + c["N_p"], p * (-c["Jz"]) + c["N_q"], c["N_r"]],
-        ]
+        ent = jacobian_entries(self.c, p, q, r, dalpha, beta, qr=self.qr, zero=None)
         ch = _charpoly(ent)
         return ch, _lc5(ch), _lc5(_shift(ch, self.growth)), Qp
 

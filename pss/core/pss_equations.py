@@ -38,7 +38,7 @@ X_NAMES = ("q", "r", "beta", "dalpha")
 
 def system_matrix(ap: Airplane) -> np.ndarray:
     """Eq. (6): the 4x4 matrix M, generalised with nhat_q in M[0, 0] (zero in the paper), and with
-    the issue-13 force rate terms: 1 + z_q in M[2, 0] ((A4) at a PSS: p beta = (1 + z_q) q +
+    the force rate terms: 1 + z_q in M[2, 0] ((A4) at a PSS: p beta = (1 + z_q) q +
     z_alpha dalpha + z_de de) and cos alpha0 - y_r in M[3, 1] ((A5): p dalpha = (cos alpha0 - y_r) r
     - y_beta beta - (sin alpha0 + y_p) p - y_c). Both are the paper's entries when zero."""
     d = ap.derivatives
@@ -305,35 +305,118 @@ def jacobian_eq17(ap: Airplane, p, q, r, dalpha, beta) -> np.ndarray:
     return A
 
 
+def jacobian_coefficients(ap: Airplane, number=float) -> dict:
+    """The airplane's constants that enter the exact Jacobian of (A1)-(A5), in a number type.
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane (linear aerodynamics: every derivative a constant).
+    number : callable, optional
+        Converts a binary64 value into the number type of the Jacobian: ``float`` (the default) for
+        floats and numpy arrays, or ``flint.arb`` for ball arithmetic. The factor ``k`` of (A4) is
+        computed in that type, so a ball encloses 1 / (1 - z_alphadot) exactly.
+
+    Returns
+    -------
+    dict
+        The derivatives by name (``y_beta``, ``z_alpha``, ``L_beta``, ... ``M_ad`` for M_alphadot),
+        the inertia factors ``Jx``, ``Jy``, ``Jz``, ``sa`` = sin(alpha0), ``ca`` = cos(alpha0) and
+        ``k`` = 1 / (1 - z_alphadot).
+    """
+    d = ap.derivatives
+    c = {name: number(float(v)) for name, v in dict(
+        y_beta=d.y_beta, z_alpha=d.z_alpha, L_beta=d.L_beta, L_p=d.L_p, L_q=d.L_q, L_r=d.L_r,
+        M_alpha=d.M_alpha, M_q=d.M_q, M_ad=d.M_alphadot, N_beta=d.N_beta, N_p=d.N_p, N_q=d.N_q,
+        N_r=d.N_r, Jx=ap.Jx, Jy=ap.Jy, Jz=ap.Jz, sa=np.sin(ap.alpha0), ca=np.cos(ap.alpha0),
+        y_p=d.y_p, y_r=d.y_r, z_q=d.z_q, z_ad=d.z_alphadot).items()}
+    # (A4): alpha-dot (1 - z_alphadot) = (1 + z_q) q - p beta + ...; exactly 1.0 when z_alphadot = 0
+    c["k"] = number(1.0) / (number(1.0) - c["z_ad"])
+    return c
+
+
+def jacobian_entries(c: dict, p, q, r, dalpha, beta, qr=1.0, zero=0.0) -> list[list]:
+    """The exact Jacobian of the gravity-free (A1)-(A5) as a 5x5 nested list, in any number type.
+
+    The one statement of the Jacobian's entries: floats and numpy arrays (the predictor's
+    stability, Hopf points and grids), or arb balls and their forward derivatives (the certificate).
+    States ordered (beta, alpha, p, q, r) as Eq. (17). Honours L_q, N_q, M_alphadot (the alpha-dot
+    of (A4) substituted into (A2)), z_q and z_alphadot ((A4)) and y_p, y_r ((A5)).
+
+    Parameters
+    ----------
+    c : dict
+        The constants of :func:`jacobian_coefficients`, in the number type. Values may also be
+        arrays, one per point: with the derivatives evaluated at each point's alpha these are the
+        frozen-coefficient entries, to which a model whose derivatives depend on alpha adds the
+        alpha-derivative terms in the alpha column.
+    p, q, r, dalpha, beta : number or array
+        The state (rad, rad/s) at which the Jacobian is taken, in the same number type.
+    qr : number, array or None, optional
+        Factor of the q r term of (A1): 1 for the paper's model (degree 9), 0 for the model whose
+        equilibria are the fifth-degree solutions; ``None`` omits the term (no arithmetic on it).
+    zero : object, optional
+        What a structural zero is: ``0.0`` for floats, ``None`` for the ball arithmetic (skipped
+        by the certificate's characteristic polynomial, :mod:`pss.core.certify_stability`).
+
+    Returns
+    -------
+    list of list
+        The 25 entries, rows (beta-dot, alpha-dot, p-dot, q-dot, r-dot).
+    """
+    mad, k = c["M_ad"], c["k"]
+    # (A4) alpha-dot: d/d(beta, alpha, p, q, r) of ((1 + z_q) q - p beta + z_alpha dalpha + ...) k
+    ad = [-p * k, c["z_alpha"] * k, -beta * k, (1.0 + c["z_q"]) * k, zero]
+    ent = [
+        # (A5) beta-dot, with y_p p + y_r r
+        [c["y_beta"], p, c["sa"] + dalpha + c["y_p"], zero, -c["ca"] + c["y_r"]],
+        ad,
+        # (A1) p-dot, with the q r term scaled by qr
+        [c["L_beta"], zero, c["L_p"],
+         c["L_q"] if qr is None else c["L_q"] - qr * c["Jx"] * r,
+         c["L_r"] if qr is None else c["L_r"] - qr * c["Jx"] * q],
+        # (A2) q-dot, with M_alphadot times the alpha-dot row (A4)
+        [mad * ad[0], c["M_alpha"] + mad * ad[1], c["Jy"] * r + mad * ad[2], c["M_q"] + mad * ad[3],
+         c["Jy"] * p],
+        # (A3) r-dot
+        [c["N_beta"], zero, c["N_p"] - c["Jz"] * q, c["N_q"] - c["Jz"] * p, c["N_r"]],
+    ]
+    return ent
+
+
+@functools.lru_cache(maxsize=256)
+def _float_coefficients(ap: Airplane) -> dict:
+    return jacobian_coefficients(ap)
+
+
 def jacobian_exact_entries(ap: Airplane, p, q, r, dalpha, beta, qr: float = 1.0) -> list[list]:
     """The entries of :func:`jacobian_exact` as a 5x5 nested list of arrays (or constants).
 
     For batches, keeping the entries as separate flat arrays avoids building and re-slicing an
     (n, 5, 5) stack (see :func:`pss.core.stability.charpoly_sparse`). Structural zeros are the float 0.0.
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+    p, q, r, dalpha, beta : float or array
+        The state, rad and rad/s; arrays broadcast.
+    qr : float or array, optional
+        Factor of the q r term of (A1) (see :func:`jacobian_entries`).
+
+    Returns
+    -------
+    list of list
+        The entries of :func:`jacobian_entries` in floats.
     """
-    d = ap.derivatives
     p, q, r, dalpha, beta = (np.asarray(v, dtype=float) for v in (p, q, r, dalpha, beta))
-    mad = d.M_alphadot
-    k = 1.0 / (1.0 - d.z_alphadot)  # (A4): alpha-dot (1 - z_alphadot) = ...; exactly 1.0 when zero
-    # (A4) alpha-dot: d/d(beta, alpha, p, q, r) of ((1 + z_q) q - p beta + z_alpha dalpha + ...) k
-    ad = [-p * k, d.z_alpha * k, -beta * k, (1.0 + d.z_q) * k, 0.0]
-    return [
-        # (A5) beta-dot, with y_p p + y_r r
-        [d.y_beta, p, np.sin(ap.alpha0) + dalpha + d.y_p, 0.0, -np.cos(ap.alpha0) + d.y_r],
-        ad,
-        # (A1) p-dot
-        [d.L_beta, 0.0, d.L_p, d.L_q - qr * ap.Jx * r, d.L_r - qr * ap.Jx * q],
-        # (A2) q-dot, with M_alphadot times the alpha-dot row (A4)
-        [mad * ad[0], d.M_alpha + mad * ad[1], ap.Jy * r + mad * ad[2], d.M_q + mad * ad[3], ap.Jy * p],
-        # (A3) r-dot
-        [d.N_beta, 0.0, d.N_p - ap.Jz * q, d.N_q - ap.Jz * p, d.N_r],
-    ]
+    return jacobian_entries(_float_coefficients(ap), p, q, r, dalpha, beta, qr=qr)
 
 
 def jacobian_exact(ap: Airplane, p, q, r, dalpha, beta, qr: float = 1.0) -> np.ndarray:
     """Exact Jacobian of the gravity-free equations (A1)-(A5), states ordered (beta, alpha, p, q, r).
 
-    Honours L_q, N_q, M_alphadot (alpha-dot of (A4) substituted into (A2)) and the issue-13 terms
+    Honours L_q, N_q, M_alphadot (alpha-dot of (A4) substituted into (A2)) and the rate terms
     z_q, z_alphadot ((A4)), y_p, y_r ((A5)); ``qr=0`` drops the
     q r term of (A1), the model whose equilibria are the fifth-degree solutions. Returns (..., 5, 5).
     """

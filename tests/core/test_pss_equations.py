@@ -178,3 +178,33 @@ def test_polynomial_determinants_match_numpy_polynomial_arithmetic():
         for k in ("Q", "numer", "V", "N_lin", "N_quad"):
             a, b = getattr(old, k), getattr(new, k)
             assert np.allclose(a, b, rtol=1e-13, atol=1e-13 * np.max(np.abs(a))), (f, k)
+
+
+@SETTINGS
+@given(airplanes())
+def test_ball_jacobian_encloses_the_float_jacobian(ap):
+    """The certificate's Jacobian (jacobian_entries in arb balls at a point) encloses the
+    predictor's (the same function in floats) at random states, with and without the q r term.
+
+    One statement of the entries serves both number types; a ball evaluated from the same
+    binary64 inputs holds the exact value, which the float result rounds: they agree to a few ulps
+    (1e-14 relative), and the ball's own radius is added.
+    """
+    flint = pytest.importorskip("flint")
+    arb = flint.arb
+    rng = np.random.default_rng(7)
+    cb = pe.jacobian_coefficients(ap, arb)
+    for _ in range(5):
+        p, q, r, dalpha, beta = rng.normal(size=5) * (2.0, 0.3, 0.3, 0.1, 0.1)
+        for qr_f, qr_b in ((0.0, None), (1.0, 1.0)):
+            Jf = pe.jacobian_exact(ap, p, q, r, dalpha, beta, qr=qr_f)
+            Jb = pe.jacobian_entries(cb, *(arb(float(v)) for v in (p, q, r, dalpha, beta)),
+                                     qr=qr_b, zero=None)
+            for i in range(5):
+                for j in range(5):
+                    if Jb[i][j] is None:
+                        assert Jf[i, j] == 0.0
+                        continue
+                    e = Jb[i][j]
+                    err = abs(float(e.mid()) - Jf[i, j])
+                    assert err <= 1e-14 * abs(Jf[i, j]) + float(e.rad()) + 1e-300, (i, j)
