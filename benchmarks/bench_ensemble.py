@@ -64,7 +64,7 @@ def acceptance_before_12b(legacy: bool = True):
 
 def _accept_side(airplane, rows, legacy: bool):
     from pss.ensemble.accept import SOLVE_FOR, accept, condition
-    from pss.ensemble.priors import DEFAULT_PRIORS, load_prior
+    from pss.prior_file import DEFAULT_PRIORS, load_prior
     from pss.ensemble.sample import member_airplane
 
     name = SOLVE_FOR[airplane][0]
@@ -82,7 +82,7 @@ def _accept_side(airplane, rows, legacy: bool):
 def accept_only(airplane: str, n: int) -> None:
     import math
 
-    from pss.ensemble.priors import DEFAULT_PRIORS, load_prior
+    from pss.prior_file import DEFAULT_PRIORS, load_prior
     from pss.ensemble.sample import sample
 
     rows = sample(load_prior(airplane, DEFAULT_PRIORS), n, 7).to_dict("records")

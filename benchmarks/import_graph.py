@@ -3,7 +3,12 @@
 Reads the source with ``ast`` (nothing is imported or run), so an import hidden inside a function
 counts like any other. A *circle* is a strongly connected component of more than one module of the
 graph of ``pss`` module -> ``pss`` module imports (``from . import x`` resolved to the module ``x``
-where it is one). Prints one table; ``--json`` prints the same figures as JSON.
+where it is one). At folder level every module is replaced by its *unit*, the folder or top-level
+module right under ``pss/`` that holds it (``pss.campaign``, ``pss.simulation``); a *folder circle* is a
+strongly connected component of units. In a drawing of the folders in floors, an import between two
+units of one folder circle must run upward somewhere (at least one per circle), and one that is on no
+folder circle never has to: 0 folder circles is 0 upward imports. Prints one table; ``--json`` prints
+the same figures as JSON.
 
     python benchmarks/import_graph.py [--root pss] [--json]
 """
@@ -117,6 +122,33 @@ def circles(nodes, edges) -> list[list[str]]:
     return sorted(out)
 
 
+def unit(module: str) -> str:
+    """The folder or top-level module right under the root package that holds ``module``."""
+    return ".".join(module.split(".")[:2])
+
+
+def folder_graph(modules, edges):
+    """Units, the unit -> unit edges, and for each such edge the module imports that make it."""
+    by_pair: dict[tuple[str, str], list[tuple[str, str]]] = {}
+    root = next(iter(modules)).split(".")[0] if modules else ""
+    for a, b in sorted(edges):
+        ua, ub = unit(a), unit(b)
+        if ua != ub and ub != root and ua != root:  # the package face hands names on; it is no floor
+            by_pair.setdefault((ua, ub), []).append((a, b))
+    units = sorted({unit(m) for m in modules if unit(m) != root})
+    return units, by_pair
+
+
+def folder_circles(modules, edges):
+    """Folder circles, each with the module imports that run between its units."""
+    units, by_pair = folder_graph(modules, edges)
+    out = []
+    for c in circles(units, set(by_pair)):
+        members = set(c)
+        out.append((c, [e for (ua, ub), es in sorted(by_pair.items()) if ua in members and ub in members for e in es]))
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--root", default=str(Path(__file__).resolve().parents[1] / "pss"))
@@ -125,16 +157,24 @@ def main(argv=None) -> int:
     root = Path(a.root).resolve()
     modules, edges, inside, dispatch = graph(root)
     circ = circles(sorted(modules), edges)
+    fcirc = folder_circles(modules, edges)
+    units, by_pair = folder_graph(modules, edges)
     figures = {"modules": len(modules), "imports between pss modules": len(edges), "circles": len(circ),
-               "modules in circles": sum(map(len, circ)), "imports inside functions": inside["all"],
+               "modules in circles": sum(map(len, circ)), "folders and top modules": len(units),
+               "imports between them": len(by_pair), "folder circles": len(fcirc),
+               "imports within folder circles": sum(len(es) for _, es in fcirc),
+               "imports inside functions": inside["all"],
                "of them of pss modules": inside["pss"], "modules testing is_linear": len(dispatch)}
     if a.json:
-        print(json.dumps({**figures, "circle members": circ, "is_linear": dispatch}, indent=1))
+        print(json.dumps({**figures, "circle members": circ, "folder circles": [
+            {"units": c, "imports": es} for c, es in fcirc], "is_linear": dispatch}, indent=1))
         return 0
     for k, v in figures.items():
         print(f"{k:32s} {v}")
     for c in circ:
         print("circle:", ", ".join(c))
+    for c, es in fcirc:
+        print("folder circle:", ", ".join(c), "--", "; ".join(f"{a} -> {b}" for a, b in es))
     print("is_linear tested in:", ", ".join(dispatch) or "-")
     return 0
 

@@ -28,11 +28,10 @@ from rich.console import Console
 from .. import recording
 from ..calibration import shipped_report
 from ..console_table import console_width, render
-from ..ensemble.campaign import check_ensembles, run_ensembles
 from ..paths import UnsafePathError, output_folder
 from ..report import build_report
 from ..report.summary import rates_in_degps  # p in deg/s, as every plot shows it
-from . import adapters, imports
+from . import adapters, blocks, imports
 from .engine import check_scheduler, default_workers, execute, progress
 from .plan import Plan, build_plan, paper_claims, setting_id
 from .schema import SCHEMA_VERSION, CampaignError, LoadedCampaign, load_campaign
@@ -164,9 +163,10 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
             raise CampaignError(str(err)) from None
 
     check_envelopes(lc)
-    if lc.campaign.ensemble:  # a declared ensemble's folder holding another ensemble: refused before any write
+    ensemble = blocks.block("ensemble", lc.source) if lc.campaign.ensemble else None  # pss.ensemble registers it
+    if ensemble is not None:  # a declared ensemble's folder holding another ensemble: refused before any write
         try:
-            check_ensembles(lc, out)
+            ensemble.check(lc, out)
         except ValueError as err:
             raise CampaignError(str(err)) from None
     import_notes, lock = [], None
@@ -202,8 +202,8 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
         console.print(f"[yellow]note:[/yellow] cached result {key} was not used and was recomputed: {why}")
     stats["damaged_recomputed"] = len(store.damaged)
     ensembles = []
-    if lc.campaign.ensemble:  # the campaign's ensemble: block, on the same engine (pss.ensemble.campaign)
-        ensembles = run_ensembles(lc, out, workers=workers, scheduler=scheduler, console=console)
+    if ensemble is not None:  # the campaign's ensemble: block, on the same engine (pss.ensemble.campaign)
+        ensembles = ensemble.run(lc, out, workers=workers, scheduler=scheduler, console=console)
     jump_maps = []
     if lc.campaign.jump_map:  # the campaign's jump_map: block, on the same engine (pss.campaign.jump_map)
         from .jump_map import run_jump_maps

@@ -1028,7 +1028,7 @@ def resolve_prior(e: "Ensemble", base_dir: Path | None) -> str:
 
 
 def _check_prior(e: "Ensemble", base_dir: Path | None, where: str) -> None:
-    from ..ensemble.priors import PriorError, load_prior
+    from ..prior_file import PriorError, load_prior
 
     try:
         load_prior(e.airplane, resolve_prior(e, base_dir))

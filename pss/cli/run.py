@@ -21,6 +21,7 @@ def run(args) -> None:
 
     from ..campaign.runner import find_default_campaign, run_campaign
     from ..campaign.schema import load_campaign
+    from ..ensemble import campaign as _ensemble_block  # noqa: F401 (registers the ensemble: block)
 
     path = Path(args.file) if args.file else find_default_campaign()
     run_campaign(load_campaign(path), args.out, workers=args.workers, scheduler=args.scheduler,

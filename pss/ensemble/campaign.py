@@ -3,12 +3,16 @@ with :func:`pss.ensemble.run.run_ensemble` -- the same engine as the campaign's 
 the run's Dask scheduler), resumable chunk by chunk -- into ``<out>/ensembles/<name>/`` (members, claims and
 separation tables, ``report.html``), and returns one summary per ensemble for the run's manifest
 (``manifest["ensembles"]``), which the campaign report shows (:func:`pss.report.ensemble.campaign_block`).
+
+Importing this module registers the block with the runner (:mod:`pss.campaign.blocks`), which stands below
+the ensembles and so cannot import them; ``pss run`` imports it.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from ..campaign.blocks import Block, register
 from ..campaign.schema import resolve_prior
 from .run import check_identity, identity, run_ensemble
 
@@ -49,3 +53,6 @@ def run_ensembles(lc, out, *, workers=None, scheduler=None, console=None) -> lis
                         dir=f"ensembles/{e.folder}", report=f"ensembles/{e.folder}/report.html",
                         claims=rows.astype(object).where(rows.notna(), None).to_dict("records")))
     return res
+
+
+register(Block("ensemble", check_ensembles, run_ensembles))

@@ -39,7 +39,7 @@ from ..report.ensemble import write_report
 from ..validation.paper_cases import critical_claims
 from .accept import SAMPLERS_TRIED, SOLVE_FOR, accept, condition, critical_target
 from .claims import CRITICAL_GRID, SIM_MODELS, claims_for, nan_columns, run_claims, run_claims_jsbsim, simulated_critical
-from .priors import DEFAULT_PRIORS, load_prior
+from ..prior_file import DEFAULT_PRIORS, load_prior
 from .sample import member_airplane, member_coefficients, sample
 from .tables import add_run_end, claims_table, separation
 from .xv import pick

@@ -15,7 +15,7 @@ import pandas as pd
 
 from ..calibration import SPECS, build_airplane, coefficients
 from ..core.airplane import Airplane
-from .priors import AirplanePrior
+from ..prior_file import AirplanePrior
 
 
 def sample(prior: AirplanePrior, n: int, seed: int) -> pd.DataFrame:

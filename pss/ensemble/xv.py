@@ -26,7 +26,7 @@ from ..airplane_file import airplane_to_dict, load_airplane, write_airplane_file
 from ..calibration import COEFFICIENTS, SPECS, TABLE1
 from .accept import accept, feature_name
 from .claims import SIM_MODELS, claims_for, figures_of
-from .priors import load_prior
+from ..prior_file import load_prior
 from .sample import member_airplane
 from ..simulation import detect_jump, simulate, simulate_batch
 

@@ -1,6 +1,6 @@
 # Prior ranges of the non-dimensional coefficients of a 1950s-70s jet fighter / attack airplane, for
 # `pss ensemble` (uniform in each range). Per rad; rate derivatives in pb/2V, qc/2V. Read by
-# pss.ensemble.priors. Every range names its source and flight condition; a range that is only a guess says so.
+# pss.prior_file. Every range names its source and flight condition; a range that is only a guess says so.
 #
 # Sources read for this file (values quoted in each `source`):
 #   JSBSIM-F104: jsbsim wheel 1.2, aircraft/f104/f104.xml (Lockheed F-104; 1-D tables in Mach, breakpoints

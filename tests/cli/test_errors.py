@@ -17,7 +17,7 @@ from pss.core.errors import NotSupported, PssError
 #: every typed error of bad input in pss: (module, class name)
 TYPED = [("pss.airplane_file", "AirplaneFileError"), ("pss.campaign.schema", "CampaignError"),
          ("pss.yaml_io", "YamlError"), ("pss.cli.common", "UsageError"), ("pss.paths", "UnsafePathError"),
-         ("pss.ensemble.priors", "PriorError"), ("pss.jsbsim_bridge.native", "AdapterError"),
+         ("pss.prior_file", "PriorError"), ("pss.jsbsim_bridge.native", "AdapterError"),
          ("pss.jsbsim_bridge.export", "ExportError"), ("pss.jsbsim_bridge.importer", "ImportCheckError"),
          ("pss.campaign.store", "StoreError"), ("pss.core.certify", "NotCertifiable"),
          ("pss.api", "LinearOnlyError"), ("pss.campaign.diff", "DiffError")]

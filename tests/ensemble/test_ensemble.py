@@ -17,7 +17,7 @@ from pss.airplane_file import load_airplane
 from pss.calibration import COEFFICIENTS, TABLE1
 from pss.cli import main
 from pss.ensemble.claims import SIM_MODELS, claims_for
-from pss.ensemble.priors import PriorError, load_prior
+from pss.prior_file import PriorError, load_prior
 from pss.ensemble.run import run_ensemble
 from pss.ensemble.sample import member_airplane
 from pss.ensemble.tables import separation, wilson
@@ -205,7 +205,7 @@ def test_ensemble_identity_follows_the_sampled_ranges_not_the_prior_files_bytes(
     """Editing a prior's comments keeps an ensemble resumable; moving one bound makes it another ensemble."""
     import yaml
 
-    from pss.ensemble.priors import prior_path
+    from pss.prior_file import prior_path
     from pss.ensemble.run import identity
 
     text = prior_path("fighter_1970s").read_text()

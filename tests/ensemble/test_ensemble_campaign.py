@@ -14,6 +14,7 @@ import pytest
 from pss.campaign.runner import run_campaign
 from pss.campaign.schema import CampaignError, parse_campaign
 from pss.cli import main
+from pss.ensemble import campaign as _ensemble_block  # noqa: F401 (registers the ensemble: block)
 from pss.ensemble.run import run_ensemble
 
 CAMPAIGN = {
@@ -106,3 +107,18 @@ def test_cli_exit_2_and_nothing_written(tmp_path, capsys):
     err = capsys.readouterr().err
     assert str(f) in err and "ensemble[0].n" in err and "-1" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_a_campaign_with_an_ensemble_block_is_refused_when_pss_ensemble_is_not_loaded(tmp_path, monkeypatch):
+    """The runner stands below pss.ensemble: without the registered block it names the module to import,
+    before anything is written."""
+    from pss.campaign import blocks
+
+    monkeypatch.delitem(blocks._BLOCKS, "ensemble")
+    import yaml
+
+    f = tmp_path / "c.yaml"
+    f.write_text(yaml.safe_dump(CAMPAIGN))
+    with pytest.raises(CampaignError, match=r"c\.yaml: ensemble: .*pss\.ensemble\.campaign"):
+        run_campaign(f, tmp_path / "out", workers=1, recordings=False)
+    assert not (tmp_path / "out").exists()

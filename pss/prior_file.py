@@ -1,4 +1,6 @@
-"""Prior ranges of the non-dimensional coefficients, read from a file shipped in ``pss/priors/``.
+"""Prior files: ranges of the non-dimensional coefficients, read from a file shipped in ``pss/priors/``
+(or any path). The one reader of prior files, below both the campaign schema (which checks a
+campaign's ``ensemble:`` prior when it loads) and the ensembles that sample from it.
 
 A prior file lists, per coefficient of :data:`pss.calibration.COEFFICIENTS`, a range ``lo``..``hi`` and its
 ``source``; per airplane, the range of the trim angle ``alpha0_deg`` and overrides of class ranges. Sampling is
@@ -12,9 +14,9 @@ from importlib import resources
 from functools import lru_cache
 from pathlib import Path
 
-from ..calibration import COEFFICIENTS, SPECS
-from ..yaml_io import load_yaml
-from ..core.errors import PssError
+from .calibration import COEFFICIENTS, SPECS
+from .yaml_io import load_yaml
+from .core.errors import PssError
 
 DEFAULT_PRIORS = "fighter_1970s"
 
@@ -45,7 +47,7 @@ class AirplanePrior:
 
 
 def _read_yaml(path: Path):
-    """The one place this package reads YAML: the project's safe reader (pss.yaml_io)."""
+    """Prior files are read by the project's safe YAML reader (pss.yaml_io)."""
     return load_yaml(path, what="prior file", error=PriorError)
 
 
