@@ -1,0 +1,85 @@
+"""The numpydoc audit of the public API (``benchmarks/numpydoc_audit.py``) finds what it claims to find."""
+
+from __future__ import annotations
+
+import importlib.util
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _audit_module():
+    spec = importlib.util.spec_from_file_location("numpydoc_audit", ROOT / "benchmarks" / "numpydoc_audit.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def documented(x: float) -> float:
+    """Twice x.
+
+    Parameters
+    ----------
+    x : float
+        A number.
+
+    Returns
+    -------
+    float
+        2 x.
+    """
+    return 2 * x
+
+
+def undocumented(x: float) -> float:
+    """Twice x; returns a float (words, not a section)."""
+    return 2 * x
+
+
+def no_result(x: float) -> None:
+    """Nothing back.
+
+    Parameters
+    ----------
+    x : float
+        Ignored.
+    """
+
+
+@dataclass(frozen=True)
+class Fields:
+    """A record.
+
+    Attributes
+    ----------
+    a : int
+    """
+
+    a: int
+
+
+@dataclass(frozen=True)
+class Bare:
+    """A record without its fields described."""
+
+    a: int
+
+
+def test_gaps_of_planted_functions_and_classes():
+    g = _audit_module()
+    assert g.gaps(documented) == []
+    assert g.gaps(undocumented) == ["Parameters", "Returns"]
+    assert g.gaps(no_result) == []  # annotated -> None: no Returns needed
+    assert g.gaps(Fields) == []
+    assert g.gaps(Bare) == ["Parameters"]
+
+
+def test_public_names_include_the_exports_and_the_readme_calls(tmp_path):
+    g = _audit_module()
+    readme = tmp_path / "README.md"
+    readme.write_text("Call `pss.gravity_dominance.gravity_dominance(run)` and `pss.solve(ap, 3)`.\n")
+    names = g.public_names(readme)
+    assert "pss.solve" in names and "pss.load_airplane" in names
+    assert names.count("pss.solve") == 1
+    assert "pss.gravity_dominance.gravity_dominance" in names
