@@ -19,7 +19,13 @@ ROOT = Path(__file__).resolve().parents[2]
 RUN = Path(__file__).parent / "data" / "paper_run"
 MODELS = ["appendix_a", "gravity_free", "jsbsim"]
 
+SETTINGS = ["80", "200", None]  # COLUMNS of each summary; None: unset (piped: the log width)
+MARK = "=== COLUMNS "
+
+# One interpreter prints the three summaries (importing the runner costs seconds; a summary, a few ms):
+# before each, COLUMNS is set or removed and a new console is made, as ``pss run`` makes it at start.
 SCRIPT = f"""
+import os, sys
 import pandas as pd
 from pathlib import Path
 from pss.campaign.runner import summary
@@ -27,18 +33,32 @@ from pss.cli.common import run_console
 run = Path({str(RUN)!r})
 manifest = {{"name": "paper", "models": {MODELS!r},
             "stats": {{"total": 63, "ran": 63, "skipped": 0, "wall_s": 18.4}}}}
-summary(run_console(), run, manifest, pd.read_parquet(run / "tables" / "cases.parquet"))
+cases = pd.read_parquet(run / "tables" / "cases.parquet")
+for columns in {SETTINGS!r}:
+    os.environ.pop("COLUMNS", None)
+    if columns:
+        os.environ["COLUMNS"] = columns
+    sys.stdout.write({MARK!r} + str(columns) + "\\n")
+    sys.stdout.flush()
+    summary(run_console(), run, manifest, cases)
+    sys.stdout.flush()
 """
 
 
-def _summary(columns: str | None) -> str:
+@pytest.fixture(scope="module")
+def summaries() -> dict:
+    """The summary printed with each COLUMNS setting, stdout piped."""
     env = {k: v for k, v in os.environ.items() if k != "COLUMNS"}
-    if columns:
-        env["COLUMNS"] = columns
     env["PYTHONPATH"] = str(ROOT)
     r = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True,
                        check=True)  # stdout piped
-    return r.stdout
+    parts = r.stdout.split(MARK)[1:]
+    out = {}
+    for part in parts:
+        key, _, text = part.partition("\n")
+        out[None if key == "None" else key] = text
+    assert list(out) == SETTINGS
+    return out
 
 
 def _cells() -> list[list[str]]:
@@ -46,9 +66,9 @@ def _cells() -> list[list[str]]:
     return summary_rows(agr.head(20), MODELS)[1]
 
 
-@pytest.mark.parametrize("columns", ["80", "200", None])
-def test_run_summary_never_cuts_a_value(columns):
-    out = _summary(columns)
+@pytest.mark.parametrize("columns", SETTINGS)
+def test_run_summary_never_cuts_a_value(columns, summaries):
+    out = summaries[columns]
     assert "…" not in out and "..." not in out  # rich's ellipsis, and the three-dot form
     lines = out.splitlines()
     if columns:
