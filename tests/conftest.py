@@ -1,4 +1,4 @@
-"""Shared fixtures and hypothesis strategies: random *physical* airplanes."""
+"""Shared fixtures and hypothesis strategies: random *physical* airplanes; one coarse run of the paper campaign."""
 
 from __future__ import annotations
 
@@ -17,6 +17,29 @@ DATA = Path(__file__).parent / "data"
 # Reproducible property tests: the same examples on every run (CI included), no example database.
 settings.register_profile("pss", derandomize=True, database=None, deadline=None)
 settings.load_profile("pss")
+
+
+@pytest.fixture(scope="session")
+def paper_run_coarse(tmp_path_factory):
+    """The paper campaign (campaigns/schy_hannah_1977.yaml) restricted to the two fast integrators, the
+    studies that simulate (the PSS-only diagrams of Figs. 6 and 10 have no verdicts) and a coarse scan
+    (4-deg grid, 0.5-deg tolerance), run once per session with its report and no recordings.
+
+    Read, never written, by tests/campaign/test_campaign_paper.py (tables and manifest) and
+    tests/report/test_report_words.py (the report against the tables). Returns (run folder, manifest).
+    """
+    from pss.campaign.runner import restrict, run_campaign
+    from pss.campaign.schema import load_campaign
+
+    lc = load_campaign(Path(__file__).resolve().parents[1] / "campaigns" / "schy_hannah_1977.yaml")
+    simulating = [s.name for s in lc.campaign.studies if s.critical or s.cases_da_deg]
+    lc = restrict(lc, checks=["appendix_a", "gravity_free"], studies=simulating)
+    camp = lc.campaign
+    coarse = camp.settings.model_copy(update={"scan_step_deg": 4.0, "bisection_tol_deg": 0.5})
+    lc.campaign = camp.model_copy(update={"settings": coarse})
+    out = tmp_path_factory.mktemp("paper_coarse")
+    man = run_campaign(lc, out, recordings=False)
+    return out, man
 
 
 @pytest.fixture(scope="session")

@@ -10,28 +10,16 @@ assembled from those evaluations; a window, sign or key mismatch between cases a
 interval assembly, breaks it at any resolution.
 """
 
-from pathlib import Path
 
 import pandas as pd
 import pytest
 
-from pss.campaign.runner import restrict, run_campaign
-from pss.campaign.schema import load_campaign
-
-PAPER = Path(__file__).resolve().parents[2] / "campaigns" / "schy_hannah_1977.yaml"
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    lc = load_campaign(PAPER)
-    simulating = [s.name for s in lc.campaign.studies if s.critical or s.cases_da_deg]
-    lc = restrict(lc, checks=["appendix_a", "gravity_free"], studies=simulating)
-    camp = lc.campaign
-    coarse = camp.settings.model_copy(update={"scan_step_deg": 4.0, "bisection_tol_deg": 0.5})
-    lc.campaign = camp.model_copy(update={"settings": coarse})
-    out = tmp_path_factory.mktemp("paper")
-    man = run_campaign(lc, out, report=False, recordings=False)
-    return out, man
+def run(paper_run_coarse):
+    """The coarse paper run of tests/conftest.py (shared with tests/report/test_report_words.py)."""
+    return paper_run_coarse
 
 
 def _in_set(sets, row):

@@ -10,30 +10,20 @@ two things ("no jump" beside "intervals"; "jump" beside "no jump").
 """
 
 from html.parser import HTMLParser
-from pathlib import Path
 
 import pandas as pd
 import pytest
 
-from pss.campaign.runner import restrict, run_campaign
-from pss.campaign.schema import load_campaign
 from pss.report import summary
 
-PAPER = Path(__file__).parents[2] / "campaigns" / "schy_hannah_1977.yaml"
 MODELS = ["appendix_a", "gravity_free"]
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    lc = load_campaign(PAPER)
-    simulating = [s.name for s in lc.campaign.studies if s.critical or s.cases_da_deg]
-    lc = restrict(lc, checks=MODELS, studies=simulating)
-    camp = lc.campaign
-    coarse = camp.settings.model_copy(update={"scan_step_deg": 4.0, "bisection_tol_deg": 0.5})
-    lc.campaign = camp.model_copy(update={"settings": coarse})
-    out = tmp_path_factory.mktemp("paper_words")
-    run_campaign(lc, out, recordings=False)
-    return out
+def run(paper_run_coarse):
+    """The coarse paper run of tests/conftest.py, report included (shared with
+    tests/campaign/test_campaign_paper.py)."""
+    return paper_run_coarse[0]
 
 
 class _Tables(HTMLParser):
