@@ -21,6 +21,8 @@ with its PNG (:func:`pss.report.ensemble.write_report`, from these files).
 
 from __future__ import annotations
 
+import copy
+import functools
 import hashlib
 import json
 import time
@@ -283,6 +285,14 @@ def run_ensemble(airplane: str, n: int, seed: int, out_dir, *, workers=None, sch
 def critical_aileron_facts(airplane: str) -> dict:
     """What the report's critical-aileron plot shows besides the members, computed here for the manifest.
 
+    The facts are computed once per process and shipped airplane (they depend on nothing else): a resumed
+    or repeated ensemble of the same airplane does not simulate its grid again.
+
+    Parameters
+    ----------
+    airplane : str
+        The calibrated airplane (A-D).
+
     Returns
     -------
     dict
@@ -293,11 +303,16 @@ def critical_aileron_facts(airplane: str) -> dict:
         the shipped airplane's values of the same two quantities: ``shipped_pss_da_deg`` (the PSS statement,
         deg) and ``shipped_simulated_da_deg`` (Appendix A on the grid, deg; NaN: no jump on the grid).
     """
+    return copy.deepcopy(_critical_aileron_facts(airplane, load_airplane(airplane)))
+
+
+@functools.lru_cache(maxsize=8)
+def _critical_aileron_facts(airplane: str, shipped) -> dict:
+    """:func:`critical_aileron_facts` for the shipped airplane's current parameters (frozen, hashable)."""
     de, grid = CRITICAL_GRID[airplane]
     t = critical_target(airplane)
     rng = next((list(c.paper_range_deg) for c in critical_claims() if c.airplane == airplane and c.de_deg == de),
                None)
-    shipped = load_airplane(airplane)
     return dict(de_deg=de, grid_deg=list(grid), paper_pss_da_deg=t.goal, paper_pss_text=t.statement,
                 paper_pss_statement=t.key,
                 paper_time_history_range_deg=rng, shipped_pss_da_deg=float(t.value(shipped)),
