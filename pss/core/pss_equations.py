@@ -40,7 +40,18 @@ def system_matrix(ap: Airplane) -> np.ndarray:
     """Eq. (6): the 4x4 matrix M, generalised with nhat_q in M[0, 0] (zero in the paper), and with
     the force rate terms: 1 + z_q in M[2, 0] ((A4) at a PSS: p beta = (1 + z_q) q +
     z_alpha dalpha + z_de de) and cos alpha0 - y_r in M[3, 1] ((A5): p dalpha = (cos alpha0 - y_r) r
-    - y_beta beta - (sin alpha0 + y_p) p - y_c). Both are the paper's entries when zero."""
+    - y_beta beta - (sin alpha0 + y_p) p - y_c). Both are the paper's entries when zero.
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+
+    Returns
+    -------
+    numpy.ndarray
+        M, 4 x 4, unknowns ordered (q, r, beta, dalpha).
+    """
     d = ap.derivatives
     return np.array([
         [ap.hat("N_q"), ap.hat("N_r"), ap.hat("N_beta"), 0.0],
@@ -51,7 +62,18 @@ def system_matrix(ap: Airplane) -> np.ndarray:
 
 
 def control_matrix(ap: Airplane) -> np.ndarray:
-    """Eq. (7) as a matrix: c = C @ (da, de, dr), with c = (nhat_c, -mhat_c, z_c, -y_c)."""
+    """Eq. (7) as a matrix: c = C @ (da, de, dr), with c = (nhat_c, -mhat_c, z_c, -y_c).
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+
+    Returns
+    -------
+    numpy.ndarray
+        C, 4 x 3, per rad of (da, de, dr).
+    """
     d = ap.derivatives
     return np.array([
         [ap.hat("N_da"), 0.0, ap.hat("N_dr")],
@@ -62,20 +84,57 @@ def control_matrix(ap: Airplane) -> np.ndarray:
 
 
 def control_vector(ap: Airplane, da: float, de: float, dr: float) -> np.ndarray:
-    """Eq. (7): c = (nhat_c, -mhat_c, z_c, -y_c) for controls in rad."""
+    """Eq. (7): c = (nhat_c, -mhat_c, z_c, -y_c).
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+    da, de, dr : float
+        The controls, rad.
+
+    Returns
+    -------
+    numpy.ndarray
+        c, shape (4,).
+    """
     return control_matrix(ap) @ np.array([da, de, dr])
 
 
 def roll_rate_vector(ap: Airplane) -> np.ndarray:
     """Eq. (8): b = (nhat_p, 0, 0, -sin alpha0), generalised with the side force due to roll rate
-    b[3] = -sin alpha0 - y_p ((A5); the paper's entry when y_p = 0)."""
+    b[3] = -sin alpha0 - y_p ((A5); the paper's entry when y_p = 0).
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+
+    Returns
+    -------
+    numpy.ndarray
+        b, shape (4,).
+    """
     return np.array([ap.hat("N_p"), 0.0, 0.0, -math.sin(ap.alpha0) - ap.derivatives.y_p])
 
 
 def pss_state(ap: Airplane, p, da, de, dr) -> np.ndarray:
     """Eq. (9): x(p) = (p I - M)^-1 (c + p b), solved as a linear system for each p.
 
-    ``p``, ``da``, ``de``, ``dr`` broadcast; returns x with shape (..., 4) ordered (q, r, beta, dalpha).
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+    p : float or array
+        Roll rate, rad/s.
+    da, de, dr : float or array
+        The controls, rad; all four broadcast.
+
+    Returns
+    -------
+    numpy.ndarray
+        x, shape (..., 4), ordered (q, r, beta, dalpha) (rad/s, rad); for arrays NaN where p is an
+        eigenvalue of M (a root of Q), where a single p raises numpy.linalg.LinAlgError.
     """
     p, da, de, dr = (np.asarray(v, dtype=float) for v in (p, da, de, dr))
     shape = np.broadcast_shapes(p.shape, da.shape, de.shape, dr.shape)
@@ -246,12 +305,34 @@ class Polynomials:
 
 @functools.lru_cache(maxsize=256)
 def polynomials(ap: Airplane) -> Polynomials:
-    """The cached :class:`Polynomials` of an airplane (airplanes are frozen, hence hashable)."""
+    """The cached :class:`Polynomials` of an airplane (airplanes are frozen, hence hashable).
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+
+    Returns
+    -------
+    Polynomials
+        Its polynomials of Eqs. (10)-(16).
+    """
     return Polynomials(ap)
 
 
 def Q_eq11(ap: Airplane) -> np.ndarray:
-    """Eq. (11) exactly as printed (valid when nhat_q = 0): coefficients of Q, low to high."""
+    """Eq. (11) exactly as printed (valid when nhat_q = 0).
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+
+    Returns
+    -------
+    numpy.ndarray
+        The coefficients of Q, low to high, shape (5,).
+    """
     mh_a, mh_q = ap.hat("M_alpha"), ap.hat("M_q")
     nh_b, nh_r = ap.hat("N_beta"), ap.hat("N_r")
     za, yb, ca = ap.derivatives.z_alpha, ap.derivatives.y_beta, math.cos(ap.alpha0)
@@ -261,7 +342,18 @@ def Q_eq11(ap: Airplane) -> np.ndarray:
 
 
 def phillips_critical_rates(ap: Airplane) -> np.ndarray:
-    """Phillips' critical roll rates, rad/s: the positive real roots of Q (Eq. 11), ascending."""
+    """Phillips' critical roll rates: the positive real roots of Q (Eq. 11).
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+
+    Returns
+    -------
+    numpy.ndarray
+        The rates, rad/s, ascending (empty if Q has no positive real root).
+    """
     roots = npoly.polyroots(polynomials(ap).Q)
     real = roots[np.abs(roots.imag) <= 1e-9 * np.maximum(1.0, np.abs(roots))].real
     return np.sort(real[real > 0])
@@ -272,6 +364,18 @@ def classical_critical_aileron(ap: Airplane, p_crit: float | None = None) -> flo
 
     This is the single-degree-of-freedom roll response (p/da = (2V/b)(C_l_da / C_l_p) in coefficient
     form) reaching Phillips' lowest critical roll rate; the paper's text uses p_crit = omega_psi.
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+    p_crit : float, optional
+        The critical roll rate, rad/s (default: the lowest of :func:`phillips_critical_rates`).
+
+    Returns
+    -------
+    float
+        The aileron, rad (NaN when there is no critical rate).
     """
     d = ap.derivatives
     if p_crit is None:
@@ -281,7 +385,26 @@ def classical_critical_aileron(ap: Airplane, p_crit: float | None = None) -> flo
 
 
 def roll_residual(ap: Airplane, p, x, da, dr, qr: float = 1.0):
-    """Eq. (12) before division: lhat_beta beta + lhat_r r + lhat_q q + lhat_p p - qr q r + lhat_c."""
+    """Eq. (12) before division: lhat_beta beta + lhat_r r + lhat_q q + lhat_p p - qr q r + lhat_c.
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+    p : float or array
+        Roll rate, rad/s.
+    x : numpy.ndarray
+        The state (..., 4) of :func:`pss_state`, ordered (q, r, beta, dalpha).
+    da, dr : float or array
+        Aileron and rudder, rad.
+    qr : float, optional
+        Factor of the q r term (1: the paper's).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The residual of the rolling equation in the hatted derivatives' units (zero at a PSS).
+    """
     q, r, beta = x[..., 0], x[..., 1], x[..., 2]
     return (ap.hat("L_beta") * beta + ap.hat("L_r") * r + ap.hat("L_q") * q + ap.hat("L_p") * p
             - qr * q * r + ap.hat("L_da") * da + ap.hat("L_dr") * dr)
@@ -291,7 +414,19 @@ def jacobian_eq17(ap: Airplane, p, q, r, dalpha, beta) -> np.ndarray:
     """Eq. (17) as printed: the 5x5 stability matrix, states ordered (beta, alpha, p, q, r).
 
     Uses sin(alpha-bar) and -cos(alpha-bar) in the beta row and m_alphadot = 0, as the paper does;
-    see :func:`jacobian_exact` for the exact Jacobian. Arguments broadcast; returns (..., 5, 5).
+    see :func:`jacobian_exact` for the exact Jacobian.
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+    p, q, r, dalpha, beta : float or array
+        The state, rad/s and rad; arrays broadcast.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (..., 5, 5).
     """
     d = ap.derivatives
     p, q, r, dalpha, beta = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (p, q, r, dalpha, beta)))
@@ -418,7 +553,21 @@ def jacobian_exact(ap: Airplane, p, q, r, dalpha, beta, qr: float = 1.0) -> np.n
 
     Honours L_q, N_q, M_alphadot (alpha-dot of (A4) substituted into (A2)) and the rate terms
     z_q, z_alphadot ((A4)), y_p, y_r ((A5)); ``qr=0`` drops the
-    q r term of (A1), the model whose equilibria are the fifth-degree solutions. Returns (..., 5, 5).
+    q r term of (A1), the model whose equilibria are the fifth-degree solutions.
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+    p, q, r, dalpha, beta : float or array
+        The state, rad/s and rad; arrays broadcast.
+    qr : float or array, optional
+        Factor of the q r term of (A1).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (..., 5, 5), the entries of :func:`jacobian_entries`.
     """
     shape = np.broadcast_shapes(*(np.shape(v) for v in (p, q, r, dalpha, beta)))
     ent = jacobian_exact_entries(ap, p, q, r, dalpha, beta, qr)

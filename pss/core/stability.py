@@ -27,6 +27,20 @@ def classify(eig: np.ndarray, growth: float = DEFAULT_ATTRACTOR_GROWTH):
 
     Stable: every eigenvalue has a negative real part. Attractor: stable, or the only eigenvalues
     with positive real part form complex pairs growing no faster than ``growth`` (1/s).
+
+    Parameters
+    ----------
+    eig : numpy.ndarray
+        Eigenvalues, shape (..., n), 1/s.
+    growth : float, optional
+        Largest growth rate (1/s) of an unstable oscillation that still counts as an attractor.
+
+    Returns
+    -------
+    stable, attractor : numpy.ndarray of bool
+        Shape (...).
+    max_re : numpy.ndarray
+        The largest real part (1/s), shape (...).
     """
     re = eig.real
     max_re = re.max(axis=-1)
@@ -39,15 +53,42 @@ def classify(eig: np.ndarray, growth: float = DEFAULT_ATTRACTOR_GROWTH):
 
 def qr_factor(degree):
     """The factor of the q r term in the exact Jacobian: 0.0 for degree 5, 1.0 for degree 9 (see the
-    module docstring); ``degree`` a number or an array (one per point)."""
+    module docstring).
+
+    Parameters
+    ----------
+    degree : int or array of int
+        5 or 9, or one per point.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        0.0 or 1.0, or one per point.
+    """
     if np.ndim(degree) == 0:
         return 0.0 if degree == 5 else 1.0
     return np.where(np.asarray(degree) == 5, 0.0, 1.0)
 
 
 def jacobian(ap: Airplane, p, q, r, dalpha, beta, degree: int = 5, kind: str = "exact"):
-    """The stability matrix used for a solution of the given degree (see module docstring);
-    ``degree`` may be an array (one per point)."""
+    """The stability matrix used for a solution of the given degree (see module docstring).
+
+    Parameters
+    ----------
+    ap : Airplane
+        The airplane.
+    p, q, r, dalpha, beta : float or array
+        The state, rad/s and rad; arrays broadcast.
+    degree : int or array of int, optional
+        5 (no q r term) or 9, or one per point.
+    kind : {"exact", "eq17"}, optional
+        The exact Jacobian of (A1)-(A5), or Eq. (17) as printed.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (..., 5, 5), states ordered (beta, alpha, p, q, r).
+    """
     if kind == "eq17":
         return jacobian_eq17(ap, p, q, r, dalpha, beta)
     return jacobian_exact(ap, p, q, r, dalpha, beta, qr=qr_factor(degree))
@@ -82,6 +123,16 @@ def charpoly(J: np.ndarray) -> np.ndarray:
     Faddeev-LeVerrier (:func:`charpoly_sparse`): polynomial in the matrix entries, hence smooth in
     the parameters, which a root finder on a Hurwitz determinant needs (eigenvalue-based np.poly is
     not smooth where eigenvalues collide).
+
+    Parameters
+    ----------
+    J : numpy.ndarray
+        Matrices, shape (..., n, n).
+
+    Returns
+    -------
+    numpy.ndarray
+        Coefficients, shape (..., n + 1), monic, high to low.
     """
     J = np.asarray(J, dtype=float)
     n = J.shape[-1]
@@ -90,7 +141,20 @@ def charpoly(J: np.ndarray) -> np.ndarray:
 
 
 def hurwitz_det(c: np.ndarray, k: int) -> np.ndarray:
-    """k-th Hurwitz determinant of polynomials c (..., n+1), high-to-low coefficients."""
+    """k-th Hurwitz determinant of polynomials.
+
+    Parameters
+    ----------
+    c : numpy.ndarray
+        Coefficients, shape (..., n + 1), high to low.
+    k : int
+        The order of the determinant, 1 <= k <= n.
+
+    Returns
+    -------
+    numpy.ndarray
+        Delta_k, shape (...).
+    """
     n = c.shape[-1] - 1
     H = np.zeros(c.shape[:-1] + (k, k))
     for i in range(k):
@@ -102,8 +166,19 @@ def hurwitz_det(c: np.ndarray, k: int) -> np.ndarray:
 
 
 def hopf_frequency(e: np.ndarray):
-    """The frequency (rad/s) of the eigenvalue pair on the imaginary axis, or None if there is none
-    (a root of Delta_4 can also be a pair of real eigenvalues +-lambda, a neutral saddle)."""
+    """The frequency of the eigenvalue pair on the imaginary axis (a root of Delta_4 can also be a pair
+    of real eigenvalues +-lambda, a neutral saddle).
+
+    Parameters
+    ----------
+    e : numpy.ndarray
+        The eigenvalues of one matrix, 1/s.
+
+    Returns
+    -------
+    float or None
+        The frequency, rad/s, or None if no pair lies on the imaginary axis.
+    """
     k = np.argmin(np.abs(e.real))
     if abs(e[k].imag) > 1e-6 and abs(e[k].real) < 1e-6 * (1 + abs(e[k].imag)):
         return float(abs(e[k].imag))
@@ -126,6 +201,16 @@ def hurwitz_stable(c: np.ndarray) -> np.ndarray:
 
     For degree n: every coefficient positive, and the Hurwitz determinants Delta_{n-1},
     Delta_{n-3}, ... positive. Degree 5 uses the closed forms of Delta_2 and Delta_4.
+
+    Parameters
+    ----------
+    c : numpy.ndarray
+        Monic coefficients, shape (..., n + 1), high to low.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        Shape (...).
     """
     n = c.shape[-1] - 1
     ok = np.all(c[..., 1:] > 0, axis=-1)
@@ -149,7 +234,19 @@ def charpoly_sparse(ent: list[list], shape: tuple) -> np.ndarray:
     entries (smooth in the parameters), computed on an (n, n, batch) array so that every step is a
     few whole-batch products (einsum) rather than a Python loop over minors or a loop of tiny
     matrix products: 10x faster than sums of principal minors for a handful of matrices, 2x for
-    thousands. Entries are flat arrays or constants (structural zeros 0.0).
+    thousands.
+
+    Parameters
+    ----------
+    ent : list of list
+        The n x n entries: flat arrays over the batch, or constants (structural zeros 0.0).
+    shape : tuple
+        The batch shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        Coefficients, shape ``shape + (n + 1,)``, monic, high to low; complex if an entry is.
     """
     n = len(ent)
     shape = tuple(shape)
@@ -207,6 +304,20 @@ def classify_hurwitz(ent: list[list], shape: tuple, growth: float = DEFAULT_ATTR
     stable but whose polynomial shifted by ``growth`` is Hurwitz has all its unstable eigenvalues
     in 0 <= Re <= growth, and only those few solutions get an eigenvalue check of whether the
     unstable ones are oscillations.
+
+    Parameters
+    ----------
+    ent : list of list
+        The n x n entries of :func:`charpoly_sparse`.
+    shape : tuple
+        The batch shape.
+    growth : float, optional
+        As for :func:`classify`, 1/s.
+
+    Returns
+    -------
+    stable, attractor : numpy.ndarray of bool
+        Shape ``shape``.
     """
     c = charpoly_sparse(ent, shape)
     stable = hurwitz_stable(c)
