@@ -22,9 +22,16 @@ def _graph_module():
     return mod
 
 
-def test_no_import_circle_in_pss():
+@pytest.fixture(scope="module")
+def pss_graph():
+    """The script and the graph of ``pss/`` (read once: parsing the tree takes a second)."""
     g = _graph_module()
     modules, edges, _, _ = g.graph(ROOT / "pss")
+    return g, modules, edges
+
+
+def test_no_import_circle_in_pss(pss_graph):
+    g, modules, edges = pss_graph
     assert g.circles(sorted(modules), edges) == []
 
 
@@ -42,11 +49,10 @@ def test_the_circle_finder_finds_a_planted_circle(tmp_path):
     assert inside == {"all": 1, "pss": 1}
 
 
-def test_campaign_ensemble_and_validation_are_on_no_folder_circle():
+def test_campaign_ensemble_and_validation_are_on_no_folder_circle(pss_graph):
     # the runner runs the ensemble: block through pss.campaign.blocks, which pss.ensemble fills; the
     # prior files are read by pss.prior_file below both
-    g = _graph_module()
-    modules, edges, _, _ = g.graph(ROOT / "pss")
+    g, modules, edges = pss_graph
     on_circles = {u for c, _ in g.folder_circles(modules, edges) for u in c}
     assert not on_circles & {"pss.campaign", "pss.ensemble", "pss.validation"}
 
@@ -54,9 +60,8 @@ def test_campaign_ensemble_and_validation_are_on_no_folder_circle():
 @pytest.mark.xfail(strict=True, reason="pss.jsbsim_bridge.importer imports pss.simulation.simulate_batch (its "
                    "Appendix-A check of an import) while pss.simulation imports the bridge's runners: one "
                    "folder circle, measured 2026-12-22")
-def test_no_folder_circle_in_pss():
-    g = _graph_module()
-    modules, edges, _, _ = g.graph(ROOT / "pss")
+def test_no_folder_circle_in_pss(pss_graph):
+    g, modules, edges = pss_graph
     assert g.folder_circles(modules, edges) == []
 
 
