@@ -36,7 +36,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import pss
-from pss.core.cycles import airplane_cycles, airplane_field
+from pss.core.cycles import airplane_cycles as _airplane_cycles, airplane_field
+from pss.core.interface import predictor_for
 
 CASES = [(a, d, de) for a in "ABCD" for d in (5, 9) for de in (-3.0, 0.0, 2.0, 3.0)]
 DA = (math.radians(-40.0), math.radians(40.0))
@@ -70,6 +71,12 @@ def shoot(field, lam, x0, T, tol=1e-9, max_iter=8):
         if np.max(np.abs(d)) < tol * (1 + np.max(np.abs(x)) + Tc):
             return x, Tc, it
     return None
+
+
+def airplane_cycles(ap, de, dr, da_range, degree, **kw):
+    """The families of one case from the Hopf points of its predictor (the Hopf search counted, no memo)."""
+    hopf = predictor_for(ap).bifurcations(de, dr, da_range, degree=degree).hopf
+    return _airplane_cycles(ap, de, dr, da_range, degree, hopf=hopf, **kw)
 
 
 def main() -> None:

@@ -23,8 +23,7 @@ import numpy as np
 
 from .airplane_file import load_airplane as _load
 from .core.airplane import Airplane
-from .core.cycles import TRIVIAL_TOL
-from .core.cycles import airplane_cycles as _airplane_cycles
+from .core.cycles import TRIVIAL_TOL, airplane_field, first_lyapunov
 from .core.errors import NotSupported
 from .core.interface import predictor_for
 from .core.pss_equations import classical_critical_aileron
@@ -156,7 +155,8 @@ def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degr
     bs = predictor_for(ap).bifurcations_many([rad(de) for de in des], rad(dr_deg), (lo, hi), degree=degree)
     context = (ap.name, tuple(des) if many else de_deg, dr_deg, degree, tuple(da_deg))
     return Bifurcations(FoldTable(*context, **_table(des if many else None, [_fold_columns(ap, b) for b in bs])),
-                        HopfTable(*context, **_table(des if many else None, [_hopf_columns(ap, b) for b in bs])))
+                        HopfTable(*context, **_table(des if many else None, [_hopf_columns(ap, b, rad(de), rad(dr_deg), degree)
+                                                            for b, de in zip(bs, des)])))
 
 
 def _table(des, parts: list) -> dict:
@@ -184,14 +184,20 @@ def _fold_columns(ap, b) -> dict:
     }
 
 
-def _hopf_columns(ap, b) -> dict:
+def _hopf_columns(ap, b, de: float, dr: float, degree: int) -> dict:
     h = b.hopf
+    field = airplane_field(ap, de, dr, degree)  # the gravity-free equations whose equilibria these are
+    l1 = np.array([first_lyapunov(field, np.array([h["p"][k], h["q"][k], h["r"][k], h["dalpha"][k], h["beta"][k]],
+                                                  float), float(h["da"][k]), float(h["omega"][k]))
+                   for k in range(len(h["da"]))], dtype=float)
     return {
         "branch": [b.labels.get(int(s), "?") for s in h["segment"]],
         "da_deg": deg(h["da"]),
         "p": h["p"], "q": h["q"], "r": h["r"], "beta_deg": deg(h["beta"]),
         "alpha_deg": deg(ap.alpha0 + h["dalpha"]),
         "omega": h["omega"],
+        "lyapunov1": l1,
+        "criticality": ["subcritical" if v > 0 else "supercritical" for v in l1],
     }
 
 
@@ -218,7 +224,7 @@ def hopf(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), deg
 
 
 def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degree: int = 5,
-                      use_attractors: bool = True) -> CriticalControls:
+                      use_attractors: bool = True, cycles: bool = True) -> CriticalControls:
     """Critical aileron values for fixed (de, dr), one row per side (da > 0, da < 0).
 
     Returns a :class:`~pss.results.CriticalControls` (``.rows``: one
@@ -227,14 +233,21 @@ def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.
     basic_fold_da_deg, basic_fold_p, first_other_stable_da_deg, first_other_stable_p,
     first_other_stable_branch, autorotation, n_solutions_at_zero, other_attractor_at_zero,
     phillips_p (lowest positive root of Q; NaN when Q has no real root), classical_da_deg (the
-    classical estimate with p = omega_psi, as the paper's text does) and classical_phillips_da_deg
-    (the same with Phillips' lowest rate).
+    classical estimate with p = omega_psi, as the paper's text does), classical_phillips_da_deg
+    (the same with Phillips' lowest rate), and where the basic branch loses stability at a Hopf point
+    before its fold: hopf_da_deg, hopf_p (rad/s), hopf_lyapunov1 (the first Lyapunov coefficient) and
+    hopf_criticality ("subcritical", "supercritical"; "none" without one); with ``cycles`` (the family of
+    periodic orbits born there, continued on that side), cycle_da_deg and cycle_kind: for a
+    subcritical Hopf point, where the unstable cycle that bounds the basic state's basin is born (a
+    "fold" of cycles or its "homoclinic" end); for a supercritical one, where the stable cycle born
+    there stops being stable or ends ("fold", "period_doubling", "torus", "homoclinic"); otherwise the
+    family's end ("range", "hopf", "budget") with NaN.
     """
     _check(degree=degree, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
     pred = predictor_for(ap)
     rows = pred.critical_controls(rad(de_deg), rad(dr_deg), _range(da_deg), degree=degree,
-                                  use_attractors=use_attractors)
+                                  use_attractors=use_attractors, cycles=cycles)
     # Phillips' rate and the classical estimate are trim-point quantities: for alpha-dependent
     # derivatives, those of the trim linearisation
     lin = pred.trim_linear
@@ -253,6 +266,9 @@ def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.
             phillips_p=p_crit,
             classical_da_deg=r["side"] * deg(classical_critical_aileron(lin, lin.omega_psi)),
             classical_phillips_da_deg=r["side"] * deg(classical_critical_aileron(lin, p_crit)),
+            hopf_da_deg=deg(r.get("hopf_da", np.nan)), hopf_p=r.get("hopf_p", np.nan),
+            hopf_lyapunov1=r.get("hopf_l1", np.nan), hopf_criticality=r.get("hopf_kind", "none"),
+            cycle_da_deg=deg(r.get("cycle_da", np.nan)), cycle_kind=r.get("cycle_kind", "none"),
         ))
     return CriticalControls(ap.name, tuple(out))
 
@@ -459,7 +475,7 @@ def cycles(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), d
     _check(degree=degree, de_deg=de_deg, dr_deg=dr_deg)
     lo, hi = _range(da_deg)
     ap = load_airplane(ap)
-    res = _airplane_cycles(ap, rad(de_deg), rad(dr_deg), (lo, hi), degree)
+    res = predictor_for(ap).cycles(rad(de_deg), rad(dr_deg), (lo, hi), degree=degree)
     orbits = {k: [] for k in _CYCLE_ORBIT_COLUMNS}
     events = {k: [] for k in _CYCLE_EVENT_COLUMNS}
     hopf = {k: [] for k in _CYCLE_HOPF_COLUMNS}

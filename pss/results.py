@@ -229,8 +229,10 @@ class HopfTable(_Table):
     """Hopf points (:func:`pss.hopf`): a complex pair of eigenvalues crosses the imaginary axis.
 
     Columns: de_deg (for several elevator values only), branch, da_deg, p, q, r (rad/s), beta_deg,
-    alpha_deg, omega (rad/s, the pair's frequency). ``elevator_deg``: the elevator value, or the
-    tuple of them.
+    alpha_deg, omega (rad/s, the pair's frequency), lyapunov1 (the first Lyapunov coefficient of
+    the gravity-free equations there, :func:`pss.core.cycles.first_lyapunov`), criticality
+    ("subcritical": l1 > 0, the cycles born there are unstable; "supercritical": stable).
+    ``elevator_deg``: the elevator value, or the tuple of them.
     """
 
     airplane: str
@@ -247,8 +249,11 @@ class HopfTable(_Table):
     beta_deg: np.ndarray
     alpha_deg: np.ndarray
     omega: np.ndarray
+    lyapunov1: np.ndarray | None = None
+    criticality: list | None = None
 
-    _COLUMNS = ("de_deg", "branch", "da_deg", "p", "q", "r", "beta_deg", "alpha_deg", "omega")
+    _COLUMNS = ("de_deg", "branch", "da_deg", "p", "q", "r", "beta_deg", "alpha_deg", "omega", "lyapunov1",
+                "criticality")
     _TITLE = "Hopf point"
 
 
@@ -303,7 +308,12 @@ class CriticalControl:
     ``first_other_stable_da_deg``: the smallest |da| at which another branch has a stable (or
     attractor) solution (p, branch there); ``autorotation``: more than one solution at da = 0
     (``n_solutions_at_zero``), ``other_attractor_at_zero``; ``phillips_p`` (rad/s, NaN if Q has no
-    positive real root), ``classical_da_deg`` (p = omega_psi) and ``classical_phillips_da_deg``.
+    positive real root), ``classical_da_deg`` (p = omega_psi) and ``classical_phillips_da_deg``;
+    ``hopf_da_deg``, ``hopf_p`` (rad/s), ``hopf_lyapunov1``, ``hopf_criticality``: where the basic
+    branch loses stability at a Hopf point before its fold (NaN, "none" if it does not); ``cycle_da_deg``
+    and ``cycle_kind``: for a subcritical one, where the unstable cycle bounding the basic state's
+    basin is born ("fold" of cycles, "homoclinic" end), for a supercritical one where its stable
+    cycle stops being stable or ends (:func:`pss.critical_controls`).
     """
 
     side: int
@@ -321,6 +331,12 @@ class CriticalControl:
     phillips_p: float
     classical_da_deg: float
     classical_phillips_da_deg: float
+    hopf_da_deg: float = float("nan")
+    hopf_p: float = float("nan")
+    hopf_lyapunov1: float = float("nan")
+    hopf_criticality: str = "none"
+    cycle_da_deg: float = float("nan")
+    cycle_kind: str = "none"
 
 
 @dataclass(frozen=True, eq=False, repr=False)

@@ -7,7 +7,7 @@ import math
 
 from .common import emit, predictor_arguments, range_query
 
-UNITS = {"basic_fold_p": "rad/s", "first_other_stable_p": "rad/s", "phillips_p": "rad/s"}
+UNITS = {"basic_fold_p": "rad/s", "first_other_stable_p": "rad/s", "phillips_p": "rad/s", "hopf_p": "rad/s"}
 
 
 def add_arguments(p) -> None:

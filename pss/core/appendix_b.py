@@ -81,6 +81,7 @@ from .appendix_b_rows import Budget, trace_rows
 from .appendix_a import rates5, residual_scale5
 from .appendix_b_equations import B1, B2, B3, B4, B5, _UNKNOWNS, _affine_system, pss_residuals  # noqa: F401
 from .bifurcations import hopf_table
+from .cycles import AirplaneCycles, hopf_controls, predictor_cycles, predictor_stable_cycles
 from .curve import _check_degree
 from .folds import FOLD_EIG_TOL
 from .errors import NotSupported
@@ -965,7 +966,8 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
 
 # --- critical controls (same dicts as pss.core.predictor.critical_controls) --------------------
 def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], degree: int = 9,
-                      growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
+                      growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True,
+                      cycles: bool = False) -> list[dict]:
     """Critical aileron values for fixed (de, dr), one dict per side, as the core defines them.
 
     ``basic_fold_da``: where branch I ends nearest da = 0 on that side, at a fold or at a corner (a
@@ -1008,7 +1010,7 @@ def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float,
         else:
             row.update(first_other_stable_da=np.nan, first_other_stable_p=np.nan, first_other_stable_branch="")
         out.append(row)
-    return out
+    return hopf_controls(ap, de, dr, da_range, degree, bs, out, cycles)  # the basic branch's Hopf point
 
 
 def _refine_onset(curve: Curve, pts: dict, j: int, use_attractors: bool, growth: float):
@@ -1169,9 +1171,18 @@ class AppendixBPredictor:
         return [self.bifurcations(de, dr, da_range, degree=degree) for de in des]
 
     def critical_controls(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5,
-                          growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
+                          growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True,
+                          cycles: bool = False) -> list[dict]:
         """Critical aileron values, one dict per side: :func:`critical_controls`."""
-        return critical_controls(self.airplane, de, dr, da_range, degree, growth, use_attractors)
+        return critical_controls(self.airplane, de, dr, da_range, degree, growth, use_attractors, cycles)
+
+    def cycles(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> AirplaneCycles:
+        """Families of periodic orbits from every Hopf point in ``da_range`` (rad): :func:`pss.core.cycles.predictor_cycles`."""
+        return predictor_cycles(self, de, dr, da_range, degree)
+
+    def stable_cycles(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5) -> list:
+        """Stable periodic orbits at controls (rad), each (5, m): :func:`pss.core.cycles.predictor_stable_cycles`."""
+        return predictor_stable_cycles(self, da, de, dr, degree)
 
     def grid(self, da, de, dr: float = 0.0, *, degree: int = 5, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> dict:
         """Every solution on the grid da x de (rad): :func:`solve_grid`."""

@@ -10,6 +10,7 @@ from numpy.polynomial import polynomial as npoly
 
 from .airplane import Airplane
 from .bifurcations import bifurcations
+from .cycles import hopf_controls
 from .branches import BranchSet, branches
 from .roots import fujiwara_bound
 from .pss_equations import polynomials
@@ -23,13 +24,19 @@ ONSET_SECTIONS = 32
 
 # --- critical controls ----------------------------------------------------------------------
 def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], degree: int = 5,
-                      growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
+                      growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True,
+                      cycles: bool = False) -> list[dict]:
     """Critical aileron values for fixed (de, dr), one dict per side (da > 0 and da < 0).
 
     - ``basic_fold_da``: where the basic branch disappears (its fold nearest da = 0 on that side);
     - ``first_other_stable_da``: smallest |da| on that side where another branch has a stable
       (or, with ``use_attractors``, attractor) solution, so that a jump becomes possible;
-    - ``autorotation``: more than one solution at da = 0 (the paper's criterion).
+    - ``autorotation``: more than one solution at da = 0 (the paper's criterion);
+    - ``hopf_da``, ``hopf_p``, ``hopf_l1``, ``hopf_kind``: where the basic branch loses stability at a
+      Hopf point before its fold, with the first Lyapunov coefficient (sub- or supercritical); with
+      ``cycles``, ``cycle_da`` and ``cycle_kind``: where the unstable cycle that bounds the basic
+      state's basin is born (subcritical: its fold of cycles or homoclinic end), or where the stable
+      cycle ends (supercritical) (:func:`pss.core.cycles.hopf_controls`).
     Transitions are located by bisection on the solution curve (explicit in p) to 1e-12 rad/s.
     """
     bs = branches(ap, de, dr, da_range, degree, growth=growth)
@@ -66,7 +73,7 @@ def critical_controls(ap: Airplane, de: float, dr: float, da_range: tuple[float,
             row.update(first_other_stable_da=np.nan, first_other_stable_p=np.nan,
                        first_other_stable_branch="")
         out.append(row)
-    return out
+    return hopf_controls(ap, de, dr, da_range, degree, bs, out, cycles)
 
 
 def _basic_fold(f: dict, basic, side: int) -> tuple[float, float]:

@@ -49,7 +49,6 @@ import scipy.sparse.linalg as spla
 from .airplane import Airplane
 from .appendix_a import rates5
 from .cycles_collocation import Field, Mesh, Point, System, Tangent, floquet, transition_matrices, unpack
-from .interface import predictor_for
 from .stability import qr_factor
 
 #: Collocation mesh: intervals and Gauss points per interval (AUTO's defaults are 20 and 4). The
@@ -474,20 +473,41 @@ class AirplaneCycles:
     hopf: list
     families: list
     reason: str = ""
+    field: Field | None = None
 
 
-def airplane_cycles(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int = 5, *,
+def airplane_cycles(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int = 5, *, hopf: dict,
                     ntst: int | None = None, max_steps: int = MAX_STEPS,
                     time_budget: float = TIME_BUDGET_S) -> AirplaneCycles:
-    """Continue the family of periodic orbits from every Hopf point the airplane's predictor finds
-    with da in ``da_range`` (rad), in the gravity-free equations of the same degree (5: no q r
-    term), each within ``da_range``; with each Hopf point's first Lyapunov coefficient. A family
-    that ends at another Hopf point is not computed again from that one."""
+    """Continue the family of periodic orbits from every Hopf point of ``hopf`` with da in
+    ``da_range`` (rad), in the gravity-free equations of the same degree (5: no q r term), each
+    within ``da_range``; with each Hopf point's first Lyapunov coefficient. A family that ends at
+    another Hopf point is not computed again from that one.
+
+    Parameters
+    ----------
+    ap : Airplane
+    de, dr : float
+        Elevator and rudder, rad.
+    da_range : (lo, hi)
+        Aileron range, rad.
+    degree : int
+        5 (no q r term) or 9.
+    hopf : dict
+        The predictor's Hopf points (``predictor_for(ap).bifurcations(...).hopf``: arrays da, p, q, r,
+        dalpha, beta, omega, segment); :meth:`Predictor.cycles` passes them.
+
+    Returns
+    -------
+    AirplaneCycles
+    """
     lo, hi = float(da_range[0]), float(da_range[1])
-    h = predictor_for(ap).bifurcations(de, dr, (lo, hi), degree=degree).hopf
+    h = hopf
     field = airplane_field(ap, de, dr, degree)
     starts = []
     for k in range(len(h["da"])):
+        if not lo <= float(h["da"][k]) <= hi:
+            continue
         x = np.array([h["p"][k], h["q"][k], h["r"][k], h["dalpha"][k], h["beta"][k]], float)
         lam, om = float(h["da"][k]), float(h["omega"][k])
         starts.append(HopfStart(lam, x, om, int(h["segment"][k]), first_lyapunov(field, x, lam, om)))
@@ -500,4 +520,211 @@ def airplane_cycles(ap: Airplane, de: float, dr: float, da_range: tuple, degree:
         fams.append(same[0] if same else continue_family(
             field, st.x, st.da, st.omega, (lo, hi), [o.da for o in starts if o is not st], ntst=ntst,
             max_steps=max_steps, time_budget=time_budget))
-    return AirplaneCycles(starts, fams)
+    return AirplaneCycles(starts, fams, "", field)
+
+
+_CYCLES_CACHE: dict = {}
+
+
+def cycles_cached(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int, hopf_fn) -> AirplaneCycles:
+    """:func:`airplane_cycles` memoised per airplane (object identity, the object kept beside the
+    value), controls, range and degree (at most 32 entries): the critical controls, the campaign's
+    cycles table and the jump rule's references of one setting share one computation.
+
+    ``hopf_fn()`` gives the predictor's Hopf points (called only on a miss)."""
+    key = (id(ap), round(float(de), 10), round(float(dr), 10), round(float(da_range[0]), 10),
+           round(float(da_range[1]), 10), int(degree))
+    hit = _CYCLES_CACHE.get(key)
+    if hit is not None and hit[0] is ap:
+        return hit[1]
+    val = airplane_cycles(ap, de, dr, da_range, degree, hopf=hopf_fn())
+    if len(_CYCLES_CACHE) >= 32:
+        _CYCLES_CACHE.pop(next(iter(_CYCLES_CACHE)))
+    _CYCLES_CACHE[key] = (ap, val)
+    return val
+
+
+# --- critical controls from a Hopf point of the basic branch ---------------------------------
+#: A fold of cycles within this da (rad) of a homoclinic end is part of the approach to the
+#: homoclinic orbit (da oscillates about its value as the period grows), not a fold of its own.
+HOMOCLINIC_DA_TOL = 1e-4
+
+#: The keys :func:`hopf_controls` adds to a row of critical controls (rad, rad/s, 1/s).
+HOPF_KEYS = ("hopf_da", "hopf_p", "hopf_l1", "hopf_kind", "cycle_da", "cycle_kind")
+
+
+def basic_hopf(hopf: dict, points: dict, basic_segment, side: int, limit_da: float):
+    """The index (in ``hopf``) of the Hopf point where the basic branch first loses stability on one
+    side (+1: da > 0), before ``limit_da`` (its fold, NaN: none), or None.
+
+    A Hopf point of the basic segment is a loss of stability when the basic branch is stable at the
+    sample of ``points`` next to it on the side of da = 0 (a pair crossing into the right half-plane
+    as |da| grows); the first such point from da = 0."""
+    if basic_segment is None or not len(hopf["da"]):
+        return None
+    lim = abs(limit_da) if np.isfinite(limit_da) else np.inf
+    seg = np.asarray(points["segment"])
+    b = seg == basic_segment
+    da_b = np.asarray(points["da"])[b]
+    st_b = np.asarray(points["stable"])[b]
+    cands = [k for k in range(len(hopf["da"])) if int(hopf["segment"][k]) == basic_segment
+             and side * float(hopf["da"][k]) > 0 and abs(float(hopf["da"][k])) < lim]
+    for k in sorted(cands, key=lambda k: abs(float(hopf["da"][k]))):
+        dk = float(hopf["da"][k])
+        inside = (side * da_b >= 0) & (side * da_b < side * dk)
+        if np.any(inside):
+            i = np.flatnonzero(inside)[np.argmax(side * da_b[inside])]
+            if bool(st_b[i]):
+                return k
+    return None
+
+
+def cycle_end(fam: Family, subcritical: bool) -> tuple[float, str]:
+    """(da rad, kind) of the cycle family from a basic Hopf point that bounds the basic state's fate.
+
+    Subcritical (``subcritical``): where the unstable cycle that bounds the basic state's basin is
+    born, the point of the family nearest da = 0 (smallest |da|): a ``fold`` of cycles there, or the
+    family's ``homoclinic`` end (a fold within :data:`HOMOCLINIC_DA_TOL` of it belongs to the end);
+    otherwise the end's reason (``range``, ``hopf``, ``budget``, ``no_convergence``) with NaN.
+    Supercritical: where the stable cycle born there first stops being stable or ends (the first
+    ``fold``, ``period_doubling`` or ``torus`` event, or a ``homoclinic`` end); a family that stays
+    stable to the range's end gives (NaN, "range")."""
+    end = fam.events[-1] if fam.events else None
+    end_kind = end.reason.split(" ")[0] if end is not None else "no_convergence"
+    homoclinic = end_kind == "homoclinic"
+    if subcritical:
+        cand = [(abs(o.lam), o.lam) for o in fam.orbits]
+        cand += [(abs(e.lam), e.lam) for e in fam.events if e.kind == "fold"]
+        if homoclinic:
+            cand.append((abs(end.lam), end.lam))
+        if not cand or not (homoclinic or any(e.kind == "fold" for e in fam.events)):
+            return float("nan"), end_kind
+        da = min(cand)[1]
+        if homoclinic and abs(da - end.lam) <= HOMOCLINIC_DA_TOL:
+            return float(end.lam), "homoclinic"
+        folds = [e.lam for e in fam.events if e.kind == "fold" and abs(e.lam - da) <= HOMOCLINIC_DA_TOL]
+        if folds:
+            return float(folds[0]), "fold"
+        return float("nan"), end_kind
+    for e in fam.events:
+        if e.kind in ("fold", "period_doubling", "torus"):
+            return float(e.lam), e.kind
+    if homoclinic:
+        return float(end.lam), "homoclinic"
+    return float("nan"), end_kind
+
+
+def hopf_controls(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int, bs, rows: list,
+                  cycles: bool = False) -> list:
+    """Add the Hopf point where the basic branch loses stability to each row of critical controls.
+
+    Keys (:data:`HOPF_KEYS`): ``hopf_da`` (rad), ``hopf_p`` (rad/s) of the first Hopf point of the
+    basic branch on the row's side at which it loses stability (:func:`basic_hopf`), before its fold
+    ``basic_fold_da``; ``hopf_l1`` its first Lyapunov coefficient and ``hopf_kind``
+    ("subcritical": l1 > 0, "supercritical", "none" without a Hopf point); with ``cycles``, the family
+    of periodic orbits born there continued on that side of the range (:func:`cycle_end`):
+    ``cycle_da``, ``cycle_kind``; without ``cycles`` these are NaN and "not computed" (NaN and "none"
+    without a Hopf point).
+
+    Parameters
+    ----------
+    ap, de, dr, da_range, degree : as :func:`pss.core.critical.critical_controls` (rad).
+    bs : the predictor's branch set (``hopf``, ``points`` with segment, da, stable; ``curve.basic_segment``).
+    rows : one dict per side (``side``, ``basic_fold_da``), updated in place.
+    cycles : bool
+        Continue the family from a Hopf point found (one family per side).
+
+    Returns
+    -------
+    list
+        ``rows``.
+    """
+    field = None
+    basic = bs.curve.basic_segment
+    lo, hi = float(da_range[0]), float(da_range[1])
+    for row in rows:
+        side = int(row["side"])
+        row.update(hopf_da=np.nan, hopf_p=np.nan, hopf_l1=np.nan, hopf_kind="none", cycle_da=np.nan,
+                   cycle_kind="none")
+        k = basic_hopf(bs.hopf, bs.points, basic, side, float(row.get("basic_fold_da", np.nan)))
+        if k is None:
+            continue
+        h = bs.hopf
+        field = field or airplane_field(ap, de, dr, degree)
+        x = np.array([h["p"][k], h["q"][k], h["r"][k], h["dalpha"][k], h["beta"][k]], float)
+        lam, om = float(h["da"][k]), float(h["omega"][k])
+        l1 = first_lyapunov(field, x, lam, om)
+        row.update(hopf_da=lam, hopf_p=float(x[0]), hopf_l1=l1, hopf_kind="subcritical" if l1 > 0 else "supercritical")
+        if not cycles:
+            row.update(cycle_kind="not computed")
+            continue
+        rng = (max(lo, 0.0), hi) if side > 0 else (lo, min(hi, 0.0))
+        ac = cycles_cached(ap, de, dr, rng, degree, lambda: bs.hopf)
+        fam = next((f for st, f in zip(ac.hopf, ac.families) if st.da == lam), None)
+        if fam is None:
+            row.update(cycle_kind="no_convergence")
+            continue
+        row.update(zip(("cycle_da", "cycle_kind"), cycle_end(fam, l1 > 0)))
+    return rows
+
+
+# --- stable orbits at one aileron, for the jump rule's references -------------------------
+def stable_orbits_at(ac: AirplaneCycles, da: float, samples: int = 1) -> list:
+    """The stable periodic orbits of the families of ``ac`` at aileron ``da`` (rad).
+
+    Between two consecutive computed orbits of a family that are both stable and bracket ``da``, the
+    orbit at ``da`` is their linear interpolation on the collocation mesh (consecutive orbits share
+    the phase of the integral phase condition) polished by Newton's method with da fixed (the
+    interpolation where Newton fails). Returns a list of (n, m) arrays: the orbit at ``samples``
+    points per mesh interval, states (p, q, r, dalpha, beta) in rows; the period is not needed."""
+    out = []
+    seen = set()
+    for st, fam in zip(ac.hopf, ac.families):
+        if id(fam) in seen or not fam.orbits:
+            continue
+        seen.add(id(fam))
+        orbs = fam.orbits
+        n = orbs[0].X.shape[1]
+        mesh = Mesh(orbs[0].X.shape[0] // NCOL, NCOL, n)
+        for a, b in zip(orbs[:-1], orbs[1:]):
+            if not (a.stable and b.stable and a.trivial_dev < TRIVIAL_TOL and b.trivial_dev < TRIVIAL_TOL):
+                continue
+            if not min(a.lam, b.lam) <= da <= max(a.lam, b.lam) or a.lam == b.lam:
+                continue
+            w = (da - a.lam) / (b.lam - a.lam)
+            X = (1 - w) * a.X + w * b.X
+            T = (1 - w) * a.T + w * b.T
+            field = ac.field
+            if field is not None:
+                res = System(field, mesh).newton(Point(X, T, float(da)).vector(), mesh.deriv_gauss(X), ("lam", float(da)))
+                if res is not None:
+                    pt = unpack(mesh, res[0])
+                    X = pt.X
+            out.append(mesh.fine(X, samples).T)
+    return out
+
+
+#: The jump rule's references take the families of one side up to a multiple of this (rad) past |da|.
+CYCLE_SPAN = np.radians(15.0)
+
+
+def reference_range(da: float) -> tuple[float, float]:
+    """The aileron range (rad) whose families give the stable cycles at ``da``: from 0 to the next
+    multiple of 15 deg at or beyond max(|da|, 45 deg) on the side of ``da``, so that the runs of one
+    side share one computation."""
+    span = CYCLE_SPAN * np.ceil(max(abs(da), np.radians(45.0)) / CYCLE_SPAN - 1e-9)
+    return (0.0, float(span)) if da >= 0 else (-float(span), 0.0)
+
+
+def predictor_cycles(pred, de: float, dr: float, da_range: tuple, degree: int = 5) -> AirplaneCycles:
+    """The families of periodic orbits of ``pred.airplane`` from the Hopf points ``pred`` finds in
+    ``da_range`` (rad): :func:`cycles_cached` with ``pred.bifurcations``. The one implementation of
+    :meth:`pss.core.interface.Predictor.cycles` for the file's predictors."""
+    return cycles_cached(pred.airplane, de, dr, da_range, degree,
+                         lambda: pred.bifurcations(de, dr, (float(da_range[0]), float(da_range[1])), degree=degree).hopf)
+
+
+def predictor_stable_cycles(pred, da: float, de: float, dr: float, degree: int = 5) -> list:
+    """The stable periodic orbits at controls (rad) (:func:`stable_orbits_at` of the families over
+    :func:`reference_range`): the one implementation of :meth:`Predictor.stable_cycles`."""
+    return stable_orbits_at(predictor_cycles(pred, de, dr, reference_range(da), degree), da)

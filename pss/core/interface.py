@@ -17,8 +17,7 @@ full model of an imported aircraft (:class:`pss.jsbsim_bridge.full_model_predict
 lives above the core, which cannot import JSBSim; :func:`pss.predictors.predictor` chooses between
 the file's and the full model by name.
 
-Writing a new predictor (periodic orbits are the next). Implement the
-methods of :class:`Predictor` on radians and rad/s:
+Writing a new predictor. Implement the methods of :class:`Predictor` on radians and rad/s:
 
 - ``solve`` returns a :class:`pss.core.solutions.Solutions` (one entry per solution, with its
   stability, its ``segment`` on the predictor's own curve and whether it is on the basic branch);
@@ -27,6 +26,9 @@ methods of :class:`Predictor` on radians and rad/s:
   numeral), ``points`` (column -> array), ``folds`` (arrays p, da, q, r, beta, dalpha, seg_a, seg_b,
   min_abs_eig, near_q0) and ``hopf`` (arrays p, da, segment, omega, q, r, beta, dalpha);
 - ``critical_controls`` returns one dict per side as :func:`pss.core.critical.critical_controls`;
+- ``cycles`` and ``stable_cycles``: the periodic orbits of the gravity-free equations from the
+  predictor's Hopf points (:func:`pss.core.cycles.predictor_cycles`, one implementation for the
+  file's predictors; a predictor without them raises :class:`pss.core.errors.NotSupported`);
 - ``labels`` numbers the branches with :mod:`pss.core.labels` (the curve exposes
   ``basic_segment`` and ``fold_links``), so that every predictor names branches the same way.
 
@@ -90,8 +92,18 @@ class Predictor(Protocol):
         """:meth:`bifurcations` for several elevator values (rad), in their order."""
 
     def critical_controls(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5,
-                          growth: float = ..., use_attractors: bool = True) -> list[dict]:
-        """Critical aileron values for fixed (de, dr) (rad), one dict per side (da > 0, da < 0)."""
+                          growth: float = ..., use_attractors: bool = True, cycles: bool = False) -> list[dict]:
+        """Critical aileron values for fixed (de, dr) (rad), one dict per side (da > 0, da < 0), with
+        the basic branch's Hopf point (``hopf_*``) and, with ``cycles``, where its cycle family
+        bounds the basic state (``cycle_da``, ``cycle_kind``; :func:`pss.core.cycles.hopf_controls`)."""
+
+    def cycles(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5):
+        """The families of periodic orbits of the gravity-free equations from every Hopf point in
+        ``da_range`` (rad): a :class:`pss.core.cycles.AirplaneCycles` (memoised per setting)."""
+
+    def stable_cycles(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5) -> list:
+        """The stable periodic orbits at controls (rad): a list of (5, m) arrays of states along each
+        (:func:`pss.core.cycles.stable_orbits_at`), for the jump rule's references."""
 
     def grid(self, da, de, dr: float = 0.0, *, degree: int = 5, growth: float = ...) -> dict:
         """Every solution on the grid da x de (rad): flat arrays i_da, i_de, da, de, p, q, r, beta,

@@ -32,6 +32,7 @@ from .airplane import Airplane
 from .bifurcations import bifurcations, bifurcations_many, prepared_curve, solution_labels
 from .branches import BranchSet, branches
 from .critical import critical_boundary, critical_controls
+from .cycles import AirplaneCycles, predictor_cycles, predictor_stable_cycles
 from .curve import NEAR_Q0_TOL
 from .grid import solve_grid
 from .pss_equations import phillips_critical_rates
@@ -86,9 +87,18 @@ class PolynomialPredictor:
         return bifurcations_many(self.airplane, list(des), dr, da_range, degree)
 
     def critical_controls(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5,
-                          growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True) -> list[dict]:
+                          growth: float = DEFAULT_ATTRACTOR_GROWTH, use_attractors: bool = True,
+                          cycles: bool = False) -> list[dict]:
         """Critical aileron values, one dict per side: :func:`pss.core.critical.critical_controls`."""
-        return critical_controls(self.airplane, de, dr, da_range, degree, growth, use_attractors)
+        return critical_controls(self.airplane, de, dr, da_range, degree, growth, use_attractors, cycles)
+
+    def cycles(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> AirplaneCycles:
+        """Families of periodic orbits from every Hopf point in ``da_range`` (rad): :func:`pss.core.cycles.predictor_cycles`."""
+        return predictor_cycles(self, de, dr, da_range, degree)
+
+    def stable_cycles(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5) -> list:
+        """Stable periodic orbits at controls (rad), each (5, m): :func:`pss.core.cycles.predictor_stable_cycles`."""
+        return predictor_stable_cycles(self, da, de, dr, degree)
 
     def grid(self, da, de, dr: float = 0.0, *, degree: int = 5, growth: float = DEFAULT_ATTRACTOR_GROWTH) -> dict:
         """Every solution on the grid da x de (rad): :func:`pss.core.grid.solve_grid`."""

@@ -17,7 +17,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import pss
-from pss.core.cycles import TRIVIAL_TOL, airplane_cycles, airplane_field, continue_family, first_lyapunov
+from pss.core.cycles import TRIVIAL_TOL, airplane_field, continue_family, first_lyapunov
+from pss.core.interface import predictor_for
 from pss.core.cycles_collocation import Field
 
 
@@ -113,7 +114,7 @@ def test_budget_ends_a_family_with_its_reason():
 @pytest.fixture(scope="module")
 def c_cycles():
     ap = pss.load_airplane("C")
-    return ap, airplane_cycles(ap, 0.0, 0.0, (math.radians(-40), math.radians(40)), degree=9)
+    return ap, predictor_for(ap).cycles(0.0, 0.0, (math.radians(-40), math.radians(40)), degree=9)
 
 
 def test_airplane_c_hopf_points_and_lyapunov_sign(c_cycles):
@@ -211,7 +212,8 @@ def test_api_columns_and_empty_result():
 
 def test_family_between_two_hopf_points_ends_at_the_other():
     """C at de = 3 deg (degree 5): the family born at one Hopf point (-0.516 deg) dies at the other."""
-    res = airplane_cycles(pss.load_airplane("C"), math.radians(3.0), 0.0, (math.radians(-5), math.radians(5)), 5)
+    res = predictor_for(pss.load_airplane("C")).cycles(math.radians(3.0), 0.0, (math.radians(-5), math.radians(5)),
+                                                     degree=5)
     hopf = sorted(h.da for h in res.hopf)
     assert len(hopf) == 2
     fam = res.families[0]
@@ -254,7 +256,7 @@ def test_alpha_dependent_airplane_uses_the_same_cycles():
     ap = pss.load_airplane(Path(__file__).parents[1] / "data" / "nonlinear_fighter.yaml")
     assert not ap.is_linear
     de = math.radians(-5.0)
-    res = airplane_cycles(ap, de, 0.0, (math.radians(-10), math.radians(10)), 9)
+    res = predictor_for(ap).cycles(de, 0.0, (math.radians(-10), math.radians(10)), degree=9)
     assert len(res.hopf) == 2
     field = airplane_field(ap, de, 0.0, 9)
     fam = res.families[0]
