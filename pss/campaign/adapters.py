@@ -39,6 +39,14 @@ def critical_controls(ap, de_deg: float, dr_deg: float, da_range_deg, degree: in
     return df
 
 
+def cycles(ap, de_deg: float, dr_deg: float, da_range_deg, degree: int) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """``pss.cycles``: (orbits, events, hopf) DataFrames of the families of periodic orbits from every
+    Hopf point in the range (memoised per airplane and setting by the predictor, so the critical
+    controls of the same setting share the computation)."""
+    res = _api().cycles(ap, de_deg=de_deg, dr_deg=dr_deg, da_deg=tuple(da_range_deg), degree=degree)
+    return res.orbits, res.events, res.hopf
+
+
 #: Columns of :func:`full_critical_controls` (degrees as named, rad/s).
 FULL_CANDIDATE_COLUMNS = ["side", "basic_fold_da_deg", "first_other_stable_da_deg", "autorotation",
                           "critical_da_deg", "critical_kind", "critical_p", "loss_of_stability_da_deg",

@@ -173,13 +173,14 @@ def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
 
     The result's verdict fields are read off :class:`pss.core.jump.Verdict`: ``jumped`` (a jump
     inside the manoeuvre window; None for an unresolved run), ``verdict``, ``onset_s``, ``left_s``,
-    ``arrived``, ``branch`` (the PSS solution nearest the final state, or "diverged"),
+    ``arrived``, ``destination`` (its kind: steady, cycle, toward, beyond, diverged), ``branch`` (the
+    PSS solution nearest the final state, or "diverged"),
     ``bank_at_onset_deg``, ``basic_exists`` and ``note`` (the verdict's reason). A run that is
     unresolved at ``t_end_s`` is run again up to :data:`pss.core.jump.EXTEND` times as long
     (:func:`pss.core.jump.extend_until_resolved`); ``judged_to_s`` is the length of the run judged
     and stored."""
     res = {"status": "ok", "reason": "", "t_fail_s": math.nan, "jumped": None, "verdict": "",
-           "onset_s": math.nan, "left_s": math.nan, "arrived": "",
+           "onset_s": math.nan, "left_s": math.nan, "arrived": "", "destination": "",
            "branch": "", "bank_at_onset_deg": math.nan, "basic_exists": None, "note": ""}
     res.update({"p_max": math.nan, "p_final": math.nan, "bank_360_s": math.nan})
     sched = Schedule.from_deg(spec["da_deg"], spec["de_deg"], spec["dr_deg"], spec["pulse_s"])
@@ -236,6 +237,7 @@ def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
     if v is not None:
         res.update(jumped=None if v.outcome is jump.Outcome.UNRESOLVED else v.in_window, verdict=v.verdict,
                    onset_s=v.onset_s if v.jumped else math.nan, left_s=v.left_s, arrived=v.arrived,
+                   destination=v.destination,
                    branch=v.final_state(),
                    bank_at_onset_deg=v.bank_at_onset_deg if v.jumped else math.nan,
                    basic_exists=not v.basic_missing, note=v.reason)
@@ -282,7 +284,8 @@ def onset_steps(spec: dict):
         r = stop.value
     ivs = [[side * _clean(math.degrees(a)), side * _clean(math.degrees(b))] for a, b in r.intervals]
     out = {"status": "ok" if ivs else "no jump", "reason": "", "onset_da_deg": math.nan, "onset_s": math.nan,
-           "branch": "", "lo_deg": math.nan, "hi_deg": math.nan, "lo_key": None, "hi_key": None,
+           "branch": "", "destination": "", "arrived": "", "lo_deg": math.nan, "hi_deg": math.nan,
+           "lo_key": None, "hi_key": None,
            "intervals_deg": ivs, "single_interval": bool(r.single_interval),
            "unresolved_deg": [side * _clean(math.degrees(a)) for a in r.unresolved],
            "departing_deg": [side * _clean(math.degrees(a)) for a in r.departing]}
@@ -290,7 +293,8 @@ def onset_steps(spec: dict):
         first = _clean(math.degrees(r.first_onset))
         k, res = seen[first]
         out.update(onset_da_deg=side * first, hi_deg=side * first, hi_key=k, onset_s=res["onset_s"],
-                   branch=res.get("branch") or "")
+                   branch=res.get("branch") or "", destination=res.get("destination") or "",
+                   arrived=res.get("arrived") or "")
         below = [b for b in r.brackets if _clean(math.degrees(b[1])) == first]
         if below:
             lo = _clean(math.degrees(below[0][0]))

@@ -159,8 +159,12 @@ def _hint(cands: pd.DataFrame, side: int) -> float | None:
     return None
 
 
-def _candidate_values(cands: pd.DataFrame, side: int,
-                      cols=("basic_fold_da_deg", "first_other_stable_da_deg")) -> list[float]:
+#: The candidate columns whose values an onset search scans beside its grid: the basic fold, the first
+#: other stable branch, the basic branch's Hopf point and the end of the cycle family born there.
+CANDIDATE_COLUMNS = ("basic_fold_da_deg", "first_other_stable_da_deg", "hopf_da_deg", "cycle_da_deg")
+
+
+def _candidate_values(cands: pd.DataFrame, side: int, cols=CANDIDATE_COLUMNS) -> list[float]:
     sub = cands[cands["side"] == side] if "side" in cands else cands
     vals = []
     for col in cols:

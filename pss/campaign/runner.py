@@ -26,6 +26,7 @@ import pandas as pd
 from rich.console import Console
 
 from .. import recording
+from ..core.cycles import cpu_seconds as cycle_cpu_seconds
 from ..calibration import shipped_report
 from ..console_table import console_width, render
 from ..ensemble.campaign import check_ensembles, run_ensembles
@@ -101,6 +102,7 @@ def _pss_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, console: Console, 
             files["boundary"][study.name] = save(
                 adapters.critical_boundary(ap, study.boundary_de_deg, study.dr_deg[0]),
                 f"boundary__{study.name}")
+    _cycle_artifacts(lc, plan, out, files, save)
     for c in plan.cases:
         st = plan.settings[c.study]
         ap = lc.airplanes[c.airplane]
@@ -114,6 +116,48 @@ def _pss_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, console: Console, 
             parts.append(s)
         files["solve"][c.case_id] = save(pd.concat(parts, ignore_index=True), f"solve__{c.case_id}")
     return files
+
+
+#: Columns of the run's cycles table (``tables/cycles``): one row per Hopf point of every setting.
+CYCLE_TABLE_COLUMNS = ["study", "airplane", "de_deg", "dr_deg", "family", "hopf_da_deg", "p", "omega",
+                       "lyapunov1", "criticality", "orbits", "stable_orbits", "da_min_deg", "da_max_deg",
+                       "p_min", "p_max", "period_max_s", "folds", "period_doublings", "tori", "end", "end_da_deg"]
+
+
+def _cycle_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, files: dict, save) -> None:
+    """The families of periodic orbits of every setting with a branch table (once per airplane, elevator
+    and rudder value and range; the critical controls of the plan share the computation):
+    ``pss/cycles__<sid>.parquet`` (orbits: da_deg, period_s, p_min, p_max, stable, ... in order along each
+    family, read by the report's bifurcation diagrams), ``pss/cycle_events__<sid>.parquet``, and the
+    run's ``tables/cycles`` (one row per Hopf point: its first Lyapunov coefficient, the family's extent
+    and stability, its events and how it ends)."""
+    rows = []
+    for study in lc.campaign.studies:
+        st = plan.settings[study.name]
+        ap = lc.airplanes[study.airplane]
+        for de in study.de_deg:
+            for dr in study.dr_deg:
+                sid = setting_id(study.name, de, dr)
+                orbits, events, hopf = adapters.cycles(ap, de, dr, study.da_range_deg, st.degree)
+                files.setdefault("cycles", {})[sid] = save(orbits, f"cycles__{sid}")
+                files.setdefault("cycle_events", {})[sid] = save(events, f"cycle_events__{sid}")
+                for _, h in hopf.iterrows():
+                    o = orbits[orbits["family"] == h["family"]]
+                    e = events[events["family"] == h["family"]]
+                    end = e[e["kind"] == "end"]
+                    rows.append({"study": study.name, "airplane": ap.name, "de_deg": de, "dr_deg": dr,
+                                 "family": int(h["family"]), "hopf_da_deg": h["hopf_da_deg"], "p": h["p"],
+                                 "omega": h["omega"], "lyapunov1": h["lyapunov1"], "criticality": h["criticality"],
+                                 "orbits": len(o), "stable_orbits": int(o["stable"].sum()),
+                                 "da_min_deg": o["da_deg"].min(), "da_max_deg": o["da_deg"].max(),
+                                 "p_min": o["p_min"].min(), "p_max": o["p_max"].max(),
+                                 "period_max_s": o["period_s"].max(),
+                                 "folds": int((e["kind"] == "fold").sum()),
+                                 "period_doublings": int((e["kind"] == "period_doubling").sum()),
+                                 "tori": int((e["kind"] == "torus").sum()),
+                                 "end": str(end["reason"].iloc[-1]).split(" ")[0] if len(end) else "",
+                                 "end_da_deg": float(end["da_deg"].iloc[-1]) if len(end) else float("nan")})
+    write_table(pd.DataFrame(rows, columns=CYCLE_TABLE_COLUMNS), out / "tables" / "cycles")
 
 
 def _manifest(lc: LoadedCampaign, plan: Plan, pss_files: dict, recordings: dict, stats: dict,
@@ -178,6 +222,7 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
         except BaseException:
             lock.release()
             raise
+    cycles_cpu0 = cycle_cpu_seconds()
     with console.status("PSS: candidate critical controls"):
         plan = build_plan(lc)  # calls the predictor for candidates; writes nothing
     plan.notes[:0] = import_notes
@@ -201,6 +246,8 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     for key, why in store.damaged.items():
         console.print(f"[yellow]note:[/yellow] cached result {key} was not used and was recomputed: {why}")
     stats["damaged_recomputed"] = len(store.damaged)
+    # the families of periodic orbits computed in this process (critical controls and cycles tables)
+    stats["cycles_cpu_s"] = cycle_cpu_seconds() - cycles_cpu0
     ensembles = []
     if lc.campaign.ensemble:  # the campaign's ensemble: block, on the same engine (pss.ensemble.campaign)
         ensembles = run_ensembles(lc, out, workers=workers, scheduler=scheduler, console=console)
@@ -213,7 +260,8 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     names = {k: ap.name for k, ap in lc.airplanes.items()}
     try:  # every table is built (every entry checked) before any is written
         agreement = agreement_table(plan, store, lc.campaign, names,
-                                    {sid: pd.read_parquet(out / rel) for sid, rel in pss_files["branches"].items()})
+                                    {sid: pd.read_parquet(out / rel) for sid, rel in pss_files["branches"].items()},
+                                    {sid: pd.read_parquet(out / rel) for sid, rel in pss_files.get("cycles", {}).items()})
         cases = cases_table(plan, store, names)
     except StoreError as err:
         raise CampaignError(str(err)) from None

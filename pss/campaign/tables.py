@@ -4,12 +4,17 @@ Agreement in three grades (documented tolerance)
 ------------------------------------------------
 For one (airplane, de, dr, candidate) the PSS analysis names two controls on each side:
 
-- the *critical control*, where the method says a jump **must** happen: the basic-branch fold
-  (``pss_fold_da_deg``, where branch I ceases to exist), or, where branch I has no fold in the scanned
-  range, the first aileron at which it stops being an attractor (``pss_basic_loss_da_deg``, read from the
-  sampled branch table, so to its sampling step);
+- the *critical control*, where the method says a jump **must** happen (:func:`critical_of`): a
+  subcritical Hopf point of branch I before its fold (``pss_hopf_da_deg``, kind ``hopf_subcritical``:
+  the basic state loses stability and no small stable cycle takes over); past a supercritical one, where
+  the stable cycle born there stops being stable or ends (``pss_cycle_da_deg``, kind ``cycle_<event>``);
+  else the basic-branch fold (``pss_fold_da_deg``, where branch I ceases to exist), or, where branch I has
+  no fold in the scanned range, the first aileron at which it stops being an attractor
+  (``pss_basic_loss_da_deg``, read from the sampled branch table, so to its sampling step);
 - the *band's lower end*, where a jump first becomes possible: the first other stable branch
-  (``pss_multi_stable_da_deg``), or 0 with a stable autorotation at da = 0.
+  (``pss_multi_stable_da_deg``), or 0 with a stable autorotation at da = 0, or, past a subcritical Hopf
+  point, the aileron where the unstable cycle bounding the basic state's basin is born (its fold of
+  cycles or homoclinic end, ``pss_cycle_da_deg``), whichever is nearer 0 (:func:`band_lo_of`).
 
 A simulator's onset is graded (:func:`grade`, the one function that does it)
 
@@ -270,15 +275,70 @@ def band_width_deg(critical_deg: float, band_lo_deg: float, da_end_deg: float) -
     return max(hi - abs(band_lo_deg), 0.0)
 
 
+def critical_of(fold: float, loss: float, hopf: float, hopf_kind: str, cycle: float, cycle_kind: str):
+    """(critical control deg, its kind) of one side (module docstring): where the method says a jump
+    must happen. A subcritical Hopf point of the basic branch (before its fold, where the basic state
+    loses stability with no small stable cycle to take over) is ``hopf_subcritical``; past a
+    supercritical one the airplane rides the small stable cycle born there until that cycle stops
+    being stable or ends (``cycle_<kind>``: fold, period_doubling, torus, homoclinic), so that is the
+    critical control; else the basic fold (``fold``), else where branch I stops being an attractor
+    (``basic_not_attractor``); (NaN, "") when none."""
+    if math.isfinite(hopf) and hopf_kind == "subcritical":
+        return hopf, "hopf_subcritical"
+    if math.isfinite(hopf) and hopf_kind == "supercritical" and math.isfinite(cycle):
+        return cycle, f"cycle_{cycle_kind}"
+    if math.isfinite(fold):
+        return fold, "fold"
+    if math.isfinite(loss):
+        return loss, "basic_not_attractor"
+    return math.nan, ""
+
+
+def band_lo_of(band_lo: float, hopf_kind: str, cycle: float) -> float:
+    """The band's lower end: where a jump first becomes possible, the first other stable branch (0
+    with autorotation), or, past a subcritical Hopf point, where the unstable cycle that bounds the
+    basic state's basin is born (a finite disturbance can then leave it), whichever is nearer 0."""
+    vals = [v for v in (band_lo, cycle if hopf_kind == "subcritical" else math.nan) if math.isfinite(v)]
+    return min(vals, key=abs) if vals else math.nan
+
+
+def predicted_attractor(crit: float, band_lo: float, steady_lo: float, orbits: pd.DataFrame | None,
+                        tol: float) -> str:
+    """What the PSS analysis says a jump at the critical control (else at the band's lower end) goes to:
+    "steady" (another stable or attractor PSS state exists there: the first other stable branch
+    ``steady_lo`` lies within ``tol`` of it or below), "cycle" (a stable periodic orbit exists there:
+    two consecutive stable orbits of one family of the setting's cycles table bracket it), "steady+cycle",
+    "none"; "" when there is neither a critical control nor a band."""
+    da = crit if math.isfinite(crit) else band_lo
+    if not math.isfinite(da):
+        return ""
+    a = abs(da)
+    steady = math.isfinite(steady_lo) and abs(steady_lo) <= a + tol
+    cycle = False
+    if orbits is not None and len(orbits) and {"family", "da_deg", "stable"} <= set(orbits.columns):
+        for _, g in orbits.groupby("family", sort=False):
+            d, st = g["da_deg"].abs().to_numpy(), g["stable"].astype(bool).to_numpy()
+            if any(st[i] and st[i + 1] and min(d[i], d[i + 1]) <= a <= max(d[i], d[i + 1])
+                   for i in range(len(d) - 1)):
+                cycle = True
+                break
+    return "steady+cycle" if steady and cycle else "steady" if steady else "cycle" if cycle else "none"
+
+
 def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None = None,
-                    branches: dict | None = None) -> pd.DataFrame:
+                    branches: dict | None = None, cycles: dict | None = None) -> pd.DataFrame:
     """One row per (airplane, de, dr, candidate): PSS critical controls against every simulator's onset.
 
     ``branches`` maps a setting id to its PSS branch table (``pss/branches__<sid>.parquet``): where the
     basic branch has no fold, the first aileron at which it stops being an attractor is read from it
-    (:func:`basic_loss_da_deg`); without it only the fold counts as the critical control."""
+    (:func:`basic_loss_da_deg`); without it only the fold counts as the critical control. ``cycles``
+    maps a setting id to its orbits (``pss/cycles__<sid>.parquet``): the predicted post-jump attractor
+    (``pss_attractor``, :func:`predicted_attractor`) is read from it and the candidates; each simulator's
+    is ``<model>_destination`` (what the run at its first onset reached: steady, cycle, toward, beyond,
+    diverged; :attr:`pss.core.jump.Verdict.destination`)."""
     names = names or {}
     branches = branches or {}
+    cycles = cycles or {}
     models = models_of(plan)
     by = {}
     for s in plan.searches:
@@ -297,8 +357,12 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
                     multi = _num(cand.get("first_other_stable_da_deg"))
                     auto = bool(cand.get("autorotation")) if cand.get("autorotation") is not None else False
                     loss = basic_loss_da_deg(branches.get(sid), side)
-                    crit = fold if math.isfinite(fold) else loss
-                    band_lo = 0.0 if auto else multi
+                    hopf = _num(cand.get("hopf_da_deg"))
+                    hopf_kind = str(cand.get("hopf_criticality") or "none")
+                    cycle = _num(cand.get("cycle_da_deg"))
+                    cycle_kind = str(cand.get("cycle_kind") or "none")
+                    crit, crit_kind = critical_of(fold, loss, hopf, hopf_kind, cycle, cycle_kind)
+                    band_lo = band_lo_of(0.0 if auto else multi, hopf_kind, cycle)
                     da_end = study.da_range_deg[1] if side > 0 else study.da_range_deg[0]
                     claim = critical_claim(plan, study.name, de)
                     full = _full_row(plan.candidates_full.get(sid), side)
@@ -306,8 +370,11 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
                            "candidate": int(cand["candidate"]), "side": side,
                            "pss_fold_da_deg": fold, "pss_multi_stable_da_deg": multi, "autorotation": auto,
                            "pss_basic_loss_da_deg": loss, "pss_critical_da_deg": crit,
-                           "pss_critical_kind": ("fold" if math.isfinite(fold) else
-                                                 "basic_not_attractor" if math.isfinite(loss) else ""),
+                           "pss_critical_kind": crit_kind,
+                           "pss_hopf_da_deg": hopf, "pss_hopf_criticality": hopf_kind,
+                           "pss_cycle_da_deg": cycle, "pss_cycle_kind": cycle_kind,
+                           "pss_attractor": predicted_attractor(crit, band_lo, 0.0 if auto else multi,
+                                                                cycles.get(sid), st.agreement_tol_deg),
                            "pss_band_lo_da_deg": band_lo,
                            "pss_band_width_deg": band_width_deg(crit, band_lo, da_end),
                            "tolerance_deg": st.agreement_tol_deg,
@@ -326,6 +393,7 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
                         row[f"{model}_onset_da_deg"] = onset
                         row[f"{model}_onset_s"] = _num(res["onset_s"])
                         row[f"{model}_branch"] = res.get("branch") or ""
+                        row[f"{model}_destination"] = res.get("destination") or ""
                         row[f"{model}_status"] = res["status"]
                         row[f"{model}_minus_fold_deg"] = onset - fold
                         row[f"{model}_minus_multi_deg"] = onset - multi
@@ -357,7 +425,7 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
                     row["agree"] = bool(known) and all(f in ("sharp", "inside_band") for f in known)
                     lo, hi = study.da_range_deg
                     row.update(gravity_flag(store, by.get((sid, side, PAIR[0])), by.get((sid, side, PAIR[1])),
-                                            limit_deg(fold, multi, auto, hi if side > 0 else -lo,
+                                            limit_deg(crit, band_lo, False, hi if side > 0 else -lo,
                                                       st.agreement_tol_deg)))
                     rows.append(row)
     df = pd.DataFrame(rows)

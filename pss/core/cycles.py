@@ -524,6 +524,12 @@ def airplane_cycles(ap: Airplane, de: float, dr: float, da_range: tuple, degree:
 
 
 _CYCLES_CACHE: dict = {}
+_CPU = [0.0]
+
+
+def cpu_seconds() -> float:
+    """CPU seconds this process has spent computing families in :func:`cycles_cached` (its misses)."""
+    return _CPU[0]
 
 
 def cycles_cached(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int, hopf_fn) -> AirplaneCycles:
@@ -537,7 +543,9 @@ def cycles_cached(ap: Airplane, de: float, dr: float, da_range: tuple, degree: i
     hit = _CYCLES_CACHE.get(key)
     if hit is not None and hit[0] is ap:
         return hit[1]
+    t0 = time.process_time()
     val = airplane_cycles(ap, de, dr, da_range, degree, hopf=hopf_fn())
+    _CPU[0] += time.process_time() - t0
     if len(_CYCLES_CACHE) >= 32:
         _CYCLES_CACHE.pop(next(iter(_CYCLES_CACHE)))
     _CYCLES_CACHE[key] = (ap, val)

@@ -43,6 +43,13 @@ The rule, on the states (p, dalpha, beta) (rad/s, rad) of the run:
    It has *arrived at k* when moreover ``d(m, k) < ARRIVE`` (0.5 unit: 29 deg/s or 6 deg).
    Where the basic state is missing altogether (no fold state), only arrival counts (``d(m, k) <
    ARRIVE``, k nearer than every unstable solution).
+   **Cycles.** The targets include the stable periodic orbits of the gravity-free equations at the
+   controls (supplied by the predictor, :meth:`~pss.core.interface.Predictor.stable_cycles`) that
+   stay at least ``LEAVE`` from the basic state everywhere: the response has *arrived at* such a
+   cycle when the **raw** state's distance to the orbit as a set (the minimum over its points) is
+   below ``ARRIVE`` (an oscillation is not at its own mean, so the averaged state cannot judge it).
+   A cycle that comes within ``LEAVE`` of the basic state (the small cycles of a supercritical Hopf
+   point about it) is no target: a run that stays on one is no jump.
 5. **Jump.** The condition of 4 holding for ``DWELL = 1 s`` without a break inside one stretch
    between control discontinuities, and after the response first came within ``LEAVE`` of ``b``
    in that stretch, unless it never does (an overshoot of the initial transient toward III that
@@ -67,8 +74,10 @@ The rule, on the states (p, dalpha, beta) (rad/s, rad) of the run:
    then is reported unresolved. A run that diverged (the
    simulator says so) inside the window, or at an unknown time, is a jump at the divergence's
    time, away from every steady state; one that diverged after the window is judged by the rule.
-   ``arrived`` says what was reached ("III (stable)", "attractor III", "toward III", "beyond the
-   sub-critical envelope", "diverged"), judged over the rest of the stretch after the onset.
+   ``arrived`` says what was reached ("III (stable)", "attractor III", "stable cycle (p 1.2 to 3.4
+   rad/s)", "toward III", "beyond the sub-critical envelope", "diverged"), judged over the rest of the
+   stretch after the onset, and ``destination`` its kind ("steady", "cycle", "toward", "beyond",
+   "diverged").
 
 Everything is in radians and seconds. The basic branch is the branch through p = 0 at zero lateral
 input; branch numerals come from the predictor's branch diagram at the run's (de, dr).
@@ -117,6 +126,8 @@ class Outcome(str, Enum):
 EXTEND = 3
 
 VERDICTS = tuple(o.value for o in Outcome)
+#: What a jump reached (:attr:`Verdict.destination`).
+DESTINATIONS = ("steady", "cycle", "toward", "beyond", "diverged")
 
 
 @dataclass(frozen=True)
@@ -203,14 +214,20 @@ class References:
         predictor of the airplane's aerodynamics (linear, or Appendix B) answers.
     name_branches : look up the branch numeral of a target in the predictor's branch diagram
         (cached per airplane, de, dr and side); ``False`` skips it (``arrived_branch`` is "").
+    cycles_fn : ``f(ap, da, de, dr, degree) -> list of (5, m) arrays``: the stable periodic orbits of
+        the gravity-free equations at the controls (states along each); default the predictor's
+        :meth:`~pss.core.interface.Predictor.stable_cycles` when the predictor answers ``solve``
+        (none with stand-ins for both ``basic_fn`` and ``solve_fn``); ``cycles=False``: none.
     """
 
     def __init__(self, ap: Airplane | None, degree: int = 9, *, basic_fn: Callable | None = None,
-                 solve_fn: Callable | None = None, name_branches: bool = True):
+                 solve_fn: Callable | None = None, name_branches: bool = True,
+                 cycles_fn: Callable | None = None, cycles: bool = True):
         self.airplane = ap
         self.degree = degree
         self.name_branches = name_branches
         self.core = None
+        self.cycles_fn = cycles_fn if cycles else None
         if basic_fn is None or solve_fn is None:
             pred = predictor_for(ap)  # the airplane's predictor (linear or Appendix B)
             self.core = pred
@@ -223,6 +240,11 @@ class References:
                 return pred.basic_state(da, de, dr, degree=degree)
 
             solve_fn = solve_fn or pred_solve
+            if cycles and cycles_fn is None and own_solve and hasattr(pred, "stable_cycles"):
+                def pred_cycles(ap_, da, de, dr, degree):
+                    return pred.stable_cycles(da, de, dr, degree=degree)
+
+                self.cycles_fn = pred_cycles
             if basic_fn is None and own_solve:
                 self.fold_fn = pred_basic  # for the fold bisection; the references use the solve list
                 self.basic_fn = None
@@ -266,6 +288,10 @@ class Verdict:
     leave : the rule's leave distance (scaled units), which the final-state text measures against.
     alpha0 : rad, the airplane's trim incidence (absolute incidence of ``branch`` in the record).
     distance : (nt,) scaled distance of the averaged state from the basic reference (inf where none).
+    destination : the kind of what a jump reached (:data:`DESTINATIONS`): "steady" (a stable or
+        attractor PSS state), "cycle" (a stable periodic orbit of the gravity-free equations),
+        "toward" (heading for a steady state), "beyond" (the sub-critical envelope), "diverged";
+        "" without a jump.
     """
 
     outcome: Outcome
@@ -282,6 +308,7 @@ class Verdict:
     leave: float = LEAVE
     alpha0: float = float("nan")
     distance: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False, compare=False)
+    destination: str = ""
 
     @property
     def jumped(self) -> bool:
@@ -317,6 +344,7 @@ class Verdict:
         b = self.branch
         nan = float("nan")
         return {"verdict": self.verdict, "jumped": self.jumped, "onset_s": self.onset_s,
+                "destination": self.destination,
                 "in_window": self.in_window, "window_end_s": self.window_end_s,
                 "bank_at_onset_deg": self.bank_at_onset_deg, "left_s": self.left_s,
                 "arrived": self.arrived, "arrived_branch": self.arrived_branch,
@@ -549,6 +577,47 @@ def _basic_of(sol):
 
 
 
+def _on_cycle(references: References, ap, degree: int, x: np.ndarray, n_ok: int, raw_b: np.ndarray,
+              ref: np.ndarray, inv: np.ndarray, uniq: np.ndarray, leave: float, arrive: float):
+    """Where the raw state is on a stable cycle apart from the basic state (rule 4 for cycles).
+
+    At each distinct setting the stable periodic orbits of the gravity-free equations
+    (``references.cycles_fn``) that stay at least ``leave`` from the basic reference everywhere
+    (a small cycle around the basic state is not another attractor) are the cycle targets; the raw
+    state (p, dalpha, beta) is *on* one when its scaled distance to the orbit as a set (the minimum
+    over its points) is below ``arrive``. Asked only when the raw state ever leaves the basic
+    state's neighbourhood. Returns (mask (nt,), per-sample dict p_min, p_max, da, distance or None)."""
+    nt = x.shape[1]
+    mask = np.zeros(nt, dtype=bool)
+    info: list = [None] * nt
+    fn = references.cycles_fn
+    if fn is None or not np.any(raw_b[:n_ok] >= leave):
+        return mask, info
+    for k in range(uniq.shape[1]):
+        idx = np.flatnonzero(inv[:n_ok] == k)
+        if not idx.size:
+            continue
+        a, e, r = (float(v) for v in uniq[:, k])
+        orbits = fn(ap, a, e, r, degree) or []
+        b = ref[:, idx[0]]
+        best = np.full(idx.size, np.inf)
+        which = np.full(idx.size, -1)
+        for j, orb in enumerate(orbits):
+            pts = np.asarray(orb)[[0, 3, 4]]
+            if np.all(np.isfinite(b)) and np.min(scaled_distance(pts[0], pts[1], pts[2], b)) < leave:
+                continue  # passes through the basic state's neighbourhood: a cycle about the basic state
+            d = np.min(scaled_distance(x[0, idx, None], x[3, idx, None], x[4, idx, None], pts[:, None, :]), axis=1)
+            closer = d < best
+            best[closer], which[closer] = d[closer], j
+        for c, i in enumerate(idx):
+            if best[c] < arrive:
+                mask[i] = True
+                orb = np.asarray(orbits[which[c]])
+                info[i] = {"p_min": float(orb[0].min()), "p_max": float(orb[0].max()), "da": a,
+                           "distance": float(best[c])}
+    return mask, info
+
+
 def verdict(trajectory, schedule: Schedule, window: Window, references: References,
             rule: Rule = Rule()) -> Verdict:
     """Apply the jump rule of the module docstring to one time history: the one verdict.
@@ -579,7 +648,7 @@ def verdict(trajectory, schedule: Schedule, window: Window, references: Referenc
             return Verdict(Outcome.JUMP, t_fail, t_fail, end, float("nan"), "diverged", "", False,
                            f"diverged at t = {t_fail:.2f} s, inside the manoeuvre window (which ends at "
                            f"{end:.2f} s): away from every steady state",
-                           leave=rule.leave, alpha0=references.alpha0)
+                           leave=rule.leave, alpha0=references.alpha0, destination="diverged")
     diverged_s = t_fail if (not ok and math.isfinite(t_fail)) else None
     ap, degree = references.airplane, references.degree
     leave, arrive, envelope = rule.leave, rule.arrive, rule.envelope
@@ -639,7 +708,10 @@ def verdict(trajectory, schedule: Schedule, window: Window, references: Referenc
     toward = away & (d_t < d_b) & nearest
     at = np.where(has_ref, toward, nearest) & (d_t < arrive)
     beyond = has_ref & np.isfinite(d_b) & (d_b >= envelope)
-    cond = toward | at | beyond
+    with np.errstate(invalid="ignore", over="ignore"):
+        raw_b = np.where(has_ref, scaled_distance(x[0], x[3], x[4], ref), np.inf)
+    on_cycle, cyc_at = _on_cycle(references, ap, degree, x, n_ok, raw_b, ref, inv, uniq, leave, arrive)
+    cond = toward | at | beyond | on_cycle
 
     onset, i_on, stretch_on, overshoot = float("nan"), None, None, None
     for i0, i1 in stretches:
@@ -694,20 +766,30 @@ def verdict(trajectory, schedule: Schedule, window: Window, references: Referenc
                 break
 
     # what it reached: after the onset, to the end of its stretch
-    arrived, target, arrived_branch = "", None, ""
+    arrived, target, arrived_branch, destination = "", None, "", ""
     if diverged:
-        arrived = "diverged"
+        arrived, destination = "diverged", "diverged"
     elif i_on is not None:
         i1 = stretch_on[1]
         hit = np.flatnonzero(at[i_on:i1])
-        if hit.size:
+        ring = np.flatnonzero(on_cycle[i_on:i1])
+        if ring.size and (not hit.size or ring[0] < hit[0]):  # a stable cycle first (or only)
+            i = i_on + int(ring[0])
+            c = cyc_at[i]
+            target = {"kind": "cycle", "p_min": c["p_min"], "p_max": c["p_max"], "da": c["da"],
+                      "distance": c["distance"], "t": float(t[i])}
+            arrived = f"stable cycle (p {c['p_min']:.2f} to {c['p_max']:.2f} rad/s)"
+            destination = "cycle"
+        elif hit.size:
             i = i_on + int(hit[0])
             kind = "at"
         else:
             tw = np.flatnonzero(toward[i_on:i1])
             i = i_on + int(tw[0]) if tw.size else i_on
             kind = "toward" if tw.size else "beyond"
-        if kind != "beyond" and j_t[i] >= 0:
+        if destination == "cycle":
+            pass
+        elif kind != "beyond" and j_t[i] >= 0:
             tg = targets[inv[i]]
             j = int(j_t[i])
             target = {"p": float(tg["state"][0, j]), "dalpha": float(tg["state"][1, j]),
@@ -721,10 +803,13 @@ def verdict(trajectory, schedule: Schedule, window: Window, references: Referenc
             nm = arrived_branch or f"p = {target['p']:.2f} rad/s"
             if kind == "at":
                 arrived = f"{nm} (stable)" if target["stable"] else f"attractor {nm}"
+                destination = "steady"
             else:
                 arrived = f"toward {nm}"
+                destination = "toward"
         else:
             arrived = "beyond the sub-critical envelope"
+            destination = "beyond"
     jumped = i_on is not None
     basic_missing = bool(missing[:max(n_ok, 1)].any())
 
@@ -774,7 +859,7 @@ def verdict(trajectory, schedule: Schedule, window: Window, references: Referenc
         if rule.fold_ghost:
             reason += " (its reference there is the basic state at the fold)"
     return Verdict(outcome, onset, left, window_end, bank, arrived, arrived_branch, basic_missing, reason,
-                   branch, target, leave, references.alpha0, d_b)
+                   branch, target, leave, references.alpha0, d_b, destination if jumped else "")
 
 
 @dataclass

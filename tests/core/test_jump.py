@@ -383,11 +383,12 @@ def test_verdict_is_frozen_with_an_enum_outcome_and_a_record():
     with pytest.raises(dataclasses.FrozenInstanceError):
         r.onset_s = 0.0
     d = r.to_dict()
-    assert set(d) == {"verdict", "jumped", "onset_s", "in_window", "window_end_s", "bank_at_onset_deg",
+    assert set(d) == {"verdict", "jumped", "onset_s", "destination", "in_window", "window_end_s", "bank_at_onset_deg",
                       "left_s", "arrived", "arrived_branch", "basic_missing", "reason", "threshold",
                       "branch_p", "branch_alpha_deg", "branch_beta_deg", "branch_basic", "branch_stable",
                       "branch_distance", "branch_spread", "branch_steady"}
     assert (d["onset_s"], d["left_s"], d["jumped"], d["branch_p"]) == (r.onset_s, r.left_s, True, P_OTHER)
+    assert d["destination"] == r.destination == "steady"  # it arrived at the other PSS state
 
 
 def test_a_divergence_inside_the_window_is_a_jump_at_its_time():
