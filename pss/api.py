@@ -413,7 +413,8 @@ class Cycles:
     nontrivial multiplier's modulus), trivial_multiplier_dev (|mu_trivial - 1|: the self-test),
     floquet_ok (that deviation below :data:`pss.core.cycles.TRIVIAL_TOL`: where it is not, the
     mesh is too coarse for the orbit, near a homoclinic one, and its multipliers and ``stable``
-    are not to be trusted).
+    are not to be trusted), alpha_min_deg, alpha_max_deg, beta_min_deg, beta_max_deg (the orbit's
+    range of absolute incidence and of sideslip, deg).
     ``events``: family, kind (fold, period_doubling, torus, end), hopf_da_deg, da_deg, period_s,
     reason (for ``end``: range, hopf, homoclinic, budget or no_convergence). ``hopf``: one row per
     Hopf point (family, hopf_da_deg, p, omega, lyapunov1, criticality); two Hopf points joined by
@@ -458,7 +459,8 @@ class Cycles:
 
 
 _CYCLE_ORBIT_COLUMNS = ("family", "hopf_da_deg", "da_deg", "period_s", "p_min", "p_max", "stable",
-                        "floquet_max_abs", "trivial_multiplier_dev", "floquet_ok")
+                        "floquet_max_abs", "trivial_multiplier_dev", "floquet_ok", "alpha_min_deg",
+                        "alpha_max_deg", "beta_min_deg", "beta_max_deg")
 _CYCLE_EVENT_COLUMNS = ("family", "kind", "hopf_da_deg", "da_deg", "period_s", "reason")
 _CYCLE_HOPF_COLUMNS = ("family", "hopf_da_deg", "p", "omega", "lyapunov1", "criticality")
 
@@ -492,7 +494,9 @@ def cycles(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), d
         for o in fam.orbits:
             for k, v in zip(_CYCLE_ORBIT_COLUMNS, (i, hda, float(deg(o.lam)), o.T, o.p_min, o.p_max, o.stable,
                                                    o.floquet_max_abs, o.trivial_dev,
-                                                   o.trivial_dev < TRIVIAL_TOL)):
+                                                   o.trivial_dev < TRIVIAL_TOL,
+                                                   float(deg(ap.alpha0 + o.x_min[3])), float(deg(ap.alpha0 + o.x_max[3])),
+                                                   float(deg(o.x_min[4])), float(deg(o.x_max[4])))):
                 orbits[k].append(v)
         for e in fam.events:
             for k, v in zip(_CYCLE_EVENT_COLUMNS, (i, e.kind, hda, float(deg(e.lam)), e.T, e.reason)):

@@ -57,7 +57,7 @@ from .store import CaseStore, atomic_write
 
 CASE_COLUMNS = ["study", "airplane", "de_deg", "dr_deg", "da_deg", "pulse_s", "model", "role", "case_id",
                 "key", "status", "reason", "t_fail_s", "jumped", "verdict", "outcome", "onset_s", "left_s", "arrived",
-                "branch", "bank_at_onset_deg", "paper_jump", "matches_paper", "claim_role", "assumption",
+                "destination", "branch", "bank_at_onset_deg", "paper_jump", "matches_paper", "claim_role", "assumption",
                 "p_max", "p_final", "bank_360_s", "note"]
 JUMP_SET_COLUMNS = ["study", "airplane", "de_deg", "dr_deg", "model", "side", "low_deg", "high_deg"]
 
@@ -129,7 +129,7 @@ def cases_table(plan: Plan, store: CaseStore, names: dict | None = None) -> pd.D
                      "t_fail_s": _num(res.get("t_fail_s")),
                      "jumped": jumped, "verdict": res.get("verdict") or "", "outcome": case_outcome(res),
                      "onset_s": _num(res.get("onset_s")), "left_s": _num(res.get("left_s")),
-                     "arrived": res.get("arrived") or "",
+                     "arrived": res.get("arrived") or "", "destination": res.get("destination") or "",
                      "branch": res.get("branch") or "", "bank_at_onset_deg": _num(res.get("bank_at_onset_deg")),
                      "paper_jump": paper,
                      "matches_paper": None if paper is None or jumped is None else bool(jumped) == paper,

@@ -160,6 +160,8 @@ class Orbit:
     stable: bool
     p_min: float
     p_max: float
+    x_min: np.ndarray | None = None  # (n,) the smallest value of each state along the orbit
+    x_max: np.ndarray | None = None
 
     @property
     def floquet_max_abs(self) -> float:
@@ -217,7 +219,7 @@ class _State:
     def orbit(self) -> Orbit:
         x = self.mesh.fine(self.pt.X)  # the collocation polynomials, 16 samples per interval
         return Orbit(self.pt.lam, self.pt.T, self.pt.X, self.mu, self.trivial_dev, self.amp, self.stable,
-                     float(x[:, 0].min()), float(x[:, 0].max()))
+                     float(x[:, 0].min()), float(x[:, 0].max()), x.min(axis=0), x.max(axis=0))
 
 
 def _torus_test(mu: np.ndarray) -> float:

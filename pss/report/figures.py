@@ -116,12 +116,54 @@ def _shade_envelope(ax, envelope: pd.DataFrame) -> None:
                     **END_STYLE[st])
 
 
+#: Limit cycles in the branch diagrams: the envelope (largest and smallest value along each orbit) of
+#: every family, stable solid and unstable dashed, in one colour apart from the branches' black.
+CYCLE_COLOR = "tab:purple"
+CYCLE_STYLE = {True: dict(ls="-", lw=1.4), False: dict(ls=(0, (5, 2)), lw=1.1)}
+#: (min column, max column) of the cycles table for each panel's column
+CYCLE_COLUMNS = {"p": ("p_min", "p_max"), "alpha_deg": ("alpha_min_deg", "alpha_max_deg"),
+                 "beta_deg": ("beta_min_deg", "beta_max_deg")}
+
+
+def _draw_cycles(ax, cycles: pd.DataFrame, col: str, scale: float) -> bool:
+    """The envelope of each family of periodic orbits (rows in order along it) on one panel: its max and
+    min curves over da, split where the stability changes (stable solid, unstable dashed); orbits whose
+    Floquet self-test failed (``floquet_ok`` False, near a homoclinic end) are drawn dashed: no
+    stability is claimed for them. Returns whether any was drawn."""
+    lo_c, hi_c = CYCLE_COLUMNS[col]
+    if not {lo_c, hi_c, "da_deg", "family"} <= set(cycles.columns):
+        return False
+    drew = False
+    for _, g in cycles.groupby("family", sort=False):
+        x = g["da_deg"].to_numpy(float)
+        st = g["stable"].astype(bool).to_numpy() if "stable" in g else np.zeros(len(g), bool)
+        if "floquet_ok" in g:
+            st = st & g["floquet_ok"].astype(bool).to_numpy()
+        kind = np.where(st, "stable", "unstable")
+        for c in (lo_c, hi_c):
+            y = g[c].to_numpy(float) * scale
+            for xs, ys, kk in _segments(x, y, kind):
+                ax.plot(xs, ys, color=CYCLE_COLOR, **CYCLE_STYLE[kk == "stable"])
+                drew = True
+    return drew
+
+
+def _cycle_handles() -> list:
+    return [Line2D([], [], color=CYCLE_COLOR, label=f"limit cycle, {w} (max/min along the orbit)", **st)
+            for w, st in (("stable", CYCLE_STYLE[True]), ("unstable", CYCLE_STYLE[False]))]
+
+
 def branch_diagram(branches: pd.DataFrame, path: Path, title: str,
-                   envelope: pd.DataFrame | None = None) -> Path:
+                   envelope: pd.DataFrame | None = None, cycles: pd.DataFrame | None = None) -> Path:
     """p (deg/s), alpha, beta against da for every branch; labels I, II, III at each branch's middle.
-    ``envelope``: one row of the study's certified envelope at this de, shaded on every panel."""
+    ``envelope``: one row of the study's certified envelope at this de, shaded on every panel.
+    ``cycles``: the setting's families of periodic orbits (the run's ``pss/cycles__<sid>.parquet``:
+    family, da_deg, stable, p_min, p_max, alpha_/beta_min/max_deg), drawn as their envelopes."""
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.3), constrained_layout=True)
+    any_cycle = False
     for ax, (col, ylab, scale) in zip(axes, PANELS):
+        if cycles is not None and len(cycles):
+            any_cycle |= _draw_cycles(ax, cycles, col, scale)
         key = "segment" if "segment" in branches else "branch"
         for _, g in branches.groupby(key, sort=True):
             b = g["branch"].iloc[0]
@@ -141,8 +183,8 @@ def branch_diagram(branches: pd.DataFrame, path: Path, title: str,
             lim = ax.get_xlim()
             _shade_envelope(ax, envelope)
             ax.set_xlim(lim)
-    handles = _stability_handles() + (_envelope_handles(envelope) if envelope is not None and len(envelope)
-                                      else [])
+    handles = _stability_handles() + (_cycle_handles() if any_cycle else []) + (
+        _envelope_handles(envelope) if envelope is not None and len(envelope) else [])
     fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 5), fontsize=8,
                title="PSS branch (I = basic); line style = stability", title_fontsize=8)
     fig.suptitle(title)

@@ -318,9 +318,11 @@ def build_report(out_dir: str | Path) -> Path:
             if env is not None and sname not in pss.get("summary", {}):  # else drawn on the summary
                 de_here = float(b["de_deg"].iloc[0]) if "de_deg" in b else _de_of(sid)
                 env_here = env[(env["de_deg"] - de_here).abs() < 1e-9]
+            cyc = pss.get("cycles", {}).get(sid)  # the setting's limit cycles, drawn as envelopes
             png = figures.branch_diagram(b, figdir / f"branches__{sid}.png",
                                          f"{s['airplane_name']}: PSS branches, {ctl} deg (degree "
-                                         f"{s['settings']['degree']})", envelope=env_here)
+                                         f"{s['settings']['degree']})", envelope=env_here,
+                                         cycles=pd.read_parquet(out / cyc) if cyc else None)
             parts.append(_img(os.path.relpath(png, out), f"PSS branches {sid}"))
             if env_here is not None and len(env_here):
                 parts.append(envelope.study_caption(env_here))

@@ -32,3 +32,32 @@ def test_jsbsim_and_appendix_a_both_visible_where_they_coincide():
     a, j = SIM_STYLE["appendix_a"], SIM_STYLE["jsbsim"]
     assert j["zorder"] > a["zorder"] and j["lw"] < a["lw"] and j["ls"] != "-"  # narrow dashes over a wide line
     assert "on top" in j["label"] and "beneath" in a["label"]
+
+
+def test_branch_diagram_draws_cycle_envelopes_stable_solid_unstable_dashed(tmp_path, monkeypatch):
+    """Each family is drawn as two curves (max and min along the orbit) per panel, split where its
+    stability changes; an orbit failing its Floquet self-test is drawn dashed."""
+    import pandas as pd
+
+    from pss.report import figures
+
+    br = pd.DataFrame({"segment": [0, 0, 0], "branch": ["I"] * 3, "da_deg": [0.0, 1.0, 2.0], "p": [0.0, 0.1, 0.2],
+                       "alpha_deg": [3.0, 3.0, 3.0], "beta_deg": [0.0, 1.0, 2.0], "stable": [True] * 3,
+                       "attractor": [True] * 3})
+    cyc = pd.DataFrame({"family": [0] * 4, "da_deg": [1.0, 1.2, 1.4, 1.6], "stable": [True, True, False, False],
+                        "floquet_ok": [True, True, True, False], "p_min": [0.1, 0.0, -0.1, -0.2],
+                        "p_max": [0.1, 0.2, 0.3, 0.4], "alpha_min_deg": [3.0] * 4, "alpha_max_deg": [4.0] * 4,
+                        "beta_min_deg": [1.0] * 4, "beta_max_deg": [2.0] * 4})
+    drawn = []
+    real_plot = figures.plt.Axes.plot
+
+    def spy(ax, *a, **kw):
+        if kw.get("color") == figures.CYCLE_COLOR:
+            drawn.append((len(a[0]), kw["ls"]))
+        return real_plot(ax, *a, **kw)
+
+    monkeypatch.setattr(figures.plt.Axes, "plot", spy)
+    out = figures.branch_diagram(br, tmp_path / "b.png", "test", cycles=cyc)
+    assert out.exists()
+    # 3 panels x (min, max) x (stable run of 3 points with the join, unstable run of 2)
+    assert sorted(drawn) == sorted([(3, "-"), (2, figures.CYCLE_STYLE[False]["ls"])] * 6)
