@@ -286,13 +286,19 @@ def build_report(out_dir: str | Path) -> Path:
     if man["cases"]:
         parts.append("<h3>Time-history cases</h3>")
         parts.append(summary.cases_table(cases, man["cases"], studies))
-    _write_column_legend(out, {"agreement": agr, "cases": cases})
+    legend = {"agreement": agr, "cases": cases}
+    cyc_table = out / "tables" / "cycles.parquet"  # one row per Hopf point of every setting (runs since cycles)
+    if cyc_table.exists():
+        legend["cycles"] = pd.read_parquet(cyc_table)
+    _write_column_legend(out, legend)
     parts.append('<p id=downloads>Full tables (every column, units in the column names, p in rad/s; '
                  '<a href="tables/columns.csv">columns.csv</a> says each column in words with its unit): '
                  '<a href="tables/agreement.csv">agreement.csv</a>, '
                  '<a href="tables/agreement.parquet">agreement.parquet</a>, '
                  '<a href="tables/cases.csv">cases.csv</a> (every simulated case, onset-search steps included), '
-                 '<a href="tables/cases.parquet">cases.parquet</a>.</p>')
+                 '<a href="tables/cases.parquet">cases.parquet</a>' + (
+                     ', <a href="tables/cycles.csv">cycles.csv</a> (every Hopf point with its first Lyapunov '
+                     'coefficient and the family of limit cycles born there)' if "cycles" in legend else "") + '.</p>')
     st = man["stats"]
     parts.append(f"<p class=note>Campaign <code>{_e(man['name'])}</code> from <code>{_e(man['source'])}</code>"
                  f" (<a href=\"campaign.yaml\">copy</a>). The invocation of <code>pss run</code> that built this page "

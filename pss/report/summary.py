@@ -399,14 +399,28 @@ _WORDS = {"study": "study", "airplane": "airplane", "de_deg": "elevator \u03b4e,
           "matches_paper_": "matches paper", "single_interval": "jumps in one aileron interval only",
           "grade": "grade against PSS (sharp, inside_band, disagrees, unresolved)",
           "outcome": "outcome (jump, no_jump, unresolved, ...)",
-          "jump_intervals": "number of aileron intervals with a jump"}
+          "jump_intervals": "number of aileron intervals with a jump",
+          "destination": "reached, kind (steady state, cycle, toward, beyond envelope, diverged)"}
 
 
 _UNITLESS_RATES = {"p_max": "largest p, rad/s", "p_final": "final p, rad/s", "bank_360_s": "time to 360 deg bank, s",
                    "pss_fold_da_deg": "PSS basic-branch fold, aileron deg",
                    "pss_basic_loss_da_deg": "PSS: branch I stops being an attractor, aileron deg",
                    "pss_critical_da_deg": "PSS critical control (a jump must happen), aileron deg",
-                   "pss_critical_kind": "PSS critical control: fold or branch I no longer an attractor",
+                   "pss_critical_kind": "PSS critical control: subcritical Hopf point, end of the stable cycle "
+                                        "past a supercritical one, fold, or branch I no longer an attractor",
+                   "pss_hopf_da_deg": "PSS: branch I loses stability at a Hopf point, aileron deg",
+                   "pss_hopf_criticality": "PSS Hopf point of branch I: subcritical or supercritical (sign of l1)",
+                   "pss_cycle_da_deg": "PSS: where the unstable cycle bounding branch I's basin is born "
+                                       "(subcritical) or the stable cycle ends (supercritical), aileron deg",
+                   "pss_cycle_kind": "PSS cycle family of branch I's Hopf point: fold, homoclinic, ... (how it ends)",
+                   "pss_attractor": "PSS post-jump attractor at the critical control (steady state, cycle)",
+                   "lyapunov1": "first Lyapunov coefficient (> 0 subcritical)",
+                   "criticality": "Hopf point: subcritical or supercritical",
+                   "omega": "Hopf frequency, rad/s", "p": "roll rate p, rad/s",
+                   "period_max_s": "longest period of the family, s", "end_da_deg": "family's end, aileron deg",
+                   "hopf_da_deg": "Hopf point, aileron deg", "da_min_deg": "family's smallest aileron, deg",
+                   "da_max_deg": "family's largest aileron, deg", "p_min": "smallest p on the family, rad/s",
                    "pss_band_lo_da_deg": "PSS band's lower end (a jump first possible), aileron deg",
                    "pss_band_width_deg": "PSS band width (jump allowed, not pinned), deg",
                    "pss_multi_stable_da_deg": "PSS first other stable branch, aileron deg",
