@@ -75,10 +75,11 @@ def agree_window(r: pd.Series) -> tuple[float, float] | None:
     """The onset interval that counts as agreeing with the PSS prediction (pss.campaign.tables rule)."""
     tol = float(r.get("tolerance_deg", 2.0))
     fold, multi = r.get("pss_fold_da_deg"), r.get("pss_multi_stable_da_deg")
-    lo_p = 0.0 if bool(r.get("autorotation", False)) else multi
-    if _isnum(fold):
-        lo = min(abs(float(v)) for v in (lo_p, fold) if _isnum(v))
-        return lo - tol, abs(float(fold)) + tol
+    crit = r.get("pss_critical_da_deg", fold)  # a table written before the critical control: the fold
+    lo_p = r.get("pss_band_lo_da_deg", 0.0 if bool(r.get("autorotation", False)) else multi)
+    if _isnum(crit):
+        lo = min(abs(float(v)) for v in (lo_p, crit) if _isnum(v))
+        return lo - tol, abs(float(crit)) + tol
     if _isnum(lo_p):
         return abs(float(lo_p)) - tol, math.inf
     return None
@@ -217,16 +218,28 @@ def pss_cell(r: pd.Series) -> str:
     kind = r.get("pss_critical_kind") or ("fold" if _isnum(fold) else "")
     auto = bool(r.get("autorotation", False))
     lines = []
+    cycle = r.get("pss_cycle_da_deg")
+    cycle_kind = r.get("pss_cycle_kind") or ""
     if _isnum(crit):
-        what = ("branch I ends (fold)" if kind == "fold" else "branch I stops being an attractor")
+        if kind == "hopf_subcritical":
+            what = ("branch I loses stability at a subcritical Hopf point" + (
+                f" (its unstable cycle is born at {deg(cycle)}, {cycle_kind})" if _isnum(cycle) else ""))
+        elif str(kind).startswith("cycle_"):
+            what = f"the stable cycle of branch I's supercritical Hopf point ends ({str(kind)[6:]})"
+        elif kind == "fold":
+            what = "branch I ends (fold)"
+        else:
+            what = "branch I stops being an attractor"
         lines.append(f"jump must happen: {what} at {deg(crit)}; <b>sharp</b> within {deg(crit)}\u00a0\u00b1\u00a0{tol:g}\u00b0")
     else:
         lines.append("<span class=note>no fold of branch I in the range, and it stays an attractor: no jump "
                      "is certain</span>")
-    band_lo = 0.0 if auto else multi
+    band_lo = r.get("pss_band_lo_da_deg", 0.0 if auto else multi)
     if _isnum(band_lo):
         width = r.get("pss_band_width_deg")
-        src = "stable autorotation at \u03b4a = 0" if auto else f"another stable branch from {deg(multi)}"
+        src = ("stable autorotation at \u03b4a = 0" if auto and float(band_lo) == 0.0 else
+               f"another stable branch from {deg(multi)}" if _isnum(multi) and float(band_lo) == float(multi) else
+               f"the unstable cycle bounding branch I's basin from {deg(band_lo)}")
         end = deg(crit) if _isnum(crit) else "the end of the range"
         lines.append(f"jump possible: {src}; <b>band</b> from {deg(band_lo)} to {end}"
                      + (f", {float(width):.1f}\u00b0 wide" if _isnum(width) else ""))

@@ -147,3 +147,18 @@ def test_console_rows_carry_the_grade():
     i = cols.index("appendi")
     assert rows[0][i] == "none B" and rows[0][cols.index("fold")] == "none"
     assert rows[1][i] == "8.6*x D"
+
+
+def test_agree_window_and_pss_cell_for_a_subcritical_hopf_point():
+    """C at de = 0 (fifth degree): the critical control is the subcritical Hopf point at 37.27 deg, the
+    band starts at branch III (24.03 deg): the window the summary prints is grade's [22.03, 39.27]."""
+    r = pd.Series({"pss_fold_da_deg": NAN, "pss_multi_stable_da_deg": 24.03, "autorotation": False,
+                   "pss_critical_da_deg": 37.27, "pss_critical_kind": "hopf_subcritical",
+                   "pss_cycle_da_deg": 34.53, "pss_cycle_kind": "homoclinic", "pss_band_lo_da_deg": 24.03,
+                   "pss_band_width_deg": 13.24, "tolerance_deg": 2.0})
+    lo, hi = summary.agree_window(r)
+    assert (lo, hi) == pytest.approx((22.03, 39.27))
+    for onset, g in ((22.1, "inside_band"), (39.2, "sharp"), (39.4, "disagrees"), (21.9, "disagrees")):
+        assert grade("jump", onset, 37.27, 24.03, 2.0) == g
+    cell = summary.pss_cell(r)
+    assert "subcritical Hopf point" in cell and "homoclinic" in cell and "another stable branch" in cell
