@@ -19,6 +19,10 @@ Figures (2 cores shared by eight sessions, heavily loaded; CPU s, one run each):
 - 28 Hopf points, 24 families (a family joining two Hopf points counted once), 830 orbits:
   pss 14.42 and 16.35 CPU s in two runs (target: under 10 s; not met); families end homoclinic (20),
   at another Hopf point (4, joining 8 Hopf points), none on a budget.
+- 2026-12-22, the quadrature by matmul instead of einsum (same 830 orbits), interleaved with main's
+  in one session: 14.78 and 15.27 CPU s against main's 17.08 and 17.85 (ratio 0.86; ``--no-shooting``,
+  main's own copy of this file with PYTHONPATH=/work/main). Still above the 10-s target: the SuperLU
+  factorisations (one per step, more in event location) and the assembly take most of it.
 - ``--every 1000 --budget 30`` (the first orbit of each family, the shortest periods, the
   cheapest for shooting): 24 orbits polished, 0 failed, 1.0 Newton iteration each, 169 ms per
   orbit; pss 19.7 ms per orbit with continuation, Floquet multipliers and events: 8.6x. A shooting

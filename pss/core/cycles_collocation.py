@@ -130,16 +130,16 @@ class Mesh:
     # --- quadrature on the mesh ------------------------------------------------------------
     def at_gauss(self, X: np.ndarray) -> np.ndarray:
         """Values at the Gauss points (ntst, ncol, n) of the piecewise polynomial with node values X (nn, n)."""
-        return np.einsum("ck,jkn->jcn", self.L, X[self.G])
+        return np.matmul(self.L, X[self.G])  # L[c, k] X[G[j, k], n] summed over k
 
     def deriv_gauss(self, X: np.ndarray) -> np.ndarray:
         """d/dtau at the Gauss points (ntst, ncol, n)."""
-        return np.einsum("ck,jkn->jcn", self.D, X[self.G]) / self.h
+        return np.matmul(self.D, X[self.G]) / self.h
 
     def weight_gauss(self, Y: np.ndarray) -> np.ndarray:
         """The gradient with respect to the node values of int u . y dtau, y given at the Gauss
         points (ntst, ncol, n): an array (nn, n) (the adjoint of :meth:`at_gauss` with weights)."""
-        g = np.einsum("ck,jcn->jkn", self.L, Y * (self.h * self.w)[None, :, None])
+        g = np.matmul(self.L.T, Y * (self.h * self.w)[None, :, None])
         out = np.zeros((self.nn, self.n))
         np.add.at(out, self.G, g)
         return out
@@ -153,7 +153,7 @@ class Mesh:
         """The piecewise polynomial sampled at ``per * ncol`` equally spaced points per interval."""
         s = np.linspace(0.0, 1.0, per * self.ncol, endpoint=False)
         L, _ = _lagrange(np.linspace(0.0, 1.0, self.ncol + 1), s)
-        return np.einsum("ck,jkn->jcn", L, X[self.G]).reshape(-1, self.n)
+        return np.matmul(L, X[self.G]).reshape(-1, self.n)
 
 
 @dataclass
