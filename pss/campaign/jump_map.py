@@ -84,7 +84,7 @@ def extracted_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> di
     """
     from .. import api
 
-    cc = api.critical_controls(ap, de_deg=de_deg, da_deg=(0.0, da_max_deg), degree=degree)
+    cc = api.critical_controls(ap, de_deg=de_deg, da_deg=(0.0, da_max_deg), degree=degree, cycles=False)
     row = cc[cc["side"] == 1].iloc[0]
     out = {"basic_fold_da_deg": float(row["basic_fold_da_deg"]), "stability_loss_da_deg": math.nan,
            "first_other_stable_da_deg": float(row["first_other_stable_da_deg"]),

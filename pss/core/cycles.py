@@ -534,19 +534,21 @@ def cpu_seconds() -> float:
     return _CPU[0]
 
 
-def cycles_cached(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int, hopf_fn) -> AirplaneCycles:
+def cycles_cached(ap: Airplane, de: float, dr: float, da_range: tuple, degree: int, hopf_fn,
+                  time_budget: float = TIME_BUDGET_S) -> AirplaneCycles:
     """:func:`airplane_cycles` memoised per airplane (object identity, the object kept beside the
-    value), controls, range and degree (at most 32 entries): the critical controls, the campaign's
-    cycles table and the jump rule's references of one setting share one computation.
+    value), controls, range, degree and time budget (at most 32 entries): the critical controls and
+    the campaign's cycles table of one setting share one computation.
 
-    ``hopf_fn()`` gives the predictor's Hopf points (called only on a miss)."""
+    ``hopf_fn()`` gives the predictor's Hopf points (called only on a miss); ``time_budget``: CPU s
+    per family."""
     key = (id(ap), round(float(de), 10), round(float(dr), 10), round(float(da_range[0]), 10),
-           round(float(da_range[1]), 10), int(degree))
+           round(float(da_range[1]), 10), int(degree), float(time_budget))
     hit = _CYCLES_CACHE.get(key)
     if hit is not None and hit[0] is ap:
         return hit[1]
     t0 = time.process_time()
-    val = airplane_cycles(ap, de, dr, da_range, degree, hopf=hopf_fn())
+    val = airplane_cycles(ap, de, dr, da_range, degree, hopf=hopf_fn(), time_budget=time_budget)
     _CPU[0] += time.process_time() - t0
     if len(_CYCLES_CACHE) >= 32:
         _CYCLES_CACHE.pop(next(iter(_CYCLES_CACHE)))
@@ -716,6 +718,10 @@ def stable_orbits_at(ac: AirplaneCycles, da: float, samples: int = 1) -> list:
 
 #: The jump rule's references take the families of one side up to a multiple of this (rad) past |da|.
 CYCLE_SPAN = np.radians(15.0)
+#: CPU seconds per family for the jump rule's references (every run that leaves the basic state asks
+#: for them, on every airplane of an ensemble): the standard cases' families take 0.01-1.1 s, and a
+#: family cut short by it keeps its first orbits (the stable ones of a supercritical Hopf point).
+REFERENCE_TIME_BUDGET_S = 3.0
 
 
 def reference_range(da: float) -> tuple[float, float]:
@@ -726,15 +732,18 @@ def reference_range(da: float) -> tuple[float, float]:
     return (0.0, float(span)) if da >= 0 else (-float(span), 0.0)
 
 
-def predictor_cycles(pred, de: float, dr: float, da_range: tuple, degree: int = 5) -> AirplaneCycles:
+def predictor_cycles(pred, de: float, dr: float, da_range: tuple, degree: int = 5,
+                     time_budget: float = TIME_BUDGET_S) -> AirplaneCycles:
     """The families of periodic orbits of ``pred.airplane`` from the Hopf points ``pred`` finds in
     ``da_range`` (rad): :func:`cycles_cached` with ``pred.bifurcations``. The one implementation of
     :meth:`pss.core.interface.Predictor.cycles` for the file's predictors."""
     return cycles_cached(pred.airplane, de, dr, da_range, degree,
-                         lambda: pred.bifurcations(de, dr, (float(da_range[0]), float(da_range[1])), degree=degree).hopf)
+                         lambda: pred.bifurcations(de, dr, (float(da_range[0]), float(da_range[1])), degree=degree).hopf,
+                         time_budget)
 
 
 def predictor_stable_cycles(pred, da: float, de: float, dr: float, degree: int = 5) -> list:
     """The stable periodic orbits at controls (rad) (:func:`stable_orbits_at` of the families over
-    :func:`reference_range`): the one implementation of :meth:`Predictor.stable_cycles`."""
-    return stable_orbits_at(predictor_cycles(pred, de, dr, reference_range(da), degree), da)
+    :func:`reference_range`, each within :data:`REFERENCE_TIME_BUDGET_S`): the one implementation of
+    :meth:`Predictor.stable_cycles`."""
+    return stable_orbits_at(predictor_cycles(pred, de, dr, reference_range(da), degree, REFERENCE_TIME_BUDGET_S), da)
