@@ -128,9 +128,9 @@ def _cycle_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, files: dict, sav
     """The families of periodic orbits of every setting with a branch table (once per airplane, elevator
     and rudder value and range; the critical controls of the plan share the computation):
     ``pss/cycles__<sid>.parquet`` (orbits: da_deg, period_s, p_min, p_max, stable, ... in order along each
-    family, read by the report's bifurcation diagrams), ``pss/cycle_events__<sid>.parquet``, and the
-    run's ``tables/cycles`` (one row per Hopf point: its first Lyapunov coefficient, the family's extent
-    and stability, its events and how it ends)."""
+    family, read by the report's bifurcation diagrams), ``pss/cycle_events__<sid>.parquet``, and (in
+    ``files["_cycle_table"]``, written to ``tables/cycles`` with the other tables) one row per Hopf point:
+    its first Lyapunov coefficient, the family's extent and stability, its events and how it ends."""
     rows = []
     for study in lc.campaign.studies:
         st = plan.settings[study.name]
@@ -157,7 +157,8 @@ def _cycle_artifacts(lc: LoadedCampaign, plan: Plan, out: Path, files: dict, sav
                                  "tori": int((e["kind"] == "torus").sum()),
                                  "end": str(end["reason"].iloc[-1]).split(" ")[0] if len(end) else "",
                                  "end_da_deg": float(end["da_deg"].iloc[-1]) if len(end) else float("nan")})
-    write_table(pd.DataFrame(rows, columns=CYCLE_TABLE_COLUMNS), out / "tables" / "cycles")
+    # written with the other tables, after the simulations (a run killed midway leaves no tables)
+    files["_cycle_table"] = pd.DataFrame(rows, columns=CYCLE_TABLE_COLUMNS)
 
 
 def _manifest(lc: LoadedCampaign, plan: Plan, pss_files: dict, recordings: dict, stats: dict,
@@ -239,6 +240,7 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
         pss_files = _pss_artifacts(lc, plan, out, console)
     envelopes = {"computed": 0, "reused": 0}
 
+    cycle_table = pss_files.pop("_cycle_table")
     pss_files["envelope"], envelopes = write_envelopes(lc, plan, out, console)
     store = CaseStore(out)
     stats = execute(plan.jobs, store, searches=plan.search_jobs, workers=workers, scheduler=scheduler,
@@ -268,6 +270,7 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     write_table(agreement, out / "tables" / "agreement")
     write_table(cases, out / "tables" / "cases")
     write_table(jump_sets_table(plan, store, names), out / "tables" / "jump_sets")
+    write_table(cycle_table, out / "tables" / "cycles")
     recs = _recordings_up_to_date(lc, plan, store, out, console) if recordings else {}
     stats["wall_s"] = time.perf_counter() - t0
     stats["workers"] = workers or (None if scheduler else default_workers())
