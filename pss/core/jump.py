@@ -779,7 +779,7 @@ def verdict(trajectory, schedule: Schedule, window: Window, references: Referenc
             target = {"kind": "cycle", "p_min": c["p_min"], "p_max": c["p_max"], "da": c["da"],
                       "distance": c["distance"], "t": float(t[i])}
             arrived = f"stable cycle (p {c['p_min']:.2f} to {c['p_max']:.2f} rad/s)"
-            destination = "cycle"
+            destination = kind = "cycle"
         elif hit.size:
             i = i_on + int(hit[0])
             kind = "at"
@@ -787,8 +787,8 @@ def verdict(trajectory, schedule: Schedule, window: Window, references: Referenc
             tw = np.flatnonzero(toward[i_on:i1])
             i = i_on + int(tw[0]) if tw.size else i_on
             kind = "toward" if tw.size else "beyond"
-        if destination == "cycle":
-            pass
+        if kind == "cycle":
+            pass  # the cycle's target and text are set above
         elif kind != "beyond" and j_t[i] >= 0:
             tg = targets[inv[i]]
             j = int(j_t[i])
