@@ -75,10 +75,11 @@ def agree_window(r: pd.Series) -> tuple[float, float] | None:
     """The onset interval that counts as agreeing with the PSS prediction (pss.campaign.tables rule)."""
     tol = float(r.get("tolerance_deg", 2.0))
     fold, multi = r.get("pss_fold_da_deg"), r.get("pss_multi_stable_da_deg")
-    lo_p = 0.0 if bool(r.get("autorotation", False)) else multi
-    if _isnum(fold):
-        lo = min(abs(float(v)) for v in (lo_p, fold) if _isnum(v))
-        return lo - tol, abs(float(fold)) + tol
+    crit = r.get("pss_critical_da_deg", fold)  # a table written before the critical control: the fold
+    lo_p = r.get("pss_band_lo_da_deg", 0.0 if bool(r.get("autorotation", False)) else multi)
+    if _isnum(crit):
+        lo = min(abs(float(v)) for v in (lo_p, crit) if _isnum(v))
+        return lo - tol, abs(float(crit)) + tol
     if _isnum(lo_p):
         return abs(float(lo_p)) - tol, math.inf
     return None
@@ -217,16 +218,28 @@ def pss_cell(r: pd.Series) -> str:
     kind = r.get("pss_critical_kind") or ("fold" if _isnum(fold) else "")
     auto = bool(r.get("autorotation", False))
     lines = []
+    cycle = r.get("pss_cycle_da_deg")
+    cycle_kind = r.get("pss_cycle_kind") or ""
     if _isnum(crit):
-        what = ("branch I ends (fold)" if kind == "fold" else "branch I stops being an attractor")
+        if kind == "hopf_subcritical":
+            what = ("branch I loses stability at a subcritical Hopf point" + (
+                f" (its unstable cycle is born at {deg(cycle)}, {cycle_kind})" if _isnum(cycle) else ""))
+        elif str(kind).startswith("cycle_"):
+            what = f"the stable cycle of branch I's supercritical Hopf point ends ({str(kind)[6:]})"
+        elif kind == "fold":
+            what = "branch I ends (fold)"
+        else:
+            what = "branch I stops being an attractor"
         lines.append(f"jump must happen: {what} at {deg(crit)}; <b>sharp</b> within {deg(crit)}\u00a0\u00b1\u00a0{tol:g}\u00b0")
     else:
         lines.append("<span class=note>no fold of branch I in the range, and it stays an attractor: no jump "
                      "is certain</span>")
-    band_lo = 0.0 if auto else multi
+    band_lo = r.get("pss_band_lo_da_deg", 0.0 if auto else multi)
     if _isnum(band_lo):
         width = r.get("pss_band_width_deg")
-        src = "stable autorotation at \u03b4a = 0" if auto else f"another stable branch from {deg(multi)}"
+        src = ("stable autorotation at \u03b4a = 0" if auto and float(band_lo) == 0.0 else
+               f"another stable branch from {deg(multi)}" if _isnum(multi) and float(band_lo) == float(multi) else
+               f"the unstable cycle bounding branch I's basin from {deg(band_lo)}")
         end = deg(crit) if _isnum(crit) else "the end of the range"
         lines.append(f"jump possible: {src}; <b>band</b> from {deg(band_lo)} to {end}"
                      + (f", {float(width):.1f}\u00b0 wide" if _isnum(width) else ""))
@@ -399,14 +412,28 @@ _WORDS = {"study": "study", "airplane": "airplane", "de_deg": "elevator \u03b4e,
           "matches_paper_": "matches paper", "single_interval": "jumps in one aileron interval only",
           "grade": "grade against PSS (sharp, inside_band, disagrees, unresolved)",
           "outcome": "outcome (jump, no_jump, unresolved, ...)",
-          "jump_intervals": "number of aileron intervals with a jump"}
+          "jump_intervals": "number of aileron intervals with a jump",
+          "destination": "reached, kind (steady state, cycle, toward, beyond envelope, diverged)"}
 
 
 _UNITLESS_RATES = {"p_max": "largest p, rad/s", "p_final": "final p, rad/s", "bank_360_s": "time to 360 deg bank, s",
                    "pss_fold_da_deg": "PSS basic-branch fold, aileron deg",
                    "pss_basic_loss_da_deg": "PSS: branch I stops being an attractor, aileron deg",
                    "pss_critical_da_deg": "PSS critical control (a jump must happen), aileron deg",
-                   "pss_critical_kind": "PSS critical control: fold or branch I no longer an attractor",
+                   "pss_critical_kind": "PSS critical control: subcritical Hopf point, end of the stable cycle "
+                                        "past a supercritical one, fold, or branch I no longer an attractor",
+                   "pss_hopf_da_deg": "PSS: branch I loses stability at a Hopf point, aileron deg",
+                   "pss_hopf_criticality": "PSS Hopf point of branch I: subcritical or supercritical (sign of l1)",
+                   "pss_cycle_da_deg": "PSS: where the unstable cycle bounding branch I's basin is born "
+                                       "(subcritical) or the stable cycle ends (supercritical), aileron deg",
+                   "pss_cycle_kind": "PSS cycle family of branch I's Hopf point: fold, homoclinic, ... (how it ends)",
+                   "pss_attractor": "PSS post-jump attractor at the critical control (steady state, cycle)",
+                   "lyapunov1": "first Lyapunov coefficient (> 0 subcritical)",
+                   "criticality": "Hopf point: subcritical or supercritical",
+                   "omega": "Hopf frequency, rad/s", "p": "roll rate p, rad/s",
+                   "period_max_s": "longest period of the family, s", "end_da_deg": "family's end, aileron deg",
+                   "hopf_da_deg": "Hopf point, aileron deg", "da_min_deg": "family's smallest aileron, deg",
+                   "da_max_deg": "family's largest aileron, deg", "p_min": "smallest p on the family, rad/s",
                    "pss_band_lo_da_deg": "PSS band's lower end (a jump first possible), aileron deg",
                    "pss_band_width_deg": "PSS band width (jump allowed, not pinned), deg",
                    "pss_multi_stable_da_deg": "PSS first other stable branch, aileron deg",
