@@ -64,6 +64,8 @@ VARIES = 0.02
 #: non-dimensional rates (p b/2V, q c/2V, r b/2V).
 STEPS = {"beta": math.radians(1.0), "control": math.radians(0.5), "rate_hat": 0.005,
          "alphadot_hat": 0.005, "alpha_secant_min": math.radians(0.25)}
+#: Products of inertia out of the plane of symmetry, relative to Iy, above which the import warns.
+ASYMMETRY = 0.01
 #: A missing term is reported as significant above this relative size.
 SIGNIFICANT = 0.05
 
@@ -109,10 +111,26 @@ class ImportResult:
 def principal_axes(J: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     """(I (3,), T (3, 3), eps): principal inertias, body-to-principal rotation, x-axis angle (rad).
 
-    Rows of T are unit eigenvectors of J, ordered and signed so that row k points along body
-    axis k (positive diagonal), with det T = +1.
+    The axes are those of the airplane's plane of symmetry, as the equations of Appendix A assume:
+    the products Ixy and Iyz that break the symmetry (a pilot or a tank off the centre line) are
+    dropped (:func:`asymmetric_products` gives their size), so the principal y axis is the body y
+    axis and T is a rotation about it by ``eps``. Rows of T point along the body axis each is
+    closest to (positive diagonal), det T = +1.
+
+    Parameters
+    ----------
+    J : inertia tensor in JSBSim body axes, slug ft^2 (``get_mass_balance().get_J()``).
+
+    Returns
+    -------
+    I : principal inertias (Ix, Iy, Iz), slug ft^2.
+    T : body-to-principal rotation, ``v_p = T v_b``.
+    eps : angle of the principal x axis below the body x axis (toward +z body), rad.
     """
-    w, V = np.linalg.eigh(np.asarray(J, float))
+    J = np.asarray(J, float)
+    Jsym = J.copy()
+    Jsym[0, 1] = Jsym[1, 0] = Jsym[1, 2] = Jsym[2, 1] = 0.0
+    w, V = np.linalg.eigh(Jsym)
     order = [int(np.argmax(np.abs(V[k, :]))) for k in range(3)]
     if sorted(order) != [0, 1, 2]:
         raise ImportCheckError(f"the principal axes of the inertia tensor {J.tolist()} are not near the body axes")
@@ -122,6 +140,12 @@ def principal_axes(J: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     I = np.array([w[order[k]] for k in range(3)])
     eps = math.atan2(T[0, 2], T[0, 0])  # principal x = (cos eps, 0, sin eps) in body axes
     return I, T, eps
+
+
+def asymmetric_products(J: np.ndarray) -> float:
+    """max(|Ixy|, |Iyz|) / Iy of the inertia tensor ``J``: the asymmetry :func:`principal_axes` drops."""
+    J = np.asarray(J, float)
+    return float(max(abs(J[0, 1]), abs(J[1, 2])) / J[1, 1])
 
 
 class _Probe:
@@ -300,8 +324,10 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
         F0, M0 = probe(a0)
         Z0, Y0 = probe.ZY(a0, 0.0, F0)
         g_h = fdm["accelerations/gravity-ft_sec2"]
-        # trim residuals of the pss model at q = 0: alpha-dot force+gravity, pitch moment
-        res_z = Z0 + g_h / V * math.cos(th0)
+        # trim residuals of the pss model at q = 0: alpha-dot force+gravity, pitch moment; the weight
+        # term of the exact wind-axis alpha-dot at phi = beta = 0 is (g/V)(cos theta cos alpha +
+        # sin theta sin alpha) = (g/V) cos(theta0 - alpha0), the cosine of the flight-path angle
+        res_z = Z0 + g_h / V * math.cos(th0 - a0)
         res_m = M0[1] / I[1]
         res_l, res_n = M0[0] / I[0], M0[2] / I[2]
         checks.append(Check("trim: JSBSim accelerations (max |udot|,|wdot| ft/s^2)",
@@ -310,10 +336,15 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
         rmax = max(abs(res_z), abs(res_m), abs(res_l), abs(res_n))
         checks.append(Check("trim: pss residual at q = 0 (max of alpha-dot 1/s, moments/I rad/s^2)", rmax, 1e-3,
                             rmax <= 1e-3, f"alpha-dot {res_z:.2e}, M/Iy {res_m:.2e}, L/Ix {res_l:.2e}, N/Iz {res_n:.2e}"))
+        asym = asymmetric_products(J)
+        if asym > ASYMMETRY:
+            warns.append(f"inertia: products Ixy {-J[0, 1]:.1f}, Iyz {-J[1, 2]:.1f} slug ft^2 ({asym:.1%} of Iy) break "
+                         "the plane of symmetry that the equations assume; they are dropped")
         tri = min(I[0] + I[1] - I[2], I[1] + I[2] - I[0], I[2] + I[0] - I[1]) / max(I)
         checks.append(Check("inertia: triangle margin min(Ix+Iy-Iz, ...)/max(I)", tri, 0.0, tri > 0,
                             f"Ix {I[0]:.1f}, Iy {I[1]:.1f}, Iz {I[2]:.1f} slug ft^2 (XML/J: Ixx {J[0, 0]:.1f}, "
-                            f"Ixz {-J[0, 2]:.1f}); eps {math.degrees(eps):+.4f} deg"))
+                            f"Ixz {-J[0, 2]:.1f}); eps {math.degrees(eps):+.4f} deg; dropped products max(|Ixy|, "
+                            f"|Iyz|)/Iy {asym:.2%}"))
         grid = np.radians(grid_deg)
         rows = [_local(probe, float(a), I, STEPS, b, c, a0, F0, M0, Z0) for a in grid]
         at0 = _local(probe, a0, I, STEPS, b, c, a0, F0, M0, Z0)
