@@ -441,7 +441,7 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
                      f"{SIGNIFICANT:g}): " + "; ".join(f"{k} = {v['value']:.4g} ({v['relative']:.1%} of {v['against']})"
                                                        for k, v in sig.items()))
     if ad.is_experiment:
-        warns.append(f"EXPERIMENT: authority extended for {', '.join(ad.extend_authority)}: {ad.experiment}")
+        warns.append(experiment_warning(ad, altitude_ft, mach))
     airplane_name = name or f"jsbsim_{aircraft}_h{int(round(altitude_ft))}_M{mach:g}".replace(".", "p")
     src = dict(aircraft=aircraft, altitude_ft=float(altitude_ft), mach=float(mach), adapter=ad.source,
                adapter_sha256=hashlib.sha256(Path(ad.source).read_bytes()).hexdigest()[:16],
@@ -502,6 +502,29 @@ def open_loop_root(aircraft: str, altitude_ft: float, mach: float, root_dir: str
     if ad.aircraft != aircraft:
         raise nv.AdapterError(f"{ad.source}: the adapter is for {ad.aircraft!r}, not {aircraft!r}")
     return ad, nv.write_private_root(ad, root_dir), warns
+
+
+def experiment_warning(ad: nv.Adapter, altitude_ft: float, mach: float) -> str:
+    """The warning of an import whose adapter removes a stop (an authority extension), at its condition.
+
+    Parameters
+    ----------
+    ad : the adapter (``ad.is_experiment``).
+    altitude_ft, mach : the condition of the import.
+
+    Returns
+    -------
+    One line: the condition, each surface whose stop is removed with that stop in deg, and the
+    adapter's reason.
+    """
+    stops = []
+    for s in ad.surfaces:
+        if s.prop in ad.extend_authority:
+            stop = (f"stop {math.degrees(s.clip[0]):.4g} .. {math.degrees(s.clip[1]):.4g} deg removed" if s.clip
+                    else "no stop stated")
+            stops.append(f"{s.prop} ({stop})")
+    return (f"EXPERIMENT at {altitude_ft:g} ft, Mach {mach:g}: authority extended for {', '.join(stops)}: "
+            f"{ad.experiment}")
 
 
 def write_airplane_yaml(data: dict, out: str | Path, header: str = "") -> Path:
@@ -566,24 +589,30 @@ def step_check(res: ImportResult, t_end: float = 3.0) -> list[Check]:
     specs = (("da", ("p", "r", "beta_deg"), Schedule.from_deg(1.0, 0.0, 0.0, None)),
              ("de", ("q", "alpha_deg"), Schedule.from_deg(0.0, 1.0, 0.0, None)))
     batch = simulate_batch(res.airplane, [s for _, _, s in specs], t_end=t_end, model="appendix_a")
+    grid = res.grid_values.get("alpha_deg")
     for i, (ctl, cols, sched) in enumerate(specs):
         a = batch.frame(i)
         j = model.simulate(sched, t_end)
+        n = min(len(a), len(j))
+        a_js, a_pss = j["alpha_deg"].to_numpy()[:n], a["alpha_deg"].to_numpy()[:n]
+        window = ""
+        if grid:
+            # beyond the grid the file holds its end values: compare only while both stay inside it
+            out = (np.minimum(a_js, a_pss) < grid[0]) | (np.maximum(a_js, a_pss) > grid[-1])
+            if out.any():
+                k = int(np.argmax(out))
+                n = max(k, 2)
+                window = (f"; compared over 0 .. {float(j['t'].iloc[n - 1]):.2f} s, until alpha leaves the "
+                          f"imported alpha grid {grid[0]:g} .. {grid[-1]:g} deg")
         errs = []
         for col in cols:
-            ya, yj = a[col].to_numpy(), j[col].to_numpy()
+            ya, yj = a[col].to_numpy()[:n], j[col].to_numpy()[:n]
             if col == "alpha_deg":
                 ya, yj = ya - ya[0], yj - yj[0]
             pa, pj = np.max(np.abs(ya)), np.max(np.abs(yj))
             errs.append((col, pa, pj, abs(pa - pj) / max(pj, 1e-12)))
         worst = max(e[3] for e in errs)
-        detail = ", ".join(f"{c} {pa:.4g} vs JSBSim {pj:.4g} ({e:.1%})" for c, pa, pj, e in errs)
-        grid = res.grid_values.get("alpha_deg")
-        a_js = j["alpha_deg"].to_numpy()
-        if grid and (a_js.min() < grid[0] or a_js.max() > grid[-1]):
-            # beyond the grid the file holds its end values: the comparison is outside the import
-            detail += (f"; JSBSim's alpha reaches {a_js.min() if a_js.min() < grid[0] else a_js.max():.1f} deg, "
-                       f"outside the imported alpha grid {grid[0]:g} .. {grid[-1]:g} deg")
+        detail = ", ".join(f"{c} {pa:.4g} vs JSBSim {pj:.4g} ({e:.1%})" for c, pa, pj, e in errs) + window
         rows.append(Check(f"step: 1 deg {ctl}, {t_end:g} s, worst relative error of peak " + "/".join(cols),
                           worst, 0.10, worst <= 0.10, detail))
     return rows

@@ -1,4 +1,4 @@
-"""Check a JSBSim aircraft's XML before JSBSim parses it: no DTD, no entities, includes inside the root.
+"""Check a JSBSim aircraft's XML before JSBSim parses it: no external DTD, only plain-text entities, includes inside the root.
 
 An aircraft folder is user input (``pss import-jsbsim --root DIR``), and JSBSim reads it with its
 own parser, which pss cannot configure. So before any JSBSim load, :func:`check_aircraft` reads
@@ -7,11 +7,14 @@ thrusters, and any other element that JSBSim loads from a file) with expat confi
 what makes XML dangerous, and refuses with :class:`XmlSafetyError` (a :class:`~pss.core.errors.PssError`)
 naming the file, the line and the element:
 
-- a document type declaration (``<!DOCTYPE``): it is where entities are declared, so refusing it
-  refuses the billion-laughs expansion and external entities (``SYSTEM "file:///etc/passwd"``)
-  before either can be expanded; parameter entities are never parsed, and an entity declaration
-  or external reference that reaches the handlers anyway is refused too. JSBSim's own files use
-  no DTD (only an ``<?xml-stylesheet?>`` instruction, which is allowed and never fetched);
+- a document type declaration that names an external DTD (``SYSTEM``/``PUBLIC``), and, in an
+  internal DTD, any entity but a plain-text one: parameter entities, external entities
+  (``SYSTEM "file:///etc/passwd"``), unparsed ones, and values that refer to other entities or
+  hold markup (so no billion-laughs nesting can be written); at most :data:`MAX_ENTITIES` of them,
+  each at most :data:`MAX_ENTITY_CHARS` long, and at most :data:`MAX_TEXT_CHARS` of text per file
+  after expansion. The wheel's ``systems/Autopilot.xml`` and ``GNCUtilities.xml`` declare ten
+  such one-character entities (``<!ENTITY on "1">``); an ``<?xml-stylesheet?>`` instruction is
+  allowed and never fetched. An entity reference that is not declared is refused too;
 - an include that is absolute, that names a parent folder (``..``), or that resolves (following
   symlinks) to a file outside the root; the aircraft folder and file themselves likewise;
 - sizes: :data:`MAX_FILE_BYTES` per file, :data:`MAX_ELEMENTS` per file, :data:`MAX_DEPTH` levels
@@ -44,6 +47,13 @@ MAX_FILE_BYTES = 4 * 1024 * 1024
 MAX_ELEMENTS = 100_000
 #: Deepest nesting of elements in one file (wheel: 13).
 MAX_DEPTH = 64
+#: Most entity declarations in one file's internal DTD (wheel: 10, systems/Autopilot.xml).
+MAX_ENTITIES = 256
+#: Longest entity value, characters (wheel: 1).
+MAX_ENTITY_CHARS = 256
+#: Most characters of text and attribute values in one file after entity expansion (a bound on
+#: what a file of internal entities can expand to; the wheel's largest file has 124 kB in all).
+MAX_TEXT_CHARS = 16 * 1024 * 1024
 #: Most files one aircraft may reach through its includes (wheel: a few dozen).
 MAX_FILES = 256
 #: Most elements over all files of one aircraft.
@@ -118,14 +128,15 @@ def parse_safely(path: Path, *, what: str | None = None) -> ET.Element:
     p = expat.ParserCreate()
     p.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
     builder = ET.TreeBuilder()
-    state = {"n": 0, "depth": 0}
+    state = {"n": 0, "depth": 0, "entities": 0, "chars": 0}
 
     def refuse(kind: str, element: str):
         raise XmlSafetyError(f"{name} line {p.CurrentLineNumber}: {element}: {kind} refused (pss reads aircraft "
-                             "XML without a DTD or entities)")
+                             "XML with at most an internal DTD of plain text entities)")
 
     def start(tag, attrs):
         state["n"] += 1
+        state["chars"] += sum(len(v) for v in attrs.values())
         state["depth"] += 1
         if state["n"] > MAX_ELEMENTS:
             raise XmlSafetyError(f"{name} line {p.CurrentLineNumber}: <{tag}>: more than {MAX_ELEMENTS} elements")
@@ -138,15 +149,40 @@ def parse_safely(path: Path, *, what: str | None = None) -> ET.Element:
         state["depth"] -= 1
         builder.end(tag)
 
-    p.StartDoctypeDeclHandler = lambda doctype, *a: refuse("a document type declaration", f"<!DOCTYPE {doctype}>")
-    p.EntityDeclHandler = lambda entity, *a: refuse("an entity declaration", f"<!ENTITY {entity}>")
+    def doctype(name_, system_id, public_id, has_internal_subset):
+        if system_id is not None or public_id is not None:
+            refuse("a document type declaration with an external DTD", f"<!DOCTYPE {name_} ...{system_id!r}>")
+
+    def entity(entity_name, is_parameter, value, base, system_id, public_id, notation):
+        el = f"<!ENTITY {'% ' if is_parameter else ''}{entity_name}>"
+        if is_parameter:
+            refuse("a parameter entity", el)
+        if value is None:  # SYSTEM/PUBLIC, or NDATA
+            refuse("an external entity", el)
+        if any(ch in value for ch in "&%<"):
+            refuse("an entity whose value refers to other entities or holds markup", el)
+        if len(value) > MAX_ENTITY_CHARS:
+            refuse(f"an entity value longer than {MAX_ENTITY_CHARS} characters", el)
+        state["entities"] += 1
+        if state["entities"] > MAX_ENTITIES:
+            refuse(f"more than {MAX_ENTITIES} entity declarations", el)
+
+    def text_data(text):
+        state["chars"] += len(text)
+        if state["chars"] > MAX_TEXT_CHARS:
+            raise XmlSafetyError(f"{name} line {p.CurrentLineNumber}: more than {MAX_TEXT_CHARS} characters of text "
+                                 "after entity expansion")
+        builder.data(text)
+
+    p.StartDoctypeDeclHandler = doctype
+    p.EntityDeclHandler = entity
     p.UnparsedEntityDeclHandler = lambda entity, *a: refuse("an unparsed entity", f"<!ENTITY {entity}>")
     p.ExternalEntityRefHandler = lambda context, base, sysid, pubid: refuse("an external entity",
                                                                             f"reference to {sysid!r}")
     p.SkippedEntityHandler = lambda entity, is_param: refuse("an undeclared entity", f"&{entity};")
     p.StartElementHandler = start
     p.EndElementHandler = end
-    p.CharacterDataHandler = builder.data
+    p.CharacterDataHandler = text_data
     p.buffer_text = True
     p.ordered_attributes = False
     try:

@@ -148,7 +148,7 @@ def test_user_root_imports_and_a_hostile_one_is_refused_before_jsbsim(tmp_path, 
     f.write_text(text.replace("<fdm_config", '<!DOCTYPE x [<!ENTITY a "aaaa"><!ENTITY b "&a;&a;&a;">]>\n<fdm_config', 1))
     code, err = _run_cli(["import-jsbsim", "F80C", "--root", str(root), "--altitude-ft", "20000", "--mach", "0.6",
                           "--out", str(tmp_path / "bad.yaml")], capsys)
-    assert code == 2 and "aircraft/F80C/F80C.xml" in err and "DOCTYPE" in err
+    assert code == 2 and "aircraft/F80C/F80C.xml" in err and "<!ENTITY b>" in err
     assert not (tmp_path / "bad.yaml").exists()
     # an engine include that escapes the root
     f.write_text(text.replace('file="J33-A-35"', 'file="../../../../etc/passwd"', 1))

@@ -1,7 +1,8 @@
 """Hostile aircraft folders are refused before JSBSim sees them (pss/jsbsim_bridge/xml_safety.py).
 
-Each hostile file is written here by hand (billion laughs, an external entity, includes that
-escape the root by '..', by an absolute path and by a symlink, an oversized file, nesting too deep);
+Each hostile file is written here by hand (billion laughs, an external entity or DTD, a parameter
+entity, a flat expansion past the text limit, includes that escape the root by '..', by an
+absolute path and by a symlink, an oversized file, nesting too deep);
 each must be refused with an XmlSafetyError (a PssError) naming the file and the element. The
 shipped aircraft must pass, and the includes found must be exactly the file= attributes of the
 shipped XML as counted here with a regular expression (an independent reading of the text).
@@ -71,9 +72,52 @@ BILLION_LAUGHS = """<?xml version="1.0"?>
 """
 
 
-def test_billion_laughs_is_refused_at_its_doctype(tmp_path):
+def test_billion_laughs_is_refused_at_its_first_nested_entity(tmp_path):
+    # lol2 is the first entity whose value refers to another: nesting is what makes it explode
     root = _root(tmp_path, text=BILLION_LAUGHS)
-    _refused(root, "toy", "aircraft/toy/toy.xml line 2", "<!DOCTYPE lolz>", "refused")
+    _refused(root, "toy", "aircraft/toy/toy.xml line 4", "<!ENTITY lol2>", "refers to other entities", "refused")
+
+
+PLAIN_ENTITIES = """<?xml version="1.0"?>
+<!DOCTYPE system [
+  <!ENTITY on  "1"> <!-- as in the wheel's systems/Autopilot.xml -->
+  <!ENTITY off "0">
+]>
+<fdm_config name="toy"><metrics><wingarea>&on;2&off;</wingarea></metrics></fdm_config>
+"""
+
+
+def test_an_internal_dtd_of_plain_text_entities_passes_and_expands(tmp_path):
+    # the wheel's systems/Autopilot.xml and GNCUtilities.xml (c172x, c310, global5000) declare such
+    # one-character entities; JSBSim's expat expands them, and so does the check
+    root = _root(tmp_path, text=PLAIN_ENTITIES)
+    c = xs.check_aircraft(root, "toy")
+    assert c.tree().find("metrics/wingarea").text == "120"
+
+
+@pytest.mark.parametrize("aircraft", ["c172x", "c310", "global5000"])
+def test_the_wheel_aircraft_with_plain_entities_pass(aircraft):
+    jsbsim = pytest.importorskip("jsbsim")
+    c = xs.check_aircraft(Path(jsbsim.get_default_root_dir()), aircraft)
+    assert any(p.name in ("Autopilot.xml", "GNCUtilities.xml") for p in c.trees)
+
+
+@pytest.mark.parametrize("doctype, what", [
+    ('<!DOCTYPE fdm_config SYSTEM "http://example.com/x.dtd">', "external DTD"),
+    ('<!DOCTYPE fdm_config [<!ENTITY % p "x">]>', "parameter entity"),
+    ('<!DOCTYPE fdm_config [<!ENTITY x "<a/>">]>', "markup"),
+])
+def test_external_dtds_parameter_entities_and_markup_are_refused(tmp_path, doctype, what):
+    text = f'<?xml version="1.0"?>\n{doctype}\n<fdm_config name="toy"><metrics/></fdm_config>\n'
+    _refused(_root(tmp_path, text=text), "toy", "aircraft/toy/toy.xml line 2", what)
+
+
+def test_a_flat_expansion_past_the_text_limit_is_refused(tmp_path, monkeypatch):
+    # no nesting, but many references to a long value: the expanded text is bounded per file
+    monkeypatch.setattr(xs, "MAX_TEXT_CHARS", 10_000)
+    text = ('<?xml version="1.0"?>\n<!DOCTYPE fdm_config [<!ENTITY w "' + "w" * 200 + '">]>\n'
+            '<fdm_config name="toy"><metrics>' + "&w;" * 100 + "</metrics></fdm_config>\n")
+    _refused(_root(tmp_path, text=text), "toy", "aircraft/toy/toy.xml", "10000 characters of text")
 
 
 def test_external_entity_is_refused(tmp_path):
@@ -82,14 +126,14 @@ def test_external_entity_is_refused(tmp_path):
     text = (f'<?xml version="1.0"?>\n<!DOCTYPE fdm_config [<!ENTITY x SYSTEM "file://{secret}">]>\n'
             '<fdm_config name="toy"><metrics>&x;</metrics></fdm_config>\n')
     root = _root(tmp_path, text=text)
-    msg = _refused(root, "toy", "aircraft/toy/toy.xml", "DOCTYPE")
+    msg = _refused(root, "toy", "aircraft/toy/toy.xml line 2", "<!ENTITY x>", "external entity")
     assert "password" not in msg
 
 
 def test_entity_in_an_included_file_is_refused_naming_that_file(tmp_path):
     root = _root(tmp_path)
     (root / "aircraft" / "toy" / "Systems" / "toysys.xml").write_text(BILLION_LAUGHS.replace("fdm_config", "system"))
-    _refused(root, "toy", "aircraft/toy/Systems/toysys.xml line 2", "<!DOCTYPE lolz>")
+    _refused(root, "toy", "aircraft/toy/Systems/toysys.xml line 4", "<!ENTITY lol2>")
 
 
 def test_undeclared_entity_is_not_expanded(tmp_path):

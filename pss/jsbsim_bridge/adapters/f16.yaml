@@ -35,6 +35,6 @@ patches:
     fcs/flaperon-mix-rad at 0 (the TEF is -0.0349 rad above Mach 0.9 and cancels in the shipped sum too)
 experiment:
   extend_authority: [fcs/aileron-pos-rad]
-  why: the basic-branch fold of the f16 at 20,000 ft, Mach 1.2 lies near 28-34 deg of aileron,
-    past the 21.5 deg stop; the stop is removed so that the onset can be found at all. Results
-    with more than 21.5 deg of aileron are an experiment on the aerodynamic model, not the airplane.
+  why: the stop is removed so that an onset past it can be found at all (the basic-branch fold of the
+    f16 lies beyond the 21.5 deg stop at supersonic conditions); results with more than 21.5 deg of
+    aileron are an experiment on the aerodynamic model, not the airplane.
