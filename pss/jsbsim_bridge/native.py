@@ -71,6 +71,11 @@ SPEED_HOLD_PROP = "pss/speed-hold"
 ALPHADOT_GAIN_PROP = "pss/alphadot-gain"
 ALPHADOT_BIAS_PROP = "pss/alphadot-bias-rad_sec"
 ALPHADOT_PROP = "pss/alphadot-rad_sec"
+#: A fixed throttle (TrimOptions.throttle): while THROTTLE_FIX_PROP is 1, every engine's
+#: fcs/throttle-pos-norm[i] is overwritten with THROTTLE_FIXED_PROP, so that do_trim, which
+#: moves the throttle commands on its udot axis whatever was asked, cannot move it.
+THROTTLE_FIX_PROP = "pss/throttle-fix"
+THROTTLE_FIXED_PROP = "pss/throttle-fixed-norm"
 VARIANT_SUFFIX = "_pss_openloop"
 
 
@@ -348,8 +353,21 @@ def openloop_xml(adapter: Adapter, shipped_text: str) -> str:
     lines = ['  <channel name="pss open loop (overwrites the shipped surface commands)">']
     for s in adapter.surfaces:
         lines += _surface_xml(s, s.prop in adapter.extend_authority)
+    n_engines = len(re.findall(r"<engine\b", t))
+    for i in range(n_engines):
+        pos = f"fcs/throttle-pos-norm[{i}]"
+        lines += [f'      <fcs_function name="pss/openloop/throttle-{i}">',
+                  "        <function><sum>",
+                  f"          <product><property>{pos}</property><difference><value>1.0</value>"
+                  f"<property>{THROTTLE_FIX_PROP}</property></difference></product>",
+                  f"          <product><property>{THROTTLE_FIXED_PROP}</property><property>{THROTTLE_FIX_PROP}</property>"
+                  "</product>",
+                  "        </sum></function>",
+                  f"        <output>{pos}</output>",
+                  "      </fcs_function>"]
     lines.append("  </channel>")
-    decl = "".join(f'\n  <property value="0.0">{p}</property>' for p in NATIVE_CONTROL_PROPS.values())
+    decl = "".join(f'\n  <property value="0.0">{p}</property>' for p in
+                   (*NATIVE_CONTROL_PROPS.values(), THROTTLE_FIX_PROP, THROTTLE_FIXED_PROP))
     block = decl + "\n" + "\n".join(lines) + "\n"
     # JSBSim runs the FCS channels in load order, which differs between aircraft files (the f104
     # and F4N keep their FCS in <system> files, the f16 and f15 in <flight_control>): the same
@@ -691,7 +709,10 @@ def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float,
     if adapter.engines_running:
         fdm["propulsion/set-running"] = -1
     n_eng = fdm.get_propulsion().get_num_engines()
-    if options.throttle is None:
+    fix = options.throttle is not None
+    fdm[THROTTLE_FIX_PROP] = 1.0 if fix else 0.0
+    fdm[THROTTLE_FIXED_PROP] = float(options.throttle) if fix else 0.0
+    if not fix:
         fdm["fcs/throttle-cmd-norm"] = 0.8
     else:
         for i in range(max(n_eng, 1)):
@@ -719,6 +740,8 @@ def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float,
     cmds = {p: fdm[p] for p in _CMD}
     for i in range(n_eng):
         cmds[f"fcs/throttle-cmd-norm[{i}]"] = fdm[f"fcs/throttle-cmd-norm[{i}]"]
+    cmds[THROTTLE_FIX_PROP] = fdm[THROTTLE_FIX_PROP]
+    cmds[THROTTLE_FIXED_PROP] = fdm[THROTTLE_FIXED_PROP]
     return NativeTrim(
         altitude_ft=altitude_ft, mach=mach, ic=ic, commands=cmds,
         surfaces={s.prop: fdm[s.prop] for s in adapter.surfaces},
