@@ -87,6 +87,7 @@ class Found:
     writers: list[str] = field(default_factory=list)  # FCS components whose output it is
     sign: float = 1.0
     note: str = ""
+    derived: str = ""  # how the FCS computes it, for a surface read through a component
 
     @property
     def per_rad(self) -> float:
@@ -115,16 +116,75 @@ def _num(el) -> float | None:
         return None  # a property name, or empty
 
 
-def aero_surfaces(checked: CheckedAircraft) -> list[str]:
-    """Every ``fcs/*-pos-{rad,deg,norm}`` property the aerodynamics read, in order of first use."""
+_POS = re.compile(r"fcs/[A-Za-z0-9_\-\[\]]+-pos-(rad|deg|norm)")
+#: How many FCS components back a derived surface is traced to the positions it is made of.
+DERIVED_DEPTH = 6
+
+
+def _aero_reads(checked: CheckedAircraft) -> list[str]:
+    """Every ``fcs/*`` property the aerodynamics read, in order of first use."""
     seen: dict[str, None] = {}
     for aero in checked.elements("aerodynamics"):
         for el in aero.iter():
             if el.tag in ("property", "independentVar") and el.text:
                 t = el.text.strip().lstrip("-")
-                if re.fullmatch(r"fcs/[A-Za-z0-9_\-\[\]]+-pos-(rad|deg|norm)", t):
+                if t.startswith("fcs/"):
                     seen.setdefault(t, None)
     return list(seen)
+
+
+def aero_surfaces(checked: CheckedAircraft) -> list[str]:
+    """Every ``fcs/*-pos-{rad,deg,norm}`` property the aerodynamics read, in order of first use."""
+    return [t for t in _aero_reads(checked) if _POS.fullmatch(t)]
+
+
+def _own_property(comp) -> str | None:
+    """The property JSBSim gives an FCS component of its name (``fcs/<name>`` unless it names a path)."""
+    name = (comp.get("name") or "").strip()
+    if not name:
+        return None
+    return name if "/" in name else "fcs/" + name.lower().replace(" ", "-")
+
+
+def derived_surfaces(checked: CheckedAircraft, missing: set[str]) -> dict[str, tuple[str, list[str], list]]:
+    """Surfaces the aerodynamics read through an FCS component, for the controls in ``missing``.
+
+    A property the aerodynamics read that is no surface position but whose name drives a control
+    (c172x: ``fcs/effective-aileron-pos``, half the difference of the left and right aileron
+    positions) and that an FCS component computes from surface positions in rad or deg (traced
+    back through the components' inputs, :data:`DERIVED_DEPTH` deep) is driven itself, in the
+    unit of those positions. Returns property -> (unit, the positions it is made of, its writers).
+    """
+    outputs = _writers(checked)
+    named: dict[str, list] = {}
+    for tag in ("flight_control", "system", "autopilot"):
+        for fc in checked.elements(tag):
+            for comp in fc.iter():
+                own = _own_property(comp) if comp.find("input") is not None else None
+                if own:
+                    named.setdefault(own, []).append(comp)
+
+    def sources(prop: str, depth: int) -> list[str]:
+        found = []
+        for comp in outputs.get(prop, []) + named.get(prop, []):
+            for inp in comp.findall("input"):
+                t = (inp.text or "").strip().lstrip("-")
+                if _POS.fullmatch(t):
+                    found.append(t)
+                elif t.startswith("fcs/") and depth > 1:
+                    found += sources(t, depth - 1)
+        return found
+
+    out = {}
+    for prop in _aero_reads(checked):
+        ctl = classify(prop)
+        if _POS.fullmatch(prop) or ctl is None or ctl not in missing:
+            continue
+        srcs = list(dict.fromkeys(sources(prop, DERIVED_DEPTH)))
+        units = {x.rsplit("-pos-", 1)[1] for x in srcs}
+        if srcs and len(units) == 1 and units <= {"rad", "deg"}:
+            out[prop] = (units.pop(), srcs, outputs.get(prop, []) + named.get(prop, []))
+    return out
 
 
 def aero_axes(checked: CheckedAircraft) -> set[str]:
@@ -172,10 +232,12 @@ def find_surfaces(checked: CheckedAircraft, surface_deg: dict | None = None) -> 
     surface_deg = dict(surface_deg or {})
     writers = _writers(checked)
     out = []
-    for prop in aero_surfaces(checked):
-        unit = prop.rsplit("-pos-", 1)[1]
-        f = Found(prop, classify(prop), unit)
-        comps = writers.get(prop, [])
+    props = {p: (p.rsplit("-pos-", 1)[1], writers.get(p, []), "") for p in aero_surfaces(checked)}
+    missing = {"da", "de", "dr"} - {classify(p) for p in props}
+    for p, (unit, srcs, comps) in derived_surfaces(checked, missing).items():
+        props[p] = (unit, comps, f"derived: the FCS computes it from {', '.join(srcs)}; driven itself")
+    for prop, (unit, comps, derived) in props.items():
+        f = Found(prop, classify(prop), unit, derived=derived)
         f.writers = [f"{c.tag} {c.get('name', '')!r}".strip() for c in comps]
         for c in comps:  # the stop, in the surface's own unit
             r = _range_of(c, "range") if c.tag == "aerosurface_scale" else None
@@ -362,6 +424,8 @@ def generic_adapter(aircraft: str, altitude_ft: float, mach: float, work_dir: st
                          f"scaled by {math.degrees(DEFAULT_HALF_RANGE_RAD):g} deg per unit)")
         if f.unit == "norm":
             bits.append("units per rad = 2/(max - min), the mean of an asymmetric range")
+        if f.derived:
+            bits.append(f.derived)
         if f.note:
             bits.append(f.note)
             warns.append(f"{f.prop}: {f.note}")
@@ -391,7 +455,20 @@ def generic_adapter(aircraft: str, altitude_ft: float, mach: float, work_dir: st
 
 def afterburner_throttle(aircraft: str, root: str | Path | None = None) -> float:
     """The throttle setting of full afterburner: 2 when an engine uses ``augmethod`` 2 (throttle 1 .. 2
-    is its afterburner range), else 1 (``augmethod`` 1 engages above 0.99); refused without one."""
+    is its afterburner range), else 1 (``augmethod`` 1 engages above 0.99 and 97 % N2).
+
+    Refused without an afterburner, and when every afterburner uses ``augmethod`` 0 (the default:
+    lit by an augmentation command that JSBSim 1.3 binds to no property, so no throttle lights it).
+
+    Parameters
+    ----------
+    aircraft : the aircraft folder name.
+    root : the JSBSim root (default: the wheel's).
+
+    Returns
+    -------
+    The throttle (1.0 or 2.0) to fix with ``TrimOptions(throttle=...)``.
+    """
     jroot = Path(root).resolve() if root is not None else nv.shipped_root()
     checked = check_aircraft(jroot, aircraft)
     methods = []
@@ -402,4 +479,8 @@ def afterburner_throttle(aircraft: str, root: str | Path | None = None) -> float
     if not methods:
         raise SurfaceError(f"{aircraft}: no engine of it has an afterburner (<augmented> 1 in a turbine_engine); "
                            "use --throttle")
+    if not {1, 2} & set(methods):
+        raise SurfaceError(f"{aircraft}: its afterburners use augmethod 0, lit by an augmentation command that "
+                           "JSBSim 1.3 gives no property for, so no throttle setting lights them; try --throttle 1 "
+                           "(full dry thrust; the speed hold carries the rest)")
     return 2.0 if 2 in methods else 1.0
