@@ -9,13 +9,16 @@ a cruise-like condition of its class (:data:`CONDITIONS`; the rest at :data:`DEF
 adapter unless the aircraft ships one (f16, f104, F4N, f15 then also run through the generic one,
 as ``<name> (generic)``). Written: ``OUT/import_wheel.csv`` with the columns aircraft, condition,
 outcome, reason, checks, import_s (the import's own time), wall_s (with the interpreter's start),
-exit; and a summary on stdout: counts per outcome and every refusal with its reason.
+exit; the same as a markdown table ``OUT/import_wheel.md``; and a summary on stdout: counts per
+outcome, and the distinct aircraft imported without a hand-written adapter with every check passing
+(the shipped-adapter aircraft count by their generic import).
 
 Outcomes: ``imported`` (exit 0, every import check passes), ``imported, checks failed`` (exit 0,
 some check says NO), ``refused`` (exit 2: a typed error, one line), ``internal error`` (any other
-exit, or a traceback), ``hung``. Where the first attempt is a trim refusal whose advice is
+exit, or a traceback), ``hung``. Where the first attempt is a refusal whose advice is
 ``--throttle 1`` (the engines cannot balance the drag, or the throttle moves nothing: propellers
-that JSBSim's trim cannot spin up, gliders), the advice is followed once and the outcome says so.
+that JSBSim's trim cannot spin up, gliders; or an afterburner that no throttle lights), the advice is
+followed once (replacing ``--afterburner``) and the outcome says so.
 """
 
 from __future__ import annotations
@@ -67,6 +70,8 @@ def wheel_aircraft() -> list[str]:
 
 def run_one(aircraft: str, out: Path, timeout: float, generic: bool, extra_more=()) -> dict:
     h, m, extra = CONDITIONS.get(aircraft, DEFAULT)
+    if "--throttle" in extra_more:  # the advice replaces an afterburner that cannot be lit
+        extra = [x for x in extra if x != "--afterburner"]
     extra = [*extra, *extra_more]
     label = aircraft + (" (generic)" if generic else "")
     folder = out / "imports" / (aircraft + ("_generic" if generic else ""))
@@ -98,6 +103,18 @@ def run_one(aircraft: str, out: Path, timeout: float, generic: bool, extra_more=
     checks = (f"all {n_checks} pass" if not failed else "failed: " + "; ".join(failed)) if p.returncode == 0 else ""
     return dict(aircraft=label, condition=cond, outcome=outcome, reason=reason, checks=checks,
                 import_s=m_s.group(1) if m_s else "", wall_s=f"{wall:.2f}", exit=p.returncode)
+
+
+def write_markdown(rows, counts, passed, path: Path) -> None:
+    """The table as markdown: counts, the aircraft that pass, then one row per attempt."""
+    lines = ["| outcome | n |", "|---|---|", *(f"| {k} | {n} |" for k, n in counts.most_common()),
+             "", f"Imported without a hand-written adapter, every check passing ({len(passed)}): "
+             + ", ".join(passed), "",
+             "| aircraft | condition | outcome | reason or checks | import s |", "|---|---|---|---|---|"]
+    for r in rows:
+        why = (r["reason"] or r["checks"]).replace("|", "/")
+        lines.append(f"| {r['aircraft']} | {r['condition']} | {r['outcome']} | {why} | {r['import_s'] or '-'} |")
+    path.write_text("\n".join(lines) + "\n")
 
 
 def time_imports(names, out: Path, repeat: int = 3) -> None:
@@ -138,8 +155,7 @@ def main(argv=None) -> int:
     for a, generic in jobs:
         r = run_one(a, out, args.timeout, generic)
         extra = CONDITIONS.get(a, DEFAULT)[2]
-        if (r["outcome"] == "refused" and "try --throttle 1" in r["reason"] and "--afterburner" not in extra
-                and "--throttle" not in extra):
+        if r["outcome"] == "refused" and "try --throttle 1" in r["reason"] and "--throttle" not in extra:
             # follow the trim's own advice once (the table says so): a fixed throttle, speed hold on
             first = r["reason"]
             r = run_one(a, out, args.timeout, generic, ["--throttle", "1"])
@@ -152,14 +168,20 @@ def main(argv=None) -> int:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
+    counts = Counter(r["outcome"] for r in rows)
+    passed = sorted({r["aircraft"].replace(" (generic)", "") for r in rows if r["outcome"].startswith("imported")
+                     and "checks failed" not in r["outcome"] and (" (generic)" in r["aircraft"]
+                                                                  or r["aircraft"] not in SHIPPED_ADAPTERS)})
+    write_markdown(rows, counts, passed, out / "import_wheel.md")
     print()
-    for k, n in Counter(r["outcome"] for r in rows).most_common():
+    for k, n in counts.most_common():
         print(f"{n:>3}  {k}")
+    print(f"{len(passed):>3}  distinct aircraft imported without a hand-written adapter, every check passing")
     secs = sorted(float(r["import_s"]) for r in rows if r["import_s"])
     if secs:
         print(f"import time (the import's own): median {secs[len(secs) // 2]:.2f} s, max {secs[-1]:.2f} s "
               f"over {len(secs)} imports")
-    print(f"written: {out / 'import_wheel.csv'}")
+    print(f"written: {out / 'import_wheel.csv'}, {out / 'import_wheel.md'}")
     return 0
 
 
