@@ -1,0 +1,123 @@
+"""What the wheel of JSBSim aircraft needed from the generic import (pss/jsbsim_bridge/).
+
+Each case is the smallest aircraft that shows the capability. Expected values come from outside
+the code under test: JSBSim's own properties after its trim (the throttle position, the engine's
+thrust against the engine file's ``maxthrust`` times its own AugThrust lookup), an exact rotation
+built here, the shipped XML, and the original JSBSim model run by JSBSim (the import's step checks
+compare the written file with it). Refusals go through the command line: exit 2, one line.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+jsbsim = pytest.importorskip("jsbsim")
+
+from pss import cli  # noqa: E402
+from pss.jsbsim_bridge import importer as imp  # noqa: E402
+from pss.jsbsim_bridge import native as nv  # noqa: E402
+from pss.jsbsim_bridge import surfaces as sf  # noqa: E402
+from pss.jsbsim_bridge.common import quiet_jsbsim  # noqa: E402
+
+SMALL_GRID = "-4:12:4"
+
+
+def test_principal_axes_drop_the_products_out_of_the_plane_of_symmetry():
+    # a body rotated by eps about y, plus Ixy and Iyz (a pilot off the centre line): the axes must
+    # be the rotation about y alone (principal y = body y), with the xz block diagonalised exactly
+    eps = math.radians(2.0)
+    R = np.array([[math.cos(eps), 0, math.sin(eps)], [0, 1, 0], [-math.sin(eps), 0, math.cos(eps)]])
+    J = R.T @ np.diag([1500.0, 1400.0, 2500.0]) @ R
+    J[0, 1] = J[1, 0] = -3.3
+    J[1, 2] = J[2, 1] = -7.5
+    I, T, e = imp.principal_axes(J)
+    assert np.allclose(T[1], [0.0, 1.0, 0.0], atol=0.0)
+    assert e == pytest.approx(eps, abs=1e-12)
+    assert I == pytest.approx([1500.0, 1400.0, 2500.0], rel=1e-12)
+    assert imp.asymmetric_products(J) == pytest.approx(7.5 / 1400.0, rel=1e-12)
+
+
+def test_c172p_with_its_pilot_off_the_centre_line_imports_and_passes_every_check(tmp_path):
+    # the c172p's pilot and tanks give Ixy, Iyz != 0; a full eigen-rotation turned the axes 1.4 deg
+    # about z, so the trim had a principal sideslip and the check of L, N at trim failed (L/Ix
+    # 0.32 rad/s^2). The step checks compare the written file with JSBSim's own model.
+    res = imp.import_jsbsim("c172p", 5000, 0.15, alpha_deg=SMALL_GRID, root_dir=tmp_path)
+    assert all(c.ok for c in res.checks), imp.check_table(res)
+    assert res.T[1] == pytest.approx([0.0, 1.0, 0.0], abs=0.0)
+
+
+def test_glider_trim_residual_takes_the_flight_path_angle(tmp_path):
+    # SGS descending at -3 deg: the weight term of alpha-dot at trim is (g/V) cos(theta0 - alpha0).
+    # JSBSim's trim leaves |wdot| <= 0.01 ft/s^2, i.e. an alpha-dot residual of about 0.01/V; the
+    # bound is twice that. With cos(theta0) instead the residual is (g/V)(cos(theta0) -
+    # cos(theta0 - alpha0)), computed here from the file's own angles, and well above it.
+    res = imp.import_jsbsim("SGS", 3000, 0.08, alpha_deg=SMALL_GRID, root_dir=tmp_path, step_checks=False,
+                            trim=nv.TrimOptions(gamma_deg=-3.0, throttle=1.0))
+    ap = res.airplane
+    resid = next(c for c in res.checks if c.name.startswith("trim: pss residual"))
+    bound = 2 * 0.01 / ap.speed_fps
+    assert resid.value <= bound, resid.detail
+    g = 32.17
+    old_form = g / ap.speed_fps * abs(math.cos(ap.theta0) - math.cos(ap.theta0 - ap.alpha0))
+    assert old_form > 3 * bound
+
+
+@pytest.mark.parametrize("throttle", [0.3, 1.0])
+def test_a_fixed_throttle_stays_where_it_was_fixed(tmp_path, throttle):
+    # do_trim moves the throttle commands on its udot axis whatever was asked (the c172p's
+    # 'throttle 1' trimmed at 0.685 before); JSBSim's own throttle position must be the fixed one
+    ad, root, _ = imp.open_loop_root("c172p", 5000, 0.15, tmp_path)
+    with quiet_jsbsim() as log:
+        fdm = nv.build_native_fdm(ad, root, log=log)
+        tr = nv.trim_native(fdm, ad, 5000, 0.15, nv.TrimOptions(throttle=throttle))
+        assert fdm["fcs/throttle-pos-norm[0]"] == pytest.approx(throttle, abs=1e-12)
+        assert tr.commands[nv.THROTTLE_FIXED_PROP] == throttle
+
+
+def test_the_f4n_afterburner_is_lit_at_its_throttle(tmp_path):
+    # J79-GE-11A: augmethod 1, maxthrust 15800 lb; lit, each engine gives maxthrust times its
+    # AugThrust lookup (JSBSim's own property), and more than military power at throttle 0.99
+    thr = sf.afterburner_throttle("F4N")
+    assert thr == 1.0
+    ad, root, _ = imp.open_loop_root("F4N", 20000, 1.2, tmp_path, generic=True)
+    with quiet_jsbsim() as log:
+        fdm = nv.build_native_fdm(ad, root, log=log)
+        nv.trim_native(fdm, ad, 20000, 1.2, nv.TrimOptions(throttle=thr))
+        lit = fdm["propulsion/engine[0]/thrust-lbs"]
+        assert lit == pytest.approx(15800.0 * fdm["propulsion/engine/AugThrust"], rel=1e-9)
+        nv.trim_native(fdm, ad, 20000, 1.2, nv.TrimOptions(throttle=0.99))
+        assert fdm["propulsion/engine[0]/thrust-lbs"] < 0.7 * lit
+
+
+def test_an_afterburner_no_throttle_lights_is_refused(tmp_path, capsys):
+    # Concorde's Olympus 593 uses augmethod 0 (engine/Olympus593Mrk610.xml)
+    code = cli.main(["import-jsbsim", "Concorde", "--altitude-ft", "40000", "--mach", "1.5", "--afterburner",
+                     "--out", str(tmp_path / "c.yaml")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "augmethod 0" in err and "--throttle 1" in err and "Traceback" not in err
+    assert len(err.splitlines()) == 1 and not (tmp_path / "c.yaml").exists()
+
+
+def test_c172x_aileron_read_through_an_fcs_component_is_driven(tmp_path):
+    # c172x's aerodynamics read fcs/effective-aileron-pos, a pure_gain of the aileron difference;
+    # driven itself, the import passes its checks against the original model
+    res = imp.import_jsbsim("c172x", 5000, 0.15, alpha_deg=SMALL_GRID, root_dir=tmp_path)
+    assert res.adapter.primary("da").prop == "fcs/effective-aileron-pos"
+    assert all(c.ok for c in res.checks), imp.check_table(res)
+
+
+def test_the_experiment_warning_names_the_condition_and_the_stop():
+    # the f16 adapter's aileron stop is 0.375 rad (adapters/f16.yaml)
+    w = imp.experiment_warning(nv.load_adapter("f16"), 30000, 0.9)
+    assert "30000 ft, Mach 0.9" in w and "Mach 1.2" not in w
+    assert f"{math.degrees(0.375):.4g} deg removed" in w
+
+
+def test_an_unstable_pitch_step_is_compared_inside_the_grid(tmp_path):
+    # the open-loop f16 diverges in pitch at Mach 0.8; beyond the alpha grid the file holds its end
+    # values, so the elevator step is compared until alpha leaves the grid, and agrees there
+    res = imp.import_jsbsim("f16", 20000, 0.8, alpha_deg="-8:16:4", root_dir=tmp_path)
+    de = next(c for c in res.checks if c.name.startswith("step: 1 deg de"))
+    assert "until alpha leaves the imported alpha grid -8 .. 16 deg" in de.detail
+    assert de.ok, de.detail
