@@ -1,6 +1,7 @@
 """``pss import-jsbsim f16 --altitude-ft 20000 --mach 1.2 --out f16.yaml``: an airplane file (Appendix-B
 tables) extracted from one of JSBSim's own aircraft (through its shipped adapter, a given one, or the
-generic adapter found from the surfaces its aerodynamics read), with the import checks.
+generic adapter found from the surfaces its aerodynamics read), with the import checks. Without
+``--altitude-ft`` and ``--mach`` the condition is the aircraft's own: its first reset file in flight.
 
 The importer checks the condition, the alpha grid and every option itself and raises
 :class:`~pss.jsbsim_bridge.importer.ImportRefused` (bad input, exit 2) before anything is written.
@@ -14,8 +15,9 @@ import math
 def add_arguments(p) -> None:
     # the importer's options, in one block (new ones go here)
     p.add_argument("aircraft", help="JSBSim aircraft (its shipped adapter for f16, f104, F4N, f15, else the generic one)")
-    p.add_argument("--altitude-ft", type=float, required=True, help="trim altitude, ft")
-    p.add_argument("--mach", type=float, required=True, help="trim Mach number")
+    p.add_argument("--altitude-ft", type=float, default=None,
+                   help="trim altitude, ft (default, with --mach: the first of the aircraft's reset files in flight)")
+    p.add_argument("--mach", type=float, default=None, help="trim Mach number")
     p.add_argument("--adapter", help="adapter YAML (default: the shipped adapter of AIRCRAFT)")
     p.add_argument("--alpha-deg", default="-10:40:2", help="alpha grid LO:HI:STEP, deg (default -10:40:2)")
     p.add_argument("--linear", action="store_true", help="every derivative at its trim value (no tables)")
@@ -100,8 +102,18 @@ def run(args) -> None:
     from ..jsbsim_bridge.importer import check_table, import_jsbsim
     from .common import UsageError
 
+    h, m = args.altitude_ft, args.mach
+    if h is None and m is None:
+        from ..jsbsim_bridge.importer import default_condition
+
+        h, m, where = default_condition(args.aircraft, args.root)
+        print(f"condition: {h:g} ft, Mach {m:.4g}, from {where}")
+    elif h is None or m is None:
+        from ..jsbsim_bridge.importer import ImportRefused
+
+        raise ImportRefused("--altitude-ft and --mach: give both, or neither (the aircraft's own reset file)")
     try:
-        res = import_jsbsim(args.aircraft, args.altitude_ft, args.mach, **_importer_kwargs(args))
+        res = import_jsbsim(args.aircraft, h, m, **_importer_kwargs(args))
     except JSBSimError as err:  # JSBSim refusing the aircraft or the trim: the input, not pss
         raise UsageError(str(err)) from None
     print(check_table(res))

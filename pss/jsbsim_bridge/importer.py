@@ -504,6 +504,114 @@ def open_loop_root(aircraft: str, altitude_ft: float, mach: float, root_dir: str
     return ad, nv.write_private_root(ad, root_dir), warns
 
 
+#: A reset file is a flight condition when it starts this high above its terrain (ft) and this fast (ft/s).
+AIRBORNE_AGL_FT = 100.0
+AIRBORNE_SPEED_FPS = 10.0
+_SPEED_UNITS = {"FT/SEC": 1.0, "FT/S": 1.0, "KTS": 1.6878098571, "M/SEC": 3.280839895, "M/S": 3.280839895}
+_LENGTH_UNITS = {"FT": 1.0, "M": 3.280839895, "IN": 1.0 / 12.0}
+
+
+def isa(h_ft: float) -> tuple[float, float]:
+    """(temperature R, pressure psf) of the 1976 standard atmosphere up to 104,987 ft (its first three
+    layers), at the geometric altitude ``h_ft`` (converted to geopotential, as JSBSim does)."""
+    r_earth = 20855531.5  # ft, the US 1976 standard's Earth radius
+    h = r_earth * h_ft / (r_earth + h_ft)
+    if h <= 36089.24:
+        T = 518.67 - 0.00356616 * h
+        return T, 2116.22 * (T / 518.67) ** 5.2559
+    if h <= 65616.8:
+        return 389.97, 472.68 * math.exp(-(h - 36089.24) / 20805.8)
+    T = 389.97 + 0.000548640 * (h - 65616.8)
+    return T, 114.345 * (T / 389.97) ** -34.1632
+
+
+def _mach_of(v_fps: float, h_ft: float, calibrated: bool = False) -> float:
+    T, p = isa(h_ft)
+    a = math.sqrt(1.4 * 1716.49 * T)
+    if not calibrated:
+        return v_fps / a
+    a0, p0 = math.sqrt(1.4 * 1716.49 * 518.67), 2116.22
+    qc = p0 * ((1 + 0.2 * (v_fps / a0) ** 2) ** 3.5 - 1)  # subsonic pitot relation
+    return math.sqrt(5 * ((qc / p + 1) ** (2 / 7) - 1))
+
+
+def reset_conditions(aircraft: str, root: str | Path | None = None) -> list[tuple[str, float, float]]:
+    """The flight conditions of the aircraft's own reset files (``reset*.xml`` in its folder).
+
+    Each file is read with the XML check of :mod:`pss.jsbsim_bridge.xml_safety`; JSBSim's version-1
+    keys are taken as JSBSim takes them: ``altitude`` (or ``altitudeAGL``) above the terrain
+    ``elevation``, or ``altitudeMSL``; the speed from ``ubody``/``vbody``/``wbody``, ``vt``, ``vc``
+    (calibrated, through the standard atmosphere) or ``mach``. A file is kept when it starts
+    :data:`AIRBORNE_AGL_FT` above the terrain and faster than :data:`AIRBORNE_SPEED_FPS`.
+
+    Parameters
+    ----------
+    aircraft : the aircraft folder name.
+    root : the JSBSim root (default: the wheel's).
+
+    Returns
+    -------
+    [(file name, altitude ft above sea level, Mach number), ...] in file-name order.
+    """
+    from .xml_safety import parse_safely
+
+    jroot = Path(root).resolve() if root is not None else nv.shipped_root()
+    folder = jroot / "aircraft" / aircraft
+    out = []
+    for f in sorted(folder.glob("reset*.xml")):
+        tree = parse_safely(f, what=str(f.relative_to(jroot)))
+
+        def val(tag, units, default_unit):
+            el = tree.find(tag)
+            if el is None or not (el.text or "").strip():
+                return None
+            try:
+                x = float(el.text.strip())
+            except ValueError:
+                return None
+            return x * units.get((el.get("unit") or default_unit).upper(), float("nan"))
+
+        elev = val("elevation", _LENGTH_UNITS, "FT") or 0.0
+        msl = val("altitudeMSL", _LENGTH_UNITS, "FT")
+        agl = val("altitude", _LENGTH_UNITS, "FT")
+        agl = val("altitudeAGL", _LENGTH_UNITS, "FT") if agl is None else agl
+        if msl is not None:
+            h, agl = msl, msl - elev
+        elif agl is not None:
+            h = agl + elev
+        else:
+            continue
+        uvw = [val(k, _SPEED_UNITS, "FT/SEC") for k in ("ubody", "vbody", "wbody")]
+        mach = val("mach", {"": 1.0}, "")
+        if mach is None:
+            vc, vt = val("vc", _SPEED_UNITS, "KTS"), val("vt", _SPEED_UNITS, "KTS")
+            if vc is not None:
+                mach = _mach_of(vc, h, calibrated=True)
+            elif vt is not None:
+                mach = _mach_of(vt, h)
+            elif uvw[0] is not None:
+                mach = _mach_of(math.sqrt(sum((x or 0.0) ** 2 for x in uvw)), h)
+        if mach is None or not math.isfinite(mach) or not math.isfinite(h):
+            continue
+        if agl >= AIRBORNE_AGL_FT and mach * math.sqrt(1.4 * 1716.49 * isa(h)[0]) > AIRBORNE_SPEED_FPS \
+                and 0.01 <= mach < 5 and -1000 <= h <= 100000:
+            out.append((f.name, float(h), float(mach)))
+    return out
+
+
+def default_condition(aircraft: str, root: str | Path | None = None) -> tuple[float, float, str]:
+    """(altitude ft, Mach, where from): the first flight condition of :func:`reset_conditions`.
+
+    Raises :class:`ImportRefused` naming the reset files when none of them is in flight.
+    """
+    conds = reset_conditions(aircraft, root)
+    if not conds:
+        raise ImportRefused(f"{aircraft}: give --altitude-ft and --mach (none of its reset files starts in flight "
+                            f"above {AIRBORNE_AGL_FT:g} ft, so there is no condition of its own to default to)")
+    name, h, m = conds[0]
+    return h, m, f"aircraft/{aircraft}/{name}"
+
+
 def experiment_warning(ad: nv.Adapter, altitude_ft: float, mach: float) -> str:
     """The warning of an import whose adapter removes a stop (an authority extension), at its condition.
 

@@ -121,3 +121,27 @@ def test_an_unstable_pitch_step_is_compared_inside_the_grid(tmp_path):
     de = next(c for c in res.checks if c.name.startswith("step: 1 deg de"))
     assert "until alpha leaves the imported alpha grid -8 .. 16 deg" in de.detail
     assert de.ok, de.detail
+
+
+@pytest.mark.parametrize("aircraft, reset", [("x24b", "reset00"), ("Short_S23", "reset02"), ("X15", "reset00")])
+def test_the_default_condition_is_the_reset_file_as_jsbsim_reads_it(tmp_path, aircraft, reset):
+    # ubody/wbody at 45,000 ft (x24b), a calibrated 172 kt at 5,500 ft (Short_S23), 2,000 ft/s at
+    # 79,000 ft (X15, above the isothermal layer): JSBSim's own initial condition from the same file
+    # gives the altitude and Mach; 1e-4 covers the gas constants (the two differ by 2e-5)
+    conds = {name: (h, m) for name, h, m in imp.reset_conditions(aircraft)}
+    h, m = conds[reset + ".xml"]
+    ad, root, _ = imp.open_loop_root(aircraft, 10000, 0.3, tmp_path)
+    with quiet_jsbsim() as log:
+        fdm = nv.build_native_fdm(ad, root, log=log)
+        fdm.load_ic(reset, True)
+        assert h == pytest.approx(fdm["ic/h-sl-ft"], rel=1e-9)
+        assert m == pytest.approx(fdm["ic/mach"], rel=1e-4)
+
+
+def test_without_a_condition_the_cli_takes_the_reset_file_or_says_what_to_give(tmp_path, capsys):
+    # F80C ships no reset file; one of the two options alone is refused
+    for argv, words in ((["F80C"], "give --altitude-ft and --mach"), (["F80C", "--mach", "0.5"], "give both")):
+        code = cli.main(["import-jsbsim", *argv, "--out", str(tmp_path / "f.yaml")])
+        err = capsys.readouterr().err.strip()
+        assert code == 2 and words in err and len(err.splitlines()) == 1
+    assert imp.default_condition("x24b")[2] == "aircraft/x24b/reset00.xml"
