@@ -34,28 +34,28 @@ from collections import Counter
 from pathlib import Path
 
 #: Cruise-like conditions by the aircraft's class: (altitude ft, Mach, extra options). Chosen from
-#: the type (airliner cruise, fighter subsonic cruise, light aircraft, glider descent), not tuned
-#: until an import passes.
+#: the type (airliner cruise, fighter subsonic cruise, light aircraft; gliders and lifting bodies in
+#: the unpowered glide of ``--glide``), not tuned until an import passes.
 CONDITIONS = {
     "737": (30000, 0.75, []), "787-8": (35000, 0.8, []), "A320": (30000, 0.75, []), "A4": (20000, 0.7, []),
     "B17": (15000, 0.35, []), "B747": (30000, 0.8, []), "Boeing314": (5000, 0.2, []), "C130": (20000, 0.45, []),
     "Camel": (3000, 0.12, []), "Concorde": (40000, 1.5, ["--afterburner"]), "DHC6": (8000, 0.25, []),
     "F450": (500, 0.02, []), "F4N": (20000, 0.8, []), "F80C": (20000, 0.6, []), "J246": (20000, 0.8, []),
     "J3Cub": (3000, 0.1, []), "L17": (3000, 0.15, []), "L410": (10000, 0.3, []), "MD11": (30000, 0.8, []),
-    "OV10": (10000, 0.35, []), "Pterosaur": (1000, 0.05, ["--gamma-deg", "-5"]),
-    "SGS": (3000, 0.08, ["--gamma-deg", "-3"]), "Short_S23": (5000, 0.2, []),
-    "Shuttle": (40000, 0.8, ["--gamma-deg", "-15"]), "Submarine_Scout": (1000, 0.05, []), "T37": (15000, 0.4, []),
+    "OV10": (10000, 0.35, []), "Pterosaur": (1000, 0.05, ["--glide"]),
+    "SGS": (3000, 0.08, ["--glide"]), "Short_S23": (5000, 0.2, []),
+    "Shuttle": (40000, 0.8, ["--glide"]), "Submarine_Scout": (1000, 0.05, []), "T37": (15000, 0.4, []),
     "T38": (20000, 0.8, []), "X15": (40000, 2.0, ["--fuel-pct", "50"]), "XB-70": (30000, 1.2, ["--afterburner"]),
     "ZLT-NT": (1000, 0.05, []), "ah1s": (1000, 0.1, []), "ball": (1000, 0.1, []), "ballx": (1000, 0.1, []),
     "blank": (1000, 0.1, []), "c172p": (5000, 0.15, []), "c172r": (5000, 0.15, []), "c172x": (5000, 0.15, []),
     "c182": (5000, 0.17, []), "c310": (8000, 0.25, []), "dr1": (3000, 0.1, []), "f104": (20000, 0.8, []),
     "f15": (20000, 0.8, []), "f16": (20000, 0.8, []), "f22": (30000, 0.9, []), "fokker100": (25000, 0.7, []),
-    "fokker50": (15000, 0.4, []), "global5000": (35000, 0.8, []), "minisgs": (3000, 0.08, ["--gamma-deg", "-3"]),
+    "fokker50": (15000, 0.4, []), "global5000": (35000, 0.8, []), "minisgs": (3000, 0.08, ["--glide"]),
     "mk82": (10000, 0.6, []), "p51d": (10000, 0.45, []), "pa28": (5000, 0.15, []),
-    "paraglider": (1000, 0.03, ["--gamma-deg", "-6"]), "pc7": (10000, 0.35, []), "pogo-jsbsim": (5000, 0.15, []),
-    "sgs126": (3000, 0.08, ["--gamma-deg", "-3"]), "sgs233": (3000, 0.08, ["--gamma-deg", "-3"]),
+    "paraglider": (1000, 0.03, ["--glide"]), "pc7": (10000, 0.35, []), "pogo-jsbsim": (5000, 0.15, []),
+    "sgs126": (3000, 0.08, ["--glide"]), "sgs233": (3000, 0.08, ["--glide"]),
     "t6texan2": (10000, 0.35, []), "weather-balloon": (3000, 0.02, []), "wrightFlyer1903": (100, 0.04, []),
-    "x24b": (40000, 0.8, ["--gamma-deg", "-10"]),
+    "x24b": (40000, 0.8, ["--glide"]),
 }
 DEFAULT = (10000, 0.3, [])
 SHIPPED_ADAPTERS = ("f16", "f104", "F4N", "f15")

@@ -37,6 +37,9 @@ def add_arguments(p) -> None:
     p.add_argument("--throttle", type=float, default=None,
                    help="fix every throttle (0..2) and trim with the speed hold on (default: throttle trimmed)")
     p.add_argument("--afterburner", action="store_true", help="fix the throttle at full afterburner (speed hold on)")
+    p.add_argument("--glide", action="store_true",
+                   help="trim descending at the angle where the speed hold carries nothing (gliders; throttle fixed, "
+                        "0 unless --throttle; --gamma-deg is the first guess)")
     p.add_argument("--fuel-pct", type=float, default=None, help="fill every tank to this percentage of capacity")
     p.add_argument("--pointmass-lb", action="append", default=[], metavar="INDEX=LB",
                    help="weight of point mass INDEX, lb (payload; repeatable)")
@@ -94,7 +97,7 @@ def _importer_kwargs(args) -> dict:
                 step_checks=not args.no_step_check, linear=args.linear,
                 rate_terms=not args.without_rate_terms, jsbsim_root=args.root, generic=bool(args.generic),
                 surface_deg=_pairs(args.surface_deg, "--surface-deg", _deg_range) or None,
-                set_props=_pairs(args.set, "--set", _finite) or None, trim=trim)
+                set_props=_pairs(args.set, "--set", _finite) or None, trim=trim, glide=bool(args.glide))
 
 
 def run(args) -> None:

@@ -267,7 +267,8 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
                   out: str | Path | None = None, root_dir: str | Path | None = None, step_checks: bool = True,
                   name: str | None = None, linear: bool = False, rate_terms: bool = True,
                   jsbsim_root: str | Path | None = None, generic: bool = False, surface_deg: dict | None = None,
-                  set_props: dict | None = None, trim: nv.TrimOptions | None = None) -> ImportResult:
+                  set_props: dict | None = None, trim: nv.TrimOptions | None = None,
+                  glide: bool = False) -> ImportResult:
     """Trim a JSBSim aircraft and extract its pss airplane file (see the module docstring).
 
     Parameters
@@ -289,6 +290,9 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     surface_deg : generic adapter: property -> (min, max) deg, for surfaces whose range no FCS states.
     set_props : generic adapter: property -> value set after loading (inputs FlightGear provides).
     trim : :class:`~pss.jsbsim_bridge.native.TrimOptions` (flight-path angle, throttle, fuel, payload).
+    glide : trim descending at the flight-path angle where the speed hold carries nothing
+        (:func:`glide_trim`; gliders), starting from ``trim.gamma_deg``; the angle found is recorded
+        as the trim's ``gamma_deg``.
     """
     import jsbsim
 
@@ -307,7 +311,12 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     checks: list[Check] = []
     with quiet_jsbsim() as log:
         fdm = nv.build_native_fdm(ad, root, log=log)
-        trim = nv.trim_native(fdm, ad, float(altitude_ft), float(mach), options)
+        if glide:
+            trim, options, held = glide_trim(fdm, ad, float(altitude_ft), float(mach), options)
+            warns.append(f"glide: trimmed at the flight-path angle {options.gamma_deg:.3f} deg, where the speed hold "
+                         f"carries {held:.3g} lb (throttle fixed at {options.throttle:g})")
+        else:
+            trim = nv.trim_native(fdm, ad, float(altitude_ft), float(mach), options)
         fdm.set_trim_status(True)
         J = nv.inertia_tensor(fdm)
         I, T, eps = principal_axes(J)
@@ -610,6 +619,60 @@ def default_condition(aircraft: str, root: str | Path | None = None) -> tuple[fl
                             f"above {AIRBORNE_AGL_FT:g} ft, so there is no condition of its own to default to)")
     name, h, m = conds[0]
     return h, m, f"aircraft/{aircraft}/{name}"
+
+
+#: The glide trim stops when the speed hold's force is below this fraction of the weight.
+GLIDE_TOL = 1e-4
+GLIDE_ITERATIONS = 6
+
+
+def hold_force(fdm) -> float:
+    """The speed hold's force along the velocity, lb (positive forward): the external reactions on the
+    wind x axis after a trim with the hold on."""
+    a, b = fdm["aero/alpha-rad"], fdm["aero/beta-rad"]
+    v = (math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b))
+    f = (fdm["forces/fbx-external-lbs"], fdm["forces/fby-external-lbs"], fdm["forces/fbz-external-lbs"])
+    return float(sum(x * y for x, y in zip(f, v)))
+
+
+def glide_trim(fdm, ad: nv.Adapter, altitude_ft: float, mach: float, options: nv.TrimOptions):
+    """The descending trim at which the speed hold carries nothing: thrust (at the fixed throttle) plus
+    the weight's component along the path balance the drag.
+
+    Along the velocity, ``T - D - W sin(gamma) + H = 0`` with ``H`` the hold's force
+    (:func:`hold_force`); each trim at ``gamma`` gives ``H``, and ``sin(gamma) - H/W`` is the next
+    flight-path angle (exact for a drag that does not change with it), until ``|H|`` is below
+    :data:`GLIDE_TOL` of the weight.
+
+    Parameters
+    ----------
+    fdm : the open-loop variant, loaded.
+    ad : its adapter.
+    altitude_ft, mach : the condition.
+    options : the trim options (``throttle`` fixed, 0 when None; ``gamma_deg`` the first guess).
+
+    Returns
+    -------
+    (NativeTrim, TrimOptions with the glide's gamma_deg, the hold's remaining force in lb).
+
+    Raises
+    ------
+    TrimError if the glide is steeper than the trim allows (30 deg) or does not converge.
+    """
+    opts = replace(options, throttle=0.0 if options.throttle is None else options.throttle)
+    for _ in range(GLIDE_ITERATIONS):
+        tr = nv.trim_native(fdm, ad, altitude_ft, mach, opts)
+        H, W = hold_force(fdm), fdm["inertia/weight-lbs"]
+        if abs(H) <= GLIDE_TOL * W:
+            return tr, opts, H
+        s = math.sin(math.radians(opts.gamma_deg)) - H / W
+        if not abs(s) <= math.sin(math.radians(30.0)):
+            raise nv.TrimError(f"{ad.aircraft}: the glide at {altitude_ft:g} ft, Mach {mach:g} (throttle {opts.throttle:g}) "
+                               f"would need a flight-path angle of {math.degrees(math.asin(max(-1, min(1, s)))):.1f} "
+                               "deg, beyond the 30 deg the trim allows: try a lower Mach number or --throttle")
+        opts = replace(opts, gamma_deg=math.degrees(math.asin(s)))
+    raise nv.TrimError(f"{ad.aircraft}: the glide trim at {altitude_ft:g} ft, Mach {mach:g} did not settle in "
+                       f"{GLIDE_ITERATIONS} trims (speed hold force {H:.4g} lb of a weight of {W:.4g} lb)")
 
 
 def experiment_warning(ad: nv.Adapter, altitude_ft: float, mach: float) -> str:

@@ -403,9 +403,12 @@ def generic_adapter(aircraft: str, altitude_ft: float, mach: float, work_dir: st
     work_dir = Path(work_dir)
     res = probe_signs(aircraft, jroot, driven, altitude_ft, mach, dict(set_props or {}), work_dir)
     warns = []
-    if res["filled"]:
+    # the speed hold of the open-loop variant reads forces/fb?-prop-lbs, which a model without
+    # engines (a glider) never defines: 0 is their value there, and the model reads none of them
+    named = [p for p in res["filled"] if not re.fullmatch(r"forces/fb[xyz]-prop-lbs", p)]
+    if named:
         warns.append(f"{aircraft} reads properties that none of its files defines (inputs FlightGear provides), set "
-                     f"to 0: {', '.join(res['filled'])}; give other values with --set PROP=VALUE")
+                     f"to 0: {', '.join(named)}; give other values with --set PROP=VALUE")
     held = [f.prop for f in found if not f.control]
     surfaces = {}
     for f in driven:

@@ -145,3 +145,23 @@ def test_without_a_condition_the_cli_takes_the_reset_file_or_says_what_to_give(t
         err = capsys.readouterr().err.strip()
         assert code == 2 and words in err and len(err.splitlines()) == 1
     assert imp.default_condition("x24b")[2] == "aircraft/x24b/reset00.xml"
+
+
+def test_a_glider_trims_at_its_glide_angle_with_nothing_held(tmp_path):
+    # sgs126 has no engine: in the glide the weight's component along the path balances the drag,
+    # sin(gamma) = (F_aero . v_hat) / W, read here from JSBSim's own aerodynamic forces at the trim;
+    # the speed hold's force left is below 1e-4 of the weight (GLIDE_TOL), hence the 1e-4 rad bound
+    res = imp.import_jsbsim("sgs126", 3000, 0.08, alpha_deg=SMALL_GRID, root_dir=tmp_path, step_checks=False,
+                            glide=True)
+    gamma = math.radians(res.trim.options.gamma_deg)
+    assert gamma < 0 and res.source["trim"]["gamma_deg"] == res.trim.options.gamma_deg
+    model = nv.NativeModel.from_import(res)
+    with quiet_jsbsim() as log:
+        fdm, tr = model._fdm(nv.DEFAULT_RATE_HZ, nv.DEFAULT_INTEGRATOR, log)
+        a, b = fdm["aero/alpha-rad"], fdm["aero/beta-rad"]
+        v = (math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b))
+        along = sum(fdm[f"forces/fb{ax}-aero-lbs"] * c for ax, c in zip("xyz", v))
+        assert math.asin(along / fdm["inertia/weight-lbs"]) == pytest.approx(gamma, abs=1e-4)
+        assert abs(imp.hold_force(fdm)) <= imp.GLIDE_TOL * fdm["inertia/weight-lbs"]
+    assert all(c.ok for c in res.checks), imp.check_table(res)
+    assert not any("forces/fbx-prop-lbs" in w for w in res.warnings)
