@@ -435,6 +435,12 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
         "aileron-to-lift z_da": dict(value=at0["z_da"], relative=abs(at0["z_da"]) / max(abs(at0["z_de"]), 1e-9),
                                      against="z_de"),
         "aileron-to-pitch M_da": dict(value=at0["M_da"], relative=abs(at0["M_da"]) / abs(at0["M_de"]), against="M_de"),
+        # pitch from roll and yaw rates (a rotary engine's or propeller's gyroscopic moment): the
+        # pitch equation of (A2) holds only M_q and the inertial coupling
+        "roll-rate-to-pitch M_p": dict(value=at0["_M_p"], relative=abs(at0["_M_p"]) / max(abs(at0["M_q"]), 1e-12),
+                                       against="M_q"),
+        "yaw-rate-to-pitch M_r": dict(value=at0["_M_r"], relative=abs(at0["_M_r"]) / max(abs(at0["M_q"]), 1e-12),
+                                      against="M_q"),
     }
     for k, v in beta_nl.items():
         missing[f"beta nonlinearity {k}"] = dict(
