@@ -760,9 +760,17 @@ def require_rigid_body(aircraft: str, J: np.ndarray) -> None:
 
 # --- step responses against the original model -----------------------------------------------------
 def step_check(res: ImportResult, t_end: float = 3.0) -> list[Check]:
-    """1 deg aileron step and 1 deg elevator step: imported file (Appendix A) vs the original model."""
+    """1 deg aileron step and 1 deg elevator step: imported file (Appendix A) vs the original model.
+
+    The original model runs with its fuel frozen (the file's mass is the trim's), and the peaks are
+    compared while alpha stays inside the imported grid (beyond it the file holds its end values).
+    """
     rows = []
+    # the file's mass is the trim's: the original model runs with its fuel frozen (a rocket at full
+    # thrust, the X15's, burns 3 % of its mass in 3 s)
     model = nv.NativeModel.from_import(res)
+    model = replace(model, adapter=replace(model.adapter, init_properties={**model.adapter.init_properties,
+                                                                          "propulsion/fuel_freeze": 1.0}))
     specs = (("da", ("p", "r", "beta_deg"), Schedule.from_deg(1.0, 0.0, 0.0, None)),
              ("de", ("q", "alpha_deg"), Schedule.from_deg(0.0, 1.0, 0.0, None)))
     batch = simulate_batch(res.airplane, [s for _, _, s in specs], t_end=t_end, model="appendix_a")
@@ -790,6 +798,7 @@ def step_check(res: ImportResult, t_end: float = 3.0) -> list[Check]:
             errs.append((col, pa, pj, abs(pa - pj) / max(pj, 1e-12)))
         worst = max(e[3] for e in errs)
         detail = ", ".join(f"{c} {pa:.4g} vs JSBSim {pj:.4g} ({e:.1%})" for c, pa, pj, e in errs) + window
+        detail += "; JSBSim's fuel frozen"
         rows.append(Check(f"step: 1 deg {ctl}, {t_end:g} s, worst relative error of peak " + "/".join(cols),
                           worst, 0.10, worst <= 0.10, detail))
     return rows

@@ -165,3 +165,14 @@ def test_a_glider_trims_at_its_glide_angle_with_nothing_held(tmp_path):
         assert abs(imp.hold_force(fdm)) <= imp.GLIDE_TOL * fdm["inertia/weight-lbs"]
     assert all(c.ok for c in res.checks), imp.check_table(res)
     assert not any("forces/fbx-prop-lbs" in w for w in res.warnings)
+
+
+def test_the_step_checks_run_the_original_model_at_the_files_mass(tmp_path):
+    # the X15's rocket at full thrust burns about 3 % of its mass in the 3 s of a step; the file's
+    # mass is the trim's, so JSBSim's fuel is frozen (the aileron step's small sideslip was 10.5 %
+    # off with the fuel burning)
+    res = imp.import_jsbsim("X15", 40000, 2.0, alpha_deg=SMALL_GRID, root_dir=tmp_path,
+                            trim=nv.TrimOptions(fuel_pct=50.0, throttle=1.0))
+    steps = [c for c in res.checks if c.name.startswith("step:")]
+    assert len(steps) == 2 and all(c.ok for c in steps), imp.check_table(res)
+    assert all("fuel frozen" in c.detail for c in steps)
