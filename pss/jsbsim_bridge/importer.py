@@ -775,10 +775,15 @@ def step_check(res: ImportResult, t_end: float = 3.0) -> list[Check]:
              ("de", ("q", "alpha_deg"), Schedule.from_deg(0.0, 1.0, 0.0, None)))
     batch = simulate_batch(res.airplane, [s for _, _, s in specs], t_end=t_end, model="appendix_a")
     grid = res.grid_values.get("alpha_deg")
+    # the original model's own drift from its trim without any input (engines settling from the
+    # trim's steady state: the pc7's rolls at 0.1 rad/s in 3 s), reported beside the checks; the
+    # file's is 0
+    j0 = model.simulate(Schedule.from_deg(0.0, 0.0, 0.0, None), t_end)
+    drift = max(float(np.max(np.abs(j0[c].to_numpy() - j0[c].iloc[0]))) for c in ("p", "q", "r"))
     for i, (ctl, cols, sched) in enumerate(specs):
         a = batch.frame(i)
         j = model.simulate(sched, t_end)
-        n = min(len(a), len(j))
+        n = min(len(a), len(j), len(j0))
         a_js, a_pss = j["alpha_deg"].to_numpy()[:n], a["alpha_deg"].to_numpy()[:n]
         window = ""
         if grid:
@@ -798,7 +803,7 @@ def step_check(res: ImportResult, t_end: float = 3.0) -> list[Check]:
             errs.append((col, pa, pj, abs(pa - pj) / max(pj, 1e-12)))
         worst = max(e[3] for e in errs)
         detail = ", ".join(f"{c} {pa:.4g} vs JSBSim {pj:.4g} ({e:.1%})" for c, pa, pj, e in errs) + window
-        detail += "; JSBSim's fuel frozen"
+        detail += f"; JSBSim's fuel frozen; its drift without input: max |p|, |q|, |r| {drift:.2g} rad/s"
         rows.append(Check(f"step: 1 deg {ctl}, {t_end:g} s, worst relative error of peak " + "/".join(cols),
                           worst, 0.10, worst <= 0.10, detail))
     return rows
