@@ -64,6 +64,8 @@ VARIES = 0.02
 #: non-dimensional rates (p b/2V, q c/2V, r b/2V).
 STEPS = {"beta": math.radians(1.0), "control": math.radians(0.5), "rate_hat": 0.005,
          "alphadot_hat": 0.005, "alpha_secant_min": math.radians(0.25)}
+#: Products of inertia out of the plane of symmetry, relative to Iy, above which the import warns.
+ASYMMETRY = 0.01
 #: A missing term is reported as significant above this relative size.
 SIGNIFICANT = 0.05
 
@@ -109,10 +111,26 @@ class ImportResult:
 def principal_axes(J: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     """(I (3,), T (3, 3), eps): principal inertias, body-to-principal rotation, x-axis angle (rad).
 
-    Rows of T are unit eigenvectors of J, ordered and signed so that row k points along body
-    axis k (positive diagonal), with det T = +1.
+    The axes are those of the airplane's plane of symmetry, as the equations of Appendix A assume:
+    the products Ixy and Iyz that break the symmetry (a pilot or a tank off the centre line) are
+    dropped (:func:`asymmetric_products` gives their size), so the principal y axis is the body y
+    axis and T is a rotation about it by ``eps``. Rows of T point along the body axis each is
+    closest to (positive diagonal), det T = +1.
+
+    Parameters
+    ----------
+    J : inertia tensor in JSBSim body axes, slug ft^2 (``get_mass_balance().get_J()``).
+
+    Returns
+    -------
+    I : principal inertias (Ix, Iy, Iz), slug ft^2.
+    T : body-to-principal rotation, ``v_p = T v_b``.
+    eps : angle of the principal x axis below the body x axis (toward +z body), rad.
     """
-    w, V = np.linalg.eigh(np.asarray(J, float))
+    J = np.asarray(J, float)
+    Jsym = J.copy()
+    Jsym[0, 1] = Jsym[1, 0] = Jsym[1, 2] = Jsym[2, 1] = 0.0
+    w, V = np.linalg.eigh(Jsym)
     order = [int(np.argmax(np.abs(V[k, :]))) for k in range(3)]
     if sorted(order) != [0, 1, 2]:
         raise ImportCheckError(f"the principal axes of the inertia tensor {J.tolist()} are not near the body axes")
@@ -122,6 +140,12 @@ def principal_axes(J: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     I = np.array([w[order[k]] for k in range(3)])
     eps = math.atan2(T[0, 2], T[0, 0])  # principal x = (cos eps, 0, sin eps) in body axes
     return I, T, eps
+
+
+def asymmetric_products(J: np.ndarray) -> float:
+    """max(|Ixy|, |Iyz|) / Iy of the inertia tensor ``J``: the asymmetry :func:`principal_axes` drops."""
+    J = np.asarray(J, float)
+    return float(max(abs(J[0, 1]), abs(J[1, 2])) / J[1, 1])
 
 
 class _Probe:
@@ -243,7 +267,8 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
                   out: str | Path | None = None, root_dir: str | Path | None = None, step_checks: bool = True,
                   name: str | None = None, linear: bool = False, rate_terms: bool = True,
                   jsbsim_root: str | Path | None = None, generic: bool = False, surface_deg: dict | None = None,
-                  set_props: dict | None = None, trim: nv.TrimOptions | None = None) -> ImportResult:
+                  set_props: dict | None = None, trim: nv.TrimOptions | None = None,
+                  glide: bool = False) -> ImportResult:
     """Trim a JSBSim aircraft and extract its pss airplane file (see the module docstring).
 
     Parameters
@@ -265,6 +290,9 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     surface_deg : generic adapter: property -> (min, max) deg, for surfaces whose range no FCS states.
     set_props : generic adapter: property -> value set after loading (inputs FlightGear provides).
     trim : :class:`~pss.jsbsim_bridge.native.TrimOptions` (flight-path angle, throttle, fuel, payload).
+    glide : trim descending at the flight-path angle where the speed hold carries nothing
+        (:func:`glide_trim`; gliders), starting from ``trim.gamma_deg``; the angle found is recorded
+        as the trim's ``gamma_deg``.
     """
     import jsbsim
 
@@ -283,7 +311,12 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     checks: list[Check] = []
     with quiet_jsbsim() as log:
         fdm = nv.build_native_fdm(ad, root, log=log)
-        trim = nv.trim_native(fdm, ad, float(altitude_ft), float(mach), options)
+        if glide:
+            trim, options, held = glide_trim(fdm, ad, float(altitude_ft), float(mach), options)
+            warns.append(f"glide: trimmed at the flight-path angle {options.gamma_deg:.3f} deg, where the speed hold "
+                         f"carries {held:.3g} lb (throttle fixed at {options.throttle:g})")
+        else:
+            trim = nv.trim_native(fdm, ad, float(altitude_ft), float(mach), options)
         fdm.set_trim_status(True)
         J = nv.inertia_tensor(fdm)
         I, T, eps = principal_axes(J)
@@ -300,8 +333,10 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
         F0, M0 = probe(a0)
         Z0, Y0 = probe.ZY(a0, 0.0, F0)
         g_h = fdm["accelerations/gravity-ft_sec2"]
-        # trim residuals of the pss model at q = 0: alpha-dot force+gravity, pitch moment
-        res_z = Z0 + g_h / V * math.cos(th0)
+        # trim residuals of the pss model at q = 0: alpha-dot force+gravity, pitch moment; the weight
+        # term of the exact wind-axis alpha-dot at phi = beta = 0 is (g/V)(cos theta cos alpha +
+        # sin theta sin alpha) = (g/V) cos(theta0 - alpha0), the cosine of the flight-path angle
+        res_z = Z0 + g_h / V * math.cos(th0 - a0)
         res_m = M0[1] / I[1]
         res_l, res_n = M0[0] / I[0], M0[2] / I[2]
         checks.append(Check("trim: JSBSim accelerations (max |udot|,|wdot| ft/s^2)",
@@ -310,10 +345,15 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
         rmax = max(abs(res_z), abs(res_m), abs(res_l), abs(res_n))
         checks.append(Check("trim: pss residual at q = 0 (max of alpha-dot 1/s, moments/I rad/s^2)", rmax, 1e-3,
                             rmax <= 1e-3, f"alpha-dot {res_z:.2e}, M/Iy {res_m:.2e}, L/Ix {res_l:.2e}, N/Iz {res_n:.2e}"))
+        asym = asymmetric_products(J)
+        if asym > ASYMMETRY:
+            warns.append(f"inertia: products Ixy {-J[0, 1]:.1f}, Iyz {-J[1, 2]:.1f} slug ft^2 ({asym:.1%} of Iy) break "
+                         "the plane of symmetry that the equations assume; they are dropped")
         tri = min(I[0] + I[1] - I[2], I[1] + I[2] - I[0], I[2] + I[0] - I[1]) / max(I)
         checks.append(Check("inertia: triangle margin min(Ix+Iy-Iz, ...)/max(I)", tri, 0.0, tri > 0,
                             f"Ix {I[0]:.1f}, Iy {I[1]:.1f}, Iz {I[2]:.1f} slug ft^2 (XML/J: Ixx {J[0, 0]:.1f}, "
-                            f"Ixz {-J[0, 2]:.1f}); eps {math.degrees(eps):+.4f} deg"))
+                            f"Ixz {-J[0, 2]:.1f}); eps {math.degrees(eps):+.4f} deg; dropped products max(|Ixy|, "
+                            f"|Iyz|)/Iy {asym:.2%}"))
         grid = np.radians(grid_deg)
         rows = [_local(probe, float(a), I, STEPS, b, c, a0, F0, M0, Z0) for a in grid]
         at0 = _local(probe, a0, I, STEPS, b, c, a0, F0, M0, Z0)
@@ -395,6 +435,12 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
         "aileron-to-lift z_da": dict(value=at0["z_da"], relative=abs(at0["z_da"]) / max(abs(at0["z_de"]), 1e-9),
                                      against="z_de"),
         "aileron-to-pitch M_da": dict(value=at0["M_da"], relative=abs(at0["M_da"]) / abs(at0["M_de"]), against="M_de"),
+        # pitch from roll and yaw rates (a rotary engine's or propeller's gyroscopic moment): the
+        # pitch equation of (A2) holds only M_q and the inertial coupling
+        "roll-rate-to-pitch M_p": dict(value=at0["_M_p"], relative=abs(at0["_M_p"]) / max(abs(at0["M_q"]), 1e-12),
+                                       against="M_q"),
+        "yaw-rate-to-pitch M_r": dict(value=at0["_M_r"], relative=abs(at0["_M_r"]) / max(abs(at0["M_q"]), 1e-12),
+                                      against="M_q"),
     }
     for k, v in beta_nl.items():
         missing[f"beta nonlinearity {k}"] = dict(
@@ -410,7 +456,7 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
                      f"{SIGNIFICANT:g}): " + "; ".join(f"{k} = {v['value']:.4g} ({v['relative']:.1%} of {v['against']})"
                                                        for k, v in sig.items()))
     if ad.is_experiment:
-        warns.append(f"EXPERIMENT: authority extended for {', '.join(ad.extend_authority)}: {ad.experiment}")
+        warns.append(experiment_warning(ad, altitude_ft, mach))
     airplane_name = name or f"jsbsim_{aircraft}_h{int(round(altitude_ft))}_M{mach:g}".replace(".", "p")
     src = dict(aircraft=aircraft, altitude_ft=float(altitude_ft), mach=float(mach), adapter=ad.source,
                adapter_sha256=hashlib.sha256(Path(ad.source).read_bytes()).hexdigest()[:16],
@@ -473,6 +519,191 @@ def open_loop_root(aircraft: str, altitude_ft: float, mach: float, root_dir: str
     return ad, nv.write_private_root(ad, root_dir), warns
 
 
+#: A reset file is a flight condition when it starts this high above its terrain (ft) and this fast (ft/s).
+AIRBORNE_AGL_FT = 100.0
+AIRBORNE_SPEED_FPS = 10.0
+_SPEED_UNITS = {"FT/SEC": 1.0, "FT/S": 1.0, "KTS": 1.6878098571, "M/SEC": 3.280839895, "M/S": 3.280839895}
+_LENGTH_UNITS = {"FT": 1.0, "M": 3.280839895, "IN": 1.0 / 12.0}
+
+
+def isa(h_ft: float) -> tuple[float, float]:
+    """(temperature R, pressure psf) of the 1976 standard atmosphere up to 104,987 ft (its first three
+    layers), at the geometric altitude ``h_ft`` (converted to geopotential, as JSBSim does)."""
+    r_earth = 20855531.5  # ft, the US 1976 standard's Earth radius
+    h = r_earth * h_ft / (r_earth + h_ft)
+    if h <= 36089.24:
+        T = 518.67 - 0.00356616 * h
+        return T, 2116.22 * (T / 518.67) ** 5.2559
+    if h <= 65616.8:
+        return 389.97, 472.68 * math.exp(-(h - 36089.24) / 20805.8)
+    T = 389.97 + 0.000548640 * (h - 65616.8)
+    return T, 114.345 * (T / 389.97) ** -34.1632
+
+
+def _mach_of(v_fps: float, h_ft: float, calibrated: bool = False) -> float:
+    T, p = isa(h_ft)
+    a = math.sqrt(1.4 * 1716.49 * T)
+    if not calibrated:
+        return v_fps / a
+    a0, p0 = math.sqrt(1.4 * 1716.49 * 518.67), 2116.22
+    qc = p0 * ((1 + 0.2 * (v_fps / a0) ** 2) ** 3.5 - 1)  # subsonic pitot relation
+    return math.sqrt(5 * ((qc / p + 1) ** (2 / 7) - 1))
+
+
+def reset_conditions(aircraft: str, root: str | Path | None = None) -> list[tuple[str, float, float]]:
+    """The flight conditions of the aircraft's own reset files (``reset*.xml`` in its folder).
+
+    Each file is read with the XML check of :mod:`pss.jsbsim_bridge.xml_safety`; JSBSim's version-1
+    keys are taken as JSBSim takes them: ``altitude`` (or ``altitudeAGL``) above the terrain
+    ``elevation``, or ``altitudeMSL``; the speed from ``ubody``/``vbody``/``wbody``, ``vt``, ``vc``
+    (calibrated, through the standard atmosphere) or ``mach``. A file is kept when it starts
+    :data:`AIRBORNE_AGL_FT` above the terrain and faster than :data:`AIRBORNE_SPEED_FPS`.
+
+    Parameters
+    ----------
+    aircraft : the aircraft folder name.
+    root : the JSBSim root (default: the wheel's).
+
+    Returns
+    -------
+    [(file name, altitude ft above sea level, Mach number), ...] in file-name order.
+    """
+    from .xml_safety import parse_safely
+
+    jroot = Path(root).resolve() if root is not None else nv.shipped_root()
+    folder = jroot / "aircraft" / aircraft
+    out = []
+    for f in sorted(folder.glob("reset*.xml")):
+        tree = parse_safely(f, what=str(f.relative_to(jroot)))
+
+        def val(tag, units, default_unit):
+            el = tree.find(tag)
+            if el is None or not (el.text or "").strip():
+                return None
+            try:
+                x = float(el.text.strip())
+            except ValueError:
+                return None
+            return x * units.get((el.get("unit") or default_unit).upper(), float("nan"))
+
+        elev = val("elevation", _LENGTH_UNITS, "FT") or 0.0
+        msl = val("altitudeMSL", _LENGTH_UNITS, "FT")
+        agl = val("altitude", _LENGTH_UNITS, "FT")
+        agl = val("altitudeAGL", _LENGTH_UNITS, "FT") if agl is None else agl
+        if msl is not None:
+            h, agl = msl, msl - elev
+        elif agl is not None:
+            h = agl + elev
+        else:
+            continue
+        uvw = [val(k, _SPEED_UNITS, "FT/SEC") for k in ("ubody", "vbody", "wbody")]
+        mach = val("mach", {"": 1.0}, "")
+        if mach is None:
+            vc, vt = val("vc", _SPEED_UNITS, "KTS"), val("vt", _SPEED_UNITS, "KTS")
+            if vc is not None:
+                mach = _mach_of(vc, h, calibrated=True)
+            elif vt is not None:
+                mach = _mach_of(vt, h)
+            elif uvw[0] is not None:
+                mach = _mach_of(math.sqrt(sum((x or 0.0) ** 2 for x in uvw)), h)
+        if mach is None or not math.isfinite(mach) or not math.isfinite(h):
+            continue
+        if agl >= AIRBORNE_AGL_FT and mach * math.sqrt(1.4 * 1716.49 * isa(h)[0]) > AIRBORNE_SPEED_FPS \
+                and 0.01 <= mach < 5 and -1000 <= h <= 100000:
+            out.append((f.name, float(h), float(mach)))
+    return out
+
+
+def default_condition(aircraft: str, root: str | Path | None = None) -> tuple[float, float, str]:
+    """(altitude ft, Mach, where from): the first flight condition of :func:`reset_conditions`.
+
+    Raises :class:`ImportRefused` naming the reset files when none of them is in flight.
+    """
+    conds = reset_conditions(aircraft, root)
+    if not conds:
+        raise ImportRefused(f"{aircraft}: give --altitude-ft and --mach (none of its reset files starts in flight "
+                            f"above {AIRBORNE_AGL_FT:g} ft, so there is no condition of its own to default to)")
+    name, h, m = conds[0]
+    return h, m, f"aircraft/{aircraft}/{name}"
+
+
+#: The glide trim stops when the speed hold's force is below this fraction of the weight.
+GLIDE_TOL = 1e-4
+GLIDE_ITERATIONS = 6
+
+
+def hold_force(fdm) -> float:
+    """The speed hold's force along the velocity, lb (positive forward): the external reactions on the
+    wind x axis after a trim with the hold on."""
+    a, b = fdm["aero/alpha-rad"], fdm["aero/beta-rad"]
+    v = (math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b))
+    f = (fdm["forces/fbx-external-lbs"], fdm["forces/fby-external-lbs"], fdm["forces/fbz-external-lbs"])
+    return float(sum(x * y for x, y in zip(f, v)))
+
+
+def glide_trim(fdm, ad: nv.Adapter, altitude_ft: float, mach: float, options: nv.TrimOptions):
+    """The descending trim at which the speed hold carries nothing: thrust (at the fixed throttle) plus
+    the weight's component along the path balance the drag.
+
+    Along the velocity, ``T - D - W sin(gamma) + H = 0`` with ``H`` the hold's force
+    (:func:`hold_force`); each trim at ``gamma`` gives ``H``, and ``sin(gamma) - H/W`` is the next
+    flight-path angle (exact for a drag that does not change with it), until ``|H|`` is below
+    :data:`GLIDE_TOL` of the weight.
+
+    Parameters
+    ----------
+    fdm : the open-loop variant, loaded.
+    ad : its adapter.
+    altitude_ft, mach : the condition.
+    options : the trim options (``throttle`` fixed, 0 when None; ``gamma_deg`` the first guess).
+
+    Returns
+    -------
+    (NativeTrim, TrimOptions with the glide's gamma_deg, the hold's remaining force in lb).
+
+    Raises
+    ------
+    TrimError if the glide is steeper than the trim allows (30 deg) or does not converge.
+    """
+    opts = replace(options, throttle=0.0 if options.throttle is None else options.throttle)
+    for _ in range(GLIDE_ITERATIONS):
+        tr = nv.trim_native(fdm, ad, altitude_ft, mach, opts)
+        H, W = hold_force(fdm), fdm["inertia/weight-lbs"]
+        if abs(H) <= GLIDE_TOL * W:
+            return tr, opts, H
+        s = math.sin(math.radians(opts.gamma_deg)) - H / W
+        if not abs(s) <= math.sin(math.radians(30.0)):
+            raise nv.TrimError(f"{ad.aircraft}: the glide at {altitude_ft:g} ft, Mach {mach:g} (throttle {opts.throttle:g}) "
+                               f"would need a flight-path angle of {math.degrees(math.asin(max(-1, min(1, s)))):.1f} "
+                               "deg, beyond the 30 deg the trim allows: try a lower Mach number or --throttle")
+        opts = replace(opts, gamma_deg=math.degrees(math.asin(s)))
+    raise nv.TrimError(f"{ad.aircraft}: the glide trim at {altitude_ft:g} ft, Mach {mach:g} did not settle in "
+                       f"{GLIDE_ITERATIONS} trims (speed hold force {H:.4g} lb of a weight of {W:.4g} lb)")
+
+
+def experiment_warning(ad: nv.Adapter, altitude_ft: float, mach: float) -> str:
+    """The warning of an import whose adapter removes a stop (an authority extension), at its condition.
+
+    Parameters
+    ----------
+    ad : the adapter (``ad.is_experiment``).
+    altitude_ft, mach : the condition of the import.
+
+    Returns
+    -------
+    One line: the condition, each surface whose stop is removed with that stop in deg, and the
+    adapter's reason.
+    """
+    stops = []
+    for s in ad.surfaces:
+        if s.prop in ad.extend_authority:
+            stop = (f"stop {math.degrees(s.clip[0]):.4g} .. {math.degrees(s.clip[1]):.4g} deg removed" if s.clip
+                    else "no stop stated")
+            stops.append(f"{s.prop} ({stop})")
+    return (f"EXPERIMENT at {altitude_ft:g} ft, Mach {mach:g}: authority extended for {', '.join(stops)}: "
+            f"{ad.experiment}")
+
+
 def write_airplane_yaml(data: dict, out: str | Path, header: str = "") -> Path:
     """Write an imported airplane's mapping to ``out`` (the one airplane-file writer, in PyYAML's plain style)."""
     return write_airplane_file(data, out, header, literal_blocks=False, width=120, allow_unicode=True)
@@ -529,30 +760,50 @@ def require_rigid_body(aircraft: str, J: np.ndarray) -> None:
 
 # --- step responses against the original model -----------------------------------------------------
 def step_check(res: ImportResult, t_end: float = 3.0) -> list[Check]:
-    """1 deg aileron step and 1 deg elevator step: imported file (Appendix A) vs the original model."""
+    """1 deg aileron step and 1 deg elevator step: imported file (Appendix A) vs the original model.
+
+    The original model runs with its fuel frozen (the file's mass is the trim's), and the peaks are
+    compared while alpha stays inside the imported grid (beyond it the file holds its end values).
+    """
     rows = []
+    # the file's mass is the trim's: the original model runs with its fuel frozen (a rocket at full
+    # thrust, the X15's, burns 3 % of its mass in 3 s)
     model = nv.NativeModel.from_import(res)
+    model = replace(model, adapter=replace(model.adapter, init_properties={**model.adapter.init_properties,
+                                                                          "propulsion/fuel_freeze": 1.0}))
     specs = (("da", ("p", "r", "beta_deg"), Schedule.from_deg(1.0, 0.0, 0.0, None)),
              ("de", ("q", "alpha_deg"), Schedule.from_deg(0.0, 1.0, 0.0, None)))
     batch = simulate_batch(res.airplane, [s for _, _, s in specs], t_end=t_end, model="appendix_a")
+    grid = res.grid_values.get("alpha_deg")
+    # the original model's own drift from its trim without any input (engines settling from the
+    # trim's steady state: the pc7's rolls at 0.1 rad/s in 3 s), reported beside the checks; the
+    # file's is 0
+    j0 = model.simulate(Schedule.from_deg(0.0, 0.0, 0.0, None), t_end)
+    drift = max(float(np.max(np.abs(j0[c].to_numpy() - j0[c].iloc[0]))) for c in ("p", "q", "r"))
     for i, (ctl, cols, sched) in enumerate(specs):
         a = batch.frame(i)
         j = model.simulate(sched, t_end)
+        n = min(len(a), len(j), len(j0))
+        a_js, a_pss = j["alpha_deg"].to_numpy()[:n], a["alpha_deg"].to_numpy()[:n]
+        window = ""
+        if grid:
+            # beyond the grid the file holds its end values: compare only while both stay inside it
+            out = (np.minimum(a_js, a_pss) < grid[0]) | (np.maximum(a_js, a_pss) > grid[-1])
+            if out.any():
+                k = int(np.argmax(out))
+                n = max(k, 2)
+                window = (f"; compared over 0 .. {float(j['t'].iloc[n - 1]):.2f} s, until alpha leaves the "
+                          f"imported alpha grid {grid[0]:g} .. {grid[-1]:g} deg")
         errs = []
         for col in cols:
-            ya, yj = a[col].to_numpy(), j[col].to_numpy()
+            ya, yj = a[col].to_numpy()[:n], j[col].to_numpy()[:n]
             if col == "alpha_deg":
                 ya, yj = ya - ya[0], yj - yj[0]
             pa, pj = np.max(np.abs(ya)), np.max(np.abs(yj))
             errs.append((col, pa, pj, abs(pa - pj) / max(pj, 1e-12)))
         worst = max(e[3] for e in errs)
-        detail = ", ".join(f"{c} {pa:.4g} vs JSBSim {pj:.4g} ({e:.1%})" for c, pa, pj, e in errs)
-        grid = res.grid_values.get("alpha_deg")
-        a_js = j["alpha_deg"].to_numpy()
-        if grid and (a_js.min() < grid[0] or a_js.max() > grid[-1]):
-            # beyond the grid the file holds its end values: the comparison is outside the import
-            detail += (f"; JSBSim's alpha reaches {a_js.min() if a_js.min() < grid[0] else a_js.max():.1f} deg, "
-                       f"outside the imported alpha grid {grid[0]:g} .. {grid[-1]:g} deg")
+        detail = ", ".join(f"{c} {pa:.4g} vs JSBSim {pj:.4g} ({e:.1%})" for c, pa, pj, e in errs) + window
+        detail += f"; JSBSim's fuel frozen; its drift without input: max |p|, |q|, |r| {drift:.2g} rad/s"
         rows.append(Check(f"step: 1 deg {ctl}, {t_end:g} s, worst relative error of peak " + "/".join(cols),
                           worst, 0.10, worst <= 0.10, detail))
     return rows
