@@ -29,11 +29,22 @@ settings:
 studies:
   - name: f16_M1p2
     jsbsim: {aircraft: f16, altitude_ft: 20000, mach: 1.2}
+    predictor: [file, full]
     de_deg: [-2, 0, 2]
     da_range_deg: [0, 40]
+    bisection_tol_deg: 0.1
     paper: >-
       Not in the paper. The imported f16 (Appendix-B tables) has a basic-branch fold near 28-34 deg of
       aileron, past the real 21.5 deg stop: the adapter removes the stop (an experiment on the model).
+  - name: f15_M1p2
+    jsbsim: {aircraft: f15, altitude_ft: 20000, mach: 1.2, adapter: adapters/f15_aileron_extended.yaml}
+    predictor: [file, full]
+    de_deg: [0]
+    da_range_deg: [0, 70]
+    bisection_tol_deg: 0.1
+    paper: >-
+      Not in the paper. The imported f15 has a basic-branch fold near 52 deg of aileron (the full model:
+      near 45 deg), past the real 20 deg stop: the campaign's adapter removes the stop (an experiment).
   - name: f104_M0p8
     jsbsim: {aircraft: f104, altitude_ft: 20000, mach: 0.8}
     da_range_deg: [0, 20]   # the aileron stop (0.35 rad = 20 deg)
