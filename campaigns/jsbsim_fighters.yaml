@@ -30,6 +30,7 @@ studies:
   - name: f16_M1p2
     jsbsim: {aircraft: f16, altitude_ft: 20000, mach: 1.2}
     predictor: [file, full]
+    error_budget: true
     de_deg: [-2, 0, 2]
     da_range_deg: [0, 40]
     bisection_tol_deg: 0.1
@@ -39,6 +40,7 @@ studies:
   - name: f15_M1p2
     jsbsim: {aircraft: f15, altitude_ft: 20000, mach: 1.2, adapter: adapters/f15_aileron_extended.yaml}
     predictor: [file, full]
+    error_budget: true
     de_deg: [0]
     da_range_deg: [0, 70]
     bisection_tol_deg: 0.1

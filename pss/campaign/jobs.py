@@ -139,12 +139,10 @@ def judge(trajectory, schedule, window, ap, references: str = "file"):
     model's states do not lie on, so the full model's references name none."""
     if references == "full":
         # JSBSim's full model is loaded only for the runs that ask for it
+        from ..jsbsim_bridge.full_model_budget import full_model_references
         from ..jsbsim_bridge.full_model_predictor import FullModelPredictor
 
-        pr = FullModelPredictor.shared(ap)
-        refs = jump.References(ap, basic_fn=lambda ap_, da, de, dr, degree: pr.basic_state(da, de, dr),
-                               solve_fn=lambda ap_, da, de, dr, degree: pr.solve(da, de, dr), name_branches=False)
-        return jump.verdict(trajectory, schedule, window, refs)
+        return jump.verdict(trajectory, schedule, window, full_model_references(ap, FullModelPredictor.shared(ap)))
     return jump.verdict(trajectory, schedule, window, jump.References(ap))
 
 

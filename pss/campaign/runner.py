@@ -220,6 +220,7 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
     write_table(agreement, out / "tables" / "agreement")
     write_table(cases, out / "tables" / "cases")
     write_table(jump_sets_table(plan, store, names), out / "tables" / "jump_sets")
+    budgets = _error_budgets_up_to_date(lc, agreement, out, console)
     recs = _recordings_up_to_date(lc, plan, store, out, console) if recordings else {}
     stats["wall_s"] = time.perf_counter() - t0
     stats["workers"] = workers or (None if scheduler else default_workers())
@@ -231,6 +232,8 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
         manifest["calibration_report"] = cal
     if jump_maps:
         manifest["jump_maps"] = jump_maps
+    if budgets:
+        manifest["error_budget"] = budgets
     _atomic_write_bytes(out / "manifest.json", json.dumps(_jsonable(manifest), indent=1).encode())
     if report:
         manifest["report"] = str(_report_up_to_date(out, manifest, console))
@@ -332,6 +335,28 @@ def _recordings_up_to_date(lc: LoadedCampaign, plan: Plan, store: CaseStore, out
         return done
     done = write_recordings(lc, plan, store, out, console)
     stamp(out, "recordings", inputs, [out / rel for rel in done.values()], done)
+    return done
+
+
+def _error_budgets_up_to_date(lc: LoadedCampaign, agreement: pd.DataFrame, out: Path, console: Console) -> dict:
+    """The studies' error budgets (:mod:`pss.campaign.error_budget`) in ``tables/error_budget.*``, skipped
+    (the table reused) when the requests and the imported files are unchanged; {} when none is asked."""
+    from . import error_budget
+
+    reqs = error_budget.requests(lc, agreement)
+    if not reqs:
+        return {}
+    inputs = inputs_digest(out, ["imported/*.yaml"], {"error_budget": reqs})
+    done = up_to_date(out, "error_budget", inputs)
+    if isinstance(done, dict):
+        console.print(f"error budget: up to date ({len(reqs)} elevators; inputs unchanged), not recomputed")
+        return done
+    with console.status("error budget") as status:
+        df = error_budget.compute(lc, reqs, progress=lambda msg: status.update(f"error budget: {msg}"))
+    write_table(df, out / "tables" / "error_budget")
+    done = {"table": "tables/error_budget.parquet", "settings": len(reqs)}
+    stamp(out, "error_budget", inputs, [out / "tables" / "error_budget.parquet", out / "tables" / "error_budget.csv"],
+          done)
     return done
 
 

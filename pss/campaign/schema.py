@@ -552,6 +552,8 @@ class Study(BaseModel):
     # the PSS predictions: "file" (the airplane file's equations, always) and, for an airplane imported from
     # JSBSim, "full" (its full model: pss.jsbsim_bridge.full_model_predictor), against which jsbsim_native is judged
     predictor: tuple[Literal["file", "full"], ...] = ("file",)
+    # the error budget of each de (pss.jsbsim_bridge.full_model_budget, as `pss error-budget`): needs predictor full
+    error_budget: bool = False
     # per-study overrides of Settings (None: use the campaign's settings)
     checks: tuple[Check, ...] | None = None
     input: InputShape | None = None
@@ -1002,6 +1004,10 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
             raise CampaignError(f"{source}: studies[{i}].predictor: full needs an airplane imported from JSBSim "
                                 f"(give jsbsim: {{aircraft: ...}}); study {excerpt(s.name)} names airplane "
                                 f"{excerpt(s.airplane)}")
+        if s.error_budget and "full" not in s.predictor:
+            raise CampaignError(f"{source}: studies[{i}].error_budget: the error budget sets the extracted file "
+                                "against the full model; give the study predictor: [file, full] (study "
+                                f"{excerpt(s.name)})")
         if s.jsbsim is not None:
             _check_jsbsim(s.jsbsim, base_dir, f"{source}: studies[{i}].jsbsim")
             continue  # imported at plan time (pss.campaign.imports), into the run's output folder

@@ -44,6 +44,8 @@ COMMANDS = {
     "import-jsbsim": ("import_jsbsim", "extract an airplane file from one of JSBSim's own aircraft"),
     "full-model": ("full_model", "the PSS of a JSBSim aircraft's full model: checks, branches, folds, Hopf "
                                  "points, critical controls"),
+    "error-budget": ("error_budget", "what separates a JSBSim aircraft's PSS prediction from its original model's "
+                                     "onset: ingredients, step transient, weight terms, unexplained"),
     "jump-map": ("jump_map", "predicted critical aileron of a JSBSim aircraft over altitude x Mach, the stop "
                              "beside it, native onset at a sample"),
     "ensemble": ("ensemble", "airplane A-D as an ensemble: sample priors, accept PSS statements, run every "

@@ -530,3 +530,59 @@ def error_budget(model: FullModel, ap, de_deg: float, da_max_deg: float, *, nati
     rows.append((ROW_ERROR_FREE, nan, n_free - f_full, "the native onset by the rule-free test minus the full model's "
                                                        "prediction"))
     return ErrorBudget(float(de_deg), tuple(rows), thr)
+
+
+# --- the command's entry --------------------------------------------------------------------------------
+def budget_text(df) -> str:
+    """An error-budget table (:meth:`ErrorBudget.to_frame`, one or several elevators) as console text:
+    one block per elevator, aileron and change in deg to 0.001 (blank where there is none)."""
+    lines = []
+    f = lambda v: "" if not (isinstance(v, float) and math.isfinite(v)) else f"{v:+.3f}"
+    g = lambda v: "" if not (isinstance(v, float) and math.isfinite(v)) else f"{v:.3f}"
+    for de, sub in df.groupby("de_deg", sort=False):
+        lines += [f"de = {de:g} deg", f"  {'row':<40} {'da_deg':>8} {'change':>8}  what"]
+        for _, r in sub.iterrows():
+            lines.append(f"  {r['row']:<40} {g(r['da_deg']):>8} {f(r['change_deg']):>8}  {r['what']}")
+        lines.append("")
+    return "\n".join(lines).rstrip()
+
+
+def run_error_budget(ap, de_deg, da_max_deg: float = 45.0, *, native: bool = True, t_end: float = 10.0,
+                     progress: Callable[[str], None] | None = None, **kw):
+    """The error budget (:func:`error_budget`) of an imported airplane file at each elevator, as one table.
+
+    Parameters
+    ----------
+    ap : an airplane file imported from JSBSim (its provenance names the aircraft and condition).
+    de_deg : elevator values, deg from trim.
+    da_max_deg : the aileron range 0 .. this, deg.
+    native : run the original model (its rule-free and jump-rule onsets).
+    t_end : s, each run's length and the jump rule's window.
+    progress : called with a line of text at each stage.
+    **kw : further options of :func:`error_budget`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        :meth:`ErrorBudget.to_frame` of each elevator, stacked.
+
+    Raises
+    ------
+    NotSupported
+        ``ap`` was not imported from JSBSim.
+    """
+    import pandas as pd
+
+    from ..core.errors import NotSupported
+
+    if "jsbsim-source: " not in (getattr(ap, "provenance", "") or ""):
+        raise NotSupported(f"{getattr(ap, 'name', ap)}: the error budget needs an airplane imported from JSBSim "
+                           "(pss import-jsbsim); this file has no 'jsbsim-source:' line in its provenance")
+    model = FullModel.from_airplane(ap)
+    pr = FullModelPredictor(model, extracted=ap) if native else None
+    try:
+        frames = [error_budget(model, ap, float(de), float(da_max_deg), native=native, predictor=pr, t_end=t_end,
+                               progress=progress, **kw).to_frame() for de in np.atleast_1d(de_deg)]
+    finally:
+        model.close()
+    return pd.concat(frames, ignore_index=True)

@@ -1,8 +1,11 @@
-"""The error budget's decomposition: the extracted file plus the full model's ingredients.
+"""The error budget's decomposition: the extracted file plus the full model's ingredients; its onset
+tests; and the original model judged by both.
 
 Two identities, each against code the decomposition does not share: with no ingredient the equations are
 the extracted file's, so the continuation must find the basic fold that :mod:`pss.core.appendix_b` (rows
-of constant alpha, exact roots in p) finds; with all four the rates are the full model's.
+of constant alpha, exact roots in p) finds; with all four the rates are the full model's. The onset
+searches are checked against tests whose answer is known exactly; the original model's runs against the
+fold of its full model (below it the run stays, well above it the run jumps, by both tests).
 """
 
 from __future__ import annotations
@@ -17,7 +20,10 @@ jsbsim = pytest.importorskip("jsbsim")
 from pss.core import appendix_b  # noqa: E402
 from pss.jsbsim_bridge import importer as imp  # noqa: E402
 from pss.jsbsim_bridge.full_model import FullModel  # noqa: E402
-from pss.jsbsim_bridge.full_model_budget import INGREDIENTS, IngredientModel, simulate_full_model  # noqa: E402
+from pss.core.onset import DEPARTING  # noqa: E402
+from pss.jsbsim_bridge.full_model_budget import (INGREDIENTS, IngredientModel, NativeRuns,  # noqa: E402
+                                                 departure_onset_deg, first_onset_deg, full_model_references,
+                                                 propulsion_change, simulate_full_model)
 from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor  # noqa: E402
 
 
@@ -64,3 +70,45 @@ def test_gravity_free_step_settles_on_the_basic_state(f16):
     # the slowest mode of the basic state decays within the 10 s (its eigenvalues have real parts below
     # -0.5/s here): what remains after 10 s is far below 1e-3 of the roll rate
     assert np.allclose(run.x[-1, :5], x_basic, rtol=0, atol=1e-3 * abs(x_basic[0]))
+
+
+def test_first_onset_is_the_threshold_of_a_known_test():
+    """A test that departs from 23.37 deg on, and one that departs on [10.2, 12.9] and again from 30: the
+    search brackets each change to the tolerance and reports the first departing stretch's low end."""
+    on, res = first_onset_deg(lambda d: d >= 23.37, 0.0, 40.0, step_deg=1.0, tol_deg=0.05)
+    assert 23.37 <= on <= 23.37 + 0.05 + 1e-9
+    on2, res2 = first_onset_deg(lambda d: 10.2 <= d <= 12.9 or d >= 30.0, 0.0, 40.0, step_deg=1.0, tol_deg=0.05)
+    assert 10.2 <= on2 <= 10.25 + 1e-9 and len(res2.intervals) == 2
+    assert math.isnan(first_onset_deg(lambda d: False, 0.0, 40.0, step_deg=4.0)[0])
+    # an unresolved run counts as no jump within the window (pss.core.onset)
+    assert 20.0 <= first_onset_deg(lambda d: True if d >= 20 else DEPARTING if d >= 15 else False,
+                                   0.0, 40.0, 1.0, 0.05)[0] <= 20.05 + 1e-9
+
+
+def test_departure_onset_counts_a_run_that_left_the_tables_as_departed():
+    late = lambda d: 1.0 if d < 17.0 else math.nan  # from 17 deg on the runs leave the tables
+    assert 17.0 <= departure_onset_deg(late, 5.0, 0.0, 30.0, 1.0, 0.05) <= 17.05 + 1e-9
+
+
+def test_thrust_is_constant_at_held_speed_and_throttle(f16):
+    """The budget says thrust and engine moments are no ingredient of their own because JSBSim's propulsive
+    force and moment do not change with the state at the held speed and throttle: measured here at a
+    state far from trim (a turbofan's thrust depends on altitude, Mach and throttle only)."""
+    ap, fm = f16
+    dF, dM = propulsion_change(fm, [np.array([6.0, 0.4, 0.8, 0.15, -0.12])], [(0.5, 0.0, 0.0)])
+    # |thrust| ~ 1e4 lb: anything above roundoff (1e-6 of it) would be a real dependence on the state
+    assert dF < 1e-2 and dM < 1e-2
+
+
+def test_native_runs_stay_below_the_fold_and_jump_well_above_it(f16):
+    """The original model at 24 deg of aileron (8 deg below its full model's basic fold, 32.5 deg at de 0)
+    stays near its basic state; at 38 deg (5.5 deg past the fold, no basic state) it jumps, by the jump rule
+    with the full model's references and by the rule-free test (late p above the fold's p + 1 rad/s)."""
+    ap, fm = f16
+    pr = FullModelPredictor(fm, extracted=ap, multistart=False)
+    crit = pr.critical_controls(0.0, 0.0, (0.0, math.radians(40.0)))[0]
+    assert crit.critical_kind == "fold" and 31.5 < math.degrees(crit.da_critical) < 33.5
+    thr = crit.p_critical + 1.0
+    runs = NativeRuns(ap, 0.0, 10.0, full_model_references(ap, pr))
+    assert runs.jumps(24.0) is False and runs.late_p(24.0) < thr
+    assert runs.jumps(38.0) is True and runs.late_p(38.0) > thr
