@@ -45,9 +45,10 @@ SAME_BRANCH = 1e-2
 MULTISTART = {"p": (-0.7, -0.45, -0.2, 0.2, 0.45, 0.7), "dalpha": (0.0, 0.15, 0.4), "beta": (-0.3, 0.0, 0.3),
               "da": (0.5, 1.0)}
 #: :meth:`FullModelPredictor.solve` and :meth:`FullModelPredictor.labels` read the branches traced over
-#: |da| <= SOLVE_DA (rad; widened to the aileron asked for), one trace per (de, dr): every solve at that
+#: |da| <= SOLVE_DA (rad; widened to the aileron asked for in steps of SOLVE_STEP), one trace per (de, dr): every solve at that
 #: elevator reuses it, and a segment has one number (and one numeral) whatever aileron is solved for.
 SOLVE_DA = math.radians(45.0)
+SOLVE_STEP = math.radians(5.0)
 #: :meth:`FullModelPredictor.shared`: one predictor per imported airplane and process.
 _SHARED: dict = {}
 
@@ -468,7 +469,9 @@ class FullModelPredictor:
         return [self.bifurcations(de, dr, da_range) for de in des]
 
     def _solve_range(self, da: float) -> tuple[float, float]:
-        m = max(SOLVE_DA, abs(float(da)) + math.radians(1.0))
+        # beyond SOLVE_DA the range grows in whole steps of SOLVE_STEP, so that the solves at nearby ailerons
+        # (an onset search's) share one memoised trace instead of tracing the branches again at each
+        m = max(SOLVE_DA, SOLVE_STEP * math.ceil((abs(float(da)) + math.radians(1.0)) / SOLVE_STEP))
         return (-m, m)
 
     def solve(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5,
