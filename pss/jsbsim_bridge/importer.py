@@ -412,7 +412,7 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     if ad.is_experiment:
         warns.append(f"EXPERIMENT: authority extended for {', '.join(ad.extend_authority)}: {ad.experiment}")
     airplane_name = name or f"jsbsim_{aircraft}_h{int(round(altitude_ft))}_M{mach:g}".replace(".", "p")
-    src = dict(aircraft=aircraft, altitude_ft=float(altitude_ft), mach=float(mach), adapter=ad.source,
+    src = dict(aircraft=aircraft, altitude_ft=float(altitude_ft), mach=float(mach), adapter=str(Path(ad.source).resolve()),
                adapter_sha256=hashlib.sha256(Path(ad.source).read_bytes()).hexdigest()[:16],
                jsbsim=version, eps_rad=eps, T=T.tolist())
     if not options.is_default:

@@ -42,8 +42,10 @@ raises :class:`TrimError` naming the axis that failed and what may help.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
+import os
 import re
 import shutil
 import tempfile
@@ -846,6 +848,13 @@ class NativeModel:
                              "aircraft (no 'jsbsim-source:' line in its provenance), so it has no jsbsim_native model")
         src = json.loads(prov.split("jsbsim-source: ", 1)[1].splitlines()[0])
         ad = load_adapter(src["adapter"] if Path(src["adapter"]).is_file() else src["aircraft"])
+        want = src.get("adapter_sha256")
+        if want and hashlib.sha256(Path(ad.source).read_bytes()).hexdigest()[:16] != want:
+            # never run the original model through another adapter than the import's (a relative path read
+            # from another folder, an edited file): its surfaces, stops and experiments may differ
+            raise AdapterError(f"{ap.source or ap.name}: imported through the adapter {src['adapter']} (sha256 {want}); "
+                               f"{'that file differs now' if Path(src['adapter']).is_file() else 'no such file from ' + os.getcwd()}"
+                               f" and {ad.source} is another adapter: import the aircraft again (pss import-jsbsim)")
         if root_dir is None:
             root_dir = Path(ap.source).resolve().parent if ap.source and Path(ap.source).is_file() else \
                 Path(tempfile.mkdtemp(prefix="pss-native-"))

@@ -112,3 +112,24 @@ def test_native_runs_stay_below_the_fold_and_jump_well_above_it(f16):
     runs = NativeRuns(ap, 0.0, 10.0, full_model_references(ap, pr))
     assert runs.jumps(24.0) is False and runs.late_p(24.0) < thr
     assert runs.jumps(38.0) is True and runs.late_p(38.0) > thr
+
+
+def test_a_campaign_asks_one_budget_per_elevator_with_its_own_native_onset():
+    """``error_budget: true`` needs the full model; each elevator's request carries the campaign's own
+    jsbsim_native onset (the budget does not search it again), NaN where the search found no jump."""
+    import pandas as pd
+
+    from pss.campaign import error_budget as ceb
+    from pss.campaign.schema import CampaignError, parse_campaign
+
+    study = {"name": "f16", "jsbsim": {"aircraft": "f16", "altitude_ft": 20000, "mach": 1.2}, "de_deg": [-2, 0],
+             "da_range_deg": [0, 40], "error_budget": True}
+    base = {"name": "t", "settings": {"checks": ["gravity_free", "jsbsim_native"], "window": {"time_s": 8.0}}}
+    with pytest.raises(CampaignError, match=r"studies\[0\]\.error_budget: .*predictor: \[file, full\]"):
+        parse_campaign({**base, "studies": [study]})
+    lc = parse_campaign({**base, "studies": [{**study, "predictor": ["file", "full"]}]})
+    agr = pd.DataFrame({"study": ["f16", "f16", "f16"], "de_deg": [-2.0, 0.0, 0.0], "dr_deg": [0.0] * 3,
+                        "side": [1, 1, -1], "jsbsim_native_onset_da_deg": [30.1, math.nan, 5.0]})
+    reqs = ceb.requests(lc, agr)
+    assert [(r["de_deg"], r["da_max_deg"], r["t_end_s"]) for r in reqs] == [(-2.0, 40.0, 8.0), (0.0, 40.0, 8.0)]
+    assert reqs[0]["native_jump_deg"] == 30.1 and math.isnan(reqs[1]["native_jump_deg"])
