@@ -1,24 +1,36 @@
-# JSBSim's own fighters (issue 13): the PSS prediction from each shipped model's own aerodynamics
-# (imported on the fly into <out>/imported/ by pss.import_jsbsim), checked in that same original model
-# (jsbsim_native: open loop through its adapter, speed held) and in the two pss integrators of the
-# imported file. Nobody here chose these derivatives, so this is the test of the method we cannot tune.
+# JSBSim's own fighters: the PSS prediction from each shipped model's own aerodynamics (imported on the fly
+# into <out>/imported/ by pss.import_jsbsim), checked in that same original model (jsbsim_native: open loop
+# through its adapter, speed held) and in the two pss integrators of the imported file. Nobody here chose
+# these derivatives, so this is the test of the method we cannot tune.
 #
-# Sized to run in minutes: one side (da > 0), a 4 deg scan refined to 0.5 deg, no extra cases on the
-# f16 (the onset search's own bracketing runs are the recordings). The f16 needs the adapter's
-# authority extension past its 21.5 deg aileron stop (flagged as an EXPERIMENT in the run's notes).
-# Cost (measured 2026-12-16, 2 shared cores): 179 simulations, 464 s wall from scratch at load 7-9
-# before the rate terms, 1324 s at load ~8 with them (`pss run campaigns/jsbsim_fighters.yaml --out DIR`);
-# a rerun reuses imports and runs.
-# Result with the imported rate terms z_q, y_p, y_r, z_alphadot (first jumping |da|, deg; PSS basic fold
-# beside it): f16 de = -2: fold 27.41, Appendix A 28.0, gravity-free 27.41, JSBSim native 30.5; de = 0:
-# fold 29.72, 29.29 / 28.86 / 32.0; de = +2: fold 32.74, 31.0 / 30.5 / 34.37. Without the rate terms the
-# folds were 27.96 / 30.36 / 33.47 (the move is z_q's alone): the terms bring the imported file closer
-# to the original model's step responses but move the fold 0.6 deg further from its onset, so the
-# remaining 1.6-3.1 deg lie in what the equations still cannot hold (Mach, beta nonlinearity, the
-# flaperon's aileron-to-lift coupling). Every jump arrives at a stable PSS state of the imported file
-# (p 6.8-7.6 rad/s). f104 and F4N: no jump predicted, none found.
+# The f16 and the f15 (20,000 ft, Mach 1.2) have predictor: [file, full]: jsbsim_native is judged against
+# the full model (JSBSim evaluating the pseudosteady equations itself), with the full model's states as the
+# jump rule's references and destinations, and error_budget: true puts the error budget of each de in
+# tables/error_budget.* and the report. Both need the aileron stop removed (the f16 by its shipped adapter,
+# the f15 by adapters/f15_aileron_extended.yaml), flagged as an EXPERIMENT in the run's notes.
+# One side (da > 0), a 4 deg scan refined to 0.1 deg (0.5 deg for the f104 and F4N).
+# Cost (measured 2026-12-22, 2 shared cores at load 9-17): 280 simulations + 4 error budgets, 1328 s wall
+# from scratch (`pss run campaigns/jsbsim_fighters.yaml --out DIR --workers 2`); a rerun reuses everything.
+# Result (first jumping da, deg; native = jsbsim_native by the jump rule; full = the full model's critical
+# aileron; the rule-free test, late roll rate above the full model's critical p + 1 rad/s, from the budget):
+#   f16 de -2: file fold 27.41, full fold 29.71, native 30.14 (rule-free 30.12): native - full +0.43
+#   f16 de  0: file fold 29.72, full fold 32.54, native 32.00 (rule-free 31.98): native - full -0.54
+#   f16 de +2: file fold 32.74, full loses stability at 36.12 (Hopf at a table kink, no fold), native
+#              34.01 (rule-free 34.00): -2.11; the budget puts it in the step's transient (-2.63: a step
+#              leaves the basic state's basin before the Hopf point) less the weight terms (+0.44)
+#   f15 de  0: file fold 51.75, full fold 45.08, native 45.81 (rule-free 45.80): +0.73; the beta
+#              nonlinearity alone moves the file's fold by -6.67; the rest is the fold's ghost in the 10 s
+#              window (the native departs at 45.1 deg given 30 s, after 14.8 s), step transient +1.91 and
+#              weight terms -1.38
+#   per aircraft |native - full| over the checked points: f16 median 0.54, worst 2.11; f15 0.73 (one point)
+# The f15's jump rule and rule-free test agree with the full model's references: its runs past 45.8 deg
+# settle on the upper branch (p 6.5 rad/s, beta -8 deg) that the full model calls stable. With the extracted
+# file's references (no stable state there) the rule had fired only at 64 deg. The file's own integrators
+# past the file's fold (51.75) oscillate about that branch, which the file calls unstable, and are judged
+# unresolved up to 69 deg (a limit cycle is no destination of the rule). f104 and F4N: no jump predicted,
+# none found.
 name: jsbsim_fighters
-title: "JSBSim's f16, f104 and F4N: predicted jumps against the original models"
+title: "JSBSim's f16, f15, f104 and F4N: predicted jumps against the original models"
 settings:
   checks: [appendix_a, gravity_free, jsbsim_native]
   t_end_s: 10.0
