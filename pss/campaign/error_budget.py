@@ -13,9 +13,20 @@ import pandas as pd
 
 
 def requests(lc, agreement: pd.DataFrame) -> list[dict]:
-    """One request per (study with ``error_budget``, elevator): study, airplane key, de_deg, da_max_deg,
-    t_end_s (the study's window) and native_jump_deg (the campaign's jsbsim_native onset on the da > 0 side,
-    None when the study does not run that check: the budget then searches it itself)."""
+    """The budgets a run asks for.
+
+    Parameters
+    ----------
+    lc : the loaded campaign (:class:`~pss.campaign.schema.LoadedCampaign`).
+    agreement : the run's agreement table (:func:`pss.campaign.tables.agreement_table`).
+
+    Returns
+    -------
+    list of dict
+        One per (study with ``error_budget``, elevator): study, airplane key, de_deg, da_max_deg, t_end_s
+        (the study's window) and native_jump_deg (the campaign's jsbsim_native onset on the da > 0 side, NaN
+        where it found no jump; None when the study does not run that check: the budget searches it then).
+    """
     out = []
     for study in lc.campaign.studies:
         if not study.error_budget:
@@ -36,8 +47,20 @@ def requests(lc, agreement: pd.DataFrame) -> list[dict]:
 
 
 def compute(lc, reqs: list[dict], progress=None) -> pd.DataFrame:
-    """The budgets of ``reqs`` (:func:`requests`), stacked: the study and airplane name before the columns
-    of :meth:`~pss.jsbsim_bridge.full_model_budget.ErrorBudget.to_frame`."""
+    """The budgets of ``reqs``.
+
+    Parameters
+    ----------
+    lc : the loaded campaign (its imported airplanes).
+    reqs : :func:`requests`.
+    progress : called with a line of text at each stage (None: silent).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The budgets stacked: study and airplane name, then the columns of
+        :meth:`~pss.jsbsim_bridge.full_model_budget.ErrorBudget.to_frame`.
+    """
     from ..jsbsim_bridge.full_model import FullModel
     from ..jsbsim_bridge.full_model_budget import error_budget
 

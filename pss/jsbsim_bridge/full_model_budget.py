@@ -264,8 +264,18 @@ def departure_onset_deg(late_p: Callable[[float], float], p_threshold: float, lo
 
 def full_model_references(ap, pr: FullModelPredictor) -> jump.References:
     """The jump rule's references from the full model: its basic state, and its stable states as the
-    destinations (``ap``, the imported file, gives the trim incidence). Branch names are those of the
-    file's diagrams, on which the full model's states do not lie, so these references name none."""
+    destinations. Branch names are those of the file's diagrams, on which the full model's states do not
+    lie, so these references name none.
+
+    Parameters
+    ----------
+    ap : the imported airplane file (its trim incidence places the states).
+    pr : the full model's predictor (:class:`~pss.jsbsim_bridge.full_model_predictor.FullModelPredictor`).
+
+    Returns
+    -------
+    pss.core.jump.References
+    """
     return jump.References(ap, basic_fn=lambda ap_, da, de, dr, degree: pr.basic_state(da, de, dr),
                            solve_fn=lambda ap_, da, de, dr, degree: pr.solve(da, de, dr), name_branches=False)
 
@@ -328,9 +338,20 @@ _PROP_PROPS = ("forces/fbx-prop-lbs", "forces/fby-prop-lbs", "forces/fbz-prop-lb
 
 
 def propulsion_change(model: FullModel, states, controls) -> tuple[float, float]:
-    """Largest change of JSBSim's propulsive force (lb) and moment (lb ft) from their trim values over
-    ``states`` (each (5,)) at ``controls`` (each (3,)): what the thrust and engine moments would add
-    beyond the constant the extracted file holds in its trim."""
+    """Largest change of JSBSim's propulsive force and moment from their trim values: what the thrust and
+    engine moments would add beyond the constant the extracted file holds in its trim.
+
+    Parameters
+    ----------
+    model : the full model.
+    states : (p, q, r, dalpha, beta) states (rad/s, rad), each (5,).
+    controls : (da, de, dr) (rad from trim) at each state.
+
+    Returns
+    -------
+    (force_lb, moment_lbft)
+        The largest absolute change of any force component (lb) and of any moment component (lb ft).
+    """
     def prop(x, u):
         model.rates(np.asarray(x, float), u)
         fdm = model._fdm  # the evaluation's own JSBSim instance: its propulsion, read apart from the sum
@@ -534,8 +555,17 @@ def error_budget(model: FullModel, ap, de_deg: float, da_max_deg: float, *, nati
 
 # --- the command's entry --------------------------------------------------------------------------------
 def budget_text(df) -> str:
-    """An error-budget table (:meth:`ErrorBudget.to_frame`, one or several elevators) as console text:
-    one block per elevator, aileron and change in deg to 0.001 (blank where there is none)."""
+    """An error-budget table as console text: one block per elevator, aileron and change in deg to 0.001
+    (blank where there is none).
+
+    Parameters
+    ----------
+    df : :meth:`ErrorBudget.to_frame` of one or several elevators (stacked).
+
+    Returns
+    -------
+    str
+    """
     lines = []
     f = lambda v: "" if not (isinstance(v, float) and math.isfinite(v)) else f"{v:+.3f}"
     g = lambda v: "" if not (isinstance(v, float) and math.isfinite(v)) else f"{v:.3f}"

@@ -28,8 +28,19 @@ def _f(v, signed: bool = False) -> str:
 
 def error_summary(agr: pd.DataFrame) -> pd.DataFrame:
     """Per airplane, over the rows where the original model's onset and a prediction are both known
-    (checked points): how many, and the median and worst |native onset \u2212 prediction| (deg), against
-    the full model's critical aileron and against the extracted file's basic fold."""
+    (checked points): how many, and the median and worst |native onset \u2212 prediction| (deg).
+
+    Parameters
+    ----------
+    agr : the run's agreement table.
+
+    Returns
+    -------
+    pandas.DataFrame
+        airplane, n_full, median_abs_full_deg, worst_abs_full_deg (against the full model's critical
+        aileron), n_file, median_abs_file_deg, worst_abs_file_deg (against the extracted file's); empty
+        without a jsbsim_native check.
+    """
     rows = []
     if "jsbsim_native_onset_da_deg" not in agr:
         return pd.DataFrame()
@@ -76,7 +87,18 @@ def _budget_html(sub: pd.DataFrame, table_id: str) -> str:
 
 
 def section(out: Path, man: dict) -> str:
-    """The error-budget section (empty when the run judged no JSBSim original against a prediction)."""
+    """The error-budget section of the report.
+
+    Parameters
+    ----------
+    out : the run folder.
+    man : its manifest (``error_budget``: the table's path, when the run made one).
+
+    Returns
+    -------
+    str
+        HTML; empty when the run judged no JSBSim original against a prediction and made no budget.
+    """
     out = Path(out)
     agr_path = out / "tables" / "agreement.parquet"
     agr = pd.read_parquet(agr_path) if agr_path.is_file() else pd.DataFrame()
