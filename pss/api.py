@@ -42,7 +42,26 @@ deg = np.degrees
 
 
 def load_airplane(ap) -> Airplane:
-    """An :class:`Airplane` from itself, a built-in name (``"A"``) or a YAML path."""
+    """An :class:`Airplane` from itself, a built-in name (``"A"``) or a YAML path.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+
+    Returns
+    -------
+    Airplane
+        ``ap`` itself if it is an :class:`~pss.core.airplane.Airplane`, else the airplane the file
+        defines (angles in radians inside).
+
+    Raises
+    ------
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
+    """
     return ap if isinstance(ap, Airplane) else _load(ap)
 
 
@@ -86,6 +105,47 @@ def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, deg
     stable, attractor, max_real_eig (1/s), basic (on branch I), near_q0 (ninth-degree extra root
     near Q = 0); with ``label=True`` first a ``branch`` column (the numeral of the branch it lies
     on, numbered over |da| <= 90 deg as :func:`branches` numbers them, whatever the range).
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    da_deg : float, default 0.0
+        Aileron from trim, degrees.
+    de_deg : float, default 0.0
+        Elevator from trim, degrees (positive pitch-down).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    degree : {5, 9}, default 5
+        5: the fifth-degree polynomial in p (Eq. 16, q r term dropped); 9: the ninth-degree one
+        (Eq. 15, q r term kept). For Appendix-B airplanes: the full equations (9) or without q r (5).
+    growth : float, default 0.1
+        Largest growth rate (1/s) of an unstable oscillation for which a solution still counts as an
+        ``attractor`` (:data:`pss.core.stability.DEFAULT_ATTRACTOR_GROWTH`); >= 0.
+    jacobian : {"exact", "eq17"}, default "exact"
+        The Jacobian whose eigenvalues decide ``stable`` and ``attractor``: the exact one of the
+        equations (A1)-(A5), or the paper's Eq. (17) (linear aerodynamics only).
+    label : bool, default False
+        Add the ``branch`` column (computes the branch labels of the whole curve at this de, dr).
+
+    Returns
+    -------
+    SolutionTable
+        One row per real solution (:class:`~pss.results.SolutionTable`), with the columns above;
+        ``res.to_frame()`` is a :class:`pandas.DataFrame`, and for one release ``res["p"]``,
+        ``len(res)`` and the DataFrame's methods still act on it. Context fields ``airplane``,
+        ``da_deg``, ``de_deg``, ``dr_deg``, ``degree``.
+
+    Raises
+    ------
+    ValueError
+        An argument that is not finite, out of its range or of the wrong kind (the message names it).
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
+    NotSupported
+        ``jacobian="eq17"`` for an airplane with alpha-dependent derivatives.
     """
     _check(growth=growth, jacobian=jacobian, degree=degree, da_deg=da_deg, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
@@ -113,6 +173,42 @@ def branches(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0),
     increasing mean |p|; mirror images share a numeral), segment (unique id), basic, da_deg, p, q,
     r, beta_deg, alpha_deg, dalpha_deg, stable, attractor, max_real_eig (and near_q0 for degree 9).
     Rows are ordered along each segment.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    de_deg : float, default 0.0
+        Elevator from trim, degrees (positive pitch-down).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    da_deg : (float, float), default (-30.0, 30.0)
+        Aileron range (low, high), degrees, low < high.
+    degree : {5, 9}, default 5
+        5: the fifth-degree polynomial in p (Eq. 16, q r term dropped); 9: the ninth-degree one
+        (Eq. 15, q r term kept). For Appendix-B airplanes: the full equations (9) or without q r (5).
+    points_per_branch : int, default 200
+        Samples along each branch segment, in [2, 100000].
+    growth : float, default 0.1
+        Largest growth rate (1/s) of an unstable oscillation for which a solution still counts as an
+        ``attractor`` (:data:`pss.core.stability.DEFAULT_ATTRACTOR_GROWTH`); >= 0.
+
+    Returns
+    -------
+    BranchTable
+        One row per sample (:class:`~pss.results.BranchTable`): da_deg, beta_deg, alpha_deg,
+        dalpha_deg in degrees, p, q, r in rad/s, max_real_eig in 1/s; ``res.summary()`` gives one
+        line per segment (:func:`branch_summary`). For one release the result also answers as the
+        DataFrame (``res["da_deg"]``, ``len(res)``).
+
+    Raises
+    ------
+    ValueError
+        An argument that is not finite, out of its range or of the wrong kind (the message names it).
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
     """
     _check(growth=growth, points_per_branch=points_per_branch, degree=degree, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
@@ -144,6 +240,38 @@ def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degr
     first column ``de_deg``, in the order given and by da_deg within each. Their curves are computed
     in one batch (root finding, fold verification and Hopf refinement shared), which is faster than
     one call per value and gives the same numbers.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    de_deg : float or sequence of float, default 0.0
+        Elevator from trim, degrees (positive pitch-down), or several values (non-empty).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    da_deg : (float, float), default (-30.0, 30.0)
+        Aileron range (low, high), degrees, low < high.
+    degree : {5, 9}, default 5
+        5: the fifth-degree polynomial in p (Eq. 16, q r term dropped); 9: the ninth-degree one
+        (Eq. 15, q r term kept). For Appendix-B airplanes: the full equations (9) or without q r (5).
+
+    Returns
+    -------
+    Bifurcations
+        ``.folds``: a :class:`~pss.results.FoldTable` (columns as :func:`folds`); ``.hopf``: a
+        :class:`~pss.results.HopfTable` (columns as :func:`hopf`, with ``lyapunov1`` and
+        ``criticality``). Both name the elevator value(s) in ``elevator_deg``. For one release
+        ``res["folds"]`` / ``res["hopf"]``, ``keys()``, ``items()`` and ``len`` act as the dict of
+        DataFrames the previous release returned.
+
+    Raises
+    ------
+    ValueError
+        An argument that is not finite, out of its range or of the wrong kind (the message names it).
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
     """
     many = not np.ndim(de_deg) == 0
     des = list(de_deg) if many else [de_deg]
@@ -209,6 +337,37 @@ def folds(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), de
     meet), basic (one of them is branch I), da_deg, p, q, r, beta_deg, alpha_deg, min_abs_eig
     (smallest |eigenvalue|: zero at a fold, verified), near_q0 (ninth degree: next to a root of Q;
     no verified fold is). The ``folds`` of :func:`bifurcations`.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    de_deg : float or sequence of float, default 0.0
+        Elevator from trim, degrees (positive pitch-down); a sequence as in :func:`bifurcations`
+        (then a first column ``de_deg``).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    da_deg : (float, float), default (-30.0, 30.0)
+        Aileron range (low, high), degrees, low < high.
+    degree : {5, 9}, default 5
+        5: the fifth-degree polynomial in p (Eq. 16, q r term dropped); 9: the ninth-degree one
+        (Eq. 15, q r term kept). For Appendix-B airplanes: the full equations (9) or without q r (5).
+
+    Returns
+    -------
+    FoldTable
+        One row per verified fold, by da_deg (:class:`~pss.results.FoldTable`): angles in degrees,
+        p, q, r in rad/s, min_abs_eig in 1/s. For one release the result also answers as the
+        DataFrame (``res["da_deg"]``, ``len(res)``).
+
+    Raises
+    ------
+    ValueError
+        An argument that is not finite, out of its range or of the wrong kind (the message names it).
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
     """
     return bifurcations(ap, de_deg, dr_deg, da_deg, degree).folds
 
@@ -218,7 +377,40 @@ def hopf(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), deg
 
     Returns a :class:`~pss.results.HopfTable` (``.to_frame()``: the DataFrame of the previous
     release, which the result still stands in for). Columns: branch, da_deg, p, q, r, beta_deg,
-    alpha_deg, omega (rad/s, frequency of the pair). The ``hopf`` of :func:`bifurcations`.
+    alpha_deg, omega (rad/s, frequency of the pair), lyapunov1 (first Lyapunov coefficient of the
+    gravity-free equations there), criticality ("subcritical" when lyapunov1 > 0, else
+    "supercritical"). The ``hopf`` of :func:`bifurcations`.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    de_deg : float or sequence of float, default 0.0
+        Elevator from trim, degrees (positive pitch-down); a sequence as in :func:`bifurcations`
+        (then a first column ``de_deg``).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    da_deg : (float, float), default (-30.0, 30.0)
+        Aileron range (low, high), degrees, low < high.
+    degree : {5, 9}, default 5
+        5: the fifth-degree polynomial in p (Eq. 16, q r term dropped); 9: the ninth-degree one
+        (Eq. 15, q r term kept). For Appendix-B airplanes: the full equations (9) or without q r (5).
+
+    Returns
+    -------
+    HopfTable
+        One row per Hopf point, by da_deg (:class:`~pss.results.HopfTable`): angles in degrees,
+        p, q, r and omega in rad/s. For one release the result also answers as the DataFrame
+        (``res["da_deg"]``, ``len(res)``).
+
+    Raises
+    ------
+    ValueError
+        An argument that is not finite, out of its range or of the wrong kind (the message names it).
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
     """
     return bifurcations(ap, de_deg, dr_deg, da_deg, degree).hopf
 
@@ -242,6 +434,45 @@ def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.
     "fold" of cycles or its "homoclinic" end); for a supercritical one, where the stable cycle born
     there stops being stable or ends ("fold", "period_doubling", "torus", "homoclinic"); otherwise the
     family's end ("range", "hopf", "budget") with NaN.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    de_deg : float, default 0.0
+        Elevator from trim, degrees (positive pitch-down).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    da_deg : (float, float), default (-30.0, 30.0)
+        Aileron range (low, high), degrees, low < high.
+    degree : {5, 9}, default 5
+        5: the fifth-degree polynomial in p (Eq. 16, q r term dropped); 9: the ninth-degree one
+        (Eq. 15, q r term kept). For Appendix-B airplanes: the full equations (9) or without q r (5).
+    use_attractors : bool, default True
+        Count attractor solutions (stable, or unstable only through a slowly growing oscillation)
+        of the other branches as places to jump to, not only stable ones.
+    cycles : bool, default True
+        Continue the family of periodic orbits born at the basic branch's Hopf point (the
+        ``cycle_*`` columns); False skips it (cycle_da_deg NaN, cycle_kind "not computed" where
+        there is a Hopf point, "none" where there is not).
+
+    Returns
+    -------
+    CriticalControls
+        ``.rows``: two :class:`~pss.results.CriticalControl` (da > 0 first; angles in degrees,
+        rates in rad/s; NaN where the branch has no such point in the range, and
+        first_other_stable_branch "" then); ``.on_side(+1)`` picks one; ``.to_frame()`` the
+        DataFrame with the columns above. For one release the result also answers as that
+        DataFrame (``res["basic_fold_da_deg"]``, ``len(res)``).
+
+    Raises
+    ------
+    ValueError
+        An argument that is not finite, out of its range or of the wrong kind (the message names it).
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
     """
     _check(degree=degree, de_deg=de_deg, dr_deg=dr_deg)
     ap = load_airplane(ap)
@@ -277,6 +508,36 @@ def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0
     """The (de, da) boundary of the multiple-solution region (fifth degree): columns p, de_deg, da_deg.
 
     Rows outside the box are NaN so that a plot breaks the line there.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    de_deg : (float, float), default (-5.0, 5.0)
+        Elevator range (low, high), degrees, low < high: the box's de side.
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    da_deg : (float, float), default (-90.0, 90.0)
+        Aileron range (low, high), degrees, low < high: the box's da side.
+    n : int, default 4001
+        Samples of p, evenly spaced over [-R, R] (R the root bound of the polynomial over the box).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``n`` rows: p (rad/s), de_deg and da_deg (degrees; NaN where the boundary point for that p
+        lies outside the box).
+
+    Raises
+    ------
+    ValueError
+        An argument that is not finite, out of its range or of the wrong kind (the message names it).
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
+    NotSupported
+        An airplane with alpha-dependent derivatives (the boundary needs Eq. 16's polynomial).
     """
     _range(de_deg)
     _check(dr_deg=dr_deg)
@@ -286,7 +547,29 @@ def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0
 
 
 def phillips(ap) -> pd.DataFrame:
-    """Phillips' critical roll rates (positive real roots of Q, Eq. 11) and the classical estimates."""
+    """Phillips' critical roll rates (positive real roots of Q, Eq. 11) and the classical estimates.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per positive real root of Q, ascending: phillips_p (rad/s) and classical_da_deg (the
+        classical estimate of the critical aileron at that roll rate, degrees). No rows when Q has no
+        positive real root.
+
+    Raises
+    ------
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
+    NotSupported
+        An airplane with alpha-dependent derivatives.
+    """
     ap = load_airplane(ap)
     rates = predictor_for(ap).phillips_rates()
     return frame({
@@ -340,6 +623,52 @@ def certify(ap, da_deg=(-25.0, 25.0), de_deg=0.0, dr_deg=0.0, degree: int = 5, l
     or a single value): see :mod:`pss.core.certify` for the statement of each ``level``.
 
     Linear aerodynamics only: an Appendix B airplane raises :class:`~pss.core.errors.NotSupported`.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    da_deg : (float, float) or float, default (-25.0, 25.0)
+        Aileron from trim, degrees: a range (low, high), low <= high, or one value. The proof extends
+        the range to include 0 (the basic branch is defined from da = 0); the claim is for the box.
+    de_deg : (float, float) or float, default 0.0
+        Elevator from trim, degrees (positive pitch-down): a range or one value.
+    dr_deg : (float, float) or float, default 0.0
+        Rudder from trim, degrees: a range or one value.
+    degree : {5, 9}, default 5
+        The rolling polynomial: Eq. 16 (5) or Eq. 15 (9).
+    level : {"basic", "unique"}, default "basic"
+        "basic": the basic branch exists, has no fold between da = 0 and each point, and is an
+        attractor; "unique": in addition it is the only real PSS solution (:mod:`pss.core.certify`).
+    growth : float, default 0.1
+        Largest growth rate (1/s) of an unstable oscillation for which a solution still counts as an
+        ``attractor`` (:data:`pss.core.stability.DEFAULT_ATTRACTOR_GROWTH`); >= 0.
+    max_pieces : int, default 4000
+        Budget of control pieces examined; when it runs out the status is "undecided".
+    progress : callable, optional
+        ``progress(examined, waiting)`` (two ints), called after each piece.
+
+    Returns
+    -------
+    CertifyResult
+        ``status`` ("certified", "refuted" or "undecided"), ``level``, ``degree``, ``box_deg`` (dict
+        da_deg, de_deg, dr_deg -> (low, high) in degrees), ``witness`` (refuted: the point, degrees,
+        and the reason; else None), ``pieces`` (DataFrame, columns above), ``open_pieces``,
+        ``root_bound`` (rad/s: every root p lies in |p| < root_bound), ``cells_examined``,
+        ``reason`` (text) and ``certificate`` (the core :class:`pss.core.certify.Certificate`,
+        radians).
+
+    Raises
+    ------
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
+    NotSupported
+        An airplane with alpha-dependent derivatives
+        (:class:`pss.core.certify.NotCertifiable`, a subclass).
+    ValueError
+        An unknown ``level``, a ``degree`` other than 5 or 9, or a range with low > high.
     """
     ap = load_airplane(ap)
     c = predictor_for(ap).certify(_deg_range(da_deg, "da_deg"), _deg_range(de_deg, "de_deg"),
@@ -375,6 +704,41 @@ def certified_envelope(ap, de_values_deg, da_max_deg: float = 60.0, level: str =
     "undecided") of the smallest box tried beyond da_max_certified_deg. A certified box certifies
     every smaller box and a refuted box refutes every larger one, so the bisection is exact up to
     ``tol_deg`` wherever no box is undecided.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    de_values_deg : iterable of float
+        Elevator values from trim, degrees (positive pitch-down), one row each, in order.
+    da_max_deg : float, default 60.0
+        Largest aileron half-width tried, degrees.
+    level : {"basic", "unique"}, default "basic"
+        The statement certified (:func:`certify`).
+    degree : {5, 9}, default 5
+        The rolling polynomial: Eq. 16 (5) or Eq. 15 (9).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    tol_deg : float, default 0.25
+        Width, degrees, at which the bisection stops (and the smallest box tried).
+    max_pieces : int, default 4000
+        Budget of control pieces of each :func:`certify` call.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per elevator value: de_deg, da_max_certified_deg (degrees), status.
+
+    Raises
+    ------
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
+    NotSupported
+        An airplane with alpha-dependent derivatives.
+    ValueError
+        An unknown ``level`` or a ``degree`` other than 5 or 9.
     """
     ap = load_airplane(ap)
     out = []
@@ -420,6 +784,22 @@ class Cycles:
     Hopf point (family, hopf_da_deg, p, omega, lyapunov1, criticality); two Hopf points joined by
     one family share its number (it is computed from the first, whose da is its hopf_da_deg). ``reason``: why there are no
     families, if none. ``.to_frame()`` is ``orbits``.
+
+    Attributes
+    ----------
+    airplane : str
+        Name of the airplane.
+    de_deg, dr_deg : float
+        Elevator and rudder from trim, degrees.
+    degree : int
+        5 or 9, as in :func:`pss.solve`.
+    da_range_deg : tuple of float
+        The aileron range (low, high), degrees.
+    reason : str
+        Why there are no families ("" when there are).
+    orbits, events, hopf : pandas.DataFrame
+        The three tables above (properties, built from the column dicts ``_orbits``, ``_events``
+        and ``_hopf``: column name -> tuple of values, in the same units).
     """
 
     airplane: str
@@ -473,6 +853,35 @@ def cycles(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), d
     (:mod:`pss.core.cycles`). Returns a :class:`Cycles` (``orbits``, ``events``, ``hopf`` with each
     Hopf point's first Lyapunov coefficient). A range without Hopf points gives an empty result with
     its ``reason``; every family has a step and a time budget.
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
+    de_deg : float, default 0.0
+        Elevator from trim, degrees (positive pitch-down).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    da_deg : (float, float), default (-30.0, 30.0)
+        Aileron range (low, high), degrees, low < high.
+    degree : {5, 9}, default 5
+        5: the fifth-degree polynomial in p (Eq. 16, q r term dropped); 9: the ninth-degree one
+        (Eq. 15, q r term kept). For Appendix-B airplanes: the full equations (9) or without q r (5).
+
+    Returns
+    -------
+    Cycles
+        The families: ``.orbits``, ``.events`` and ``.hopf`` (DataFrames; degrees in ``*_deg``
+        columns, rates rad/s, periods s), ``.reason``; see :class:`Cycles`.
+
+    Raises
+    ------
+    ValueError
+        An argument that is not finite, out of its range or of the wrong kind (the message names it).
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file
+        (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
     """
     _check(degree=degree, de_deg=de_deg, dr_deg=dr_deg)
     lo, hi = _range(da_deg)

@@ -81,6 +81,46 @@ def gravity_dominance(ap, da_deg: float, de_deg: float = 0.0, dr_deg: float = 0.
     Returns a dict: ``dominated`` (bool), ``why`` (the variables whose end values differ),
     ``parting_s`` (s, NaN if never; information), ``parting_variable``, ``tolerance``, and the final states of both runs (``gravity_free_end``,
     ``appendix_a_end``: p, q, r rad/s, alpha_deg, beta_deg, theta_deg).
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``) or the path
+        of an airplane YAML file.
+    da_deg : float
+        Aileron from trim, degrees, constant from t = 0.
+    de_deg : float, default 0.0
+        Elevator from trim, degrees (positive pitch-down).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    t_end : float, default 10.0
+        Length of both runs, s.
+    settle_s : float, default 1.0
+        The last ``settle_s`` seconds of each run, whose means are compared.
+    tolerance : float, default 0.25
+        Relative difference (of the larger magnitude) above which end values differ; also the
+        relative test of the parting time (against the gravity-free run's peak).
+
+    Returns
+    -------
+    dict
+        dominated : bool
+            The runs end in different places (or exactly one of them diverges).
+        why : str
+            The variables whose end values differ, with both values ("" if none).
+        parting_s : float
+            First time the runs part, s (NaN if never); information only.
+        parting_variable : str
+            The variable that parts first ("diverged" if a run ends first; "" if never).
+        tolerance : float
+            The ``tolerance`` used.
+        gravity_free_end, appendix_a_end : dict
+            The last sample of each run: p, q, r (rad/s), alpha_deg, beta_deg, theta_deg (degrees).
+
+    Raises
+    ------
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file.
     """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # a divergent run is a result here

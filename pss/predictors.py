@@ -22,14 +22,27 @@ def predictor(ap, model: str = "file"):
 
     Parameters
     ----------
-    ap : Airplane, built-in name or YAML path.
-    model : "file" (default): the equations of the airplane file (:func:`pss.core.interface.predictor_for`:
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``) or the path
+        of an airplane YAML file.
+    model : {"file", "full"}, default "file"
+        "file": the equations of the airplane file (:func:`pss.core.interface.predictor_for`:
         polynomial for linear aerodynamics, Appendix B otherwise); "full": for an airplane imported from
         JSBSim (``pss import-jsbsim``), the pseudosteady equations with JSBSim's own forces and moments
         (:class:`pss.jsbsim_bridge.full_model_predictor.FullModelPredictor`, one per airplane and process).
 
+    Returns
+    -------
+    Predictor
+        A :class:`~pss.core.predictor.PolynomialPredictor` or
+        :class:`~pss.core.appendix_b.AppendixBPredictor` (``"file"``), or the airplane's shared
+        :class:`~pss.jsbsim_bridge.full_model_predictor.FullModelPredictor` (``"full"``). Its methods
+        take and return radians and rad/s (no degrees: this is below the API's edge).
+
     Raises
     ------
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file.
     PssError
         An unknown ``model``.
     NotSupported

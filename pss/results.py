@@ -117,6 +117,39 @@ class SolutionTable(_Table):
 
     Columns: branch (with ``label=True``), p, q, r (rad/s), beta_deg, alpha_deg (absolute),
     dalpha_deg, stable, attractor, max_real_eig (1/s), basic, near_q0.
+
+    Attributes
+    ----------
+    airplane : str
+        Name of the airplane.
+    da_deg, de_deg, dr_deg : float
+        The controls from trim, degrees (elevator positive pitch-down).
+    degree : int
+        5 or 9: the polynomial (Eq. 16 or 15) or, for Appendix-B airplanes, the equations without or
+        with the q r term.
+    branch : list of str or None
+        The numeral of the branch each solution lies on ("I" = basic; "?" for an unlabelled
+        segment, "" when the curve has no labels); None (no column) unless :func:`pss.solve` was
+        called with ``label=True``.
+    p, q, r : numpy.ndarray of float
+        Body rates, rad/s.
+    beta_deg : numpy.ndarray of float
+        Sideslip, degrees.
+    alpha_deg : numpy.ndarray of float
+        Absolute incidence (trim alpha0 + dalpha), degrees.
+    dalpha_deg : numpy.ndarray of float
+        Incidence from trim, degrees.
+    stable : numpy.ndarray of bool
+        Every eigenvalue of the Jacobian has a negative real part.
+    attractor : numpy.ndarray of bool
+        Stable, or unstable only through complex pairs growing slower than ``growth`` (1/s).
+    max_real_eig : numpy.ndarray of float
+        Largest real part of the eigenvalues, 1/s.
+    basic : numpy.ndarray of bool
+        On the basic branch I.
+    near_q0 : numpy.ndarray of bool
+        Degree 9: an extra root next to a root of Q (Q = 0); always False at degree 5 and for
+        Appendix-B airplanes.
     """
 
     airplane: str
@@ -153,6 +186,43 @@ class BranchTable(_Table):
     Columns: branch (I = basic, II, ...), segment, basic, da_deg, p, q, r (rad/s), beta_deg,
     alpha_deg, dalpha_deg, stable, attractor, max_real_eig (1/s), near_q0 (degree 9). Rows are
     ordered along each segment. :meth:`summary` gives one line per segment.
+
+    Attributes
+    ----------
+    airplane : str
+        Name of the airplane.
+    de_deg, dr_deg : float
+        Elevator (positive pitch-down) and rudder from trim, degrees.
+    degree : int
+        5 or 9: the polynomial (Eq. 16 or 15) or, for Appendix-B airplanes, the equations without or
+        with the q r term.
+    da_range_deg : tuple of float
+        The aileron range (low, high) asked for, degrees.
+    branch : list of str
+        Numeral of each point's branch: I = basic, II, III, ... by increasing mean |p| (mirror
+        images share a numeral; "?" for a segment without a label).
+    segment : numpy.ndarray of int
+        Unique id of the curve segment each point lies on.
+    basic : numpy.ndarray of bool
+        On the basic branch's segment.
+    da_deg : numpy.ndarray of float
+        Aileron from trim, degrees.
+    p, q, r : numpy.ndarray of float
+        Body rates, rad/s.
+    beta_deg : numpy.ndarray of float
+        Sideslip, degrees.
+    alpha_deg : numpy.ndarray of float
+        Absolute incidence (trim alpha0 + dalpha), degrees.
+    dalpha_deg : numpy.ndarray of float
+        Incidence from trim, degrees.
+    stable : numpy.ndarray of bool
+        Every eigenvalue of the Jacobian has a negative real part.
+    attractor : numpy.ndarray of bool
+        Stable, or unstable only through complex pairs growing slower than ``growth`` (1/s).
+    max_real_eig : numpy.ndarray of float
+        Largest real part of the eigenvalues, 1/s.
+    near_q0 : numpy.ndarray of bool or None
+        Degree 9: next to a root of Q; None (no column) at degree 5.
     """
 
     airplane: str
@@ -200,6 +270,38 @@ class FoldTable(_Table):
     Columns: de_deg (for several elevator values only), branch ("I/II": the two that meet), basic
     (one of them is branch I), da_deg, p, q, r (rad/s), beta_deg, alpha_deg, min_abs_eig (1/s),
     near_q0. ``elevator_deg``: the elevator value, or the tuple of them.
+
+    Attributes
+    ----------
+    airplane : str
+        Name of the airplane.
+    elevator_deg : float or tuple of float
+        The elevator value(s) asked for, degrees (positive pitch-down).
+    dr_deg : float
+        Rudder from trim, degrees.
+    degree : int
+        5 or 9: the polynomial (Eq. 16 or 15) or, for Appendix-B airplanes, the equations without or
+        with the q r term.
+    da_range_deg : tuple of float
+        The aileron range (low, high), degrees.
+    de_deg : numpy.ndarray of float or None
+        Each fold's elevator, degrees, when several values were asked for; else None (no column).
+    branch : list of str
+        The two branches that meet, "I/II".
+    basic : numpy.ndarray of bool
+        One of them is branch I.
+    da_deg : numpy.ndarray of float
+        Aileron of the fold, degrees.
+    p, q, r : numpy.ndarray of float
+        Body rates, rad/s.
+    beta_deg : numpy.ndarray of float
+        Sideslip, degrees.
+    alpha_deg : numpy.ndarray of float
+        Absolute incidence (trim alpha0 + dalpha), degrees.
+    min_abs_eig : numpy.ndarray of float
+        Smallest |eigenvalue| of the exact Jacobian there, 1/s (zero at a fold, verified).
+    near_q0 : numpy.ndarray of bool
+        Degree 9: next to a root of Q (no verified fold is).
     """
 
     airplane: str
@@ -233,6 +335,38 @@ class HopfTable(_Table):
     the gravity-free equations there, :func:`pss.core.cycles.first_lyapunov`), criticality
     ("subcritical": l1 > 0, the cycles born there are unstable; "supercritical": stable).
     ``elevator_deg``: the elevator value, or the tuple of them.
+
+    Attributes
+    ----------
+    airplane : str
+        Name of the airplane.
+    elevator_deg : float or tuple of float
+        The elevator value(s) asked for, degrees (positive pitch-down).
+    dr_deg : float
+        Rudder from trim, degrees.
+    degree : int
+        5 or 9: the polynomial (Eq. 16 or 15) or, for Appendix-B airplanes, the equations without or
+        with the q r term.
+    da_range_deg : tuple of float
+        The aileron range (low, high), degrees.
+    de_deg : numpy.ndarray of float or None
+        Each point's elevator, degrees, when several values were asked for; else None (no column).
+    branch : list of str
+        Numeral of the branch the Hopf point lies on.
+    da_deg : numpy.ndarray of float
+        Aileron of the Hopf point, degrees.
+    p, q, r : numpy.ndarray of float
+        Body rates, rad/s.
+    beta_deg : numpy.ndarray of float
+        Sideslip, degrees.
+    alpha_deg : numpy.ndarray of float
+        Absolute incidence (trim alpha0 + dalpha), degrees.
+    omega : numpy.ndarray of float
+        Frequency of the crossing pair, rad/s.
+    lyapunov1 : numpy.ndarray of float or None
+        First Lyapunov coefficient l1 (sign is what counts: > 0 subcritical).
+    criticality : list of str or None
+        "subcritical" or "supercritical".
     """
 
     airplane: str
@@ -264,6 +398,13 @@ class Bifurcations:
     ``res.folds`` and ``res.hopf`` are a :class:`FoldTable` and a :class:`HopfTable`. For one
     release ``res["folds"]`` and ``res["hopf"]`` still give the DataFrames (the dict of the previous
     release), as do ``keys()``, ``items()``, iteration and ``len``.
+
+    Attributes
+    ----------
+    folds : FoldTable
+        The fold points (angles in degrees, rates in rad/s).
+    hopf : HopfTable
+        The Hopf points (angles in degrees, rates in rad/s).
     """
 
     folds: FoldTable
@@ -314,6 +455,53 @@ class CriticalControl:
     and ``cycle_kind``: for a subcritical one, where the unstable cycle bounding the basic state's
     basin is born ("fold" of cycles, "homoclinic" end), for a supercritical one where its stable
     cycle stops being stable or ends (:func:`pss.critical_controls`).
+
+    Attributes
+    ----------
+    side : int
+        +1 (da > 0) or -1 (da < 0).
+    de_deg, dr_deg : float
+        Elevator (positive pitch-down) and rudder from trim, degrees.
+    degree : int
+        5 or 9, as in :func:`pss.solve`.
+    basic_fold_da_deg : float
+        Aileron of the basic branch's fold nearest da = 0 on this side, degrees (NaN if none in range).
+    basic_fold_p : float
+        Roll rate there, rad/s.
+    first_other_stable_da_deg : float
+        Smallest |da| on this side at which another branch has an attractor solution (a stable
+        one with ``use_attractors=False``), degrees, signed (0 for such an autorotation at da = 0;
+        NaN if none in range).
+    first_other_stable_p : float
+        Roll rate of that solution, rad/s.
+    first_other_stable_branch : str
+        Its branch numeral ("" if none).
+    autorotation : bool
+        More than one solution at da = 0 (the paper's criterion).
+    n_solutions_at_zero : int
+        Number of solutions at da = 0 (degree 9: without the ``near_q0`` roots).
+    other_attractor_at_zero : bool
+        A solution other than the basic one at da = 0 is an attractor (stable with
+        ``use_attractors=False``).
+    phillips_p : float
+        Phillips' lowest critical roll rate (Eq. 11), rad/s; NaN if Q has no positive real root.
+    classical_da_deg, classical_phillips_da_deg : float
+        The classical critical-aileron estimate (p / (p/da), p/da = -L_da/L_p) at p = omega_psi
+        and at ``phillips_p``, degrees, multiplied by ``side``.
+    hopf_da_deg : float
+        Aileron of the basic branch's Hopf point before its fold, degrees (NaN if none).
+    hopf_p : float
+        Roll rate there, rad/s.
+    hopf_lyapunov1 : float
+        Its first Lyapunov coefficient.
+    hopf_criticality : str
+        "subcritical", "supercritical" or "none".
+    cycle_da_deg : float
+        Aileron where the cycle family from that Hopf point bounds the basic state, degrees (NaN
+        when not found or not computed).
+    cycle_kind : str
+        "fold", "homoclinic", "period_doubling", "torus"; else the family's end ("range", "hopf",
+        "budget"), "not computed" or "none".
     """
 
     side: int
@@ -342,7 +530,15 @@ class CriticalControl:
 @dataclass(frozen=True, eq=False, repr=False)
 class CriticalControls(_Table):
     """Critical controls for fixed (de, dr) (:func:`pss.critical_controls`): one
-    :class:`CriticalControl` per side, in ``rows`` (da > 0 first); the table has their fields as columns."""
+    :class:`CriticalControl` per side, in ``rows`` (da > 0 first); the table has their fields as columns.
+
+    Attributes
+    ----------
+    airplane : str
+        Name of the airplane.
+    rows : tuple of CriticalControl
+        One per side, da > 0 first (degrees in ``*_deg`` fields, rates rad/s).
+    """
 
     airplane: str
     rows: tuple
@@ -369,7 +565,21 @@ class CriticalControls(_Table):
 
 def branch_summary(df):
     """One line per branch segment of a :func:`pss.branches` table (a :class:`BranchTable` or its
-    DataFrame): extent and stability, as a DataFrame."""
+    DataFrame): extent and stability, as a DataFrame.
+
+    Parameters
+    ----------
+    df : BranchTable or pandas.DataFrame
+        A table with at least the columns segment, branch, basic, da_deg, p, alpha_deg, beta_deg,
+        stable and attractor.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per segment, in the order met: branch, basic, da_deg_min, da_deg_max (degrees),
+        p_min, p_max (rad/s), alpha_deg_min, alpha_deg_max, beta_deg_min, beta_deg_max (degrees),
+        stable_fraction, attractor_fraction (fractions of the segment's points) and points.
+    """
     rows = []
     for seg, g in df.groupby("segment", sort=False):
         rows.append({
