@@ -4,7 +4,8 @@ Public = every name ``pss`` exports (``pss.__all__``) and every ``pss.NAME(...)`
 ``pss.module.NAME(...)`` call the README shows. A function (or a class's constructor, documented in
 the class docstring) needs ``Parameters`` when its signature takes any argument, and ``Returns`` (or
 ``Yields``) unless it is annotated ``-> None``; a class needs ``Parameters`` or, for a dataclass or
-named tuple whose fields are its arguments, ``Attributes``. Prints one line per gap with the file that
+named tuple whose fields are its arguments, ``Attributes``; and that section has an entry (``name : type``,
+or ``a, b : type``) for each argument of the signature. Prints one line per gap with the file that
 defines the name; exits 0 either way (``--strict`` exits 1 when there is a gap). ``--module M`` audits
 instead every public function and class defined in module M (repeatable).
 
@@ -27,6 +28,37 @@ _SECTION = r"^\s*{}\s*\n\s*-{{3,}}\s*$"
 def has_section(doc: str, name: str) -> bool:
     """Whether a docstring holds a numpydoc section ``name`` (its title underlined by dashes)."""
     return re.search(_SECTION.format(re.escape(name)), doc or "", re.M) is not None
+
+
+def section_names(doc: str, name: str) -> set[str]:
+    """The entry names of a numpydoc section (``a, b : type`` lines at the section's indentation),
+    without leading ``*``; empty when there is no such section."""
+    lines = (doc or "").splitlines()
+    rule = re.compile(r"\s*-{3,}\s*")
+    out: set[str] = set()
+    for i in range(len(lines) - 1):
+        if lines[i].strip() == name and rule.fullmatch(lines[i + 1]):
+            indent = len(lines[i]) - len(lines[i].lstrip())
+            body = [ln for ln in lines[i + 2:] if ln.strip()]
+            for k, line in enumerate(body):
+                ind = len(line) - len(line.lstrip())
+                if ind < indent or (k + 1 < len(body) and rule.fullmatch(body[k + 1])):
+                    break  # dedented, or the title of the next section
+                if ind == indent:
+                    head = line.split(" : ")[0]
+                    out.update(n.strip().replace("\\", "").lstrip("*") for n in head.split(","))
+            break
+    return out
+
+
+def _arguments(sig: inspect.Signature) -> list[str]:
+    return [p.name for p in sig.parameters.values() if p.name not in ("self", "cls")]
+
+
+def _unnamed(doc: str, sig: inspect.Signature, sections: tuple[str, ...]) -> list[str]:
+    """Arguments of ``sig`` with no entry in any of ``sections`` of ``doc``."""
+    named = set().union(*(section_names(doc, s) for s in sections))
+    return [a for a in _arguments(sig) if a not in named]
 
 
 def public_names(readme: Path) -> list[str]:
@@ -64,7 +96,10 @@ def gaps(obj) -> list[str]:
         except (TypeError, ValueError):
             params = []
         documented = has_section(doc, "Parameters") or has_section(doc, "Attributes")
-        return ["Parameters"] if params and not documented else []
+        if params and not documented:
+            return ["Parameters"]
+        unnamed = _unnamed(doc, inspect.signature(obj), ("Parameters", "Attributes")) if params else []
+        return [f"Parameters ({', '.join(unnamed)})"] if unnamed else []
     if not callable(obj):
         return []
     try:
@@ -72,8 +107,10 @@ def gaps(obj) -> list[str]:
     except (TypeError, ValueError):
         return []
     out = []
-    if [p for p in sig.parameters.values() if p.name != "self"] and not has_section(doc, "Parameters"):
+    if _arguments(sig) and not has_section(doc, "Parameters"):
         out.append("Parameters")
+    elif unnamed := _unnamed(doc, sig, ("Parameters",)):
+        out.append(f"Parameters ({', '.join(unnamed)})")
     returns_none = sig.return_annotation in (None, "None")
     if not returns_none and not (has_section(doc, "Returns") or has_section(doc, "Yields")):
         out.append("Returns")

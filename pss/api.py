@@ -798,8 +798,9 @@ class Cycles:
     reason : str
         Why there are no families ("" when there are).
     orbits, events, hopf : pandas.DataFrame
-        The three tables above (properties, built from the column dicts ``_orbits``, ``_events``
-        and ``_hopf``: column name -> tuple of values, in the same units).
+        The three tables above (properties: a new DataFrame on each access).
+    _orbits, _events, _hopf : dict
+        What they are built from: column name -> tuple of values, in the same units and order.
     """
 
     airplane: str

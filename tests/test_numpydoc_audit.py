@@ -83,3 +83,62 @@ def test_public_names_include_the_exports_and_the_readme_calls(tmp_path):
     assert "pss.solve" in names and "pss.load_airplane" in names
     assert names.count("pss.solve") == 1
     assert "pss.gravity_dominance.gravity_dominance" in names
+
+
+def partly_documented(x: float, y: float = 1.0, *args, **kw) -> float:
+    """x times y.
+
+    Parameters
+    ----------
+    x : float
+        A number.
+    \\*args, \\*\\*kw
+        Ignored.
+
+    Returns
+    -------
+    y : float
+        Named like the missing argument: a Returns entry does not document it.
+    """
+    return x * y
+
+
+@dataclass(frozen=True)
+class HalfFields:
+    """A record with one field described.
+
+    Attributes
+    ----------
+    a : int
+        Described.
+    """
+
+    a: int
+    b: int
+
+
+def test_every_argument_needs_its_own_entry():
+    g = _audit_module()
+    assert g.gaps(partly_documented) == ["Parameters (y)"]
+    assert g.gaps(HalfFields) == ["Parameters (b)"]
+    assert g.section_names(partly_documented.__doc__, "Parameters") == {"x", "args", "kw"}
+    assert g.section_names(partly_documented.__doc__, "Returns") == {"y"}
+    assert g.section_names(partly_documented.__doc__, "Raises") == set()
+
+
+# The one module whose docstrings belong to another piece of work: its gaps are reported by the
+# audit but not held against the rest of the public API here.
+EXEMPT_MODULES = {"pss.jsbsim_bridge.importer"}
+
+
+def test_the_public_api_is_documented():
+    """Every name ``pss`` exports or the README calls has Parameters (an entry per argument) and
+    Returns, except those defined in EXEMPT_MODULES."""
+    import pss
+
+    g = _audit_module()
+    names = g.public_names(ROOT / "README.md")
+    assert len(names) >= len(pss.__all__) - 1  # the audit looked at every export (not a vacuous pass)
+    rows = [(name, where, missing) for name, where, missing in g.audit(ROOT / "README.md")
+            if missing == ["not found"] or getattr(g.resolve(name), "__module__", None) not in EXEMPT_MODULES]
+    assert rows == [], "\n".join(f"{n} ({w}): missing {', '.join(m)}" for n, w, m in rows)
