@@ -589,6 +589,30 @@ class CertifyResult:
     p_hi (rad/s, where the basic root lies on the piece), fold_margin (min |dF/dp| lower/upper
     bound ratio on it), stability ("stable"/"attractor"), stability_margin (smallest relative
     Lienard-Chipart margin), other_clusters, note); ``open_pieces``: the open rows.
+
+    Attributes
+    ----------
+    status : str
+        "certified", "refuted" or "undecided".
+    level : str
+        The statement asked for: "basic" or "unique".
+    degree : int
+        5 (Eq. 16) or 9 (Eq. 15).
+    box_deg : dict
+        da_deg, de_deg, dr_deg -> (low, high), degrees: the box the claim is about.
+    witness : dict or None
+        For "refuted": da_deg, de_deg, dr_deg (degrees) of a point where the statement fails, and
+        reason; else None.
+    pieces : pandas.DataFrame
+        One row per control piece, columns above (angles in degrees, p_lo and p_hi in rad/s).
+    root_bound : float
+        Bound R (rad/s) with every root p of the polynomial over the box in |p| < R.
+    cells_examined : int
+        Control pieces examined (at most the ``max_pieces`` budget).
+    reason : str
+        Why the status is what it is, in words.
+    certificate : pss.core.certify.Certificate
+        The core record, in radians.
     """
 
     status: str

@@ -34,7 +34,24 @@ END_FLOOR = {"p": 0.2, "q": 0.2, "r": 0.2, "alpha_deg": 5.0, "beta_deg": 5.0}
 
 
 def parting_time(gf, aa, tolerance: float = 0.25) -> tuple[float, str]:
-    """First time (s) at which two runs (DataFrames, same times) part, and the variable that parts first."""
+    """First time (s) at which two runs (DataFrames, same times) part, and the variable that parts first.
+
+    Parameters
+    ----------
+    gf, aa : pandas.DataFrame or SimulationResult
+        The gravity-free and the Appendix-A run, sampled at the same times from t = 0: columns t (s),
+        p, q, r (rad/s), alpha_deg, beta_deg (degrees).
+    tolerance : float, default 0.25
+        The runs part at the first sample where, for one variable, |aa - gf| exceeds ``tolerance``
+        times the gravity-free run's peak |value| (alpha: its change from the first sample), floored
+        by :data:`SCALE_FLOOR`; a NaN counts as parted.
+
+    Returns
+    -------
+    tuple of (float, str)
+        The time, s, and the variable (``"diverged"`` when one run stops before they part);
+        (NaN, "") when they never part.
+    """
     n = min(len(gf), len(aa))
     t = gf["t"].to_numpy()[:n]
     first, which = math.inf, ""
@@ -53,7 +70,25 @@ def parting_time(gf, aa, tolerance: float = 0.25) -> tuple[float, str]:
 
 
 def end_difference(gf, aa, settle_s: float = 1.0, tolerance: float = 0.25) -> tuple[bool, str]:
-    """Do two runs end in different places? (differs, text naming the variables that differ)."""
+    """Do two runs end in different places? (differs, text naming the variables that differ).
+
+    Parameters
+    ----------
+    gf, aa : pandas.DataFrame or SimulationResult
+        The gravity-free and the Appendix-A run: columns t (s), p, q, r (rad/s), alpha_deg, beta_deg
+        (degrees); ``attrs["success"]`` False marks a divergent run.
+    settle_s : float, default 1.0
+        The last ``settle_s`` seconds of each run, whose means are compared.
+    tolerance : float, default 0.25
+        A variable differs when its two means differ by more than ``tolerance`` times the larger
+        magnitude and by more than its :data:`END_FLOOR`.
+
+    Returns
+    -------
+    tuple of (bool, str)
+        Whether they differ (or exactly one run diverged), and the text naming each differing
+        variable with both means ("" if none).
+    """
     def late(df):
         t = df["t"].to_numpy()
         return df[t >= t[-1] - settle_s]

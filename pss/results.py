@@ -37,6 +37,20 @@ def frame(data=None, columns=None, attrs: dict | None = None):
     The one place the result objects and the API functions that return a DataFrame import pandas: on
     the first frame built, so that a command that only prints a result never loads it (about 0.45 s of
     start-up; ``benchmarks/bench_startup.py``).
+
+    Parameters
+    ----------
+    data : dict, list of dict, or anything :class:`pandas.DataFrame` accepts, optional
+        The columns (name -> values) or rows; None gives an empty frame.
+    columns : list of str, optional
+        Column names and order (as for :class:`pandas.DataFrame`).
+    attrs : dict, optional
+        Copied into the frame's ``attrs``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        A new frame.
     """
     import pandas as pd
 

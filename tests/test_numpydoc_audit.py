@@ -142,3 +142,14 @@ def test_the_public_api_is_documented():
     rows = [(name, where, missing) for name, where, missing in g.audit(ROOT / "README.md")
             if missing == ["not found"] or getattr(g.resolve(name), "__module__", None) not in EXEMPT_MODULES]
     assert rows == [], "\n".join(f"{n} ({w}): missing {', '.join(m)}" for n, w, m in rows)
+
+
+#: Modules whose every public function and class (not only the exported ones) is documented.
+FULLY_DOCUMENTED = ("pss.api", "pss.results", "pss.predictors", "pss.gravity_dominance")
+
+
+def test_the_api_modules_are_documented_throughout():
+    g = _audit_module()
+    assert len(g.module_names(FULLY_DOCUMENTED)) >= 20  # the classes and functions of four modules
+    rows = g.audit(modules=FULLY_DOCUMENTED)
+    assert rows == [], "\n".join(f"{n} ({w}): missing {', '.join(m)}" for n, w, m in rows)
