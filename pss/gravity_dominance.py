@@ -142,7 +142,8 @@ def gravity_dominance(ap, da_deg: float, de_deg: float = 0.0, dr_deg: float = 0.
         dominated : bool
             The runs end in different places (or exactly one of them diverges).
         why : str
-            The variables whose end values differ, with both values ("" if none).
+            The variables whose end means differ, with both means, or which run diverged ("" if
+            neither).
         parting_s : float
             First time the runs part, s (NaN if never); information only.
         parting_variable : str
