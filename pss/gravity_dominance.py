@@ -34,7 +34,24 @@ END_FLOOR = {"p": 0.2, "q": 0.2, "r": 0.2, "alpha_deg": 5.0, "beta_deg": 5.0}
 
 
 def parting_time(gf, aa, tolerance: float = 0.25) -> tuple[float, str]:
-    """First time (s) at which two runs (DataFrames, same times) part, and the variable that parts first."""
+    """First time (s) at which two runs (DataFrames, same times) part, and the variable that parts first.
+
+    Parameters
+    ----------
+    gf, aa : pandas.DataFrame or SimulationResult
+        The gravity-free and the Appendix-A run, sampled at the same times from t = 0: columns t (s),
+        p, q, r (rad/s), alpha_deg, beta_deg (degrees).
+    tolerance : float, default 0.25
+        The runs part at the first sample where, for one variable, |aa - gf| exceeds ``tolerance``
+        times the gravity-free run's peak |value| (alpha: its change from the first sample), floored
+        by :data:`SCALE_FLOOR`; a NaN counts as parted.
+
+    Returns
+    -------
+    tuple of (float, str)
+        The time, s, and the variable (``"diverged"`` when one run stops before they part);
+        (NaN, "") when they never part.
+    """
     n = min(len(gf), len(aa))
     t = gf["t"].to_numpy()[:n]
     first, which = math.inf, ""
@@ -53,7 +70,25 @@ def parting_time(gf, aa, tolerance: float = 0.25) -> tuple[float, str]:
 
 
 def end_difference(gf, aa, settle_s: float = 1.0, tolerance: float = 0.25) -> tuple[bool, str]:
-    """Do two runs end in different places? (differs, text naming the variables that differ)."""
+    """Do two runs end in different places? (differs, text naming the variables that differ).
+
+    Parameters
+    ----------
+    gf, aa : pandas.DataFrame or SimulationResult
+        The gravity-free and the Appendix-A run: columns t (s), p, q, r (rad/s), alpha_deg, beta_deg
+        (degrees); ``attrs["success"]`` False marks a divergent run.
+    settle_s : float, default 1.0
+        The last ``settle_s`` seconds of each run, whose means are compared.
+    tolerance : float, default 0.25
+        A variable differs when its two means differ by more than ``tolerance`` times the larger
+        magnitude and by more than its :data:`END_FLOOR`.
+
+    Returns
+    -------
+    tuple of (bool, str)
+        Whether they differ (or exactly one run diverged), and the text naming each differing
+        variable with both means ("" if none).
+    """
     def late(df):
         t = df["t"].to_numpy()
         return df[t >= t[-1] - settle_s]
@@ -81,6 +116,47 @@ def gravity_dominance(ap, da_deg: float, de_deg: float = 0.0, dr_deg: float = 0.
     Returns a dict: ``dominated`` (bool), ``why`` (the variables whose end values differ),
     ``parting_s`` (s, NaN if never; information), ``parting_variable``, ``tolerance``, and the final states of both runs (``gravity_free_end``,
     ``appendix_a_end``: p, q, r rad/s, alpha_deg, beta_deg, theta_deg).
+
+    Parameters
+    ----------
+    ap : Airplane, str or os.PathLike
+        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``) or the path
+        of an airplane YAML file.
+    da_deg : float
+        Aileron from trim, degrees, constant from t = 0.
+    de_deg : float, default 0.0
+        Elevator from trim, degrees (positive pitch-down).
+    dr_deg : float, default 0.0
+        Rudder from trim, degrees.
+    t_end : float, default 10.0
+        Length of both runs, s.
+    settle_s : float, default 1.0
+        The last ``settle_s`` seconds of each run, whose means are compared.
+    tolerance : float, default 0.25
+        Relative difference (of the larger magnitude) above which end values differ; also the
+        relative test of the parting time (against the gravity-free run's peak).
+
+    Returns
+    -------
+    dict
+        dominated : bool
+            The runs end in different places (or exactly one of them diverges).
+        why : str
+            The variables whose end means differ, with both means, or which run diverged ("" if
+            neither).
+        parting_s : float
+            First time the runs part, s (NaN if never); information only.
+        parting_variable : str
+            The variable that parts first ("diverged" if a run ends first; "" if never).
+        tolerance : float
+            The ``tolerance`` used.
+        gravity_free_end, appendix_a_end : dict
+            The last sample of each run: p, q, r (rad/s), alpha_deg, beta_deg, theta_deg (degrees).
+
+    Raises
+    ------
+    AirplaneFileError
+        ``ap`` names no built-in airplane and no readable, valid airplane file.
     """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # a divergent run is a result here
