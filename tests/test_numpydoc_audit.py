@@ -128,7 +128,7 @@ def test_every_argument_needs_its_own_entry():
 
 # The one module whose docstrings belong to another piece of work: its gaps are reported by the
 # audit but not held against the rest of the public API here.
-EXEMPT_MODULES = {"pss.jsbsim_bridge.importer"}
+EXEMPT_MODULES: set[str] = set()
 
 
 def test_the_public_api_is_documented():

@@ -290,9 +290,29 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     surface_deg : generic adapter: property -> (min, max) deg, for surfaces whose range no FCS states.
     set_props : generic adapter: property -> value set after loading (inputs FlightGear provides).
     trim : :class:`~pss.jsbsim_bridge.native.TrimOptions` (flight-path angle, throttle, fuel, payload).
+    root_dir : folder for the private JSBSim root the import writes (the adapter's open-loop
+        variant); default ``jsbsim_root`` beside ``out``, or a temporary folder.
+    name : name of the airplane in the written file (default ``jsbsim_<aircraft>_h<ft>_M<mach>``).
     glide : trim descending at the flight-path angle where the speed hold carries nothing
         (:func:`glide_trim`; gliders), starting from ``trim.gamma_deg``; the angle found is recorded
         as the trim's ``gamma_deg``.
+
+    Returns
+    -------
+    ImportResult
+        ``airplane`` (the extracted :class:`~pss.core.airplane.Airplane`: principal axes, radians,
+        Appendix-B tables in alpha), ``data`` (the file's contents as written), ``checks`` (trim
+        residual, rigid-body and step checks, each with its measured value and limit), ``missing_terms``
+        (what the equations cannot hold, with its size against its reference), ``warnings``, ``root``
+        (the private JSBSim root), ``adapter``, ``trim`` (the native trim state), ``T`` (body-to-principal
+        rotation), ``eps_rad`` (the principal x axis' angle), ``seconds`` (wall time of the import),
+        ``rate_terms`` and ``grid_values``.
+
+    Raises
+    ------
+    ImportRefused
+        A :class:`~pss.core.errors.PssError`: the aircraft, its condition or its options cannot be
+        imported (the message says why and what would help); ``TrimError`` names the axis that failed.
     """
     import jsbsim
 
