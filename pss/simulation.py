@@ -31,8 +31,8 @@ from .core.inputs import Schedule
 from .core import integrate as _int
 from .core import jump as _jump
 from .core.jump import References, Verdict, Window
+from .time_history import COLUMNS, frame, states_of  # noqa: F401  (a run's table)
 
-COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg")
 
 
 _airplane = load_airplane  # an Airplane, a built-in name or a YAML path
@@ -49,27 +49,6 @@ def _schedule(da_deg, de_deg, dr_deg, pulse_s, schedule) -> Schedule:
     if pulse_s is not None and not (isinstance(pulse_s, (int, float)) and pulse_s > 0):
         raise ValueError(f"pulse_s must be a positive duration in seconds, got {pulse_s!r}")
     return Schedule.from_deg(da_deg, de_deg, dr_deg, pulse_s)
-
-
-def frame(ap: Airplane, t: np.ndarray, x: np.ndarray, **attrs) -> pd.DataFrame:
-    """DataFrame of :data:`COLUMNS` from times (s) and states (7, nt) in rad/s and rad."""
-    df = pd.DataFrame({
-        "t": t, "p": x[0], "q": x[1], "r": x[2],
-        "alpha_deg": np.degrees(ap.alpha0 + x[3]), "beta_deg": np.degrees(x[4]),
-        "phi_deg": np.degrees(x[5]), "theta_deg": np.degrees(x[6]),
-    })
-    df.attrs.update(attrs)
-    df.attrs["airplane"] = ap.name
-    df.attrs["airplane_object"] = ap  # so detect_jump(df) needs no file look-up
-    df.attrs["bank_times"] = _jump.bank_times(np.asarray(t), np.asarray(x[5]))
-    return df
-
-
-def states_of(df: pd.DataFrame, ap: Airplane) -> tuple[np.ndarray, np.ndarray]:
-    """Inverse of :func:`frame`: (t, x) with x (7, nt) in rad/s and rad."""
-    x = np.array([df["p"], df["q"], df["r"], np.radians(df["alpha_deg"]) - ap.alpha0,
-                  np.radians(df["beta_deg"]), np.radians(df["phi_deg"]), np.radians(df["theta_deg"])])
-    return df["t"].to_numpy(float), x
 
 
 @dataclass(frozen=True)

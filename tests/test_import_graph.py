@@ -57,9 +57,6 @@ def test_campaign_ensemble_and_validation_are_on_no_folder_circle(pss_graph):
     assert not on_circles & {"pss.campaign", "pss.ensemble", "pss.validation"}
 
 
-@pytest.mark.xfail(strict=True, reason="pss.jsbsim_bridge.importer imports pss.simulation.simulate_batch (its "
-                   "Appendix-A check of an import) while pss.simulation imports the bridge's runners: one "
-                   "folder circle, measured 2026-12-22")
 def test_no_folder_circle_in_pss(pss_graph):
     g, modules, edges = pss_graph
     assert g.folder_circles(modules, edges) == []

@@ -53,7 +53,8 @@ from ..airplane_file import airplane_to_dict, parse_airplane, write_airplane_fil
 from ..core.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
 from ..core.errors import PssError
 from ..core.inputs import Schedule
-from ..simulation import simulate_batch
+from ..core.integrate import integrate_batch
+from ..time_history import frame
 from . import native as nv
 from .common import quiet_jsbsim
 from .surfaces import generic_adapter
@@ -793,7 +794,7 @@ def step_check(res: ImportResult, t_end: float = 3.0) -> list[Check]:
                                                                           "propulsion/fuel_freeze": 1.0}))
     specs = (("da", ("p", "r", "beta_deg"), Schedule.from_deg(1.0, 0.0, 0.0, None)),
              ("de", ("q", "alpha_deg"), Schedule.from_deg(0.0, 1.0, 0.0, None)))
-    batch = simulate_batch(res.airplane, [s for _, _, s in specs], t_end=t_end, model="appendix_a")
+    batch = integrate_batch(res.airplane, [s for _, _, s in specs], t_end, "appendix_a", 0.01)
     grid = res.grid_values.get("alpha_deg")
     # the original model's own drift from its trim without any input (engines settling from the
     # trim's steady state: the pc7's rolls at 0.1 rad/s in 3 s), reported beside the checks; the
@@ -801,7 +802,8 @@ def step_check(res: ImportResult, t_end: float = 3.0) -> list[Check]:
     j0 = model.simulate(Schedule.from_deg(0.0, 0.0, 0.0, None), t_end)
     drift = max(float(np.max(np.abs(j0[c].to_numpy() - j0[c].iloc[0]))) for c in ("p", "q", "r"))
     for i, (ctl, cols, sched) in enumerate(specs):
-        a = batch.frame(i)
+        tr = batch.case(i)
+        a = frame(res.airplane, tr.t, tr.x)
         j = model.simulate(sched, t_end)
         n = min(len(a), len(j), len(j0))
         a_js, a_pss = j["alpha_deg"].to_numpy()[:n], a["alpha_deg"].to_numpy()[:n]
