@@ -632,9 +632,17 @@ class CertifyResult:
 
 
 def _deg_range(v, name):
+    """A single value or a (low, high) range in degrees -> radians; NaN, infinity and other types
+    are refused by name."""
     if np.ndim(v) == 0:
+        _check(**{name: v})
         return rad(float(v))
-    lo, hi = (float(x) for x in v)
+    try:
+        lo, hi = v
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number of degrees or a (low, high) range, got {v!r}") from None
+    _check(**{f"{name} low": lo, f"{name} high": hi})
+    lo, hi = float(lo), float(hi)
     if not lo <= hi:
         raise ValueError(f"{name} range must be (low, high) with low <= high, got {v!r}")
     return rad(lo), rad(hi)

@@ -300,3 +300,18 @@ def test_divergence_before_the_first_output_sample():
                     pulse_s=None, t_end_s=10.0, window_s=10.0, dt_out_s=1.0)
     res, _ = run_simulation(spec, ap)
     assert res["status"] == "diverged" and res["jumped"] is True and res["t_fail_s"] < 1.0
+
+
+@pytest.mark.parametrize("kw, msg", [
+    ({"da_deg": float("nan")}, "da_deg must be a finite number"),
+    ({"da_deg": (float("nan"), 1.0)}, "da_deg low must be a finite number"),
+    ({"de_deg": (0.0, float("inf"))}, "de_deg high must be a finite number"),
+    ({"dr_deg": "x"}, "dr_deg must be a finite number"),
+    ({"da_deg": (1.0, 2.0, 3.0)}, "da_deg must be a number of degrees or a (low, high) range"),
+])
+def test_certify_refuses_a_non_finite_box_by_name(kw, msg):
+    """A NaN box used to reach the core's polynomial check ("coefficients must be finite") instead of
+    naming the argument."""
+    with pytest.raises(ValueError) as e:
+        pss.certify("A", **kw)
+    assert msg in str(e.value)
