@@ -12,12 +12,16 @@ finishes, so a killed map resumes where it stopped):
    the trim's reason: which axis failed and what would help), as is an aircraft the import refuses.
 2. **Prediction**, per elevator value, on the aileron side da > 0 up to ``da_max_deg`` (the aircraft
    are near-symmetric; the map shows one side): by a *predictor*, a plain function
-   ``predictor(ap, de_deg, da_max_deg, degree) -> dict`` whose default, :func:`extracted_predictor`,
-   reads the extracted file with :func:`pss.critical_controls`. Another predictor (one of the full
-   JSBSim model) plugs in as the ``predictor`` argument; its qualified name enters the job keys and the
-   table. The predicted critical aileron is the basic branch's fold, or, where the basic branch has no
-   fold in the range, the aileron where it first loses stability; the first other stable branch stands
-   beside it (where a jump becomes possible).
+   ``predictor(ap, de_deg, da_max_deg, degree) -> dict``. The block's ``predictor`` key picks it:
+   ``full`` (the default), :func:`full_model_predictor`, JSBSim's own model as the evaluator of the
+   pseudosteady equations (:class:`~pss.jsbsim_bridge.full_model_predictor.FullModelPredictor`);
+   ``file``, :func:`extracted_predictor`, the extracted Appendix-B file (:func:`pss.critical_controls`);
+   ``both``, the full model's prediction with the file's beside it (columns ``file_*``). Any other
+   function plugs in as the ``predictor`` argument; its qualified name enters the job keys and the
+   table. The predicted critical aileron is the basic branch's fold, or, where the basic branch loses
+   stability first (the full model: a Hopf point before the fold) or has no fold in the range, the
+   aileron where it first loses stability; the first other stable branch stands beside it (where a
+   jump becomes possible).
 3. **Surface limit.** The aileron stop of the adapter (its primary da surface's range, the real
    airplane's even where the adapter extends the authority as an experiment): a critical aileron past
    it is *not reachable*, which is the answer for a pilot.
@@ -29,8 +33,10 @@ finishes, so a killed map resumes where it stopped):
 Then the **native check** at a sample of the conditions (every ``check_every``-th of the grid in
 altitude-major order, and the explicit ``check`` list): the campaign's onset search
 (:func:`pss.campaign.jobs.onset_spec`, scan ``scan_step_deg`` refined to ``bisection_tol_deg``) in
-the original JSBSim model (``jsbsim_native``), on the same engine and store; the table gives its first
-onset and ``native_minus_predicted_deg``.
+the original JSBSim model (``jsbsim_native``), on the same engine and store. With the full model's
+prediction (``full``, ``both``) the jump rule's references and destinations are the full model's
+states (:func:`pss.campaign.jobs.judge` with ``references="full"``), else the file's. The table gives
+its first onset and ``native_minus_predicted_deg`` (and, with ``both``, ``native_minus_file_deg``).
 
 Table ``tables/jump_map__<name>.{csv,parquet}``: one row per (condition, elevator value), the columns of
 :data:`COLUMNS` (units in the names).
@@ -57,13 +63,17 @@ from .store import CaseStore
 #: Columns of the jump-map table, in order.
 COLUMNS = ("aircraft", "altitude_ft", "mach", "de_deg", "status", "reason", "critical_da_deg", "critical_kind",
            "basic_fold_da_deg", "stability_loss_da_deg", "first_other_stable_da_deg", "first_other_stable_branch",
-           "da_limit_deg", "reachable", "gravity_dominated", "gravity_da_deg", "gravity_reason", "checked",
-           "native_status", "native_onset_da_deg", "native_minus_predicted_deg", "native_reason", "predictor",
-           "import_file", "import_warnings", "condition_s")
+           "da_limit_deg", "reachable", "file_critical_da_deg", "file_critical_kind", "file_basic_fold_da_deg",
+           "file_first_other_stable_da_deg", "file_reachable", "gravity_dominated", "gravity_da_deg",
+           "gravity_reason", "checked", "native_status", "native_onset_da_deg", "native_minus_predicted_deg",
+           "native_minus_file_deg", "native_reason", "predictor", "references", "import_file", "import_warnings",
+           "condition_s")
+#: The block's ``predictor`` key: (the map's predictor, the one beside it or None).
+PREDICTOR_KEYS = ("full", "file", "both")
 #: Status of a condition: the prediction stands; no trim; the import refused the aircraft; an
 #: internal error (its type and message in ``reason``; a defect to report, never a verdict).
 STATUSES = ("ok", "no_trim", "refused", "error")
-JUMP_MAP_FORMAT = 1
+JUMP_MAP_FORMAT = 2
 
 Predictor = Callable[..., dict]
 
@@ -98,24 +108,82 @@ def extracted_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> di
     return out
 
 
+#: The full model's kinds of critical aileron (:class:`~pss.jsbsim_bridge.full_model_predictor.CriticalControls`)
+#: as the map names them.
+FULL_KINDS = {"fold": "basic fold", "corner": "basic fold (corner)", "hopf-smooth": "loss of stability (Hopf)",
+              "hopf-kink": "loss of stability (Hopf at a kink)", "unstable": "loss of stability"}
+
+
+def full_model_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> dict:
+    """The prediction from the full JSBSim model (the default predictor of the map).
+
+    :meth:`~pss.jsbsim_bridge.full_model_predictor.FullModelPredictor.critical_controls` of this process's
+    one predictor of ``ap`` (:meth:`~pss.jsbsim_bridge.full_model_predictor.FullModelPredictor.shared`:
+    JSBSim loaded and trimmed once, the branches traced once, also for the native check's references).
+
+    Parameters
+    ----------
+    ap : the imported airplane (its provenance names the JSBSim aircraft, condition and root).
+    de_deg : elevator, deg. da_max_deg : the aileron range 0 .. this, deg.
+    degree : ignored (the full model has no polynomial degree).
+
+    Returns
+    -------
+    dict: the keys of :func:`extracted_predictor` (deg, da > 0) and ``critical_da_deg`` with
+    ``critical_kind`` (:data:`FULL_KINDS`): the first of the basic fold and the basic branch's loss of
+    stability (a Hopf point, or the first unstable point) walking out from da = 0.
+    """
+    from ..jsbsim_bridge.full_model_predictor import FullModelPredictor
+
+    pr = FullModelPredictor.shared(ap)
+    c = pr.critical_controls(math.radians(de_deg), 0.0, (0.0, math.radians(da_max_deg)))[0]
+    crit = math.degrees(c.da_critical)
+    return {"basic_fold_da_deg": math.degrees(c.da_fold), "stability_loss_da_deg": math.degrees(c.da_loss_of_stability),
+            "first_other_stable_da_deg": math.degrees(c.da_other_stable),
+            "first_other_stable_branch": str(c.branch_other_stable or ""),
+            "critical_da_deg": crit,
+            "critical_kind": FULL_KINDS.get(c.critical_kind, c.critical_kind) if math.isfinite(crit) else "none in range"}
+
+
 def code_key() -> str:
-    """The simulators' code fingerprint and this map's own code (the predictor's API, the gravity test,
-    the import cache): an edit of any of them evaluates the conditions again."""
+    """The simulators' code fingerprint and this map's own code (the predictors, the gravity test, the
+    import cache): an edit of any of them evaluates the conditions again."""
     import hashlib
 
     root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256(code_fingerprint().encode())
-    for name in ("campaign/jump_map.py", "campaign/imports.py", "api.py", "gravity_dominance.py"):
+    for name in ("campaign/jump_map.py", "campaign/imports.py", "api.py", "gravity_dominance.py",
+                 "jsbsim_bridge/full_model.py", "jsbsim_bridge/full_model_branches.py",
+                 "jsbsim_bridge/full_model_predictor.py"):
         h.update((root / name).read_bytes())
     return h.hexdigest()[:16]
 
 
-def predictor_name(predictor: Predictor) -> str:
-    return f"{predictor.__module__}.{predictor.__qualname__}"
+def predictor_name(predictor: Predictor | None) -> str:
+    return "" if predictor is None else f"{predictor.__module__}.{predictor.__qualname__}"
+
+
+def predictors_of(block: JumpMap, predictor: Predictor | None = None) -> tuple[Predictor, Predictor | None]:
+    """(the map's predictor, the one beside it or None): ``predictor`` when given (nothing beside it), else
+    the block's ``predictor`` key (``full``, ``file``, ``both``: the full model with the file beside it)."""
+    if predictor is not None:
+        return predictor, None
+    key = getattr(block, "predictor", "full")
+    return {"full": (full_model_predictor, None), "file": (extracted_predictor, None),
+            "both": (full_model_predictor, extracted_predictor)}[key]
+
+
+def references_of(predictor: Predictor) -> str:
+    """Whose states the native check's jump rule compares with: the full model's for its predictor."""
+    return "full" if predictor is full_model_predictor else "file"
 
 
 def critical_of(pred: dict) -> tuple[float, str]:
-    """(critical aileron deg, kind): the basic fold, else the basic branch's loss of stability."""
+    """(critical aileron deg, kind): the predictor's own when it gives one (``critical_da_deg``), else the
+    basic fold, else the basic branch's loss of stability."""
+    if "critical_da_deg" in pred:
+        crit = float(pred["critical_da_deg"])
+        return crit, (str(pred.get("critical_kind") or "") if math.isfinite(crit) else "none in range")
     if math.isfinite(pred["basic_fold_da_deg"]):
         return pred["basic_fold_da_deg"], "basic fold"
     if math.isfinite(pred["stability_loss_da_deg"]):
@@ -160,27 +228,29 @@ def source_of(block: JumpMap, altitude_ft: float, mach: float, base_dir: Path | 
 
 
 def condition_spec(block: JumpMap, altitude_ft: float, mach: float, base_dir: Path | None,
-                   predictor: Predictor) -> dict:
+                   predictor: Predictor, beside: Predictor | None = None) -> dict:
     """The job spec of one condition (plain values; its key names the cached result)."""
     src = source_of(block, altitude_ft, mach, base_dir)
     return {"kind": "jump_map_condition", "format": JUMP_MAP_FORMAT, "block": block.name,
             "source": src.model_dump(mode="json"), "de_deg": [float(x) for x in block.de_deg],
             "da_max_deg": float(block.da_max_deg), "degree": int(block.degree), "gravity": bool(block.gravity),
             "gravity_margin_deg": float(block.gravity_margin_deg), "t_end_s": float(block.t_end_s),
-            "predictor": predictor_name(predictor), "code": code_key()}
+            "predictor": predictor_name(predictor), "beside": predictor_name(beside), "code": code_key()}
 
 
 # --- evaluation of one condition (a worker's job) --------------------------------------------------
-def evaluate_condition(job: tuple[str, dict, str, Predictor]) -> tuple[str, dict, dict]:
-    """Worker entry point: (key, spec, folder, predictor) -> (key, result, {}). Never raises for a
-    condition: a trim failure, a refusal or an internal error is the condition's result."""
+def evaluate_condition(job: tuple) -> tuple[str, dict, dict]:
+    """Worker entry point: (key, spec, folder, predictor[, the predictor beside it]) -> (key, result, {}).
+    Never raises for a condition: a trim failure, a refusal (by the import, or by the full model:
+    :class:`~pss.core.errors.NotSupported`) or an internal error is the condition's result."""
     from ..airplane_file import load_airplane
     from ..core.errors import PssError
     from ..jsbsim_bridge.common import JSBSimError
     from ..jsbsim_bridge.native import TrimError
     from .imports import cached_import
 
-    key, spec, folder, predictor = job
+    key, spec, folder, predictor = job[:4]
+    beside = job[4] if len(job) > 4 else None
     t0 = time.perf_counter()
     src = JSBSimSource.model_validate(spec["source"])
     res = {"status": "ok", "reason": "", "import_file": "", "import_warnings": "", "da_limit_deg": math.nan,
@@ -203,7 +273,9 @@ def evaluate_condition(job: tuple[str, dict, str, Predictor]) -> tuple[str, dict
     try:
         ap = load_airplane(str(path))
         for de in spec["de_deg"]:
-            res["rows"].append(_predict_one(ap, de, spec, predictor, res["da_limit_deg"]))
+            res["rows"].append(_predict_one(ap, de, spec, predictor, res["da_limit_deg"], beside))
+    except PssError as err:  # e.g. the full model refuses an aircraft whose aerodynamics read beta-dot
+        res.update(status="refused", reason="prediction refused: " + str(err), rows=[])
     except Exception as err:  # noqa: BLE001
         res.update(status="error", reason="prediction failed: " +
                    traceback.format_exception_only(type(err), err)[-1].strip(), rows=[])
@@ -211,13 +283,20 @@ def evaluate_condition(job: tuple[str, dict, str, Predictor]) -> tuple[str, dict
     return key, res, {}
 
 
-def _predict_one(ap, de: float, spec: dict, predictor: Predictor, limit_deg: float) -> dict:
+def _predict_one(ap, de: float, spec: dict, predictor: Predictor, limit_deg: float,
+                 beside: Predictor | None = None) -> dict:
     from ..gravity_dominance import gravity_dominance
 
     pred = dict(predictor(ap, de, spec["da_max_deg"], spec["degree"]))
     crit, kind = critical_of(pred)
     row = {"de_deg": float(de), **pred, "critical_da_deg": crit, "critical_kind": kind,
            "gravity_dominated": None, "gravity_da_deg": math.nan, "gravity_reason": "not checked"}
+    if beside is not None:
+        other = dict(beside(ap, de, spec["da_max_deg"], spec["degree"]))
+        fcrit, fkind = critical_of(other)
+        row.update(file_critical_da_deg=fcrit, file_critical_kind=fkind,
+                   file_basic_fold_da_deg=float(other["basic_fold_da_deg"]),
+                   file_first_other_stable_da_deg=float(other["first_other_stable_da_deg"]))
     if spec["gravity"]:
         lim = min(limit_deg, spec["da_max_deg"]) if math.isfinite(limit_deg) else spec["da_max_deg"]
         da_g = gravity_aileron_deg(crit, lim, spec["gravity_margin_deg"])
@@ -228,25 +307,29 @@ def _predict_one(ap, de: float, spec: dict, predictor: Predictor, limit_deg: flo
 
 
 # --- the native check ------------------------------------------------------------------------------
-def native_search(block: JumpMap, ap, ref: str, de: float, pred_row: dict) -> tuple[str, dict, object]:
-    """The onset search of the original model at one checked condition and elevator (side da > 0)."""
-    extra = [x for x in (pred_row.get("critical_da_deg"), pred_row.get("first_other_stable_da_deg"))
-             if x is not None and math.isfinite(x)]
+def native_search(block: JumpMap, ap, ref: str, de: float, pred_row: dict,
+                  references: str = "file") -> tuple[str, dict, object]:
+    """The onset search of the original model at one checked condition and elevator (side da > 0), its
+    scan with the predicted ailerons added, judged with ``references`` ("file", "full": whose states the
+    jump rule compares the runs with)."""
+    extra = [pred_row.get(k) for k in ("critical_da_deg", "first_other_stable_da_deg", "file_critical_da_deg")]
+    extra = [x for x in extra if x is not None and math.isfinite(x)]
     spec = onset_spec(side=1, da_max_deg=block.da_max_deg, tol_deg=block.bisection_tol_deg,
                       step_deg=block.scan_step_deg, extra_deg=extra, model="jsbsim_native", de_deg=de, dr_deg=0.0,
                       airplane=ref, fingerprint=airplane_fingerprint(ap), t_end_s=block.t_end_s,
                       window_s=block.t_end_s, window_bank_deg=None, dt_out_s=0.02, degree=block.degree,
-                      pulse_s=None)
+                      pulse_s=None, references=references)
     return job_key(spec), spec, ap
 
 
 # --- the whole map ---------------------------------------------------------------------------------
 def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, workers: int | None = None,
-              scheduler=None, console=None, predictor: Predictor = extracted_predictor) -> pd.DataFrame:
+              scheduler=None, console=None, predictor: Predictor | None = None) -> pd.DataFrame:
     """Evaluate (or reuse) every condition of ``block`` and its native checks; returns the table.
 
     Everything lives under ``out/jump_map/<name>/`` (imports, ``cases/`` of the store); the caller
-    writes the table. ``workers``/``scheduler`` as for :func:`pss.campaign.engine.execute`.
+    writes the table. ``workers``/``scheduler`` as for :func:`pss.campaign.engine.execute`;
+    ``predictor`` (default: the block's ``predictor`` key, :func:`predictors_of`) the map's predictor.
     """
     from ..airplane_file import load_airplane
     from .engine import execute, executor, progress
@@ -255,7 +338,9 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
     store = CaseStore(folder)
     store.ensure()
     conds = grid(block)
-    specs = [(h, m, condition_spec(block, h, m, base_dir, predictor)) for h, m in conds]
+    predictor, beside = predictors_of(block, predictor)
+    refs = references_of(predictor)
+    specs = [(h, m, condition_spec(block, h, m, base_dir, predictor, beside)) for h, m in conds]
     keys = [job_key(s) for _, _, s in specs]
     todo = [(k, s) for k, (_, _, s) in zip(keys, specs) if not store.done(k)]
     if todo:
@@ -263,7 +348,8 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
         try:
             with progress(console) as prog:
                 task = prog.add_task(f"jump map {block.name}", total=len(conds), completed=len(conds) - len(todo))
-                inflight = {ex.submit(evaluate_condition, (k, s, str(folder), predictor)): (k, s) for k, s in todo}
+                inflight = {ex.submit(evaluate_condition, (k, s, str(folder), predictor, beside)): (k, s)
+                            for k, s in todo}
                 while inflight:
                     for fut in ex.wait(list(inflight)):
                         k, s = inflight.pop(fut)
@@ -283,7 +369,7 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
         ap = load_airplane(r["import_file"])
         ref = JSBSimSource.model_validate(s["source"]).ref
         for row in r["rows"]:
-            sk, sspec, sap = native_search(block, ap, ref, row["de_deg"], row)
+            sk, sspec, sap = native_search(block, ap, ref, row["de_deg"], row, refs)
             searches.append((sk, sspec, sap))
             where[(h, m, row["de_deg"])] = sk
     if searches:
@@ -293,6 +379,7 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
         r = results[k]
         base = {"aircraft": block.aircraft, "altitude_ft": h, "mach": m, "status": r["status"],
                 "reason": r["reason"], "da_limit_deg": r["da_limit_deg"], "predictor": s["predictor"],
+                "references": refs,
                 "import_file": _rel(r["import_file"], out), "import_warnings": r["import_warnings"],
                 "condition_s": r["seconds"]}
         per_de = r["rows"] or [{"de_deg": float(de)} for de in block.de_deg]
@@ -301,14 +388,18 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
             crit, limit = _num(d.get("critical_da_deg")), _num(r["da_limit_deg"])
             d["reachable"] = (None if r["status"] != "ok" else
                               bool(math.isfinite(crit) and not (crit > limit)))
+            fcrit = _num(d.get("file_critical_da_deg"))
+            d["file_reachable"] = (None if r["status"] != "ok" or beside is None else
+                                   bool(math.isfinite(fcrit) and not (fcrit > limit)))
             d["checked"] = (h, m, d["de_deg"]) in where
             d.update(native_status="", native_onset_da_deg=math.nan, native_minus_predicted_deg=math.nan,
-                     native_reason="")
+                     native_minus_file_deg=math.nan, native_reason="")
             if d["checked"]:
                 nr = store.get(where[(h, m, d["de_deg"])])["result"]
                 onset = _num(nr["onset_da_deg"])
                 d.update(native_status=nr["status"], native_onset_da_deg=onset,
                          native_minus_predicted_deg=float(onset - crit) if math.isfinite(crit) else math.nan,
+                         native_minus_file_deg=float(onset - fcrit) if math.isfinite(fcrit) else math.nan,
                          native_reason=nr["reason"])
             rows.append(d)
     df = pd.DataFrame(rows)
@@ -319,8 +410,10 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
     for c in COLUMNS:
         if c.endswith(("_deg", "_ft", "_s")) or c == "mach":  # JSON keeps NaN as null
             df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
-    for c in ("reachable", "gravity_dominated"):
+    for c in ("reachable", "file_reachable", "gravity_dominated"):
         df[c] = df[c].astype("boolean")
+    for c in ("critical_kind", "file_critical_kind", "first_other_stable_branch", "references"):
+        df[c] = df[c].fillna("").astype(str)
     df["checked"] = df["checked"].astype(bool)
     return df
 
@@ -343,7 +436,8 @@ def summary(df: pd.DataFrame) -> dict:
     """Counts of a map (conditions = altitude x Mach; rows = conditions x elevator values) and the native
     check's |native - predicted| median and worst over the checked rows where both exist, over all of
     them (``native_abs_error_*``) and over those where gravity does not dominate (``pss_abs_error_*``:
-    where a PSS verdict applies at all)."""
+    where a PSS verdict applies at all); with the file's prediction beside the map's, its counts
+    (``file_predicted``, ``file_reachable``, ``file_compared``) and ``file_abs_error_*``."""
     cond = df.drop_duplicates(["altitude_ft", "mach"])
     both = df[df["checked"] & df["native_minus_predicted_deg"].notna()]
     err = both["native_minus_predicted_deg"].abs()
@@ -356,7 +450,13 @@ def summary(df: pd.DataFrame) -> dict:
            "reachable": int(ok["reachable"].fillna(False).astype(bool).sum()),
            "gravity_dominated": int(ok["gravity_dominated"].fillna(False).astype(bool).sum()),
            "checked": int(df["checked"].sum()), "native_compared": int(len(err)), "pss_compared": int(len(err_pss))}
-    for name, e in (("native", err), ("pss", err_pss)):
+    file_err = df.loc[df["checked"] & df["native_minus_file_deg"].notna(), "native_minus_file_deg"].abs() \
+        if "native_minus_file_deg" in df else pd.Series(dtype=float)
+    if "file_critical_da_deg" in df and df["file_critical_da_deg"].notna().any():
+        out["file_predicted"] = int(ok["file_critical_da_deg"].notna().sum())
+        out["file_reachable"] = int(ok["file_reachable"].fillna(False).astype(bool).sum())
+        out["file_compared"] = int(len(file_err))
+    for name, e in (("native", err), ("pss", err_pss), ("file", file_err)):
         out[f"{name}_abs_error_median_deg"] = float(e.median()) if len(e) else math.nan
         out[f"{name}_abs_error_worst_deg"] = float(e.max()) if len(e) else math.nan
     return out
@@ -371,7 +471,7 @@ def write_block(block: JumpMap, df: pd.DataFrame, out: Path) -> str:
 
 
 def run_jump_maps(lc, out: Path, *, workers=None, scheduler=None, console=None,
-                  predictor: Predictor = extracted_predictor) -> list[dict]:
+                  predictor: Predictor | None = None) -> list[dict]:
     """Every ``jump_map:`` block of a campaign; returns the manifest's entries (name, aircraft, table,
     summary, the block's settings, the predictor's name)."""
     entries = []
@@ -381,7 +481,7 @@ def run_jump_maps(lc, out: Path, *, workers=None, scheduler=None, console=None,
         s = summary(df)
         entries.append({"name": block.name, "aircraft": block.aircraft, "table": write_block(block, df, out),
                         "summary": s, "settings": block.model_dump(mode="json"),
-                        "predictor": predictor_name(predictor)})
+                        "predictor": predictor_name(predictors_of(block, predictor)[0])})
         if console is not None:
             console.print(f"jump map {block.name} ({block.aircraft}): {s['conditions']} conditions, {s['trimmed']} "
                           f"trimmed, {s['checked']} native checks -> {entries[-1]['table']}")
@@ -390,9 +490,10 @@ def run_jump_maps(lc, out: Path, *, workers=None, scheduler=None, console=None,
 
 def run_jump_map(aircraft: str, altitude_ft, mach, de_deg=(0.0,), out: str | Path = "reports/jump_map", *,
                  name: str | None = None, workers: int | None = None, scheduler=None, console=None,
-                 predictor: Predictor = extracted_predictor, draw: bool = True, **keys) -> tuple[pd.DataFrame, dict]:
+                 predictor: Predictor | None = None, draw: bool = True, **keys) -> tuple[pd.DataFrame, dict]:
     """A jump map without a campaign file (``pss jump-map``): the block ``{aircraft, altitude_ft, mach,
-    de_deg, **keys}`` (keys and defaults of :class:`~pss.campaign.schema.JumpMap`; axes as lists or
+    de_deg, **keys}`` (keys and defaults of :class:`~pss.campaign.schema.JumpMap`, its ``predictor`` key
+    spelled ``predictor_key`` here beside the ``predictor`` function; axes as lists or
     ``"LO:HI:STEP"``) into ``out`` (``tables/jump_map__<name>.*``, ``figures/jump_map__<name>.png``,
     the imports and the store under ``jump_map/<name>/``; resumable, locked while it runs).
 
@@ -405,6 +506,8 @@ def run_jump_map(aircraft: str, altitude_ft, mach, de_deg=(0.0,), out: str | Pat
     from .store import RunLock
 
     name = name or re.sub(r"[^A-Za-z0-9_\-]", "_", str(aircraft)) or "map"
+    if "predictor_key" in keys:  # the block's predictor key (full, file, both), beside the callable
+        keys["predictor"] = keys.pop("predictor_key")
     block = {"name": name, "aircraft": aircraft, "altitude_ft": _plain(altitude_ft), "mach": _plain(mach),
              "de_deg": _plain(de_deg), **{k: v for k, v in keys.items() if v is not None}}
     lc = parse_campaign({"name": name, "jump_map": [block]}, source="pss jump-map", base_dir=Path.cwd())

@@ -70,6 +70,7 @@ Schema (angles in degrees, times in seconds; the units are in the key names)::
         altitude_ft: 0:40000:5000    #   a list or LO:HI:STEP
         mach: [0.6, 0.9, 1.2]
         de_deg: [0]
+        predictor: full              #   full (JSBSim's own model, default), file (the extracted file) or both
         da_max_deg: 40               #   the aileron side da > 0 up to this
         degree: 5
         gravity: true                #   gravity-dominance test, gravity_margin_deg (2) below the prediction
@@ -739,6 +740,7 @@ class JumpMap(JSBSimImport):
     altitude_ft: tuple[float, ...]
     mach: tuple[float, ...]
     de_deg: tuple[float, ...] = (0.0,)
+    predictor: Literal["full", "file", "both"] = "full"
     da_max_deg: float = Field(default=40.0, gt=0, le=MAX_ANGLE_DEG)
     degree: Literal[5, 9] = 5
     gravity: bool = True
@@ -750,7 +752,7 @@ class JumpMap(JSBSimImport):
     t_end_s: float = Field(default=10.0, gt=0, le=600)
     max_conditions: int = Field(default=2000, ge=1)
 
-    _strict2 = field_validator("name", "aircraft", "da_max_deg", "degree", "gravity", "gravity_margin_deg",
+    _strict2 = field_validator("name", "aircraft", "predictor", "da_max_deg", "degree", "gravity", "gravity_margin_deg",
                                "check_every", "scan_step_deg", "bisection_tol_deg", "t_end_s", "max_conditions",
                                mode="before")(classmethod(_strict_scalar))
 

@@ -1,5 +1,6 @@
-"""``pss jump-map f16 --altitude-ft 0:40000:5000 --mach 0.4:2.0:0.1 [--de=-2,0,2] --out DIR``: the predicted
-critical aileron of a JSBSim aircraft over altitude x Mach, the aileron stop beside it, conditions that do
+"""``pss jump-map f16 --altitude-ft 0:40000:5000 --mach 0.4:2.0:0.1 [--de=-2,0,2] [--predictor full|file|both]
+--out DIR``: the predicted critical aileron of a JSBSim aircraft over altitude x Mach (by its full model,
+the extracted file or both), the aileron stop beside it, conditions that do
 not trim or where gravity dominates marked, and the native onset checked at a sample
 (:func:`pss.campaign.jump_map.run_jump_map`)."""
 
@@ -16,6 +17,9 @@ def add_arguments(p) -> None:
     p.add_argument("--out", default=None, help="output folder (default: reports/jump_map_<AIRCRAFT>)")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address, e.g. tcp://HOST:8786")
+    p.add_argument("--predictor", choices=("full", "file", "both"), default=None,
+                   help="full: JSBSim's own model evaluates the PSS equations (default); file: the extracted "
+                        "Appendix-B file; both: the full model with the file beside it")
     p.add_argument("--da-max", type=float, default=None, help="aileron range 0..this, deg (default 40)")
     p.add_argument("--degree", type=int, choices=(5, 9), default=None, help="PSS polynomial degree (default 5)")
     p.add_argument("--check-every", type=int, default=None,
@@ -75,7 +79,7 @@ def run(args) -> None:
     if args.pointmass_lb:
         trim["pointmass_lb"] = {int(k) if k.isdigit() else k: w for k, w in
                                 pairs(args.pointmass_lb, "--pointmass-lb", float).items()}
-    keys = dict(da_max_deg=args.da_max, degree=args.degree, check_every=args.check_every,
+    keys = dict(predictor_key=args.predictor, da_max_deg=args.da_max, degree=args.degree, check_every=args.check_every,
                 check=checks or None, gravity=False if args.no_gravity else None, adapter=args.adapter,
                 alpha_deg=args.alpha_deg, root=args.root, generic=True if args.generic else None,
                 surface_deg={k: list(v) for k, v in pairs(

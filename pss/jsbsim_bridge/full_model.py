@@ -114,13 +114,16 @@ class FullModel:
     file) or :meth:`from_import` (an :class:`~pss.jsbsim_bridge.importer.ImportResult`).
     """
 
-    def __init__(self, adapter: nv.Adapter, root: str | Path, altitude_ft: float, mach: float):
+    def __init__(self, adapter: nv.Adapter, root: str | Path, altitude_ft: float, mach: float,
+                 trim_options: nv.TrimOptions | None = None):
         self.adapter, self.root = adapter, Path(root)
         self.altitude_ft, self.mach = float(altitude_ft), float(mach)
+        self.trim_options = trim_options
         self.n_evaluations = 0
         with quiet_jsbsim() as log:
             fdm = nv.build_native_fdm(adapter, self.root, log=log)
-            self.native_trim = nv.trim_native(fdm, adapter, self.altitude_ft, self.mach)
+            # the import's trim options (flight-path angle, throttle, fuel and payload): the same trim
+            self.native_trim = nv.trim_native(fdm, adapter, self.altitude_ft, self.mach, trim_options)
             fdm.set_trim_status(True)
             nv.restore_trim(fdm, self.native_trim)
         self._fdm = fdm
@@ -171,13 +174,13 @@ class FullModel:
     @classmethod
     def from_import(cls, res) -> "FullModel":
         """The full model of an :class:`~pss.jsbsim_bridge.importer.ImportResult`."""
-        return cls(res.adapter, res.root, res.trim.altitude_ft, res.trim.mach)
+        return cls(res.adapter, res.root, res.trim.altitude_ft, res.trim.mach, res.trim.options)
 
     @classmethod
     def from_airplane(cls, ap, root_dir: str | Path | None = None) -> "FullModel":
         """The full model of an imported airplane (its provenance names aircraft, condition, adapter)."""
         m = nv.NativeModel.from_airplane(ap, root_dir)
-        return cls(m.adapter, m.root, m.altitude_ft, m.mach)
+        return cls(m.adapter, m.root, m.altitude_ft, m.mach, m.trim_options)
 
     def _variant_text(self) -> str:
         name = self.adapter.aircraft + nv.VARIANT_SUFFIX

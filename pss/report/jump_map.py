@@ -1,7 +1,9 @@
 """The jump map drawn as a map (altitude vs Mach) and its report section (:mod:`pss.campaign.jump_map`).
 
 One panel per elevator value. Each condition is a cell of the altitude x Mach grid, coloured by the
-predicted critical aileron (deg; the basic fold, or the basic branch's loss of stability). Marked on
+predicted critical aileron (deg; the basic fold, or the basic branch's loss of stability), by the
+map's predictor (the full model by default), with the extracted file's in a second row where the
+table has it beside (``predictor: both``). Marked on
 top: ``//`` hatching where that aileron lies past the stop (not reachable), a grey cell with ``xx``
 where the aircraft does not trim (or the import refused it), ``..`` where gravity dominates (no PSS
 verdict applies), an empty cell where no critical aileron lies in the range; each checked condition
@@ -29,8 +31,25 @@ def _edges(values: np.ndarray) -> np.ndarray:
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
+#: The rows of the map: (title, critical aileron, reachable, kind, native minus it) columns of the table.
+VIEWS = (("critical_da_deg", "reachable", "critical_kind", "native_minus_predicted_deg"),
+         ("file_critical_da_deg", "file_reachable", "file_critical_kind", "native_minus_file_deg"))
+
+
+def predictor_label(name: str) -> str:
+    """A predictor's qualified name (the table's ``predictor``) as the map's title names it."""
+    if name.endswith("full_model_predictor"):
+        return "full model (JSBSim evaluates the PSS equations)"
+    if name.endswith("extracted_predictor"):
+        return "extracted file (Appendix B)"
+    return name.rsplit(".", 1)[-1] or "predictor"
+
+
 def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
-    """Draw the map of one block's table into ``path`` (PNG); returns the path."""
+    """Draw the map of one block's table into ``path`` (PNG); returns the path.
+
+    One panel per elevator value; a second row with the extracted file's prediction where the table
+    has it beside the map's (``predictor: both``), on the same colour scale."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -41,61 +60,67 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
     alts = np.array(sorted(df["altitude_ft"].unique()))
     machs = np.array(sorted(df["mach"].unique()))
     xe, ye = _edges(machs), _edges(alts)
-    crit = df["critical_da_deg"].to_numpy(float)
+    name = str(df["predictor"].iloc[0]) if "predictor" in df and len(df) else ""
+    views = [(predictor_label(name), VIEWS[0])]
+    if "file_critical_da_deg" in df and pd.to_numeric(df["file_critical_da_deg"], errors="coerce").notna().any():
+        views.append((predictor_label("extracted_predictor"), VIEWS[1]))
+    crit = np.concatenate([pd.to_numeric(df[v[0]], errors="coerce").to_numpy(float) for _, v in views])
     finite = crit[np.isfinite(crit)]
     vmin, vmax = (float(finite.min()), float(finite.max())) if len(finite) else (0.0, 1.0)
     if vmax - vmin < 1e-6:
         vmin, vmax = vmin - 1.0, vmax + 1.0
-    n = len(des)
-    fig, axes = plt.subplots(1, n, figsize=(1.6 + 4.6 * n, 5.0), squeeze=False, constrained_layout=True)
+    n, nr = len(des), len(views)
+    fig, axes = plt.subplots(nr, n, figsize=(1.6 + 4.6 * n, 0.6 + 4.6 * nr), squeeze=False, constrained_layout=True)
     cmap = plt.get_cmap("viridis")
     mesh = None
-    for ax, de in zip(axes[0], des):
-        sub = df[df["de_deg"] == de]
-        Z = np.full((len(alts), len(machs)), np.nan)
-        for _, r in sub.iterrows():
-            i, j = int(np.searchsorted(alts, r["altitude_ft"])), int(np.searchsorted(machs, r["mach"]))
-            Z[i, j] = r["critical_da_deg"]
-        mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(Z), cmap=cmap, vmin=vmin, vmax=vmax)
-        for _, r in sub.iterrows():
-            i, j = int(np.searchsorted(alts, r["altitude_ft"])), int(np.searchsorted(machs, r["mach"]))
-            x0, w, y0, h = xe[j], xe[j + 1] - xe[j], ye[i], ye[i + 1] - ye[i]
-            cx, cy = x0 + w / 2, y0 + h / 2
-            if r["status"] != "ok":
-                ax.add_patch(Rectangle((x0, y0), w, h, facecolor="0.8", edgecolor="0.4", hatch="xx", lw=0.5))
-                ax.text(cx, cy, "no trim" if r["status"] == "no_trim" else r["status"], ha="center", va="center",
-                        fontsize=8, color="0.1")
-                continue
-            if r["reachable"] is False or (pd.notna(r["reachable"]) and not bool(r["reachable"])):
-                ax.add_patch(Rectangle((x0, y0), w, h, fill=False, edgecolor="white", hatch="//", lw=0))
-            if pd.notna(r["gravity_dominated"]) and bool(r["gravity_dominated"]):
-                ax.add_patch(Rectangle((x0, y0), w, h, fill=False, edgecolor="orange", hatch="..", lw=1.5))
-            text = f"{r['critical_da_deg']:.1f}" if math.isfinite(r["critical_da_deg"]) else "none"
-            if r["critical_kind"] == "loss of stability":
-                text += " (unstable)"
-            if math.isfinite(r["da_limit_deg"]):
-                text += f"\nstop {r['da_limit_deg']:.1f}"
-            ax.text(cx, cy + 0.22 * h, text, ha="center", va="center", fontsize=8,
-                    color="black" if not math.isfinite(r["critical_da_deg"]) else "white",
-                    bbox=dict(boxstyle="round,pad=0.15", fc=(0, 0, 0, 0.35), lw=0))
-            if bool(r["checked"]):
-                err = r["native_minus_predicted_deg"]
-                if math.isfinite(err):
-                    lab = f"{err:+.1f}"
-                elif math.isfinite(r["native_onset_da_deg"]):
-                    lab = f"onset {r['native_onset_da_deg']:.1f}"
-                else:
-                    lab = (r["native_status"] or "?").replace(" ", "\n")
-                ax.plot([cx], [cy - 0.18 * h], "o", ms=20, mfc="white", mec="black", mew=1.5)
-                ax.text(cx, cy - 0.18 * h, lab, ha="center", va="center", fontsize=6.5, color="black")
-        ax.set_xlim(xe[0], xe[-1])
-        ax.set_ylim(ye[0], ye[-1])
-        ax.set_xticks(machs)
-        ax.set_yticks(alts)
-        ax.set_xlabel("Mach number")
-        ax.set_ylabel("altitude, ft")
-        ax.set_title(f"\u03b4e = {de:g} deg")
-    cb = fig.colorbar(mesh, ax=axes[0].tolist(), shrink=0.9)
+    for row, (label, (c_crit, c_reach, c_kind, c_err)) in enumerate(views):
+        for ax, de in zip(axes[row], des):
+            sub = df[df["de_deg"] == de]
+            Z = np.full((len(alts), len(machs)), np.nan)
+            for _, r in sub.iterrows():
+                i, j = int(np.searchsorted(alts, r["altitude_ft"])), int(np.searchsorted(machs, r["mach"]))
+                Z[i, j] = r[c_crit]
+            mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(Z), cmap=cmap, vmin=vmin, vmax=vmax)
+            for _, r in sub.iterrows():
+                i, j = int(np.searchsorted(alts, r["altitude_ft"])), int(np.searchsorted(machs, r["mach"]))
+                x0, w, y0, h = xe[j], xe[j + 1] - xe[j], ye[i], ye[i + 1] - ye[i]
+                cx, cy = x0 + w / 2, y0 + h / 2
+                if r["status"] != "ok":
+                    ax.add_patch(Rectangle((x0, y0), w, h, facecolor="0.8", edgecolor="0.4", hatch="xx", lw=0.5))
+                    ax.text(cx, cy, "no trim" if r["status"] == "no_trim" else r["status"], ha="center",
+                            va="center", fontsize=8, color="0.1")
+                    continue
+                cval = float(r[c_crit]) if pd.notna(r[c_crit]) else math.nan
+                if pd.notna(r[c_reach]) and not bool(r[c_reach]):
+                    ax.add_patch(Rectangle((x0, y0), w, h, fill=False, edgecolor="white", hatch="//", lw=0))
+                if pd.notna(r["gravity_dominated"]) and bool(r["gravity_dominated"]):
+                    ax.add_patch(Rectangle((x0, y0), w, h, fill=False, edgecolor="orange", hatch="..", lw=1.5))
+                text = f"{cval:.1f}" if math.isfinite(cval) else "none"
+                if str(r[c_kind]).startswith("loss of stability"):
+                    text += " (unstable)"
+                if math.isfinite(r["da_limit_deg"]):
+                    text += f"\nstop {r['da_limit_deg']:.1f}"
+                ax.text(cx, cy + 0.22 * h, text, ha="center", va="center", fontsize=8,
+                        color="black" if not math.isfinite(cval) else "white",
+                        bbox=dict(boxstyle="round,pad=0.15", fc=(0, 0, 0, 0.35), lw=0))
+                if bool(r["checked"]):
+                    err = r[c_err] if c_err in r.index else math.nan
+                    if pd.notna(err) and math.isfinite(err):
+                        lab = f"{err:+.1f}"
+                    elif math.isfinite(r["native_onset_da_deg"]):
+                        lab = f"onset {r['native_onset_da_deg']:.1f}"
+                    else:
+                        lab = (r["native_status"] or "?").replace(" ", "\n")
+                    ax.plot([cx], [cy - 0.18 * h], "o", ms=20, mfc="white", mec="black", mew=1.5)
+                    ax.text(cx, cy - 0.18 * h, lab, ha="center", va="center", fontsize=6.5, color="black")
+            ax.set_xlim(xe[0], xe[-1])
+            ax.set_ylim(ye[0], ye[-1])
+            ax.set_xticks(machs)
+            ax.set_yticks(alts)
+            ax.set_xlabel("Mach number")
+            ax.set_ylabel("altitude, ft")
+            ax.set_title(f"{label}, \u03b4e = {de:g} deg", fontsize=9)
+    cb = fig.colorbar(mesh, ax=axes.ravel().tolist(), shrink=0.9)
     cb.set_label("predicted critical aileron \u03b4a, deg")
     handles = [Patch(facecolor="0.5", edgecolor="white", hatch="//", label="past the stop: not reachable"),
                Patch(facecolor="0.8", edgecolor="0.4", hatch="xx", label="no trim / refused"),
@@ -121,6 +146,10 @@ def summary_text(s: dict) -> str:
         native += (f"; where gravity does not dominate ({s['pss_compared']} rows): median "
                    f"{s['pss_abs_error_median_deg']:.2f} deg, worst {s['pss_abs_error_worst_deg']:.2f} deg"
                    if s.get("pss_compared") else "; none where gravity does not dominate")
+    if "file_predicted" in s:
+        native += (f"; the extracted file beside it: {s['file_predicted']} predicted, {s['file_reachable']} "
+                   "reachable" + (f", |native \u2212 file| median {s['file_abs_error_median_deg']:.2f} deg, worst "
+                                  f"{s['file_abs_error_worst_deg']:.2f} deg" if s.get("file_compared") else ""))
     return (f"{s['conditions']} conditions: {s['trimmed']} trimmed, {s['no_trim']} without trim, {s['refused']} "
             f"refused, {s['errors']} internal errors; of {s['rows']} rows (conditions x \u03b4e) {s['predicted']} "
             f"with a predicted critical aileron, {s['reachable']} of them reachable within the stop, "
@@ -134,7 +163,9 @@ def section(out: Path, man: dict) -> str:
         return ""
     parts = ["<h2 id=jump-maps>Jump maps over the flight envelope</h2><p class=note>Each cell is one flight "
              "condition of the JSBSim aircraft, imported (trimmed and extracted) there; its colour is the "
-             "predicted critical aileron (the basic branch's fold, or where it loses stability without one), "
+             "predicted critical aileron (the basic branch's fold, or where it first loses stability), by the "
+             "map's predictor (the full model, JSBSim evaluating the pseudosteady equations, unless the block "
+             "says <code>predictor: file</code>; with <code>both</code> the extracted file's in a second row), "
              "with the aileron stop beside it: hatched <code>//</code> past the stop (not reachable: no jump "
              "the pilot can command), grey <code>xx</code> where the aircraft does not trim, orange dots where "
              "the gravity-free and Appendix-A runs end apart (the weight drives the motion; no PSS verdict "
