@@ -183,19 +183,23 @@ class Continuation:
         self.omega = 0.1 * 2 * tr.V_fps / tr.span_ft
         self.w = np.array([self.omega, self.omega, self.omega, 1.0, 1.0, 1.0])  # y = w * z
         self.fscale = model.residual_scale()
+        self._jscale = self.w[None, :] / self.fscale[:, None]
+        bx = self.box
+        # the box on the scaled unknowns (p, beta, dalpha), for the inner loops
+        self._box_z = (bx.p_max / self.omega, bx.dalpha[0], bx.dalpha[1], bx.beta_max)
 
     # --- scaled problem ------------------------------------------------------------------------
     def F(self, z) -> np.ndarray:
         y = z * self.w
         return self.model.rates(y[:5], (y[5], self.de, self.dr)) / self.fscale
 
-    def jac(self, z, f0=None):
-        """(Jz (5, 6) scaled, stability matrix (5, 5) unscaled) at z, by forward differences;
-        ``f0`` the unscaled rates at z if known."""
+    def jac(self, z, f0=None, stability: bool = True):
+        """(Jz (5, 6) scaled, stability matrix (5, 5) unscaled, or None without ``stability``) at z, by
+        forward differences; ``f0`` the unscaled rates at z if known."""
         y = z * self.w
         A, bad, dda = self.model.forward_jacobian(y[:5], (y[5], self.de, self.dr), f0)
-        J = np.column_stack([A, dda]) * self.w[None, :] / self.fscale[:, None]
-        return J, self.model.stability_matrix(A, bad)
+        J = np.column_stack([A, dda]) * self._jscale
+        return J, (self.model.stability_matrix(A, bad) if stability else None)
 
     @staticmethod
     def tangent(J, t_prev=None):
@@ -218,26 +222,31 @@ class Continuation:
         last = row if fixed_da else t
         n_iter = 3 * NEWTON_ITER if update else NEWTON_ITER
         Kinv = None
+        rhs = np.empty(6)
+        _, a_lo, a_hi, bz = self._box_z
         for it in range(1, n_iter + 1):
             if Kinv is None or update:
                 if update and it > 1:
-                    J = self.jac(z)[0]
+                    J = self.jac(z, stability=False)[0]
                 try:
                     Kinv = np.linalg.inv(np.vstack([J, last]))
                 except np.linalg.LinAlgError:
                     return None
-            f = self.F(z)
-            g = 0.0 if fixed_da else t @ (z - z_pred)
-            dz = -Kinv @ np.append(f, g)
+            rhs[:5] = self.F(z)
+            rhs[5] = 0.0 if fixed_da else t @ (z - z_pred)
+            dz = -(Kinv @ rhs)
             z = z + dz
-            if not np.all(np.isfinite(z)):
+            zl = z.tolist()
+            if not all(map(math.isfinite, zl)):
                 return None
-            if not self.box.inside(z[:5] * self.w[:5]):
+            z0, z3, z4 = zl[0], zl[3], zl[4]
+            # Box.inside on the unscaled state (p = z0 * omega; dalpha, beta unscaled)
+            if not (abs(z0) * self.omega <= self.box.p_max and a_lo <= z3 <= a_hi and abs(z4) <= bz):
                 return "box"
-            if np.max(np.abs(dz)) < 1e-10:
+            if float(np.abs(dz).max()) < 1e-10:
                 break
         f = self.F(z)
-        return (z, it, f * self.fscale) if np.max(np.abs(f)) < NEWTON_TOL else None
+        return (z, it, f * self.fscale) if float(np.abs(f).max()) < NEWTON_TOL else None
 
     def solve_at(self, x0, da, iters: int = 30, known=None):
         """Damped Newton on the five states at fixed da from ``x0``: the converged state, or None.
@@ -254,7 +263,7 @@ class Continuation:
             return z[:5] * self.w[:5]
         checkpoint = fn
         for it in range(1, iters + 1):
-            J, _ = self.jac(z, fz * self.fscale)
+            J, _ = self.jac(z, fz * self.fscale, stability=False)
             try:
                 dx = np.linalg.solve(J[:, :5], -fz)
             except np.linalg.LinAlgError:
@@ -284,7 +293,8 @@ class Continuation:
 
     # --- tracing -------------------------------------------------------------------------------
     def trace(self, x0, da0, da_range, direction: int = +1, max_steps: int = 2000):
-        """Points (z list), tangents, stability matrices and the end reason, from a solution (x0, da0)."""
+        """Points (z list), tangents, stability matrices, the end reason and the scaled Jacobians (z list)
+        at the points, from a solution (x0, da0)."""
         lo, hi = da_range
         margin = 1e-9
         z = np.append(np.asarray(x0, float) / self.w[:5], da0)
@@ -292,7 +302,7 @@ class Continuation:
         t = self.tangent(J)
         if t[5] * direction < 0:
             t = -t
-        zs, ts, Ss = [z], [t], [S]
+        zs, ts, Ss, Js = [z], [t], [S], [J]
         ds = DS["start"]
         end = "steps"
         for _ in range(max_steps):
@@ -321,6 +331,7 @@ class Continuation:
             zs.append(z)
             ts.append(t)
             Ss.append(S)
+            Js.append(J)
             if it <= 2:
                 ds = min(DS["max"], ds * 2.0)
             elif it <= 3:
@@ -334,16 +345,18 @@ class Continuation:
             if len(zs) > 10 and _segment_distance(zs[0], zs[-2], z) < CLOSED_TOL:
                 end = "closed"  # the last step passed through the start: an isola
                 break
-        return zs, ts, Ss, end
+        return zs, ts, Ss, end, Js
 
     def branch_through(self, x0, da0, da_range):
-        """Both directions from (x0, da0) joined into one ordered list (increasing da at the start point)."""
-        zb, tb, Sb, eb = self.trace(x0, da0, da_range, -1)
-        zf, tf, Sf, ef = self.trace(x0, da0, da_range, +1)
+        """Both directions from (x0, da0) joined into one ordered list (increasing da at the start point):
+        (points, tangents, stability matrices, (end, end), scaled Jacobians)."""
+        zb, tb, Sb, eb, Jb = self.trace(x0, da0, da_range, -1)
+        zf, tf, Sf, ef, Jf = self.trace(x0, da0, da_range, +1)
         zs = zb[::-1] + zf[1:]
         ts = [-t for t in tb[::-1]] + tf[1:]
         Ss = Sb[::-1] + Sf[1:]
-        return zs, ts, Ss, (eb, ef)
+        Js = Jb[::-1] + Jf[1:]
+        return zs, ts, Ss, (eb, ef), Js
 
     # --- test functions ------------------------------------------------------------------------
     def _point_at(self, z0, t0, J0, s):
@@ -395,19 +408,22 @@ class Continuation:
         return da_f * 1.0, zf[:5] * self.w[:5], kind, turn, res, side
 
     @staticmethod
-    def hopf_value(S):
-        """Largest real part of a complex pair of S (NaN without one) and its imaginary part."""
-        ev = np.linalg.eigvals(S)
+    def hopf_value(S, ev=None):
+        """Largest real part of a complex pair of S (NaN without one) and its imaginary part (``ev``: the
+        eigenvalues of S, if known)."""
+        ev = np.linalg.eigvals(S) if ev is None else ev
         cx = ev[np.abs(ev.imag) > COMPLEX_IMAG]
         if cx.size == 0:
             return math.nan, math.nan
         i = int(np.argmax(cx.real))
         return float(cx[i].real), float(abs(cx[i].imag))
 
-    def locate_hopf(self, zs, ts, k, J_prev):
+    def locate_hopf(self, zs, ts, k, J_prev, S_prev=None):
+        """The crossing of the imaginary axis by a complex pair between points k-1 and k, verified
+        (``J_prev``, ``S_prev``: the scaled Jacobian and stability matrix at point k-1)."""
         z0, t0 = zs[k - 1], ts[k - 1]
         s_hi = float(np.linalg.norm(zs[k] - z0)) * 1.0
-        v0, _ = self.hopf_value(self.jac(z0)[1])
+        v0, _ = self.hopf_value(self.jac(z0)[1] if S_prev is None else S_prev)
         out = self._bisect(z0, t0, J_prev, s_hi, lambda pt: self.hopf_value(pt[2])[0], v0)
         if out is None:
             return None

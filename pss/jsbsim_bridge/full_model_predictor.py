@@ -336,7 +336,7 @@ class FullModelPredictor:
 
     def _branches(self, de, dr, lo, hi) -> BranchSet:
         cont = Continuation(self.model, de, dr, self.box)
-        traced = []  # (zs, ts, Ss, ends, basic)
+        traced = []  # (zs, ts, Ss, ends, basic, Js)
         counts = {"basic": 0, "extracted": 0, "box": 0, "new": 0, "failed": 0, "new_basic": 0, "new_extracted": 0,
                   "new_box": 0}
 
@@ -370,8 +370,9 @@ class FullModelPredictor:
                 return
             counts["new"] += 1
             counts["new_" + kind] += 1
-            zs, ts, Ss, ends = cont.branch_through(xs, da, (min(lo, 0.0) if basic else lo, max(hi, 0.0) if basic else hi))
-            traced.append((zs, ts, Ss, ends, basic))
+            zs, ts, Ss, ends, Js = cont.branch_through(xs, da, (min(lo, 0.0) if basic else lo,
+                                                                max(hi, 0.0) if basic else hi))
+            traced.append((zs, ts, Ss, ends, basic, Js))
             stack()
 
         add(np.zeros(5), 0.0, True, "basic")
@@ -380,23 +381,22 @@ class FullModelPredictor:
         for x, da in self._box_seeds(lo, hi):
             add(x, da, False, "box")
         branches, folds, hopf = [], [], []
-        for i, (zs, ts, Ss, ends, basic) in enumerate(traced):
+        for i, (zs, ts, Ss, ends, basic, Js) in enumerate(traced):
             Z = np.array(zs)
             X = Z[:, :5] * cont.w[:5]
-            eig = np.array([np.linalg.eigvals(S) for S in Ss])
+            eig = np.linalg.eigvals(np.array(Ss))
             stable = eig.real.max(axis=1) < 0
             branches.append(Branch(Z[:, 5].copy(), X, eig, stable, basic, ends))
             tda = np.array([t[5] for t in ts])
-            hv = np.array([cont.hopf_value(S)[0] for S in Ss])
+            hv = np.array([cont.hopf_value(S, ev)[0] for S, ev in zip(Ss, eig)])
             for k in range(1, len(zs)):
+                # the located points start from the Jacobian and stability matrix of point k - 1
                 if np.sign(tda[k]) != np.sign(tda[k - 1]) and tda[k] != 0 and tda[k - 1] != 0:
-                    J = cont.jac(zs[k - 1])[0]
-                    f = cont.locate_fold(zs, ts, k, J)
+                    f = cont.locate_fold(zs, ts, k, Js[k - 1])
                     if f is not None:
                         folds.append(Fold(f[0], f[1], i, f[2], f[3], f[4], f[5], k))
                 if np.isfinite(hv[k]) and np.isfinite(hv[k - 1]) and np.sign(hv[k]) != np.sign(hv[k - 1]):
-                    J = cont.jac(zs[k - 1])[0]
-                    h = cont.locate_hopf(zs, ts, k, J)
+                    h = cont.locate_hopf(zs, ts, k, Js[k - 1], Ss[k - 1])
                     if h is not None:
                         hopf.append(HopfPoint(h[0], h[1], i, h[2], h[3], h[4], h[5], k))
         return BranchSet(de, dr, (lo, hi), tuple(branches), tuple(folds), tuple(hopf), 0, counts)
