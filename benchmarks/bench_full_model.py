@@ -59,11 +59,17 @@ def main() -> None:
     ap_.add_argument("--repeats", type=int, default=3)
     args = ap_.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="bench-full-model-"))
-    res = import_jsbsim(args.aircraft, args.altitude_ft, args.mach, adapter=args.adapter, out=tmp / "ap.yaml",
-                        step_checks=False)
+    t_imp = {}
+    for checks in (False, True):  # the import alone, and with its step checks (as the jump map imports)
+        c0 = time.process_time()
+        res = import_jsbsim(args.aircraft, args.altitude_ft, args.mach, adapter=args.adapter,
+                            out=tmp / f"ap{int(checks)}.yaml", step_checks=checks)
+        t_imp[checks] = time.process_time() - c0
     ap = res.airplane
     de, rng = math.radians(args.de), (0.0, math.radians(args.range))
+    c0 = time.process_time()
     model = FullModel.from_import(res)
+    t_build = time.process_time() - c0
     t_full, t_ext = [], []
     for _ in range(args.repeats):
         pr = FullModelPredictor(model, extracted=ap)
@@ -87,6 +93,8 @@ def main() -> None:
           f"{len(bs.folds)} folds/corners, {len(bs.hopf)} Hopf points; seeds {bs.seeds}")
     print(f"  extracted file  {te:7.3f} s  {n_ext} segments, {len(eb.folds['da'])} folds, {len(eb.hopf['da'])} Hopf points")
     print(f"  ratio full / extracted: {tf / te:.2f}")
+    print(f"  import {t_imp[False]:.2f} s CPU ({t_imp[True]:.2f} s with its step checks); the full model's "
+          f"FGFDMExec load and trim {t_build:.2f} s")
     print(f"  full model critical: {crit.critical_kind} at {math.degrees(crit.da_critical):.3f} deg "
           f"(basic fold {math.degrees(crit.da_fold):.3f} deg, loss of stability "
           f"{math.degrees(crit.da_loss_of_stability):.3f} deg), first other stable {math.degrees(crit.da_other_stable):.3f} deg")

@@ -1,15 +1,18 @@
-"""Wall time of a jump map without native checks (issue 23's target: 100 conditions x 1 de <= 10 min on
-2 cores), on the process pool with 1 and with N workers side by side, each into a fresh folder.
+"""Wall and CPU time of a jump map without native checks (issue 23's target: 100 conditions x 1 de <= 10 min
+on 2 cores), per predictor side by side, each into a fresh folder.
 
     python benchmarks/bench_jump_map.py [--aircraft f16] [--altitude-ft 0:45000:5000] [--mach 0.3:1.2:0.1]
-                                        [--workers 1,2] [--no-gravity]
+                                        [--predictor full,file] [--workers 2] [--no-gravity]
 
-The default grid is 10 altitudes x 10 Mach numbers = 100 conditions (at de = 0). A smaller grid prints
-the per-condition time and the figure extrapolated to 100 conditions, marked "extrapolated"; the
-inline run (1 worker) also gives the CPU per condition, hence the figure on 2 idle cores (on a shared,
-loaded machine the wall times mostly measure the load). The counts
-of the map (trimmed, predicted, reachable, gravity-dominated) are printed beside the times, since a
-condition that does not trim costs far less than one that does.
+The default grid is 10 altitudes x 10 Mach numbers = 100 conditions (at de = 0). For each predictor
+(``full``: the full JSBSim model, the map's default; ``file``: the extracted Appendix-B file; ``both``)
+it prints the measured wall time on the pool, the sum of the conditions' own CPU times (each worker
+measures its condition with ``time.process_time``: import with its step checks, prediction, gravity
+test), hence the time on 2 idle cores (that CPU / 2: the conditions are independent jobs), and the
+ratio of the predictors' CPU. On the shared, loaded machine the wall time mostly measures the load;
+the CPU figure does not. A grid of other than 100 conditions prints the figure extrapolated to 100,
+marked "extrapolated". The counts of the map (trimmed, predicted, reachable, gravity-dominated) are
+printed beside the times, since a condition that does not trim costs far less than one that does.
 """
 
 from __future__ import annotations
@@ -27,34 +30,34 @@ def main() -> None:
     ap.add_argument("--aircraft", default="f16")
     ap.add_argument("--altitude-ft", default="0:45000:5000")
     ap.add_argument("--mach", default="0.3:1.2:0.1")
-    ap.add_argument("--workers", default="1,2", help="comma list of pool sizes to run side by side")
+    ap.add_argument("--predictor", default="full,file", help="comma list of full, file, both, run side by side")
+    ap.add_argument("--workers", type=int, default=2, help="local worker processes")
     ap.add_argument("--no-gravity", action="store_true", help="skip the gravity-dominance runs")
+    ap.add_argument("--keep", default=None, help="write into this folder (one subfolder per predictor) and keep it")
     args = ap.parse_args()
-    rows = []
-    for w in (int(x) for x in args.workers.split(",")):
+    rows = {}
+    for pred in args.predictor.split(","):
         with tempfile.TemporaryDirectory(prefix="pss-bench-jump-map-") as tmp:
-            t0, c0 = time.perf_counter(), time.process_time()
-            df, s = run_jump_map(args.aircraft, args.altitude_ft, args.mach, [0.0], Path(tmp) / "out", workers=w,
-                                 gravity=False if args.no_gravity else None, draw=False)
-            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            out = Path(args.keep) / pred if args.keep else Path(tmp) / "out"
+            t0 = time.perf_counter()
+            df, s = run_jump_map(args.aircraft, args.altitude_ft, args.mach, [0.0], out, workers=args.workers,
+                                 predictor_key=pred, gravity=False if args.no_gravity else None, draw=bool(args.keep))
+            wall = time.perf_counter() - t0
         n = s["conditions"]
-        rows.append((w, n, wall, cpu, s))
-        print(f"workers {w}: {n} conditions in {wall:.1f} s wall ({wall / n:.2f} s per condition; this process's "
-              f"CPU {cpu:.1f} s); trimmed {s['trimmed']}, no trim {s['no_trim']}, refused {s['refused']}, "
-              f"errors {s['errors']}, predicted {s['predicted']}, reachable {s['reachable']}, gravity-dominated "
-              f"{s['gravity_dominated']}")
-        if w == 1:  # inline: this process's CPU is the map's whole CPU
-            print(f"  CPU per condition {cpu / n:.2f} s: 100 conditions on 2 idle cores about "
-                  f"{100 * cpu / n / 2 / 60:.1f} min (extrapolated from CPU time, perfect sharing assumed)")
-        if n != 100:
-            print(f"  100 conditions: {100 * wall / n / 60:.1f} min (extrapolated from {n}, same mix of trimmed "
-                  "and untrimmed assumed)")
-        else:
-            print(f"  100 conditions: {wall / 60:.1f} min (measured)")
-    if len(rows) > 1:
-        base = rows[0]
-        for w, n, wall, _, _ in rows[1:]:
-            print(f"ratio wall(workers {base[0]}) / wall(workers {w}): {base[2] / wall:.2f}")
+        cond = df.drop_duplicates(["altitude_ft", "mach"])
+        cpu = float(cond["condition_cpu_s"].sum())
+        ok = cond[cond["status"] == "ok"]
+        rows[pred] = cpu
+        print(f"predictor {pred}: {n} conditions on {args.workers} workers in {wall:.1f} s wall; conditions' CPU "
+              f"{cpu:.1f} s ({cpu / n:.2f} s per condition, {ok['condition_cpu_s'].mean():.2f} s per trimmed one); "
+              f"trimmed {s['trimmed']}, no trim {s['no_trim']}, refused {s['refused']}, errors {s['errors']}, "
+              f"predicted {s['predicted']}, reachable {s['reachable']}, gravity-dominated {s['gravity_dominated']}")
+        scale = 100.0 / n
+        tag = "measured" if n == 100 else f"extrapolated from {n}, same mix of trimmed and untrimmed assumed"
+        print(f"  100 conditions: {scale * wall / 60:.1f} min wall on this machine, {scale * cpu / 2 / 60:.1f} min "
+              f"on 2 idle cores (CPU / 2) ({tag})")
+    if "full" in rows and "file" in rows:
+        print(f"ratio CPU(full) / CPU(file): {rows['full'] / rows['file']:.2f}")
 
 
 if __name__ == "__main__":

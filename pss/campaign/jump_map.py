@@ -63,11 +63,11 @@ from .store import CaseStore
 #: Columns of the jump-map table, in order.
 COLUMNS = ("aircraft", "altitude_ft", "mach", "de_deg", "status", "reason", "critical_da_deg", "critical_kind",
            "basic_fold_da_deg", "stability_loss_da_deg", "first_other_stable_da_deg", "first_other_stable_branch",
-           "da_limit_deg", "reachable", "file_critical_da_deg", "file_critical_kind", "file_basic_fold_da_deg",
+           "trim_stable", "da_limit_deg", "reachable", "file_critical_da_deg", "file_critical_kind", "file_basic_fold_da_deg",
            "file_first_other_stable_da_deg", "file_reachable", "gravity_dominated", "gravity_da_deg",
            "gravity_reason", "checked", "native_status", "native_onset_da_deg", "native_minus_predicted_deg",
            "native_minus_file_deg", "native_reason", "predictor", "references", "import_file", "import_warnings",
-           "condition_s")
+           "condition_s", "condition_cpu_s")
 #: The block's ``predictor`` key: (the map's predictor, the one beside it or None).
 PREDICTOR_KEYS = ("full", "file", "both")
 #: Status of a condition: the prediction stands; no trim; the import refused the aircraft; an
@@ -90,15 +90,20 @@ def extracted_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> di
     -------
     dict: ``basic_fold_da_deg`` (NaN: no fold in the range), ``stability_loss_da_deg`` (the first
     aileron at which the basic branch is unstable, NaN: stable throughout; only looked for without a
-    fold), ``first_other_stable_da_deg`` and ``first_other_stable_branch``, all deg and for da > 0.
+    fold), ``first_other_stable_da_deg`` and ``first_other_stable_branch``, all deg and for da > 0, and
+    ``trim_stable``: the basic state at da = 0 is stable (False: the airframe departs without aileron,
+    e.g. the open-loop f16's pitch divergence at low altitude; :func:`critical_of`).
     """
     from .. import api
 
     cc = api.critical_controls(ap, de_deg=de_deg, da_deg=(0.0, da_max_deg), degree=degree)
     row = cc[cc["side"] == 1].iloc[0]
+    zero = api.solve(ap, da_deg=0.0, de_deg=de_deg, dr_deg=0.0, degree=degree).to_frame()
+    basic = zero[zero["basic"].astype(bool)]
     out = {"basic_fold_da_deg": float(row["basic_fold_da_deg"]), "stability_loss_da_deg": math.nan,
            "first_other_stable_da_deg": float(row["first_other_stable_da_deg"]),
-           "first_other_stable_branch": str(row["first_other_stable_branch"] or "")}
+           "first_other_stable_branch": str(row["first_other_stable_branch"] or ""),
+           "trim_stable": bool(len(basic) and basic["stable"].astype(bool).iloc[0])}
     if not math.isfinite(out["basic_fold_da_deg"]):
         br = api.branches(ap, de_deg=de_deg, dr_deg=0.0, da_deg=(0.0, da_max_deg), degree=degree)
         basic = br[br["basic"].astype(bool) & (br["da_deg"] >= 0)].sort_values("da_deg")
@@ -131,18 +136,22 @@ def full_model_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> d
     -------
     dict: the keys of :func:`extracted_predictor` (deg, da > 0) and ``critical_da_deg`` with
     ``critical_kind`` (:data:`FULL_KINDS`): the first of the basic fold and the basic branch's loss of
-    stability (a Hopf point, or the first unstable point) walking out from da = 0.
+    stability (a Hopf point, or the first unstable point) walking out from da = 0; ``trim_stable`` from
+    the full model's own stability matrix at da = 0 (alpha-dot terms included).
     """
     from ..jsbsim_bridge.full_model_predictor import FullModelPredictor
 
     pr = FullModelPredictor.shared(ap)
-    c = pr.critical_controls(math.radians(de_deg), 0.0, (0.0, math.radians(da_max_deg)))[0]
+    de, rng = math.radians(de_deg), (0.0, math.radians(da_max_deg))
+    c = pr.critical_controls(de, 0.0, rng)[0]
     crit = math.degrees(c.da_critical)
+    zero = pr.solve(0.0, de, 0.0)
     return {"basic_fold_da_deg": math.degrees(c.da_fold), "stability_loss_da_deg": math.degrees(c.da_loss_of_stability),
             "first_other_stable_da_deg": math.degrees(c.da_other_stable),
             "first_other_stable_branch": str(c.branch_other_stable or ""),
             "critical_da_deg": crit,
-            "critical_kind": FULL_KINDS.get(c.critical_kind, c.critical_kind) if math.isfinite(crit) else "none in range"}
+            "critical_kind": FULL_KINDS.get(c.critical_kind, c.critical_kind) if math.isfinite(crit) else "none in range",
+            "trim_stable": bool(np.any(zero.basic & zero.stable))}
 
 
 def code_key() -> str:
@@ -178,9 +187,17 @@ def references_of(predictor: Predictor) -> str:
     return "full" if predictor is full_model_predictor else "file"
 
 
+#: The kind of a condition whose basic state is unstable already at da = 0 (no onset: it departs without aileron).
+UNSTABLE_AT_TRIM = "unstable at trim"
+
+
 def critical_of(pred: dict) -> tuple[float, str]:
-    """(critical aileron deg, kind): the predictor's own when it gives one (``critical_da_deg``), else the
-    basic fold, else the basic branch's loss of stability."""
+    """(critical aileron deg, kind): NaN and :data:`UNSTABLE_AT_TRIM` where the predictor says the basic
+    state at da = 0 is unstable (``trim_stable`` False: no aileron is critical, the airframe departs
+    without one; the fold, if any, stays in ``basic_fold_da_deg``); else the predictor's own when it
+    gives one (``critical_da_deg``), else the basic fold, else the basic branch's loss of stability."""
+    if pred.get("trim_stable") is False:
+        return math.nan, UNSTABLE_AT_TRIM
     if "critical_da_deg" in pred:
         crit = float(pred["critical_da_deg"])
         return crit, (str(pred.get("critical_kind") or "") if math.isfinite(crit) else "none in range")
@@ -251,10 +268,10 @@ def evaluate_condition(job: tuple) -> tuple[str, dict, dict]:
 
     key, spec, folder, predictor = job[:4]
     beside = job[4] if len(job) > 4 else None
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     src = JSBSimSource.model_validate(spec["source"])
     res = {"status": "ok", "reason": "", "import_file": "", "import_warnings": "", "da_limit_deg": math.nan,
-           "rows": [], "seconds": math.nan}
+           "rows": [], "seconds": math.nan, "cpu_s": math.nan}
     try:
         path, meta, _ = cached_import(src, None, Path(folder) / src.ref, src.ref)
     except TrimError as err:
@@ -264,7 +281,7 @@ def evaluate_condition(job: tuple) -> tuple[str, dict, dict]:
     except Exception as err:  # noqa: BLE001 - an internal error is shown as one, the map goes on
         res.update(status="error", reason=traceback.format_exception_only(type(err), err)[-1].strip())
     if res["status"] != "ok":
-        res["seconds"] = time.perf_counter() - t0
+        res["seconds"], res["cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
         return key, res, {}
     res["import_file"] = str(path)
     res["import_warnings"] = "; ".join(meta["warnings"] + [f"self-checks failed: {c}" for c in meta["failed_checks"]])
@@ -279,7 +296,7 @@ def evaluate_condition(job: tuple) -> tuple[str, dict, dict]:
     except Exception as err:  # noqa: BLE001
         res.update(status="error", reason="prediction failed: " +
                    traceback.format_exception_only(type(err), err)[-1].strip(), rows=[])
-    res["seconds"] = time.perf_counter() - t0
+    res["seconds"], res["cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
     return key, res, {}
 
 
@@ -381,15 +398,16 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
                 "reason": r["reason"], "da_limit_deg": r["da_limit_deg"], "predictor": s["predictor"],
                 "references": refs,
                 "import_file": _rel(r["import_file"], out), "import_warnings": r["import_warnings"],
-                "condition_s": r["seconds"]}
+                "condition_s": r["seconds"], "condition_cpu_s": _num(r.get("cpu_s"))}
         per_de = r["rows"] or [{"de_deg": float(de)} for de in block.de_deg]
         for row in per_de:
             d = {**base, **row}
             crit, limit = _num(d.get("critical_da_deg")), _num(r["da_limit_deg"])
-            d["reachable"] = (None if r["status"] != "ok" else
+            d["reachable"] = (None if r["status"] != "ok" or d.get("critical_kind") == UNSTABLE_AT_TRIM else
                               bool(math.isfinite(crit) and not (crit > limit)))
             fcrit = _num(d.get("file_critical_da_deg"))
-            d["file_reachable"] = (None if r["status"] != "ok" or beside is None else
+            d["file_reachable"] = (None if r["status"] != "ok" or beside is None
+                                   or d.get("file_critical_kind") == UNSTABLE_AT_TRIM else
                                    bool(math.isfinite(fcrit) and not (fcrit > limit)))
             d["checked"] = (h, m, d["de_deg"]) in where
             d.update(native_status="", native_onset_da_deg=math.nan, native_minus_predicted_deg=math.nan,
@@ -410,10 +428,10 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
     for c in COLUMNS:
         if c.endswith(("_deg", "_ft", "_s")) or c == "mach":  # JSON keeps NaN as null
             df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
-    for c in ("reachable", "file_reachable", "gravity_dominated"):
+    for c in ("trim_stable", "reachable", "file_reachable", "gravity_dominated"):
         df[c] = df[c].astype("boolean")
     for c in ("critical_kind", "file_critical_kind", "first_other_stable_branch", "references"):
-        df[c] = df[c].fillna("").astype(str)
+        df[c] = df[c].astype(object).where(df[c].notna(), "").astype(str)
     df["checked"] = df["checked"].astype(bool)
     return df
 
@@ -447,6 +465,7 @@ def summary(df: pd.DataFrame) -> dict:
            "no_trim": int((cond["status"] == "no_trim").sum()), "refused": int((cond["status"] == "refused").sum()),
            "errors": int((cond["status"] == "error").sum()), "rows": int(len(df)),
            "predicted": int(ok["critical_da_deg"].notna().sum()),
+           "unstable_at_trim": int((ok["critical_kind"] == UNSTABLE_AT_TRIM).sum()),
            "reachable": int(ok["reachable"].fillna(False).astype(bool).sum()),
            "gravity_dominated": int(ok["gravity_dominated"].fillna(False).astype(bool).sum()),
            "checked": int(df["checked"].sum()), "native_compared": int(len(err)), "pss_compared": int(len(err_pss))}

@@ -4,7 +4,8 @@ One panel per elevator value. Each condition is a cell of the altitude x Mach gr
 predicted critical aileron (deg; the basic fold, or the basic branch's loss of stability), by the
 map's predictor (the full model by default), with the extracted file's in a second row where the
 table has it beside (``predictor: both``). Marked on
-top: ``//`` hatching where that aileron lies past the stop (not reachable), a grey cell with ``xx``
+top: ``//`` hatching where that aileron lies past the stop (not reachable), a red ``\\`` cell where the
+basic state is unstable already at da = 0 (no critical aileron), a grey cell with ``xx``
 where the aircraft does not trim (or the import refused it), ``..`` where gravity dominates (no PSS
 verdict applies), an empty cell where no critical aileron lies in the range; each checked condition
 carries a black ring with the native onset's error (native minus predicted, deg) or what the original
@@ -95,7 +96,11 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
                     ax.add_patch(Rectangle((x0, y0), w, h, fill=False, edgecolor="white", hatch="//", lw=0))
                 if pd.notna(r["gravity_dominated"]) and bool(r["gravity_dominated"]):
                     ax.add_patch(Rectangle((x0, y0), w, h, fill=False, edgecolor="orange", hatch="..", lw=1.5))
-                text = f"{cval:.1f}" if math.isfinite(cval) else "none"
+                unstable_trim = str(r[c_kind]) == "unstable at trim"
+                if unstable_trim:  # the basic state departs without aileron: no critical aileron
+                    ax.add_patch(Rectangle((x0, y0), w, h, facecolor="mistyrose", edgecolor="red", hatch="\\\\",
+                                           lw=0.5))
+                text = f"{cval:.1f}" if math.isfinite(cval) else ("unstable\nat trim" if unstable_trim else "none")
                 if str(r[c_kind]).startswith("loss of stability"):
                     text += " (unstable)"
                 if math.isfinite(r["da_limit_deg"]):
@@ -125,9 +130,11 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
     handles = [Patch(facecolor="0.5", edgecolor="white", hatch="//", label="past the stop: not reachable"),
                Patch(facecolor="0.8", edgecolor="0.4", hatch="xx", label="no trim / refused"),
                Patch(facecolor="white", edgecolor="orange", hatch="..", label="gravity dominates"),
+               Patch(facecolor="mistyrose", edgecolor="red", hatch="\\\\",
+                     label="basic state unstable at trim (departs without aileron)"),
                plt.Line2D([], [], marker="o", ls="", ms=10, mfc="white", mec="black",
                           label="native onset checked: native \u2212 predicted, deg")]
-    fig.legend(handles=handles, loc="outside lower center", ncol=2 if n == 1 else 4, fontsize=8, frameon=False)
+    fig.legend(handles=handles, loc="outside lower center", ncol=2 if n == 1 else 3, fontsize=8, frameon=False)
     fig.suptitle(title, fontsize=10)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -153,7 +160,7 @@ def summary_text(s: dict) -> str:
     return (f"{s['conditions']} conditions: {s['trimmed']} trimmed, {s['no_trim']} without trim, {s['refused']} "
             f"refused, {s['errors']} internal errors; of {s['rows']} rows (conditions x \u03b4e) {s['predicted']} "
             f"with a predicted critical aileron, {s['reachable']} of them reachable within the stop, "
-            f"{s['gravity_dominated']} gravity-dominated; {native}.")
+            f"{s['gravity_dominated']} gravity-dominated, {s.get('unstable_at_trim', 0)} unstable at trim; {native}.")
 
 
 def section(out: Path, man: dict) -> str:
@@ -169,7 +176,8 @@ def section(out: Path, man: dict) -> str:
              "with the aileron stop beside it: hatched <code>//</code> past the stop (not reachable: no jump "
              "the pilot can command), grey <code>xx</code> where the aircraft does not trim, orange dots where "
              "the gravity-free and Appendix-A runs end apart (the weight drives the motion; no PSS verdict "
-             "applies). Ringed cells: the original JSBSim model's onset search, native minus predicted, deg. "
+             "applies), red where the basic state is unstable already without aileron (the open-loop airframe "
+             "departs by itself; no critical aileron). Ringed cells: the original JSBSim model's onset search, native minus predicted, deg. "
              "One side (\u03b4a &gt; 0).</p>"]
     for m in maps:
         df = pd.read_parquet(out / m["table"])

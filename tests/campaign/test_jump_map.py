@@ -2,9 +2,11 @@
 
 Expected values come from outside the map's own code: the f16's aileron stop is read from its shipped
 adapter file; the F-16 cannot hold level flight at Mach 0.3 and 45,000 ft (its lift cannot carry the
-weight: JSBSim's trim says so on the lift axis); a predicted fold is checked with ``pss.solve`` (the
-basic solution exists just below it and not just above); the native onset is the one measured in
-issue 23 on a 1 deg scan refined to 0.05 deg (f16, 20,000 ft, Mach 1.2, de 0: 31.98 deg).
+weight: JSBSim's trim says so on the lift axis); the extracted file's predicted fold is checked with
+``pss.solve`` (the basic solution exists just below it and not just above); the full model's basic fold
+at 20,000 ft, Mach 1.2, de 0 is the issue's prototype's (32.54 deg, an implementation outside the
+project); the native onset is the one measured in issue 23 on a 1 deg scan refined to 0.05 deg (f16,
+20,000 ft, Mach 1.2, de 0: 31.98 deg).
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ def _stop_deg() -> float:
     ({"trim": {"throttle": 3}}, "jump_map[0].trim.throttle", "3"),
     ({"surface_deg": {"fcs/aileron-pos-norm": [20, -20]}}, "jump_map[0].surface_deg", "[20, -20]"),
     ({"aircraft": "F80C", "trim": {"afterburner": True}}, "jump_map[0].trim", "afterburner"),
+    ({"predictor": "fast"}, "jump_map[0].predictor", "fast"),
 ])
 def test_bad_jump_map_key_names_the_key_and_the_value(block, where, value):
     data = {"name": "x", "jump_map": [{"name": "m", "aircraft": "f16", "altitude_ft": [20000], "mach": [0.6, 1.2],
@@ -82,10 +85,13 @@ def test_cli_bad_option_exits_2_naming_it_nothing_written(tmp_path, capsys):
 
 
 def test_tiny_map_predicts_marks_no_trim_and_resumes(tmp_path):
-    """2 x 2 conditions, no native check (one condition does not trim); about 30 s on 2 busy cores."""
+    """2 x 2 conditions, both predictors, no native check (one condition does not trim); about 40 s on 2
+    busy cores."""
     out = tmp_path / "out"
-    df, s = run_jump_map("f16", [20000, 45000], [0.3, 1.2], [0], out, workers=2, alpha_deg="-4:24:4")
+    df, s = run_jump_map("f16", [20000, 45000], [0.3, 1.2], [0], out, workers=2, alpha_deg="-4:24:4",
+                         predictor_key="both")
     assert len(df) == 4 and s["conditions"] == 4 and not df["checked"].any()
+    assert (df["predictor"] == "pss.campaign.jump_map.full_model_predictor").all()
     no = df[(df["altitude_ft"] == 45000) & (df["mach"] == 0.3)].iloc[0]
     assert no["status"] == "no_trim" and "lift" in no["reason"], no["reason"]
     assert pd.isna(no["critical_da_deg"]) and pd.isna(no["reachable"])
@@ -94,33 +100,48 @@ def test_tiny_map_predicts_marks_no_trim_and_resumes(tmp_path):
     stop = _stop_deg()
     for _, r in ok.iterrows():
         assert r["da_limit_deg"] == pytest.approx(stop, abs=1e-9)
-        crit = r["critical_da_deg"]
-        assert bool(r["reachable"]) == (math.isfinite(crit) and crit <= stop)
-        if r["critical_kind"] == "basic fold":  # the basic solution exists below the fold, not above
+        for c_crit, c_reach in (("critical_da_deg", "reachable"), ("file_critical_da_deg", "file_reachable")):
+            crit = r[c_crit]
+            assert bool(r[c_reach]) == (math.isfinite(crit) and crit <= stop)
+        crit = r["file_critical_da_deg"]
+        if r["file_critical_kind"] == "basic fold":  # the file's basic solution exists below its fold, not above
             ap = pss.load_airplane(str(out / r["import_file"]))
             below = pss.solve(ap, da_deg=crit - 0.3, de_deg=0, dr_deg=0, degree=5)
             above = pss.solve(ap, da_deg=crit + 0.3, de_deg=0, dr_deg=0, degree=5)
             assert below["basic"].any() and not above["basic"].any()
         assert r["gravity_dominated"] in (True, False) and r["gravity_reason"]
-    # the map at Mach 1.2, 20,000 ft (the condition of issue 23) has its fold past the 21.5 deg stop
+    # the map at Mach 1.2, 20,000 ft (the condition of issue 23) has its fold past the 21.5 deg stop: the full
+    # model's is the prototype's 32.54 deg (printed to 0.01 deg; the continuation locates it to ~1e-6 deg)
     r = ok[(ok["altitude_ft"] == 20000) & (ok["mach"] == 1.2)].iloc[0]
     assert r["critical_kind"] == "basic fold" and r["reachable"] == False  # noqa: E712
-    assert (out / "tables" / "jump_map__f16.csv").is_file() and (out / "figures" / "jump_map__f16.png").stat().st_size
+    assert r["critical_da_deg"] == pytest.approx(32.54, abs=0.02)
+    assert r["file_critical_kind"] == "basic fold" and r["file_reachable"] == False  # noqa: E712
+    assert s["file_predicted"] == int(ok["file_critical_da_deg"].notna().sum())
+    png = out / "figures" / "jump_map__f16.png"
+    assert (out / "tables" / "jump_map__f16.csv").is_file() and png.stat().st_size
+    # two rows of panels (the full model's and the file's): the figure is taller than it is wide
+    import matplotlib.image as mpimg
+
+    h, w = mpimg.imread(png).shape[:2]
+    assert h > w, (h, w)
     # resume: every condition comes from the store, the table is the same
     cases = sorted((out / "jump_map" / "f16" / "cases").glob("*.json"))
     stamp = {p: p.stat().st_mtime_ns for p in cases}
-    df2, _ = run_jump_map("f16", [20000, 45000], [0.3, 1.2], [0], out, workers=2, alpha_deg="-4:24:4")
+    df2, _ = run_jump_map("f16", [20000, 45000], [0.3, 1.2], [0], out, workers=2, alpha_deg="-4:24:4",
+                          predictor_key="both")
     assert {p: p.stat().st_mtime_ns for p in cases} == stamp
-    pd.testing.assert_frame_equal(df.drop(columns="condition_s"), df2.drop(columns="condition_s"))
+    pd.testing.assert_frame_equal(df, df2)
 
 
 def test_one_native_check_at_the_condition_of_issue_23(tmp_path):
-    """f16, 20,000 ft, Mach 1.2, de 0: a coarse native onset search (8 deg scan, 2 deg refinement)
-    must bracket the onset issue 23 measured finely (31.98 deg): 31.98 <= onset <= 31.98 + 2 deg + the
-    0.05 deg of that measurement's own refinement."""
+    """f16, 20,000 ft, Mach 1.2, de 0, the full model's prediction (the default), its states the jump rule's
+    references: a coarse native onset search (8 deg scan, 2 deg refinement, the prediction added to the
+    scan) must bracket the onset issue 23 measured finely (31.98 deg): 31.98 <= onset <= 31.98 + 2 deg +
+    the 0.05 deg of that measurement's own refinement."""
     b = _map(check_every=1, gravity=False, scan_step_deg=8.0, bisection_tol_deg=2.0, alpha_deg="-4:24:4")
     df = run_block(b, tmp_path, workers=2)
     r = df.iloc[0]
+    assert r["references"] == "full" and r["predictor"].endswith("full_model_predictor")
     assert r["checked"] and r["native_status"] == "ok", r["native_reason"]
     assert 31.98 - 0.05 <= r["native_onset_da_deg"] <= 31.98 + 2.0 + 0.05
     assert r["native_minus_predicted_deg"] == pytest.approx(r["native_onset_da_deg"] - r["critical_da_deg"])
@@ -134,10 +155,11 @@ def test_campaign_block_runs_in_pss_run_and_the_report_draws_it(tmp_path):
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump({"name": "map_only", "jump_map": [
         {"name": "f16_one", "aircraft": "f16", "altitude_ft": [20000], "mach": [1.2], "gravity": False,
-         "alpha_deg": "-4:24:4"}]}))
+         "alpha_deg": "-4:24:4", "predictor": "file"}]}))
     man = run_campaign(path, tmp_path / "out", workers=1, recordings=False)
     entry = man["jump_maps"][0]
     assert entry["table"] == "tables/jump_map__f16_one.parquet" and entry["summary"]["trimmed"] == 1
+    assert entry["predictor"] == "pss.campaign.jump_map.extracted_predictor"
     page = (tmp_path / "out" / "index.html").read_text()
     assert "id=jump-maps" in page and "figures/jump_map__f16_one.png" in page
     assert (tmp_path / "out" / "figures" / "jump_map__f16_one.png").stat().st_size > 0
@@ -154,3 +176,35 @@ def test_the_predictor_is_a_parameter_and_no_critical_aileron_is_not_reachable(t
     r = df.iloc[0]
     assert r["status"] == "ok" and r["critical_kind"] == "none in range" and math.isnan(r["critical_da_deg"])
     assert r["reachable"] == False and r["predictor"].endswith("no_jump_predictor")  # noqa: E712
+
+
+def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(tmp_path):
+    """The condition whose native check once had no verdict: the detector's Appendix-B references (the
+    file's solutions at the aileron and its branch diagram) asked for one array of 432 MiB (1.9 million
+    rows of the curve at once) and failed. The verdict of a run that holds the basic state must come out
+    (no jump) with the detector's Python allocations below 64 MiB (tracemalloc; the bounded trace peaks
+    near 13 MiB here, its caps at ~100 MB for a forced worst case)."""
+    import tracemalloc
+
+    import numpy as np
+
+    from pss.core import jump
+    from pss.core.inputs import Schedule
+    from pss.core.integrate import Trajectory
+    from pss.jsbsim_bridge.importer import import_jsbsim
+
+    ap = import_jsbsim("f16", 35000, 0.6, alpha_deg="-10:40:2", out=tmp_path / "f16.yaml", step_checks=False).airplane
+    da = math.radians(4.0)
+    s = pss.predictor(ap).solve(da, 0.0, 0.0, degree=9)
+    xb = s.state(int(np.flatnonzero(s.basic)[0]))
+    t = np.arange(0.0, 10.0 + 1e-9, 0.02)
+    x = np.vstack([np.repeat(xb[:, None], t.size, axis=1), xb[0] * t, np.zeros_like(t)])
+    tracemalloc.start()
+    try:
+        v = jump.verdict(Trajectory(t, x), Schedule.from_deg(4.0, 0.0, 0.0, None), jump.Window(10.0),
+                         jump.References(ap))
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert v.outcome is jump.Outcome.NO_JUMP, v.reason
+    assert peak < 64 * 2**20, peak / 2**20
