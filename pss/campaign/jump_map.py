@@ -145,13 +145,15 @@ def full_model_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> d
     de, rng = math.radians(de_deg), (0.0, math.radians(da_max_deg))
     c = pr.critical_controls(de, 0.0, rng)[0]
     crit = math.degrees(c.da_critical)
-    zero = pr.solve(0.0, de, 0.0)
+    # the basic branch's point at da = 0 (its seed; the same trace as the critical controls)
+    basic = next((b for b in pr.trace(de, 0.0, rng).branches if b.basic), None)
+    trim_stable = basic is not None and bool(basic.stable[int(np.argmin(np.abs(basic.da)))])
     return {"basic_fold_da_deg": math.degrees(c.da_fold), "stability_loss_da_deg": math.degrees(c.da_loss_of_stability),
             "first_other_stable_da_deg": math.degrees(c.da_other_stable),
             "first_other_stable_branch": str(c.branch_other_stable or ""),
             "critical_da_deg": crit,
             "critical_kind": FULL_KINDS.get(c.critical_kind, c.critical_kind) if math.isfinite(crit) else "none in range",
-            "trim_stable": bool(np.any(zero.basic & zero.stable))}
+            "trim_stable": trim_stable}
 
 
 def code_key() -> str:
