@@ -20,6 +20,7 @@ jump_map:
     altitude_ft: [5000, 20000, 35000]
     mach: [0.6, 0.9, 1.2]
     de_deg: [0]
+    predictor: both         # the full model's prediction (JSBSim evaluates the PSS equations), the file's beside it
     da_max_deg: 40
     check_every: 2          # native onset search at conditions 1, 3, 5, 7, 9 (altitude-major order)
     scan_step_deg: 4.0      # the native search: a 4 deg scan refined to 0.5 deg (as jsbsim_fighters.yaml)

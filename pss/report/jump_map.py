@@ -100,7 +100,7 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
                 if unstable_trim:  # the basic state departs without aileron: no critical aileron
                     ax.add_patch(Rectangle((x0, y0), w, h, facecolor="mistyrose", edgecolor="red", hatch="\\\\",
                                            lw=0.5))
-                text = f"{cval:.1f}" if math.isfinite(cval) else ("unstable\nat trim" if unstable_trim else "none")
+                text = f"{cval:.1f}" if math.isfinite(cval) else ("unstable\nat trim" if unstable_trim else "none in range")
                 if str(r[c_kind]).startswith("loss of stability"):
                     text += " (unstable)"
                 if math.isfinite(r["da_limit_deg"]):

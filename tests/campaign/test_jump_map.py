@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -100,9 +101,21 @@ def test_tiny_map_predicts_marks_no_trim_and_resumes(tmp_path):
     stop = _stop_deg()
     for _, r in ok.iterrows():
         assert r["da_limit_deg"] == pytest.approx(stop, abs=1e-9)
-        for c_crit, c_reach in (("critical_da_deg", "reachable"), ("file_critical_da_deg", "file_reachable")):
+        for c_crit, c_reach, c_kind in (("critical_da_deg", "reachable", "critical_kind"),
+                                        ("file_critical_da_deg", "file_reachable", "file_critical_kind")):
             crit = r[c_crit]
-            assert bool(r[c_reach]) == (math.isfinite(crit) and crit <= stop)
+            if r[c_kind] == "unstable at trim":  # no critical aileron, reachability does not apply
+                assert math.isnan(crit) and pd.isna(r[c_reach])
+            else:
+                assert bool(r[c_reach]) == (math.isfinite(crit) and crit <= stop)
+        if r["critical_kind"] == "unstable at trim" or r["trim_stable"]:
+            # the full model's stability at trim by central differences (steps JAC_STEPS, not the
+            # continuation's forward differences): an eigenvalue in the right half-plane or none
+            from pss.jsbsim_bridge.full_model import FullModel
+
+            fm = FullModel.from_airplane(pss.load_airplane(str(out / r["import_file"])))
+            growth = float(np.linalg.eigvals(fm.jacobian(np.zeros(5), (0.0, 0.0, 0.0))).real.max())
+            assert (growth > 0) == (r["critical_kind"] == "unstable at trim"), growth
         crit = r["file_critical_da_deg"]
         if r["file_critical_kind"] == "basic fold":  # the file's basic solution exists below its fold, not above
             ap = pss.load_airplane(str(out / r["import_file"]))
@@ -186,7 +199,6 @@ def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(tmp_path):
     near 13 MiB here, its caps at ~100 MB for a forced worst case)."""
     import tracemalloc
 
-    import numpy as np
 
     from pss.core import jump
     from pss.core.inputs import Schedule
