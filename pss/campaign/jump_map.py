@@ -63,7 +63,8 @@ from .store import CaseStore
 #: Columns of the jump-map table, in order.
 COLUMNS = ("aircraft", "altitude_ft", "mach", "de_deg", "status", "reason", "critical_da_deg", "critical_kind",
            "basic_fold_da_deg", "stability_loss_da_deg", "first_other_stable_da_deg", "first_other_stable_branch",
-           "trim_stable", "da_limit_deg", "reachable", "file_critical_da_deg", "file_critical_kind", "file_basic_fold_da_deg",
+           "trim_stable", "da_limit_deg", "reachable", "file_critical_da_deg", "file_critical_kind",
+           "file_basic_fold_da_deg",
            "file_first_other_stable_da_deg", "file_reachable", "gravity_dominated", "gravity_da_deg",
            "gravity_reason", "checked", "native_status", "native_onset_da_deg", "native_minus_predicted_deg",
            "native_minus_file_deg", "native_reason", "predictor", "references", "import_file", "import_warnings",
@@ -152,7 +153,8 @@ def full_model_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> d
             "first_other_stable_da_deg": math.degrees(c.da_other_stable),
             "first_other_stable_branch": str(c.branch_other_stable or ""),
             "critical_da_deg": crit,
-            "critical_kind": FULL_KINDS.get(c.critical_kind, c.critical_kind) if math.isfinite(crit) else "none in range",
+            "critical_kind": (FULL_KINDS.get(c.critical_kind, c.critical_kind) if math.isfinite(crit)
+                              else "none in range"),
             "trim_stable": trim_stable}
 
 

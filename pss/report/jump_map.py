@@ -100,7 +100,8 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
                 if unstable_trim:  # the basic state departs without aileron: no critical aileron
                     ax.add_patch(Rectangle((x0, y0), w, h, facecolor="mistyrose", edgecolor="red", hatch="\\\\",
                                            lw=0.5))
-                text = f"{cval:.1f}" if math.isfinite(cval) else ("unstable\nat trim" if unstable_trim else "none in range")
+                text = (f"{cval:.1f}" if math.isfinite(cval) else
+                        "unstable\nat trim" if unstable_trim else "none in range")
                 if str(r[c_kind]).startswith("loss of stability"):
                     text += " (unstable)"
                 if math.isfinite(r["da_limit_deg"]):
@@ -177,7 +178,8 @@ def section(out: Path, man: dict) -> str:
              "the pilot can command), grey <code>xx</code> where the aircraft does not trim, orange dots where "
              "the gravity-free and Appendix-A runs end apart (the weight drives the motion; no PSS verdict "
              "applies), red where the basic state is unstable already without aileron (the open-loop airframe "
-             "departs by itself; no critical aileron). Ringed cells: the original JSBSim model's onset search, native minus predicted, deg. "
+             "departs by itself; no critical aileron). Ringed cells: the original JSBSim model's onset "
+             "search, native minus predicted, deg. "
              "One side (\u03b4a &gt; 0).</p>"]
     for m in maps:
         df = pd.read_parquet(out / m["table"])

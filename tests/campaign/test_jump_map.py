@@ -199,7 +199,6 @@ def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(tmp_path):
     near 13 MiB here, its caps at ~100 MB for a forced worst case)."""
     import tracemalloc
 
-
     from pss.core import jump
     from pss.core.inputs import Schedule
     from pss.core.integrate import Trajectory
