@@ -48,6 +48,10 @@ MULTISTART = {"p": (-0.7, -0.45, -0.2, 0.2, 0.45, 0.7), "dalpha": (0.0, 0.15, 0.
 #: |da| <= SOLVE_DA (rad; widened to the aileron asked for), one trace per (de, dr): every solve at that
 #: elevator reuses it, and a segment has one number (and one numeral) whatever aileron is solved for.
 SOLVE_DA = math.radians(45.0)
+#: :class:`CriticalControls`: how far past the end of a basic branch's trace (rad) Newton looks for the
+#: basic state before the end counts as the end of the basic state (0.01 deg: 100 times the continuation's
+#: smallest step in da near there, far below any aileron resolution the native search uses).
+END_PROBE = math.radians(0.01)
 #: :meth:`FullModelPredictor.shared`: one predictor per imported airplane and process.
 _SHARED: dict = {}
 
@@ -168,7 +172,13 @@ class CriticalControls(Mapping):
     da_loss_of_stability : first point of the basic branch from da = 0 where it is no longer stable
         (a fold or a Hopf point; NaN if it stays stable).
     da_critical : the first of the two (the predicted onset), with ``critical_kind`` ("fold", "corner",
-        "hopf-smooth", "hopf-kink", "unstable") and the state ``x_critical`` (5,) there.
+        "hopf-smooth", "hopf-kink", "unstable") and the state ``x_critical`` (5,) there; without a fold,
+        where the basic branch's trace stops inside the range first (:attr:`da_end`), "end".
+    da_end : where the basic branch's trace stopped inside the range without a fold (its corrector found
+        no point), NaN where it reached the range's end or the box: ``end_kind`` "end" when Newton from
+        the last point finds no basic state :data:`END_PROBE` further on (the basic state ceases to exist
+        there without turning: a jump of the model's forces, e.g. a table discontinuity), "lost" when it
+        finds one (the continuation failed; not a prediction).
     da_other_stable : the smallest |da| on this side with a stable state off the basic branch (NaN if none),
         with its roll rate ``p_other_stable`` (rad/s) and branch numeral ``branch_other_stable``.
     n_at_zero : solutions found at da = 0, of which ``stable_other_at_zero`` are stable off the basic branch.
@@ -189,6 +199,8 @@ class CriticalControls(Mapping):
     n_at_zero: int = 0
     stable_other_at_zero: int = 0
     p_fold: float = math.nan
+    da_end: float = math.nan
+    end_kind: str = ""
 
     @property
     def p_critical(self) -> float:
@@ -201,7 +213,8 @@ class CriticalControls(Mapping):
                     first_other_stable_da=self.da_other_stable, first_other_stable_p=self.p_other_stable,
                     first_other_stable_branch=self.branch_other_stable, critical_da=self.da_critical,
                     critical_kind=self.critical_kind, critical_p=self.p_critical,
-                    loss_of_stability_da=self.da_loss_of_stability)
+                    loss_of_stability_da=self.da_loss_of_stability, basic_trace_end_da=self.da_end,
+                    basic_trace_end=self.end_kind)
 
     def __getitem__(self, key):
         return self._row()[key]
@@ -217,7 +230,8 @@ class CriticalControls(Mapping):
                     da_fold_deg=math.degrees(self.da_fold), fold_kind=self.fold_kind,
                     da_loss_of_stability_deg=math.degrees(self.da_loss_of_stability),
                     da_critical_deg=math.degrees(self.da_critical), critical_kind=self.critical_kind,
-                    p_critical=self.p_critical, da_other_stable_deg=math.degrees(self.da_other_stable))
+                    p_critical=self.p_critical, da_other_stable_deg=math.degrees(self.da_other_stable),
+                    da_end_deg=math.degrees(self.da_end), end_kind=self.end_kind)
 
     def to_frame(self):
         import pandas as pd
@@ -616,8 +630,20 @@ class FullModelPredictor:
                 loss_kind = e.kind if isinstance(e, Fold) else f"hopf-{e.kind}"
             else:
                 loss, loss_kind, x_loss = b.da[k_unstable], "unstable", b.x[k_unstable]
+        # where the trace stopped inside the range without a fold: the basic state ends there, or was lost
+        da_end, end_kind = nan, ""
+        k_end = len(b.da) - 1 if step > 0 else 0
+        if fold is None and b.ends[1 if step > 0 else 0] in ("newton", "steps") \
+                and side * b.da[k_end] < max(abs(rng[0]), abs(rng[1])) - END_PROBE:
+            da_end = float(b.da[k_end])
+            cont = Continuation(self.model, de, dr, self.box)
+            with self.model.session():
+                beyond = cont.solve_at(b.x[k_end], da_end + side * END_PROBE, iters=60)
+            end_kind = "end" if beyond is None else "lost"
         if fold is not None and (not math.isfinite(loss) or side * fold.da <= side * loss + 1e-12):
             crit, kind, xc = fold.da, fold.kind, fold.x
+        elif end_kind == "end" and (not math.isfinite(loss) or side * da_end < side * loss):
+            crit, kind, xc = da_end, "end", b.x[k_end]
         else:
             crit, kind, xc = loss, loss_kind, x_loss
         # the first other stable state: stable points off the basic branch, or on it beyond its fold
@@ -646,4 +672,4 @@ class FullModelPredictor:
         zero = self._crossings(fb, 0.0, de, dr, DEFAULT_ATTRACTOR_GROWTH)
         return CriticalControls(side, de, dr, da_fold, fold.kind if fold else "", loss, crit, kind, xc, da_other,
                                 p_other, name_other, len(zero.p), int(np.sum(zero.stable & ~zero.basic)),
-                                float(fold.x[0]) if fold else nan)
+                                float(fold.x[0]) if fold else nan, da_end, end_kind)
