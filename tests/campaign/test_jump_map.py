@@ -191,7 +191,16 @@ def test_the_predictor_is_a_parameter_and_no_critical_aileron_is_not_reachable(t
     assert r["reachable"] == False and r["predictor"].endswith("no_jump_predictor")  # noqa: E712
 
 
-def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(tmp_path):
+@pytest.fixture(scope="module")
+def f16_35000_m06(tmp_path_factory):
+    """The f16 imported at 35,000 ft, Mach 0.6 on the jump map's default alpha grid."""
+    from pss.jsbsim_bridge.importer import import_jsbsim
+
+    out = tmp_path_factory.mktemp("f16_35k") / "f16.yaml"
+    return import_jsbsim("f16", 35000, 0.6, alpha_deg="-10:40:2", out=out, step_checks=False).airplane
+
+
+def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(f16_35000_m06):
     """The condition whose native check once had no verdict: the detector's Appendix-B references (the
     file's solutions at the aileron and its branch diagram) asked for one array of 432 MiB (1.9 million
     rows of the curve at once) and failed. The verdict of a run that holds the basic state must come out
@@ -202,9 +211,8 @@ def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(tmp_path):
     from pss.core import jump
     from pss.core.inputs import Schedule
     from pss.core.integrate import Trajectory
-    from pss.jsbsim_bridge.importer import import_jsbsim
 
-    ap = import_jsbsim("f16", 35000, 0.6, alpha_deg="-10:40:2", out=tmp_path / "f16.yaml", step_checks=False).airplane
+    ap = f16_35000_m06
     da = math.radians(4.0)
     s = pss.predictor(ap).solve(da, 0.0, 0.0, degree=9)
     xb = s.state(int(np.flatnonzero(s.basic)[0]))
@@ -219,3 +227,38 @@ def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(tmp_path):
         tracemalloc.stop()
     assert v.outcome is jump.Outcome.NO_JUMP, v.reason
     assert peak < 64 * 2**20, peak / 2**20
+
+
+def test_a_basic_branch_that_ends_without_a_fold_is_the_critical_aileron(f16_35000_m06):
+    """f16, 35,000 ft, Mach 0.6, de 0: the full model's basic branch stops near 6.6 deg without turning.
+    Plain Newton on the full model's rates (central differences, not the continuation) finds the basic
+    state 0.05 deg before that end and none 0.1 deg past it from the end state or near it, so the map's
+    critical aileron is that end ("basic branch ends"), not "none in range"."""
+    from pss.campaign.jump_map import full_model_predictor
+    from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor
+
+    pred = full_model_predictor(f16_35000_m06, 0.0, 40.0, 5)
+    assert pred["critical_kind"] == "basic branch ends" and math.isnan(pred["basic_fold_da_deg"])
+    pr = FullModelPredictor.shared(f16_35000_m06)
+    c = pr.critical_controls(0.0, 0.0, (0.0, math.radians(40.0)))[0]
+    assert c.end_kind == "end" and math.degrees(c.da_end) == pytest.approx(pred["critical_da_deg"])
+    fm, x_end = pr.model, c.x_critical
+    scale = fm.residual_scale()
+
+    def newton(x, da, iters=40):
+        for _ in range(iters):
+            f = fm.rates(x, (da, 0.0, 0.0))
+            if np.max(np.abs(f / scale)) < 1e-10:
+                return x
+            A, _ = fm.jacobian_parts(x, (da, 0.0, 0.0))
+            x = x - np.linalg.solve(A, f)
+            if not np.all(np.isfinite(x)) or abs(x[0]) > 20:
+                return None
+        return None
+
+    with fm.session():
+        below = newton(x_end, c.da_end - math.radians(0.05))
+        assert below is not None and abs(below[0] - x_end[0]) < 0.05
+        for dx in (np.zeros(5), 0.05 * x_end, -0.05 * x_end):
+            x = newton(x_end + dx, c.da_end + math.radians(0.1))
+            assert x is None or abs(x[0] - x_end[0]) > 0.5, x  # no basic state past the end
