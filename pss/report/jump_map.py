@@ -71,7 +71,11 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
     if vmax - vmin < 1e-6:
         vmin, vmax = vmin - 1.0, vmax + 1.0
     n, nr = len(des), len(views)
-    fig, axes = plt.subplots(nr, n, figsize=(1.6 + 4.6 * n, 0.6 + 4.6 * nr), squeeze=False, constrained_layout=True)
+    # cells about 0.95 in wide and 0.62 in high at least, so that their labels do not overlap
+    pw, ph = max(4.6, 0.95 * len(machs)), max(4.6, 0.62 * len(alts))
+    fig, axes = plt.subplots(nr, n, figsize=(1.6 + pw * n, 0.6 + ph * nr), squeeze=False, constrained_layout=True)
+    limits = pd.to_numeric(df["da_limit_deg"], errors="coerce").dropna().unique()
+    one_stop = len(limits) == 1  # one stop for every condition: in the panel titles, not in each cell
     cmap = plt.get_cmap("viridis")
     mesh = None
     for row, (label, (c_crit, c_reach, c_kind, c_err)) in enumerate(views):
@@ -103,10 +107,12 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
                 text = (f"{cval:.1f}" if math.isfinite(cval) else
                         "unstable\nat trim" if unstable_trim else "none in range")
                 if str(r[c_kind]).startswith("loss of stability"):
-                    text += " (unstable)"
-                if math.isfinite(r["da_limit_deg"]):
+                    text += "\n(unstable)"
+                elif str(r[c_kind]) == "basic branch ends":
+                    text += "\n(ends)"
+                if math.isfinite(r["da_limit_deg"]) and not one_stop:
                     text += f"\nstop {r['da_limit_deg']:.1f}"
-                ax.text(cx, cy + 0.22 * h, text, ha="center", va="center", fontsize=8,
+                ax.text(cx, cy + 0.22 * h, text, ha="center", va="center", fontsize=7,
                         color="black" if not math.isfinite(cval) else "white",
                         bbox=dict(boxstyle="round,pad=0.15", fc=(0, 0, 0, 0.35), lw=0))
                 if bool(r["checked"]):
@@ -117,15 +123,16 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
                         lab = f"onset {r['native_onset_da_deg']:.1f}"
                     else:
                         lab = (r["native_status"] or "?").replace(" ", "\n")
-                    ax.plot([cx], [cy - 0.18 * h], "o", ms=20, mfc="white", mec="black", mew=1.5)
-                    ax.text(cx, cy - 0.18 * h, lab, ha="center", va="center", fontsize=6.5, color="black")
+                    ax.plot([cx], [cy - 0.2 * h], "o", ms=17, mfc="white", mec="black", mew=1.5)
+                    ax.text(cx, cy - 0.2 * h, lab, ha="center", va="center", fontsize=6, color="black")
             ax.set_xlim(xe[0], xe[-1])
             ax.set_ylim(ye[0], ye[-1])
             ax.set_xticks(machs)
             ax.set_yticks(alts)
             ax.set_xlabel("Mach number")
             ax.set_ylabel("altitude, ft")
-            ax.set_title(f"{label}, \u03b4e = {de:g} deg", fontsize=9)
+            stop = f", aileron stop {limits[0]:.1f} deg" if one_stop else ""
+            ax.set_title(f"{label}, \u03b4e = {de:g} deg{stop}", fontsize=9)
     cb = fig.colorbar(mesh, ax=axes.ravel().tolist(), shrink=0.9)
     cb.set_label("predicted critical aileron \u03b4a, deg")
     handles = [Patch(facecolor="0.5", edgecolor="white", hatch="//", label="past the stop: not reachable"),
