@@ -16,17 +16,21 @@ shipped adapter, whose authority extension for the f16 removes the aileron stop,
 Printed: CPU seconds of each, their ratio, the number of JSBSim evaluations (and CPU per evaluation),
 branches, folds and Hopf points found by each, and the full model's basic fold / loss of stability.
 
-Measured 2026-12-22 on the shared 2-core machine (load 11-13), min of 3 cold runs, CPU s:
+Measured 2026-12-22 on the shared 2-core machine (load 12-18), min of 2 cold runs, CPU s:
 
     aircraft, de, da range        full model   evaluations   extracted file   ratio
-    f16, de -2, 0 .. 45 deg          2.61         20951          0.363          7.2
-    f16, de  0, 0 .. 45 deg          1.98         15807          0.389          5.1
-    f16, de +2, 0 .. 45 deg          1.93         13508          0.413          4.7
-    f15 (stop removed), 0 .. 70      2.63         27138          0.450          5.8
+    f16, de -2, 0 .. 45 deg          2.37         20813          0.363          6.5
+    f16, de  0, 0 .. 45 deg          2.08         15751          0.376          5.5
+    f16, de +2, 0 .. 45 deg          1.76         13480          0.415          4.2
 
-(the f15 with ``--adapter`` a copy of the shipped one with ``experiment: extend_authority:
-[fcs/left-aileron-pos-rad]``). The full model's time includes its seeds from the extracted file
-(about 0.4 s of Appendix-B tracing).
+(``python benchmarks/bench_full_model.py --repeats 2 --de=D``). The import takes 0.12-0.13 s of CPU
+(0.5-0.6 s wall) and 1.2-1.4 s with its step checks; the full model's FGFDMExec load and trim 0.02 s.
+The full model's time includes its seeds from the extracted file (about 0.4 s of Appendix-B tracing).
+Against main before the continuation kept its Jacobians (same machine, alternating runs, de 0, min of
+2 cold runs each, three pairs): 1.87-1.95 s against 2.01-2.10 s, a ratio of 0.93; the folds agree to
+1e-9 deg. Earlier figures (load 11-13): 2.61 / 1.98 / 1.93 s, f15 (stop removed, 0 .. 70 deg) 2.63 s
+with the f15 and ``--adapter`` a copy of the shipped one with ``experiment: extend_authority:
+[fcs/left-aileron-pos-rad]``.
 
 Run:  python benchmarks/bench_full_model.py [--aircraft f16] [--altitude-ft 20000] [--mach 1.2] [--de 0]
       [--range 45] [--repeats 3] [--adapter FILE]
