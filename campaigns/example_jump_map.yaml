@@ -1,17 +1,23 @@
 # A jump map (pss.campaign.jump_map): JSBSim's f16 imported at 3 altitudes x 3 Mach numbers, its
-# predicted critical aileron (the extracted file's basic fold, or where the basic branch loses
-# stability without one) beside the 21.5 deg aileron stop, trim failures and gravity dominance marked,
-# and the original model's onset checked at every second condition (5 of 9). The f16 adapter removes
-# the aileron stop in the original model (an experiment, flagged in its import warnings), so that the
-# native onset exists past the stop; the map still calls such a critical aileron "not reachable".
+# predicted critical aileron by the full model (JSBSim evaluates the pseudosteady equations: the basic
+# fold, where the basic branch first loses stability, or where the basic state ceases to exist) with the
+# extracted file's beside it (predictor: both), the 21.5 deg aileron stop, trim failures, gravity dominance
+# and a basic state unstable at trim marked, and the original model's onset checked at every second
+# condition (5 of 9), judged with the full model's states as the jump rule's references. The f16 adapter
+# removes the aileron stop in the original model (an experiment, flagged in its import warnings), so that
+# the native onset exists past the stop; the map still calls such a critical aileron "not reachable".
 # Run: pss run campaigns/example_jump_map.yaml --out DIR  (the report draws the map; resumable).
-# Measured 2026-12-22 (2 shared cores at load ~8, --workers 2, from scratch): 547 s wall, of which the 9
-# conditions about 80 s and the 5 native onset searches (80 JSBSim runs) the rest. Result (de = 0,
-# predicted critical aileron, deg; native onset beside it): all 9 trim; only 35,000 ft, Mach 0.6 (5.9)
-# lies within the 21.5 deg stop; 5,000 ft, Mach 0.6 is gravity-dominated (native 8.5 against 33.2: no
-# PSS verdict applies); native - predicted +3.7 (5,000 ft, M 1.2: native 40.0, the range's end), +3.7
-# (20,000 ft, M 0.9), +1.9 (35,000 ft, M 1.2); at 35,000 ft, M 0.6 the jump detector ran out of memory
-# (no verdict). Median |error| 3.7 deg over the 4 compared, 3.7 over the 3 not gravity-dominated.
+# Measured 2026-12-22 (2 shared cores at load 12-18, --workers 2, from scratch): 272 s wall; 4.3-6.7 s
+# of CPU per condition (import with step checks, both predictions, gravity test). Result (de = 0, full
+# model / extracted file, deg; native onset): 35,000 ft M 1.2: Hopf 24.22 / fold 22.63, native 24.69
+# (+0.47 / +2.05); 20,000 ft M 0.9: fold 30.10 / 29.82, native 33.50 (+3.40 / +3.68); 35,000 ft M 0.6:
+# basic branch ends at 6.64 / fold 5.92, native 22.0 (+15.4 / +16.1: the native model stays near the
+# basic state far past both); 5,000 ft M 1.2: no critical aileron up to 40 / fold 36.26, native 40.0 (the
+# range's end); 5,000 ft M 0.6: gravity-dominated, native 6.5 (no PSS verdict applies). 20,000 ft M 1.2:
+# 32.54 / 29.83 (not checked). The file calls 20,000 ft M 0.6 unstable at trim, the full model not.
+# Median |native - full| 3.40 deg over the 3 checks where gravity does not dominate (worst 15.4); the
+# file's 3.71 (worst 16.1) over its 4. No check runs out of memory (the detector's Appendix-B trace is
+# bounded since the caps of pss/core/appendix_b_rows.py).
 name: example_jump_map
 title: "Jump map of JSBSim's f16: predicted critical aileron over altitude x Mach"
 jump_map:
