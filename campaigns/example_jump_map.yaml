@@ -13,8 +13,9 @@
 # (+0.47 / +2.05); 20,000 ft M 0.9: fold 30.10 / 29.82, native 33.50 (+3.40 / +3.68); 35,000 ft M 0.6:
 # basic branch ends at 6.64 / fold 5.92, native 22.0 (+15.4 / +16.1: the native model stays near the
 # basic state far past both); 5,000 ft M 1.2: no critical aileron up to 40 / fold 36.26, native 40.0 (the
-# range's end); 5,000 ft M 0.6: gravity-dominated, native 6.5 (no PSS verdict applies). 20,000 ft M 1.2:
-# 32.54 / 29.83 (not checked). The file calls 20,000 ft M 0.6 unstable at trim, the full model not.
+# range's end); 5,000 ft M 0.6: gravity-dominated (full model: ends at 17.12), native 6.5 (no PSS verdict
+# applies). Not checked: 20,000 ft M 1.2: 32.54 / 29.83; 20,000 ft M 0.6 (gravity-dominated): ends at
+# 8.40 / the file calls it unstable at trim, the full model not.
 # Median |native - full| 3.40 deg over the 3 checks where gravity does not dominate (worst 15.4); the
 # file's 3.71 (worst 16.1) over its 4. No check runs out of memory (the detector's Appendix-B trace is
 # bounded since the caps of pss/core/appendix_b_rows.py).
