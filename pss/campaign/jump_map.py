@@ -181,8 +181,17 @@ def predictor_name(predictor: Predictor | None) -> str:
 
 
 def predictors_of(block: JumpMap, predictor: Predictor | None = None) -> tuple[Predictor, Predictor | None]:
-    """(the map's predictor, the one beside it or None): ``predictor`` when given (nothing beside it), else
-    the block's ``predictor`` key (``full``, ``file``, ``both``: the full model with the file beside it)."""
+    """The map's predictor and the one beside it.
+
+    Parameters
+    ----------
+    block : the jump_map block (its ``predictor`` key: ``full``, ``file``, ``both``).
+    predictor : a predictor function that overrides the key (nothing beside it), or None.
+
+    Returns
+    -------
+    (Predictor, Predictor | None): ``both`` is the full model with the file beside it.
+    """
     if predictor is not None:
         return predictor, None
     key = getattr(block, "predictor", "full")
@@ -191,7 +200,16 @@ def predictors_of(block: JumpMap, predictor: Predictor | None = None) -> tuple[P
 
 
 def references_of(predictor: Predictor) -> str:
-    """Whose states the native check's jump rule compares with: the full model's for its predictor."""
+    """Whose states the native check's jump rule compares with.
+
+    Parameters
+    ----------
+    predictor : the map's predictor function.
+
+    Returns
+    -------
+    str: "full" for :func:`full_model_predictor` (its states are the references), else "file".
+    """
     return "full" if predictor is full_model_predictor else "file"
 
 
@@ -200,10 +218,20 @@ UNSTABLE_AT_TRIM = "unstable at trim"
 
 
 def critical_of(pred: dict) -> tuple[float, str]:
-    """(critical aileron deg, kind): NaN and :data:`UNSTABLE_AT_TRIM` where the predictor says the basic
-    state at da = 0 is unstable (``trim_stable`` False: no aileron is critical, the airframe departs
-    without one; the fold, if any, stays in ``basic_fold_da_deg``); else the predictor's own when it
-    gives one (``critical_da_deg``), else the basic fold, else the basic branch's loss of stability."""
+    """The critical aileron of one prediction.
+
+    Parameters
+    ----------
+    pred : a predictor's dict (:func:`extracted_predictor`, :func:`full_model_predictor`), deg.
+
+    Returns
+    -------
+    (float, str): the critical aileron (deg, NaN: none) and its kind. NaN and :data:`UNSTABLE_AT_TRIM`
+    where the predictor says the basic state at da = 0 is unstable (``trim_stable`` False: no aileron
+    is critical, the airframe departs without one; the fold, if any, stays in ``basic_fold_da_deg``);
+    else the predictor's own when it gives one (``critical_da_deg``), else the basic fold, else the
+    basic branch's loss of stability.
+    """
     if pred.get("trim_stable") is False:
         return math.nan, UNSTABLE_AT_TRIM
     if "critical_da_deg" in pred:

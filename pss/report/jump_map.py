@@ -38,7 +38,16 @@ VIEWS = (("critical_da_deg", "reachable", "critical_kind", "native_minus_predict
 
 
 def predictor_label(name: str) -> str:
-    """A predictor's qualified name (the table's ``predictor``) as the map's title names it."""
+    """A predictor's name as the map's panel titles say it.
+
+    Parameters
+    ----------
+    name : the predictor's qualified name (the table's ``predictor`` column).
+
+    Returns
+    -------
+    str: "full model (...)", "extracted file (Appendix B)", or the function's own name.
+    """
     if name.endswith("full_model_predictor"):
         return "full model (JSBSim evaluates the PSS equations)"
     if name.endswith("extracted_predictor"):
@@ -47,10 +56,21 @@ def predictor_label(name: str) -> str:
 
 
 def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
-    """Draw the map of one block's table into ``path`` (PNG); returns the path.
+    """Draw the map of one block's table as a PNG.
 
     One panel per elevator value; a second row with the extracted file's prediction where the table
-    has it beside the map's (``predictor: both``), on the same colour scale."""
+    has it beside the map's (``predictor: both``), on the same colour scale.
+
+    Parameters
+    ----------
+    df : the block's table (:func:`pss.campaign.jump_map.run_block`).
+    path : the PNG to write (its folder is made).
+    title : the figure's title.
+
+    Returns
+    -------
+    Path: ``path``.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
