@@ -117,8 +117,7 @@ def extracted_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> di
 #: The full model's kinds of critical aileron (:class:`~pss.jsbsim_bridge.full_model_predictor.CriticalControls`)
 #: as the map names them.
 FULL_KINDS = {"fold": "basic fold", "corner": "basic fold (corner)", "hopf-smooth": "loss of stability (Hopf)",
-              "hopf-kink": "loss of stability (Hopf at a kink)", "unstable": "loss of stability",
-              "end": "basic branch ends"}
+              "hopf-kink": "loss of stability (Hopf at a kink)", "unstable": "loss of stability"}
 
 
 def full_model_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> dict:
@@ -138,9 +137,9 @@ def full_model_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> d
     -------
     dict: the keys of :func:`extracted_predictor` (deg, da > 0) and ``critical_da_deg`` with
     ``critical_kind`` (:data:`FULL_KINDS`): the first of the basic fold and the basic branch's loss of
-    stability (a Hopf point, or the first unstable point) walking out from da = 0, or, without a fold,
-    where the basic state ceases to exist ("basic branch ends"; "trace lost at X deg", no critical
-    aileron, where the continuation stopped though the state goes on); ``trim_stable`` from
+    stability (a Hopf point, or the first unstable point) walking out from da = 0; "trace stops at X
+    deg" (no critical aileron: no prediction) where the basic branch's trace stopped inside the range
+    before either (at a table breakpoint its corrector could not cross); ``trim_stable`` from
     the full model's own stability matrix at da = 0 (alpha-dot terms included).
     """
     from ..jsbsim_bridge.full_model_predictor import FullModelPredictor
@@ -157,7 +156,7 @@ def full_model_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> d
             "first_other_stable_branch": str(c.branch_other_stable or ""),
             "critical_da_deg": crit,
             "critical_kind": (FULL_KINDS.get(c.critical_kind, c.critical_kind) if math.isfinite(crit)
-                              else f"trace lost at {math.degrees(c.da_end):.2f} deg" if c.end_kind == "lost"
+                              else f"trace stops at {math.degrees(c.da_end):.2f} deg" if c.end_kind
                               else "none in range"),
             "trim_stable": trim_stable}
 
@@ -439,7 +438,8 @@ def run_block(block: JumpMap, out: Path, *, base_dir: Path | None = None, worker
         for row in per_de:
             d = {**base, **row}
             crit, limit = _num(d.get("critical_da_deg")), _num(r["da_limit_deg"])
-            d["reachable"] = (None if r["status"] != "ok" or d.get("critical_kind") == UNSTABLE_AT_TRIM else
+            d["reachable"] = (None if r["status"] != "ok" or d.get("critical_kind") == UNSTABLE_AT_TRIM
+                              or str(d.get("critical_kind", "")).startswith("trace stops") else
                               bool(math.isfinite(crit) and not (crit > limit)))
             fcrit = _num(d.get("file_critical_da_deg"))
             d["file_reachable"] = (None if r["status"] != "ok" or beside is None

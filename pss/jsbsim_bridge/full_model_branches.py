@@ -248,10 +248,11 @@ class Continuation:
         f = self.F(z)
         return (z, it, f * self.fscale) if float(np.abs(f).max()) < NEWTON_TOL else None
 
-    def solve_at(self, x0, da, iters: int = 30, known=None):
+    def solve_at(self, x0, da, iters: int = 30, known=None, patient: bool = False):
         """Damped Newton on the five states at fixed da from ``x0``: the converged state, or None.
 
-        Gives up when the residual has not fallen tenfold after every four iterations, or, with
+        Gives up when the residual has not fallen tenfold after every four iterations (unless
+        ``patient``: across a table breakpoint the damped iteration converges slowly), or, with
         ``known(z)`` (scaled z), as soon as an iterate lies on a branch already traced.
         """
         z = np.append(np.asarray(x0, float) / self.w[:5], da)
@@ -285,7 +286,7 @@ class Continuation:
                 return z[:5] * self.w[:5]
             if known is not None and known(z):
                 return None
-            if it % 4 == 0:
+            if it % 4 == 0 and not patient:
                 if fn > 0.1 * checkpoint:
                     return None
                 checkpoint = fn

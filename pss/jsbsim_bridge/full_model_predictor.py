@@ -172,13 +172,12 @@ class CriticalControls(Mapping):
     da_loss_of_stability : first point of the basic branch from da = 0 where it is no longer stable
         (a fold or a Hopf point; NaN if it stays stable).
     da_critical : the first of the two (the predicted onset), with ``critical_kind`` ("fold", "corner",
-        "hopf-smooth", "hopf-kink", "unstable") and the state ``x_critical`` (5,) there; without a fold,
-        where the basic branch's trace stops inside the range first (:attr:`da_end`), "end".
+        "hopf-smooth", "hopf-kink", "unstable") and the state ``x_critical`` (5,) there.
     da_end : where the basic branch's trace stopped inside the range without a fold (its corrector found
-        no point), NaN where it reached the range's end or the box: ``end_kind`` "end" when Newton from
-        the last point finds no basic state :data:`END_PROBE` further on (the basic state ceases to exist
-        there without turning: a jump of the model's forces, e.g. a table discontinuity), "lost" when it
-        finds one (the continuation failed; not a prediction).
+        no point), NaN where it reached the range's end or the box: ``end_kind`` "stops" when a patient
+        damped Newton from the last point finds no basic state :data:`END_PROBE` further on either (at a
+        table breakpoint Newton can cycle across the kink, so this does not prove that the state ends
+        there: no prediction), "lost" when it finds one (the continuation failed; no prediction).
     da_other_stable : the smallest |da| on this side with a stable state off the basic branch (NaN if none),
         with its roll rate ``p_other_stable`` (rad/s) and branch numeral ``branch_other_stable``.
     n_at_zero : solutions found at da = 0, of which ``stable_other_at_zero`` are stable off the basic branch.
@@ -638,12 +637,10 @@ class FullModelPredictor:
             da_end = float(b.da[k_end])
             cont = Continuation(self.model, de, dr, self.box)
             with self.model.session():
-                beyond = cont.solve_at(b.x[k_end], da_end + side * END_PROBE, iters=60)
-            end_kind = "end" if beyond is None else "lost"
+                beyond = cont.solve_at(b.x[k_end], da_end + side * END_PROBE, iters=200, patient=True)
+            end_kind = "stops" if beyond is None else "lost"
         if fold is not None and (not math.isfinite(loss) or side * fold.da <= side * loss + 1e-12):
             crit, kind, xc = fold.da, fold.kind, fold.x
-        elif end_kind == "end" and (not math.isfinite(loss) or side * da_end < side * loss):
-            crit, kind, xc = da_end, "end", b.x[k_end]
         else:
             crit, kind, xc = loss, loss_kind, x_loss
         # the first other stable state: stable points off the basic branch, or on it beyond its fold

@@ -124,12 +124,13 @@ def figure(df: pd.DataFrame, path: str | Path, title: str) -> Path:
                 if unstable_trim:  # the basic state departs without aileron: no critical aileron
                     ax.add_patch(Rectangle((x0, y0), w, h, facecolor="mistyrose", edgecolor="red", hatch="\\\\",
                                            lw=0.5))
-                text = (f"{cval:.1f}" if math.isfinite(cval) else
-                        "unstable\nat trim" if unstable_trim else "none in range")
+                kind = str(r[c_kind])
+                text = (f"{cval:.1f}" if math.isfinite(cval) else "unstable\nat trim" if unstable_trim else
+                        kind.replace("trace stops at ", "trace stops\n").replace(" deg", "") + "\n(no prediction)"
+                        if kind.startswith("trace stops") else "none in range")
                 if str(r[c_kind]).startswith("loss of stability"):
                     text += "\n(unstable)"
-                elif str(r[c_kind]) == "basic branch ends":
-                    text += "\n(ends)"
+
                 if math.isfinite(r["da_limit_deg"]) and not one_stop:
                     text += f"\nstop {r['da_limit_deg']:.1f}"
                 ax.text(cx, cy + 0.22 * h, text, ha="center", va="center", fontsize=7,

@@ -229,20 +229,27 @@ def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(f16_35000_m06):
     assert peak < 64 * 2**20, peak / 2**20
 
 
-def test_a_basic_branch_that_ends_without_a_fold_is_the_critical_aileron(f16_35000_m06):
-    """f16, 35,000 ft, Mach 0.6, de 0: the full model's basic branch stops near 6.6 deg without turning.
-    Plain Newton on the full model's rates (central differences, not the continuation) finds the basic
-    state 0.05 deg before that end and none 0.1 deg past it from the end state or near it, so the map's
-    critical aileron is that end ("basic branch ends"), not "none in range"."""
+def test_a_basic_trace_that_stops_without_a_fold_is_no_prediction(f16_35000_m06):
+    """f16, 35,000 ft, Mach 0.6, de 0: the full model's basic branch trace stops near 6.6 deg without a
+    fold, at a table breakpoint (body alpha near 10 deg) that its corrector cannot cross: Newton there
+    cycles between the two sides of the kink. Plain Newton on the full model's rates (central differences,
+    not the continuation) finds the basic state 0.05 deg before the stop; past it nothing decides whether
+    the state goes on, so the map gives no critical aileron there ("trace stops"), not "none in range"
+    and not a prediction."""
     from pss.campaign.jump_map import full_model_predictor
     from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor
 
     pred = full_model_predictor(f16_35000_m06, 0.0, 40.0, 5)
-    assert pred["critical_kind"] == "basic branch ends" and math.isnan(pred["basic_fold_da_deg"])
+    assert pred["critical_kind"].startswith("trace stops at 6.")
+    assert math.isnan(pred["critical_da_deg"]) and math.isnan(pred["basic_fold_da_deg"])
     pr = FullModelPredictor.shared(f16_35000_m06)
     c = pr.critical_controls(0.0, 0.0, (0.0, math.radians(40.0)))[0]
-    assert c.end_kind == "end" and math.degrees(c.da_end) == pytest.approx(pred["critical_da_deg"])
-    fm, x_end = pr.model, c.x_critical
+    assert c.end_kind == "stops" and math.isnan(c.da_critical)
+    bs = pr.trace(0.0, 0.0, (0.0, math.radians(40.0)))
+    b = next(b for b in bs.branches if b.basic)
+    x_end = b.x[-1]
+    assert b.da[-1] == pytest.approx(c.da_end)
+    fm = pr.model
     scale = fm.residual_scale()
 
     def newton(x, da, iters=40):
@@ -258,7 +265,4 @@ def test_a_basic_branch_that_ends_without_a_fold_is_the_critical_aileron(f16_350
 
     with fm.session():
         below = newton(x_end, c.da_end - math.radians(0.05))
-        assert below is not None and abs(below[0] - x_end[0]) < 0.05
-        for dx in (np.zeros(5), 0.05 * x_end, -0.05 * x_end):
-            x = newton(x_end + dx, c.da_end + math.radians(0.1))
-            assert x is None or abs(x[0] - x_end[0]) > 0.5, x  # no basic state past the end
+    assert below is not None and abs(below[0] - x_end[0]) < 0.05
