@@ -235,7 +235,7 @@ def critical_of(pred: dict) -> tuple[float, str]:
         return math.nan, UNSTABLE_AT_TRIM
     if "critical_da_deg" in pred:
         crit = float(pred["critical_da_deg"])
-        return crit, (str(pred.get("critical_kind") or "") if math.isfinite(crit) else "none in range")
+        return crit, (str(pred.get("critical_kind") or "") or ("none in range" if math.isnan(crit) else ""))
     if math.isfinite(pred["basic_fold_da_deg"]):
         return pred["basic_fold_da_deg"], "basic fold"
     if math.isfinite(pred["stability_loss_da_deg"]):

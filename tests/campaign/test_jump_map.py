@@ -239,8 +239,12 @@ def test_a_basic_trace_that_stops_without_a_fold_is_no_prediction(f16_35000_m06)
     from pss.campaign.jump_map import full_model_predictor
     from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor
 
+    from pss.campaign.jump_map import critical_of
+
     pred = full_model_predictor(f16_35000_m06, 0.0, 40.0, 5)
     assert pred["critical_kind"].startswith("trace stops at 6.")
+    crit, kind = critical_of(pred)  # the map's row says so too
+    assert math.isnan(crit) and kind == pred["critical_kind"]
     assert math.isnan(pred["critical_da_deg"]) and math.isnan(pred["basic_fold_da_deg"])
     pr = FullModelPredictor.shared(f16_35000_m06)
     c = pr.critical_controls(0.0, 0.0, (0.0, math.radians(40.0)))[0]
