@@ -1,24 +1,24 @@
 # A jump map (pss.campaign.jump_map): JSBSim's f16 imported at 3 altitudes x 3 Mach numbers, its
 # predicted critical aileron by the full model (JSBSim evaluates the pseudosteady equations: the basic
-# fold, where the basic branch first loses stability, or where the basic state ceases to exist) with the
+# fold, or where the basic branch first loses stability) with the
 # extracted file's beside it (predictor: both), the 21.5 deg aileron stop, trim failures, gravity dominance
 # and a basic state unstable at trim marked, and the original model's onset checked at every second
 # condition (5 of 9), judged with the full model's states as the jump rule's references. The f16 adapter
 # removes the aileron stop in the original model (an experiment, flagged in its import warnings), so that
 # the native onset exists past the stop; the map still calls such a critical aileron "not reachable".
 # Run: pss run campaigns/example_jump_map.yaml --out DIR  (the report draws the map; resumable).
-# Measured 2026-12-22 (2 shared cores at load 12-18, --workers 2, from scratch): 272 s wall; 4.3-6.7 s
+# Measured 2026-12-22 (2 shared cores at load 3-8, --workers 2, from scratch): 260 s wall; 3.5-6.3 s
 # of CPU per condition (import with step checks, both predictions, gravity test). Result (de = 0, full
 # model / extracted file, deg; native onset): 35,000 ft M 1.2: Hopf 24.22 / fold 22.63, native 24.69
 # (+0.47 / +2.05); 20,000 ft M 0.9: fold 30.10 / 29.82, native 33.50 (+3.40 / +3.68); 35,000 ft M 0.6:
-# basic branch ends at 6.64 / fold 5.92, native 22.0 (+15.4 / +16.1: the native model stays near the
-# basic state far past both); 5,000 ft M 1.2: no critical aileron up to 40 / fold 36.26, native 40.0 (the
-# range's end); 5,000 ft M 0.6: gravity-dominated (full model: ends at 17.12), native 6.5 (no PSS verdict
-# applies). Not checked: 20,000 ft M 1.2: 32.54 / 29.83; 20,000 ft M 0.6 (gravity-dominated): ends at
-# 8.40 / the file calls it unstable at trim, the full model not.
-# Median |native - full| 3.40 deg over the 3 checks where gravity does not dominate (worst 15.4); the
-# file's 3.71 (worst 16.1) over its 4. No check runs out of memory (the detector's Appendix-B trace is
-# bounded since the caps of pss/core/appendix_b_rows.py).
+# the full model's basic trace stops at 6.64 (a table kink its corrector cannot cross: no prediction) /
+# fold 5.92, native 22.0 (file +16.1); 5,000 ft M 1.2: no critical aileron up to 40 / fold 36.26, native
+# 40.0 (the range's end; file +3.74); 5,000 ft M 0.6: gravity-dominated (trace stops at 17.12 / none),
+# native 6.5 (no PSS verdict applies). Not checked: 20,000 ft M 1.2: 32.54 / 29.83; 20,000 ft M 0.6: trace
+# stops at 8.40 / the file calls it unstable at trim; 35,000 ft M 0.9: trace stops at 24.42 / 30.91.
+# |native - full| 0.47 and 3.40 deg (median 1.94) over the 2 compared; the file's median 3.71, worst
+# 16.1 over its 4. Every check has a verdict (the detector's Appendix-B trace is bounded by the caps of
+# pss/core/appendix_b_rows.py).
 name: example_jump_map
 title: "Jump map of JSBSim's f16: predicted critical aileron over altitude x Mach"
 jump_map:
