@@ -13,6 +13,12 @@ ratio of the predictors' CPU. On the shared, loaded machine the wall time mostly
 the CPU figure does not. A grid of other than 100 conditions prints the figure extrapolated to 100,
 marked "extrapolated". The counts of the map (trimmed, predicted, reachable, gravity-dominated) are
 printed beside the times, since a condition that does not trim costs far less than one that does.
+
+Measured 2026-12-22 (f16, the default 10 x 10 grid, gravity test on, 2 workers, other helpers' load 3-8 on
+the 2 cores): full model 424.4 s wall (7.1 min), conditions' CPU 400.4 s (4.00 s per condition, 4.65 s
+per trimmed one; 86 trimmed, 14 no trim, 0 errors), i.e. 3.3 min on 2 idle cores (``--predictor full``).
+Side by side on 3 x 3 conditions (``--altitude-ft 10000:30000:10000 --mach 0.7:1.1:0.2``): CPU full
+34.5 s, file 23.0 s, ratio 1.50 (the import's step checks and the gravity test are common to both).
 """
 
 from __future__ import annotations
