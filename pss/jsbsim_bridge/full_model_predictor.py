@@ -49,6 +49,10 @@ MULTISTART = {"p": (-0.7, -0.45, -0.2, 0.2, 0.45, 0.7), "dalpha": (0.0, 0.15, 0.
 #: elevator reuses it, and a segment has one number (and one numeral) whatever aileron is solved for.
 SOLVE_DA = math.radians(45.0)
 SOLVE_STEP = math.radians(5.0)
+#: :class:`CriticalControls`: how far past the end of a basic branch's trace (rad) Newton looks for the
+#: basic state before the end counts as the end of the basic state (0.01 deg: 100 times the continuation's
+#: smallest step in da near there, far below any aileron resolution the native search uses).
+END_PROBE = math.radians(0.01)
 #: :meth:`FullModelPredictor.shared`: one predictor per imported airplane and process.
 _SHARED: dict = {}
 
@@ -170,6 +174,11 @@ class CriticalControls(Mapping):
         (a fold or a Hopf point; NaN if it stays stable).
     da_critical : the first of the two (the predicted onset), with ``critical_kind`` ("fold", "corner",
         "hopf-smooth", "hopf-kink", "unstable") and the state ``x_critical`` (5,) there.
+    da_end : where the basic branch's trace stopped inside the range without a fold (its corrector found
+        no point), NaN where it reached the range's end or the box: ``end_kind`` "stops" when a patient
+        damped Newton from the last point finds no basic state :data:`END_PROBE` further on either (at a
+        table breakpoint Newton can cycle across the kink, so this does not prove that the state ends
+        there: no prediction), "lost" when it finds one (the continuation failed; no prediction).
     da_other_stable : the smallest |da| on this side with a stable state off the basic branch (NaN if none),
         with its roll rate ``p_other_stable`` (rad/s) and branch numeral ``branch_other_stable``.
     n_at_zero : solutions found at da = 0, of which ``stable_other_at_zero`` are stable off the basic branch.
@@ -190,6 +199,8 @@ class CriticalControls(Mapping):
     n_at_zero: int = 0
     stable_other_at_zero: int = 0
     p_fold: float = math.nan
+    da_end: float = math.nan
+    end_kind: str = ""
 
     @property
     def p_critical(self) -> float:
@@ -202,7 +213,8 @@ class CriticalControls(Mapping):
                     first_other_stable_da=self.da_other_stable, first_other_stable_p=self.p_other_stable,
                     first_other_stable_branch=self.branch_other_stable, critical_da=self.da_critical,
                     critical_kind=self.critical_kind, critical_p=self.p_critical,
-                    loss_of_stability_da=self.da_loss_of_stability)
+                    loss_of_stability_da=self.da_loss_of_stability, basic_trace_end_da=self.da_end,
+                    basic_trace_end=self.end_kind)
 
     def __getitem__(self, key):
         return self._row()[key]
@@ -218,7 +230,8 @@ class CriticalControls(Mapping):
                     da_fold_deg=math.degrees(self.da_fold), fold_kind=self.fold_kind,
                     da_loss_of_stability_deg=math.degrees(self.da_loss_of_stability),
                     da_critical_deg=math.degrees(self.da_critical), critical_kind=self.critical_kind,
-                    p_critical=self.p_critical, da_other_stable_deg=math.degrees(self.da_other_stable))
+                    p_critical=self.p_critical, da_other_stable_deg=math.degrees(self.da_other_stable),
+                    da_end_deg=math.degrees(self.da_end), end_kind=self.end_kind)
 
     def to_frame(self):
         import pandas as pd
@@ -337,7 +350,7 @@ class FullModelPredictor:
 
     def _branches(self, de, dr, lo, hi) -> BranchSet:
         cont = Continuation(self.model, de, dr, self.box)
-        traced = []  # (zs, ts, Ss, ends, basic)
+        traced = []  # (zs, ts, Ss, ends, basic, Js)
         counts = {"basic": 0, "extracted": 0, "box": 0, "new": 0, "failed": 0, "new_basic": 0, "new_extracted": 0,
                   "new_box": 0}
 
@@ -371,8 +384,9 @@ class FullModelPredictor:
                 return
             counts["new"] += 1
             counts["new_" + kind] += 1
-            zs, ts, Ss, ends = cont.branch_through(xs, da, (min(lo, 0.0) if basic else lo, max(hi, 0.0) if basic else hi))
-            traced.append((zs, ts, Ss, ends, basic))
+            zs, ts, Ss, ends, Js = cont.branch_through(xs, da, (min(lo, 0.0) if basic else lo,
+                                                                max(hi, 0.0) if basic else hi))
+            traced.append((zs, ts, Ss, ends, basic, Js))
             stack()
 
         add(np.zeros(5), 0.0, True, "basic")
@@ -381,23 +395,22 @@ class FullModelPredictor:
         for x, da in self._box_seeds(lo, hi):
             add(x, da, False, "box")
         branches, folds, hopf = [], [], []
-        for i, (zs, ts, Ss, ends, basic) in enumerate(traced):
+        for i, (zs, ts, Ss, ends, basic, Js) in enumerate(traced):
             Z = np.array(zs)
             X = Z[:, :5] * cont.w[:5]
-            eig = np.array([np.linalg.eigvals(S) for S in Ss])
+            eig = np.linalg.eigvals(np.array(Ss))
             stable = eig.real.max(axis=1) < 0
             branches.append(Branch(Z[:, 5].copy(), X, eig, stable, basic, ends))
             tda = np.array([t[5] for t in ts])
-            hv = np.array([cont.hopf_value(S)[0] for S in Ss])
+            hv = np.array([cont.hopf_value(S, ev)[0] for S, ev in zip(Ss, eig)])
             for k in range(1, len(zs)):
+                # the located points start from the Jacobian and stability matrix of point k - 1
                 if np.sign(tda[k]) != np.sign(tda[k - 1]) and tda[k] != 0 and tda[k - 1] != 0:
-                    J = cont.jac(zs[k - 1])[0]
-                    f = cont.locate_fold(zs, ts, k, J)
+                    f = cont.locate_fold(zs, ts, k, Js[k - 1])
                     if f is not None:
                         folds.append(Fold(f[0], f[1], i, f[2], f[3], f[4], f[5], k))
                 if np.isfinite(hv[k]) and np.isfinite(hv[k - 1]) and np.sign(hv[k]) != np.sign(hv[k - 1]):
-                    J = cont.jac(zs[k - 1])[0]
-                    h = cont.locate_hopf(zs, ts, k, J)
+                    h = cont.locate_hopf(zs, ts, k, Js[k - 1], Ss[k - 1])
                     if h is not None:
                         hopf.append(HopfPoint(h[0], h[1], i, h[2], h[3], h[4], h[5], k))
         return BranchSet(de, dr, (lo, hi), tuple(branches), tuple(folds), tuple(hopf), 0, counts)
@@ -619,6 +632,16 @@ class FullModelPredictor:
                 loss_kind = e.kind if isinstance(e, Fold) else f"hopf-{e.kind}"
             else:
                 loss, loss_kind, x_loss = b.da[k_unstable], "unstable", b.x[k_unstable]
+        # where the trace stopped inside the range without a fold: the basic state ends there, or was lost
+        da_end, end_kind = nan, ""
+        k_end = len(b.da) - 1 if step > 0 else 0
+        if fold is None and b.ends[1 if step > 0 else 0] in ("newton", "steps") \
+                and side * b.da[k_end] < max(abs(rng[0]), abs(rng[1])) - END_PROBE:
+            da_end = float(b.da[k_end])
+            cont = Continuation(self.model, de, dr, self.box)
+            with self.model.session():
+                beyond = cont.solve_at(b.x[k_end], da_end + side * END_PROBE, iters=200, patient=True)
+            end_kind = "stops" if beyond is None else "lost"
         if fold is not None and (not math.isfinite(loss) or side * fold.da <= side * loss + 1e-12):
             crit, kind, xc = fold.da, fold.kind, fold.x
         else:
@@ -649,4 +672,4 @@ class FullModelPredictor:
         zero = self._crossings(fb, 0.0, de, dr, DEFAULT_ATTRACTOR_GROWTH)
         return CriticalControls(side, de, dr, da_fold, fold.kind if fold else "", loss, crit, kind, xc, da_other,
                                 p_other, name_other, len(zero.p), int(np.sum(zero.stable & ~zero.basic)),
-                                float(fold.x[0]) if fold else nan)
+                                float(fold.x[0]) if fold else nan, da_end, end_kind)
