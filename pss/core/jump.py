@@ -94,6 +94,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from .airplane import Airplane
+from .errors import NotSupported
 from .inputs import Channel, Schedule
 from .integrate import DIVERGENCE_BOUND, integrate_batch
 from .interface import predictor_for
@@ -242,7 +243,10 @@ class References:
             solve_fn = solve_fn or pred_solve
             if cycles and cycles_fn is None and own_solve and hasattr(pred, "stable_cycles"):
                 def pred_cycles(ap_, da, de, dr, degree):
-                    return pred.stable_cycles(da, de, dr, degree=degree)
+                    try:
+                        return pred.stable_cycles(da, de, dr, degree=degree)
+                    except NotSupported:  # a predictor without periodic orbits: steady references only
+                        return []
 
                 self.cycles_fn = pred_cycles
             if basic_fn is None and own_solve:

@@ -214,7 +214,18 @@ class CriticalControls(Mapping):
                     first_other_stable_branch=self.branch_other_stable, critical_da=self.da_critical,
                     critical_kind=self.critical_kind, critical_p=self.p_critical,
                     loss_of_stability_da=self.da_loss_of_stability, basic_trace_end_da=self.da_end,
-                    basic_trace_end=self.end_kind)
+                    basic_trace_end=self.end_kind, **self._hopf_row())
+
+    def _hopf_row(self) -> dict:
+        """The keys of :data:`pss.core.cycles.HOPF_KEYS`: the Hopf point where the basic branch loses
+        stability (its critical control when ``critical_kind`` is "hopf-smooth" or "hopf-kink"), with
+        neither its Lyapunov coefficient nor its cycles computed (the full model has no periodic orbits
+        yet): ``hopf_kind`` and ``cycle_kind`` "not computed" there, "none" without a Hopf point."""
+        if self.critical_kind.startswith("hopf"):
+            return dict(hopf_da=self.da_critical, hopf_p=self.p_critical, hopf_l1=math.nan,
+                        hopf_kind="not computed", cycle_da=math.nan, cycle_kind="not computed")
+        return dict(hopf_da=math.nan, hopf_p=math.nan, hopf_l1=math.nan, hopf_kind="none",
+                    cycle_da=math.nan, cycle_kind="none")
 
     def __getitem__(self, key):
         return self._row()[key]
@@ -572,6 +583,16 @@ class FullModelPredictor:
     def _refuse(self, what: str) -> NotSupported:
         return NotSupported(f"{self!r}: {what} needs the polynomial structure of linear aerodynamics "
                             "(Eqs. 11, 15-16); the full model has none")
+
+    def cycles(self, de: float, dr: float, da_range, *, degree: int = 5):
+        """Not provided yet: the periodic orbits of the full model are not computed (raises
+        :class:`~pss.core.errors.NotSupported`; the jump rule's references then hold steady states only)."""
+        raise NotSupported(f"{self!r}: periodic orbits of the full model are not computed "
+                           "(pss.cycles works on the imported file)")
+
+    def stable_cycles(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5) -> list:
+        """Not provided yet (see :meth:`cycles`)."""
+        return self.cycles(de, dr, (da, da), degree=degree)
 
     def critical_boundary(self, de_range, dr: float = 0.0, da_range=(-math.pi / 2, math.pi / 2), n: int = 4001):
         """Not provided (see :meth:`supports`)."""

@@ -150,7 +150,8 @@ def test_the_full_model_is_a_predictor_and_refuses_the_polynomial_capabilities(f
     assert isinstance(f16, Predictor)
     assert not any(f16.supports(c) for c in CAPABILITIES)
     for call in (lambda: f16.phillips_rates(), lambda: f16.certify(0, 0, 0),
-                 lambda: f16.critical_boundary((-0.1, 0.1)), lambda: f16.solve(0.1, 0.0, jacobian_kind="eq17")):
+                 lambda: f16.critical_boundary((-0.1, 0.1)), lambda: f16.solve(0.1, 0.0, jacobian_kind="eq17"),
+                 lambda: f16.cycles(0.0, 0.0, (0.0, 0.5)), lambda: f16.stable_cycles(0.3, 0.0)):
         with pytest.raises(NotSupported):
             call()
 
