@@ -114,6 +114,9 @@ DA_MAX = 10.0
 ONSET_SPLIT = 15
 #: Accepted scaled residual of the five equations for a reported solution.
 RESIDUAL_TOL = 1e-9
+#: Accepted scaled residual of a traced vertex (it is only the start of the Newton refinements):
+#: a root of a row polynomial solves the five equations to rounding, except through a pole of da.
+VERTEX_TOL = 1e-6
 
 
 def _solve_batch(A, rhs):
@@ -506,8 +509,24 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
         with np.errstate(all="ignore"):
             f = np.abs(np.array(rates5(ap, pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"], de, dr, qr)))
             s = np.array(residual_scale5(ap, pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"], de, dr, qr))
-            good = np.all(np.isfinite(f), axis=0) & (np.max(f / s, axis=0) < 1e-6)
-            good &= np.abs(red_["da"]) <= DA_MAX
+            res = np.max(f / s, axis=0)
+            fin = np.all(np.isfinite(f), axis=0) & (np.abs(red_["da"]) <= DA_MAX)
+        good = fin & (res < VERTEX_TOL)
+        # near p = 0 (D has the factor p) the rounding of a row root costs digits of (q, r, beta,
+        # da) like 1/p: such a vertex is polished by Newton on the five equations at its da and
+        # kept where that converges next to it (a root through a pole of da does not)
+        lost = np.flatnonzero(fin & ~good)
+        if len(lost):
+            X0 = np.column_stack([pp, red_["q"], red_["r"], aa, red_["beta"]])[lost]
+            X = _polish_many(ap, X0, red_["da"][lost], de, dr, qr)
+            with np.errstate(invalid="ignore"):
+                near = np.all(np.abs(X - X0) <= VERTEX_TOL * (1 + np.abs(X0)), axis=1)
+            ok = near & (_scaled_residuals(ap, X, red_["da"][lost], de, dr, qr) < VERTEX_TOL)
+            for name, col in (("p", 0), ("q", 1), ("r", 2), ("dalpha", 3), ("beta", 4)):
+                state[name] = np.array(state[name], float, copy=True)
+                state[name][lost[ok]] = X[ok, col]
+            pp, aa = state["p"], state["dalpha"]
+            good[lost[ok]] = True
         good &= np.abs(pp) <= pmax
         # vertices within 1e-4 rad/s of p = 0 can fail only by the 0/0 of the factor p of D (the
         # curve crosses p = 0 at the trim point): they are dropped without cutting the line

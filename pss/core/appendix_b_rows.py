@@ -63,6 +63,9 @@ MAX_PASSES = 40
 SPLIT = 8
 #: Coefficients below this fraction of the largest (over all rows) are structurally zero.
 STRUCT_TOL = 1e-11
+#: A coefficient below this fraction of its row's largest is rounding of the FFT interpolation
+#: (a few ulps of the largest: N_NODES terms of that size are summed), hence zero.
+ROW_ROUNDING = 64 * np.finfo(float).eps
 #: Narrowest sub-edge (rad of alpha) that :func:`_densify` creates. The density it adds serves the
 #: starts of Newton refinements (crossings, folds, Hopf points), which converge from far coarser
 #: edges; what it bounds is the work near a node or a pole of da, where the gap test in da never
@@ -189,6 +192,10 @@ def row_roots(coef, structure=None):
     """
     n, even = row_structure(coef) if structure is None else structure
     coef = coef[:, : n + 1]
+    # a coefficient at the rounding level of its row's interpolation is zero: at a row through a
+    # double root (the trim point, p = 0 twice on the row alpha = alpha0) the rounding of the
+    # constant term would otherwise make the pair +-i 1e-6 instead of the real double root
+    coef = np.where(np.abs(coef) <= ROW_ROUNDING * np.abs(coef).max(axis=1, keepdims=True), 0.0, coef)
     c = coef[:, ::2] if even else coef
     m = c.shape[1] - 1
     if m < 1:
