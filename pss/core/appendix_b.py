@@ -250,16 +250,16 @@ def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -
     st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
     h = 1e-30
     names = ("beta", "dalpha", "p", "q", "r")  # Eq. (17) order
-    rows = []
-    for n in names:
-        x = dict(zip(("p", "q", "r", "dalpha", "beta"), [s.astype(complex) for s in st[:5]]))
-        x[n] = x[n] + 1j * h
-        pd_, qd, rd, ad, bd = rates5(ap, x["p"], x["q"], x["r"], x["dalpha"], x["beta"], st[5], de, dr, qr)
-        rows.append([np.imag(v) / h for v in (bd, ad, pd_, qd, rd)])  # d(row eq)/d(state n)
+    # the five complex steps in one evaluation of the equations, stacked on a leading axis
+    x = {n: np.broadcast_to(st[i].astype(complex), (5,) + st[0].shape).copy()
+         for i, n in enumerate(("p", "q", "r", "dalpha", "beta"))}
+    for j, n in enumerate(names):
+        x[n][j] += 1j * h
+    pd_, qd, rd, ad, bd = (np.broadcast_to(v, (5,) + st[0].shape) for v in
+                           rates5(ap, x["p"], x["q"], x["r"], x["dalpha"], x["beta"], st[5], de, dr, qr))
     J = np.zeros(st[0].shape + (5, 5))
-    for j in range(5):
-        for i in range(5):
-            J[..., i, j] = rows[j][i]
+    for i, v in enumerate((bd, ad, pd_, qd, rd)):  # d(row eq)/d(state n)
+        J[..., i, :] = np.moveaxis(np.imag(v) / h, 0, -1)
     return J
 
 
