@@ -626,7 +626,18 @@ def _find_folds(curve: Curve) -> None:
                 break
         else:
             inside[c] = True
-    verified = OK & inside & (lam.min(axis=1) <= FOLD_EIG_TOL * np.maximum(1.0, np.where(np.isfinite(lam), lam, 0).max(axis=1)))
+    # and on the right side of the extremal vertex: the extremum of da on the arc around a local
+    # maximum of the vertices is not below it (nor that around a minimum above it); else the Newton
+    # result is the neighbouring candidate's fold (two adjacent extrema, a fold next to a corner)
+    right = np.zeros(len(cands), bool)
+    for c, (li, k) in enumerate(cands):
+        ln = curve.lines[li]
+        n = len(ln["p"])
+        km = (k - 1) % (n - 1 if ln["closed"] else n)
+        s = np.sign(ln["da"][k] - ln["da"][km])  # +1 at a maximum, -1 at a minimum
+        with np.errstate(invalid="ignore"):
+            right[c] = s * (red["da"][c] - ln["da"][k]) >= -1e-12 * (1.0 + abs(ln["da"][k]))
+    verified = OK & inside & right & (lam.min(axis=1) <= FOLD_EIG_TOL * np.maximum(1.0, np.where(np.isfinite(lam), lam, 0).max(axis=1)))
     verified &= _first_of_same_state(np.column_stack([P, A, red["da"]]), verified)
     for c, (li, k) in enumerate(cands):
         ln = curve.lines[li]
