@@ -113,13 +113,23 @@ class AlphaTable:
         outside = (x < a[0]) | (x > a[-1])
         return a, v, i, np.where(outside, 0.0, slope), x
 
+    @cached_property
+    def _extended(self):
+        """(anchor, base, slope) of each interval, with the two outside ones (slope 0) at the ends."""
+        a, v = np.asarray(self.alpha), np.asarray(self.values)
+        s = (v[1:] - v[:-1]) / (a[1:] - a[:-1])
+        return (np.concatenate([a[:1], a[:-1], a[-1:]]), np.concatenate([v[:1], v[:-1], v[-1:]]),
+                np.concatenate([[0.0], s, [0.0]]), a)
+
     def __call__(self, alpha):
         if type(alpha) is float or type(alpha) is np.float64:
             return self._scalar(float(alpha))
-        a, v, i, slope, x = self._segment(alpha)
-        base = np.where(x < a[0], v[0], np.where(x > a[-1], v[-1], v[i]))
-        anchor = np.where(x < a[0], a[0], np.where(x > a[-1], a[-1], a[i]))
-        y = base + slope * (alpha - anchor)
+        anchor, base, slope, a = self._extended
+        x = np.real(alpha)
+        # the interval of x (0: below the table, len(a): above it; alpha[-1] itself is in the last)
+        e = np.clip(np.searchsorted(a, x, side="right"), 1, len(a) - 1)
+        e = np.where(x < a[0], 0, np.where(x > a[-1], len(a), e))
+        y = base[e] + slope[e] * (alpha - anchor[e])
         return y if np.ndim(y) else y[()]
 
     def _scalar(self, x: float) -> np.float64:
@@ -214,6 +224,13 @@ class Derivatives:
         """Names of the derivatives that are functions of alpha."""
         return tuple(k for k, v in self.as_dict().items() if isinstance(v, ALPHA_FUNCTIONS))
 
+    @cached_property
+    def _split(self) -> tuple[dict, tuple]:
+        """(the numbers by name, the (name, function) pairs of the alpha-dependent derivatives)."""
+        d = self.as_dict()
+        return ({k: v for k, v in d.items() if not isinstance(v, ALPHA_FUNCTIONS)},
+                tuple((k, v) for k, v in d.items() if isinstance(v, ALPHA_FUNCTIONS)))
+
     def at(self, alpha) -> "Derivatives":
         """Every derivative evaluated at the absolute angle of attack ``alpha`` (rad, broadcasts).
 
@@ -221,8 +238,13 @@ class Derivatives:
         """
         if self.is_linear:
             return self
-        return Derivatives(**{k: (v(alpha) if isinstance(v, ALPHA_FUNCTIONS) else v)
-                              for k, v in self.as_dict().items()})
+        numbers, funcs = self._split
+        # the fields set directly (every one of them, as __init__ would: the equations evaluate
+        # this once per call, and the keyword __init__ of ~35 fields was most of its cost)
+        out = object.__new__(Derivatives)
+        out.__dict__.update(numbers)
+        out.__dict__.update({k: f(alpha) for k, f in funcs})
+        return out
 
     def slopes_at(self, alpha) -> "Derivatives":
         """d/dalpha of every derivative at ``alpha`` (rad): 0.0 for numbers."""
