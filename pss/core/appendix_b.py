@@ -502,8 +502,7 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
         curve.complete, curve.reason = False, budget.reason
         warnings.warn(f"{ap.name}, de = {de:.6g} rad, dr = {dr:.6g} rad, degree {degree}: {budget.reason}",
                       RuntimeWarning, stacklevel=3)
-    for pp, aa, closed in lines:
-        red_ = red(pp, aa)
+    for pp, aa, closed, red_ in lines:
         state = dict(p=pp, dalpha=aa, q=red_["q"], r=red_["r"], beta=red_["beta"], da=red_["da"])
         # keep only vertices that solve all five equations (drops roots through poles of da)
         with np.errstate(all="ignore"):

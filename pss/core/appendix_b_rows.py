@@ -299,7 +299,8 @@ def _band_ok(rows, k, l):
 
 
 def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim, reduce, budget=None):
-    """Lines of the curve H = 0 over alpha - alpha0 in [alo, ahi] (rad): list of (p, dalpha, closed).
+    """Lines of the curve H = 0 over alpha - alpha0 in [alo, ahi] (rad): list of (p, dalpha, closed,
+    reduce's dict at the vertices).
 
     ``budget``: a :class:`Budget` charged with the rows and vertices added (a fresh one if None);
     where it runs out the bands left are joined as they are and the lines are less dense.
@@ -355,7 +356,8 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
     p, a = np.concatenate([l[0] for l in lines]), np.concatenate([l[1] for l in lines])
     line = np.repeat(np.arange(len(lines)), n)
     with np.errstate(all="ignore"):
-        da = reduce(p, a)["da"]
+        red = dict(reduce(p, a))
+    da = red["da"]
     for _ in range(passes):
         dp, dd = np.abs(np.diff(p)), np.abs(np.diff(da))
         # an edge reaching into |da| <= da_lim, or straddling it (e.g. through a pole of da, from
@@ -390,16 +392,18 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
             clear = dist[j, r] < 0.5 * dist[j, o[:, 1]] if z.shape[1] > 1 else np.ones(len(o), bool)
             keep[sl] = real[j, r] & clear
         with np.errstate(all="ignore"):
-            da_new = reduce(zz.real[keep], at[keep])["da"]
+            red_new = reduce(zz.real[keep], at[keep])
         pos = np.concatenate([np.arange(len(p)).astype(float), e[keep] + t[keep]])
         o = np.argsort(pos, kind="stable")
         p = np.concatenate([p, zz.real[keep]])[o]
         a = np.concatenate([a, at[keep]])[o]
-        da = np.concatenate([da, da_new])[o]
+        red = {k: np.concatenate([v, red_new[k]])[o] for k, v in red.items()}
+        da = red["da"]
         line = np.concatenate([line, line[e[keep]]])[o]
     cuts = np.flatnonzero(np.diff(line)) + 1
     P, A = np.split(p, cuts), np.split(a, cuts)
-    return [(p_, a_, l[2]) for p_, a_, l in zip(P, A, lines)]
+    R = {k: np.split(v, cuts) for k, v in red.items()}
+    return [(p_, a_, l[2], {k: R[k][i] for k in R}) for i, (p_, a_, l) in enumerate(zip(P, A, lines))]
 
 
 def _join(rows):
