@@ -412,7 +412,7 @@ class Curve:
 
 
 def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False):
-    """Newton on a 2-vector function of (p, dalpha) with a central-difference Jacobian, for many
+    """Newton on a 2-vector function of (p, dalpha) with a forward-difference Jacobian, for many
     starts at once: ``fun(P, A)`` maps arrays to a (2, n) array (``fun(P, A, I)`` with
     ``with_index``: I the index of the start each entry belongs to).
 
@@ -430,9 +430,11 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False):
         pa, aa = p[act], a[act]
         hp, ha = 1e-7 * (1 + np.abs(pa)), np.full(len(act), 1e-7)
         with np.errstate(all="ignore"):
-            args = (np.concatenate([pa, pa + hp, pa - hp, pa, pa]), np.concatenate([aa, aa, aa, aa + ha, aa - ha]))
-            F = np.asarray(fun(*args, np.tile(act, 5)) if with_index else fun(*args)).reshape(2, 5, len(act))
-            f, Jp, Ja = F[:, 0], (F[:, 1] - F[:, 2]) / (2 * hp), (F[:, 3] - F[:, 4]) / (2 * ha)
+            # forward differences: the Jacobian's O(h) error only slows the quadratic convergence to
+            # a linear one with ratio ~1e-7, two evaluations fewer per step than central ones
+            args = (np.concatenate([pa, pa + hp, pa]), np.concatenate([aa, aa, aa + ha]))
+            F = np.asarray(fun(*args, np.tile(act, 3)) if with_index else fun(*args)).reshape(2, 3, len(act))
+            f, Jp, Ja = F[:, 0], (F[:, 1] - F[:, 0]) / hp, (F[:, 2] - F[:, 0]) / ha
             det = Jp[0] * Ja[1] - Ja[0] * Jp[1]
             dp = (f[0] * Ja[1] - Ja[0] * f[1]) / det
             dq = (Jp[0] * f[1] - f[0] * Jp[1]) / det
