@@ -220,12 +220,13 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
     p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
     dalpha = np.asarray(dalpha, float)
     if aileron_in_b1_b4(ap):
-        A, b = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS)
+        A, b, c_qr = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS, with_qr=True)
         x, D = _solve_batch(A[..., :4, :], -b[..., :4])
         if qr == 0:  # (B5) is then affine too: the state of a singular-but-consistent point
             x = _consistent_state(A, b, x, D)
         q, r, beta, da = (x[..., i] for i in range(4))
-        G = B5(ap, p, q, r, dalpha, beta, da, de, dr, qr)
+        # (B5) at the state, from its coefficients (the q r term's included): no second evaluation
+        G = np.einsum("...j,...j->...", A[..., 4, :], x) + b[..., 4] + qr * c_qr * q * r
         H = G * D if qr == 0 else G * D * D / p
     else:
         A, b = _affine_system(ap, p, dalpha, de, dr, ("q", "r", "beta"))

@@ -57,28 +57,37 @@ def B5(ap, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
 _UNKNOWNS = ("q", "r", "beta", "da")
 
 
-def _affine_system(ap: Airplane, p, dalpha, de, dr, unknowns, da=0.0):
+def _affine_system(ap: Airplane, p, dalpha, de, dr, unknowns, da=0.0, with_qr=False):
     """Coefficients of (B1)-(B5) (q r term dropped) in ``unknowns``, for fixed (p, dalpha).
 
     Returns (A, b) with A (..., 5, k) and b (..., 5): residual = A @ x + b. Exact: complex
-    evaluation of affine functions (module docstring).
+    evaluation of affine functions (module docstring). ``with_qr``: also the coefficient c (...)
+    of q r in (B5) (residual of (B5) = A[..., 4, :] @ x + b[..., 4] + qr c q r), by the mixed
+    difference f(1, 1) - f(1, 0) - f(0, 1) + f(0, 0) in (q, r), in the same evaluation.
     """
     p, dalpha = np.broadcast_arrays(np.asarray(p, float), np.asarray(dalpha, float))
     k = len(unknowns)
     nd = p.ndim
+    m = k + 1 + (3 if with_qr else 0)
     vals = {}
     for n in _UNKNOWNS:
-        v = np.zeros((k + 1,) + (1,) * nd, complex) + (da if n == "da" else 0.0)
+        v = np.zeros((m,) + (1,) * nd, complex) + (da if n == "da" else 0.0)
         if n in unknowns:
             v[unknowns.index(n) + 1] += 1j
         vals[n] = v
+    if with_qr:  # (q, r) = (1, 1), (1, 0), (0, 1) after the k + 1 entries; (0, 0) is entry 0
+        vals["q"][k + 1 : k + 3] += 1.0
+        vals["r"][[k + 1, k + 3]] += 1.0
     res = pss_residuals(ap, p[None], vals["q"], vals["r"], dalpha[None], vals["beta"], vals["da"],
-                        de, dr, 0.0)
+                        de, dr, 1.0 if with_qr else 0.0)
     A = np.empty(p.shape + (5, k))
     b = np.empty(p.shape + (5,))
     for i, x in enumerate(res):  # filled in place (np.stack of views was a third of the time)
-        x = np.broadcast_to(np.asarray(x), (k + 1,) + p.shape)
+        x = np.broadcast_to(np.asarray(x), (m,) + p.shape)
         b[..., i] = x[0].real
         for j in range(k):
             A[..., i, j] = x[j + 1].imag
-    return A, b
+    if not with_qr:
+        return A, b
+    f = np.broadcast_to(np.asarray(res[4]), (m,) + p.shape).real
+    return A, b, f[k + 1] - f[k + 2] - f[k + 3] + f[0]
