@@ -225,11 +225,22 @@ class Derivatives:
         return tuple(k for k, v in self.as_dict().items() if isinstance(v, ALPHA_FUNCTIONS))
 
     @cached_property
-    def _split(self) -> tuple[dict, tuple]:
-        """(the numbers by name, the (name, function) pairs of the alpha-dependent derivatives)."""
+    def _split(self) -> tuple[dict, tuple, tuple]:
+        """(the numbers by name, the (name, function) pairs of the alpha-dependent derivatives, and
+        the tables grouped by their breakpoints: (names, anchor, base (m, n + 1), slope (m, n + 1),
+        breakpoints) per group, the interval arrays of :meth:`AlphaTable._extended` stacked)."""
         d = self.as_dict()
+        groups = {}
+        for k, v in d.items():
+            if isinstance(v, AlphaTable):
+                groups.setdefault(v.alpha, []).append((k, v))
+        stacked = []
+        for tabs in groups.values():
+            ext = [t._extended for _, t in tabs]
+            stacked.append((tuple(k for k, _ in tabs), ext[0][0], np.array([e[1] for e in ext]),
+                            np.array([e[2] for e in ext]), ext[0][3]))
         return ({k: v for k, v in d.items() if not isinstance(v, ALPHA_FUNCTIONS)},
-                tuple((k, v) for k, v in d.items() if isinstance(v, ALPHA_FUNCTIONS)))
+                tuple((k, v) for k, v in d.items() if isinstance(v, ALPHA_FUNCTIONS)), tuple(stacked))
 
     def at(self, alpha) -> "Derivatives":
         """Every derivative evaluated at the absolute angle of attack ``alpha`` (rad, broadcasts).
@@ -238,12 +249,23 @@ class Derivatives:
         """
         if self.is_linear:
             return self
-        numbers, funcs = self._split
+        numbers, funcs, tables = self._split
         # the fields set directly (every one of them, as __init__ would: the equations evaluate
         # this once per call, and the keyword __init__ of ~35 fields was most of its cost)
         out = object.__new__(Derivatives)
         out.__dict__.update(numbers)
-        out.__dict__.update({k: f(alpha) for k, f in funcs})
+        if type(alpha) is float or type(alpha) is np.float64 or not tables:
+            out.__dict__.update({k: f(alpha) for k, f in funcs})
+            return out
+        out.__dict__.update({k: f(alpha) for k, f in funcs if not isinstance(f, AlphaTable)})
+        for names, anchor, base, slope, a in tables:
+            # AlphaTable.__call__ for every table of these breakpoints at once (the same operations)
+            x = np.real(alpha)
+            e = np.clip(np.searchsorted(a, x, side="right"), 1, len(a) - 1)
+            e = np.where(x < a[0], 0, np.where(x > a[-1], len(a), e))
+            y = base[:, e] + slope[:, e] * (alpha - anchor[e])
+            for i, k in enumerate(names):
+                out.__dict__[k] = y[i] if np.ndim(y[i]) else y[i][()]
         return out
 
     def slopes_at(self, alpha) -> "Derivatives":
