@@ -42,15 +42,15 @@ Table breakpoints (kinks of the coefficients in alpha) are always rows. Density 
 is added per line afterwards (:func:`_densify`: vertices from intermediate rows, the root nearest
 the chord), so the rows needed for the topology stay few.
 
-No equation is restated here: the coefficients come from ``_affine_system`` (affine part) and
-the q r coefficient from :func:`pss.core.appendix_b.pss_residuals` by a mixed difference.
+No equation is restated here: the coefficients come from ``_affine_system`` (affine part, and the
+q r coefficient by a mixed difference in the same evaluation of the equations).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .appendix_b_equations import _UNKNOWNS, _affine_system, pss_residuals
+from .appendix_b_equations import _UNKNOWNS, _affine_system
 
 #: Nodes on the circle for the coefficient interpolation (> the degree bound 9 of G D^2).
 N_NODES = 10
@@ -111,30 +111,29 @@ class Budget:
         return True
 
 
-def _systems(ap, als, de, dr, qr, four):
-    """Affine-in-p system of each row: A0, A1 (n, 5, k), b0, b1 (n, 5), c_qr (n,)."""
+def _systems(ap, als, de, dr, qr, four, check=True):
+    """Affine-in-p system of each row: A0, A1 (n, 5, k), b0, b1 (n, 5), c_qr (n,).
+
+    ``check``: also evaluate at a third p and refuse if the coefficients are not affine in p (the
+    tracer checks its first batch of rows; the structure does not change with alpha)."""
     unknowns = _UNKNOWNS if four else ("q", "r", "beta")
-    ps = np.array([0.0, 1.0, -2.5])[:, None]
-    A, b = _affine_system(ap, ps, als[None, :], de, dr, unknowns)
+    ps = np.array([0.0, 1.0, -2.5] if check else [0.0, 1.0])[:, None]
+    # with the q r coefficient of (B5) (a mixed second difference in q and r, exact for a bilinear
+    # term) from the same evaluation
+    A, b, c = _affine_system(ap, ps, als[None, :], de, dr, unknowns, with_qr=True)
     A0, A1, b0, b1 = A[0], A[1] - A[0], b[0], b[1] - b[0]
-    # structure guard: the coefficients must be affine in p (true of (B1)-(B5); a new term that
-    # is not would make the row polynomials wrong, so refuse loudly rather than trace wrongly)
-    scale = np.abs(A0).max() + np.abs(A1).max() + np.abs(b0).max() + np.abs(b1).max() + 1e-300
-    err = max(np.abs(A[2] - (A0 - 2.5 * A1)).max(), np.abs(b[2] - (b0 - 2.5 * b1)).max())
-    if err > 1e-12 * scale:
-        raise ValueError("appendix_b rows: the PSS equations are not affine in p at fixed alpha "
-                         f"(defect {err:.3g}); the row-polynomial tracer does not apply")
-    # the q r coefficient of (B5) (mixed second difference in q and r, exact for a bilinear term)
-    q = np.array([1.0, 1.0, 0.0, 0.0])[:, None]
-    r = np.array([1.0, 0.0, 1.0, 0.0])[:, None]
-    z = np.zeros((1, len(als)))
-    f = np.broadcast_to(np.asarray(pss_residuals(ap, z, q, r, als[None, :], z, z, 0.0, 0.0, qr)[4], float),
-                        (4, len(als)))
-    cqr = f[0] - f[1] - f[2] + f[3]
-    return A0, A1, b0, b1, cqr
+    if check:
+        # structure guard: the coefficients must be affine in p (true of (B1)-(B5); a new term that
+        # is not would make the row polynomials wrong, so refuse loudly rather than trace wrongly)
+        scale = np.abs(A0).max() + np.abs(A1).max() + np.abs(b0).max() + np.abs(b1).max() + 1e-300
+        err = max(np.abs(A[2] - (A0 - 2.5 * A1)).max(), np.abs(b[2] - (b0 - 2.5 * b1)).max())
+        if err > 1e-12 * scale:
+            raise ValueError("appendix_b rows: the PSS equations are not affine in p at fixed alpha "
+                             f"(defect {err:.3g}); the row-polynomial tracer does not apply")
+    return A0, A1, b0, b1, qr * c[0]
 
 
-def row_coefficients(ap, als, de, dr, qr, four=True):
+def row_coefficients(ap, als, de, dr, qr, four=True, check=True):
     """Coefficients (n, m) of H(S u) in u = p / S, low to high, one row per alpha in ``als``.
 
     ``four``: the 4x4 route (aileron in (B1)-(B4)); else the paper's 3x3 route (H = (B9)).
@@ -142,7 +141,7 @@ def row_coefficients(ap, als, de, dr, qr, four=True):
     the division by p done on the coefficients).
     """
     als = np.asarray(als, float)
-    A0, A1, b0, b1, cqr = _systems(ap, als, de, dr, qr, four)
+    A0, A1, b0, b1, cqr = _systems(ap, als, de, dr, qr, four, check)
     # real coefficients: K(conj z) = conj K(z), so only the nodes with Im >= 0 are evaluated
     half = N_NODES // 2 + 1
     nodes = P_SCALE * np.exp(2j * np.pi * np.arange(half) / N_NODES)
@@ -232,7 +231,8 @@ class _Rows:
         self.z = None
 
     def roots(self, als):
-        coef = row_coefficients(self.ap, np.asarray(als, float), self.de, self.dr, self.qr, self.four)
+        coef = row_coefficients(self.ap, np.asarray(als, float), self.de, self.dr, self.qr, self.four,
+                                check=self.z is None)
         if self.z is None:
             self.structure = row_structure(coef)
             self.big = float(np.abs(coef).max())
