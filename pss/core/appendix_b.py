@@ -874,16 +874,19 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
         cols["segment"].append(np.full(len(keep), s))
         for k in ("p", "q", "r", "beta", "dalpha", "da"):
             cols[k].append(ln[k][keep])
-    for f in curve.folds:  # the folds end their segments: exact end points, as the core has them
-        if lo <= f["da"] <= hi:
-            red = reduce_pa(ap, np.array([f["p"]]), np.array([f["dalpha"]]), de, dr, curve.qr)
-            for s_ in {f["seg_a"], f["seg_b"]} - {-1}:
+    fin = [f for f in curve.folds if lo <= f["da"] <= hi]
+    if fin:  # the folds end their segments: exact end points, as the core has them
+        red = reduce_pa(ap, np.array([f["p"] for f in fin]), np.array([f["dalpha"] for f in fin]), de, dr,
+                        curve.qr)
+        for i, f in enumerate(fin):
+            for s_ in sorted({f["seg_a"], f["seg_b"]} - {-1}):
                 cols["segment"].append(np.array([s_]))
-                for k, v in (("p", f["p"]), ("q", red["q"][0]), ("r", red["r"][0]), ("dalpha", f["dalpha"]),
-                             ("beta", red["beta"][0]), ("da", f["da"])):
+                for k, v in (("p", f["p"]), ("q", red["q"][i]), ("r", red["r"][i]), ("dalpha", f["dalpha"]),
+                             ("beta", red["beta"][i]), ("da", f["da"])):
                     cols[k].append(np.array([v]))
-    for target in (lo, hi):  # the exact solutions at the ends of the range, as the core gives them
-        for s_ in _crossings(curve, float(target)):
+    # the exact solutions at the ends of the range, as the core gives them
+    for target, sols in zip((lo, hi), _crossings_many(curve, np.array([lo, hi], float))):
+        for s_ in sols:
             x = s_["x"]
             cols["segment"].append(np.array([s_["segment"]]))
             for k, v in zip(("p", "q", "r", "dalpha", "beta", "da"), (*x, target)):
@@ -951,6 +954,7 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
             return np.array([red["H"], hurwitz_det(charpoly(J), 4)])
 
     P0, A0, S = [], [], []
+    parts = []  # (segment, line, vertex indices) of the parts scanned
     for s in range(len(curve.segments)):
         li, idx = _seg_indices(curve, s)
         ln = curve.lines[li]
@@ -964,12 +968,16 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
             inr[:] = True  # the range lies between two vertices: keep the whole segment
         w_ = np.flatnonzero(inr)
         idx = idx[max(w_[0] - 1, 0):w_[-1] + 2]
-        if len(idx) < 2:
-            continue
+        if len(idx) >= 2:
+            parts.append((s, li, idx))
+    if parts:  # Delta_4 at every vertex of every part in one batch
+        st = {k: np.concatenate([curve.lines[li][k][idx] for _, li, idx in parts])
+              for k in ("p", "q", "r", "dalpha", "beta", "da")}
         with np.errstate(all="ignore"):
-            J = jacobian(ap, ln["p"][idx], ln["q"][idx], ln["r"][idx], ln["dalpha"][idx], ln["beta"][idx],
-                         ln["da"][idx], de, dr, qr)
-            h = _orlando(J)
+            J = jacobian(ap, st["p"], st["q"], st["r"], st["dalpha"], st["beta"], st["da"], de, dr, qr)
+            hs = np.split(_orlando(J), np.cumsum([len(idx) for _, _, idx in parts])[:-1])
+    for (s, li, idx), h in zip(parts, hs if parts else []):
+        ln = curve.lines[li]
         j = np.flatnonzero(np.sign(h[:-1]) * np.sign(h[1:]) < 0)
         i0, i1 = idx[j], idx[j + 1]
         w = h[j] / (h[j] - h[j + 1])
