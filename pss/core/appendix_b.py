@@ -117,6 +117,9 @@ RESIDUAL_TOL = 1e-9
 #: Accepted scaled residual of a traced vertex (it is only the start of the Newton refinements):
 #: a root of a row polynomial solves the five equations to rounding, except through a pole of da.
 VERTEX_TOL = 1e-6
+#: A traced vertex whose scaled residual exceeds this is polished on its row (a row root is exact
+#: to ~1e-13 except near a double root of its row or near p = 0).
+POLISH_TRIGGER = 1e-10
 
 
 def _solve_batch(A, rhs):
@@ -514,17 +517,29 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
             res = np.max(f / s, axis=0)
             fin = np.all(np.isfinite(f), axis=0) & (np.abs(red_["da"]) <= DA_MAX)
         good = fin & (res < VERTEX_TOL)
-        # near p = 0 (D has the factor p) the rounding of a row root costs digits of (q, r, beta,
-        # da) like 1/p: such a vertex is polished by Newton on the five equations at its da and
-        # kept where that converges next to it (a root through a pole of da does not)
-        lost = np.flatnonzero(fin & ~good)
+        # a row root loses digits near a double root of its row (two arcs close in p) and near
+        # p = 0 (D has the factor p: (q, r, beta, da) lose digits like 1/p): such a vertex is
+        # polished by Newton on the five equations, first on its row (alpha fixed, so that the
+        # vertices stay in order along the line and a spurious extremum of da made of rounding
+        # goes), else at its da; it is kept where that converges next to it (a root through a
+        # pole of da does not)
+        lost = np.flatnonzero(fin & (res > POLISH_TRIGGER))
         if len(lost):
-            X0 = np.column_stack([pp, red_["q"], red_["r"], aa, red_["beta"]])[lost]
-            X = _polish_many(ap, X0, red_["da"][lost], de, dr, qr)
+            X0 = np.column_stack([pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"]])[lost]
+            X = _polish_on_rows(ap, X0, de, dr, qr)
             with np.errstate(invalid="ignore"):
-                near = np.all(np.abs(X - X0) <= VERTEX_TOL * (1 + np.abs(X0)), axis=1)
-            ok = near & (_scaled_residuals(ap, X, red_["da"][lost], de, dr, qr) < VERTEX_TOL)
-            for name, col in (("p", 0), ("q", 1), ("r", 2), ("dalpha", 3), ("beta", 4)):
+                ok = (np.all(np.abs(X - X0) <= VERTEX_TOL * (1 + np.abs(X0)), axis=1)
+                      & (_scaled_residuals(ap, X[:, :5], X[:, 5], de, dr, qr) < VERTEX_TOL))
+            rest = ~ok & ~good[lost]
+            if np.any(rest):
+                Xd = _polish_many(ap, X0[rest, :5], X0[rest, 5], de, dr, qr)
+                with np.errstate(invalid="ignore"):
+                    okd = (np.all(np.abs(Xd - X0[rest, :5]) <= VERTEX_TOL * (1 + np.abs(X0[rest, :5])), axis=1)
+                           & (_scaled_residuals(ap, Xd, X0[rest, 5], de, dr, qr) < VERTEX_TOL))
+                X[np.flatnonzero(rest)[okd], :5] = Xd[okd]
+                X[np.flatnonzero(rest)[okd], 5] = X0[rest, 5][okd]
+                ok[np.flatnonzero(rest)[okd]] = True
+            for name, col in (("p", 0), ("q", 1), ("r", 2), ("dalpha", 3), ("beta", 4), ("da", 5)):
                 state[name] = np.array(state[name], float, copy=True)
                 state[name][lost[ok]] = X[ok, col]
             pp, aa = state["p"], state["dalpha"]
@@ -742,6 +757,38 @@ def _polish_many(ap, X, da, de, dr, qr, iters=8):
             step[okJ] = np.linalg.solve(J[okJ], f[okJ][:, :, None])[:, :, 0]
         okS = okJ & np.all(np.isfinite(step), axis=1)
         X[i[okS]] = x[okS] - step[okS]
+        small = np.max(np.abs(step), axis=1) < 1e-15 * (1 + np.max(np.abs(X[i]), axis=1))
+        act[i[~okS | small]] = False
+    return X
+
+
+def _polish_on_rows(ap, X, de, dr, qr, iters=8):
+    """Newton on the five equations (A1)-(A5) at fixed dalpha, in (p, q, r, beta, da), for many
+    states X (n, 6) (order p, q, r, dalpha, beta, da) at once; complex-step Jacobian (exact)."""
+    X = np.array(X, float)
+    act = np.all(np.isfinite(X), axis=1)
+    free = [0, 1, 2, 4, 5]  # p, q, r, beta, da
+    h = 1e-30
+    for _ in range(iters):
+        i = np.flatnonzero(act)
+        if not len(i):
+            break
+        x = X[i]
+        Z = np.broadcast_to(x.T.astype(complex), (6, 6, len(i))).copy()  # (step, variable, point)
+        for j, v in enumerate(free):
+            Z[j + 1, v] += 1j * h
+        with np.errstate(all="ignore"):
+            R = np.array(rates5(ap, Z[:, 0], Z[:, 1], Z[:, 2], Z[:, 3], Z[:, 4], Z[:, 5], de, dr, qr))
+        R = np.broadcast_to(R, (5, 6, len(i)))
+        f = R[:, 0].real.T
+        J = np.moveaxis(R[:, 1:].imag / h, -1, 0)  # (point, equation, variable)
+        okJ = np.all(np.isfinite(J), axis=(1, 2)) & np.all(np.isfinite(f), axis=1)
+        okJ[okJ] &= np.abs(np.linalg.det(J[okJ])) > 0
+        step = np.zeros((len(i), 5))
+        if np.any(okJ):
+            step[okJ] = np.linalg.solve(J[okJ], f[okJ][:, :, None])[:, :, 0]
+        okS = okJ & np.all(np.isfinite(step), axis=1)
+        X[np.ix_(i[okS], free)] = x[okS][:, free] - step[okS]
         small = np.max(np.abs(step), axis=1) < 1e-15 * (1 + np.max(np.abs(X[i]), axis=1))
         act[i[~okS | small]] = False
     return X

@@ -55,3 +55,25 @@ def test_basic_solution_exists_just_inside_the_corner_and_not_beyond(ap):
     inside, beyond = B.solve(ap, da_c - 1e-6, 0.0), B.solve(ap, da_c + 1e-6, 0.0)
     assert np.any(inside.basic)
     assert not np.any(beyond.basic)
+
+
+@pytest.mark.parametrize("degree", [5, 9])
+def test_no_turn_made_of_rounding_where_two_roots_of_a_row_are_close(degree):
+    """tests/data/table_fighter.yaml at de = -3 deg: near alpha = 0.0032 deg, p = 1.8309 rad/s two
+    roots of the rows are close, the row roots there solved the five equations only to ~1e-7
+    (scaled) and their da carried that error (3.5e-8 rad): a spurious extremum of da among the
+    vertices, reported as two unverified turns per side and splitting a branch into three labels.
+    The curve there is smooth and monotone in da (no fold: the verified folds are unchanged), so
+    the expectation is no turn at all, and every vertex near that point solving the five equations
+    to 1e-9 (the tolerance of a reported solution, :data:`pss.core.appendix_b.RESIDUAL_TOL`)."""
+    ap = load_airplane(DATA / "table_fighter.yaml")
+    de = math.radians(-3.0)
+    curve = B.trace(ap, de, 0.0, degree)
+    assert [c for c in curve.corners if c["kind"] == "turn"] == []
+    n = 0
+    for ln in curve.lines:
+        sel = np.flatnonzero((np.abs(np.abs(ln["p"]) - 1.8309) < 1e-3) & (np.abs(ln["dalpha"] + ap.alpha0) < 1e-3))
+        X = np.column_stack([ln[k][sel] for k in ("p", "q", "r", "dalpha", "beta")])
+        assert np.all(B._scaled_residuals(ap, X, ln["da"][sel], de, 0.0, curve.qr) <= 1e-9)
+        n += len(sel)
+    assert n >= 4  # the point is on the curve on both sides (p -> -p)
