@@ -13,8 +13,8 @@ z_*: 0.01; moments: 0.1). Each call (:func:`check_case`) traces the airplane at 
   internal budget not reached (``Curve.complete``, no RuntimeWarning);
 - every fold in |da| <= 40 deg a zero eigenvalue of the exact Jacobian (|lambda|min <= 1e-8
   max(1, |lambda|max), recomputed here), no two folds nor two Hopf points on the same state;
-  every fold, corner and unverified turn of the curve with its mirror (p, da) -> (-p, -da) (dr = 0:
-  the equations are odd in (p, q, r, beta, da));
+  every fold, corner and unverified turn of the curve with its mirror (p, da) -> (-p, -da) where
+  L_q = N_q = 0 (with dr = 0 the equations are then odd in (p, r, beta, da));
 - at each da of a grid (away from every fold, corner and Hopf point by ``AWAY_DEG``), every
   solution that an independent search finds is among appendix_b.solve_grid's, and the counts are
   equal. The independent search: Newton on the five equations (A1)-(A5) themselves (complex-step
@@ -204,12 +204,14 @@ def check_case(case, grid=DA_GRID_DEG):
         bad = lam.min(axis=1) > FOLD_EIG_REL * np.maximum(1.0, lam.max(axis=1))
         if np.any(bad):
             fails.append(f"{int(bad.sum())} folds without a zero eigenvalue")
-    # dr = 0: the equations are odd in (p, q, r, beta, da), so folds and corners come in mirrored
-    # pairs (p, da) -> (-p, -da) (the row polynomials are even in p: their roots are exact negatives)
+    # dr = 0 and L_q = N_q = 0: the equations are odd in (p, r, beta, da) (q and alpha even; only
+    # L_q q and N_q q break that), so folds and corners come in mirrored pairs (p, da) -> (-p, -da)
+    # (the row polynomials are even in p: their roots are exact negatives)
     corners = bs.curve.corners
-    for name, pts in (("fold", [(x["p"], x["da"]) for x in bs.curve.folds]),
+    odd = all(_is_zero(getattr(ap.derivatives, k)) for k in ("L_q", "N_q"))
+    for name, pts in ([] if not odd else (("fold", [(x["p"], x["da"]) for x in bs.curve.folds]),
                       ("corner", [(x["p"], x["da"]) for x in corners if x["kind"] == "corner"]),
-                      ("turn", [(x["p"], x["da"]) for x in corners if x["kind"] == "turn"])):
+                      ("turn", [(x["p"], x["da"]) for x in corners if x["kind"] == "turn"]))):
         P = np.array(pts, float).reshape(-1, 2)
         for x in P:
             if not np.any(np.all(np.abs(P + x) <= 1e-8 * (1 + np.abs(x)), axis=1)):
