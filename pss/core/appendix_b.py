@@ -415,13 +415,14 @@ class Curve:
         return [(f["da"], f["seg_a"], f["seg_b"]) for f in self.folds + self.corners if f["seg_b"] >= 0]
 
 
-def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False):
+def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False):
     """Newton on a 2-vector function of (p, dalpha) with a forward-difference Jacobian, for many
     starts at once: ``fun(P, A)`` maps arrays to a (2, n) array (``fun(P, A, I)`` with
     ``with_index``: I the index of the start each entry belongs to).
 
     Returns (p, a, ok); ok is False where a step was non-finite or larger than 0.5 rad/s in p or
-    0.2 rad in dalpha (Newton left the neighbourhood of its start).
+    0.2 rad in dalpha (Newton left the neighbourhood of its start), and with ``converged`` also
+    where it had not converged (to ``tol``, or stalled at rounding) within ``iters`` steps.
     """
     p, a = np.array(p, float).ravel(), np.array(a, float).ravel()
     ok = np.ones(len(p), bool)
@@ -451,6 +452,8 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False):
         # converged, or stalled at rounding (the step no longer shrinks once below 1e-11)
         done[act[g]] = (size < tol) | ((size < 1e-11) & (size >= last[act[g]]))
         last[act[g]] = size
+    if converged:
+        ok &= done
     return p, a, ok
 
 
@@ -1034,7 +1037,9 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
     rows = []
     if P0 and sum(len(x) for x in P0):
         P0, A0, S = (np.concatenate(x) for x in (P0, A0, S))
-        P, A, ok = _newton2v(fun, P0, A0)
+        # a start at a simple sign change converges in ~5 steps; one that has not in 12 has left
+        # the curve (e.g. a sign change of Delta_4 through a pole near a pole of da)
+        P, A, ok = _newton2v(fun, P0, A0, iters=12, converged=True)
         red, Jh = _state_jac(ap, de, dr, qr, P, A)
         ok &= np.all(np.isfinite(Jh), axis=(1, 2))
         with np.errstate(invalid="ignore"):
