@@ -2,11 +2,12 @@
 
 The model is exactly what :func:`pss.core.appendix_a.rates5` computes (gravity off):
 
-    alpha-dot = q - p beta + z_alpha dalpha + z_de de                               (A4)
+    alpha-dot = (q - p beta + z_alpha dalpha + z_de de + z_q q) / (1 - z_alphadot)   (A4)
     p-dot = -qr Jx q r + L_beta beta + L_p p + L_q q + L_r r + L_da da + L_dr dr    (A1)
     q-dot = Jy p r + M_alpha dalpha + M_alphadot alpha-dot + M_q q + M_de de        (A2)
     r-dot = -Jz p q + N_beta beta + N_p p + N_q q + N_r r + N_da da + N_dr dr       (A3)
-    beta-dot = -r cos alpha0 + p (sin alpha0 + dalpha) + y_beta beta + y_da da + y_dr dr   (A5)
+    beta-dot = -r cos alpha0 + p (sin alpha0 + dalpha) + y_beta beta + y_da da + y_dr dr
+               + y_p p + y_r r                                                  (A5)
 
 with the same order of operations as rates5 (so the Fortran and Python values agree to an ulp or
 two), ``qr`` = 0 for degree 5 and 1 for degree 9. AUTO's state U = (p, q, r, dalpha, beta) (rad/s,
@@ -129,7 +130,7 @@ SUBROUTINE FUNC(NDIM, U, ICP, PAR, IJAC, F, DFDU, DFDP)
   DOUBLE PRECISION, PARAMETER :: CA0 = {flit(np.cos(ap.alpha0))}, SA0 = {flit(np.sin(ap.alpha0))}
   DOUBLE PRECISION, PARAMETER :: QR = {qr}
   DOUBLE PRECISION P, Q, R, DALPHA, BETA, DA, DE, DR, ALPHA, AD
-  DOUBLE PRECISION DAD(5), DM
+  DOUBLE PRECISION DAD(5), DM, W
 {decl}
   P = U(1)
   Q = U(2)
@@ -142,7 +143,7 @@ SUBROUTINE FUNC(NDIM, U, ICP, PAR, IJAC, F, DFDU, DFDP)
   ALPHA = ALPHA0 + DALPHA
 {body}
   ! (A4)
-  AD = Q - P*BETA + D_z_alpha*DALPHA + D_z_de*DE
+  AD = (Q - P*BETA + D_z_alpha*DALPHA + D_z_de*DE + D_z_q*Q)/(1d0 - D_z_alphadot)
   ! (A1)
   F(1) = -QR*JX*Q*R + D_L_beta*BETA + D_L_p*P + D_L_q*Q + D_L_r*R + D_L_da*DA + D_L_dr*DR
   ! (A2)
@@ -151,14 +152,15 @@ SUBROUTINE FUNC(NDIM, U, ICP, PAR, IJAC, F, DFDU, DFDP)
   F(3) = -JZ*P*Q + D_N_beta*BETA + D_N_p*P + D_N_q*Q + D_N_r*R + D_N_da*DA + D_N_dr*DR
   F(4) = AD
   ! (A5)
-  F(5) = -R*CA0 + P*(SA0 + DALPHA) + D_y_beta*BETA + D_y_da*DA + D_y_dr*DR
+  F(5) = -R*CA0 + P*(SA0 + DALPHA) + D_y_beta*BETA + D_y_da*DA + D_y_dr*DR + D_y_p*P + D_y_r*R
   IF (IJAC == 0) RETURN
   ! d(alpha-dot)/dU
-  DAD(1) = -BETA
-  DAD(2) = 1d0
+  W = 1d0 - D_z_alphadot
+  DAD(1) = -BETA/W
+  DAD(2) = (1d0 + D_z_q)/W
   DAD(3) = 0d0
-  DAD(4) = D_z_alpha + S_z_alpha*DALPHA + S_z_de*DE
-  DAD(5) = -P
+  DAD(4) = (D_z_alpha + S_z_alpha*DALPHA + S_z_de*DE + S_z_q*Q + AD*S_z_alphadot)/W
+  DAD(5) = -P/W
   DFDU(1, 1) = D_L_p
   DFDU(1, 2) = -QR*JX*R + D_L_q
   DFDU(1, 3) = -QR*JX*Q + D_L_r
@@ -176,10 +178,10 @@ SUBROUTINE FUNC(NDIM, U, ICP, PAR, IJAC, F, DFDU, DFDP)
   DFDU(3, 4) = S_N_beta*BETA + S_N_p*P + S_N_q*Q + S_N_r*R + S_N_da*DA + S_N_dr*DR
   DFDU(3, 5) = D_N_beta
   DFDU(4, 1:5) = DAD
-  DFDU(5, 1) = SA0 + DALPHA
+  DFDU(5, 1) = SA0 + DALPHA + D_y_p
   DFDU(5, 2) = 0d0
-  DFDU(5, 3) = -CA0
-  DFDU(5, 4) = P + S_y_beta*BETA + S_y_da*DA + S_y_dr*DR
+  DFDU(5, 3) = -CA0 + D_y_r
+  DFDU(5, 4) = P + S_y_beta*BETA + S_y_da*DA + S_y_dr*DR + S_y_p*P + S_y_r*R
   DFDU(5, 5) = D_y_beta
   IF (IJAC == 1) RETURN
   ! d/d(da), d/d(de), d/d(dr)
@@ -189,9 +191,9 @@ SUBROUTINE FUNC(NDIM, U, ICP, PAR, IJAC, F, DFDU, DFDP)
   DFDP(4, 1) = 0d0
   DFDP(5, 1) = D_y_da
   DFDP(1, 2) = 0d0
-  DFDP(2, 2) = D_M_de + DM*D_z_de
+  DFDP(2, 2) = D_M_de + DM*D_z_de/W
   DFDP(3, 2) = 0d0
-  DFDP(4, 2) = D_z_de
+  DFDP(4, 2) = D_z_de/W
   DFDP(5, 2) = 0d0
   DFDP(1, 3) = D_L_dr
   DFDP(2, 3) = 0d0

@@ -232,7 +232,7 @@ class Derivatives:
         d = self.as_dict()
         groups = {}
         for k, v in d.items():
-            if isinstance(v, AlphaTable):
+            if type(v) is AlphaTable:  # a subclass keeps its own __call__
                 groups.setdefault(v.alpha, []).append((k, v))
         stacked = []
         for tabs in groups.values():
@@ -257,7 +257,7 @@ class Derivatives:
         if type(alpha) is float or type(alpha) is np.float64 or not tables:
             out.__dict__.update({k: f(alpha) for k, f in funcs})
             return out
-        out.__dict__.update({k: f(alpha) for k, f in funcs if not isinstance(f, AlphaTable)})
+        out.__dict__.update({k: f(alpha) for k, f in funcs if type(f) is not AlphaTable})
         for names, anchor, base, slope, a in tables:
             # AlphaTable.__call__ for every table of these breakpoints at once (the same operations)
             x = np.real(alpha)
@@ -265,7 +265,8 @@ class Derivatives:
             e = np.where(x < a[0], 0, np.where(x > a[-1], len(a), e))
             y = base[:, e] + slope[:, e] * (alpha - anchor[e])
             for i, k in enumerate(names):
-                out.__dict__[k] = y[i] if np.ndim(y[i]) else y[i][()]
+                v = y[i]
+                out.__dict__[k] = v[()] if isinstance(v, np.ndarray) and v.ndim == 0 else v
         return out
 
     def slopes_at(self, alpha) -> "Derivatives":
