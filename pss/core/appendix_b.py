@@ -566,9 +566,96 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
             if len(run) < 2:
                 continue
             curve.lines.append(dict({k: v[run] for k, v in state.items()}, closed=closed))
+    _insert_hidden_folds(curve)
     _find_folds(curve)
     _segment(curve)
     return curve
+
+
+def _insert_hidden_folds(curve: Curve) -> None:
+    """Folds between two vertices that show no extremum of da: det J changes sign on the edge.
+
+    The vertices are at most GRID_DA_DEG apart in da, so a fold pair of smaller height (an S of the
+    curve between two vertices, e.g. a fold next to a table corner) leaves the vertices' da monotone
+    or shows only one of its extrema. det J of the exact Jacobian is continuous along the curve and
+    changes sign at every simple fold: each edge where it does is refined by Newton on (H, det J)
+    from the sign change, and a verified fold (zero eigenvalue) inside the edge's bracket is
+    inserted there as a vertex, so that :func:`_find_folds` sees it as an extremum of da.
+    """
+    ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
+    if not curve.lines:
+        return
+    n = [len(ln["p"]) for ln in curve.lines]
+    st = {k: np.concatenate([ln[k] for ln in curve.lines]) for k in ("p", "q", "r", "dalpha", "beta", "da")}
+
+    def dets(dalpha):
+        with np.errstate(all="ignore"):
+            J = jacobian(ap, st["p"], st["q"], st["r"], dalpha, st["beta"], st["da"], de, dr, qr)
+            fin = np.all(np.isfinite(J), axis=(1, 2))
+            d = np.full(len(J), np.nan)
+            d[fin] = np.linalg.det(J[fin])
+        return d
+
+    # at a vertex on a table breakpoint det J jumps: each edge takes the one-sided value of its own
+    # side (the derivatives of the interval below, evaluated just below the breakpoint, for an edge
+    # that leaves the vertex downwards in alpha), so that a corner's jump does not cancel a fold's
+    # sign change on the edge next to it
+    bps = _breakpoints(ap) - ap.alpha0
+    up = dets(st["dalpha"])
+    down = up.copy()
+    on = np.isin(st["dalpha"], bps)
+    if np.any(on):
+        below = st["dalpha"] - 1e-12 * (1.0 + np.abs(st["dalpha"]))
+        down[on] = dets(np.where(on, below, st["dalpha"]))[on]
+    cands, d0, d1 = [], [], []  # (line, k): a sign change of det J on the edge (k, k + 1)
+    off = np.concatenate([[0], np.cumsum(n)[:-1]])
+    for li in range(len(curve.lines)):
+        i = off[li] + np.arange(n[li] - 1)
+        rising = st["dalpha"][i + 1] >= st["dalpha"][i]
+        a_, b_ = np.where(rising, up[i], down[i]), np.where(rising, down[i + 1], up[i + 1])
+        for k in np.flatnonzero(np.sign(a_) * np.sign(b_) < 0):
+            cands.append((li, int(k)))
+            d0.append(a_[k])
+            d1.append(b_[k])
+    if not cands:
+        return
+    i0 = np.array([off[li] + k for li, k in cands])
+    d0, d1 = np.array(d0), np.array(d1)
+    w = d0 / (d0 - d1)
+    P0 = st["p"][i0] + w * (st["p"][i0 + 1] - st["p"][i0])
+    A0 = st["dalpha"][i0] + w * (st["dalpha"][i0 + 1] - st["dalpha"][i0])
+    P, A, ok = _newton2v(_fold_fun(ap, de, dr, qr), P0, A0, iters=12, converged=True)
+    red, Jf = _state_jac(ap, de, dr, qr, P, A)
+    fin = np.all(np.isfinite(Jf), axis=(-2, -1))
+    lam = np.full((len(P), 5), np.inf)
+    if np.any(fin):
+        lam[fin] = np.abs(np.linalg.eigvals(Jf[fin]))
+    ok &= lam.min(axis=1) <= FOLD_EIG_TOL * np.maximum(1.0, np.where(np.isfinite(lam), lam, 0).max(axis=1))
+    with np.errstate(invalid="ignore"):
+        ok &= np.abs(red["da"]) <= DA_MAX
+    for c, (li, k) in enumerate(cands):  # inside the edge's bracket (widened by half for the bulge)
+        ln = curve.lines[li]
+        for v, ends in ((P[c], ln["p"][k:k + 2]), (A[c], ln["dalpha"][k:k + 2])):
+            wd = ends.max() - ends.min()
+            if not ends.min() - 0.5 * wd - 1e-12 <= v <= ends.max() + 0.5 * wd + 1e-12:
+                ok[c] = False
+    ok &= _first_of_same_state(np.column_stack([P, A, red["da"]]), ok)
+    new = {}
+    for c in np.flatnonzero(ok):
+        li, k = cands[c]
+        ln = curve.lines[li]
+        x = (P[c], A[c], red["da"][c])
+        if any(np.max(np.abs(np.array(x) - (ln["p"][j], ln["dalpha"][j], ln["da"][j]))) <= SAME_STATE_TOL * (1 + np.max(np.abs(x)))
+               for j in (k, k + 1)):
+            continue  # the fold is a vertex already
+        new.setdefault(li, []).append((k, c))
+    for li, ins in new.items():
+        ln = curve.lines[li]
+        pos = np.array([k for k, _ in ins]) + 1
+        cs = [c for _, c in ins]
+        vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs])
+        for name, v in vals.items():
+            ln[name] = np.insert(ln[name], pos, v)
 
 
 def _breakpoints(ap: Airplane) -> np.ndarray:
