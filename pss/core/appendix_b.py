@@ -115,6 +115,12 @@ DA_MAX = 10.0
 ONSET_SPLIT = 15
 #: Accepted scaled residual of the five equations for a reported solution.
 RESIDUAL_TOL = 1e-9
+#: Accepted scaled residual of a traced vertex (it is only the start of the Newton refinements):
+#: a root of a row polynomial solves the five equations to rounding, except through a pole of da.
+VERTEX_TOL = 1e-6
+#: A traced vertex whose scaled residual exceeds this is polished on its row (a row root is exact
+#: to ~1e-13 except near a double root of its row or near p = 0).
+POLISH_TRIGGER = 1e-10
 
 
 def _solve_batch(A, rhs):
@@ -218,12 +224,13 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
     p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
     dalpha = np.asarray(dalpha, float)
     if aileron_in_b1_b4(ap):
-        A, b = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS)
+        A, b, c_qr = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS, with_qr=True)
         x, D = _solve_batch(A[..., :4, :], -b[..., :4])
         if qr == 0:  # (B5) is then affine too: the state of a singular-but-consistent point
             x = _consistent_state(A, b, x, D)
         q, r, beta, da = (x[..., i] for i in range(4))
-        G = B5(ap, p, q, r, dalpha, beta, da, de, dr, qr)
+        # (B5) at the state, from its coefficients (the q r term's included): no second evaluation
+        G = np.einsum("...j,...j->...", A[..., 4, :], x) + b[..., 4] + qr * c_qr * q * r
         H = G * D if qr == 0 else G * D * D / p
     else:
         A, b = _affine_system(ap, p, dalpha, de, dr, ("q", "r", "beta"))
@@ -248,16 +255,16 @@ def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -
     st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
     h = 1e-30
     names = ("beta", "dalpha", "p", "q", "r")  # Eq. (17) order
-    rows = []
-    for n in names:
-        x = dict(zip(("p", "q", "r", "dalpha", "beta"), [s.astype(complex) for s in st[:5]]))
-        x[n] = x[n] + 1j * h
-        pd_, qd, rd, ad, bd = rates5(ap, x["p"], x["q"], x["r"], x["dalpha"], x["beta"], st[5], de, dr, qr)
-        rows.append([np.imag(v) / h for v in (bd, ad, pd_, qd, rd)])  # d(row eq)/d(state n)
+    # the five complex steps in one evaluation of the equations, stacked on a leading axis
+    x = {n: np.broadcast_to(st[i].astype(complex), (5,) + st[0].shape).copy()
+         for i, n in enumerate(("p", "q", "r", "dalpha", "beta"))}
+    for j, n in enumerate(names):
+        x[n][j] += 1j * h
+    pd_, qd, rd, ad, bd = (np.broadcast_to(v, (5,) + st[0].shape) for v in
+                           rates5(ap, x["p"], x["q"], x["r"], x["dalpha"], x["beta"], st[5], de, dr, qr))
     J = np.zeros(st[0].shape + (5, 5))
-    for j in range(5):
-        for i in range(5):
-            J[..., i, j] = rows[j][i]
+    for i, v in enumerate((bd, ad, pd_, qd, rd)):  # d(row eq)/d(state n)
+        J[..., i, :] = np.moveaxis(np.imag(v) / h, 0, -1)
     return J
 
 
@@ -409,13 +416,14 @@ class Curve:
         return [(f["da"], f["seg_a"], f["seg_b"]) for f in self.folds + self.corners if f["seg_b"] >= 0]
 
 
-def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False):
-    """Newton on a 2-vector function of (p, dalpha) with a central-difference Jacobian, for many
+def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False):
+    """Newton on a 2-vector function of (p, dalpha) with a forward-difference Jacobian, for many
     starts at once: ``fun(P, A)`` maps arrays to a (2, n) array (``fun(P, A, I)`` with
     ``with_index``: I the index of the start each entry belongs to).
 
     Returns (p, a, ok); ok is False where a step was non-finite or larger than 0.5 rad/s in p or
-    0.2 rad in dalpha (Newton left the neighbourhood of its start).
+    0.2 rad in dalpha (Newton left the neighbourhood of its start), and with ``converged`` also
+    where it had not converged (to ``tol``, or stalled at rounding) within ``iters`` steps.
     """
     p, a = np.array(p, float).ravel(), np.array(a, float).ravel()
     ok = np.ones(len(p), bool)
@@ -428,9 +436,11 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False):
         pa, aa = p[act], a[act]
         hp, ha = 1e-7 * (1 + np.abs(pa)), np.full(len(act), 1e-7)
         with np.errstate(all="ignore"):
-            args = (np.concatenate([pa, pa + hp, pa - hp, pa, pa]), np.concatenate([aa, aa, aa, aa + ha, aa - ha]))
-            F = np.asarray(fun(*args, np.tile(act, 5)) if with_index else fun(*args)).reshape(2, 5, len(act))
-            f, Jp, Ja = F[:, 0], (F[:, 1] - F[:, 2]) / (2 * hp), (F[:, 3] - F[:, 4]) / (2 * ha)
+            # forward differences: the Jacobian's O(h) error only slows the quadratic convergence to
+            # a linear one with ratio ~1e-7, two evaluations fewer per step than central ones
+            args = (np.concatenate([pa, pa + hp, pa]), np.concatenate([aa, aa, aa + ha]))
+            F = np.asarray(fun(*args, np.tile(act, 3)) if with_index else fun(*args)).reshape(2, 3, len(act))
+            f, Jp, Ja = F[:, 0], (F[:, 1] - F[:, 0]) / hp, (F[:, 2] - F[:, 0]) / ha
             det = Jp[0] * Ja[1] - Ja[0] * Jp[1]
             dp = (f[0] * Ja[1] - Ja[0] * f[1]) / det
             dq = (Jp[0] * f[1] - f[0] * Jp[1]) / det
@@ -443,6 +453,8 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False):
         # converged, or stalled at rounding (the step no longer shrinks once below 1e-11)
         done[act[g]] = (size < tol) | ((size < 1e-11) & (size >= last[act[g]]))
         last[act[g]] = size
+    if converged:
+        ok &= done
     return p, a, ok
 
 
@@ -500,15 +512,42 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
         curve.complete, curve.reason = False, budget.reason
         warnings.warn(f"{ap.name}, de = {de:.6g} rad, dr = {dr:.6g} rad, degree {degree}: {budget.reason}",
                       RuntimeWarning, stacklevel=3)
-    for pp, aa, closed in lines:
-        red_ = red(pp, aa)
+    for pp, aa, closed, red_ in lines:
         state = dict(p=pp, dalpha=aa, q=red_["q"], r=red_["r"], beta=red_["beta"], da=red_["da"])
         # keep only vertices that solve all five equations (drops roots through poles of da)
         with np.errstate(all="ignore"):
             f = np.abs(np.array(rates5(ap, pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"], de, dr, qr)))
             s = np.array(residual_scale5(ap, pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"], de, dr, qr))
-            good = np.all(np.isfinite(f), axis=0) & (np.max(f / s, axis=0) < 1e-6)
-            good &= np.abs(red_["da"]) <= DA_MAX
+            res = np.max(f / s, axis=0)
+            fin = np.all(np.isfinite(f), axis=0) & (np.abs(red_["da"]) <= DA_MAX)
+        good = fin & (res < VERTEX_TOL)
+        # a row root loses digits near a double root of its row (two arcs close in p) and near
+        # p = 0 (D has the factor p: (q, r, beta, da) lose digits like 1/p): such a vertex is
+        # polished by Newton on the five equations, first on its row (alpha fixed, so that the
+        # vertices stay in order along the line and a spurious extremum of da made of rounding
+        # goes), else at its da; it is kept where that converges next to it (a root through a
+        # pole of da does not)
+        lost = np.flatnonzero(fin & (res > POLISH_TRIGGER))
+        if len(lost):
+            X0 = np.column_stack([pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"]])[lost]
+            X = _polish_on_rows(ap, X0, de, dr, qr)
+            with np.errstate(invalid="ignore"):
+                ok = (np.all(np.abs(X - X0) <= VERTEX_TOL * (1 + np.abs(X0)), axis=1)
+                      & (_scaled_residuals(ap, X[:, :5], X[:, 5], de, dr, qr) < VERTEX_TOL))
+            rest = ~ok & ~good[lost]
+            if np.any(rest):
+                Xd = _polish_many(ap, X0[rest, :5], X0[rest, 5], de, dr, qr)
+                with np.errstate(invalid="ignore"):
+                    okd = (np.all(np.abs(Xd - X0[rest, :5]) <= VERTEX_TOL * (1 + np.abs(X0[rest, :5])), axis=1)
+                           & (_scaled_residuals(ap, Xd, X0[rest, 5], de, dr, qr) < VERTEX_TOL))
+                X[np.flatnonzero(rest)[okd], :5] = Xd[okd]
+                X[np.flatnonzero(rest)[okd], 5] = X0[rest, 5][okd]
+                ok[np.flatnonzero(rest)[okd]] = True
+            for name, col in (("p", 0), ("q", 1), ("r", 2), ("dalpha", 3), ("beta", 4), ("da", 5)):
+                state[name] = np.array(state[name], float, copy=True)
+                state[name][lost[ok]] = X[ok, col]
+            pp, aa = state["p"], state["dalpha"]
+            good[lost[ok]] = True
         good &= np.abs(pp) <= pmax
         # vertices within 1e-4 rad/s of p = 0 can fail only by the 0/0 of the factor p of D (the
         # curve crosses p = 0 at the trim point): they are dropped without cutting the line
@@ -528,9 +567,96 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
             if len(run) < 2:
                 continue
             curve.lines.append(dict({k: v[run] for k, v in state.items()}, closed=closed))
+    _insert_hidden_folds(curve)
     _find_folds(curve)
     _segment(curve)
     return curve
+
+
+def _insert_hidden_folds(curve: Curve) -> None:
+    """Folds between two vertices that show no extremum of da: det J changes sign on the edge.
+
+    The vertices are at most GRID_DA_DEG apart in da, so a fold pair of smaller height (an S of the
+    curve between two vertices, e.g. a fold next to a table corner) leaves the vertices' da monotone
+    or shows only one of its extrema. det J of the exact Jacobian is continuous along the curve and
+    changes sign at every simple fold: each edge where it does is refined by Newton on (H, det J)
+    from the sign change, and a verified fold (zero eigenvalue) inside the edge's bracket is
+    inserted there as a vertex, so that :func:`_find_folds` sees it as an extremum of da.
+    """
+    ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
+    if not curve.lines:
+        return
+    n = [len(ln["p"]) for ln in curve.lines]
+    st = {k: np.concatenate([ln[k] for ln in curve.lines]) for k in ("p", "q", "r", "dalpha", "beta", "da")}
+
+    def dets(dalpha):
+        with np.errstate(all="ignore"):
+            J = jacobian(ap, st["p"], st["q"], st["r"], dalpha, st["beta"], st["da"], de, dr, qr)
+            fin = np.all(np.isfinite(J), axis=(1, 2))
+            d = np.full(len(J), np.nan)
+            d[fin] = np.linalg.det(J[fin])
+        return d
+
+    # at a vertex on a table breakpoint det J jumps: each edge takes the one-sided value of its own
+    # side (the derivatives of the interval below, evaluated just below the breakpoint, for an edge
+    # that leaves the vertex downwards in alpha), so that a corner's jump does not cancel a fold's
+    # sign change on the edge next to it
+    bps = _breakpoints(ap) - ap.alpha0
+    up = dets(st["dalpha"])
+    down = up.copy()
+    on = np.isin(st["dalpha"], bps)
+    if np.any(on):
+        below = st["dalpha"] - 1e-12 * (1.0 + np.abs(st["dalpha"]))
+        down[on] = dets(np.where(on, below, st["dalpha"]))[on]
+    cands, d0, d1 = [], [], []  # (line, k): a sign change of det J on the edge (k, k + 1)
+    off = np.concatenate([[0], np.cumsum(n)[:-1]])
+    for li in range(len(curve.lines)):
+        i = off[li] + np.arange(n[li] - 1)
+        rising = st["dalpha"][i + 1] >= st["dalpha"][i]
+        a_, b_ = np.where(rising, up[i], down[i]), np.where(rising, down[i + 1], up[i + 1])
+        for k in np.flatnonzero(np.sign(a_) * np.sign(b_) < 0):
+            cands.append((li, int(k)))
+            d0.append(a_[k])
+            d1.append(b_[k])
+    if not cands:
+        return
+    i0 = np.array([off[li] + k for li, k in cands])
+    d0, d1 = np.array(d0), np.array(d1)
+    w = d0 / (d0 - d1)
+    P0 = st["p"][i0] + w * (st["p"][i0 + 1] - st["p"][i0])
+    A0 = st["dalpha"][i0] + w * (st["dalpha"][i0 + 1] - st["dalpha"][i0])
+    P, A, ok = _newton2v(_fold_fun(ap, de, dr, qr), P0, A0, iters=12, converged=True)
+    red, Jf = _state_jac(ap, de, dr, qr, P, A)
+    fin = np.all(np.isfinite(Jf), axis=(-2, -1))
+    lam = np.full((len(P), 5), np.inf)
+    if np.any(fin):
+        lam[fin] = np.abs(np.linalg.eigvals(Jf[fin]))
+    ok &= lam.min(axis=1) <= FOLD_EIG_TOL * np.maximum(1.0, np.where(np.isfinite(lam), lam, 0).max(axis=1))
+    with np.errstate(invalid="ignore"):
+        ok &= np.abs(red["da"]) <= DA_MAX
+    for c, (li, k) in enumerate(cands):  # inside the edge's bracket (widened by half for the bulge)
+        ln = curve.lines[li]
+        for v, ends in ((P[c], ln["p"][k:k + 2]), (A[c], ln["dalpha"][k:k + 2])):
+            wd = ends.max() - ends.min()
+            if not ends.min() - 0.5 * wd - 1e-12 <= v <= ends.max() + 0.5 * wd + 1e-12:
+                ok[c] = False
+    ok &= _first_of_same_state(np.column_stack([P, A, red["da"]]), ok)
+    new = {}
+    for c in np.flatnonzero(ok):
+        li, k = cands[c]
+        ln = curve.lines[li]
+        x = (P[c], A[c], red["da"][c])
+        if any(np.max(np.abs(np.array(x) - (ln["p"][j], ln["dalpha"][j], ln["da"][j]))) <= SAME_STATE_TOL * (1 + np.max(np.abs(x)))
+               for j in (k, k + 1)):
+            continue  # the fold is a vertex already
+        new.setdefault(li, []).append((k, c))
+    for li, ins in new.items():
+        ln = curve.lines[li]
+        pos = np.array([k for k, _ in ins]) + 1
+        cs = [c for _, c in ins]
+        vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs])
+        for name, v in vals.items():
+            ln[name] = np.insert(ln[name], pos, v)
 
 
 def _breakpoints(ap: Airplane) -> np.ndarray:
@@ -608,7 +734,18 @@ def _find_folds(curve: Curve) -> None:
                 break
         else:
             inside[c] = True
-    verified = OK & inside & (lam.min(axis=1) <= FOLD_EIG_TOL * np.maximum(1.0, np.where(np.isfinite(lam), lam, 0).max(axis=1)))
+    # and on the right side of the extremal vertex: the extremum of da on the arc around a local
+    # maximum of the vertices is not below it (nor that around a minimum above it); else the Newton
+    # result is the neighbouring candidate's fold (two adjacent extrema, a fold next to a corner)
+    right = np.zeros(len(cands), bool)
+    for c, (li, k) in enumerate(cands):
+        ln = curve.lines[li]
+        n = len(ln["p"])
+        km = (k - 1) % (n - 1 if ln["closed"] else n)
+        s = np.sign(ln["da"][k] - ln["da"][km])  # +1 at a maximum, -1 at a minimum
+        with np.errstate(invalid="ignore"):
+            right[c] = s * (red["da"][c] - ln["da"][k]) >= -1e-12 * (1.0 + abs(ln["da"][k]))
+    verified = OK & inside & right & (lam.min(axis=1) <= FOLD_EIG_TOL * np.maximum(1.0, np.where(np.isfinite(lam), lam, 0).max(axis=1)))
     verified &= _first_of_same_state(np.column_stack([P, A, red["da"]]), verified)
     for c, (li, k) in enumerate(cands):
         ln = curve.lines[li]
@@ -711,6 +848,38 @@ def _polish_many(ap, X, da, de, dr, qr, iters=8):
             step[okJ] = np.linalg.solve(J[okJ], f[okJ][:, :, None])[:, :, 0]
         okS = okJ & np.all(np.isfinite(step), axis=1)
         X[i[okS]] = x[okS] - step[okS]
+        small = np.max(np.abs(step), axis=1) < 1e-15 * (1 + np.max(np.abs(X[i]), axis=1))
+        act[i[~okS | small]] = False
+    return X
+
+
+def _polish_on_rows(ap, X, de, dr, qr, iters=8):
+    """Newton on the five equations (A1)-(A5) at fixed dalpha, in (p, q, r, beta, da), for many
+    states X (n, 6) (order p, q, r, dalpha, beta, da) at once; complex-step Jacobian (exact)."""
+    X = np.array(X, float)
+    act = np.all(np.isfinite(X), axis=1)
+    free = [0, 1, 2, 4, 5]  # p, q, r, beta, da
+    h = 1e-30
+    for _ in range(iters):
+        i = np.flatnonzero(act)
+        if not len(i):
+            break
+        x = X[i]
+        Z = np.broadcast_to(x.T.astype(complex), (6, 6, len(i))).copy()  # (step, variable, point)
+        for j, v in enumerate(free):
+            Z[j + 1, v] += 1j * h
+        with np.errstate(all="ignore"):
+            R = np.array(rates5(ap, Z[:, 0], Z[:, 1], Z[:, 2], Z[:, 3], Z[:, 4], Z[:, 5], de, dr, qr))
+        R = np.broadcast_to(R, (5, 6, len(i)))
+        f = R[:, 0].real.T
+        J = np.moveaxis(R[:, 1:].imag / h, -1, 0)  # (point, equation, variable)
+        okJ = np.all(np.isfinite(J), axis=(1, 2)) & np.all(np.isfinite(f), axis=1)
+        okJ[okJ] &= np.abs(np.linalg.det(J[okJ])) > 0
+        step = np.zeros((len(i), 5))
+        if np.any(okJ):
+            step[okJ] = np.linalg.solve(J[okJ], f[okJ][:, :, None])[:, :, 0]
+        okS = okJ & np.all(np.isfinite(step), axis=1)
+        X[np.ix_(i[okS], free)] = x[okS][:, free] - step[okS]
         small = np.max(np.abs(step), axis=1) < 1e-15 * (1 + np.max(np.abs(X[i]), axis=1))
         act[i[~okS | small]] = False
     return X
@@ -843,16 +1012,19 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
         cols["segment"].append(np.full(len(keep), s))
         for k in ("p", "q", "r", "beta", "dalpha", "da"):
             cols[k].append(ln[k][keep])
-    for f in curve.folds:  # the folds end their segments: exact end points, as the core has them
-        if lo <= f["da"] <= hi:
-            red = reduce_pa(ap, np.array([f["p"]]), np.array([f["dalpha"]]), de, dr, curve.qr)
-            for s_ in {f["seg_a"], f["seg_b"]} - {-1}:
+    fin = [f for f in curve.folds if lo <= f["da"] <= hi]
+    if fin:  # the folds end their segments: exact end points, as the core has them
+        red = reduce_pa(ap, np.array([f["p"] for f in fin]), np.array([f["dalpha"] for f in fin]), de, dr,
+                        curve.qr)
+        for i, f in enumerate(fin):
+            for s_ in sorted({f["seg_a"], f["seg_b"]} - {-1}):
                 cols["segment"].append(np.array([s_]))
-                for k, v in (("p", f["p"]), ("q", red["q"][0]), ("r", red["r"][0]), ("dalpha", f["dalpha"]),
-                             ("beta", red["beta"][0]), ("da", f["da"])):
+                for k, v in (("p", f["p"]), ("q", red["q"][i]), ("r", red["r"][i]), ("dalpha", f["dalpha"]),
+                             ("beta", red["beta"][i]), ("da", f["da"])):
                     cols[k].append(np.array([v]))
-    for target in (lo, hi):  # the exact solutions at the ends of the range, as the core gives them
-        for s_ in _crossings(curve, float(target)):
+    # the exact solutions at the ends of the range, as the core gives them
+    for target, sols in zip((lo, hi), _crossings_many(curve, np.array([lo, hi], float))):
+        for s_ in sols:
             x = s_["x"]
             cols["segment"].append(np.array([s_["segment"]]))
             for k, v in zip(("p", "q", "r", "dalpha", "beta", "da"), (*x, target)):
@@ -920,6 +1092,7 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
             return np.array([red["H"], hurwitz_det(charpoly(J), 4)])
 
     P0, A0, S = [], [], []
+    parts = []  # (segment, line, vertex indices) of the parts scanned
     for s in range(len(curve.segments)):
         li, idx = _seg_indices(curve, s)
         ln = curve.lines[li]
@@ -933,12 +1106,16 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
             inr[:] = True  # the range lies between two vertices: keep the whole segment
         w_ = np.flatnonzero(inr)
         idx = idx[max(w_[0] - 1, 0):w_[-1] + 2]
-        if len(idx) < 2:
-            continue
+        if len(idx) >= 2:
+            parts.append((s, li, idx))
+    if parts:  # Delta_4 at every vertex of every part in one batch
+        st = {k: np.concatenate([curve.lines[li][k][idx] for _, li, idx in parts])
+              for k in ("p", "q", "r", "dalpha", "beta", "da")}
         with np.errstate(all="ignore"):
-            J = jacobian(ap, ln["p"][idx], ln["q"][idx], ln["r"][idx], ln["dalpha"][idx], ln["beta"][idx],
-                         ln["da"][idx], de, dr, qr)
-            h = _orlando(J)
+            J = jacobian(ap, st["p"], st["q"], st["r"], st["dalpha"], st["beta"], st["da"], de, dr, qr)
+            hs = np.split(_orlando(J), np.cumsum([len(idx) for _, _, idx in parts])[:-1])
+    for (s, li, idx), h in zip(parts, hs if parts else []):
+        ln = curve.lines[li]
         j = np.flatnonzero(np.sign(h[:-1]) * np.sign(h[1:]) < 0)
         i0, i1 = idx[j], idx[j + 1]
         w = h[j] / (h[j] - h[j + 1])
@@ -948,7 +1125,9 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
     rows = []
     if P0 and sum(len(x) for x in P0):
         P0, A0, S = (np.concatenate(x) for x in (P0, A0, S))
-        P, A, ok = _newton2v(fun, P0, A0)
+        # a start at a simple sign change converges in ~5 steps; one that has not in 12 has left
+        # the curve (e.g. a sign change of Delta_4 through a pole near a pole of da)
+        P, A, ok = _newton2v(fun, P0, A0, iters=12, converged=True)
         red, Jh = _state_jac(ap, de, dr, qr, P, A)
         ok &= np.all(np.isfinite(Jh), axis=(1, 2))
         with np.errstate(invalid="ignore"):

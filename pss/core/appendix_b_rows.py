@@ -42,15 +42,15 @@ Table breakpoints (kinks of the coefficients in alpha) are always rows. Density 
 is added per line afterwards (:func:`_densify`: vertices from intermediate rows, the root nearest
 the chord), so the rows needed for the topology stay few.
 
-No equation is restated here: the coefficients come from ``_affine_system`` (affine part) and
-the q r coefficient from :func:`pss.core.appendix_b.pss_residuals` by a mixed difference.
+No equation is restated here: the coefficients come from ``_affine_system`` (affine part, and the
+q r coefficient by a mixed difference in the same evaluation of the equations).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .appendix_b_equations import _UNKNOWNS, _affine_system, pss_residuals
+from .appendix_b_equations import _UNKNOWNS, _affine_system
 
 #: Nodes on the circle for the coefficient interpolation (> the degree bound 9 of G D^2).
 N_NODES = 10
@@ -63,6 +63,9 @@ MAX_PASSES = 40
 SPLIT = 8
 #: Coefficients below this fraction of the largest (over all rows) are structurally zero.
 STRUCT_TOL = 1e-11
+#: A coefficient below this fraction of its row's largest is rounding of the FFT interpolation
+#: (a few ulps of the largest: N_NODES terms of that size are summed), hence zero.
+ROW_ROUNDING = 64 * np.finfo(float).eps
 #: Narrowest sub-edge (rad of alpha) that :func:`_densify` creates. The density it adds serves the
 #: starts of Newton refinements (crossings, folds, Hopf points), which converge from far coarser
 #: edges; what it bounds is the work near a node or a pole of da, where the gap test in da never
@@ -108,30 +111,29 @@ class Budget:
         return True
 
 
-def _systems(ap, als, de, dr, qr, four):
-    """Affine-in-p system of each row: A0, A1 (n, 5, k), b0, b1 (n, 5), c_qr (n,)."""
+def _systems(ap, als, de, dr, qr, four, check=True):
+    """Affine-in-p system of each row: A0, A1 (n, 5, k), b0, b1 (n, 5), c_qr (n,).
+
+    ``check``: also evaluate at a third p and refuse if the coefficients are not affine in p (the
+    tracer checks its first batch of rows; the structure does not change with alpha)."""
     unknowns = _UNKNOWNS if four else ("q", "r", "beta")
-    ps = np.array([0.0, 1.0, -2.5])[:, None]
-    A, b = _affine_system(ap, ps, als[None, :], de, dr, unknowns)
+    ps = np.array([0.0, 1.0, -2.5] if check else [0.0, 1.0])[:, None]
+    # with the q r coefficient of (B5) (a mixed second difference in q and r, exact for a bilinear
+    # term) from the same evaluation
+    A, b, c = _affine_system(ap, ps, als[None, :], de, dr, unknowns, with_qr=True)
     A0, A1, b0, b1 = A[0], A[1] - A[0], b[0], b[1] - b[0]
-    # structure guard: the coefficients must be affine in p (true of (B1)-(B5); a new term that
-    # is not would make the row polynomials wrong, so refuse loudly rather than trace wrongly)
-    scale = np.abs(A0).max() + np.abs(A1).max() + np.abs(b0).max() + np.abs(b1).max() + 1e-300
-    err = max(np.abs(A[2] - (A0 - 2.5 * A1)).max(), np.abs(b[2] - (b0 - 2.5 * b1)).max())
-    if err > 1e-12 * scale:
-        raise ValueError("appendix_b rows: the PSS equations are not affine in p at fixed alpha "
-                         f"(defect {err:.3g}); the row-polynomial tracer does not apply")
-    # the q r coefficient of (B5) (mixed second difference in q and r, exact for a bilinear term)
-    q = np.array([1.0, 1.0, 0.0, 0.0])[:, None]
-    r = np.array([1.0, 0.0, 1.0, 0.0])[:, None]
-    z = np.zeros((1, len(als)))
-    f = np.broadcast_to(np.asarray(pss_residuals(ap, z, q, r, als[None, :], z, z, 0.0, 0.0, qr)[4], float),
-                        (4, len(als)))
-    cqr = f[0] - f[1] - f[2] + f[3]
-    return A0, A1, b0, b1, cqr
+    if check:
+        # structure guard: the coefficients must be affine in p (true of (B1)-(B5); a new term that
+        # is not would make the row polynomials wrong, so refuse loudly rather than trace wrongly)
+        scale = np.abs(A0).max() + np.abs(A1).max() + np.abs(b0).max() + np.abs(b1).max() + 1e-300
+        err = max(np.abs(A[2] - (A0 - 2.5 * A1)).max(), np.abs(b[2] - (b0 - 2.5 * b1)).max())
+        if err > 1e-12 * scale:
+            raise ValueError("appendix_b rows: the PSS equations are not affine in p at fixed alpha "
+                             f"(defect {err:.3g}); the row-polynomial tracer does not apply")
+    return A0, A1, b0, b1, qr * c[0]
 
 
-def row_coefficients(ap, als, de, dr, qr, four=True):
+def row_coefficients(ap, als, de, dr, qr, four=True, check=True):
     """Coefficients (n, m) of H(S u) in u = p / S, low to high, one row per alpha in ``als``.
 
     ``four``: the 4x4 route (aileron in (B1)-(B4)); else the paper's 3x3 route (H = (B9)).
@@ -139,7 +141,7 @@ def row_coefficients(ap, als, de, dr, qr, four=True):
     the division by p done on the coefficients).
     """
     als = np.asarray(als, float)
-    A0, A1, b0, b1, cqr = _systems(ap, als, de, dr, qr, four)
+    A0, A1, b0, b1, cqr = _systems(ap, als, de, dr, qr, four, check)
     # real coefficients: K(conj z) = conj K(z), so only the nodes with Im >= 0 are evaluated
     half = N_NODES // 2 + 1
     nodes = P_SCALE * np.exp(2j * np.pi * np.arange(half) / N_NODES)
@@ -189,6 +191,10 @@ def row_roots(coef, structure=None):
     """
     n, even = row_structure(coef) if structure is None else structure
     coef = coef[:, : n + 1]
+    # a coefficient at the rounding level of its row's interpolation is zero: at a row through a
+    # double root (the trim point, p = 0 twice on the row alpha = alpha0) the rounding of the
+    # constant term would otherwise make the pair +-i 1e-6 instead of the real double root
+    coef = np.where(np.abs(coef) <= ROW_ROUNDING * np.abs(coef).max(axis=1, keepdims=True), 0.0, coef)
     c = coef[:, ::2] if even else coef
     m = c.shape[1] - 1
     if m < 1:
@@ -225,7 +231,8 @@ class _Rows:
         self.z = None
 
     def roots(self, als):
-        coef = row_coefficients(self.ap, np.asarray(als, float), self.de, self.dr, self.qr, self.four)
+        coef = row_coefficients(self.ap, np.asarray(als, float), self.de, self.dr, self.qr, self.four,
+                                check=self.z is None)
         if self.z is None:
             self.structure = row_structure(coef)
             self.big = float(np.abs(coef).max())
@@ -292,7 +299,8 @@ def _band_ok(rows, k, l):
 
 
 def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim, reduce, budget=None):
-    """Lines of the curve H = 0 over alpha - alpha0 in [alo, ahi] (rad): list of (p, dalpha, closed).
+    """Lines of the curve H = 0 over alpha - alpha0 in [alo, ahi] (rad): list of (p, dalpha, closed,
+    reduce's dict at the vertices).
 
     ``budget``: a :class:`Budget` charged with the rows and vertices added (a fresh one if None);
     where it runs out the bands left are joined as they are and the lines are less dense.
@@ -348,7 +356,8 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
     p, a = np.concatenate([l[0] for l in lines]), np.concatenate([l[1] for l in lines])
     line = np.repeat(np.arange(len(lines)), n)
     with np.errstate(all="ignore"):
-        da = reduce(p, a)["da"]
+        red = dict(reduce(p, a))
+    da = red["da"]
     for _ in range(passes):
         dp, dd = np.abs(np.diff(p)), np.abs(np.diff(da))
         # an edge reaching into |da| <= da_lim, or straddling it (e.g. through a pole of da, from
@@ -383,16 +392,18 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
             clear = dist[j, r] < 0.5 * dist[j, o[:, 1]] if z.shape[1] > 1 else np.ones(len(o), bool)
             keep[sl] = real[j, r] & clear
         with np.errstate(all="ignore"):
-            da_new = reduce(zz.real[keep], at[keep])["da"]
+            red_new = reduce(zz.real[keep], at[keep])
         pos = np.concatenate([np.arange(len(p)).astype(float), e[keep] + t[keep]])
         o = np.argsort(pos, kind="stable")
         p = np.concatenate([p, zz.real[keep]])[o]
         a = np.concatenate([a, at[keep]])[o]
-        da = np.concatenate([da, da_new])[o]
+        red = {k: np.concatenate([v, red_new[k]])[o] for k, v in red.items()}
+        da = red["da"]
         line = np.concatenate([line, line[e[keep]]])[o]
     cuts = np.flatnonzero(np.diff(line)) + 1
     P, A = np.split(p, cuts), np.split(a, cuts)
-    return [(p_, a_, l[2]) for p_, a_, l in zip(P, A, lines)]
+    R = {k: np.split(v, cuts) for k, v in red.items()}
+    return [(p_, a_, l[2], {k: R[k][i] for k in R}) for i, (p_, a_, l) in enumerate(zip(P, A, lines))]
 
 
 def _join(rows):
