@@ -1,7 +1,7 @@
 """Benchmark: trace every PSS branch of a nonlinear-in-alpha airplane for one (de, dr) over a da range.
 
 Side by side, in one run:
-- pss: :func:`pss.core.appendix_b.branches` (every real root in p of each row alpha = const, an
+- pss: :func:`pss.core.appendix_b.predictor.branches` (every real root in p of each row alpha = const, an
   exact polynomial; rows joined into lines and bisected where the root matching needs it; folds
   and Hopf points Newton-refined on the exact system), from a cold cache;
 - plain: what a user would write: ``scipy.optimize.fsolve`` on the five equations (A1)-(A5)
@@ -45,8 +45,8 @@ import numpy as np
 from scipy.optimize import fsolve
 
 from pss.airplane_file import load_airplane
-from pss.core import appendix_b as B
-from pss.core.appendix_a import rates5
+from pss.core.appendix_b import predictor as B
+from pss.core.model.appendix_a import rates5
 
 DEFAULT = Path(__file__).resolve().parents[1] / "tests" / "data" / "nonlinear_fighter.yaml"
 ROOT = Path(__file__).resolve().parents[1]
@@ -57,7 +57,7 @@ import json, math, sys, time, warnings
 warnings.simplefilter("ignore")
 import numpy as np
 from pss.airplane_file import load_airplane
-from pss.core import appendix_b as B
+from pss.core.appendix_b import predictor as B
 ap = load_airplane(sys.argv[1])
 rng, de = float(sys.argv[2]), math.radians(float(sys.argv[3]))
 t0 = time.process_time()

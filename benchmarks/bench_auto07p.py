@@ -5,7 +5,7 @@ airplane tests/data/nonlinear_fighter.yaml (aerodynamics polynomial and tabulate
 five elevator values; da over +-40 deg, dr = 0.
 
 - AUTO-07p: for each case a model is generated from the pss airplane (benchmarks/auto07p/model.py:
-  the gravity-free (A1)-(A5) exactly as pss.core.appendix_a.rates5, every coefficient at full double
+  the gravity-free (A1)-(A5) exactly as pss.core.model.appendix_a.rates5, every coefficient at full double
   precision, exact DFDU/DFDP), checked against rates5 and pss's complex-step Jacobian at random
   states by running the compiled Fortran, compiled (time reported, not counted) and continued in da
   with peers.md's constants (benchmarks/auto07p/run.py) from starting points given by pss.solve at
@@ -58,7 +58,7 @@ warnings.simplefilter("ignore")
 import pss
 from pss.airplane_file import load_airplane
 pss.folds, pss.hopf  # imports (pandas, scipy) before the clock starts, as in bench_bifurcations.py
-import pss.core.appendix_b, pss.core.appendix_b_rows
+import pss.core.appendix_b.predictor, pss.core.appendix_b.rows
 import pandas as pd
 pd.DataFrame({"s": ["a"], "x": [1.0]}).sort_values("x")  # pandas' one-off first-frame set-up, likewise
 import gc
@@ -171,14 +171,14 @@ def coverage(pss, ap, deg: int, de_deg: float, res, step_deg: float, rng_deg: fl
     """Solutions on AUTO's branches that pss.solve does not list, on a grid of da every step_deg.
 
     At each grid da, every AUTO branch crossing it is interpolated linearly between its steps and
-    polished by Newton on the five equations (pss.core.appendix_b.polish; accepted at a scaled
+    polished by Newton on the five equations (pss.core.appendix_b.predictor.polish; accepted at a scaled
     residual below 1e-10). Each distinct solution x is compared with pss.solve's there: "ok" if one
     is within 1e-6 in every state; else, where the exact Jacobian at x has an eigenvalue below
     1e-4 in magnitude (x next to a fold: both sides ill-conditioned), "near fold", not counted;
     else "inaccurate" if pss.solve lists one within 1e-3 (its state is off), else "missing".
     Returns (solutions checked, [(status, da_deg, x, distance to pss's nearest, pss's residual)])."""
     import numpy as np
-    from pss.core.appendix_b import jacobian, polish, scaled_residual
+    from pss.core.appendix_b.predictor import jacobian, polish, scaled_residual
 
     qr = 1.0 if deg == 9 else 0.0
     de = math.radians(de_deg)
@@ -233,7 +233,7 @@ def referee(ap, deg: int, de: float, pt):
 def describe(ap, deg: int, de: float, pt, others) -> str:
     """One line about a point found by one side only: state, eigenvalues, nearest point of the other side."""
     import numpy as np
-    from pss.core.appendix_b import jacobian, scaled_residual
+    from pss.core.appendix_b.predictor import jacobian, scaled_residual
 
     kind, da, p, q, r, dal, beta = pt[:7]
     qr = 1.0 if deg == 9 else 0.0

@@ -2,14 +2,14 @@
 
 Run:  python benchmarks/bench_batch_integrate.py [--n 500] [--airplane A] [--single-only]
 
-Second table (issue 14): the single-case path, :func:`pss.core.integrate.integrate` (what ``pss run``
+Second table (issue 14): the single-case path, :func:`pss.core.simulate.integrate.integrate` (what ``pss run``
 calls per simulation), against its previous formulation (``ControlTable.values`` at every right-hand
 side call, the state as numpy scalars), interleaved, with a bit-for-bit comparison of the outputs.
 
 Both sides use the same tolerances (rtol 1e-10, atol 1e-12: the defaults). "Equal accuracy" is
 measured, not assumed: on a subset of cases both are compared with a tight reference
 (solve_ivp DOP853, rtol 1e-13, atol 1e-15) and the max state difference of each is printed.
-The loop side is :func:`pss.core.integrate.integrate`, i.e. solve_ivp(DOP853) per case, stopped
+The loop side is :func:`pss.core.simulate.integrate.integrate`, i.e. solve_ivp(DOP853) per case, stopped
 at the input breakpoints. Airplane: the built-in A if it exists, else tests/data/fighter_test.yaml
 with L_p = -1 (so that many cases jump, the hard part for an integrator).
 """
@@ -23,11 +23,11 @@ from pathlib import Path
 import numpy as np
 
 from pss.airplane_file import builtin_names, load_airplane
-from pss.core.inputs import Schedule
+from pss.core.model.inputs import Schedule
 from scipy.integrate import solve_ivp
 
-from pss.core.appendix_a import rhs7
-from pss.core.integrate import (ATOL, RTOL, ControlTable, _diverged, gravity_of, initial_state, integrate,
+from pss.core.model.appendix_a import rhs7
+from pss.core.simulate.integrate import (ATOL, RTOL, ControlTable, _diverged, gravity_of, initial_state, integrate,
                                 integrate_batch, output_grid)
 
 

@@ -11,7 +11,7 @@ AUTO-07p's compile is excluded from its figure):
 - pss batch: the same, one call per (airplane, degree) with the four elevator values as a list
   (``pss.bifurcations(ap, [-3, 0, 2, 3], ...)``: their curves are built, refined, labelled and
   searched together; the per-case point counts must equal the single calls', and
-  tests/core/test_bifurcations_batch.py checks every array bit for bit);
+  tests/core/polynomial/test_bifurcations_batch.py checks every array bit for bit);
 - plain: the plain alternative, a dense aileron sweep (0.1 deg) with ``numpy.roots`` of Eq. (16) /
   (15) at every point, a fold being a change in the number of real roots (located to 0.1 deg only;
   it finds no Hopf points and cannot tell a fold from a root crossing a root of Q).
@@ -71,7 +71,7 @@ import gc
 if "--no-gc-collect" not in sys.argv:
     gc.collect()  # the import heap's first full collection (~70 ms with pandas/pyarrow/scipy), likewise
 if mode == "plain":
-    from pss.core.pss_equations import polynomials
+    from pss.core.model.pss_equations import polynomials
     sweep = np.radians(np.arange(-40.0, 40.0 + 1e-9, 0.1))
 t0, w0 = time.process_time(), time.perf_counter()
 folds = hopf = 0

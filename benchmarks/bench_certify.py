@@ -23,7 +23,7 @@ import numpy as np
 
 import pss
 from pss.core import predictor
-from pss.core.certify import failure_at
+from pss.core.certify.certificate import failure_at
 
 BOXES = [  # airplane, da_deg, de_deg, dr_deg, degree, level
     ("A", (-5, 5), (-1, 1), 0.0, 5, "basic"),

@@ -9,7 +9,7 @@ process; CPU time (``time.process_time``), min over repeats:
 - pss, batched: ``SolutionCurve.many(ap, [(de, 0, degree) for de in des])``, one call per (airplane,
   degree), 4 curves each;
 - pss, per airplane: one ``SolutionCurve.many`` call per airplane, both degrees (8 curves).
-Before the clock: the airplanes' polynomials (``pss.core.pss_equations.polynomials``) are built and
+Before the clock: the airplanes' polynomials (``pss.core.model.pss_equations.polynomials``) are built and
 two unrelated curves constructed (first-call costs), then the memoised root caches are emptied
 (``_real_roots_cached``, ``_sign_changes_cached``: polynomials that do not depend on the controls
 are computed once per airplane inside the timed loop, as in a cold run) and ``gc.collect()`` run.
@@ -33,12 +33,12 @@ CHILD = r"""
 import gc, math, sys, time, warnings
 warnings.simplefilter("ignore")
 from pss.airplane_file import load_airplane
-import pss.core.curve as C
-try:  # the root caches: pss.core.roots since the curve module was split by concept, pss.core.curve before
-    import pss.core.roots as RT
+import pss.core.polynomial.curve as C
+try:  # the root caches: pss.core.polynomial.roots since the curve module was split by concept, pss.core.polynomial.curve before
+    import pss.core.polynomial.roots as RT
 except ImportError:
     RT = C
-from pss.core.pss_equations import polynomials
+from pss.core.model.pss_equations import polynomials
 mode = sys.argv[1]
 aps = [load_airplane(n) for n in "ABCD"]
 des = [math.radians(d) for d in (-3.0, 0.0, 2.0, 3.0)]

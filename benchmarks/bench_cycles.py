@@ -1,7 +1,7 @@
 """Benchmark: every family of periodic orbits of the 32 standard cases of A-D (degree 5 and 9, de in
 {-3, 0, 2, 3} deg, da over +-40 deg; 28 Hopf points), pss.cycles beside a plain solve_ivp shooting loop.
 
-- pss: ``pss.core.cycles.airplane_cycles`` per case (Hopf points, first Lyapunov coefficients,
+- pss: ``pss.core.cycles.families.airplane_cycles`` per case (Hopf points, first Lyapunov coefficients,
   collocation continuation of every family with Floquet multipliers and event location), CPU
   seconds (``time.process_time``: the machine is shared), imports and the first call's set-up done
   before the clock (a warm-up on a case outside the 32).
@@ -40,7 +40,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import pss
-from pss.core.cycles import airplane_cycles as _airplane_cycles, airplane_field
+from pss.core.cycles.families import airplane_cycles as _airplane_cycles, airplane_field
 from pss.core.interface import predictor_for
 
 CASES = [(a, d, de) for a in "ABCD" for d in (5, 9) for de in (-3.0, 0.0, 2.0, 3.0)]

@@ -46,8 +46,8 @@ def acceptance_before_12b(legacy: bool = True):
     from numpy.polynomial import polynomial as npoly
 
     import pss.calibration.measures as cal
-    import pss.core.pss_equations as pe
-    from pss.core import bifurcations as bif
+    import pss.core.model.pss_equations as pe
+    from pss.core.polynomial import bifurcations as bif
 
     saved = (pe._pmul, pe._add2, cal.basic_fold_deg, cal.critical)
     if legacy:

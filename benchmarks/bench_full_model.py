@@ -8,7 +8,7 @@ Side by side, in one process, CPU time (``time.process_time``: the machine is sh
   range: seeds from the trim, from the extracted file's branches and from the box multi-start,
   pseudo-arclength continuation with JSBSim as the evaluator, folds and Hopf points located and
   verified. The FGFDMExec is built once, outside the timing (one per process, reused);
-- extracted file: :func:`pss.core.appendix_b.branches` (degree 9, the same equations with the q r term)
+- extracted file: :func:`pss.core.appendix_b.predictor.branches` (degree 9, the same equations with the q r term)
   on the imported Appendix-B file, from a cold memo.
 
 The aircraft is imported in the run (``import_jsbsim(AIRCRAFT, ALT, MACH, step_checks=False)``, the
@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pss.core import appendix_b as B
+from pss.core.appendix_b import predictor as B
 from pss.jsbsim_bridge.full_model import FullModel
 from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor
 from pss.jsbsim_bridge.importer import import_jsbsim

@@ -29,7 +29,7 @@ sys.path.insert(0, str(REPO))
 import jsbsim  # noqa: E402
 
 from pss.airplane_file import builtin_names, load_airplane  # noqa: E402
-from pss.core.inputs import Schedule  # noqa: E402
+from pss.core.model.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import export_jsbsim, simulate_jsbsim  # noqa: E402
 from pss.jsbsim_bridge.export import PLANET_RADIUS_FT  # noqa: E402
 from pss.jsbsim_bridge.run import DEFAULT_RATE_HZ, INTEGRATOR_CODES, DEFAULT_INTEGRATOR, quiet_jsbsim  # noqa: E402

@@ -21,7 +21,7 @@ import numpy as np
 
 import pss
 from pss.core import predictor as pr
-from pss.core.pss_equations import jacobian_exact, polynomials, pss_state
+from pss.core.model.pss_equations import jacobian_exact, polynomials, pss_state
 
 
 def plain(ap, da, de, dr=0.0, degree=5):

@@ -25,7 +25,7 @@ import numpy as np
 
 def main(out: Path, predict: bool) -> None:
     import pss
-    from pss.core import appendix_b as apb
+    from pss.core.appendix_b import predictor as apb
     from pss.gravity_dominance import gravity_dominance
     from pss.jsbsim_bridge.importer import check_table, import_jsbsim
     from pss.jsbsim_bridge.native import NativeModel

@@ -9,7 +9,7 @@ or ``a, b : type``) for each argument of the signature. Prints one line per gap 
 defines the name; exits 0 either way (``--strict`` exits 1 when there is a gap). ``--module M`` audits
 instead every public function and class defined in module M (repeatable).
 
-    python benchmarks/numpydoc_audit.py [--readme README.md] [--module pss.core.stability ...] [--strict]
+    python benchmarks/numpydoc_audit.py [--readme README.md] [--module pss.core.model.stability ...] [--strict]
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Property sweep of the Appendix B predictor: one-derivative perturbations of three airplanes.
 
-Every derivative key of the schema (:class:`pss.core.airplane.Derivatives`), on a linear airplane
+Every derivative key of the schema (:class:`pss.core.model.airplane.Derivatives`), on a linear airplane
 (tests/data/fighter_test.yaml, constant derivatives through the Appendix B code), an
 alpha-polynomial one (tests/data/nonlinear_fighter.yaml: L_da, N_beta polynomials, L_beta a table)
 and an alpha-table one (tests/data/table_fighter.yaml), at degrees 5 and 9: a key that is not
@@ -19,7 +19,7 @@ z_*: 0.01; moments: 0.1). Each call (:func:`check_case`) traces the airplane at 
   solution that an independent search finds is among appendix_b.solve_grid's, and the counts are
   equal. The independent search: Newton on the five equations (A1)-(A5) themselves (complex-step
   Jacobian of rates5, damped), from a dense set of starts over the derived search box (p from
-  -p_max to p_max of :func:`pss.core.appendix_b.search_region`, capped at ``P_START_MAX``; alpha
+  -p_max to p_max of :func:`pss.core.appendix_b.predictor.search_region`, capped at ``P_START_MAX``; alpha
   over ALPHA_RANGE_DEG), q, r, beta of each start from the paper's 3x3 route (B1)-(B3), and
   deduplicated. Solutions within 5 deg of the alpha range ends, or beyond the start box in p, are
   not compared (neither method is asked for them there).
@@ -27,7 +27,7 @@ z_*: 0.01; moments: 0.1). Each call (:func:`check_case`) traces the airplane at 
 Run the full sweep (about 25 keys x 3 airplanes x 2 degrees x ~6 values = 900 calls at the
 default levels; ``--levels fine`` multiplies the values by 4):
     python benchmarks/sweep_appendix_b.py [--levels ci|default|fine] [--limit N] [--seed S] [--grid N] [--out FILE.csv]
-tests/core/test_appendix_b_property.py runs a seeded sample of at most 60 of these calls in CI.
+tests/core/appendix_b/test_appendix_b_property.py runs a seeded sample of at most 60 of these calls in CI.
 """
 
 from __future__ import annotations
@@ -45,9 +45,9 @@ from pathlib import Path
 import numpy as np
 
 from pss.airplane_file import load_airplane
-from pss.core import appendix_b as B
-from pss.core.airplane import AlphaPoly, AlphaTable, Derivatives
-from pss.core.appendix_a import rates5
+from pss.core.appendix_b import predictor as B
+from pss.core.model.airplane import AlphaPoly, AlphaTable, Derivatives
+from pss.core.model.appendix_a import rates5
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data"
 AIRPLANES = {"linear": DATA / "fighter_test.yaml", "poly": DATA / "nonlinear_fighter.yaml",

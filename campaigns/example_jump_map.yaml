@@ -18,7 +18,7 @@
 # stops at 8.40 / the file calls it unstable at trim; 35,000 ft M 0.9: trace stops at 24.42 / 30.91.
 # |native - full| 0.47 and 3.40 deg (median 1.94) over the 2 compared; the file's median 3.71, worst
 # 16.1 over its 4. Every check has a verdict (the detector's Appendix-B trace is bounded by the caps of
-# pss/core/appendix_b_rows.py).
+# pss/core/appendix_b/rows.py).
 name: example_jump_map
 title: "Jump map of JSBSim's f16: predicted critical aileron over altitude x Mach"
 jump_map:

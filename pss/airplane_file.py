@@ -1,4 +1,4 @@
-"""Airplane parameter files (YAML), validated with pydantic, turned into :class:`pss.core.airplane.Airplane`.
+"""Airplane parameter files (YAML), validated with pydantic, turned into :class:`pss.core.model.airplane.Airplane`.
 
 This is the only place that knows the file format. Degrees are converted to radians here.
 Every error names the file, the key and the offending value.
@@ -6,9 +6,9 @@ Every error names the file, the key and the offending value.
 A derivative is a number, or (Appendix B, aerodynamics nonlinear in alpha) a mapping:
 
 - ``{poly_alpha: [c0, c1, ...]}``: c0 + c1 alpha + c2 alpha^2 + ..., alpha the *absolute* angle of
-  attack in rad (:class:`~pss.core.airplane.AlphaPoly`);
+  attack in rad (:class:`~pss.core.model.airplane.AlphaPoly`);
 - ``{alpha_deg: [...], value: [...]}``: linear interpolation in alpha, breakpoints in degrees,
-  strictly increasing, end values held outside (:class:`~pss.core.airplane.AlphaTable`).
+  strictly increasing, end values held outside (:class:`~pss.core.model.airplane.AlphaTable`).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import yaml
 from pydantic import (BaseModel, ConfigDict, Field, ValidationError, create_model, field_validator,
                       model_validator)
 
-from .core.airplane import (DERIVATIVE_NAMES, AlphaPoly, AlphaTable, Airplane, Derivatives, Geometry,
+from .core.model.airplane import (DERIVATIVE_NAMES, AlphaPoly, AlphaTable, Airplane, Derivatives, Geometry,
                             check_inertia)
 from .paths import atomic_write_text
 from .core.errors import PssError

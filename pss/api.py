@@ -2,12 +2,12 @@
 
 Thin wrappers around the airplane's predictor (:func:`pss.core.interface.predictor_for`: the
 polynomial one for linear aerodynamics, Appendix B's for alpha-dependent derivatives, with the same
-columns) that convert units at the edge. ``ap`` may be an :class:`~pss.core.airplane.Airplane`, a
+columns) that convert units at the edge. ``ap`` may be an :class:`~pss.core.model.airplane.Airplane`, a
 built-in name or a YAML path.
 
 For Appendix-B airplanes ``degree=9`` means the full equations (q r term included) and
 ``degree=5`` drops the q r term; solutions are those inside the search region of
-:mod:`pss.core.appendix_b` (every real p, |alpha| <= 90 deg), ``near_q0`` is always False, and the
+:mod:`pss.core.appendix_b.predictor` (every real p, |alpha| <= 90 deg), ``near_q0`` is always False, and the
 Phillips / classical columns of :func:`critical_controls` are those of the trim linearisation.
 :func:`critical_boundary`, :func:`phillips`, :func:`certify` and ``jacobian="eq17"`` need linear
 aerodynamics: elsewhere they raise :class:`~pss.core.errors.NotSupported`.
@@ -22,12 +22,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .airplane_file import load_airplane as _load
-from .core.airplane import Airplane
-from .core.cycles import TRIVIAL_TOL, airplane_field, first_lyapunov
+from .core.model.airplane import Airplane
+from .core.cycles.families import TRIVIAL_TOL, airplane_field, first_lyapunov
 from .core.errors import NotSupported
 from .core.interface import predictor_for
-from .core.pss_equations import classical_critical_aileron
-from .core.stability import DEFAULT_ATTRACTOR_GROWTH
+from .core.model.pss_equations import classical_critical_aileron
+from .core.model.stability import DEFAULT_ATTRACTOR_GROWTH
 from .results import (Bifurcations, BranchTable, CriticalControl, CriticalControls, FoldTable, HopfTable,
                       SolutionTable, branch_summary, frame)
 
@@ -47,13 +47,13 @@ def load_airplane(ap) -> Airplane:
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
 
     Returns
     -------
     Airplane
-        ``ap`` itself if it is an :class:`~pss.core.airplane.Airplane`, else the airplane the file
+        ``ap`` itself if it is an :class:`~pss.core.model.airplane.Airplane`, else the airplane the file
         defines (angles in radians inside).
 
     Raises
@@ -109,7 +109,7 @@ def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, deg
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     da_deg : float, default 0.0
         Aileron from trim, degrees.
@@ -122,7 +122,7 @@ def solve(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, deg
         (Eq. 15, q r term kept). For Appendix-B airplanes: the full equations (9) or without q r (5).
     growth : float, default 0.1
         Largest growth rate (1/s) of an unstable oscillation for which a solution still counts as an
-        ``attractor`` (:data:`pss.core.stability.DEFAULT_ATTRACTOR_GROWTH`); >= 0.
+        ``attractor`` (:data:`pss.core.model.stability.DEFAULT_ATTRACTOR_GROWTH`); >= 0.
     jacobian : {"exact", "eq17"}, default "exact"
         The Jacobian whose eigenvalues decide ``stable`` and ``attractor``: the exact one of the
         equations (A1)-(A5), or the paper's Eq. (17) (linear aerodynamics only).
@@ -177,7 +177,7 @@ def branches(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0),
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     de_deg : float, default 0.0
         Elevator from trim, degrees (positive pitch-down).
@@ -192,7 +192,7 @@ def branches(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0),
         Samples along each branch segment, in [2, 100000].
     growth : float, default 0.1
         Largest growth rate (1/s) of an unstable oscillation for which a solution still counts as an
-        ``attractor`` (:data:`pss.core.stability.DEFAULT_ATTRACTOR_GROWTH`); >= 0.
+        ``attractor`` (:data:`pss.core.model.stability.DEFAULT_ATTRACTOR_GROWTH`); >= 0.
 
     Returns
     -------
@@ -234,7 +234,7 @@ def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degr
     :func:`hopf` (which are views of this call); for one release ``res["folds"]`` and
     ``res["hopf"]`` still give the DataFrames of the previous release's dict. A fold is reported
     only if the exact Jacobian has a zero eigenvalue there (``min_abs_eig``; see
-    :mod:`pss.core.folds` for the tolerances), once.
+    :mod:`pss.core.polynomial.folds` for the tolerances), once.
 
     ``de_deg`` may also be a sequence of elevator values: the tables then hold all of them, with a
     first column ``de_deg``, in the order given and by da_deg within each. Their curves are computed
@@ -244,7 +244,7 @@ def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degr
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     de_deg : float or sequence of float, default 0.0
         Elevator from trim, degrees (positive pitch-down), or several values (non-empty).
@@ -341,7 +341,7 @@ def folds(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), de
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     de_deg : float or sequence of float, default 0.0
         Elevator from trim, degrees (positive pitch-down); a sequence as in :func:`bifurcations`
@@ -384,7 +384,7 @@ def hopf(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), deg
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     de_deg : float or sequence of float, default 0.0
         Elevator from trim, degrees (positive pitch-down); a sequence as in :func:`bifurcations`
@@ -438,7 +438,7 @@ def critical_controls(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     de_deg : float, default 0.0
         Elevator from trim, degrees (positive pitch-down).
@@ -512,7 +512,7 @@ def critical_boundary(ap, de_deg=(-5.0, 5.0), dr_deg: float = 0.0, da_deg=(-90.0
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     de_deg : (float, float), default (-5.0, 5.0)
         Elevator range (low, high), degrees, low < high: the box's de side.
@@ -552,7 +552,7 @@ def phillips(ap) -> pd.DataFrame:
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
 
     Returns
@@ -611,7 +611,7 @@ class CertifyResult:
         Control pieces examined (at most the ``max_pieces`` budget).
     reason : str
         Why the status is what it is, in words.
-    certificate : pss.core.certify.Certificate
+    certificate : pss.core.certify.certificate.Certificate
         The core record, in radians.
     """
 
@@ -652,14 +652,14 @@ def certify(ap, da_deg=(-25.0, 25.0), de_deg=0.0, dr_deg=0.0, degree: int = 5, l
             growth: float = DEFAULT_ATTRACTOR_GROWTH, max_pieces: int = 4000,
             progress=None) -> CertifyResult:
     """Prove or refute "no jump" over a box of controls (each argument a (lo, hi) range in degrees
-    or a single value): see :mod:`pss.core.certify` for the statement of each ``level``.
+    or a single value): see :mod:`pss.core.certify.certificate` for the statement of each ``level``.
 
     Linear aerodynamics only: an Appendix B airplane raises :class:`~pss.core.errors.NotSupported`.
 
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     da_deg : (float, float) or float, default (-25.0, 25.0)
         Aileron from trim, degrees: a range (low, high), low <= high, or one value. The proof extends
@@ -672,10 +672,10 @@ def certify(ap, da_deg=(-25.0, 25.0), de_deg=0.0, dr_deg=0.0, degree: int = 5, l
         The rolling polynomial: Eq. 16 (5) or Eq. 15 (9).
     level : {"basic", "unique"}, default "basic"
         "basic": the basic branch exists, has no fold between da = 0 and each point, and is an
-        attractor; "unique": in addition it is the only real PSS solution (:mod:`pss.core.certify`).
+        attractor; "unique": in addition it is the only real PSS solution (:mod:`pss.core.certify.certificate`).
     growth : float, default 0.1
         Largest growth rate (1/s) of an unstable oscillation for which a solution still counts as an
-        ``attractor`` (:data:`pss.core.stability.DEFAULT_ATTRACTOR_GROWTH`); >= 0.
+        ``attractor`` (:data:`pss.core.model.stability.DEFAULT_ATTRACTOR_GROWTH`); >= 0.
     max_pieces : int, default 4000
         Budget of control pieces examined; when it runs out the status is "undecided".
     progress : callable, optional
@@ -688,7 +688,7 @@ def certify(ap, da_deg=(-25.0, 25.0), de_deg=0.0, dr_deg=0.0, degree: int = 5, l
         da_deg, de_deg, dr_deg -> (low, high) in degrees), ``witness`` (refuted: the point, degrees,
         and the reason; else None), ``pieces`` (DataFrame, columns above), ``open_pieces``,
         ``root_bound`` (rad/s: every root p lies in |p| < root_bound), ``cells_examined``,
-        ``reason`` (text) and ``certificate`` (the core :class:`pss.core.certify.Certificate`,
+        ``reason`` (text) and ``certificate`` (the core :class:`pss.core.certify.certificate.Certificate`,
         radians).
 
     Raises
@@ -698,7 +698,7 @@ def certify(ap, da_deg=(-25.0, 25.0), de_deg=0.0, dr_deg=0.0, degree: int = 5, l
         (:class:`~pss.airplane_file.AirplaneFileError`, a :class:`~pss.core.errors.PssError`).
     NotSupported
         An airplane with alpha-dependent derivatives
-        (:class:`pss.core.certify.NotCertifiable`, a subclass).
+        (:class:`pss.core.certify.certificate.NotCertifiable`, a subclass).
     ValueError
         An unknown ``level``, a ``degree`` other than 5 or 9, or a range with low > high.
     """
@@ -740,7 +740,7 @@ def certified_envelope(ap, de_values_deg, da_max_deg: float = 60.0, level: str =
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     de_values_deg : iterable of float
         Elevator values from trim, degrees (positive pitch-down), one row each, in order.
@@ -807,7 +807,7 @@ class Cycles:
     ``orbits`` (a new DataFrame on each access): one row per orbit in order along its family, columns
     family, hopf_da_deg, da_deg, period_s, p_min, p_max (rad/s), stable, floquet_max_abs (largest
     nontrivial multiplier's modulus), trivial_multiplier_dev (|mu_trivial - 1|: the self-test),
-    floquet_ok (that deviation below :data:`pss.core.cycles.TRIVIAL_TOL`: where it is not, the
+    floquet_ok (that deviation below :data:`pss.core.cycles.families.TRIVIAL_TOL`: where it is not, the
     mesh is too coarse for the orbit, near a homoclinic one, and its multipliers and ``stable``
     are not to be trusted), alpha_min_deg, alpha_max_deg, beta_min_deg, beta_max_deg (the orbit's
     range of absolute incidence and of sideslip, deg).
@@ -883,14 +883,14 @@ def cycles(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), d
     every Hopf point with da in ``da_deg``, continued in da within it, with Floquet stability.
 
     Orthogonal collocation with an integral phase condition and pseudo-arclength steps
-    (:mod:`pss.core.cycles`). Returns a :class:`Cycles` (``orbits``, ``events``, ``hopf`` with each
+    (:mod:`pss.core.cycles.families`). Returns a :class:`Cycles` (``orbits``, ``events``, ``hopf`` with each
     Hopf point's first Lyapunov coefficient). A range without Hopf points gives an empty result with
     its ``reason``; every family has a step and a time budget.
 
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``;
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``;
         :func:`pss.airplane_file.builtin_names` lists them) or the path of an airplane YAML file.
     de_deg : float, default 0.0
         Elevator from trim, degrees (positive pitch-down).

@@ -120,7 +120,7 @@ def gravity_dominance(ap, da_deg: float, de_deg: float = 0.0, dr_deg: float = 0.
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``) or the path
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``) or the path
         of an airplane YAML file.
     da_deg : float
         Aileron from trim, degrees, constant from t = 0.

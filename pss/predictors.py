@@ -23,7 +23,7 @@ def predictor(ap, model: str = "file"):
     Parameters
     ----------
     ap : Airplane, str or os.PathLike
-        The airplane: an :class:`~pss.core.airplane.Airplane`, a built-in name (``"A"``) or the path
+        The airplane: an :class:`~pss.core.model.airplane.Airplane`, a built-in name (``"A"``) or the path
         of an airplane YAML file.
     model : {"file", "full"}, default "file"
         "file": the equations of the airplane file (:func:`pss.core.interface.predictor_for`:
@@ -35,7 +35,7 @@ def predictor(ap, model: str = "file"):
     -------
     Predictor
         A :class:`~pss.core.predictor.PolynomialPredictor` or
-        :class:`~pss.core.appendix_b.AppendixBPredictor` (``"file"``), or the airplane's shared
+        :class:`~pss.core.appendix_b.predictor.AppendixBPredictor` (``"file"``), or the airplane's shared
         :class:`~pss.jsbsim_bridge.full_model_predictor.FullModelPredictor` (``"full"``). Its methods
         take and return radians and rad/s (no degrees: this is below the API's edge).
 

@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
 
-from .core.jump import bank_times
+from .core.simulate.jump import bank_times
 from .simulators import SIMULATORS, base_of
 
 VARS = {"p": "p", "q": "q", "r": "r", "alpha": "alpha_deg", "beta": "beta_deg", "phi": "phi_deg",

@@ -346,7 +346,7 @@ class HopfTable(_Table):
 
     Columns: de_deg (for several elevator values only), branch, da_deg, p, q, r (rad/s), beta_deg,
     alpha_deg, omega (rad/s, the pair's frequency), lyapunov1 (the first Lyapunov coefficient of
-    the gravity-free equations there, :func:`pss.core.cycles.first_lyapunov`), criticality
+    the gravity-free equations there, :func:`pss.core.cycles.families.first_lyapunov`), criticality
     ("subcritical": l1 > 0, the cycles born there are unstable; "supercritical": stable).
     ``elevator_deg``: the elevator value, or the tuple of them.
 

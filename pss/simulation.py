@@ -1,6 +1,6 @@
 """Time histories: ``run`` (radians), ``simulate``, ``simulate_batch`` and ``detect_jump`` (degrees at the edge).
 
-The numerics live in :mod:`pss.core.integrate` and :mod:`pss.core.jump`; this room dispatches the
+The numerics live in :mod:`pss.core.simulate.integrate` and :mod:`pss.core.simulate.jump`; this room dispatches the
 simulators (``model="jsbsim"`` and ``"jsbsim_native"`` to :mod:`pss.jsbsim_bridge`, imported lazily,
 so jsbsim is only needed by those who ask for it; the bridge converts JSBSim's states to the
 integrators' once), and builds the DataFrames in degrees (:meth:`SimulationResult.to_frame`).
@@ -26,11 +26,11 @@ from rich.progress import Progress
 
 from . import simulators
 from .api import load_airplane
-from .core.airplane import Airplane
-from .core.inputs import Schedule
-from .core import integrate as _int
-from .core import jump as _jump
-from .core.jump import References, Verdict, Window
+from .core.model.airplane import Airplane
+from .core.model.inputs import Schedule
+from .core.simulate import integrate as _int
+from .core.simulate import jump as _jump
+from .core.simulate.jump import References, Verdict, Window
 from .time_history import COLUMNS, frame, states_of  # noqa: F401  (a run's table)
 
 
@@ -41,7 +41,7 @@ _airplane = load_airplane  # an Airplane, a built-in name or a YAML path
 def _schedule(da_deg, de_deg, dr_deg, pulse_s, schedule) -> Schedule:
     if schedule is not None:
         if not isinstance(schedule, Schedule):
-            raise TypeError(f"schedule must be a pss.core.inputs.Schedule, got {type(schedule).__name__}")
+            raise TypeError(f"schedule must be a pss.core.model.inputs.Schedule, got {type(schedule).__name__}")
         return schedule
     for name, v in (("da_deg", da_deg), ("de_deg", de_deg), ("dr_deg", dr_deg)):
         if not (isinstance(v, (int, float)) and math.isfinite(v)):
@@ -58,12 +58,12 @@ class SimulationResult:
     Attributes
     ----------
     airplane : the airplane simulated.
-    trajectory : :class:`pss.core.integrate.Trajectory`: ``t`` (s), ``x`` (7, nt) in rad/s and rad
+    trajectory : :class:`pss.core.simulate.integrate.Trajectory`: ``t`` (s), ``x`` (7, nt) in rad/s and rad
         (p, q, r, dalpha, beta, phi, theta; phi not wrapped), ``success``, ``message``, ``t_diverged``.
     outputs : further outputs of the simulator by name (JSBSim: ``V_fps`` ft/s, ``h_ft`` ft).
     meta : what the run records beside its states (model, schedule, success, message, t_diverged,
         and the simulator's own settings); the frame's ``attrs``.
-    verdict : :class:`pss.core.jump.Verdict` of the run (from :func:`simulate`: judged over the whole
+    verdict : :class:`pss.core.simulate.jump.Verdict` of the run (from :func:`simulate`: judged over the whole
         run on first use, the run extended up to three times its length while it is unresolved;
         None from :func:`run`).
 
@@ -155,9 +155,9 @@ def run(ap, schedule: Schedule, t_end: float = 10.0, model: str = "appendix_a", 
 def judged(ap, schedule: Schedule, t_end: float, model: str = "appendix_a", dt_out: float = 0.01,
            window: Window | None = None, references: References | None = None,
            first: SimulationResult | None = None, **kw):
-    """Run and judge: :func:`run`, then :func:`pss.core.jump.verdict` (default window: the whole
+    """Run and judge: :func:`run`, then :func:`pss.core.simulate.jump.verdict` (default window: the whole
     run; default references: the predictor's, degree 9), the run extended up to three times its
-    length while it is unresolved (:func:`pss.core.jump.extend_until_resolved`).
+    length while it is unresolved (:func:`pss.core.simulate.jump.extend_until_resolved`).
 
     Parameters
     ----------
@@ -203,7 +203,7 @@ def simulate(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, 
     pulse_s : s; if given, the aileron is a rectangular pulse of this length from t = 0 (Fig. 1).
     schedule : a :class:`Schedule` (rad) replacing da/de/dr/pulse (steps, ramps, combinations).
     dt_out : s, uniform output spacing.
-    **kw : passed to :func:`pss.core.integrate.integrate` (``x0``, ``rtol``, ``atol``) or to
+    **kw : passed to :func:`pss.core.simulate.integrate.integrate` (``x0``, ``rtol``, ``atol``) or to
         ``pss.jsbsim_bridge.simulate_jsbsim``.
 
     Returns
@@ -211,7 +211,7 @@ def simulate(ap, da_deg: float = 0.0, de_deg: float = 0.0, dr_deg: float = 0.0, 
     SimulationResult
         ``.to_frame()``: the DataFrame of :data:`COLUMNS` (degrees at the edge);
         ``attrs["bank_times"]`` = {90, 180, 270, 360 deg: first time, s}. ``.verdict``: the jump
-        verdict (:class:`pss.core.jump.Verdict`) over the whole run, computed on first use; a run
+        verdict (:class:`pss.core.simulate.jump.Verdict`) over the whole run, computed on first use; a run
         still departing at ``t_end`` is run on up to three times as long before it is called
         unresolved (the result keeps the requested run). ``.trajectory``: the states in radians.
         A divergent run is not an exception: the table stops at the divergence, ``attrs["success"]``
@@ -257,7 +257,7 @@ def simulate_batch(ap, cases: Sequence, t_end: float = 10.0, model: str = "appen
     t_end, dt_out : s.
     model : ``"appendix_a"`` or ``"gravity_free"``.
     progress : show a rich progress bar.
-    **kw : ``x0``, ``rtol``, ``atol`` of :func:`pss.core.integrate.integrate_batch`.
+    **kw : ``x0``, ``rtol``, ``atol`` of :func:`pss.core.simulate.integrate.integrate_batch`.
 
     Returns
     -------
@@ -294,7 +294,7 @@ def simulate_batch(ap, cases: Sequence, t_end: float = 10.0, model: str = "appen
 def _trajectory(run_, ap):
     """(trajectory in radians, schedule or None) of a DataFrame from :func:`simulate` (its degrees
     converted back: the public edge for a user's table), a :class:`SimulationResult` or a
-    :class:`pss.core.integrate.Trajectory`."""
+    :class:`pss.core.simulate.integrate.Trajectory`."""
     if isinstance(run_, pd.DataFrame):
         t, x = states_of(run_, ap)
         ok, t_div = run_.attrs.get("success", True), run_.attrs.get("t_diverged")
@@ -307,27 +307,27 @@ def _trajectory(run_, ap):
 
 def detect_jump(run, ap=None, schedule: Schedule | None = None, degree: int = 9, *,
                 window_s: float | None = None, window_bank_deg: float | None = None, **kw) -> dict:
-    """Jump verdict of one run by the rule of :mod:`pss.core.jump` (:func:`pss.core.jump.verdict`),
+    """Jump verdict of one run by the rule of :mod:`pss.core.simulate.jump` (:func:`pss.core.simulate.jump.verdict`),
     as a record (degrees at the edge). The run is judged as given: one still departing at its end is
     "unresolved" here, where ``pss.simulate(...).verdict`` runs it on to resolve it.
 
     Parameters
     ----------
     run : DataFrame from :func:`simulate` (its ``attrs`` carry the schedule), a
-        :class:`SimulationResult` or a :class:`pss.core.integrate.Trajectory`.
+        :class:`SimulationResult` or a :class:`pss.core.simulate.integrate.Trajectory`.
     ap : airplane, name or path (default: the DataFrame's ``attrs["airplane"]``).
     schedule : the controls, if ``run`` does not carry them.
     degree : PSS degree of the references (9: exact equilibria of the gravity-free model).
     window_s, window_bank_deg : end of the manoeuvre window: a time (s) and/or a bank angle |phi|
         (deg); either may be None (not used); both None: the whole run.
-    **kw : the numbers of :class:`pss.core.jump.Rule` (``leave``, ``arrive``, ``envelope``,
+    **kw : the numbers of :class:`pss.core.simulate.jump.Rule` (``leave``, ``arrive``, ``envelope``,
         ``dwell``, ``average_s``, ``final_window``, ``fold_ghost``) and ``name_branches`` of
-        :class:`pss.core.jump.References`.
+        :class:`pss.core.simulate.jump.References`.
 
     Returns
     -------
     dict
-        :meth:`pss.core.jump.Verdict.to_dict`: verdict ("jump", "jump_after_window", "no_jump",
+        :meth:`pss.core.simulate.jump.Verdict.to_dict`: verdict ("jump", "jump_after_window", "no_jump",
         "unresolved"),
         jumped (anywhere in the run), onset_s, in_window (verdict == "jump"), window_end_s,
         bank_at_onset_deg, left_s, arrived, arrived_branch, basic_missing, reason, threshold, and the
@@ -355,7 +355,7 @@ def detect_jump(run, ap=None, schedule: Schedule | None = None, degree: int = 9,
 
 def branch_label(j: dict) -> str:
     """Short text for the PSS solution nearest the final state of a :func:`detect_jump` record
-    (:func:`pss.core.jump.describe_final_state`)."""
+    (:func:`pss.core.simulate.jump.describe_final_state`)."""
     return _jump.describe_final_state(j)
 
 
@@ -366,12 +366,12 @@ def critical_da_deg(ap, da_lo_deg: float, da_hi_deg: float, de_deg: float = 0.0,
                     **kw) -> dict:
     """Where a simulator jumps within the manoeuvre window, on one side of the aileron (deg).
 
-    The one onset search (:mod:`pss.core.onset`, through :func:`pss.core.jump.critical_da`): |da| in
+    The one onset search (:mod:`pss.core.simulate.onset`, through :func:`pss.core.simulate.jump.critical_da`): |da| in
     ``[|da_lo_deg|, |da_hi_deg|]`` (the side is the sign of ``da_hi_deg``) is scanned every
     ``step_deg`` (plus ``extra_deg``), then every change of verdict is refined to ``tol_deg``. The
     integrators run each round as one batch; JSBSim runs one case at a time.
 
-    Each run is judged by :func:`pss.core.jump.verdict`: a jump counts when its onset lies inside
+    Each run is judged by :func:`pss.core.simulate.jump.verdict`: a jump counts when its onset lies inside
     the window, which ends at the first of ``window_s`` (default: ``t_end``) and |phi| reaching
     ``window_bank_deg`` (default: not used); a divergence inside the window counts as a jump at its
     time.

@@ -13,7 +13,7 @@ line reads this module to build ``pss simulate --model``: :mod:`dataclasses` wou
 :mod:`inspect` (~40 ms, a quarter of ``pss --help``) to every start-up.
 
 The integrator's own switch between the two Appendix-A variants stays in
-:data:`pss.core.integrate.MODELS` (the core imports nothing from above); the entries whose runner is
+:data:`pss.core.simulate.integrate.MODELS` (the core imports nothing from above); the entries whose runner is
 ``"integrator"`` are exactly its keys, with ``with_weight`` equal to its value (checked by
 ``tests/test_simulators.py``). This module imports nothing heavy, so that the campaign schema and the
 command line can read it at start-up.
@@ -36,7 +36,7 @@ class Simulator(NamedTuple):
     ----------
     name : the model name (``"appendix_a"``).
     label : the name in words, for tables and the summary (``"Appendix A"``).
-    runner : one of :data:`RUNNERS`: ``"integrator"`` (:func:`pss.core.integrate.integrate`, the
+    runner : one of :data:`RUNNERS`: ``"integrator"`` (:func:`pss.core.simulate.integrate.integrate`, the
         name passed on as its ``model``), ``"jsbsim"`` (:mod:`pss.jsbsim_bridge.run`) or
         ``"jsbsim_native"`` (:mod:`pss.jsbsim_bridge.native`).
     batchable : runs many cases at once (:func:`pss.simulation.simulate_batch`).

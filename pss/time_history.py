@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .core import jump as _jump
-from .core.airplane import Airplane
+from .core.simulate import jump as _jump
+from .core.model.airplane import Airplane
 
 #: the columns of a run's table: time (s), rates (rad/s), angles (deg)
 COLUMNS = ("t", "p", "q", "r", "alpha_deg", "beta_deg", "phi_deg", "theta_deg")

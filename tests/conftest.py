@@ -10,7 +10,7 @@ from hypothesis import settings
 from hypothesis import strategies as st
 
 from pss.airplane_file import load_airplane
-from pss.core.airplane import Airplane, Derivatives
+from pss.core.model.airplane import Airplane, Derivatives
 
 DATA = Path(__file__).parent / "data"
 

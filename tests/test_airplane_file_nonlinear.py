@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from pss.airplane_file import AirplaneFileError, airplane_to_dict, builtin_names, load_airplane, parse_airplane
-from pss.core.airplane import AlphaPoly, AlphaTable
+from pss.core.model.airplane import AlphaPoly, AlphaTable
 
 DATA = Path(__file__).resolve().parent / "data"
 

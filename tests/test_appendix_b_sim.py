@@ -1,9 +1,9 @@
 """Appendix B through the simulators: the integrators honour alpha-dependent derivatives.
 
 The nonlinear test airplane (tests/data/nonlinear_fighter.yaml, L_beta a strongly alpha-dependent
-table, L_da and N_beta polynomials) has a PSS diagram (pss.core.appendix_b) with a basic branch that
+table, L_da and N_beta polynomials) has a PSS diagram (pss.core.appendix_b.predictor) with a basic branch that
 folds near da = 6.1 deg and a stable branch beyond it. The gravity-free integrator
-(pss.core.integrate, independent code: DOP853 on rhs7) must settle on the predicted stable states.
+(pss.core.simulate.integrate, independent code: DOP853 on rhs7) must settle on the predicted stable states.
 """
 
 from __future__ import annotations
@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 from pss.airplane_file import load_airplane
-from pss.core import appendix_b as B
-from pss.core.appendix_a import rates5
-from pss.core.inputs import Channel, Schedule
-from pss.core.integrate import integrate, integrate_batch
+from pss.core.appendix_b import predictor as B
+from pss.core.model.appendix_a import rates5
+from pss.core.model.inputs import Channel, Schedule
+from pss.core.simulate.integrate import integrate, integrate_batch
 
 DATA = Path(__file__).resolve().parent / "data"
 
@@ -64,7 +64,7 @@ def test_settled_state_is_not_an_equilibrium_of_the_trim_linearisation(nl):
 def test_batch_integrator_honours_alpha_dependence(nl):
     """The batch integrator (own RK scheme, same rhs7) agrees with the single-case DOP853 run.
 
-    Tolerance 1e-6: both integrators' documented accuracy on a 10 s run (tests/core/test_integrate.py).
+    Tolerance 1e-6: both integrators' documented accuracy on a 10 s run (tests/core/simulate/test_integrate.py).
     """
     scheds = [Schedule((Channel("da", math.radians(a)),)) for a in (4.0, 10.0)]
     batch = integrate_batch(nl, scheds, 10.0, "gravity_free")

@@ -284,8 +284,8 @@ def test_api_parameters_are_checked(call, msg):
 def test_divergence_before_the_first_output_sample():
     """L_p = +500 /s: p grows like exp(500 t) and crosses the divergence bound near t = 0.03 s, before
     the first output sample at 1 s. Both integrators must report it, not raise."""
-    from pss.core import integrate as I
-    from pss.core.inputs import Schedule
+    from pss.core.simulate import integrate as I
+    from pss.core.model.inputs import Schedule
 
     ap = pss.airplane_file.parse_airplane(_airplane(derivatives__L_p=500.0))
     s = Schedule.from_deg(5.0, 0.0, 0.0, None)

@@ -19,8 +19,8 @@ import importlib
 sim = importlib.import_module("pss.simulation")
 from pss.airplane_file import AirplaneFileError, load_airplane
 from pss.cli import main
-from pss.core.inputs import Channel, Schedule
-from pss.core.integrate import integrate
+from pss.core.model.inputs import Channel, Schedule
+from pss.core.simulate.integrate import integrate
 from pss.validation import paper_cases as pc
 
 DATA = Path(__file__).parent / "data"
@@ -90,7 +90,7 @@ def test_airplane_by_name_or_path_and_bad_names(ap):
 def test_jsbsim_model_dispatches_lazily(ap, monkeypatch):
     """model="jsbsim" calls pss.jsbsim_bridge.run.run_jsbsim(ap, schedule, t_end, dt_out=..., **kw)
     and converts its rows once (jsbsim_trajectory); the frame is built from that trajectory."""
-    from pss.core.integrate import Trajectory
+    from pss.core.simulate.integrate import Trajectory
 
     calls = {}
     fake = types.ModuleType("pss.jsbsim_bridge.run")
@@ -118,7 +118,7 @@ def test_jsbsim_model_dispatches_lazily(ap, monkeypatch):
 
 def test_simulate_batch_matches_simulate(ap):
     """Batch (vectorised DOP853) against single runs (solve_ivp): both within ~1e-9 of the truth
-    (tests/core/test_integrate.py), compared here to 1e-7 in rad/s and 1e-5 deg."""
+    (tests/core/simulate/test_integrate.py), compared here to 1e-7 in rad/s and 1e-5 deg."""
     cases = [{"da_deg": 4.0}, {"da_deg": 9.0, "pulse_s": 1.0}, Schedule.from_deg(3.0, 1.0)]
     br = sim.simulate_batch(ap, cases, t_end=5.0)
     assert len(br) == 3
@@ -134,7 +134,7 @@ def test_simulate_batch_matches_simulate(ap):
 def test_detect_jump_on_a_frame_equals_the_core(ap):
     """detect_jump(DataFrame) converts degrees back; same verdict and onset as the core on the
     raw trajectory."""
-    from pss.core import jump
+    from pss.core.simulate import jump
 
     weak = ap.with_derivatives(L_p=-1.0)
     df = sim.simulate(weak, da_deg=24.0)
@@ -308,7 +308,7 @@ def test_simulate_returns_a_result_with_its_verdict_and_the_old_frame(ap):
     same as judging the trajectory directly); for one release it still answers as the DataFrame."""
     import dataclasses
 
-    from pss.core import jump
+    from pss.core.simulate import jump
 
     weak = ap.with_derivatives(L_p=-1.0)
     res = sim.simulate(weak, da_deg=24.0)

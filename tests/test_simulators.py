@@ -8,7 +8,7 @@ from pydantic import ValidationError
 
 from pss import cli, recording, simulators
 from pss.campaign import schema
-from pss.core import integrate
+from pss.core.simulate import integrate
 from pss.core.errors import PssError
 from pss.report import figures, summary
 from pss.simulators import SIMULATORS

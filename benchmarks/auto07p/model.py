@@ -1,6 +1,6 @@
 """An AUTO-07p model (Fortran) of the gravity-free rotational equations (A1)-(A5), from a pss airplane.
 
-The model is exactly what :func:`pss.core.appendix_a.rates5` computes (gravity off):
+The model is exactly what :func:`pss.core.model.appendix_a.rates5` computes (gravity off):
 
     alpha-dot = (q - p beta + z_alpha dalpha + z_de de + z_q q) / (1 - z_alphadot)   (A4)
     p-dot = -qr Jx q r + L_beta beta + L_p p + L_q q + L_r r + L_da da + L_dr dr    (A1)
@@ -14,8 +14,8 @@ two), ``qr`` = 0 for degree 5 and 1 for degree 9. AUTO's state U = (p, q, r, dal
 rad), PAR(1) = da (the continuation parameter), PAR(2) = de, PAR(3) = dr (rad, fixed).
 
 Appendix B airplanes: every derivative is taken at the absolute angle of attack
-alpha = alpha0 + dalpha: an :class:`~pss.core.airplane.AlphaPoly` is evaluated by Horner's rule
-(as AlphaPoly.__call__ does), an :class:`~pss.core.airplane.AlphaTable` by the same
+alpha = alpha0 + dalpha: an :class:`~pss.core.model.airplane.AlphaPoly` is evaluated by Horner's rule
+(as AlphaPoly.__call__ does), an :class:`~pss.core.model.airplane.AlphaTable` by the same
 piecewise-linear interpolation (interval found as numpy's searchsorted(side="right") - 1, clipped;
 end values held outside the table).
 
@@ -26,7 +26,7 @@ no rounding (peers.md: rounded coefficients in a hand-written model moved limit 
 Exact Jacobians: FUNC fills DFDU (IJAC >= 1) and DFDP (IJAC = 2) analytically, the alpha-dependence
 of every derivative included (d/dalpha of a table: the slope of its interval, 0 outside, as
 AlphaTable.derivative). :func:`check_model` compares both F and DFDU, evaluated by the compiled
-Fortran, with rates5 and pss.core.appendix_b.jacobian (complex step) at random states.
+Fortran, with rates5 and pss.core.appendix_b.predictor.jacobian (complex step) at random states.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ import subprocess
 
 import numpy as np
 
-from pss.core.airplane import DERIVATIVE_NAMES, AlphaPoly, AlphaTable, Airplane
+from pss.core.model.airplane import DERIVATIVE_NAMES, AlphaPoly, AlphaTable, Airplane
 
 #: The derivatives the template uses (every other derivative an Airplane may carry must be 0).
 TEMPLATE_DERIVATIVES = DERIVATIVE_NAMES
@@ -263,14 +263,14 @@ def check_model(ap: Airplane, degree: int, workdir: str, n: int = 200, seed: int
     """Compile the generated FUNC with a driver and compare it with pss at ``n`` random states.
 
     Returns the largest relative differences: ``f`` (F against rates5, relative to the sum of the
-    absolute values of each equation's terms, pss.core.appendix_a.residual_scale5), ``dfdu``
-    (DFDU against pss.core.appendix_b.jacobian, complex-step, relative to the largest |entry| of
+    absolute values of each equation's terms, pss.core.model.appendix_a.residual_scale5), ``dfdu``
+    (DFDU against pss.core.appendix_b.predictor.jacobian, complex-step, relative to the largest |entry| of
     each row) and ``dfdp`` (DFDP's da column against the coefficients of da, taken by the
     same complex step on rates5). States: p, q, r up to 8 rad/s, dalpha, beta up to 1 rad,
     da, de, dr up to 0.7 rad (beyond the tables' range too).
     """
-    from pss.core.appendix_a import rates5, residual_scale5
-    from pss.core.appendix_b import jacobian
+    from pss.core.model.appendix_a import rates5, residual_scale5
+    from pss.core.appendix_b.predictor import jacobian
 
     os.makedirs(workdir, exist_ok=True)
     src = os.path.join(workdir, "model.f90")

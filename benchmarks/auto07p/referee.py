@@ -1,7 +1,7 @@
 """A high-precision referee for fold and Hopf points: Newton at 300 bits (about 90 digits).
 
 Both pss and AUTO-07p solve the same model, whose coefficients are the airplane's doubles. The
-referee evaluates pss.core.appendix_a.rates5 itself on python-flint ``arb`` numbers (the
+referee evaluates pss.core.model.appendix_a.rates5 itself on python-flint ``arb`` numbers (the
 equations as pss defines them; the double coefficients enter exactly), so the point it converges
 to is the exact point of that model, to far beyond double precision:
 
@@ -29,7 +29,7 @@ try:
 except ImportError:  # pragma: no cover - python-flint is a pss dependency
     flint = None
 
-from pss.core.airplane import AlphaTable
+from pss.core.model.airplane import AlphaTable
 
 PREC_BITS = 300
 
@@ -64,7 +64,7 @@ def _mid(x):
 
 
 def _F(ap, z, de, dr, qr):
-    from pss.core.appendix_a import rates5
+    from pss.core.model.appendix_a import rates5
 
     p, q, r, dal, beta, da = z
     return list(rates5(ap, p, q, r, dal, beta, da, de, dr, qr))

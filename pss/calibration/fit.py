@@ -11,7 +11,7 @@ from typing import Callable
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..core.airplane import Airplane
+from ..core.model.airplane import Airplane
 from .model import build_airplane, coefficients
 from .spec import Spec, is_fitted
 

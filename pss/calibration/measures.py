@@ -1,6 +1,6 @@
 """The measurable PSS quantities the calibration targets name (degrees and deg/s at this edge).
 
-Every public function here takes an :class:`~pss.core.airplane.Airplane` first and returns the value
+Every public function here takes an :class:`~pss.core.model.airplane.Airplane` first and returns the value
 its name states: ``*_deg`` an angle in degrees, ``*_degps`` a rate in deg/s, ``*_ratio`` a ratio, a
 ``bool`` for a statement, an ``int`` for a count. A :class:`~pss.calibration.spec.Target` names one of
 them (``measure``) with its arguments, so the targets are data. Aileron values are searched on the
@@ -16,10 +16,10 @@ import numpy as np
 from numpy.polynomial import polynomial as npoly
 
 from ..core import predictor as pr
-from ..core.airplane import Airplane
-from ..core.critical import basic_fold
-from ..core.pss_equations import classical_critical_aileron, polynomials
-from ..core.roots import real_roots
+from ..core.model.airplane import Airplane
+from ..core.polynomial.critical import basic_fold
+from ..core.model.pss_equations import classical_critical_aileron, polynomials
+from ..core.polynomial.roots import real_roots
 
 D2R = math.pi / 180.0
 R2D = 180.0 / math.pi

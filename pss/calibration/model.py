@@ -1,4 +1,4 @@
-"""From non-dimensional coefficients to an :class:`~pss.core.airplane.Airplane` (and back to the implied ones).
+"""From non-dimensional coefficients to an :class:`~pss.core.model.airplane.Airplane` (and back to the implied ones).
 
 Dimensional derivatives are built from non-dimensional coefficients (principal body axes, per rad):
 ``L_x = qbar S b C_lx / Ix`` (rate derivatives with an extra b/2V), ``M_x = qbar S c C_mx / Iy``
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from ..core.airplane import G_FPS2, Airplane, Derivatives, Geometry
+from ..core.model.airplane import G_FPS2, Airplane, Derivatives, Geometry
 from .spec import Spec
 from .table1 import TABLE1
 

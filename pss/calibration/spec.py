@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.airplane import Airplane
+from ..core.model.airplane import Airplane
 from . import measures
 
 #: Kinds of target: fitted equality and range, a checked statement, recorded information.

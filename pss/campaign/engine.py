@@ -2,7 +2,7 @@
 
 Workers only ever run single simulations (:func:`pss.campaign.jobs.run_job`). This process drives the
 onset searches (each a generator asking for a *batch* of simulations at a time: one scan or refinement
-round of :mod:`pss.core.onset`), submits the whole batch to the pool at once, and persists every
+round of :mod:`pss.core.simulate.onset`), submits the whole batch to the pool at once, and persists every
 simulation the moment it comes back (:class:`CaseStore`); the generator gets the batch's results when
 the last of them is in. So
 

@@ -24,7 +24,7 @@ from .schema import CampaignError, JSBSimImport, JSBSimSource, LoadedCampaign, r
 from .store import _atomic_write_bytes
 
 IMPORT_DIR = "imported"
-_IMPORT_CODE = ("jsbsim_bridge", "airplane_file.py", "core/airplane.py")
+_IMPORT_CODE = ("jsbsim_bridge", "airplane_file.py", "core/model/airplane.py")
 
 
 def _code_hash() -> str:

@@ -6,14 +6,14 @@ through a fingerprint, so editing an airplane file invalidates its cached cases.
 
 Two kinds of job:
 - ``sim``: one time history of one simulator at one control setting;
-- ``onset``: one simulator's jump set on one side: the onset search of :mod:`pss.core.onset` (a scan of
+- ``onset``: one simulator's jump set on one side: the onset search of :mod:`pss.core.simulate.onset` (a scan of
   the aileron range on a ``step_deg`` grid, every change of verdict refined to ``tol_deg``), reporting the
   intervals of |da| that jump within the manoeuvre window and the first onset (Issue 10).
 
 A simulation that raises, or whose states become non-finite, or that the simulator itself reports as
 failed, is recorded as ``diverged`` with its reason and the time of failure; it never stops the
 campaign. Every run that produced a time history is judged by the one verdict,
-:func:`pss.core.jump.verdict`, on its states in radians (a divergence inside the manoeuvre window is a
+:func:`pss.core.simulate.jump.verdict`, on its states in radians (a divergence inside the manoeuvre window is a
 jump at its time there); the DataFrame in degrees is built once, for the store.
 """
 
@@ -35,9 +35,9 @@ import numpy as np
 import pandas as pd
 
 from .. import simulation
-from ..core import jump
-from ..core.inputs import Schedule
-from ..core.onset import DEPARTING, onset_scan
+from ..core.simulate import jump
+from ..core.model.inputs import Schedule
+from ..core.simulate.onset import DEPARTING, onset_scan
 
 JOB_FORMAT = 3  # bump when the meaning of a job or of its result changes
 #: Whose PSS states a verdict uses (:func:`judge`).
@@ -130,7 +130,7 @@ def simulate(ap, schedule, t_end: float, model: str, dt_out: float):
 
 
 def judge(trajectory, schedule, window, ap, references: str = "file"):
-    """The one verdict (:func:`pss.core.jump.verdict`) with the predictor's references.
+    """The one verdict (:func:`pss.core.simulate.jump.verdict`) with the predictor's references.
 
     ``references`` "file": the airplane file's predictor (degree 9: the exact equilibria of the
     gravity-free model, whatever the campaign's PSS degree); "full": the full model of the JSBSim
@@ -169,13 +169,13 @@ def _checked(sim, t_end: float, dt_out: float) -> tuple[object, dict]:
 def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
     """Run one ``sim`` spec. Returns (result, time history or None). Never raises for a failed run.
 
-    The result's verdict fields are read off :class:`pss.core.jump.Verdict`: ``jumped`` (a jump
+    The result's verdict fields are read off :class:`pss.core.simulate.jump.Verdict`: ``jumped`` (a jump
     inside the manoeuvre window; None for an unresolved run), ``verdict``, ``onset_s``, ``left_s``,
     ``arrived``, ``destination`` (its kind: steady, cycle, toward, beyond, diverged), ``branch`` (the
     PSS solution nearest the final state, or "diverged"),
     ``bank_at_onset_deg``, ``basic_exists`` and ``note`` (the verdict's reason). A run that is
-    unresolved at ``t_end_s`` is run again up to :data:`pss.core.jump.EXTEND` times as long
-    (:func:`pss.core.jump.extend_until_resolved`); ``judged_to_s`` is the length of the run judged
+    unresolved at ``t_end_s`` is run again up to :data:`pss.core.simulate.jump.EXTEND` times as long
+    (:func:`pss.core.simulate.jump.extend_until_resolved`); ``judged_to_s`` is the length of the run judged
     and stored."""
     res = {"status": "ok", "reason": "", "t_fail_s": math.nan, "jumped": None, "verdict": "",
            "onset_s": math.nan, "left_s": math.nan, "arrived": "", "destination": "",
@@ -246,7 +246,7 @@ def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
 def onset_steps(spec: dict):
     """One simulator's jump set on one side (``spec['side']`` = +1 or -1), as a generator of batches.
 
-    It drives :func:`pss.core.onset.onset_scan` (the one onset search): it yields a *list* of ``sim``
+    It drives :func:`pss.core.simulate.onset.onset_scan` (the one onset search): it yields a *list* of ``sim``
     specs (one scan or refinement round, to run in parallel) and receives the list of their results,
     so the engine runs, persists and caches every simulation on its own; it returns the search's result:
     status ("ok" jumps somewhere, "no jump", "no verdict"), ``intervals_deg`` [[low, high], ...] (signed
@@ -334,7 +334,7 @@ _AIRPLANES: dict[str, object] = {}
 def _interned(ap):
     """This process's one object for an airplane equal to ``ap`` (same fingerprint: the same repr, so
     the same floats). Every job reaches a worker process with its own unpickled copy of the airplane,
-    and the jump detector's memo of fold states (:func:`pss.core.jump._cached`) is keyed by object
+    and the jump detector's memo of fold states (:func:`pss.core.simulate.jump._cached`) is keyed by object
     identity: without this, each job of a worker recomputed (31 predictor solves each) the fold states
     that the inline path computes once per campaign. Results are unchanged (the memo returns what the
     same computation on an equal airplane gives)."""

@@ -26,7 +26,7 @@ import pandas as pd
 from rich.console import Console
 
 from .. import recording
-from ..core.cycles import cpu_seconds as cycle_cpu_seconds
+from ..core.cycles.families import cpu_seconds as cycle_cpu_seconds
 from ..calibration import shipped_report
 from ..console_table import console_width, render
 from ..paths import UnsafePathError, output_folder

@@ -17,7 +17,7 @@ Schema (angles in degrees, times in seconds; the units are in the key names)::
                                      # inside it; it ends at the first of time_s and |phi| = bank_deg
                                      # (either may be omitted; none: the whole run). window_s: T is
                                      # the older spelling of window: {time_s: T}
-      scan_step_deg: 1.0             # onset search: grid spacing of the first scan (pss.core.onset)
+      scan_step_deg: 1.0             # onset search: grid spacing of the first scan (pss.core.simulate.onset)
       bisection_tol_deg: 0.1
       degree: 5                      # PSS polynomial: 5 = Eq. (16), 9 = Eq. (15)
       dt_out_s: 0.02
@@ -96,7 +96,7 @@ from pydantic import (BaseModel, ConfigDict, Field, ValidationInfo, ValidationEr
 from ..core.errors import PssError
 from ..suggest import did_you_mean
 from ..airplane_file import AirplaneFileError, builtin_names, load_airplane
-from ..core.onset import scan_grid
+from ..core.simulate.onset import scan_grid
 from ..simulators import DEFAULT_CHECKS, NAMES as SIMULATOR_NAMES
 from ..yaml_io import excerpt, load_yaml
 
@@ -653,7 +653,7 @@ class Study(BaseModel):
         return self
 
     def check_scan(self, st: "Settings") -> None:
-        """Raise ``ValueError`` if this study's onset scan grid would be enormous (pss.core.onset)."""
+        """Raise ``ValueError`` if this study's onset scan grid would be enormous (pss.core.simulate.onset)."""
         if not self.critical:
             return
 

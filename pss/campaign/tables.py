@@ -335,7 +335,7 @@ def agreement_table(plan: Plan, store: CaseStore, campaign, names: dict | None =
     maps a setting id to its orbits (``pss/cycles__<sid>.parquet``): the predicted post-jump attractor
     (``pss_attractor``, :func:`predicted_attractor`) is read from it and the candidates; each simulator's
     is ``<model>_destination`` (what the run at its first onset reached: steady, cycle, toward, beyond,
-    diverged; :attr:`pss.core.jump.Verdict.destination`)."""
+    diverged; :attr:`pss.core.simulate.jump.Verdict.destination`)."""
     names = names or {}
     branches = branches or {}
     cycles = cycles or {}

@@ -29,7 +29,7 @@ def run(args) -> None:
     import warnings
 
     from .. import simulation as sim
-    from ..core.integrate import output_grid
+    from ..core.simulate.integrate import output_grid
 
     try:
         output_grid(args.t_end, args.dt_out)  # the integrator's own check of the output grid, pure

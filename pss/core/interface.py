@@ -7,7 +7,7 @@ implementations live in the core:
 
 - :class:`pss.core.predictor.PolynomialPredictor`, for linear aerodynamics: the explicit solution
   curve of the fifth- or ninth-degree polynomial in p (Eqs. 15, 16);
-- :class:`pss.core.appendix_b.AppendixBPredictor`, for derivatives that depend on alpha: the traced
+- :class:`pss.core.appendix_b.predictor.AppendixBPredictor`, for derivatives that depend on alpha: the traced
   solution set of (B1)-(B5).
 
 :func:`predictor_for` picks one for an airplane; it is the one place that asks whether the
@@ -19,15 +19,15 @@ the file's and the full model by name.
 
 Writing a new predictor. Implement the methods of :class:`Predictor` on radians and rad/s:
 
-- ``solve`` returns a :class:`pss.core.solutions.Solutions` (one entry per solution, with its
+- ``solve`` returns a :class:`pss.core.polynomial.solutions.Solutions` (one entry per solution, with its
   stability, its ``segment`` on the predictor's own curve and whether it is on the basic branch);
 - ``branches`` and ``bifurcations`` return objects with the fields of
-  :class:`pss.core.branches.BranchSet`: ``curve`` (with ``basic_segment``), ``labels`` (segment ->
+  :class:`pss.core.polynomial.branches.BranchSet`: ``curve`` (with ``basic_segment``), ``labels`` (segment ->
   numeral), ``points`` (column -> array), ``folds`` (arrays p, da, q, r, beta, dalpha, seg_a, seg_b,
   min_abs_eig, near_q0) and ``hopf`` (arrays p, da, segment, omega, q, r, beta, dalpha);
-- ``critical_controls`` returns one dict per side as :func:`pss.core.critical.critical_controls`;
+- ``critical_controls`` returns one dict per side as :func:`pss.core.polynomial.critical.critical_controls`;
 - ``cycles`` and ``stable_cycles``: the periodic orbits of the gravity-free equations from the
-  predictor's Hopf points (:func:`pss.core.cycles.predictor_cycles`, one implementation for the
+  predictor's Hopf points (:func:`pss.core.cycles.families.predictor_cycles`, one implementation for the
   file's predictors; a predictor without them raises :class:`pss.core.errors.NotSupported`);
 - ``labels`` numbers the branches with :mod:`pss.core.labels` (the curve exposes
   ``basic_segment`` and ``fold_links``), so that every predictor names branches the same way.
@@ -38,7 +38,7 @@ Writing a new predictor. Implement the methods of :class:`Predictor` on radians 
 ``jacobian_kind="eq17"``) raise :class:`pss.core.errors.NotSupported` where an implementation lacks
 them; ``supports(name)`` tells beforehand.
 
-The linear path never imports :mod:`pss.core.appendix_b` (nor scipy.optimize): :func:`predictor_for`
+The linear path never imports :mod:`pss.core.appendix_b.predictor` (nor scipy.optimize): :func:`predictor_for`
 loads it only for an airplane that needs it.
 """
 
@@ -48,7 +48,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from .airplane import Airplane
+from .model.airplane import Airplane
 from .predictor import PolynomialPredictor
 
 #: The optional capabilities a predictor may lack (:meth:`Predictor.supports`).
@@ -76,7 +76,7 @@ class Predictor(Protocol):
 
     def solve(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5, growth: float = ...,
               jacobian_kind: str = "exact"):
-        """Every PSS solution at controls (rad), with stability: a :class:`~pss.core.solutions.Solutions`."""
+        """Every PSS solution at controls (rad), with stability: a :class:`~pss.core.polynomial.solutions.Solutions`."""
 
     def basic_state(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5) -> np.ndarray | None:
         """(p, q, r, dalpha, beta) on the basic branch I (rad/s, rad), or None beyond its fold."""
@@ -95,15 +95,15 @@ class Predictor(Protocol):
                           growth: float = ..., use_attractors: bool = True, cycles: bool = False) -> list[dict]:
         """Critical aileron values for fixed (de, dr) (rad), one dict per side (da > 0, da < 0), with
         the basic branch's Hopf point (``hopf_*``) and, with ``cycles``, where its cycle family
-        bounds the basic state (``cycle_da``, ``cycle_kind``; :func:`pss.core.cycles.hopf_controls`)."""
+        bounds the basic state (``cycle_da``, ``cycle_kind``; :func:`pss.core.cycles.families.hopf_controls`)."""
 
     def cycles(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5):
         """The families of periodic orbits of the gravity-free equations from every Hopf point in
-        ``da_range`` (rad): a :class:`pss.core.cycles.AirplaneCycles` (memoised per setting)."""
+        ``da_range`` (rad): a :class:`pss.core.cycles.families.AirplaneCycles` (memoised per setting)."""
 
     def stable_cycles(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5) -> list:
         """The stable periodic orbits at controls (rad): a list of (5, m) arrays of states along each
-        (:func:`pss.core.cycles.stable_orbits_at`), for the jump rule's references."""
+        (:func:`pss.core.cycles.families.stable_orbits_at`), for the jump rule's references."""
 
     def grid(self, da, de, dr: float = 0.0, *, degree: int = 5, growth: float = ...) -> dict:
         """Every solution on the grid da x de (rad): flat arrays i_da, i_de, da, de, p, q, r, beta,
@@ -122,7 +122,7 @@ class Predictor(Protocol):
         """Optional: Phillips' critical roll rates (positive real roots of Q, Eq. 11), rad/s."""
 
     def certify(self, da, de, dr, degree: int = 5, level: str = "basic", growth: float = ..., **kw):
-        """Optional: prove or refute "no jump" over a box of controls (:mod:`pss.core.certify`)."""
+        """Optional: prove or refute "no jump" over a box of controls (:mod:`pss.core.certify.certificate`)."""
 
 
 def predictor_for(ap: Airplane) -> Predictor:
@@ -140,11 +140,11 @@ def predictor_for(ap: Airplane) -> Predictor:
     -------
     Predictor
         :class:`~pss.core.predictor.PolynomialPredictor` if ``ap.is_linear``, else
-        :class:`~pss.core.appendix_b.AppendixBPredictor`.
+        :class:`~pss.core.appendix_b.predictor.AppendixBPredictor`.
     """
     if ap.is_linear:
         return PolynomialPredictor(ap)
     # imported here, on first need: the linear path (and the command line's start-up) never loads it
-    from .appendix_b import AppendixBPredictor
+    from .appendix_b.predictor import AppendixBPredictor
 
     return AppendixBPredictor(ap)

@@ -1,7 +1,7 @@
 """A least-recently-used memo filled in batches.
 
 :func:`functools.lru_cache` computes one key per call. The predictor's batched entry points
-(:func:`pss.core.bifurcations.prepared_curves`, :func:`pss.core.bifurcations.bifurcations_many`) compute
+(:func:`pss.core.polynomial.bifurcations.prepared_curves`, :func:`pss.core.polynomial.bifurcations.bifurcations_many`) compute
 several keys in one pass (the curves of several elevator values of one airplane share their root
 finding, fold verification and Hopf refinement), so their memo takes a batch of keys, computes the
 missing ones together, and keeps the single-key functions' caches and the batched ones one cache.

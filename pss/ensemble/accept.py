@@ -13,7 +13,7 @@ import math
 from scipy.optimize import brentq
 
 from ..calibration import SPECS
-from ..core.airplane import Airplane
+from ..core.model.airplane import Airplane
 from .sample import member_airplane
 
 #: The PSS statement (calibration target) that is the paper's PSS critical aileron of each airplane; its goal

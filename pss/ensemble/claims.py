@@ -1,7 +1,7 @@
 """The paper's time-history claims of one airplane (pss.validation.paper_cases.CASES) run on one member.
 
 A claim is one case of Figs. 1, 3, 5, 7, 9, 12 with a verdict in the text (``paper_jumped``). A member
-reproduces it when the verdict (:func:`pss.core.jump.verdict`) equals the paper's: "jump" means a jump
+reproduces it when the verdict (:func:`pss.core.simulate.jump.verdict`) equals the paper's: "jump" means a jump
 inside the manoeuvre window (the whole run). A figure-level claim
 (``fig3``) is reproduced when every case of the figure is. The per-case columns of the members table:
 
@@ -14,9 +14,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from ..core.airplane import Airplane
-from ..core.inputs import Schedule
-from ..core.jump import EXTEND, Outcome, References, Verdict, Window, verdict
+from ..core.model.airplane import Airplane
+from ..core.model.inputs import Schedule
+from ..core.simulate.jump import EXTEND, Outcome, References, Verdict, Window, verdict
 from ..simulation import judged, simulate_batch
 from ..simulators import BATCHABLE
 from ..validation.paper_cases import CASES, PaperCase
@@ -69,7 +69,7 @@ def _verdict_columns(prefix: str, v: Verdict, paper_jump: bool) -> dict:
 def _judged_batch(ap: Airplane, scheds, t_end: float, model: str) -> list[Verdict]:
     """The one verdict on each run of a batch (the requested run is the window, the predictor's
     references); the unresolved runs run again together, up to EXTEND times as long (the rule of
-    :func:`pss.core.jump.extend_until_resolved`, batched)."""
+    :func:`pss.core.simulate.jump.extend_until_resolved`, batched)."""
     refs, window = References(ap), Window(float(t_end))
     br = simulate_batch(ap, scheds, t_end=t_end, model=model)
     vs = [verdict(br.trajectories.case(k), s, window, refs) for k, s in enumerate(scheds)]

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ..calibration import SPECS, build_airplane, coefficients
-from ..core.airplane import Airplane
+from ..core.model.airplane import Airplane
 from ..prior_file import AirplanePrior
 
 

@@ -1,7 +1,7 @@
 """JSBSim bridge: export airplane files as JSBSim models and run them.
 
 - :func:`export_jsbsim` writes ``<root>/aircraft/<name>/<name>.xml``;
-- :func:`simulate_jsbsim` runs a model through a :class:`pss.core.inputs.Schedule` and returns
+- :func:`simulate_jsbsim` runs a model through a :class:`pss.core.model.inputs.Schedule` and returns
   the integrators' DataFrame columns plus ``V_fps`` and ``h_ft``.
 """
 

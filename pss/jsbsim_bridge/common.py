@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import contextlib
 
-from ..core.airplane import G_FPS2
+from ..core.model.airplane import G_FPS2
 
 #: Planet: WGS84 equatorial radius, ft; GM so that sea-level gravity is g0.
 PLANET_RADIUS_FT = 20925646.32546

@@ -40,8 +40,8 @@ Lift and pitching moment are increments about trim: CL = CL_trim + CL_alpha (alp
 + CL_de de, Cm = Cm_alpha (alpha - alpha0) + ..., where CL_trim balances the weight in level
 flight at alpha0, V0 and the standard-atmosphere altitude h0 where 0.5 rho V0^2 = qbar0.
 
-Alpha-dependent derivatives (Appendix B; :class:`~pss.core.airplane.AlphaTable`,
-:class:`~pss.core.airplane.AlphaPoly`) are non-dimensionalised with the same factors as above,
+Alpha-dependent derivatives (Appendix B; :class:`~pss.core.model.airplane.AlphaTable`,
+:class:`~pss.core.model.airplane.AlphaPoly`) are non-dimensionalised with the same factors as above,
 applied to every table value or polynomial coefficient (the factors hold V0 and qbar0 fixed;
 only alpha varies). A table becomes a JSBSim ``<table>`` with ``aero/alpha-rad`` as the row
 variable (JSBSim holds the end values outside, as the core does); a polynomial becomes the exact
@@ -64,7 +64,7 @@ Other modelling choices, all written into the XML:
   flight path, so V-dot = 0 in continuous time. It is multiplied by the property
   ``pss/speed-hold`` (1 by default, 0 = off, the airplane then slows down on its own).
 - Controls: declared properties ``fcs/pss-da-rad``, ``fcs/pss-de-rad``, ``fcs/pss-dr-rad``
-  (rad, measured from trim; signs as in :mod:`pss.core.appendix_a`). No actuator dynamics.
+  (rad, measured from trim; signs as in :mod:`pss.core.model.appendix_a`). No actuator dynamics.
 - Mass: ``emptywt`` is written as m * 32.174049 lb because JSBSim converts pounds to slugs with
   its own constant 32.174049; so JSBSim's mass equals the file's weight / 32.174 exactly.
 - No engine (the speed hold replaces thrust) and no landing gear (an empty ground_reactions
@@ -88,7 +88,7 @@ from xml.sax.saxutils import escape
 from ..core.errors import PssError
 from scipy.optimize import brentq
 
-from ..core.airplane import G_FPS2, Airplane, AlphaPoly, AlphaTable
+from ..core.model.airplane import G_FPS2, Airplane, AlphaPoly, AlphaTable
 from .common import (CONTROL_PROPS, PLANET_GM_FT3_S2, PLANET_RADIUS_FT, SPEED_HOLD_PROP, TRIM_PROPS,  # noqa: F401
                      WIND_FORWARD_X, quiet_jsbsim)
 from .common import fmt_float as _f
@@ -559,7 +559,7 @@ def export_jsbsim(airplanes, out_dir: str | os.PathLike) -> list[Path]:
 
     Parameters
     ----------
-    airplanes : iterable of :class:`~pss.core.airplane.Airplane`, built-in names or YAML paths.
+    airplanes : iterable of :class:`~pss.core.model.airplane.Airplane`, built-in names or YAML paths.
     out_dir : directory of the JSBSim root (created if missing).
 
     Returns the written files. Each file is written to a temporary name and renamed, so no

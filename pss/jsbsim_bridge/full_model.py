@@ -44,13 +44,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core.appendix_a import STATE5
+from ..core.model.appendix_a import STATE5
 from ..core.errors import NotSupported
 from . import native as nv
 from .importer import principal_axes
 from .run import quiet_jsbsim
 
-#: State order of the full model (principal axes), that of :data:`pss.core.appendix_a.STATE5`:
+#: State order of the full model (principal axes), that of :data:`pss.core.model.appendix_a.STATE5`:
 #: dalpha = alpha - alpha0 from the trim.
 STATE = STATE5
 #: Finite-difference steps of :meth:`FullModel.jacobian`: alpha, beta in rad; rates as the

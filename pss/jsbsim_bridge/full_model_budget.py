@@ -9,10 +9,10 @@ model, the rule-free departure test, the original model judged both ways, and th
   one-step lag JSBSim itself has (:mod:`pss.jsbsim_bridge.run`).
 - :func:`departure_onset_deg`: the rule-free departure test: the smallest aileron at which the late roll
   rate (mean over the last ``late_s`` of the run) exceeds a threshold (the full model's critical roll
-  rate + 1 rad/s), found by the one onset search (:func:`pss.core.onset.onset_scan`). It needs no PSS
+  rate + 1 rad/s), found by the one onset search (:func:`pss.core.simulate.onset.onset_scan`). It needs no PSS
   destinations, so it judges a run the jump rule cannot.
 - :class:`NativeRuns`: the original model's step runs, each made once and judged by the rule-free test
-  and by the one jump rule (:func:`pss.core.jump.verdict`) with the full model's states as references
+  and by the one jump rule (:func:`pss.core.simulate.jump.verdict`) with the full model's states as references
   (:func:`full_model_references`).
 - :class:`IngredientModel`: the extracted file with chosen parts of the full model added; and
   :func:`error_budget`, which puts it all in one table (``pss error-budget``, and a campaign's
@@ -29,11 +29,13 @@ from typing import Callable
 
 import numpy as np
 
-from ..core import appendix_b, jump
-from ..core.appendix_a import rates5
-from ..core.inputs import Schedule
-from ..core.integrate import Trajectory
-from ..core.onset import DEPARTING, OnsetResult, onset_scan, run_scan
+from ..core.appendix_b import predictor as appendix_b
+
+from ..core.simulate import jump
+from ..core.model.appendix_a import rates5
+from ..core.model.inputs import Schedule
+from ..core.simulate.integrate import Trajectory
+from ..core.simulate.onset import DEPARTING, OnsetResult, onset_scan, run_scan
 from .full_model import FORWARD_STEPS, FullModel
 from .full_model_predictor import FullModelPredictor
 from .native import NativeModel
@@ -236,8 +238,8 @@ def first_onset_deg(departs: Callable[[float], object], lo_deg: float, hi_deg: f
 
     Parameters
     ----------
-    departs : ``f(da_deg)`` -> True (departs / jumps), False, :data:`pss.core.onset.DEPARTING` or None
-        (no verdict), as :func:`pss.core.onset.onset_scan` takes them.
+    departs : ``f(da_deg)`` -> True (departs / jumps), False, :data:`pss.core.simulate.onset.DEPARTING` or None
+        (no verdict), as :func:`pss.core.simulate.onset.onset_scan` takes them.
     lo_deg, hi_deg : the scanned aileron magnitudes, deg (``0 <= lo_deg < hi_deg``).
     step_deg : the scan's grid step, deg; a departing stretch narrower than it may be missed.
     tol_deg : every change of the test's answer is bracketed to this, deg.
@@ -274,7 +276,7 @@ def full_model_references(ap, pr: FullModelPredictor) -> jump.References:
 
     Returns
     -------
-    pss.core.jump.References
+    pss.core.simulate.jump.References
     """
     return jump.References(ap, basic_fn=lambda ap_, da, de, dr, degree: pr.basic_state(da, de, dr),
                            solve_fn=lambda ap_, da, de, dr, degree: pr.solve(da, de, dr), name_branches=False)
@@ -320,7 +322,7 @@ class NativeRuns:
 
     def jumps(self, da_deg: float):
         """The jump rule's answer at ``da_deg``: True (a jump in the window), False, DEPARTING (unresolved,
-        even extended; :func:`pss.core.jump.extend_until_resolved`) or None (no verdict)."""
+        even extended; :func:`pss.core.simulate.jump.extend_until_resolved`) or None (no verdict)."""
         if self.refs is None:
             raise ValueError("NativeRuns: the jump rule needs references")
         sched = Schedule.from_deg(da_deg, self.de_deg, 0.0, None)
@@ -365,7 +367,7 @@ def propulsion_change(model: FullModel, states, controls) -> tuple[float, float]
 # --- the budget -----------------------------------------------------------------------------------------
 #: the rows of :class:`ErrorBudget`, in order; the ingredient rows are named by :data:`INGREDIENT_ROWS`
 ROW_FILE = "extracted file"
-ROW_FILE_CORE = "extracted file (pss.core.appendix_b)"
+ROW_FILE_CORE = "extracted file (pss.core.appendix_b.predictor)"
 ROW_MACH = "file + Mach"
 ROW_THRUST = "file + thrust and engine moments"
 ROW_INTERACTION = "interaction of the ingredients"
@@ -442,7 +444,7 @@ def error_budget(model: FullModel, ap, de_deg: float, da_max_deg: float, *, nati
     the weight terms, against the original model's onset by the jump rule and by the rule-free test.
 
     Rows (see :class:`ErrorBudget`): the extracted file's critical aileron (this continuation, and
-    :mod:`pss.core.appendix_b` as a cross-check); the file with each of :data:`INGREDIENTS` alone; Mach and
+    :mod:`pss.core.appendix_b.predictor` as a cross-check); the file with each of :data:`INGREDIENTS` alone; Mach and
     thrust, which are no ingredients of their own here (the row says why, with the measured propulsive
     change); the interaction of the ingredients; the full model's critical aileron (its basic fold, or
     where the basic branch loses stability); the rule-free departure onset of gravity-free step runs of

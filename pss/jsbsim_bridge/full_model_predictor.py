@@ -1,11 +1,11 @@
 """The PSS predictor of a JSBSim aircraft's full model: every branch, its folds and Hopf points, critical controls.
 
 :class:`FullModelPredictor` is a :class:`pss.core.interface.Predictor` (radians, rad/s): ``solve`` returns
-a :class:`pss.core.solutions.Solutions`, ``branches``/``bifurcations`` a :class:`FullBranchSet` whose
+a :class:`pss.core.polynomial.solutions.Solutions`, ``branches``/``bifurcations`` a :class:`FullBranchSet` whose
 :class:`Curve` cuts every traced branch into segments at its folds and corners, so that
 :mod:`pss.core.labels` numbers them as every other predictor's (I the basic branch, II the one it folds
 into, ...), ``critical_controls`` one :class:`CriticalControls` mapping per side with the keys of
-:func:`pss.core.critical.critical_controls`; the polynomial capabilities raise
+:func:`pss.core.polynomial.critical.critical_controls`; the polynomial capabilities raise
 :class:`pss.core.errors.NotSupported`. :meth:`FullModelPredictor.trace` is the continuation's own
 :class:`~pss.jsbsim_bridge.full_model_branches.BranchSet`. The public way in is
 ``pss.predictor(ap, model="full")`` (:mod:`pss.predictors`).
@@ -16,7 +16,7 @@ lies on a branch already traced:
 
 1. the basic state: the solution at da = 0 reached by Newton from the trim;
 2. every solution of the extracted (Appendix-B) airplane file over the range (points of each of its
-   branches, :func:`pss.core.appendix_b.branches`), when the predictor knows that file;
+   branches, :func:`pss.core.appendix_b.predictor.branches`), when the predictor knows that file;
 3. a multi-start over the box of states (:class:`~pss.jsbsim_bridge.full_model_branches.Box`): roll
    rates across it, alpha and sideslip at a few levels, q and r from the kinematics of a steady roll
    (r = p tan alpha, q = p beta), at the middle and the end of the aileron range.
@@ -30,11 +30,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core import appendix_b
-from ..core import solutions as core_solutions
+from ..core.appendix_b import predictor as appendix_b
+from ..core.polynomial import solutions as core_solutions
 from ..core.errors import NotSupported
 from ..core.labels import label_points
-from ..core.stability import DEFAULT_ATTRACTOR_GROWTH, classify
+from ..core.model.stability import DEFAULT_ATTRACTOR_GROWTH, classify
 from .full_model import FullModel, construction_checks
 from .full_model_branches import Box, Branch, BranchSet, Continuation, Fold, HopfPoint
 
@@ -59,7 +59,7 @@ _SHARED: dict = {}
 
 @dataclass
 class Solutions(core_solutions.Solutions):
-    """Every solution found at one control setting: a :class:`pss.core.solutions.Solutions` (arrays p, q,
+    """Every solution found at one control setting: a :class:`pss.core.polynomial.solutions.Solutions` (arrays p, q,
     r, beta, dalpha, eig, stable, attractor, max_real_eig, near_q0, basic, segment; ``degree`` is 0, the
     full model has no polynomial degree) with ``branch``, the traced branch each lies on, and ``x``."""
 
@@ -130,7 +130,7 @@ def curve_of(bs: BranchSet) -> Curve:
 
 @dataclass(frozen=True)
 class FullBranchSet:
-    """Every branch in an aileron range with the fields of :class:`pss.core.branches.BranchSet` (rad, rad/s).
+    """Every branch in an aileron range with the fields of :class:`pss.core.polynomial.branches.BranchSet` (rad, rad/s).
 
     Attributes
     ----------
@@ -159,7 +159,7 @@ class FullBranchSet:
 class CriticalControls(Mapping):
     """Critical aileron of one side (rad): where the basic branch ends or loses stability.
 
-    A mapping with the keys of :func:`pss.core.critical.critical_controls` (``side``, ``de``, ``dr``,
+    A mapping with the keys of :func:`pss.core.polynomial.critical.critical_controls` (``side``, ``de``, ``dr``,
     ``degree``, ``autorotation``, ``n_solutions_at_zero``, ``other_attractor_at_zero``,
     ``basic_fold_da``, ``basic_fold_p``, ``first_other_stable_da``, ``first_other_stable_p``,
     ``first_other_stable_branch``, and Appendix B's ``basic_end``: "fold", "corner" or "") plus ``critical_da``, ``critical_kind``, ``critical_p`` and
@@ -217,7 +217,7 @@ class CriticalControls(Mapping):
                     basic_trace_end=self.end_kind, **self._hopf_row())
 
     def _hopf_row(self) -> dict:
-        """The keys of :data:`pss.core.cycles.HOPF_KEYS`: the Hopf point where the basic branch loses
+        """The keys of :data:`pss.core.cycles.families.HOPF_KEYS`: the Hopf point where the basic branch loses
         stability (its critical control when ``critical_kind`` is "hopf-smooth" or "hopf-kink"), with
         neither its Lyapunov coefficient nor its cycles computed (the full model has no periodic orbits
         yet): ``hopf_kind`` and ``cycle_kind`` "not computed" there, "none" without a Hopf point."""
@@ -254,7 +254,7 @@ class FullModelPredictor:
     """PSS predictor of a JSBSim aircraft from JSBSim's own forces and moments (see the module docstring).
 
     A :class:`pss.core.interface.Predictor`: ``solve`` returns a :class:`Solutions` (a
-    :class:`pss.core.solutions.Solutions`), ``branches``/``bifurcations`` a :class:`FullBranchSet`,
+    :class:`pss.core.polynomial.solutions.Solutions`), ``branches``/``bifurcations`` a :class:`FullBranchSet`,
     ``critical_controls`` one :class:`CriticalControls` mapping per side; :meth:`trace` is the
     continuation's own branch set. ``degree`` and ``growth`` are accepted and ignored (no polynomial;
     stability is every eigenvalue with a negative real part, ``attractor`` uses the core's growth rule on
@@ -610,7 +610,7 @@ class FullModelPredictor:
                           degree: int = 5, growth: float = DEFAULT_ATTRACTOR_GROWTH,
                           use_attractors: bool = True) -> list[CriticalControls]:
         """One :class:`CriticalControls` per side of ``da_range`` (rad) that holds aileron of that sign (a
-        mapping with the keys of :func:`pss.core.critical.critical_controls`). The first other stable state
+        mapping with the keys of :func:`pss.core.polynomial.critical.critical_controls`). The first other stable state
         is a stable one (every eigenvalue with negative real part) whatever ``use_attractors`` says."""
         lo, hi = (float(v) for v in da_range)
         out = []

@@ -22,7 +22,7 @@ Recipe (each step recorded in the file's provenance):
    ``pss/alphadot-rad_sec`` (they would otherwise leak into M_q, M_alpha and M_de, because
    ``run_ic`` evaluates alpha-dot from the state) and differenced on their own (M_alphadot).
 4. Per alpha of the grid (principal, absolute): z_alpha and M_alpha are secant slopes about trim
-   (the Appendix-B convention of :mod:`pss.core.appendix_a`); every other derivative is a central
+   (the Appendix-B convention of :mod:`pss.core.model.appendix_a`); every other derivative is a central
    difference at that alpha and beta = 0. The force terms are those of (A4) and (A5):
    Z = (F_z cos a - F_x sin a)/(m V) and Y = (-F_x cos a sin b + F_y cos b - F_z sin a sin b)/(m V).
 5. A derivative whose values over the grid vary by more than :data:`VARIES` of its largest
@@ -50,10 +50,10 @@ from pathlib import Path
 import numpy as np
 
 from ..airplane_file import airplane_to_dict, parse_airplane, write_airplane_file
-from ..core.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
+from ..core.model.airplane import G_FPS2, Airplane, AlphaTable, Derivatives, Geometry, check_inertia
 from ..core.errors import PssError
-from ..core.inputs import Schedule
-from ..core.integrate import integrate_batch
+from ..core.model.inputs import Schedule
+from ..core.simulate.integrate import integrate_batch
 from ..time_history import frame
 from . import native as nv
 from .common import quiet_jsbsim
@@ -301,7 +301,7 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
     Returns
     -------
     ImportResult
-        ``airplane`` (the extracted :class:`~pss.core.airplane.Airplane`: principal axes, radians,
+        ``airplane`` (the extracted :class:`~pss.core.model.airplane.Airplane`: principal axes, radians,
         Appendix-B tables in alpha), ``data`` (the file's contents as written), ``checks`` (trim
         residual, rigid-body and step checks, each with its measured value and limit), ``missing_terms``
         (what the equations cannot hold, with its size against its reference), ``warnings``, ``root``

@@ -59,7 +59,7 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from ..core.errors import PssError
-from ..core.integrate import DIVERGENCE_BOUND
+from ..core.simulate.integrate import DIVERGENCE_BOUND
 from ..yaml_io import load_yaml
 from .common import (DEFAULT_INTEGRATOR, DEFAULT_RATE_HZ, INTEGRATOR_CODES, PLANET_GM_FT3_S2, PLANET_RADIUS_FT,
                      WIND_FORWARD_X, JSBSimError, quiet_jsbsim)

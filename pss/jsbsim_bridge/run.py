@@ -26,10 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core.airplane import Airplane
-from ..core.inputs import Schedule
-from ..core.integrate import DIVERGENCE_BOUND, Trajectory
-from ..core.jump import bank_times
+from ..core.model.airplane import Airplane
+from ..core.model.inputs import Schedule
+from ..core.simulate.integrate import DIVERGENCE_BOUND, Trajectory
+from ..core.simulate.jump import bank_times
 from ..airplane_file import safe_name
 from ..paths import inside
 from .common import (CONTROL_PROPS, DEFAULT_INTEGRATOR, DEFAULT_RATE_HZ, INTEGRATOR_CODES, PLANET_RADIUS_FT,
@@ -145,7 +145,7 @@ def run_loop(fdm, schedule: Schedule, t_end: float, dt_out: float, rate_hz: floa
 
     Returns ``(samples, t_diverged)``: samples (n, 10) in the order of :data:`COLUMNS` (angles in
     rad, phi wrapped as JSBSim gives it), cut after the first sample that is non-finite or has a
-    body rate beyond :data:`pss.core.integrate.DIVERGENCE_BOUND`; ``t_diverged`` is that sample's
+    body rate beyond :data:`pss.core.simulate.integrate.DIVERGENCE_BOUND`; ``t_diverged`` is that sample's
     time, or NaN. Controls are set before each step to the schedule's value at the step's start
     time. Property nodes are resolved once, so the loop does no name look-ups.
     """
@@ -206,7 +206,7 @@ def sample_run(fdm, setters, values, getters, n_out: int, k: int, dt_out: float,
 def jsbsim_trajectory(data: np.ndarray, ap: Airplane, model: str, schedule: Schedule,
                       t_div: float) -> tuple[Trajectory, dict]:
     """The one conversion of JSBSim rows (t, p, q, r, alpha, beta, phi, theta rad, V, h) to the
-    integrators' states: a :class:`pss.core.integrate.Trajectory` (x in rad/s and rad, dalpha =
+    integrators' states: a :class:`pss.core.simulate.integrate.Trajectory` (x in rad/s and rad, dalpha =
     alpha - ``ap.alpha0``, phi unwrapped so whole rolls count) and the extra outputs
     {"V_fps": ..., "h_ft": ...} (ft/s, ft)."""
     t = data[:, 0].copy()
@@ -278,7 +278,7 @@ def simulate_jsbsim(ap: Airplane, schedule: Schedule, t_end: float, dt_out: floa
     phi_deg, theta_deg (deg; alpha is the total, principal-axis angle of attack; phi is
     unwrapped so whole rolls count), V_fps (true airspeed) and h_ft (altitude above sea level);
     ``df.attrs["bank_times"]`` maps 90, 180, 270, 360 to the first time |phi| reaches that many
-    degrees, NaN if never (:func:`pss.core.jump.bank_times`, the integrators' definition).
+    degrees, NaN if never (:func:`pss.core.simulate.jump.bank_times`, the integrators' definition).
     """
     data, t_div = run_jsbsim(ap, schedule, t_end, dt_out, speed_hold, rate_hz, integrator)
     # JSBSim wraps phi to (-180, 180]; unwrap it so that whole rolls count, as the integrators do

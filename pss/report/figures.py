@@ -19,7 +19,7 @@ import pandas as pd  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 import matplotlib.patches  # noqa: E402,F401
 
-from ..core.jump import bank_times  # noqa: E402
+from ..core.simulate.jump import bank_times  # noqa: E402
 from ..simulators import SIMULATORS, base_of  # noqa: E402
 
 R2D = 180.0 / math.pi

@@ -65,7 +65,7 @@ def rates_in_degps(text: str) -> str:
     """A jump detector's text as the report shows it: ``p=2.34 rad/s`` -> ``p = 134 deg/s`` (p in deg/s,
     as every plot), and its scaled distances with their unit (``distance 1.59`` -> ``distance 1.59
     units``, ``oscillating +-0.95`` -> ``oscillating +-0.95 units``; one unit of the jump rule is 1 rad/s
-    of p or 0.2 rad of alpha or beta, :mod:`pss.core.jump`)."""
+    of p or 0.2 rad of alpha or beta, :mod:`pss.core.simulate.jump`)."""
     text = re.sub(r"p=(-?[0-9.]+) rad/s", lambda m: f"p = {float(m.group(1)) * R2D:.0f} deg/s", str(text))
     return re.sub(r"(distance|oscillating \+-)\s?([0-9.]+)(?![0-9.]| unit)", lambda m: f"{m.group(1)}"
                   f"{' ' if m.group(1) == 'distance' else ''}{m.group(2)} units", text)

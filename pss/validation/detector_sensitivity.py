@@ -4,7 +4,7 @@
 
 Every explicit time history of the paper (:data:`pss.validation.paper_cases.CASES`) is simulated
 once per model (Appendix A and gravity-free; JSBSim with ``--jsbsim``), then judged by
-:func:`pss.core.jump.verdict` with the rule's defaults and with each of ``leave``, ``arrive``,
+:func:`pss.core.simulate.jump.verdict` with the rule's defaults and with each of ``leave``, ``arrive``,
 ``envelope``, ``dwell`` and ``average_s`` halved and doubled (the others at their defaults). The
 window is the one :func:`pss.validation.paper_cases.run_cases` uses (360 deg of bank for Fig. 9,
 the plotted run otherwise). The table has one row per (case, model): the default verdict and, per
@@ -29,9 +29,10 @@ import pandas as pd
 from rich.progress import Progress
 
 from ..airplane_file import builtin_names, load_airplane
-from ..core import jump, predictor
-from ..core.inputs import Schedule
-from ..core.integrate import integrate
+from ..core import predictor
+from ..core.simulate import jump
+from ..core.model.inputs import Schedule
+from ..core.simulate.integrate import integrate
 from ..paths import atomic_write
 from ..simulation import run
 from ..simulators import BATCHABLE

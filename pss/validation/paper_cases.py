@@ -28,8 +28,8 @@ import pandas as pd
 
 from ..airplane_file import builtin_names, load_airplane
 from ..campaign.schema import load_campaign
-from ..core.inputs import Schedule
-from ..core.jump import Window
+from ..core.model.inputs import Schedule
+from ..core.simulate.jump import Window
 from ..simulation import judged, run
 from ..simulators import BATCHABLE
 

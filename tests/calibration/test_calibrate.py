@@ -23,8 +23,8 @@ from pss.calibration.files import same_file
 from pss.airplane_file import builtin_path, load_airplane
 from pss.cli import main as cli_main
 from pss.core import predictor as pr
-from pss.core.airplane import G_FPS2
-from pss.core.pss_equations import classical_critical_aileron
+from pss.core.model.airplane import G_FPS2
+from pss.core.model.pss_equations import classical_critical_aileron
 
 D2R = math.pi / 180.0
 RANGE = (-85 * D2R, 85 * D2R)

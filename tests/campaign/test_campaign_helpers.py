@@ -48,7 +48,7 @@ def planted_run(ap, t, x=None):
     """A stand-in simulation: zero states at times ``t`` (or the given (7, nt) states ``x``)."""
     import numpy as np
 
-    from pss.core.integrate import Trajectory
+    from pss.core.simulate.integrate import Trajectory
     from pss.simulation import SimulationResult
 
     x = np.zeros((7, len(t))) if x is None else x
@@ -59,7 +59,7 @@ def planted_verdict(jumped: bool, onset_s: float = 0.5):
     """A stand-in verdict: a jump at ``onset_s`` inside the window, or no jump."""
     import math
 
-    from pss.core.jump import Outcome, Verdict
+    from pss.core.simulate.jump import Outcome, Verdict
 
     return Verdict(Outcome.JUMP if jumped else Outcome.NO_JUMP, onset_s if jumped else math.nan, math.nan,
                    1.0, math.nan, "", "", False, "")

@@ -208,9 +208,9 @@ def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(f16_35000_m06):
     near 13 MiB here, its caps at ~100 MB for a forced worst case)."""
     import tracemalloc
 
-    from pss.core import jump
-    from pss.core.inputs import Schedule
-    from pss.core.integrate import Trajectory
+    from pss.core.simulate import jump
+    from pss.core.model.inputs import Schedule
+    from pss.core.simulate.integrate import Trajectory
 
     ap = f16_35000_m06
     da = math.radians(4.0)

@@ -19,7 +19,7 @@ TYPED = [("pss.airplane_file", "AirplaneFileError"), ("pss.campaign.schema", "Ca
          ("pss.yaml_io", "YamlError"), ("pss.cli.common", "UsageError"), ("pss.paths", "UnsafePathError"),
          ("pss.prior_file", "PriorError"), ("pss.jsbsim_bridge.native", "AdapterError"),
          ("pss.jsbsim_bridge.export", "ExportError"), ("pss.jsbsim_bridge.importer", "ImportCheckError"),
-         ("pss.campaign.store", "StoreError"), ("pss.core.certify", "NotCertifiable"),
+         ("pss.campaign.store", "StoreError"), ("pss.core.certify.certificate", "NotCertifiable"),
          ("pss.api", "LinearOnlyError"), ("pss.campaign.diff", "DiffError")]
 #: errors that callers caught as ValueError before they became PssErrors (the new ones are not)
 NEW = {"UsageError", "DiffError"}
@@ -42,7 +42,7 @@ def test_every_typed_error_is_a_pss_error_and_still_a_value_error(module, name):
 
 def test_optional_capabilities_are_not_supported_errors():
     from pss.api import LinearOnlyError
-    from pss.core.certify import NotCertifiable
+    from pss.core.certify.certificate import NotCertifiable
 
     for cls in (LinearOnlyError, NotCertifiable):
         assert issubclass(cls, NotSupported) and issubclass(cls, NotImplementedError)

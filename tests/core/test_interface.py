@@ -15,7 +15,9 @@ import numpy as np
 import pytest
 
 import pss
-from pss.core import appendix_b, critical, solutions
+from pss.core.appendix_b import predictor as appendix_b
+from pss.core.polynomial import critical
+from pss.core.polynomial import solutions
 from pss.core.errors import NotSupported, PssError
 from pss.core.interface import CAPABILITIES, Predictor, predictor_for
 from pss.core.predictor import PolynomialPredictor
@@ -82,7 +84,7 @@ def test_the_linear_path_imports_neither_appendix_b_nor_scipy_optimize():
     code = ("import sys, pss; ap = pss.load_airplane('A');"
             "pss.bifurcations(ap, [0, 2], da_deg=(-30, 30)); pss.critical_controls(ap);"
             "pss.solve(ap, 6.0, label=True); pss.branches(ap, degree=9);"
-            "print('pss.core.appendix_b' in sys.modules, 'scipy.optimize' in sys.modules)")
+            "print('pss.core.appendix_b.predictor' in sys.modules, 'scipy.optimize' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True,
                          env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     assert out.stdout.split() == ["False", "False"]

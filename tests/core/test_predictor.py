@@ -16,11 +16,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.polynomial import polynomial as npoly
 
-from pss.core import appendix_a as eom
+from pss.core.model import appendix_a as eom
 from pss.core import predictor as pr
-from pss.core import pss_equations as pe
-from pss.core.roots import real_roots
-from pss.core.stability import hurwitz_stable
+from pss.core.model import pss_equations as pe
+from pss.core.polynomial.roots import real_roots
+from pss.core.model.stability import hurwitz_stable
 from tests.conftest import airplanes
 
 SETTINGS = settings(max_examples=25, deadline=None)
@@ -46,7 +46,7 @@ def test_every_solution_satisfies_all_five_pss_equations(ap, da, de, dr, degree)
     roots next to Q = 0 are ill-conditioned (the state is ~1/Q): taken from the polynomial alone
     they reached 2.2e-10 here and 1.2e-9 once in a worktree (an 'H', da = 0.5, de = 0.0951), because
     the rounding of N's coefficients moves them ~1e-13; solve() now polishes every root on Eq. (12)
-    itself (pss.core.curve.polish_on_equations), which brings them to ~1e-12."""
+    itself (pss.core.polynomial.curve.polish_on_equations), which brings them to ~1e-12."""
     sol = pr.solve(ap, da, de, dr, degree)
     assert len(sol) >= 1  # an odd-degree real polynomial always has a real root
     assert max_scaled_residual(ap, sol, 0.0 if degree == 5 else 1.0) < 1e-9

@@ -230,10 +230,10 @@ def test_report_imports_no_simulator_and_no_predictor():
     import pss
 
     forbidden = ("pss.simulation", "pss.api", "pss.calibration", "pss.ensemble", "pss.validation", "pss.campaign",
-                 "pss.jsbsim_bridge", "pss.gravity_dominance", "pss.core.predictor", "pss.core.integrate",
-                 "pss.core.solutions", "pss.core.branches", "pss.core.bifurcations", "pss.core.critical",
-                 "pss.core.curve", "pss.core.grid", "pss.core.appendix_a", "pss.core.appendix_b",
-                 "pss.core.pss_equations", "pss.core.onset", "pss.core.stability")
+                 "pss.jsbsim_bridge", "pss.gravity_dominance", "pss.core.predictor", "pss.core.simulate.integrate",
+                 "pss.core.polynomial.solutions", "pss.core.polynomial.branches", "pss.core.polynomial.bifurcations", "pss.core.polynomial.critical",
+                 "pss.core.polynomial.curve", "pss.core.polynomial.grid", "pss.core.model.appendix_a", "pss.core.appendix_b.predictor",
+                 "pss.core.model.pss_equations", "pss.core.simulate.onset", "pss.core.model.stability")
     root = Path(pss.__file__).parent
     for f in sorted((root / "report").glob("*.py")):
         for node in ast.walk(ast.parse(f.read_text())):

@@ -1,6 +1,6 @@
 """Appendix B through JSBSim: alpha-dependent derivatives exported as functions of aero/alpha-rad.
 
-Expected values: the core's derivative functions (pss.core.airplane.AlphaTable / AlphaPoly) times
+Expected values: the core's derivative functions (pss.core.model.airplane.AlphaTable / AlphaPoly) times
 the export's documented non-dimensionalisation, and the independent (A1)-(A7) integration of the
 same airplane (scipy DOP853 on rhs7) for a small-amplitude run, as in tests/jsbsim_bridge/test_jsbsim_run.py.
 """
@@ -18,8 +18,8 @@ jsbsim = pytest.importorskip("jsbsim")
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from pss.airplane_file import load_airplane  # noqa: E402
-from pss.core.appendix_a import rhs7  # noqa: E402
-from pss.core.inputs import Schedule  # noqa: E402
+from pss.core.model.appendix_a import rhs7  # noqa: E402
+from pss.core.model.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import simulate_jsbsim  # noqa: E402
 from pss.jsbsim_bridge import export as ex  # noqa: E402
 from pss.jsbsim_bridge.run import build_fdm, quiet_jsbsim, set_trim_ic  # noqa: E402

@@ -17,8 +17,8 @@ import pytest
 
 pytest.importorskip("jsbsim")
 
-from pss.core import appendix_b as B  # noqa: E402
-from pss.core.appendix_a import rates5  # noqa: E402
+from pss.core.appendix_b import predictor as B  # noqa: E402
+from pss.core.model.appendix_a import rates5  # noqa: E402
 from pss.jsbsim_bridge import importer as imp  # noqa: E402
 
 
@@ -41,7 +41,7 @@ def test_f16_fold_next_to_a_corner_is_found_on_both_sides(tmp_path):
     ends = {r["side"]: r["basic_fold_da"] for r in cc}
     assert np.isfinite(ends[1]) and ends[1] == pytest.approx(-ends[-1], rel=1e-9)
     assert all(r["basic_end"] == "fold" for r in cc)
-    # the end is a fold: a zero eigenvalue of the exact Jacobian there (the criterion of core/folds.py)
+    # the end is a fold: a zero eigenvalue of the exact Jacobian there (the criterion of core/polynomial/folds.py)
     f = min((f for f in c.folds if f["p"] > 0), key=lambda f: abs(f["da"] - ends[1]))
     red = B.reduce_pa(ap, np.array([f["p"]]), np.array([f["dalpha"]]), de, 0.0, 0.0)
     J = B.jacobian(ap, f["p"], red["q"][0], red["r"][0], f["dalpha"], red["beta"][0], f["da"], de, 0.0, 0.0)

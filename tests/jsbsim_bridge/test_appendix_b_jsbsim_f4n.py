@@ -6,7 +6,7 @@ of (B1)-(B3) singular but consistent there); it used to be cut in two there (no 
 deg exactly one basic solution, on one segment, solving the five equations (A1)-(A5) (scaled
 residual, an identity), and its roll rate continuous across the three (the branch is monotone,
 so p moves by less than 0.01 rad/s over 0.02 deg of aileron: dp/dda ~ 0.2 rad/s per deg there).
-The small-table version of each defect is tests/core/test_appendix_b_trim_crossing.py.
+The small-table version of each defect is tests/core/appendix_b/test_appendix_b_trim_crossing.py.
 """
 
 import math
@@ -16,7 +16,7 @@ import pytest
 
 pytest.importorskip("jsbsim")
 
-from pss.core import appendix_b as B  # noqa: E402
+from pss.core.appendix_b import predictor as B  # noqa: E402
 from pss.jsbsim_bridge import importer as imp  # noqa: E402
 
 

@@ -16,7 +16,7 @@ import pytest
 
 jsbsim = pytest.importorskip("jsbsim")
 
-from pss.core.inputs import Schedule  # noqa: E402
+from pss.core.model.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import importer as imp  # noqa: E402
 from pss.jsbsim_bridge import native as nv  # noqa: E402
 from pss.jsbsim_bridge.full_model import FullModel  # noqa: E402
@@ -157,7 +157,7 @@ def test_the_full_model_is_a_predictor_and_refuses_the_polynomial_capabilities(f
 
 
 def test_solve_is_a_core_solution_list_numbered_like_the_branch_diagram(f16):
-    from pss.core.solutions import Solutions as CoreSolutions
+    from pss.core.polynomial.solutions import Solutions as CoreSolutions
 
     da = math.radians(20.0)
     s = f16.solve(da, 0.0)
@@ -198,7 +198,7 @@ def test_branch_set_has_the_interface_fields_and_the_basic_fold_joins_I_to_II(f1
 
 
 def test_critical_controls_answer_with_the_core_keys(f16):
-    from pss.core import appendix_b
+    from pss.core.appendix_b import predictor as appendix_b
 
     crit = f16.critical_controls(0.0, 0.0, RANGE)[0]
     assert crit["side"] == 1 and crit["basic_fold_da"] == crit.da_fold

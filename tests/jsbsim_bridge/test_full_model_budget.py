@@ -2,7 +2,7 @@
 tests; and the original model judged by both.
 
 Two identities, each against code the decomposition does not share: with no ingredient the equations are
-the extracted file's, so the continuation must find the basic fold that :mod:`pss.core.appendix_b` (rows
+the extracted file's, so the continuation must find the basic fold that :mod:`pss.core.appendix_b.predictor` (rows
 of constant alpha, exact roots in p) finds; with all four the rates are the full model's. The onset
 searches are checked against tests whose answer is known exactly; the original model's runs against the
 fold of its full model (below it the run stays, well above it the run jumps, by both tests).
@@ -17,10 +17,10 @@ import pytest
 
 jsbsim = pytest.importorskip("jsbsim")
 
-from pss.core import appendix_b  # noqa: E402
+from pss.core.appendix_b import predictor as appendix_b  # noqa: E402
 from pss.jsbsim_bridge import importer as imp  # noqa: E402
 from pss.jsbsim_bridge.full_model import FullModel  # noqa: E402
-from pss.core.onset import DEPARTING  # noqa: E402
+from pss.core.simulate.onset import DEPARTING  # noqa: E402
 from pss.jsbsim_bridge.full_model_budget import (INGREDIENTS, IngredientModel, NativeRuns,  # noqa: E402
                                                  departure_onset_deg, first_onset_deg, full_model_references,
                                                  propulsion_change, simulate_full_model)
@@ -80,7 +80,7 @@ def test_first_onset_is_the_threshold_of_a_known_test():
     on2, res2 = first_onset_deg(lambda d: 10.2 <= d <= 12.9 or d >= 30.0, 0.0, 40.0, step_deg=1.0, tol_deg=0.05)
     assert 10.2 <= on2 <= 10.25 + 1e-9 and len(res2.intervals) == 2
     assert math.isnan(first_onset_deg(lambda d: False, 0.0, 40.0, step_deg=4.0)[0])
-    # an unresolved run counts as no jump within the window (pss.core.onset)
+    # an unresolved run counts as no jump within the window (pss.core.simulate.onset)
     assert 20.0 <= first_onset_deg(lambda d: True if d >= 20 else DEPARTING if d >= 15 else False,
                                    0.0, 40.0, 1.0, 0.05)[0] <= 20.05 + 1e-9
 

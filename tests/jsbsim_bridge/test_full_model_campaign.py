@@ -36,9 +36,9 @@ def test_a_run_that_settles_on_a_stable_full_model_state_is_judged_a_jump_to_it(
     states come from the full model's equations (their residuals are checked), not from the rule."""
     pytest.importorskip("jsbsim")
     from pss.campaign.jobs import judge
-    from pss.core import jump
-    from pss.core.inputs import Schedule
-    from pss.core.integrate import Trajectory
+    from pss.core.simulate import jump
+    from pss.core.model.inputs import Schedule
+    from pss.core.simulate.integrate import Trajectory
     from pss.jsbsim_bridge import importer as imp
     from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor
 

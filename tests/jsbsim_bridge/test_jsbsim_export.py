@@ -16,7 +16,7 @@ import pytest
 jsbsim = pytest.importorskip("jsbsim")
 
 from pss.airplane_file import AirplaneFileError, builtin_names, load_airplane  # noqa: E402
-from pss.core.airplane import G_FPS2  # noqa: E402
+from pss.core.model.airplane import G_FPS2  # noqa: E402
 from pss.jsbsim_bridge import export as ex  # noqa: E402
 from pss.jsbsim_bridge.run import build_fdm, quiet_jsbsim, set_trim_ic  # noqa: E402
 
@@ -75,7 +75,7 @@ def _xml_coefficients(text: str) -> dict[str, float]:
 
 def _rate_terms(ap):
     """``ap`` with every optional force rate term of issue 13 non-zero (f16-like sizes, see
-    tests/core/test_rate_terms.py)."""
+    tests/core/model/test_rate_terms.py)."""
     return ap.with_derivatives(z_q=-0.06, z_alphadot=-0.03, y_p=0.02, y_r=0.05)
 
 

@@ -12,7 +12,7 @@ import pytest
 
 jsbsim = pytest.importorskip("jsbsim")
 
-from pss.core.inputs import Schedule  # noqa: E402
+from pss.core.model.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import importer as imp  # noqa: E402
 from pss.jsbsim_bridge import native as nv  # noqa: E402
 
@@ -138,7 +138,7 @@ def test_rate_terms_are_the_shipped_lift_terms(f15):
 
     ap = pss.load_airplane(out)
     g, d = ap.geometry, ap.derivatives
-    from pss.core.airplane import G_FPS2
+    from pss.core.model.airplane import G_FPS2
 
     mV = g.weight_lb / G_FPS2 * ap.speed_fps  # the file's weight is JSBSim's mass times G_FPS2
     k = ap.qbar_psf * g.wing_area_ft2 * g.chord_ft / (2 * ap.speed_fps) / mV

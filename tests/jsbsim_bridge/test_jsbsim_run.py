@@ -1,7 +1,7 @@
 """JSBSim runs (issue 5): trim, small-amplitude agreement with Appendix A, speed hold, quiet console.
 
 Expected values come from the issue's acceptance numbers (trim, 0.5 % speed band), from an
-independent integration of (A1)-(A7) (pss.core.appendix_a.rhs7 with scipy's DOP853 at 1e-11),
+independent integration of (A1)-(A7) (pss.core.model.appendix_a.rhs7 with scipy's DOP853 at 1e-11),
 from the documented drag model, or from exact identities.
 """
 
@@ -18,9 +18,9 @@ jsbsim = pytest.importorskip("jsbsim")
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from pss.airplane_file import builtin_names, load_airplane  # noqa: E402
-from pss.core.airplane import G_FPS2  # noqa: E402
-from pss.core.appendix_a import rhs7  # noqa: E402
-from pss.core.inputs import Schedule  # noqa: E402
+from pss.core.model.airplane import G_FPS2  # noqa: E402
+from pss.core.model.appendix_a import rhs7  # noqa: E402
+from pss.core.model.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import simulate_jsbsim  # noqa: E402
 from pss.jsbsim_bridge import export as ex  # noqa: E402
 from pss.jsbsim_bridge.run import COLUMNS, build_fdm, quiet_jsbsim, set_trim_ic  # noqa: E402
@@ -167,7 +167,7 @@ def test_dt_out_must_be_whole_steps():
 
 def _worker(name):
     from pss.airplane_file import load_airplane
-    from pss.core.inputs import Schedule
+    from pss.core.model.inputs import Schedule
     from pss.jsbsim_bridge import simulate_jsbsim
 
     return float(simulate_jsbsim(load_airplane(name), Schedule.from_deg(da_deg=2.0), 1.0)["p"].iloc[-1])

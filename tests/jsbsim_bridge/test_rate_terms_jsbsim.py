@@ -20,13 +20,13 @@ jsbsim = pytest.importorskip("jsbsim")
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from pss.airplane_file import load_airplane  # noqa: E402
-from pss.core.appendix_a import rhs7  # noqa: E402
-from pss.core.inputs import Schedule  # noqa: E402
+from pss.core.model.appendix_a import rhs7  # noqa: E402
+from pss.core.model.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import export as ex  # noqa: E402
 from pss.jsbsim_bridge import simulate_jsbsim  # noqa: E402
 
 T1 = Path(__file__).resolve().parents[1] / "data" / "fighter_test.yaml"
-#: f16-like sizes (the f16 import at 20,000 ft measures |z_q| ~ 0.05), as tests/core/test_rate_terms.py.
+#: f16-like sizes (the f16 import at 20,000 ft measures |z_q| ~ 0.05), as tests/core/model/test_rate_terms.py.
 TERMS = dict(z_q=-0.06, z_alphadot=-0.03, y_p=0.02, y_r=0.05)
 #: 1 % of each channel's peak. Reasoning of tests/jsbsim_bridge/test_jsbsim_run.py (SMALL_DA_TOL: small-angle
 #: weight term of (A4), JSBSim's gravity at altitude, second-order kinematics, AB3 at 200 Hz), plus
@@ -88,7 +88,7 @@ def test_alpha_table_rate_terms_are_jsbsim_functions_of_alpha():
     m V y_r(alpha) r at JSBSim's alpha (scaled by its qbar / qbar0 and V0 / V, which the
     coefficients hold fixed). Tolerance 1e-9 relative: rounding in the coefficient scaling and in
     JSBSim's table lookup only (as tests/jsbsim_bridge/test_appendix_b_jsbsim.py)."""
-    from pss.core.airplane import G_FPS2, AlphaTable
+    from pss.core.model.airplane import G_FPS2, AlphaTable
     from pss.jsbsim_bridge.run import build_fdm, quiet_jsbsim, set_trim_ic
 
     a = tuple(np.radians([-20.0, 0.0, 10.0, 30.0]))

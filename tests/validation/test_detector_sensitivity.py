@@ -3,7 +3,7 @@ is a measurement for the report, not a test)."""
 
 from __future__ import annotations
 
-from pss.core import jump
+from pss.core.simulate import jump
 from pss.validation import detector_sensitivity as ds
 from pss.validation import paper_cases as pc
 

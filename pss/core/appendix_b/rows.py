@@ -1,0 +1,500 @@
+"""Appendix B tracing by rows of constant alpha: exact polynomial roots in p, joined into lines.
+
+At a fixed angle of attack every derivative of (B1)-(B5) is a number, and every coefficient of
+(B1)-(B4) in the unknowns (q, r, beta, da), and every constant term, is affine in p (the p terms
+are p q, p r, p beta, p (sin alpha0 + dalpha), N_p p, L_p p). So the pole-free curve function H
+of :func:`pss.core.appendix_b.predictor.reduce_pa` is, on each row alpha = const, a POLYNOMIAL in p:
+D (the 4x4 determinant) and the Cramer numerators N_i have degree <= 4, G D has degree <= 5 and
+G D^2 (q r term) degree <= 9. Its coefficients are computed exactly to rounding, all rows at
+once: the system is built by :func:`pss.core.appendix_b.predictor._affine_system` at p = 0 and p = 1
+(checked affine at a third p), evaluated at :data:`N_NODES` points S e^(2 pi i j / N_NODES) of
+a circle (complex 4x4 solves) and interpolated by one FFT (perfectly conditioned on the circle;
+N_NODES > 9 = the degree bound, so there is no aliasing). Every real root of every row is then
+an eigenvalue of the companion matrix (batched over all rows; in w = p^2 when H is even in p,
+which it is for dr = 0: the diagram's odd symmetry p -> -p is then exact in the roots).
+
+Joining rows (why no branch is missed between rows). All roots, complex ones included, are
+matched between neighbouring rows by mutual nearest neighbours in w = z / (S + |z|) (a chart of
+the Riemann sphere, so that a root passing through infinity is tracked too). A band between two
+rows is ACCEPTED only when the matching is a bijection, every real root and every complex root
+near the real axis (|Im w| <= 3 times its displacement) moved by less than a third of its
+distance to every other root at both rows, and real roots are matched to real roots. Any other
+band is cut into :data:`SPLIT` bands (new rows, batched), down to :data:`W_MIN` rad of alpha.
+What this guarantees, and what it does not:
+- at every accepted band the number of real roots is accounted for: each real root of a row
+  continues to a real root of the next, so every real solution at every row lies on a line;
+- a turning point in alpha (two real roots merging into a conjugate pair, e.g. the basic branch
+  at p = 0) makes its band fail until it is W_MIN wide; there the two real roots without a
+  continuation are joined to each other (adjacent in p among all real roots of the row),
+  spanning ~sqrt(W_MIN) in p;
+- a node (two arcs of the curve crossing in the (p, alpha) plane: where the 4x4 system is
+  singular but consistent, da = 0/0, the two arcs carry different states and are different
+  branches that merely project onto one point) also fails its band down to W_MIN; there each root
+  is carried along its line's slope to the next row before matching, so both arcs go straight
+  through the node;
+- a component could be missed only if it lay wholly between two accepted rows: a conjugate pair
+  that becomes real and complex again within the band although at both rows it moved less than a
+  third of its distance to its conjugate (2 |Im|). That is not excluded by a proof (the root paths
+  between rows are not bounded), but it needs a component narrower in alpha than the band whose
+  pair stays far from the axis at both ends; the default 0.5 deg rows and a test with 7 initial
+  rows (30 deg apart, tests/core/appendix_b/test_appendix_b_rows.py) find the same solutions.
+Table breakpoints (kinks of the coefficients in alpha) are always rows. Density along the curve
+is added per line afterwards (:func:`_densify`: vertices from intermediate rows, the root nearest
+the chord), so the rows needed for the topology stay few.
+
+No equation is restated here: the coefficients come from ``_affine_system`` (affine part, and the
+q r coefficient by a mixed difference in the same evaluation of the equations).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .equations import _UNKNOWNS, _affine_system
+
+#: Nodes on the circle for the coefficient interpolation (> the degree bound 9 of G D^2).
+N_NODES = 10
+#: Radius (rad/s) of the interpolation circle and scale of the sphere chart.
+P_SCALE = 4.0
+#: Smallest band (rad of alpha) that is subdivided further.
+W_MIN = 2e-7
+#: Subdivision passes at most (each cuts every failing band into SPLIT bands).
+MAX_PASSES = 40
+SPLIT = 8
+#: Coefficients below this fraction of the largest (over all rows) are structurally zero.
+STRUCT_TOL = 1e-11
+#: A coefficient below this fraction of its row's largest is rounding of the FFT interpolation
+#: (a few ulps of the largest: N_NODES terms of that size are summed), hence zero.
+ROW_ROUNDING = 64 * np.finfo(float).eps
+#: Narrowest sub-edge (rad of alpha) that :func:`_densify` creates. The density it adds serves the
+#: starts of Newton refinements (crossings, folds, Hopf points), which converge from far coarser
+#: edges; what it bounds is the work near a node or a pole of da, where the gap test in da never
+#: stops asking (200 times finer than W_MIN, the rows' own limit).
+W_DENSE = 1e-9
+#: Rows evaluated per call of the row-root solver (bounds the temporary arrays: ~10 kB per row).
+CHUNK = 20_000
+#: The last line of defence (:class:`Budget`): rows added by subdivision and vertices added by
+#: densification, at most, in one trace. The widths W_MIN and W_DENSE bound the work by
+#: construction (a trace here needs ~1,000 rows and ~5,000 vertices); these caps are reached only
+#: if that reasoning fails, and then the trace says so (a trace forced onto the vertex cap, grid
+#: (361, 3000), peaked at ~100 MB of allocations and 3 s of CPU).
+MAX_ROWS = 100_000
+MAX_VERTICES = 200_000
+
+
+class Budget:
+    """Work counter of one trace: ``charge(n, what)`` is False (and records why) once the cap of
+    ``what`` would be exceeded; ``complete`` and ``reason`` tell the caller."""
+
+    def __init__(self, rows=None, vertices=None):
+        self.caps = dict(rows=MAX_ROWS if rows is None else rows,
+                         vertices=MAX_VERTICES if vertices is None else vertices)
+        self.used = dict(rows=0, vertices=0)
+        self.reason = ""
+
+    @property
+    def complete(self) -> bool:
+        return not self.reason
+
+    def fail(self, reason: str) -> None:
+        """Record that the trace is incomplete for another reason than a cap (the first one stays)."""
+        self.reason = self.reason or reason
+
+    def charge(self, n: int, what: str) -> bool:
+        if self.used[what] + n > self.caps[what]:
+            if not self.reason:
+                self.reason = (f"appendix_b tracer: the budget of {self.caps[what]} {what} was reached "
+                               f"({self.used[what]} used, {n} more asked); the traced curve is "
+                               f"incomplete there")
+            return False
+        self.used[what] += n
+        return True
+
+
+def _systems(ap, als, de, dr, qr, four, check=True):
+    """Affine-in-p system of each row: A0, A1 (n, 5, k), b0, b1 (n, 5), c_qr (n,).
+
+    ``check``: also evaluate at a third p and refuse if the coefficients are not affine in p (the
+    tracer checks its first batch of rows; the structure does not change with alpha)."""
+    unknowns = _UNKNOWNS if four else ("q", "r", "beta")
+    ps = np.array([0.0, 1.0, -2.5] if check else [0.0, 1.0])[:, None]
+    # with the q r coefficient of (B5) (a mixed second difference in q and r, exact for a bilinear
+    # term) from the same evaluation
+    A, b, c = _affine_system(ap, ps, als[None, :], de, dr, unknowns, with_qr=True)
+    A0, A1, b0, b1 = A[0], A[1] - A[0], b[0], b[1] - b[0]
+    if check:
+        # structure guard: the coefficients must be affine in p (true of (B1)-(B5); a new term that
+        # is not would make the row polynomials wrong, so refuse loudly rather than trace wrongly)
+        scale = np.abs(A0).max() + np.abs(A1).max() + np.abs(b0).max() + np.abs(b1).max() + 1e-300
+        err = max(np.abs(A[2] - (A0 - 2.5 * A1)).max(), np.abs(b[2] - (b0 - 2.5 * b1)).max())
+        if err > 1e-12 * scale:
+            raise ValueError("appendix_b rows: the PSS equations are not affine in p at fixed alpha "
+                             f"(defect {err:.3g}); the row-polynomial tracer does not apply")
+    return A0, A1, b0, b1, qr * c[0]
+
+
+def row_coefficients(ap, als, de, dr, qr, four=True, check=True):
+    """Coefficients (n, m) of H(S u) in u = p / S, low to high, one row per alpha in ``als``.
+
+    ``four``: the 4x4 route (aileron in (B1)-(B4)); else the paper's 3x3 route (H = (B9)).
+    H is reduce_pa's H up to a positive factor per row (the FFT scale and, with the q r term,
+    the division by p done on the coefficients).
+    """
+    als = np.asarray(als, float)
+    A0, A1, b0, b1, cqr = _systems(ap, als, de, dr, qr, four, check)
+    # real coefficients: K(conj z) = conj K(z), so only the nodes with Im >= 0 are evaluated
+    half = N_NODES // 2 + 1
+    nodes = P_SCALE * np.exp(2j * np.pi * np.arange(half) / N_NODES)
+    Ag = A0[:, None] + nodes[None, :, None, None] * A1[:, None]
+    bg = b0[:, None] + nodes[None, :, None] * b1[:, None]
+    k = Ag.shape[-1]
+    with np.errstate(all="ignore"):
+        M = Ag[..., :k, :]
+        D = np.linalg.det(M)
+        try:
+            N = np.linalg.solve(M, -bg[..., :k, None])[..., 0] * D[..., None]  # Cramer numerators
+        except np.linalg.LinAlgError:  # a node where the system is singular: Cramer's rule itself
+            N = np.empty(M.shape[:-1], complex)
+            for i in range(k):
+                Mi = M.copy()
+                Mi[..., :, i] = -bg[..., :k]
+                N[..., i] = np.linalg.det(Mi)
+    if four:
+        GD = np.einsum("...j,...j->...", Ag[..., 4, :], N) + bg[..., 4] * D
+        if qr == 0.0:
+            K, shift = GD, 0
+        else:
+            K, shift = GD * D + cqr[:, None] * N[..., 0] * N[..., 1], 1  # G D^2; H = G D^2 / p
+    else:
+        K, shift = np.einsum("...j,...j->...", Ag[..., 3, :], N) + bg[..., 3] * D, 0
+    a = np.fft.irfft(K, n=N_NODES, axis=-1)  # = Re fft(K on all nodes) / N_NODES, K Hermitian
+    a = np.roll(a[:, ::-1], 1, axis=-1)
+    return a[:, shift:] if shift else a
+
+
+def row_structure(coef):
+    """(degree, even) of a batch of row polynomials: the highest coefficient not structurally zero
+    (above STRUCT_TOL of the largest), and whether every odd coefficient is (H even in p)."""
+    big = np.abs(coef).max()
+    live = np.flatnonzero(np.abs(coef).max(axis=0) > STRUCT_TOL * big)
+    n = int(live.max()) if len(live) else 0
+    return n, bool(n % 2 == 0 and np.all(np.abs(coef[:, 1 : n + 1 : 2]) <= STRUCT_TOL * big))
+
+
+def row_roots(coef, structure=None):
+    """All roots in p of each row's polynomial (n, d) complex, and whether H is even in p.
+
+    ``structure``: (degree, even) of :func:`row_structure` (by default of this batch; the tracer
+    fixes it from its first batch of rows, so that every row has the same roots count).
+    Even (odd coefficients structurally zero, the case dr = 0): roots of the polynomial in
+    w = u^2, then u = +-sqrt(w), so the p -> -p symmetry is exact.
+    """
+    n, even = row_structure(coef) if structure is None else structure
+    coef = coef[:, : n + 1]
+    # a coefficient at the rounding level of its row's interpolation is zero: at a row through a
+    # double root (the trim point, p = 0 twice on the row alpha = alpha0) the rounding of the
+    # constant term would otherwise make the pair +-i 1e-6 instead of the real double root
+    coef = np.where(np.abs(coef) <= ROW_ROUNDING * np.abs(coef).max(axis=1, keepdims=True), 0.0, coef)
+    c = coef[:, ::2] if even else coef
+    m = c.shape[1] - 1
+    if m < 1:
+        return np.zeros((len(coef), 0), complex), even
+    lead = c[:, -1].copy()
+    tiny = 1e-14 * np.abs(c).max(axis=1) + 1e-300
+    lead = np.where(np.abs(lead) < tiny, np.where(lead < 0, -tiny, tiny), lead)
+    C = np.zeros((len(c), m, m))
+    C[:, 1:, :-1] = np.eye(m - 1)
+    C[:, :, -1] = -c[:, :m] / lead[:, None]
+    ev = np.linalg.eigvals(C)
+    if even:
+        s = np.sqrt(ev.astype(complex))
+        ev = np.concatenate([s, -s], axis=1)
+    return ev * P_SCALE, even
+
+
+def _is_real(z):
+    return np.abs(z.imag) <= 1e-9 * (1.0 + np.abs(z.real))
+
+
+def _chart(z):
+    with np.errstate(all="ignore"):
+        w = z / (P_SCALE + np.abs(z))
+    return np.where(np.isfinite(w), w, 0.0)
+
+
+class _Rows:
+    """Rows alpha_k with their roots (n, d) and real flags."""
+
+    def __init__(self, ap, de, dr, qr, four):
+        self.ap, self.de, self.dr, self.qr, self.four = ap, de, dr, qr, four
+        self.al = np.zeros(0)
+        self.z = None
+
+    def roots(self, als):
+        coef = row_coefficients(self.ap, np.asarray(als, float), self.de, self.dr, self.qr, self.four,
+                                check=self.z is None)
+        if self.z is None:
+            self.structure = row_structure(coef)
+            self.big = float(np.abs(coef).max())
+            self.degenerate = []
+        # a row whose polynomial vanishes identically lies wholly on the curve (e.g. alpha = alpha0
+        # with alpha0 = 0, de = 0 and no constant term in (B1)-(B4): pure rolling at zero alpha
+        # and sideslip solves them for every p); its roots mean nothing and that straight branch
+        # is not traced: recorded, and the trace reports itself incomplete
+        zero = np.abs(coef).max(axis=1) <= 1e-13 * self.big
+        self.degenerate += [float(a) for a in np.asarray(als, float)[zero]]
+        z, self.even = row_roots(coef, self.structure)
+        real = _is_real(z)
+        return np.where(real, z.real + 0j, z), real
+
+    def add(self, als):
+        """Append rows; returns their indices."""
+        als = np.asarray(als, float)
+        parts = [self.roots(als[c:c + CHUNK]) for c in range(0, max(len(als), 1), CHUNK)]
+        z, real = np.concatenate([x[0] for x in parts]), np.concatenate([x[1] for x in parts])
+        n0 = len(self.al)
+        if self.z is None:
+            self.al, self.z, self.real = np.asarray(als, float), z, real
+        else:
+            if z.shape[1] != self.z.shape[1]:  # degree of another row set (should not happen)
+                raise RuntimeError("appendix_b rows: inconsistent polynomial degree between rows")
+            self.al = np.concatenate([self.al, als])
+            self.z = np.concatenate([self.z, z])
+            self.real = np.concatenate([self.real, real])
+        return np.arange(n0, len(self.al))
+
+    def sort(self):
+        o = np.argsort(self.al, kind="stable")
+        self.al, self.z, self.real = self.al[o], self.z[o], self.real[o]
+
+
+def _match(zk, zl):
+    """Mutual nearest-neighbour matching of the roots of two rows (n, d) each, in the chart.
+
+    Returns f (n, d) (index in row l of root i of row k), ok (n, d) (unambiguous), bij (n,).
+    """
+    wk, wl = _chart(zk), _chart(zl)
+    Dm = np.abs(wk[:, :, None] - wl[:, None, :])
+    f = np.argmin(Dm, axis=2)
+    g = np.argmin(Dm, axis=1)
+    bij = np.all(np.take_along_axis(g, f, axis=1) == np.arange(zk.shape[1])[None, :], axis=1)
+    disp = np.take_along_axis(Dm, f[:, :, None], axis=2)[..., 0]
+    d = zk.shape[1]
+    eye = np.eye(d, dtype=bool)[None]
+    Sk = np.where(eye, np.inf, np.abs(wk[:, :, None] - wk[:, None, :])).min(axis=2)
+    Sl = np.where(eye, np.inf, np.abs(wl[:, :, None] - wl[:, None, :])).min(axis=2)
+    sep = np.minimum(Sk, np.take_along_axis(Sl, f, axis=1))
+    wf = np.take_along_axis(wl, f, axis=1)
+    relevant = (np.abs(wk.imag) <= 3 * disp) | (np.abs(wf.imag) <= 3 * disp)
+    ok = ~relevant | (disp < sep / 3.0)
+    return f, ok, bij
+
+
+def _band_ok(rows, k, l):
+    """Acceptance of the bands (row k[i], row l[i]) (module docstring): a bijection, every
+    relevant root unambiguous, real roots continue to real roots."""
+    f, ok, bij = _match(rows.z[k], rows.z[l])
+    rl = np.take_along_axis(rows.real[l], f, axis=1)
+    return bij & np.all(ok & (rows.real[k] == rl), axis=1)
+
+
+def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim, reduce, budget=None):
+    """Lines of the curve H = 0 over alpha - alpha0 in [alo, ahi] (rad): list of (p, dalpha, closed,
+    reduce's dict at the vertices).
+
+    ``budget``: a :class:`Budget` charged with the rows and vertices added (a fresh one if None);
+    where it runs out the bands left are joined as they are and the lines are less dense.
+
+    ``breaks``: dalpha values that must be rows (table breakpoints); ``reduce(p, dalpha)`` gives
+    reduce_pa's dict (for the da of the vertices). Density: consecutive vertices of a line with
+    |da| <= da_lim at either end are at most h_p (rad/s) and h_da (rad) apart (vertices are added
+    on that line only, from the roots of intermediate rows).
+    """
+    budget = Budget() if budget is None else budget
+    rows = _Rows(ap, de, dr, qr, four)
+    breaks = np.asarray(breaks, float)
+    init = np.concatenate([np.linspace(alo, ahi, n_rows), [0.0], breaks[(breaks > alo) & (breaks < ahi)]])
+    init = np.sort(init)
+    init = init[np.concatenate([[True], np.diff(init) > 1e-9])]  # one row per alpha
+    rows.add(init)
+    if rows.z.shape[1] == 0:
+        return []
+    k, l = np.arange(len(init) - 1), np.arange(1, len(init))
+    for _ in range(MAX_PASSES):
+        bad = ~_band_ok(rows, k, l) & (rows.al[l] - rows.al[k] > W_MIN)
+        if not np.any(bad):
+            break
+        k, l = k[bad], l[bad]
+        if not budget.charge(len(k) * (SPLIT - 1), "rows"):
+            break
+        # each failing band is cut into SPLIT equal bands (fewer passes than halving)
+        t = np.arange(1, SPLIT) / SPLIT
+        m = rows.add((rows.al[k][:, None] + t[None, :] * (rows.al[l] - rows.al[k])[:, None]).ravel())
+        m = m.reshape(len(k), SPLIT - 1)
+        k, l = np.concatenate([k[:, None], m], axis=1).ravel(), np.concatenate([m, l[:, None]], axis=1).ravel()
+    if rows.degenerate:
+        budget.fail(f"appendix_b tracer: the row dalpha = {rows.degenerate[0]:.6g} rad lies wholly on the "
+                    "solution set (its polynomial in p vanishes identically); that straight branch and "
+                    "its crossings are not traced")
+    rows.sort()
+    lines = _join(rows)
+    return _densify(rows, lines, h_p, h_da, da_lim, reduce, budget)
+
+
+def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
+    """Insert vertices between neighbours of a line farther apart than h_p or h_da (module doc),
+    all lines at once. Each new vertex is the root of an intermediate row nearest the chord
+    (the band is accepted, so the path there is unambiguous); a root that is not clearly the
+    nearest (another root within twice its distance, as at a node where two arcs cross) is not
+    taken. Bounded by construction: no sub-edge narrower than :data:`W_DENSE` in alpha, at most
+    ``cap`` new vertices per edge and pass, rows evaluated in chunks of :data:`CHUNK`; the total
+    of new vertices is charged to ``budget`` (:class:`Budget`), which stops the refinement when
+    spent (the lines are then coarser than asked, and the budget says so)."""
+    if not lines:
+        return []
+    n = np.array([len(l[0]) for l in lines])
+    p, a = np.concatenate([l[0] for l in lines]), np.concatenate([l[1] for l in lines])
+    line = np.repeat(np.arange(len(lines)), n)
+    with np.errstate(all="ignore"):
+        red = dict(reduce(p, a))
+    da = red["da"]
+    for _ in range(passes):
+        dp, dd = np.abs(np.diff(p)), np.abs(np.diff(da))
+        # an edge reaching into |da| <= da_lim, or straddling it (e.g. through a pole of da, from
+        # +1.6 to -1.6 rad between two vertices near p = 0: else it brackets every da between)
+        with np.errstate(invalid="ignore"):
+            near = (np.minimum(da[:-1], da[1:]) <= da_lim) & (np.maximum(da[:-1], da[1:]) >= -da_lim)
+        with np.errstate(invalid="ignore"):
+            need = np.maximum(dp / h_p, np.where(np.isfinite(dd), dd / h_da, 0.0))
+        width = np.abs(np.diff(a))
+        inner = (line[:-1] == line[1:]) & (width > 0)
+        room = np.floor(width / W_DENSE) - 1  # sub-edges no narrower than W_DENSE
+        m = np.where(near & inner, np.minimum(np.minimum(np.ceil(need) - 1, cap), room), 0)
+        m = np.maximum(m, 0).astype(int)
+        if not np.any(m > 0):
+            break
+        total = int(m.sum())
+        if not budget.charge(total, "vertices"):
+            break
+        e = np.repeat(np.arange(len(m)), m)
+        t = (np.concatenate([np.arange(1, k + 1) for k in m[m > 0]]) / np.repeat(m[m > 0] + 1, m[m > 0]))
+        at = a[e] + t * (a[e + 1] - a[e])
+        pt = p[e] + t * (p[e + 1] - p[e])
+        zz = np.empty(len(at), complex)
+        keep = np.empty(len(at), bool)
+        for c0 in range(0, len(at), CHUNK):
+            sl = slice(c0, c0 + CHUNK)
+            z, real = rows.roots(at[sl])
+            dist = np.abs(_chart(z) - _chart(pt[sl] + 0j)[:, None])
+            o = np.argsort(dist, axis=1)
+            j, r = np.arange(len(o)), o[:, 0]
+            zz[sl] = z[j, r]
+            clear = dist[j, r] < 0.5 * dist[j, o[:, 1]] if z.shape[1] > 1 else np.ones(len(o), bool)
+            keep[sl] = real[j, r] & clear
+        with np.errstate(all="ignore"):
+            red_new = reduce(zz.real[keep], at[keep])
+        pos = np.concatenate([np.arange(len(p)).astype(float), e[keep] + t[keep]])
+        o = np.argsort(pos, kind="stable")
+        p = np.concatenate([p, zz.real[keep]])[o]
+        a = np.concatenate([a, at[keep]])[o]
+        red = {k: np.concatenate([v, red_new[k]])[o] for k, v in red.items()}
+        da = red["da"]
+        line = np.concatenate([line, line[e[keep]]])[o]
+    cuts = np.flatnonzero(np.diff(line)) + 1
+    P, A = np.split(p, cuts), np.split(a, cuts)
+    R = {k: np.split(v, cuts) for k, v in red.items()}
+    return [(p_, a_, l[2], {k: R[k][i] for k in R}) for i, (p_, a_, l) in enumerate(zip(P, A, lines))]
+
+
+def _join(rows):
+    """Chains of real roots across rows: continuations between rows, and joins across a
+    turning point in alpha (two real roots of one row that have no continuation on one side)."""
+    al, z, real = rows.al, rows.z, rows.real
+    n, d = z.shape
+    if n < 2:
+        return []
+    f, ok, bij = _match(z[:-1], z[1:])
+    up = np.full(n * d, -1)
+    down = np.full(n * d, -1)
+    turn = np.full(n * d, -1)
+    K = np.arange(n - 1)[:, None]
+    I = np.arange(d)[None, :]
+    cont = real[:-1] & np.take_along_axis(real[1:], f, axis=1)
+    clean = bij[:, None] & cont
+    src = (K * d + I)[clean]
+    dst = ((K + 1) * d + f)[clean]
+    up[src] = dst
+    down[dst] = src
+    # bands that are not a clean bijection (W_MIN wide: turning points, and nodes, where two arcs
+    # cross): each root is carried to the next row along its line's slope before the nearest root
+    # is taken, so two arcs crossing at a node continue straight through it (the nearest root
+    # alone would send both to the same side); greedy by distance, in Python
+    for k in np.flatnonzero(~bij):
+        pred = z[k].copy()
+        prev = down[k * d + np.arange(d)]
+        has = real[k] & (prev >= 0)
+        if k > 0 and np.any(has):
+            w = (al[k + 1] - al[k]) / (al[k] - al[k - 1])
+            pred[has] = z[k, has] + w * (z[k, has] - z.ravel()[prev[has]])
+        Dm = np.abs(_chart(pred)[:, None] - _chart(z[k + 1])[None, :])
+        # the candidates of root i: the roots of the next row at its nearest distance (to
+        # rounding: a double root, e.g. p = 0 twice on the row through the trim point, offers
+        # both copies); real to real only (a real root nearest a complex one turns, below)
+        cand = (Dm <= Dm.min(axis=1, keepdims=True) * (1 + 1e-9) + 1e-15) & real[k][:, None] & real[k + 1][None, :]
+        used_i, used_j = set(), set()
+        ii, jj = np.nonzero(cand)
+        for i, j in zip(ii[np.argsort(Dm[ii, jj], kind="stable")], jj[np.argsort(Dm[ii, jj], kind="stable")]):
+            if i not in used_i and j not in used_j:
+                used_i.add(i)
+                used_j.add(j)
+                up[k * d + i] = (k + 1) * d + j
+                down[(k + 1) * d + j] = k * d + i
+    # real roots without a continuation on one side pair up with their neighbour in p
+    # (two arcs of the curve cannot cross, so the pairs are adjacent)
+    for side in (up, down):
+        loose = np.flatnonzero(real.ravel() & (side < 0))
+        if side is up:
+            loose = loose[loose // d < n - 1]
+        else:
+            loose = loose[loose // d > 0]
+        for k in np.unique(loose // d):
+            ids = loose[loose // d == k]
+            ids = [i for i in ids[np.argsort(z.ravel()[ids].real)] if turn[i] < 0]
+            # adjacent among ALL real roots of the row, not only among the loose ones: a root of
+            # another line between the two would have to cross one of them
+            rank = {int(i): r_ for r_, i in enumerate(k * d + np.flatnonzero(real[k])[np.argsort(z[k, real[k]].real)])}
+            for a_, b_ in zip(ids[0::2], ids[1::2]):
+                if abs(rank[int(a_)] - rank[int(b_)]) == 1:
+                    turn[a_], turn[b_] = b_, a_
+    zr, alr = z.ravel().real, np.repeat(al, d)
+    seen = np.zeros(n * d, bool)
+    nodes = np.flatnonzero(real.ravel())
+    deg = (up[nodes] >= 0).astype(int) + (down[nodes] >= 0) + (turn[nodes] >= 0)
+    lines = []
+    for start in np.concatenate([nodes[deg <= 1], nodes[deg > 1]]):
+        if seen[start]:
+            continue
+        chain = [start]
+        seen[start] = True
+        prev, cur, closed = -1, start, False
+        while True:
+            nx = -1
+            for m in (up[cur], down[cur], turn[cur]):
+                if m >= 0 and m != prev and (not seen[m] or (m == start and len(chain) > 2)):
+                    nx = m
+                    break
+            if nx < 0:
+                break
+            if nx == start:
+                closed = True
+                break
+            chain.append(nx)
+            seen[nx] = True
+            prev, cur = cur, nx
+        c = np.array(chain)
+        p, a = zr[c], alr[c]
+        if closed:
+            p, a = np.append(p, p[0]), np.append(a, a[0])
+        if len(p) >= 2:
+            lines.append((p, a, closed))
+    return lines

@@ -1,0 +1,1 @@
+"""Ball-arithmetic certificates: where no jump can occur."""

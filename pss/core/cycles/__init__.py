@@ -1,0 +1,1 @@
+"""Periodic orbits of the gravity-free equations: collocation, Floquet multipliers, families from Hopf points."""

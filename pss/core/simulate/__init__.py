@@ -1,0 +1,1 @@
+"""Time histories: the batched integrator, the onset search, the jump verdict."""

@@ -1,0 +1,226 @@
+"""Appendix B tracing by rows of constant alpha (pss.core.appendix_b.rows) and what it feeds:
+folds, Hopf points, solve_grid.
+
+Validation sources (independent of the tracer):
+- reduce_pa's H (the 4x4 solve at each point) for the row polynomials;
+- scipy fsolve on the five equations (A1)-(A5) from fixed starts, for solutions beyond |p| = 6;
+- exact identities: the diagram's odd symmetry for dr = 0 ((p, r, beta, da) -> -(p, r, beta, da));
+  a fold has a zero eigenvalue of the exact Jacobian; Orlando's formula for Delta_4;
+- appendix_b.solve at each control setting for solve_grid (a separate code path: one crossing
+  search per setting against one batched pass), and the five equations themselves.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.optimize import fsolve
+
+from pss.airplane_file import load_airplane
+from pss.core.appendix_b import predictor as B
+from pss.core.appendix_b import rows as R
+from pss.core.model.appendix_a import rates5
+from pss.core.predictor import charpoly, hurwitz_det
+
+DATA = Path(__file__).resolve().parents[2] / "data"
+NL = DATA / "nonlinear_fighter.yaml"
+TABLE = DATA / "table_fighter.yaml"
+
+
+@pytest.fixture(scope="module")
+def nl():
+    return load_airplane(NL)
+
+
+@pytest.fixture(scope="module")
+def fast(nl):
+    """The nonlinear test airplane with four times its aileron power (a polynomial in alpha): its
+    basic branch reaches |p| ~ 10-15 rad/s at da = 20-30 deg, beyond the former box |p| <= 6."""
+    return replace(nl, derivatives=replace(nl.derivatives, L_da=nl.derivatives.L_da * 4.0), name="NL1x4")
+
+
+@pytest.mark.parametrize("name,qr", [(str(NL), 1.0), (str(NL), 0.0), (str(TABLE), 1.0), ("A", 1.0)])
+def test_row_polynomial_is_reduce_pa_H_up_to_a_factor_per_row(name, qr):
+    """On each row alpha = const the coefficients give H(p) of reduce_pa (an independent 4x4 solve
+    per point) times one factor per row: the ratio is the same at every p of the row to 1e-9
+    (both are rounding-accurate; the ratio of two ~1e-15-accurate values with |H| well away from
+    0 at the sampled p)."""
+    ap = load_airplane(name)
+    als = np.linspace(-0.6, 0.9, 7)
+    coef = R.row_coefficients(ap, als, 0.01, 0.0, qr)
+    ps = np.array([-3.3, -1.7, 0.45, 1.3, 2.9, 5.1])
+    u = ps / R.P_SCALE
+    poly = np.array([np.polynomial.polynomial.polyval(u, c) for c in coef])
+    P, A = np.meshgrid(ps, als)
+    H = B.reduce_pa(ap, P, A, 0.01, 0.0, qr)["H"]
+    ratio = H / poly
+    assert np.all(np.abs(ratio / ratio[:, :1] - 1) < 1e-9)
+
+
+def test_orlando_formula_equals_the_hurwitz_determinant():
+    """Delta_4 from the eigenvalues (Orlando) equals the core's Hurwitz determinant (exact identity;
+    1e-9 relative: both are sums/products of ~1e-15-accurate numbers of modest range)."""
+    J = np.random.default_rng(3).normal(size=(300, 5, 5))
+    a, b = B._orlando(J), hurwitz_det(charpoly(J), 4)
+    assert np.all(np.sign(a) == np.sign(b))
+    assert np.max(np.abs(a - b) / (np.abs(b) + 1e-12)) < 1e-9
+
+
+def test_solutions_beyond_six_rad_s_of_a_polynomial_airplane_are_found(fast):
+    """Every solution that fsolve (an independent solver on the five equations) reaches from fixed
+    starts at |p| = 7..14 is among appendix_b.solve's, to 1e-9 relative (both are refined to
+    rounding; fsolve's xtol is 1e-13). At least three of them have |p| > 6."""
+    far = 0
+    for da_deg in (15.0, 20.0, 30.0):
+        da = math.radians(da_deg)
+        got = np.column_stack([(s := B.solve(fast, da, 0.0, 0.0, 9)).p, s.q, s.r, s.dalpha, s.beta])
+        for p0 in (-14.0, -10.0, -7.0, 7.0, 10.0, 14.0):
+            for a0 in (-0.1, 0.0):
+                x, _, ok, _ = fsolve(lambda x: rates5(fast, *x, da, 0.0, 0.0), [p0, 0.0, 0.0, a0, 0.0],
+                                     full_output=True, xtol=1e-13)
+                if ok != 1 or B.scaled_residual(fast, x, da, 0.0, 0.0) > 1e-10 or abs(x[3]) > 1.4:
+                    continue
+                d = np.max(np.abs(got - x) / (1 + np.abs(x)), axis=1)
+                assert d.min() < 1e-9, (da_deg, x)
+                far += abs(x[0]) > 6.0
+    assert far >= 3
+
+
+def _bif(ap, de, dr=0.0, rng=0.6):
+    bs = B.branches(ap, de, dr, (-rng, rng), 9)
+    f = np.column_stack([bs.folds["p"], bs.folds["dalpha"], bs.folds["da"]])
+    h = np.column_stack([bs.hopf["p"], bs.hopf["dalpha"], bs.hopf["da"]])
+    return f[np.lexsort(f.T[::-1])], h[np.lexsort(h.T[::-1])], bs
+
+
+@pytest.mark.parametrize("name", [str(NL), str(TABLE)])
+def test_folds_and_hopf_points_are_invariant_under_one_ulp_of_de(name):
+    """Folds (and Hopf points) are refined on the exact system, so one ulp of de moves none of
+    them by more than rounding (1e-9: a fold is a double root, conditioned like sqrt(eps) in p at
+    worst) and changes their number not at all; each comes once (no two within 1e-6)."""
+    ap = load_airplane(name)
+    for de in (0.0, math.radians(2.0)):
+        f1, h1, _ = _bif(ap, de)
+        f2, h2, _ = _bif(ap, np.nextafter(de, 1.0))
+        assert len(f1) == len(f2) >= 2 and len(h1) == len(h2)
+        assert np.max(np.abs(f1 - f2)) < 1e-9
+        if len(h1):
+            assert np.max(np.abs(h1 - h2)) < 1e-9
+        for x in (f1, h1):
+            if len(x) > 1:
+                d = np.max(np.abs(x[:, None] - x[None]), axis=2) + np.eye(len(x))
+                assert d.min() > 1e-6
+
+
+@pytest.mark.parametrize("name", [str(NL), str(TABLE)])
+def test_folds_and_hopf_points_come_in_plus_minus_pairs(name):
+    """dr = 0: (p, r, beta, da) -> -(p, r, beta, da) maps solutions to solutions (exact symmetry of
+    (A1)-(A5)), so every fold and Hopf point (p, dalpha, da) has its mirror (-p, dalpha, -da) in the
+    output, to 1e-10 (both refined to rounding from mirrored starts); each fold has a zero
+    eigenvalue (FOLD_EIG_TOL of the largest, the linear predictor's criterion)."""
+    ap = load_airplane(name)
+    f, h, bs = _bif(ap, math.radians(2.0))
+    for x in (f, h):
+        m = x * np.array([-1.0, 1.0, -1.0])
+        for row in m:
+            assert np.min(np.max(np.abs(x - row), axis=1)) < 1e-10, row
+    fo = bs.folds
+    J = B.jacobian(ap, fo["p"], fo["q"], fo["r"], fo["dalpha"], fo["beta"], fo["da"], math.radians(2.0), 0.0)
+    lam = np.abs(np.linalg.eigvals(J))
+    assert np.all(lam.min(axis=1) <= B.FOLD_EIG_TOL * np.maximum(1.0, lam.max(axis=1)))
+
+
+def test_solve_grid_equals_per_point_solve_and_satisfies_the_five_equations(nl):
+    """solve_grid (one batched pass per de) gives, at every (da, de), exactly the solutions of
+    appendix_b.solve (to 1e-10: both are Newton-polished on the five equations), with the same
+    stability; every solution has a scaled residual of (A1)-(A5) <= 1e-11 (Newton converged: the
+    residual is rounding, ~1e-15, relative to the sum of |terms|)."""
+    da = np.radians(np.array([-27.0, -6.06, 0.0, 3.0, 6.05, 14.0]))
+    de = np.radians(np.array([-1.0, 2.0]))
+    g = B.solve_grid(nl, da, de, 0.0, 9)
+    assert set(g) == {"i_da", "i_de", "da", "de", "p", "q", "r", "beta", "dalpha", "stable", "attractor", "basic"}
+    for c in range(len(g["p"])):
+        x = np.array([g["p"][c], g["q"][c], g["r"][c], g["dalpha"][c], g["beta"][c]])
+        assert B.scaled_residual(nl, x, g["da"][c], g["de"][c], 0.0) <= 1e-11
+    for i in range(len(da)):
+        for k in range(len(de)):
+            s = B.solve(nl, da[i], de[k], 0.0, 9)
+            m = (g["i_da"] == i) & (g["i_de"] == k)
+            assert m.sum() == len(s) >= 1
+            o = np.argsort(g["p"][m])
+            assert np.max(np.abs(g["p"][m][o] - s.p)) < 1e-10  # solve returns them sorted by p
+            assert np.array_equal(g["stable"][m][o], s.stable)
+            assert np.array_equal(g["basic"][m][o], s.basic)
+    assert g["basic"].sum() >= len(da) * len(de) - 4  # branch I exists at most settings
+
+
+def test_a_component_between_initial_rows_is_found(nl):
+    """Completeness between rows: with only 7 initial rows over +-90 deg (30 deg apart), the
+    bisection driven by the root-matching test recovers the same solutions as the default 361
+    rows (states to 1e-10)."""
+    coarse = (7, B.DEFAULT_GRID[1])
+    for da_deg in (0.0, 6.05, 27.0):
+        da = math.radians(da_deg)
+        a = B.solve(nl, da, 0.0, 0.0, 9)
+        b = B.solve(nl, da, 0.0, 0.0, 9, grid=coarse)
+        assert len(a) == len(b) and np.max(np.abs(a.p - b.p), initial=0.0) < 1e-10
+
+
+@pytest.fixture(scope="module")
+def f16(tmp_path_factory):
+    """JSBSim's f16 at 20,000 ft, M 1.2, alpha tables -10..40 deg (import without the step checks)."""
+    pytest.importorskip("jsbsim")
+    from pss.jsbsim_bridge import importer as imp
+
+    return imp.import_jsbsim("f16", 20000, 1.2, step_checks=False,
+                             root_dir=tmp_path_factory.mktemp("f16root")).airplane
+
+
+def test_f16_upper_stable_branch_near_7_rad_s_is_found(f16):
+    """The f16's stable upper branch, which the old fixed box |p| <= 6 cut off. Expected
+    independently: fsolve on the five equations from (p, alpha) = (7.2 rad/s, 12 deg) at da = 30 deg
+    converges to a solution, which appendix_b.solve must list (1e-9 relative: both refined to
+    rounding) and whose exact Jacobian has every eigenvalue in the left half-plane."""
+    ap = f16
+    da = math.radians(30.0)
+    x0 = [7.2, 0.0, 0.0, math.radians(12.0) - ap.alpha0, 0.0]
+    x, _, ok, _ = fsolve(lambda x: rates5(ap, *x, da, 0.0, 0.0), x0, full_output=True, xtol=1e-13)
+    assert ok == 1 and B.scaled_residual(ap, x, da, 0.0, 0.0) < 1e-10 and 6.5 < x[0] < 8.0
+    s = B.solve(ap, da, 0.0, 0.0, 9)
+    got = np.column_stack([s.p, s.q, s.r, s.dalpha, s.beta])
+    k = np.argmin(np.max(np.abs(got - x) / (1 + np.abs(x)), axis=1))
+    assert np.max(np.abs(got[k] - x) / (1 + np.abs(x))) < 1e-9
+    assert s.stable[k]
+    J = B.jacobian(ap, *x, da, 0.0, 0.0)
+    assert np.linalg.eigvals(J).real.max() < 0
+
+
+def test_f16_hopf_points_pair_up_and_survive_one_ulp(f16):
+    """The f16 (de = 0, da in +-30 deg) has Hopf points (the test airplanes have none): they come in
+    mirror pairs (-p, dalpha, -da) to 1e-10 and move by < 1e-9 under one ulp of de (refined on the
+    exact system (H, Delta_4) = 0); each has a complex pair on the imaginary axis (omega > 0)."""
+    f1, h1, bs = _bif(f16, 0.0, rng=math.radians(30.0))
+    f2, h2, _ = _bif(f16, np.nextafter(0.0, 1.0), rng=math.radians(30.0))
+    assert len(h1) == len(h2) >= 2 and len(f1) == len(f2) >= 2
+    assert np.max(np.abs(h1 - h2)) < 1e-9 and np.max(np.abs(f1 - f2)) < 1e-9
+    for row in h1 * np.array([-1.0, 1.0, -1.0]):
+        assert np.min(np.max(np.abs(h1 - row), axis=1)) < 1e-10
+    assert np.all(bs.hopf["omega"] > 0)
+
+
+def test_row_coefficients_by_cramer_equal_those_by_solve(nl, monkeypatch):
+    """Where a node's system is singular the numerators come from Cramer's rule (determinants)
+    instead of a solve: both give the same coefficients (to 1e-12 of the largest; rounding)."""
+    als = np.linspace(-0.5, 0.5, 5)
+    a = R.row_coefficients(nl, als, 0.01, 0.0, 1.0)
+
+    def singular(*args, **kw):
+        raise np.linalg.LinAlgError("singular")
+
+    monkeypatch.setattr(np.linalg, "solve", singular)
+    b = R.row_coefficients(nl, als, 0.01, 0.0, 1.0)
+    assert np.max(np.abs(a - b)) < 1e-12 * np.max(np.abs(a))
