@@ -178,7 +178,8 @@ class _Probe:
         self.n += 1
         x = [g() for g in self._get]
         F = np.array(x[0:3]) + np.array(x[3:6])
-        M = np.array(x[6:9]) + np.array(x[9:12])
+        # the turboprops' torque, which JSBSim computes only when it steps (constant, at its trim value)
+        M = np.array(x[6:9]) + np.array(x[9:12]) + np.array(self.trim.engine_torque_lbsft)
         return self.T @ F, self.T @ M
 
     def ZY(self, alpha, beta, F):
@@ -366,6 +367,17 @@ def import_jsbsim(aircraft: str, altitude_ft: float, mach: float, *, adapter=Non
         rmax = max(abs(res_z), abs(res_m), abs(res_l), abs(res_n))
         checks.append(Check("trim: pss residual at q = 0 (max of alpha-dot 1/s, moments/I rad/s^2)", rmax, 1e-3,
                             rmax <= 1e-3, f"alpha-dot {res_z:.2e}, M/Iy {res_m:.2e}, L/Ix {res_l:.2e}, N/Iz {res_n:.2e}"))
+        if trim.engines_settled:
+            # turboprops: the thrust the trim holds against the engine's own steady state at the
+            # trimmed state (nv.settle_engines: airframe frozen, engines stepped); JSBSim's trim
+            # spins them to a steady state with 0.5 s steps, which a governed propeller can miss
+            rel = max(abs(c - b) / max(abs(b), 1.0) for a, b, c in trim.engines_settled.values())
+            tq = trim.engine_torque_lbsft
+            checks.append(Check("trim: turboprop thrust at trim vs its own steady state there (relative)", rel, 0.01,
+                                rel <= 0.01, "; ".join(
+                                    f"engine {i}: {c:.1f} lb at trim, {b:.1f} lb settled {nv.SETTLE_S:g} s (first "
+                                    f"trim {a:.1f} lb)" for i, (a, b, c) in trim.engines_settled.items())
+                                + f"; torque held at a zero time step l {tq[0]:.1f}, m {tq[1]:.1f}, n {tq[2]:.1f} lb ft"))
         asym = asymmetric_products(J)
         if asym > ASYMMETRY:
             warns.append(f"inertia: products Ixy {-J[0, 1]:.1f}, Iyz {-J[1, 2]:.1f} slug ft^2 ({asym:.1%} of Iy) break "

@@ -79,6 +79,9 @@ ALPHADOT_PROP = "pss/alphadot-rad_sec"
 THROTTLE_FIX_PROP = "pss/throttle-fix"
 THROTTLE_FIXED_PROP = "pss/throttle-fixed-norm"
 VARIANT_SUFFIX = "_pss_openloop"
+#: Body moment (ft lb) standing in, while the model is evaluated at a zero time step (trim, probes),
+#: for the turboprops' torque, which JSBSim computes only when it steps (:func:`trim_native`).
+ENGINE_TORQUE_PROPS = tuple(f"pss/engine-torque-{ax}-lbsft" for ax in "lmn")
 
 
 class AdapterError(PssError, ValueError):
@@ -279,6 +282,7 @@ def _surface_xml(s: Surface, extend: bool) -> list[str]:
 _HOLD_XML = """
  <external_reactions>
   <property value="0.0">{hold}</property>
+{torque_props}
   <!-- pss speed hold: along the velocity, cancels aerodynamic + propulsive + gravity forces along it -->
   <force name="pss-speed-hold" frame="WIND">
    <function>
@@ -309,6 +313,9 @@ _HOLD_XML = """
    <location unit="IN"><x>0.0</x><y>0.0</y><z>0.0</z></location>
    <direction><x>{fwd}</x><y>0.0</y><z>0.0</z></direction>
   </force>
+  <!-- pss engine torque at a zero time step: the body moment a turboprop delivers when stepped and
+       not when JSBSim trims (settle_engines, trim_native); 0 whenever the model is stepped -->
+{torque}
  </external_reactions>
 """
 
@@ -342,7 +349,11 @@ def openloop_xml(adapter: Adapter, shipped_text: str) -> str:
         raise AdapterError(f"{adapter.source}: the aircraft file of {adapter.aircraft!r} has no <fdm_config>")
     name = adapter.aircraft + VARIANT_SUFFIX
     head = re.sub(r'name="[^"]*"', f'name="{name}"', m.group(0), count=1)
-    hold = _HOLD_XML.format(hold=SPEED_HOLD_PROP, fwd=_f(WIND_FORWARD_X))
+    hold = _HOLD_XML.format(hold=SPEED_HOLD_PROP, fwd=_f(WIND_FORWARD_X), torque_props="\n".join(
+        f'  <property value="0.0">{p}</property>' for p in ENGINE_TORQUE_PROPS), torque="\n".join(
+        f'  <moment name="pss-engine-torque-{ax}" frame="BODY"><function><property>{p}</property></function>'
+        f'<direction><x>{int(ax == "l")}</x><y>{int(ax == "m")}</y><z>{int(ax == "n")}</z></direction></moment>'
+        for ax, p in zip("lmn", ENGINE_TORQUE_PROPS)))
     er = re.search(r"<external_reactions\s*>", t)
     if er:  # merge the speed hold into the shipped external reactions (f16: pushback, hook)
         inner = hold.split("<external_reactions>", 1)[1].rsplit("</external_reactions>", 1)[0]
@@ -510,6 +521,10 @@ class NativeTrim:
     qdot: float
     rdot: float
     options: TrimOptions = field(default_factory=lambda: TrimOptions())
+    #: body moment (l, m, n ft lb) standing in for the turboprops' torque at a zero time step
+    engine_torque_lbsft: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: turboprop index -> thrust (lb) at the first trim, after settling at it, and at the final trim
+    engines_settled: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -720,17 +735,42 @@ def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float,
         for i in range(max(n_eng, 1)):
             fdm[f"fcs/throttle-cmd-norm[{i}]"] = float(options.throttle)
         fdm[SPEED_HOLD_PROP] = 1.0
+    for p in ENGINE_TORQUE_PROPS:
+        fdm[p] = 0.0
     _run_ic(fdm, adapter.aircraft)
     hold_at_cg(fdm)
+
+    def do_trim():
+        try:
+            fdm.do_trim(1)
+        except jsbsim.TrimFailureError as err:
+            raise trim_failure(fdm, adapter.aircraft, altitude_ft, mach, options, str(err).strip()) from None
+        except jsbsim.BaseError as err:
+            miss = missing_property(err)
+            raise TrimError(f"{adapter.aircraft}: JSBSim's trim failed at {altitude_ft:g} ft, Mach {mach:g}: "
+                            + (f"the model reads the property {miss}, which none of its files defines; give it a "
+                               f"value with --set {miss}=VALUE" if miss else str(err).strip())) from None
+
+    hold = fdm[SPEED_HOLD_PROP]
+    torque = (0.0, 0.0, 0.0)
+    settled: dict = {}
     try:
-        fdm.do_trim(1)
-    except jsbsim.TrimFailureError as err:
-        raise trim_failure(fdm, adapter.aircraft, altitude_ft, mach, options, str(err).strip()) from None
-    except jsbsim.BaseError as err:
-        miss = missing_property(err)
-        raise TrimError(f"{adapter.aircraft}: JSBSim's trim failed at {altitude_ft:g} ft, Mach {mach:g}: "
-                        + (f"the model reads the property {miss}, which none of its files defines; give it a value "
-                           f"with --set {miss}=VALUE" if miss else str(err).strip())) from None
+        do_trim()
+        if turboprop_engines(fdm):
+            # a turboprop delivers no power at a zero time step (FGTurboProp's trim phase), so the
+            # trim sees the propeller's thrust but not its torque reaction: settle the engines at
+            # the trimmed state, take the propulsion moment they then deliver, less the one the
+            # trim saw, as a body moment held while the model is evaluated at a zero time step,
+            # and trim again
+            m0 = np.array([fdm[f"moments/{ax}-prop-lbsft"] for ax in "lmn"])
+            settled = settle_engines(fdm)
+            m1 = np.array([fdm[f"moments/{ax}-prop-lbsft"] for ax in "lmn"])
+            torque = tuple(float(x) for x in m1 - m0)
+            for p, v in zip(ENGINE_TORQUE_PROPS, torque):
+                fdm[p] = v
+            fdm[SPEED_HOLD_PROP] = hold
+            _run_ic(fdm, adapter.aircraft)
+            do_trim()
     finally:
         fdm[SPEED_HOLD_PROP] = 0.0
     ic = {"ic/h-sl-ft": fdm["position/h-sl-ft"], "ic/u-fps": fdm["velocities/u-fps"],
@@ -752,7 +792,68 @@ def trim_native(fdm, adapter: Adapter, altitude_ft: float, mach: float,
         weight_lb=fdm["inertia/weight-lbs"],
         udot=fdm["accelerations/udot-ft_sec2"], wdot=fdm["accelerations/wdot-ft_sec2"],
         pdot=fdm["accelerations/pdot-rad_sec2"], qdot=fdm["accelerations/qdot-rad_sec2"],
-        rdot=fdm["accelerations/rdot-rad_sec2"], options=options)
+        rdot=fdm["accelerations/rdot-rad_sec2"], options=options, engine_torque_lbsft=torque,
+        engines_settled={i: (a, b, fdm[f"propulsion/engine[{i}]/thrust-lbs"]) for i, (a, b) in settled.items()})
+
+
+#: The airframe's integrators: 0 (JSBSim's ``eNone``) freezes the state while every model, the
+#: engines among them, goes on being computed with the time step.
+_INTEGRATOR_PROPS = tuple(f"simulation/integrator/{p}" for p in
+                          ("rate/rotational", "rate/translational", "position/rotational", "position/translational"))
+#: Seconds of engine time at the frozen trim state before a run (:func:`settle_engines`).
+SETTLE_S = 3.0
+
+
+def turboprop_engines(fdm) -> list[int]:
+    """Indices of the engines that are JSBSim turboprops (``FGTurboProp`` binds ``ielu_intervent``)."""
+    pm = fdm.get_property_manager()
+    return [i for i in range(fdm.get_propulsion().get_num_engines())
+            if pm.hasNode(f"propulsion/engine[{i}]/ielu_intervent")]
+
+
+def settle_engines(fdm, seconds: float = SETTLE_S) -> dict[int, tuple[float, float]]:
+    """Carry JSBSim turboprops from the trim into time stepping at their trimmed spool speed.
+
+    At the first time step after a trim or ``run_ic`` (both evaluate the model with a zero time
+    step), JSBSim 1.3's ``FGTurboProp`` leaves its trim phase by setting N1 to idle, whatever the
+    throttle: at throttle 1 the DHC6's thrust falls from 840 to 295 lb within 1.2 s while N1 spools
+    back up, and the airplane pitches and slows. Here the airframe is frozen (integrators off,
+    the time step kept), one step is taken, N1 is set back to its trimmed value, and the engines
+    run ``seconds`` more at the frozen trim state, so that the propeller settles at the engine's
+    own steady state there; then the integrators are restored. No-op without turboprops. Call it
+    after the last ``run_ic`` and before the first step of a run.
+
+    Parameters
+    ----------
+    fdm : jsbsim.FGFDMExec after ``run_ic`` at the state the run starts from.
+    seconds : engine time after the first step, s.
+
+    Returns
+    -------
+    dict
+        engine index -> (thrust at the trim, thrust after settling), lb.
+    """
+    engines = turboprop_engines(fdm)
+    if not engines:
+        return {}
+    n1 = {i: fdm[f"propulsion/engine[{i}]/n1"] for i in engines}
+    thrust0 = {i: fdm[f"propulsion/engine[{i}]/thrust-lbs"] for i in engines}
+    saved = [fdm[p] for p in _INTEGRATOR_PROPS]
+    trim_status = fdm.get_trim_status()
+    fdm.set_trim_status(False)
+    try:
+        for p in _INTEGRATOR_PROPS:
+            fdm[p] = 0
+        fdm.run()
+        for i in engines:
+            fdm[f"propulsion/engine[{i}]/n1"] = n1[i]
+        for _ in range(int(round(seconds / fdm.get_delta_t()))):
+            fdm.run()
+    finally:
+        for p, v in zip(_INTEGRATOR_PROPS, saved):
+            fdm[p] = v
+        fdm.set_trim_status(trim_status)
+    return {i: (thrust0[i], fdm[f"propulsion/engine[{i}]/thrust-lbs"]) for i in engines}
 
 
 def inertia_tensor(fdm) -> np.ndarray:
@@ -783,6 +884,8 @@ def restore_trim(fdm, trim: NativeTrim, controls=(0.0, 0.0, 0.0), state: dict | 
         for k, v in state.items():
             fdm[k] = v
     for prop, v in zip(NATIVE_CONTROL_PROPS.values(), controls):
+        fdm[prop] = v
+    for prop, v in zip(ENGINE_TORQUE_PROPS, trim.engine_torque_lbsft):
         fdm[prop] = v
     fdm.run_ic()
 
@@ -924,7 +1027,10 @@ class NativeModel:
             fdm[SPEED_HOLD_PROP] = 1.0 if speed_hold else 0.0
             fdm[ALPHADOT_GAIN_PROP] = 1.0
             fdm[ALPHADOT_BIAS_PROP] = 0.0
+            for p in ENGINE_TORQUE_PROPS:  # stepped, the engines deliver their torque themselves
+                fdm[p] = 0.0
             fdm.run_ic()
+            settle_engines(fdm)
             n_out = int(round(t_end / dt_out))
             n_steps = n_out * k
             ts = np.arange(n_steps) / rate_hz
