@@ -15,6 +15,7 @@ import pytest
 jsbsim = pytest.importorskip("jsbsim")
 
 from pss import cli  # noqa: E402
+from pss.core.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import importer as imp  # noqa: E402
 from pss.jsbsim_bridge import native as nv  # noqa: E402
 from pss.jsbsim_bridge import surfaces as sf  # noqa: E402
@@ -176,3 +177,34 @@ def test_the_step_checks_run_the_original_model_at_the_files_mass(tmp_path):
     steps = [c for c in res.checks if c.name.startswith("step:")]
     assert len(steps) == 2 and all(c.ok for c in steps), imp.check_table(res)
     assert all("fuel frozen" in c.detail for c in steps)
+
+
+def test_a_turboprop_leaves_its_trim_at_its_trimmed_thrust_and_the_native_model_stays_at_rest(tmp_path):
+    # the DHC6's PT6A-27s at throttle 1. Without the settle, JSBSim's FGTurboProp resets N1 to idle
+    # at the first step after the trim (thrust 840 -> 295 lb within 1.2 s, measured) and its torque
+    # (-3258 ft lb of roll, absent at the trim's zero time step) rolls the airplane at 0.02 rad/s.
+    # Expected: JSBSim's own thrust while stepping stays that of its trim (1 %: the settled engine
+    # differs from the trim's by 0.2 %), and the free run keeps |p|, |q|, |r| below 1e-3 rad/s
+    # (a twentieth of the unsettled drift; measured 3.4e-5 rad/s over 3 s)
+    ad, root, _ = imp.open_loop_root("DHC6", 8000.0, 0.25, tmp_path)
+    with quiet_jsbsim() as log:
+        fdm = nv.build_native_fdm(ad, root, log=log)
+        tr = nv.trim_native(fdm, ad, 8000.0, 0.25, nv.TrimOptions(throttle=1.0))
+        assert nv.turboprop_engines(fdm) == [0, 1]
+        assert tr.engine_torque_lbsft[0] < -1000.0  # the propellers' torque reaction, held at zero steps
+        thrust = [fdm[f"propulsion/engine[{i}]/thrust-lbs"] for i in (0, 1)]
+        nv.restore_trim(fdm, tr)
+        fdm.set_trim_status(False)
+        for p in nv.ENGINE_TORQUE_PROPS:
+            fdm[p] = 0.0
+        fdm.run_ic()
+        nv.settle_engines(fdm)
+        low = [min(thrust)]
+        for _ in range(int(1.2 / fdm.get_delta_t())):
+            fdm.run()
+            low.append(min(fdm[f"propulsion/engine[{i}]/thrust-lbs"] for i in (0, 1)))
+        assert min(low) == pytest.approx(min(thrust), rel=0.01)
+    model = nv.NativeModel(ad, root, 8000.0, 0.25, np.eye(3), trim_options=nv.TrimOptions(throttle=1.0))
+    data, t_div = model.run(Schedule.from_deg(0.0, 0.0, 0.0, None), 1.5, dt_out=0.05)
+    assert math.isnan(t_div)
+    assert np.max(np.abs(data[:, 1:4])) < 1e-3
