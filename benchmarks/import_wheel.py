@@ -33,6 +33,16 @@ import time
 from collections import Counter
 from pathlib import Path
 
+#: The T38's surfaces are normalised and no JSBSim file states their deflection; its FlightGear
+#: model (FGMEMBERS/T38, Models/T38-model.xml) animates the elevator, each aileron and the rudder at
+#: 15 deg per unit of their ``surface-positions/*-pos-norm``: a visual factor, the only statement of
+#: the mapping in the aircraft's files, applied to the FCS ranges in norm (elevator -1 .. 0.583,
+#: left aileron -1 .. 0.75, right aileron -1 .. 0.65, rudder -1 .. 1). The aerodynamics are linear in
+#: the norm, so the factor sets the unit of pss's controls, not the checks' agreement.
+T38_SURFACE_DEG = ["--surface-deg", "fcs/elevator-pos-norm=-15:8.745", "--surface-deg",
+                   "fcs/left-aileron-pos-norm=-15:11.25", "--surface-deg", "fcs/right-aileron-pos-norm=-15:9.75",
+                   "--surface-deg", "fcs/rudder-pos-norm=-15:15"]
+
 #: Cruise-like conditions by the aircraft's class: (altitude ft, Mach, extra options). Chosen from
 #: the type (airliner cruise, fighter subsonic cruise, light aircraft; gliders and lifting bodies in
 #: the unpowered glide of ``--glide``), not tuned until an import passes.
@@ -45,7 +55,7 @@ CONDITIONS = {
     "OV10": (10000, 0.35, []), "Pterosaur": (1000, 0.05, ["--glide"]),
     "SGS": (3000, 0.08, ["--glide"]), "Short_S23": (5000, 0.2, []),
     "Shuttle": (40000, 0.8, ["--glide"]), "Submarine_Scout": (1000, 0.05, []), "T37": (15000, 0.4, []),
-    "T38": (20000, 0.8, []), "X15": (40000, 2.0, ["--fuel-pct", "50"]), "XB-70": (30000, 1.2, ["--afterburner"]),
+    "T38": (20000, 0.8, T38_SURFACE_DEG), "X15": (40000, 2.0, ["--fuel-pct", "50"]), "XB-70": (30000, 1.2, ["--afterburner"]),
     "ZLT-NT": (1000, 0.05, []), "ah1s": (1000, 0.1, []), "ball": (1000, 0.1, []), "ballx": (1000, 0.1, []),
     "blank": (1000, 0.1, []), "c172p": (5000, 0.15, []), "c172r": (5000, 0.15, []), "c172x": (5000, 0.15, []),
     "c182": (5000, 0.17, []), "c310": (8000, 0.25, []), "dr1": (3000, 0.1, []), "f104": (20000, 0.8, []),
