@@ -37,7 +37,11 @@ Trim: ``ic/h-sl-ft``, ``ic/mach``, ``ic/gamma-deg`` = 0, engines running, gear u
 ``do_trim(1)`` (full trim), speed hold off; the hold is switched on for the run.
 :class:`TrimOptions` change the flight-path angle, fix the throttle (the speed hold then carries
 the thrust excess or deficit during the trim too), and set fuel and point masses; a failure
-raises :class:`TrimError` naming the axis that failed and what may help.
+raises :class:`TrimError` naming the axis that failed and what may help. JSBSim turboprops deliver
+no power at a zero time step (trim, ``run_ic``): the trim takes their torque reaction from the
+engines settled at the trimmed state (:func:`settle_engines`) as a body moment held at zero time
+steps (``pss/engine-torque-*-lbsft``, the fourth addition of the variant beside the speed hold)
+and trims again; a run zeroes it and settles the engines before its first step.
 """
 
 from __future__ import annotations
