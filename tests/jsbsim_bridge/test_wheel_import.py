@@ -15,7 +15,7 @@ import pytest
 jsbsim = pytest.importorskip("jsbsim")
 
 from pss import cli  # noqa: E402
-from pss.core.inputs import Schedule  # noqa: E402
+from pss.core.model.inputs import Schedule  # noqa: E402
 from pss.jsbsim_bridge import importer as imp  # noqa: E402
 from pss.jsbsim_bridge import native as nv  # noqa: E402
 from pss.jsbsim_bridge import surfaces as sf  # noqa: E402
