@@ -14,7 +14,8 @@ What is compared
   one run has is one row, ``column only in A`` or ``column only in B``);
 - onsets and predicted critical controls, within :data:`ONSET_TOL` in their own unit (deg for
   ``*_da_deg``, s for ``*_s``): a case's ``onset_s``; an agreement row's ``<model>_onset_da_deg``,
-  ``<model>_onset_s``, ``pss_fold_da_deg`` and ``pss_multi_stable_da_deg``;
+  ``<model>_onset_s``, ``pss_fold_da_deg``, ``pss_multi_stable_da_deg``, ``pss_basic_loss_da_deg``,
+  ``pss_critical_da_deg`` and ``pss_band_lo_da_deg`` (and the critical control's kind, exactly);
 - the jump sets: the aileron intervals in which each simulator jumps, end points within
   :data:`ONSET_TOL` deg;
 - rows present in one run only (a case the other run did not plan or did not reach).
@@ -137,10 +138,13 @@ def _compared_columns(table: str, a: pd.DataFrame, b: pd.DataFrame) -> list[tupl
                 out.append((c, ONSET_TOL))
         elif table == "agreement":
             if (c == "agree" or c.endswith(("_status", "_agrees", "_single_interval", "_matches_paper",
-                                             "_grade"))):
+                                             "_grade")) or c == "pss_critical_kind"):
                 out.append((c, None))
             elif c.endswith(("_onset_da_deg", "_onset_s")) or c in ("pss_fold_da_deg",
-                                                                     "pss_multi_stable_da_deg"):
+                                                                     "pss_multi_stable_da_deg",
+                                                                     "pss_critical_da_deg",
+                                                                     "pss_basic_loss_da_deg",
+                                                                     "pss_band_lo_da_deg"):
                 out.append((c, ONSET_TOL))
     return out
 

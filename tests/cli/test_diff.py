@@ -95,6 +95,23 @@ def test_a_grade_column_only_one_run_has_is_one_row(tmp_path):
         ["agreement", "(every row)", "appendix_a_grade", "column only in B"]]
 
 
+def test_a_moved_critical_control_and_its_kind_are_differences(tmp_path):
+    """The predicted critical control is compared like an onset (a new kind of candidate, a Hopf point,
+    moves it without moving any verdict)."""
+    b = _copy(tmp_path)
+    agreement = pd.read_parquet(RUN / "tables" / "agreement.parquet")
+    i = int(agreement.index[agreement["pss_critical_da_deg"].notna()][0])
+
+    def edit(df):
+        df.loc[i, "pss_critical_da_deg"] = df.loc[i, "pss_critical_da_deg"] + 1.0
+        df.loc[i, "pss_critical_kind"] = "hopf_subcritical"
+
+    _edit(b, "agreement", edit)
+    d = diff_runs(RUN, b)
+    assert sorted(d["column"]) == ["pss_critical_da_deg", "pss_critical_kind"]
+    assert float(d[d["column"] == "pss_critical_da_deg"].iloc[0]["change"]) == pytest.approx(1.0)
+
+
 def test_missing_or_garbled_folder_is_a_clear_error(tmp_path, capsys):
     with pytest.raises(DiffError, match="not a folder"):
         diff_runs(tmp_path / "nowhere", RUN)
