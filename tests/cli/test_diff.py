@@ -97,9 +97,16 @@ def test_a_grade_column_only_one_run_has_is_one_row(tmp_path):
 
 def test_a_moved_critical_control_and_its_kind_are_differences(tmp_path):
     """The predicted critical control is compared like an onset (a new kind of candidate, a Hopf point,
-    moves it without moving any verdict)."""
-    b = _copy(tmp_path)
-    agreement = pd.read_parquet(RUN / "tables" / "agreement.parquet")
+    moves it without moving any verdict). The stored run predates the column: both copies get it."""
+    a, b = _copy(tmp_path, "a"), _copy(tmp_path, "b")
+
+    def add(df):
+        df["pss_critical_da_deg"] = df["pss_fold_da_deg"]
+        df["pss_critical_kind"] = "fold"
+
+    _edit(a, "agreement", add)
+    _edit(b, "agreement", add)
+    agreement = pd.read_parquet(a / "tables" / "agreement.parquet")
     i = int(agreement.index[agreement["pss_critical_da_deg"].notna()][0])
 
     def edit(df):
@@ -107,7 +114,7 @@ def test_a_moved_critical_control_and_its_kind_are_differences(tmp_path):
         df.loc[i, "pss_critical_kind"] = "hopf_subcritical"
 
     _edit(b, "agreement", edit)
-    d = diff_runs(RUN, b)
+    d = diff_runs(a, b)
     assert sorted(d["column"]) == ["pss_critical_da_deg", "pss_critical_kind"]
     assert float(d[d["column"] == "pss_critical_da_deg"].iloc[0]["change"]) == pytest.approx(1.0)
 
