@@ -126,6 +126,31 @@ class Mesh:
         self._rows = ((j * ncol + c) * n + i).ravel()
         self._cols = (self.G[j, k] * n + l).ravel()
         self.size = self.nn * n + 2
+        self._csc = {}
+        self._fine = {}
+
+    def csc_pattern(self, closing: str) -> tuple:
+        """The compressed-column pattern of the collocation Jacobian (see :meth:`System.assemble`)
+        for a closing row ``closing`` ("arc": dense, "lam": one entry): (order, indices, indptr),
+        ``order`` taking the entries in assembly order to column order. Computed once per kind."""
+        hit = self._csc.get(closing)
+        if hit is not None:
+            return hit
+        k = self.nn * self.n
+        rows = [self._rows, np.arange(k), np.arange(k), np.full(k, self.size - 2)]
+        cols = [self._cols, np.full(k, self.size - 2), np.full(k, self.size - 1), np.arange(k)]
+        if closing == "arc":
+            rows.append(np.full(self.size, self.size - 1))
+            cols.append(np.arange(self.size))
+        else:
+            rows.append(np.array([self.size - 1]))
+            cols.append(np.array([self.size - 1]))
+        rows, cols = np.concatenate(rows), np.concatenate(cols)
+        order = np.lexsort((rows, cols))  # by column, rows ascending within a column
+        indptr = np.concatenate([[0], np.cumsum(np.bincount(cols, minlength=self.size))])
+        hit = (order, rows[order].astype(np.int32), indptr.astype(np.int32))
+        self._csc[closing] = hit
+        return hit
 
     # --- quadrature on the mesh ------------------------------------------------------------
     def at_gauss(self, X: np.ndarray) -> np.ndarray:
@@ -151,8 +176,10 @@ class Mesh:
 
     def fine(self, X: np.ndarray, per: int = 4) -> np.ndarray:
         """The piecewise polynomial sampled at ``per * ncol`` equally spaced points per interval."""
-        s = np.linspace(0.0, 1.0, per * self.ncol, endpoint=False)
-        L, _ = _lagrange(np.linspace(0.0, 1.0, self.ncol + 1), s)
+        L = self._fine.get(per)
+        if L is None:
+            s = np.linspace(0.0, 1.0, per * self.ncol, endpoint=False)
+            L = self._fine[per] = _lagrange(np.linspace(0.0, 1.0, self.ncol + 1), s)[0]
         return np.matmul(L, X[self.G]).reshape(-1, self.n)
 
 
@@ -213,33 +240,34 @@ class System:
         Jg = J.reshape(m.ntst, m.ncol, n, n)
         blk = (m.D[None, :, None, :, None] / m.h * np.eye(n)[None, None, :, None, :]
                - pt.T * m.L[None, :, None, :, None] * Jg[:, :, :, None, :])
-        rows = [m._rows, np.arange(m.nn * n), np.arange(m.nn * n)]
-        cols = [m._cols, np.full(m.nn * n, m.size - 2), np.full(m.nn * n, m.size - 1)]
         vals = [blk.ravel(), -Fg.ravel(), -pt.T * Flam.T.ravel()]
         # phase condition: int u . v' = 0
         R[-2] = float(np.sum(Xc * ref_dX * (m.h * m.w)[None, :, None]))
-        gph = m.weight_gauss(ref_dX).ravel()
-        rows.append(np.full(m.nn * n, m.size - 2))
-        cols.append(np.arange(m.nn * n))
-        vals.append(gph)
+        vals.append(m.weight_gauss(ref_dX).ravel())
         # closing condition
         if closing[0] == "arc":
             _, u0, t, ds = closing
-            p0 = unpack(m, u0)
-            gX = m.weight_gauss(m.at_gauss(t.X)).ravel()
-            R[-1] = (float(gX @ (pt.X - p0.X).ravel()) + self.wT * (pt.T - p0.T) * t.T
-                     + (pt.lam - p0.lam) * t.lam - ds)
-            rows.append(np.full(m.nn * n + 2, m.size - 1))
-            cols.append(np.arange(m.size))
-            vals.append(np.concatenate([gX, [self.wT * t.T, t.lam]]))
+            gX = self._arc_row(t)
+            R[-1] = float(gX @ (u - u0)) - ds
+            vals.append(gX)
         else:
             R[-1] = pt.lam - closing[1]
-            rows.append(np.array([m.size - 1]))
-            cols.append(np.array([m.size - 1]))
             vals.append(np.array([1.0]))
-        Jac = sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                            shape=(m.size, m.size))
+        order, indices, indptr = m.csc_pattern(closing[0])
+        Jac = sp.csc_matrix((np.concatenate(vals)[order], indices, indptr), shape=(m.size, m.size))
+        Jac.has_sorted_indices = True
         return R, Jac, J, pt.T
+
+    def _arc_row(self, t: Tangent) -> np.ndarray:
+        """The gradient of the pseudo-arclength condition <u - u0, t> (weighted L2 norm) in u,
+        remembered for the last tangent (the chord iterations of one step share it)."""
+        hit = getattr(self, "_arc_cache", None)
+        if hit is not None and hit[0] is t:
+            return hit[1]
+        m = self.mesh
+        g = np.concatenate([m.weight_gauss(m.at_gauss(t.X)).ravel(), [self.wT * t.T, t.lam]])
+        self._arc_cache = (t, g)
+        return g
 
     def residual(self, u: np.ndarray, ref_dX: np.ndarray, closing) -> np.ndarray:
         """The residual of :meth:`assemble` alone (no derivatives)."""
@@ -252,8 +280,7 @@ class System:
         R[-2] = float(np.sum(Xc * ref_dX * (m.h * m.w)[None, :, None]))
         if closing[0] == "arc":
             _, u0, t, ds = closing
-            p0 = unpack(m, u0)
-            R[-1] = (m.ip(t.X, pt.X - p0.X) + self.wT * (pt.T - p0.T) * t.T + (pt.lam - p0.lam) * t.lam - ds)
+            R[-1] = float(self._arc_row(t) @ (u - u0)) - ds
         else:
             R[-1] = pt.lam - closing[1]
         return R
