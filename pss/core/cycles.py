@@ -24,8 +24,9 @@ formula (Kuznetsov, Elements of Applied Bifurcation Theory, 3rd ed., Eq. (3.20))
 and third derivatives of the rates by central differences of the analytic (complex) extension.
 
 Steps: pseudo-arclength with step control (longer after a quick convergence, shorter after a slow
-one, halved after a failure or a tangent that turns by more than 60 deg); the corrector is a chord
-iteration on the previous point's factorisation with a final Newton step. A step that takes the
+one, halved after a failure, a tangent that turns by more than 60 deg or a corrector that falls
+onto the equilibrium); the corrector is a chord iteration on the previous point's factorisation,
+refreshed where it contracts slowly, with a final Newton step. A step that takes the
 orbit through zero amplitude (onto the same family half a period later) is a return to a Hopf point.
 
 Limits. The mesh is uniform (no adaptation as in AUTO): near a homoclinic orbit the collocation
@@ -357,7 +358,7 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
             break
         new, it = cont.step(s, ds)
         fam.steps += 1
-        if new is None or (isinstance(s, _State) and _turned(cont.sys, s, new)):
+        if new is None or (isinstance(s, _State) and (_turned(cont.sys, s, new) or _collapsed(s, new, ds))):
             ds /= 2
             if ds < DS_MIN:
                 last = history[-1] if history else None
@@ -416,6 +417,13 @@ def _turned(sysm: System, s: _State, new: _State, cos_min: float = 0.5) -> bool:
     a, b = s.t, new.t
     c = sysm.mesh.ip(a.X, b.X) + sysm.wT * a.T * b.T + a.lam * b.lam
     return bool(c < cos_min)
+
+
+def _collapsed(s: _State, new: _State, ds: float) -> bool:
+    """Whether the corrector left the family for the equilibrium (zero amplitude to rounding,
+    from an orbit of finite amplitude): the step overshot a Hopf point and is retried shorter, so
+    that the family's return to it is seen from orbits on the family."""
+    return bool(new.amp < 1e-6 * min(s.amp, ds) and s.amp > 1e-3 * ds)
 
 
 def _growing(history) -> bool:

@@ -291,48 +291,57 @@ class System:
 
         With ``lu0`` (the factorisation at a nearby solution) a chord iteration is tried first:
         the residual is re-evaluated but the matrix is not re-factorised, as long as the steps
-        shrink by half or more; else (or without ``lu0``) full Newton. Converged when the step is
-        below ``tol`` (relative to 1 + max|u|). ``lu`` is a fresh factorisation at the solution
-        (for the tangent and the next chord iteration), J_gauss the Jacobian of f there.
+        shrink by half or more. Where they do not (or without ``lu0``) the matrix is re-factorised
+        at the last accepted iterate and the chord iteration continues with it (Newton's method
+        with the Jacobian refreshed when the contraction is poor: Shamanskii's variant), at most
+        ``max_iter`` factorisations. Converged when the step is below ``tol`` (relative to
+        1 + max|u|). ``lu`` is a fresh factorisation at the solution (for the tangent and the next
+        chord iteration), J_gauss the Jacobian of f there; ``iterations`` counts the chord's
+        iterations with ``lu0`` when they converge, else the factorisations (as Newton's would).
         """
+        u0 = u
         if lu0 is not None:
-            out = self._chord(u.copy(), ref_dX, closing, tol, lu0)
-            if out is not None:
+            out = self._chord(u0.copy(), ref_dX, closing, tol, lu0)
+            if out:
                 return out
-        u = u.copy()
-        for it in range(1, max_iter + 1):
-            R, Jac, Jg, T = self.assemble(u, ref_dX, closing)
+        # from the predictor again: the chord's iterates may have drifted toward another solution
+        u = u0.copy()
+        for refresh in range(1, max_iter + 1):
+            R, Jac, _, _ = self.assemble(u, ref_dX, closing)
             if not np.all(np.isfinite(R)):
                 return None
             try:
                 lu = spla.splu(Jac)
             except RuntimeError:  # exactly singular
                 return None
-            du = lu.solve(-R)
-            if not np.all(np.isfinite(du)):
-                return None
-            u += du
-            if np.max(np.abs(du)) <= tol * (1 + np.max(np.abs(u))):
-                return self._finish(u, ref_dX, closing, it)
-            if u[-2] <= 0:  # a non-positive period: no orbit
-                return None
+            out = self._chord(u, ref_dX, closing, tol, lu, R0=R, count=refresh)
+            if out is None:  # slow contraction: refresh the matrix at the last accepted iterate
+                continue
+            return out or None
         return None
 
-    def _chord(self, u, ref_dX, closing, tol, lu, max_iter: int = 12):
+    def _chord(self, u, ref_dX, closing, tol, lu, max_iter: int = 12, R0=None, count=None):
+        """Chord iterations on u in place (``R0``: the residual at u if known); on failure u is the
+        last accepted iterate and the result None (a slow contraction), or u is the start and the
+        result False (a non-finite residual or step, or a non-positive period: no orbit there).
+        The iterations reported are the chord's, or ``count`` if given."""
         prev = np.inf
+        u0 = u.copy()
         for it in range(1, max_iter + 1):
-            R = self.residual(u, ref_dX, closing)
-            if not np.all(np.isfinite(R)):
-                return None
-            du = lu.solve(-R)
+            R = R0 if (it == 1 and R0 is not None) else self.residual(u, ref_dX, closing)
+            du = lu.solve(-R) if np.all(np.isfinite(R)) else R
             nd = float(np.max(np.abs(du)))
-            if not np.isfinite(nd) or nd > 0.5 * prev:
+            if not np.isfinite(nd):
+                u[:] = u0
+                return False
+            if nd > 0.5 * prev:
                 return None
             u += du
             if nd <= tol * (1 + np.max(np.abs(u))):
-                return self._finish(u, ref_dX, closing, it)
-            if u[-2] <= 0:
-                return None
+                return self._finish(u, ref_dX, closing, it if count is None else count)
+            if u[-2] <= 0:  # a non-positive period: no orbit
+                u[:] = u0
+                return False
             prev = nd
         return None
 
