@@ -75,6 +75,9 @@ DS0, DS_MIN, DS_MAX = 0.01, 1e-6, 0.2
 T_WEIGHT = 0.1
 #: Relative tolerance of the event location along the arclength.
 EVENT_TOL = 1e-9
+#: A fold is located where the da-component of the unit tangent is below this (its rounding
+#: level: the tangent's components are of order one and solved to machine precision).
+FOLD_NOISE = 1e-15
 
 
 def airplane_field(ap: Airplane, de: float, dr: float, degree: int = 5) -> Field:
@@ -268,36 +271,58 @@ class _Continuation:
         R, Jac, Jg, T = self.sys.assemble(u, ref, ("arc", u, s.t, 0.0))
         return _State(self.sys, u, spla.splu(Jac), Jg, T, s.t)
 
-    def locate(self, s: _State, ds: float, kind: str, g1: float):
-        """The zero of test ``kind`` between s (arclength 0) and its step ds, by Illinois."""
+    def locate(self, s: _State, ds: float, kind: str, new: _State):
+        """The zero of test ``kind`` between s (arclength 0) and ``new`` (its step ds), by Illinois.
+
+        Each trial orbit at arclength c from s is the corrector of the same pseudo-arclength
+        condition as a step from s by c, predicted by the linear interpolation between the two
+        states that bracket c and started with the factorisation of the nearer one (a few chord
+        iterations, as the bracket shrinks). The iteration stops when the bracket is below
+        :data:`EVENT_TOL` of the step, or a fold's test (the da-component of the unit tangent) is
+        below :data:`FOLD_NOISE`, its rounding level."""
         a, b = 0.0, ds
-        ga, gb = s.g[kind], g1
+        sa, sb = s, new
+        ga, gb = s.g[kind], new.g[kind]
         best = None
         side = 0
         for _ in range(40):
             c = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
             if not (min(a, b) < c < max(a, b)):
                 c = 0.5 * (a + b)
-            sc, _ = self.step(s, c)
+            sc = self._at_arclength(s, c, sa, a, sb, b)
             if sc is None:
                 return best
             best = sc
             gc = sc.g[kind]
-            if gc == 0 or abs(b - a) <= EVENT_TOL * abs(ds):
+            if gc == 0 or abs(b - a) <= EVENT_TOL * abs(ds) or (kind == "fold" and abs(gc) <= FOLD_NOISE):
                 return sc
             if np.sign(gc) == np.sign(gb):
-                b, gb = c, gc
+                b, gb, sb = c, gc, sc
                 if side == -1:
                     ga /= 2
                 side = -1
             else:
-                a, ga = c, gc
+                a, ga, sa = c, gc, sc
                 if side == 1:
                     gb /= 2
                 side = 1
             if abs(b - a) <= EVENT_TOL * abs(ds):
                 return sc
         return best
+
+    def _at_arclength(self, s: _State, c: float, sa: _State, a: float, sb: _State, b: float):
+        """The orbit at arclength c from s (along s's tangent) between the states sa (at a) and sb
+        (at b): predicted by their interpolation, corrected from the nearer one's factorisation."""
+        m = self.mesh
+        w = (c - a) / (b - a)
+        u_pred = (1 - w) * sa.u + w * sb.u
+        near = sa if w < 0.5 else sb
+        ref = m.deriv_gauss(unpack(m, u_pred).X)
+        out = self.sys.newton(u_pred, ref, ("arc", s.u, s.t, c), lu0=getattr(near, "lu", None))
+        if out is None:
+            return None
+        u, lu, Jg, T, _ = out
+        return _State(self.sys, u, lu, Jg, T, s.t)
 
 
 def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, lam_range: tuple,
@@ -380,7 +405,7 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
                     continue
                 g0, g1 = s.g[kind], new.g[kind]
                 if np.isfinite(g0) and np.isfinite(g1) and g0 != 0 and np.sign(g1) != np.sign(g0):
-                    e = cont.locate(s, ds, kind, g1)
+                    e = cont.locate(s, ds, kind, new)
                     if e is None or (kind != "fold" and not e.trusted):
                         continue
                     if kind == "torus" and not _has_unit_pair(e.mu):
