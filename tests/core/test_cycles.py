@@ -266,3 +266,24 @@ def test_alpha_dependent_airplane_uses_the_same_cycles():
         sol = solve_ivp(lambda t, x: field(x[:, None], o.lam)[:, 0], (0, o.T), o.X[0], method="DOP853",
                         rtol=1e-12, atol=1e-13)
         assert np.linalg.norm(sol.y[:, -1] - o.X[0]) / np.ptp(o.X, axis=0).max() < 1e-8
+
+
+def test_a_step_that_overshoots_onto_the_equilibrium_is_retried_not_an_end():
+    """C at de = 3 deg (degree 9): the family from the Hopf point at -0.539 deg returns to the one at
+    +0.539 deg. A long step near the return lets the corrector converge to the equilibrium itself
+    (amplitude ~1e-12, at a da past the Hopf point); that is not an orbit of the family and must be
+    retried shorter, so that the end is the listed Hopf point (exactly its da), not a secant root
+    through the equilibrium, and every orbit kept has a finite amplitude."""
+    ap = pss.load_airplane("C")
+    de = math.radians(3.0)
+    da_range = (math.radians(-40.0), math.radians(40.0))
+    h = predictor_for(ap).bifurcations(de, 0.0, da_range, degree=9).hopf
+    assert len(h["da"]) == 2
+    k = int(np.argmin(h["da"]))
+    x = np.array([h[c][k] for c in ("p", "q", "r", "dalpha", "beta")])
+    other = float(h["da"][1 - k])
+    fam = continue_family(airplane_field(ap, de, 0.0, 9), x, h["da"][k], h["omega"][k], da_range, [other])
+    end = fam.events[-1]
+    assert end.kind == "end" and end.reason == "hopf" and end.lam == other
+    # amplitude of the orbits: the first one is the initial step ds0 = 0.01 along the unit eigenvector
+    assert min(o.amplitude for o in fam.orbits) > 1e-3
