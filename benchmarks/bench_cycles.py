@@ -23,6 +23,18 @@ Figures (2 cores shared by eight sessions, heavily loaded; CPU s, one run each):
   in one session: 14.78 and 15.27 CPU s against main's 17.08 and 17.85 (ratio 0.86; ``--no-shooting``,
   main's own copy of this file with PYTHONPATH=/work/main). Still above the 10-s target: the SuperLU
   factorisations (one per step, more in event location) and the assembly take most of it.
+- 2026-12-22, the Jacobian straight into its compressed-column pattern, the chord refreshed only
+  where it contracts slowly (Shamanskii) instead of a full Newton restart, the event location
+  warm-started inside its bracket: 2485 -> ~1540 SuperLU factorisations; interleaved with main's
+  code in one session (``--no-shooting``, main's own copy of this file with PYTHONPATH=/work/main,
+  then this one with the branch, twice, twice over): main 11.81, 13.80, 12.28, 11.93 CPU s, this
+  9.08, 9.99, 8.00, 8.34 (ratio 0.77, 0.72, 0.65, 0.70); the same 830 orbits, families, events
+  (located da equal to 1e-15 rad; the flat folds of the homoclinic approach to 6e-10 rad) and
+  stability of every orbit that passes the Floquet self-test. Under the 10-s target in these
+  runs, but not by a margin that survives any load: two single runs at other times gave 11.66
+  and 11.41 s.
+- ``--every 1000 --budget 30`` with that code: 24 orbits polished, 0 failed, 151 ms per orbit;
+  pss 10.4 ms per orbit: 14.5x.
 - ``--every 1000 --budget 30`` (the first orbit of each family, the shortest periods, the
   cheapest for shooting): 24 orbits polished, 0 failed, 1.0 Newton iteration each, 169 ms per
   orbit; pss 19.7 ms per orbit with continuation, Floquet multipliers and events: 8.6x. A shooting

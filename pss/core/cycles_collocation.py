@@ -15,9 +15,16 @@ Two scalar equations close the system (Doedel et al. 1991):
 - the pseudo-arclength condition <u - u0, du0> + wT (T - T0) dT0 + (lam - lam0) dlam0 = ds, with
   the same L2 inner product (Gauss quadrature on the mesh) and (du0, dT0, dlam0) the unit tangent.
 
-The Jacobian is sparse (a block-bidiagonal band plus two dense rows and two dense columns) and is
-factorised by SuperLU. Derivatives of f are complex-step derivatives (exact to rounding), so
-``f`` must accept complex states and parameter.
+The Jacobian is sparse (a block-bidiagonal band plus two dense rows and two dense columns); it is
+written straight into its compressed-column pattern (computed once per mesh) and factorised by
+SuperLU, about once per orbit: the corrector is a chord iteration on the previous orbit's
+factorisation, refreshed only where it contracts slowly (:meth:`System.newton`). A condensation of
+the interior collocation unknowns (AUTO's "condensation of parameters") written in numpy does not
+beat SuperLU at this size (60 intervals x 4 points x 5 states: SuperLU ~1.3 ms per factorisation;
+the batched QR of the 60 interval blocks alone ~0.5 ms and the dense LU of the 302 x 302 reduced
+system ~0.85 ms, with every chord solve then several numpy calls instead of one). Derivatives of
+f are complex-step derivatives (exact to rounding), so ``f`` must accept complex states and
+parameter.
 
 Floquet multipliers. The linearised collocation equations of one mesh interval relate its
 ``ncol + 1`` node values; eliminating the interior ones (a small, well-conditioned solve per
