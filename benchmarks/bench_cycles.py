@@ -13,7 +13,10 @@
   times the number of orbits) and reported beside the measured part.
 
 Run: ``python benchmarks/bench_cycles.py [--every 8] [--budget S]``. Prints one line per case and
-the totals.
+the totals. ``--baseline DIR --repeat N`` instead runs the pss side of DIR's copy of this file (with
+PYTHONPATH=DIR: another checkout, e.g. main's) and of this checkout alternately, N times each, each
+in a fresh process, and prints both totals and their ratio (the machine's load changes between
+runs, so the ratio of neighbouring runs is the figure to quote).
 
 Figures (2 cores shared by eight sessions, heavily loaded; CPU s, one run each):
 - 28 Hopf points, 24 families (a family joining two Hopf points counted once), 830 orbits:
@@ -33,6 +36,8 @@ Figures (2 cores shared by eight sessions, heavily loaded; CPU s, one run each):
   stability of every orbit that passes the Floquet self-test. Under the 10-s target in these
   runs, but not by a margin that survives any load: two single runs at other times gave 11.66
   and 11.41 s.
+- ``--baseline /work/main --repeat 2`` (the same comparison in one command): main 11.50, 12.66,
+  this 8.07, 9.07 CPU s (ratio 0.70, 0.72).
 - ``--every 1000 --budget 30`` with that code: 24 orbits polished, 0 failed, 151 ms per orbit;
   pss 10.4 ms per orbit: 14.5x.
 - ``--every 1000 --budget 30`` (the first orbit of each family, the shortest periods, the
@@ -46,7 +51,12 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import re
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -95,12 +105,38 @@ def airplane_cycles(ap, de, dr, da_range, degree, **kw):
     return _airplane_cycles(ap, de, dr, da_range, degree, hopf=hopf, **kw)
 
 
+def _pss_total(root: Path) -> tuple[float, str]:
+    """The pss side of ``root``'s copy of this benchmark in a fresh process: (CPU s, its total line)."""
+    env = dict(os.environ, PYTHONPATH=str(root))
+    out = subprocess.run([sys.executable, str(root / "benchmarks" / "bench_cycles.py"), "--no-shooting"], env=env,
+                         capture_output=True, text=True, check=True).stdout
+    line = [x for x in out.splitlines() if x.startswith("pss:")][-1]
+    return float(re.search(r"([0-9.]+) CPU s", line).group(1)), line
+
+
+def compare(baseline: Path, repeat: int) -> None:
+    """The pss side of ``baseline`` and of this checkout, alternately, ``repeat`` times each."""
+    here = Path(__file__).resolve().parents[1]
+    for k in range(repeat):
+        tb, lb = _pss_total(baseline)
+        th, lh = _pss_total(here)
+        print(f"run {k + 1}: baseline ({baseline}) {lb}", flush=True)
+        print(f"run {k + 1}: this ({here}) {lh}", flush=True)
+        print(f"run {k + 1}: ratio this/baseline {th / tb:.2f}", flush=True)
+
+
 def main() -> None:
     ap_ = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap_.add_argument("--every", type=int, default=8, help="shoot every N-th orbit of each family")
     ap_.add_argument("--no-shooting", action="store_true")
     ap_.add_argument("--budget", type=float, default=150.0, help="CPU s for the shooting side (then stop)")
+    ap_.add_argument("--baseline", type=Path, default=None,
+                     help="another checkout: compare the pss side of both, alternately (no shooting)")
+    ap_.add_argument("--repeat", type=int, default=2, help="runs of each with --baseline")
     args = ap_.parse_args()
+    if args.baseline is not None:
+        compare(args.baseline.resolve(), args.repeat)
+        return
     planes = {a: pss.load_airplane(a) for a in "ABCD"}
     airplane_cycles(planes["C"], 0.0, 0.0, (math.radians(2), math.radians(4)), 9)  # warm-up: no Hopf point
     airplane_cycles(planes["C"], math.radians(3.0), 0.0, (math.radians(-1), math.radians(1)), 5, max_steps=5)
