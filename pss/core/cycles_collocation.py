@@ -172,8 +172,11 @@ class Mesh:
         """The gradient with respect to the node values of int u . y dtau, y given at the Gauss
         points (ntst, ncol, n): an array (nn, n) (the adjoint of :meth:`at_gauss` with weights)."""
         g = np.matmul(self.L.T, Y * (self.h * self.w)[None, :, None])
-        out = np.zeros((self.nn, self.n))
-        np.add.at(out, self.G, g)
+        out = np.empty((self.nn, self.n))
+        # each interval's first ncol nodes are distinct and cover every node once; its end node is
+        # the next interval's first
+        out[self.G[:, :-1]] = g[:, :-1]
+        out[self.G[:, -1]] += g[:, -1]
         return out
 
     def ip(self, U: np.ndarray, V: np.ndarray) -> float:
