@@ -15,9 +15,16 @@ Two scalar equations close the system (Doedel et al. 1991):
 - the pseudo-arclength condition <u - u0, du0> + wT (T - T0) dT0 + (lam - lam0) dlam0 = ds, with
   the same L2 inner product (Gauss quadrature on the mesh) and (du0, dT0, dlam0) the unit tangent.
 
-The Jacobian is sparse (a block-bidiagonal band plus two dense rows and two dense columns) and is
-factorised by SuperLU. Derivatives of f are complex-step derivatives (exact to rounding), so
-``f`` must accept complex states and parameter.
+The Jacobian is sparse (a block-bidiagonal band plus two dense rows and two dense columns); it is
+written straight into its compressed-column pattern (computed once per mesh) and factorised by
+SuperLU, about once per orbit: the corrector is a chord iteration on the previous orbit's
+factorisation, refreshed only where it contracts slowly (:meth:`System.newton`). A condensation of
+the interior collocation unknowns (AUTO's "condensation of parameters") written in numpy does not
+beat SuperLU at this size (60 intervals x 4 points x 5 states: SuperLU ~1.3 ms per factorisation;
+the batched QR of the 60 interval blocks alone ~0.5 ms and the dense LU of the 302 x 302 reduced
+system ~0.85 ms, with every chord solve then several numpy calls instead of one). Derivatives of
+f are complex-step derivatives (exact to rounding), so ``f`` must accept complex states and
+parameter.
 
 Floquet multipliers. The linearised collocation equations of one mesh interval relate its
 ``ncol + 1`` node values; eliminating the interior ones (a small, well-conditioned solve per
@@ -126,6 +133,31 @@ class Mesh:
         self._rows = ((j * ncol + c) * n + i).ravel()
         self._cols = (self.G[j, k] * n + l).ravel()
         self.size = self.nn * n + 2
+        self._csc = {}
+        self._fine = {}
+
+    def csc_pattern(self, closing: str) -> tuple:
+        """The compressed-column pattern of the collocation Jacobian (see :meth:`System.assemble`)
+        for a closing row ``closing`` ("arc": dense, "lam": one entry): (order, indices, indptr),
+        ``order`` taking the entries in assembly order to column order. Computed once per kind."""
+        hit = self._csc.get(closing)
+        if hit is not None:
+            return hit
+        k = self.nn * self.n
+        rows = [self._rows, np.arange(k), np.arange(k), np.full(k, self.size - 2)]
+        cols = [self._cols, np.full(k, self.size - 2), np.full(k, self.size - 1), np.arange(k)]
+        if closing == "arc":
+            rows.append(np.full(self.size, self.size - 1))
+            cols.append(np.arange(self.size))
+        else:
+            rows.append(np.array([self.size - 1]))
+            cols.append(np.array([self.size - 1]))
+        rows, cols = np.concatenate(rows), np.concatenate(cols)
+        order = np.lexsort((rows, cols))  # by column, rows ascending within a column
+        indptr = np.concatenate([[0], np.cumsum(np.bincount(cols, minlength=self.size))])
+        hit = (order, rows[order].astype(np.int32), indptr.astype(np.int32))
+        self._csc[closing] = hit
+        return hit
 
     # --- quadrature on the mesh ------------------------------------------------------------
     def at_gauss(self, X: np.ndarray) -> np.ndarray:
@@ -140,8 +172,11 @@ class Mesh:
         """The gradient with respect to the node values of int u . y dtau, y given at the Gauss
         points (ntst, ncol, n): an array (nn, n) (the adjoint of :meth:`at_gauss` with weights)."""
         g = np.matmul(self.L.T, Y * (self.h * self.w)[None, :, None])
-        out = np.zeros((self.nn, self.n))
-        np.add.at(out, self.G, g)
+        out = np.empty((self.nn, self.n))
+        # each interval's first ncol nodes are distinct and cover every node once; its end node is
+        # the next interval's first
+        out[self.G[:, :-1]] = g[:, :-1]
+        out[self.G[:, -1]] += g[:, -1]
         return out
 
     def ip(self, U: np.ndarray, V: np.ndarray) -> float:
@@ -151,8 +186,10 @@ class Mesh:
 
     def fine(self, X: np.ndarray, per: int = 4) -> np.ndarray:
         """The piecewise polynomial sampled at ``per * ncol`` equally spaced points per interval."""
-        s = np.linspace(0.0, 1.0, per * self.ncol, endpoint=False)
-        L, _ = _lagrange(np.linspace(0.0, 1.0, self.ncol + 1), s)
+        L = self._fine.get(per)
+        if L is None:
+            s = np.linspace(0.0, 1.0, per * self.ncol, endpoint=False)
+            L = self._fine[per] = _lagrange(np.linspace(0.0, 1.0, self.ncol + 1), s)[0]
         return np.matmul(L, X[self.G]).reshape(-1, self.n)
 
 
@@ -213,33 +250,34 @@ class System:
         Jg = J.reshape(m.ntst, m.ncol, n, n)
         blk = (m.D[None, :, None, :, None] / m.h * np.eye(n)[None, None, :, None, :]
                - pt.T * m.L[None, :, None, :, None] * Jg[:, :, :, None, :])
-        rows = [m._rows, np.arange(m.nn * n), np.arange(m.nn * n)]
-        cols = [m._cols, np.full(m.nn * n, m.size - 2), np.full(m.nn * n, m.size - 1)]
         vals = [blk.ravel(), -Fg.ravel(), -pt.T * Flam.T.ravel()]
         # phase condition: int u . v' = 0
         R[-2] = float(np.sum(Xc * ref_dX * (m.h * m.w)[None, :, None]))
-        gph = m.weight_gauss(ref_dX).ravel()
-        rows.append(np.full(m.nn * n, m.size - 2))
-        cols.append(np.arange(m.nn * n))
-        vals.append(gph)
+        vals.append(m.weight_gauss(ref_dX).ravel())
         # closing condition
         if closing[0] == "arc":
             _, u0, t, ds = closing
-            p0 = unpack(m, u0)
-            gX = m.weight_gauss(m.at_gauss(t.X)).ravel()
-            R[-1] = (float(gX @ (pt.X - p0.X).ravel()) + self.wT * (pt.T - p0.T) * t.T
-                     + (pt.lam - p0.lam) * t.lam - ds)
-            rows.append(np.full(m.nn * n + 2, m.size - 1))
-            cols.append(np.arange(m.size))
-            vals.append(np.concatenate([gX, [self.wT * t.T, t.lam]]))
+            gX = self._arc_row(t)
+            R[-1] = float(gX @ (u - u0)) - ds
+            vals.append(gX)
         else:
             R[-1] = pt.lam - closing[1]
-            rows.append(np.array([m.size - 1]))
-            cols.append(np.array([m.size - 1]))
             vals.append(np.array([1.0]))
-        Jac = sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                            shape=(m.size, m.size))
+        order, indices, indptr = m.csc_pattern(closing[0])
+        Jac = sp.csc_matrix((np.concatenate(vals)[order], indices, indptr), shape=(m.size, m.size))
+        Jac.has_sorted_indices = True
         return R, Jac, J, pt.T
+
+    def _arc_row(self, t: Tangent) -> np.ndarray:
+        """The gradient of the pseudo-arclength condition <u - u0, t> (weighted L2 norm) in u,
+        remembered for the last tangent (the chord iterations of one step share it)."""
+        hit = getattr(self, "_arc_cache", None)
+        if hit is not None and hit[0] is t:
+            return hit[1]
+        m = self.mesh
+        g = np.concatenate([m.weight_gauss(m.at_gauss(t.X)).ravel(), [self.wT * t.T, t.lam]])
+        self._arc_cache = (t, g)
+        return g
 
     def residual(self, u: np.ndarray, ref_dX: np.ndarray, closing) -> np.ndarray:
         """The residual of :meth:`assemble` alone (no derivatives)."""
@@ -252,8 +290,7 @@ class System:
         R[-2] = float(np.sum(Xc * ref_dX * (m.h * m.w)[None, :, None]))
         if closing[0] == "arc":
             _, u0, t, ds = closing
-            p0 = unpack(m, u0)
-            R[-1] = (m.ip(t.X, pt.X - p0.X) + self.wT * (pt.T - p0.T) * t.T + (pt.lam - p0.lam) * t.lam - ds)
+            R[-1] = float(self._arc_row(t) @ (u - u0)) - ds
         else:
             R[-1] = pt.lam - closing[1]
         return R
@@ -264,48 +301,57 @@ class System:
 
         With ``lu0`` (the factorisation at a nearby solution) a chord iteration is tried first:
         the residual is re-evaluated but the matrix is not re-factorised, as long as the steps
-        shrink by half or more; else (or without ``lu0``) full Newton. Converged when the step is
-        below ``tol`` (relative to 1 + max|u|). ``lu`` is a fresh factorisation at the solution
-        (for the tangent and the next chord iteration), J_gauss the Jacobian of f there.
+        shrink by half or more. Where they do not (or without ``lu0``) the matrix is re-factorised
+        at the last accepted iterate and the chord iteration continues with it (Newton's method
+        with the Jacobian refreshed when the contraction is poor: Shamanskii's variant), at most
+        ``max_iter`` factorisations. Converged when the step is below ``tol`` (relative to
+        1 + max|u|). ``lu`` is a fresh factorisation at the solution (for the tangent and the next
+        chord iteration), J_gauss the Jacobian of f there; ``iterations`` counts the chord's
+        iterations with ``lu0`` when they converge, else the factorisations (as Newton's would).
         """
+        u0 = u
         if lu0 is not None:
-            out = self._chord(u.copy(), ref_dX, closing, tol, lu0)
-            if out is not None:
+            out = self._chord(u0.copy(), ref_dX, closing, tol, lu0)
+            if out:
                 return out
-        u = u.copy()
-        for it in range(1, max_iter + 1):
-            R, Jac, Jg, T = self.assemble(u, ref_dX, closing)
+        # from the predictor again: the chord's iterates may have drifted toward another solution
+        u = u0.copy()
+        for refresh in range(1, max_iter + 1):
+            R, Jac, _, _ = self.assemble(u, ref_dX, closing)
             if not np.all(np.isfinite(R)):
                 return None
             try:
                 lu = spla.splu(Jac)
             except RuntimeError:  # exactly singular
                 return None
-            du = lu.solve(-R)
-            if not np.all(np.isfinite(du)):
-                return None
-            u += du
-            if np.max(np.abs(du)) <= tol * (1 + np.max(np.abs(u))):
-                return self._finish(u, ref_dX, closing, it)
-            if u[-2] <= 0:  # a non-positive period: no orbit
-                return None
+            out = self._chord(u, ref_dX, closing, tol, lu, R0=R, count=refresh)
+            if out is None:  # slow contraction: refresh the matrix at the last accepted iterate
+                continue
+            return out or None
         return None
 
-    def _chord(self, u, ref_dX, closing, tol, lu, max_iter: int = 12):
+    def _chord(self, u, ref_dX, closing, tol, lu, max_iter: int = 12, R0=None, count=None):
+        """Chord iterations on u in place (``R0``: the residual at u if known); on failure u is the
+        last accepted iterate and the result None (a slow contraction), or u is the start and the
+        result False (a non-finite residual or step, or a non-positive period: no orbit there).
+        The iterations reported are the chord's, or ``count`` if given."""
         prev = np.inf
+        u0 = u.copy()
         for it in range(1, max_iter + 1):
-            R = self.residual(u, ref_dX, closing)
-            if not np.all(np.isfinite(R)):
-                return None
-            du = lu.solve(-R)
+            R = R0 if (it == 1 and R0 is not None) else self.residual(u, ref_dX, closing)
+            du = lu.solve(-R) if np.all(np.isfinite(R)) else R
             nd = float(np.max(np.abs(du)))
-            if not np.isfinite(nd) or nd > 0.5 * prev:
+            if not np.isfinite(nd):
+                u[:] = u0
+                return False
+            if nd > 0.5 * prev:
                 return None
             u += du
             if nd <= tol * (1 + np.max(np.abs(u))):
-                return self._finish(u, ref_dX, closing, it)
-            if u[-2] <= 0:
-                return None
+                return self._finish(u, ref_dX, closing, it if count is None else count)
+            if u[-2] <= 0:  # a non-positive period: no orbit
+                u[:] = u0
+                return False
             prev = nd
         return None
 
