@@ -8,7 +8,10 @@ rates by ``Omega`` = 0.1 * 2V/b (a roll rate of p b/2V = 0.1), residuals by
 - predictor z + ds t, t the unit null vector of the 5 x 6 Jacobian, oriented as the previous one;
 - corrector: Newton on (F(z) = 0, t . (z - z_pred) = 0) with the Jacobian of the last point (chord);
 - step: grown after an easy correction, halved after a failed one or a turn of the tangent by more
-  than :data:`MAX_TURN` (so kinks at table breakpoints are passed with small steps).
+  than :data:`MAX_TURN` (so kinks at table breakpoints are passed with small steps);
+- a kink that even the smallest step cannot cross (Newton cycles between its two sides) is crossed by
+  :meth:`Continuation.cross_kink`: the corner point on the kink, and on with the far side's tangent. A
+  corner where the branch turns back is a fold of kind "corner".
 
 Test functions, each located by bisection in arclength between the two points where it changes sign
 and then verified:
@@ -46,6 +49,12 @@ LOCATE_TOL = 1e-6
 #: A branch is closed when a step passes this close (scaled) to its start: well above the chord's departure
 #: from the curve (ds^2 kappa / 8 < 1e-3 at the largest step), far below the distance between branches.
 CLOSED_TOL = 5e-3
+#: How far ahead (scaled arclength) :meth:`Continuation.cross_kink` evaluates the far side's Jacobian: ten
+#: times the smallest step, at which the corrector failed, so the kink lies inside it.
+KINK_PROBE = 10 * DS["min"]
+#: A kink is a jump of the scaled Jacobian (largest singular value of the difference) above this fraction
+#: of its largest entry; forward differences away from a kink differ by ~1e-6 relative over KINK_PROBE.
+KINK_JUMP = 1e-3
 #: A complex eigenvalue has |imag| above this (rad/s).
 COMPLEX_IMAG = 1e-6
 
@@ -84,7 +93,8 @@ class Branch:
     eig : (n, 5) eigenvalues of the stability matrix (alpha-dot terms included), 1/s.
     stable : (n,) every eigenvalue with negative real part.
     basic : the branch through the solution at da = 0 nearest the trim.
-    ends : how each end stopped ("range", "box", "closed", "steps", "newton").
+    ends : how each end stopped ("range", "box", "closed", "steps", "newton", or "discontinuity" where the
+        equations themselves jump: a step in a table, which no corrector crosses).
     """
 
     da: np.ndarray
@@ -187,6 +197,9 @@ class Continuation:
         bx = self.box
         # the box on the scaled unknowns (p, beta, dalpha), for the inner loops
         self._box_z = (bx.p_max / self.omega, bx.dalpha[0], bx.dalpha[1], bx.beta_max)
+        #: corners crossed by :meth:`cross_kink`: z.tobytes() -> (tangent before, tangent after), scaled
+        self.corners: dict = {}
+        self.last_kink_failure = ""
 
     # --- scaled problem ------------------------------------------------------------------------
     def F(self, z) -> np.ndarray:
@@ -310,10 +323,10 @@ class Continuation:
             res = self.correct(z + ds * t, t, J)
             if res is None and ds <= 4 * DS["min"]:
                 res = self.correct(z + ds * t, t, J, update=True)
+            stop = ""
             if isinstance(res, str):
                 if ds <= DS["min"] * 1.01:
-                    end = "box"
-                    break
+                    stop = "box"
                 res = None
             if res is not None:
                 zn, it, fn = res
@@ -324,8 +337,22 @@ class Continuation:
                     res = None
             if res is None:
                 if ds <= DS["min"] * 1.01:
-                    end = "newton"
-                    break
+                    # the smallest step failed: a kink of the equations just ahead, or the branch's end
+                    kink = self.cross_kink(z, t, J)
+                    if kink is None:
+                        end = self.last_kink_failure or stop or "newton"
+                        break
+                    zn, tn, Jn, Sn = kink
+                    ds = DS["start"]
+                    z, J, S, t = zn, Jn, Sn, tn
+                    zs.append(z)
+                    ts.append(t)
+                    Ss.append(S)
+                    Js.append(J)
+                    if z[5] < lo - margin or z[5] > hi + margin:
+                        end = "range"
+                        break
+                    continue
                 ds = max(DS["min"], ds / 2)
                 continue
             z, J, S, t = zn, Jn, Sn, tn
@@ -347,6 +374,63 @@ class Continuation:
                 end = "closed"  # the last step passed through the start: an isola
                 break
         return zs, ts, Ss, end, Js
+
+    def cross_kink(self, z, t, J):
+        """The corner where the branch from z (tangent t, scaled Jacobian J) meets a kink of the equations
+        just ahead (a table breakpoint, where the corrector cannot converge), and the branch's way on.
+
+        The equations are piecewise smooth: across a kink surface the Jacobian jumps by a rank-one term
+        c n^T, n the surface's normal. With J_R the Jacobian a step :data:`KINK_PROBE` ahead (beyond the
+        kink), n is the leading right singular vector of J_R - J; the kink lies where the linear model of
+        F on the far side, F(z + s t) = (s - s_k) J_R t, vanishes; the corner is the solution of F = 0 on
+        the surface n . (z - z_k) = 0 (Newton there converges as on a smooth problem: the two sides'
+        Jacobians differ only along n, which the extra row fixes). The branch leaves the corner along
+        the null vector t_R of J_R, oriented into the far side (n . t_R of the sign of n . t). Returns
+        (corner z, t_R, J_R, stability matrix beyond the corner), or None when nothing jumps (no kink)
+        or the corner does not converge. Where t_R's da component has the sign opposite to t's, the
+        branch turns at the corner (a fold at a table breakpoint, kind "corner"); either way the
+        corner is recorded in :attr:`corners` with both tangents.
+        """
+        h = KINK_PROBE
+        zr = z + h * t
+        fr = self.F(zr)
+        self.last_kink_failure = ""
+        fh = self.F(z + 0.5 * h * t)
+        if float(np.abs(fh).max()) > 0.75 * float(np.abs(fr).max()) > NEWTON_TOL:
+            # the residual does not shrink with the distance: F itself jumps (a step in a table), no kink
+            self.last_kink_failure = "discontinuity"
+            return None
+        JR, SR = self.jac(zr, fr * self.fscale)
+        dJ = JR - J
+        _, sv, vt = np.linalg.svd(dJ)
+        if sv[0] < KINK_JUMP * max(1.0, float(np.abs(J).max())):
+            return None
+        n = vt[0]
+        g = JR @ t
+        s_k = h - float(g @ fr) / float(g @ g) if float(g @ g) > 0 else 0.0
+        if not (-h <= s_k <= 2 * h):
+            return None
+        zk = z + s_k * t
+        zc = zk.copy()
+        for _ in range(NEWTON_ITER):
+            f = self.F(zc)
+            if float(np.abs(f).max()) < NEWTON_TOL:
+                break
+            Jc = self.jac(zc, f * self.fscale, stability=False)[0]
+            try:
+                zc = zc - np.linalg.solve(np.vstack([Jc, n]), np.append(f, n @ (zc - zk)))
+            except np.linalg.LinAlgError:
+                return None
+        else:
+            if float(np.abs(self.F(zc)).max()) >= NEWTON_TOL:
+                return None
+        if not self.box.inside(zc[:5] * self.w[:5]):
+            return None
+        tR = self.tangent(JR)
+        if (n @ tR) * (n @ t) < 0:
+            tR = -tR
+        self.corners[zc.tobytes()] = (t.copy(), tR.copy())
+        return zc, tR, JR, SR
 
     def branch_through(self, x0, da0, da_range):
         """Both directions from (x0, da0) joined into one ordered list (increasing da at the start point):
@@ -391,6 +475,13 @@ class Continuation:
 
     def locate_fold(self, zs, ts, k, J_prev):
         """The turning point between points k-1 and k (tangent da component changes sign), verified."""
+        for j in (k, k - 1):  # a corner crossed by cross_kink where the branch turns: the fold is there
+            c = self.corners.get(np.asarray(zs[j]).tobytes())
+            if c is not None and c[0][5] * c[1][5] < 0:
+                zc = np.asarray(zs[j])
+                turn = math.acos(min(1.0, max(-1.0, float(c[0] @ c[1]))))
+                side = 1 if ts[k - 1][5] > 0 else -1
+                return zc[5] * 1.0, zc[:5] * self.w[:5], "corner", turn, float(np.max(np.abs(self.F(zc)))), side
         z0, t0 = zs[k - 1], ts[k - 1]
         s_hi = float(np.linalg.norm(zs[k] - z0)) * 1.05
         out = self._bisect(z0, t0, J_prev, s_hi, lambda pt: pt[3][5], t0[5])

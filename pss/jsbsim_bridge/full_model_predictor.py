@@ -656,7 +656,7 @@ class FullModelPredictor:
         # where the trace stopped inside the range without a fold: the basic state ends there, or was lost
         da_end, end_kind = nan, ""
         k_end = len(b.da) - 1 if step > 0 else 0
-        if fold is None and b.ends[1 if step > 0 else 0] in ("newton", "steps") \
+        if fold is None and b.ends[1 if step > 0 else 0] in ("newton", "steps", "discontinuity") \
                 and side * b.da[k_end] < max(abs(rng[0]), abs(rng[1])) - END_PROBE:
             da_end = float(b.da[k_end])
             cont = Continuation(self.model, de, dr, self.box)
