@@ -229,30 +229,27 @@ def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(f16_35000_m06):
     assert peak < 64 * 2**20, peak / 2**20
 
 
-def test_a_basic_trace_that_stops_without_a_fold_is_no_prediction(f16_35000_m06):
-    """f16, 35,000 ft, Mach 0.6, de 0: the full model's basic branch trace stops near 6.6 deg without a
-    fold, at a table breakpoint (body alpha near 10 deg) that its corrector cannot cross: Newton there
-    cycles between the two sides of the kink. Plain Newton on the full model's rates (central differences,
-    not the continuation) finds the basic state 0.05 deg before the stop; past it nothing decides whether
-    the state goes on, so the map gives no critical aileron there ("trace stops"), not "none in range"
-    and not a prediction."""
-    from pss.campaign.jump_map import full_model_predictor
+def test_the_basic_branch_at_35000_ft_mach_0p6_turns_at_a_table_kink(f16_35000_m06):
+    """f16, 35,000 ft, Mach 0.6, de 0: the full model's basic branch reaches a kink of the equations near
+    6.64 deg (body alpha near 10 deg) where plain Newton cycles between the kink's two sides. The
+    continuation crosses it at its corner point and finds the branch turning back there: a fold of kind
+    "corner", the critical aileron. Checked independently of the continuation with plain Newton on the
+    full model's rates (central differences): the basic state exists 0.05 deg below the corner, next to
+    the corner's state, and from the corner's state no state is found 0.05 deg above it (the branch ends
+    there, as a turning point says). The native onset there is 22.0 deg: the disagreement is measured,
+    not tuned."""
+    from pss.campaign.jump_map import critical_of, full_model_predictor
     from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor
 
-    from pss.campaign.jump_map import critical_of
-
     pred = full_model_predictor(f16_35000_m06, 0.0, 40.0, 5)
-    assert pred["critical_kind"].startswith("trace stops at 6.")
-    crit, kind = critical_of(pred)  # the map's row says so too
-    assert math.isnan(crit) and kind == pred["critical_kind"]
-    assert math.isnan(pred["critical_da_deg"]) and math.isnan(pred["basic_fold_da_deg"])
+    assert pred["critical_kind"] != "none in range" and not pred["critical_kind"].startswith("trace stops")
+    crit, kind = critical_of(pred)
+    # 6.64: where the previous trace stopped (the corner is within the old smallest step of it)
+    assert crit == pytest.approx(6.64, abs=0.01)
     pr = FullModelPredictor.shared(f16_35000_m06)
     c = pr.critical_controls(0.0, 0.0, (0.0, math.radians(40.0)))[0]
-    assert c.end_kind == "stops" and math.isnan(c.da_critical)
-    bs = pr.trace(0.0, 0.0, (0.0, math.radians(40.0)))
-    b = next(b for b in bs.branches if b.basic)
-    x_end = b.x[-1]
-    assert b.da[-1] == pytest.approx(c.da_end)
+    assert c.critical_kind == "corner" and c.end_kind == ""
+    x_c = c.x_critical
     fm = pr.model
     scale = fm.residual_scale()
 
@@ -268,5 +265,8 @@ def test_a_basic_trace_that_stops_without_a_fold_is_no_prediction(f16_35000_m06)
         return None
 
     with fm.session():
-        below = newton(x_end, c.da_end - math.radians(0.05))
-    assert below is not None and abs(below[0] - x_end[0]) < 0.05
+        below = newton(x_c, c.da_critical - math.radians(0.05))
+        above = newton(x_c, c.da_critical + math.radians(0.05))
+    # 0.05 rad/s: the basic state's p changes by ~0.01 rad/s over 0.05 deg of aileron here
+    assert below is not None and abs(below[0] - x_c[0]) < 0.05
+    assert above is None or abs(above[0] - x_c[0]) > 0.1
