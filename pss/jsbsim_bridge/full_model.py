@@ -14,7 +14,8 @@ interpreted). One evaluation at a principal-axis state (alpha, beta, p, q, r) an
 2. ``run_ic`` (it runs every model once with the trim status set: the FCS actuators sit at their
    commands, the open-loop channels hold the surfaces, hysteresis and filters start at the state);
 3. the aerodynamic plus propulsive forces ``forces/fb?-{aero,prop}-lbs`` and moments
-   ``moments/?-{aero,prop}-lbsft`` read and rotated back to principal axes.
+   ``moments/?-{aero,prop}-lbsft`` read (plus the turboprops' torque held by the native trim, where it
+   has one) and rotated back to principal axes.
 
 The equations (speed V and altitude held, gravity dropped as in the paper: the weight is held at
 its trim value, which balances the trim lift, and its change with attitude is left out) are
@@ -147,6 +148,11 @@ class FullModel:
         self._alpha0, self._I = self.trim.alpha0, tuple(float(v) for v in self.trim.I)
         self._mV = self.trim.mass_slug * self.trim.V_fps
         self._run_ic = fdm.run_ic
+        # a turboprop's torque reaction is computed by JSBSim only when it steps: the native trim holds it
+        # as a body moment (the variant applies it as an external moment, which the sums below do not
+        # read), so it is added here for the trim to stay a root; absent (zeros) for other engines
+        tq = getattr(self.native_trim, "engine_torque_lbsft", None)
+        self._torque = tuple(float(v) for v in tq) if tq is not None else (0.0, 0.0, 0.0)
         self._quiet = 0
         self.reads_alphadot = self._aero_reads_alphadot()
 
@@ -227,7 +233,8 @@ class FullModel:
         self.n_evaluations += 1
         x = [g() for g in self._get]
         fx, fy, fz = x[0] + x[3], x[1] + x[4], x[2] + x[5]
-        mx, my, mz = x[6] + x[9], x[7] + x[10], x[8] + x[11]
+        tl, tm, tn = self._torque
+        mx, my, mz = x[6] + x[9] + tl, x[7] + x[10] + tm, x[8] + x[11] + tn
         F = (t00 * fx + t01 * fy + t02 * fz, t10 * fx + t11 * fy + t12 * fz, t20 * fx + t21 * fy + t22 * fz)
         M = (t00 * mx + t01 * my + t02 * mz, t10 * mx + t11 * my + t12 * mz, t20 * mx + t21 * my + t22 * mz)
         return F, M
