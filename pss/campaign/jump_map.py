@@ -139,7 +139,8 @@ def full_model_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> d
     ``critical_kind`` (:data:`FULL_KINDS`): the first of the basic fold and the basic branch's loss of
     stability (a Hopf point, or the first unstable point) walking out from da = 0; "trace stops at X
     deg" (no critical aileron: no prediction) where the basic branch's trace stopped inside the range
-    before either (at a table breakpoint its corrector could not cross); ``trim_stable`` from
+    before either (" (a step in the equations)" appended where they jump there: a switch or a step of a
+    table, which no steady state crosses); ``trim_stable`` from
     the full model's own stability matrix at da = 0 (alpha-dot terms included).
     """
     from ..jsbsim_bridge.full_model_predictor import FullModelPredictor
@@ -156,7 +157,9 @@ def full_model_predictor(ap, de_deg: float, da_max_deg: float, degree: int) -> d
             "first_other_stable_branch": str(c.branch_other_stable or ""),
             "critical_da_deg": crit,
             "critical_kind": (FULL_KINDS.get(c.critical_kind, c.critical_kind) if math.isfinite(crit)
-                              else f"trace stops at {math.degrees(c.da_end):.2f} deg" if c.end_kind
+                              else f"trace stops at {math.degrees(c.da_end):.2f} deg"
+                              + (" (a step in the equations)" if c.end_kind == "discontinuity" else "")
+                              if c.end_kind
                               else "none in range"),
             "trim_stable": trim_stable}
 

@@ -175,10 +175,13 @@ class CriticalControls(Mapping):
     da_critical : the first of the two (the predicted onset), with ``critical_kind`` ("fold", "corner",
         "hopf-smooth", "hopf-kink", "unstable") and the state ``x_critical`` (5,) there.
     da_end : where the basic branch's trace stopped inside the range without a fold (its corrector found
-        no point), NaN where it reached the range's end or the box: ``end_kind`` "stops" when a patient
-        damped Newton from the last point finds no basic state :data:`END_PROBE` further on either (at a
-        table breakpoint Newton can cycle across the kink, so this does not prove that the state ends
-        there: no prediction), "lost" when it finds one (the continuation failed; no prediction).
+        no point, and no kink of the equations was there to cross), NaN where it reached the range's end
+        or the box: ``end_kind`` "discontinuity" where the equations themselves jump there (a step of a
+        table or a switch, such as the f16's leading-edge flap at alpha 15 deg: no steady state of the
+        near side goes on, and nothing in the equations says where the aircraft goes; no prediction),
+        "stops" when a patient damped Newton from the last point finds no basic state :data:`END_PROBE`
+        further on either (no prediction), "lost" when it finds one (the continuation failed; no
+        prediction).
     da_other_stable : the smallest |da| on this side with a stable state off the basic branch (NaN if none),
         with its roll rate ``p_other_stable`` (rad/s) and branch numeral ``branch_other_stable``.
     n_at_zero : solutions found at da = 0, of which ``stable_other_at_zero`` are stable off the basic branch.
@@ -662,7 +665,8 @@ class FullModelPredictor:
             cont = Continuation(self.model, de, dr, self.box)
             with self.model.session():
                 beyond = cont.solve_at(b.x[k_end], da_end + side * END_PROBE, iters=200, patient=True)
-            end_kind = "stops" if beyond is None else "lost"
+            end_kind = "lost" if beyond is not None else \
+                "discontinuity" if b.ends[1 if step > 0 else 0] == "discontinuity" else "stops"
         if fold is not None and (not math.isfinite(loss) or side * fold.da <= side * loss + 1e-12):
             crit, kind, xc = fold.da, fold.kind, fold.x
         else:

@@ -270,3 +270,44 @@ def test_the_basic_branch_at_35000_ft_mach_0p6_turns_at_a_table_kink(f16_35000_m
     # 0.05 rad/s: the basic state's p changes by ~0.01 rad/s over 0.05 deg of aileron here
     assert below is not None and abs(below[0] - x_c[0]) < 0.05
     assert above is None or abs(above[0] - x_c[0]) > 0.1
+
+
+@pytest.fixture(scope="module")
+def f16_20000_m06(tmp_path_factory):
+    """The f16 imported at 20,000 ft, Mach 0.6 on the jump map's default alpha grid."""
+    from pss.jsbsim_bridge.importer import import_jsbsim
+
+    out = tmp_path_factory.mktemp("f16_20k") / "f16.yaml"
+    return import_jsbsim("f16", 20000, 0.6, alpha_deg="-10:40:2", out=out, step_checks=False).airplane
+
+
+def test_a_basic_trace_that_ends_at_a_step_of_the_equations_is_no_prediction(f16_20000_m06):
+    """f16, 20,000 ft, Mach 0.6, de 0: the full model's basic branch reaches body alpha 0.0873 rad (5 deg)
+    near 8.40 deg of aileron, where the f16's leading-edge flap switches from 0 to 15 deg (a switch in
+    alpha of its FCS, not a table kink): the rates themselves jump there, so no steady state of the near
+    side goes on and nothing says where the aircraft goes. The map gives no critical aileron ("trace
+    stops ... (a step in the equations)"), not "none in range" and not a prediction. Checked with the
+    rates evaluated directly 1e-7 rad either side of the switch at the end state."""
+    from pss.campaign.jump_map import critical_of, full_model_predictor
+    from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor
+
+    pred = full_model_predictor(f16_20000_m06, 0.0, 40.0, 5)
+    assert pred["critical_kind"].startswith("trace stops at 8.4") and pred["critical_kind"].endswith(
+        "(a step in the equations)")
+    crit, kind = critical_of(pred)
+    assert math.isnan(crit) and kind == pred["critical_kind"]
+    pr = FullModelPredictor.shared(f16_20000_m06)
+    c = pr.critical_controls(0.0, 0.0, (0.0, math.radians(40.0)))[0]
+    assert c.end_kind == "discontinuity" and math.isnan(c.da_critical)
+    b = next(b for b in pr.trace(0.0, 0.0, (0.0, math.radians(40.0))).branches if b.basic)
+    fm, tr = pr.model, pr.model.trim
+    switch = 0.0873  # the flap switch's alpha, rad (the f16's FCS: aero/alpha-rad gt 0.0873)
+    assert tr.alpha0 + b.x[-1][3] + tr.eps_rad == pytest.approx(switch, abs=1e-4)
+    f = []
+    for d in (-1e-7, 1e-7):
+        x = b.x[-1].copy()
+        x[3] = switch + d - tr.alpha0 - tr.eps_rad
+        f.append(fm.rates(x, (b.da[-1], 0.0, 0.0)) / fm.residual_scale())
+    # a kink changes the scaled rates by at most |J| * 2e-7 ~ 1e-5 over this interval (|J| < 70); the step
+    # measured here is 6.6e-3 in the alpha-dot row
+    assert np.max(np.abs(f[1] - f[0])) > 1e-3
