@@ -55,6 +55,10 @@ KINK_PROBE = 10 * DS["min"]
 #: A kink is a jump of the scaled Jacobian (largest singular value of the difference) above this fraction
 #: of its largest entry; forward differences away from a kink differ by ~1e-6 relative over KINK_PROBE.
 KINK_JUMP = 1e-3
+#: :meth:`Continuation.jumps`: halvings of the segment, and the difference of the scaled residual across
+#: the last one above which F jumps (a step of a table or a switch, such as the f16's leading-edge flap).
+JUMP_BISECT = 27
+JUMP_TOL = 1e-6
 #: A complex eigenvalue has |imag| above this (rad/s).
 COMPLEX_IMAG = 1e-6
 
@@ -319,6 +323,7 @@ class Continuation:
         zs, ts, Ss, Js = [z], [t], [S], [J]
         ds = DS["start"]
         end = "steps"
+        after_corner = False  # the last point is a corner of cross_kink: check the next step for a jump of F
         for _ in range(max_steps):
             res = self.correct(z + ds * t, t, J)
             if res is None and ds <= 4 * DS["min"]:
@@ -335,6 +340,11 @@ class Continuation:
                 turn = math.acos(min(1.0, max(-1.0, float(tn @ t))))
                 if turn > MAX_TURN and ds > DS["min"] * 1.01:
                     res = None
+                elif (turn > MAX_TURN or after_corner) and self.jumps(z, zn):
+                    # the step crossed a jump of F (a table's step or a switch next to the kink or the
+                    # turn): it joins two pieces of the solution set, not one branch
+                    end = "discontinuity"
+                    break
             if res is None:
                 if ds <= DS["min"] * 1.01:
                     # the smallest step failed: a kink of the equations just ahead, or the branch's end
@@ -344,6 +354,7 @@ class Continuation:
                         break
                     zn, tn, Jn, Sn = kink
                     ds = DS["start"]
+                    after_corner = True
                     z, J, S, t = zn, Jn, Sn, tn
                     zs.append(z)
                     ts.append(t)
@@ -356,6 +367,7 @@ class Continuation:
                 ds = max(DS["min"], ds / 2)
                 continue
             z, J, S, t = zn, Jn, Sn, tn
+            after_corner = False
             zs.append(z)
             ts.append(t)
             Ss.append(S)
@@ -374,6 +386,22 @@ class Continuation:
                 end = "closed"  # the last step passed through the start: an isola
                 break
         return zs, ts, Ss, end, Js
+
+    def jumps(self, za, zb) -> bool:
+        """Whether F jumps between za and zb (scaled): bisection on the segment, keeping the half whose
+        ends differ more, :data:`JUMP_BISECT` times; F is continuous there (smooth or kinked) when the
+        final difference is below :data:`JUMP_TOL` (a Lipschitz F changes by |J| * 1e-8 * |zb - za|)."""
+        fa, fb = self.F(za), self.F(zb)
+        lo, hi = 0.0, 1.0
+        d = zb - za
+        for _ in range(JUMP_BISECT):
+            mid = 0.5 * (lo + hi)
+            fm = self.F(za + mid * d)
+            if float(np.abs(fm - fa).max()) >= float(np.abs(fb - fm).max()):
+                hi, fb = mid, fm
+            else:
+                lo, fa = mid, fm
+        return float(np.abs(fb - fa).max()) > JUMP_TOL
 
     def cross_kink(self, z, t, J):
         """The corner where the branch from z (tangent t, scaled Jacobian J) meets a kink of the equations
@@ -395,9 +423,7 @@ class Continuation:
         zr = z + h * t
         fr = self.F(zr)
         self.last_kink_failure = ""
-        fh = self.F(z + 0.5 * h * t)
-        if float(np.abs(fh).max()) > 0.75 * float(np.abs(fr).max()) > NEWTON_TOL:
-            # the residual does not shrink with the distance: F itself jumps (a step in a table), no kink
+        if self.jumps(z, zr):  # F itself jumps ahead (a step of a table, a switch): no kink to cross
             self.last_kink_failure = "discontinuity"
             return None
         JR, SR = self.jac(zr, fr * self.fscale)
