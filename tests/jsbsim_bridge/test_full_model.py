@@ -38,6 +38,29 @@ def test_trim_is_a_root(f16):
     assert np.allclose(fm.trim.I, [res.airplane.Ix, res.airplane.Iy, res.airplane.Iz], rtol=1e-12)
 
 
+
+def test_the_native_trims_engine_torque_enters_the_moments(f16):
+    """A body moment held by the native trim (a turboprop's torque at a zero time step) is added to the
+    moments: the rates change by exactly T M / I (principal axes), the kinematic rows not at all. The f16
+    has no turboprop, so its own torque is zero; a torque is set here to see it enter."""
+    res, fm = f16
+    tq = getattr(fm.native_trim, "engine_torque_lbsft", None)
+    assert tq is None or not np.any(tq)  # a jet: no torque to hold
+    assert fm._torque == (0.0, 0.0, 0.0)
+    x, u = np.array([0.3, 0.01, 0.02, 0.05, 0.02]), (0.01, 0.0, 0.0)
+    with fm.session():
+        f0 = fm.rates(x, u)
+        fm._torque = (1.0e4, -2.0e3, 5.0e3)
+        try:
+            f1 = fm.rates(x, u)
+        finally:
+            fm._torque = (0.0, 0.0, 0.0)
+    expect = fm.trim.T @ np.array([1.0e4, -2.0e3, 5.0e3]) / fm.trim.I
+    # roundoff of moments near 1e6 lb ft over inertias near 1e4 .. 1e5 slug ft^2
+    np.testing.assert_allclose(f1[:3] - f0[:3], expect, rtol=0, atol=1e-9)
+    # the forces are untouched: the kinematic rows agree to JSBSim's repeatability of one run_ic
+    np.testing.assert_allclose(f1[3:], f0[3:], rtol=0, atol=1e-12)
+
 def test_fast_evaluation_equals_the_importer_probe(f16):
     """The evaluator sets only the state, controls and alpha-dot before each run_ic; the importer's probe
     restores the whole trim every time. Same forces to roundoff at states far from trim."""
