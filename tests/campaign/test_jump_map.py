@@ -229,30 +229,27 @@ def test_the_detector_at_35000_ft_mach_0p6_stays_bounded(f16_35000_m06):
     assert peak < 64 * 2**20, peak / 2**20
 
 
-def test_a_basic_trace_that_stops_without_a_fold_is_no_prediction(f16_35000_m06):
-    """f16, 35,000 ft, Mach 0.6, de 0: the full model's basic branch trace stops near 6.6 deg without a
-    fold, at a table breakpoint (body alpha near 10 deg) that its corrector cannot cross: Newton there
-    cycles between the two sides of the kink. Plain Newton on the full model's rates (central differences,
-    not the continuation) finds the basic state 0.05 deg before the stop; past it nothing decides whether
-    the state goes on, so the map gives no critical aileron there ("trace stops"), not "none in range"
-    and not a prediction."""
-    from pss.campaign.jump_map import full_model_predictor
+def test_the_basic_branch_at_35000_ft_mach_0p6_turns_at_a_table_kink(f16_35000_m06):
+    """f16, 35,000 ft, Mach 0.6, de 0: the full model's basic branch reaches a kink of the equations near
+    6.64 deg (body alpha near 10 deg) where plain Newton cycles between the kink's two sides. The
+    continuation crosses it at its corner point and finds the branch turning back there: a fold of kind
+    "corner", the critical aileron. Checked independently of the continuation with plain Newton on the
+    full model's rates (central differences): the basic state exists 0.05 deg below the corner, next to
+    the corner's state, and from the corner's state no state is found 0.05 deg above it (the branch ends
+    there, as a turning point says). The native onset there is 22.0 deg: the disagreement is measured,
+    not tuned."""
+    from pss.campaign.jump_map import critical_of, full_model_predictor
     from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor
 
-    from pss.campaign.jump_map import critical_of
-
     pred = full_model_predictor(f16_35000_m06, 0.0, 40.0, 5)
-    assert pred["critical_kind"].startswith("trace stops at 6.")
-    crit, kind = critical_of(pred)  # the map's row says so too
-    assert math.isnan(crit) and kind == pred["critical_kind"]
-    assert math.isnan(pred["critical_da_deg"]) and math.isnan(pred["basic_fold_da_deg"])
+    assert pred["critical_kind"] != "none in range" and not pred["critical_kind"].startswith("trace stops")
+    crit, kind = critical_of(pred)
+    # 6.64: where the previous trace stopped (the corner is within the old smallest step of it)
+    assert crit == pytest.approx(6.64, abs=0.01)
     pr = FullModelPredictor.shared(f16_35000_m06)
     c = pr.critical_controls(0.0, 0.0, (0.0, math.radians(40.0)))[0]
-    assert c.end_kind == "stops" and math.isnan(c.da_critical)
-    bs = pr.trace(0.0, 0.0, (0.0, math.radians(40.0)))
-    b = next(b for b in bs.branches if b.basic)
-    x_end = b.x[-1]
-    assert b.da[-1] == pytest.approx(c.da_end)
+    assert c.critical_kind == "corner" and c.end_kind == ""
+    x_c = c.x_critical
     fm = pr.model
     scale = fm.residual_scale()
 
@@ -268,5 +265,49 @@ def test_a_basic_trace_that_stops_without_a_fold_is_no_prediction(f16_35000_m06)
         return None
 
     with fm.session():
-        below = newton(x_end, c.da_end - math.radians(0.05))
-    assert below is not None and abs(below[0] - x_end[0]) < 0.05
+        below = newton(x_c, c.da_critical - math.radians(0.05))
+        above = newton(x_c, c.da_critical + math.radians(0.05))
+    # 0.05 rad/s: the basic state's p changes by ~0.01 rad/s over 0.05 deg of aileron here
+    assert below is not None and abs(below[0] - x_c[0]) < 0.05
+    assert above is None or abs(above[0] - x_c[0]) > 0.1
+
+
+@pytest.fixture(scope="module")
+def f16_20000_m06(tmp_path_factory):
+    """The f16 imported at 20,000 ft, Mach 0.6 on the jump map's default alpha grid."""
+    from pss.jsbsim_bridge.importer import import_jsbsim
+
+    out = tmp_path_factory.mktemp("f16_20k") / "f16.yaml"
+    return import_jsbsim("f16", 20000, 0.6, alpha_deg="-10:40:2", out=out, step_checks=False).airplane
+
+
+def test_a_basic_trace_that_ends_at_a_step_of_the_equations_is_no_prediction(f16_20000_m06):
+    """f16, 20,000 ft, Mach 0.6, de 0: the full model's basic branch reaches body alpha 0.0873 rad (5 deg)
+    near 8.40 deg of aileron, where the f16's leading-edge flap switches from 0 to 15 deg (a switch in
+    alpha of its FCS, not a table kink): the rates themselves jump there, so no steady state of the near
+    side goes on and nothing says where the aircraft goes. The map gives no critical aileron ("trace
+    stops ... (a step in the equations)"), not "none in range" and not a prediction. Checked with the
+    rates evaluated directly 1e-7 rad either side of the switch at the end state."""
+    from pss.campaign.jump_map import critical_of, full_model_predictor
+    from pss.jsbsim_bridge.full_model_predictor import FullModelPredictor
+
+    pred = full_model_predictor(f16_20000_m06, 0.0, 40.0, 5)
+    assert pred["critical_kind"].startswith("trace stops at 8.4") and pred["critical_kind"].endswith(
+        "(a step in the equations)")
+    crit, kind = critical_of(pred)
+    assert math.isnan(crit) and kind == pred["critical_kind"]
+    pr = FullModelPredictor.shared(f16_20000_m06)
+    c = pr.critical_controls(0.0, 0.0, (0.0, math.radians(40.0)))[0]
+    assert c.end_kind == "discontinuity" and math.isnan(c.da_critical)
+    b = next(b for b in pr.trace(0.0, 0.0, (0.0, math.radians(40.0))).branches if b.basic)
+    fm, tr = pr.model, pr.model.trim
+    switch = 0.0873  # the flap switch's alpha, rad (the f16's FCS: aero/alpha-rad gt 0.0873)
+    assert tr.alpha0 + b.x[-1][3] + tr.eps_rad == pytest.approx(switch, abs=1e-4)
+    f = []
+    for d in (-1e-7, 1e-7):
+        x = b.x[-1].copy()
+        x[3] = switch + d - tr.alpha0 - tr.eps_rad
+        f.append(fm.rates(x, (b.da[-1], 0.0, 0.0)) / fm.residual_scale())
+    # a kink changes the scaled rates by at most |J| * 2e-7 ~ 1e-5 over this interval (|J| < 70); the step
+    # measured here is 6.6e-3 in the alpha-dot row
+    assert np.max(np.abs(f[1] - f[0])) > 1e-3
