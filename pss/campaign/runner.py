@@ -258,6 +258,7 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
         from .jump_map import run_jump_maps
 
         jump_maps = run_jump_maps(lc, out, workers=workers, scheduler=scheduler, console=console)
+    import_tab = _import_table(lc, out, console) if lc.campaign.import_table is not None else None
     stats["envelopes_computed"], stats["envelopes_reused"] = envelopes["computed"], envelopes["reused"]
     names = {k: ap.name for k, ap in lc.airplanes.items()}
     try:  # every table is built (every entry checked) before any is written
@@ -285,11 +286,18 @@ def run_campaign(campaign: str | Path | LoadedCampaign, out: str | Path | None =
         manifest["jump_maps"] = jump_maps
     if budgets:
         manifest["error_budget"] = budgets
+    if import_tab:
+        manifest["import_table"] = import_tab
     _atomic_write_bytes(out / "manifest.json", json.dumps(_jsonable(manifest), indent=1).encode())
     if report:
         manifest["report"] = str(_report_up_to_date(out, manifest, console))
     stats["wall_s"] = time.perf_counter() - t0
     summary(console, out, manifest, cases)
+    if import_tab:
+        from .import_table import summary_line
+
+        console.print(f"{summary_line(import_tab['summary'])} -> {out / import_tab['table']}", markup=False,
+                      highlight=False)
     lock.release()
     return manifest
 
@@ -409,6 +417,17 @@ def _error_budgets_up_to_date(lc: LoadedCampaign, agreement: pd.DataFrame, out: 
     stamp(out, "error_budget", inputs, [out / "tables" / "error_budget.parquet", out / "tables" / "error_budget.csv"],
           done)
     return done
+
+
+def _import_table(lc: LoadedCampaign, out: Path, console: Console) -> dict:
+    """The campaign's ``import_table:`` block (:mod:`pss.campaign.import_table`) into
+    ``tables/import_table.*``; its finished rows are reused (keyed by the attempt and the code)."""
+    from .import_table import run_table
+
+    df, s = run_table(lc.campaign.import_table, out, _code_digest(), console=console)
+    write_table(df, out / "tables" / "import_table")
+    return {"table": "tables/import_table.parquet", "summary": s,
+            "settings": lc.campaign.import_table.model_dump(mode="json")}
 
 
 def _report_inputs(out: Path, manifest: dict) -> str:

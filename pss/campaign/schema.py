@@ -78,6 +78,15 @@ Schema (angles in degrees, times in seconds; the units are in the key names)::
         check: [[20000, 1.2]]        #   ... and at these conditions of the grid
         scan_step_deg: 4.0           #   the native onset search's scan and refinement, t_end_s
         bisection_tol_deg: 0.5
+    import_table:                    # optional (studies may then be left out): pss.campaign.import_table
+      aircraft: wheel                #   every aircraft of the installed jsbsim wheel, or a list of names
+      conditions:                    #   optional overrides of pss.campaign.import_table.CONDITIONS
+        c172p: {altitude_ft: 5000, mach: 0.15, options: ["--fuel-pct", "50"]}
+      timeout_s: 60                  #   each import in its own process, killed (hung) after this
+      step_check: true               #   false: --no-step-check on every import
+      generic_too: true              #   the shipped-adapter aircraft also through the generic adapter
+      follow_advice: true            #   a refusal advising --throttle 1 is retried once with it
+      workers: 1                     #   imports at a time; tables/import_table.*, resumable per row
 """
 
 from __future__ import annotations
@@ -830,6 +839,67 @@ class JumpMap(JSBSimImport):
                                             "mach": mach})
 
 
+#: the options of ``pss import-jsbsim`` an ``import_table:`` condition may add (no output or input paths)
+IMPORT_OPTIONS = ("--surface-deg", "--set", "--gamma-deg", "--throttle", "--afterburner", "--glide", "--fuel-pct",
+                  "--pointmass-lb", "--no-step-check", "--linear", "--alpha-deg", "--without-rate-terms")
+
+
+class ImportCondition(BaseModel):
+    """The condition one aircraft of an ``import_table:`` block is imported at."""
+
+    model_config = _STRICT
+    altitude_ft: float = Field(ge=-1000, le=100000)
+    mach: float = Field(gt=0, lt=5)
+    options: tuple[str, ...] = ()
+
+    _strict2 = field_validator("altitude_ft", "mach", mode="before")(classmethod(_strict_scalar))
+
+    @field_validator("options", mode="before")
+    @classmethod
+    def _options(cls, v):
+        if not isinstance(v, (list, tuple)) or not all(isinstance(x, str) for x in v):
+            raise ValueError(f"must be a list of pss import-jsbsim options (strings), got {excerpt(v)}")
+        for x in v:
+            if x.startswith("--") and x.split("=", 1)[0] not in IMPORT_OPTIONS:
+                raise ValueError(f"option {excerpt(x)} is not one a condition may give (allowed: "
+                                 f"{', '.join(IMPORT_OPTIONS)})")
+        if v and not v[0].startswith("--"):
+            raise ValueError(f"must start with an option (--NAME), got {excerpt(v[0])}")
+        return tuple(v)
+
+
+class ImportTable(BaseModel):
+    """The import table (pss.campaign.import_table): ``pss import-jsbsim`` on each aircraft, one process
+    each, tabulated with its outcome."""
+
+    model_config = _STRICT
+    aircraft: Literal["wheel"] | tuple[str, ...] = "wheel"
+    conditions: dict[str, ImportCondition] = {}
+    timeout_s: float = Field(default=60.0, gt=0, le=3600)
+    step_check: bool = True
+    generic_too: bool = True
+    follow_advice: bool = True
+    workers: int = Field(default=1, ge=1, le=64)
+
+    _strict2 = field_validator("timeout_s", "step_check", "generic_too", "follow_advice", "workers",
+                               mode="before")(classmethod(_strict_scalar))
+
+    @field_validator("aircraft", mode="before")
+    @classmethod
+    def _aircraft(cls, v):
+        if v == "wheel":
+            return v
+        if not isinstance(v, (list, tuple)) or not v:
+            raise ValueError(f"must be \"wheel\" or a non-empty list of JSBSim aircraft, got {excerpt(v)}")
+        bad = [a for a in v if not isinstance(a, str)]
+        if bad:
+            raise ValueError(f"must be a list of JSBSim aircraft names, got {excerpt(bad[0])}")
+        out = tuple(JSBSimSource._aircraft(a) for a in v)
+        if len(set(out)) != len(out):
+            raise ValueError(f"duplicate aircraft in {excerpt(v)}")
+        return out
+
+
 class Campaign(BaseModel):
     model_config = _STRICT
     name: str
@@ -840,6 +910,7 @@ class Campaign(BaseModel):
     studies: tuple[Study, ...] = ()
     ensemble: tuple[Ensemble, ...] = ()
     jump_map: tuple[JumpMap, ...] = ()
+    import_table: ImportTable | None = None
     schema_version: int = SCHEMA_VERSION
     max_runs: int = Field(default=DEFAULT_MAX_RUNS, ge=1)
 
@@ -902,8 +973,9 @@ class Campaign(BaseModel):
 
     @model_validator(mode="after")
     def _something(self):
-        if not self.studies and not self.jump_map:
-            raise ValueError("studies: the campaign needs at least one study (or a jump_map: block)")
+        if not self.studies and not self.jump_map and self.import_table is None:
+            raise ValueError("studies: the campaign needs at least one study (or a jump_map: or import_table: "
+                             "block)")
         names = [m.name for m in self.jump_map]
         if len(set(names)) != len(names):
             raise ValueError(f"jump_map: duplicate names in {names}")
@@ -964,9 +1036,10 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
     """Validate a campaign mapping; resolve and load its airplanes. Raises :class:`CampaignError`."""
     if not isinstance(data, dict):
         raise CampaignError(f"{source}: the file must hold a mapping of keys, got {type(data).__name__}")
-    if not {"studies", "settings", "jump_map"} & set(data):
+    if not {"studies", "settings", "jump_map", "import_table"} & set(data):
         # some other YAML file: say so, and print nothing of what it holds
-        raise CampaignError(f"{source}: not a campaign file (it has none of 'studies', 'settings', 'jump_map')")
+        raise CampaignError(f"{source}: not a campaign file (it has none of 'studies', 'settings', 'jump_map', "
+                            "'import_table')")
     try:
         camp = Campaign.model_validate(data)
     except ValidationError as err:
@@ -1024,7 +1097,33 @@ def parse_campaign(data: Any, source: str = "<campaign>", base_dir: Path | None 
         _check_prior(e, base_dir, f"{source}: ensemble[{i}].prior")
     for i, m in enumerate(camp.jump_map):
         _check_jsbsim(m.source(m.altitude_ft[0], m.mach[0]), base_dir, f"{source}: jump_map[{i}]")
+    if camp.import_table is not None:
+        _check_import_table(camp.import_table, f"{source}: import_table")
     return LoadedCampaign(camp, airplanes, source, base_dir)
+
+
+def _check_import_table(block: "ImportTable", where: str) -> None:
+    """Every named aircraft (and every aircraft of conditions:) is one the jsbsim wheel ships."""
+    from ..jsbsim_bridge.native import shipped_root
+
+    root = shipped_root() / "aircraft"
+    for i, a in enumerate(() if block.aircraft == "wheel" else block.aircraft):
+        if not (root / a / f"{a}.xml").is_file():
+            raise CampaignError(f"{where}.aircraft[{i}]: JSBSim ships no aircraft {excerpt(a)} (no "
+                                f"aircraft/{a}/{a}.xml){_near_name(a, root)}")
+    for a in block.conditions:
+        if block.aircraft != "wheel" and a not in block.aircraft:
+            raise CampaignError(f"{where}.conditions.{a}: not one of the block's aircraft {list(block.aircraft)}")
+        if not (root / a / f"{a}.xml").is_file():
+            raise CampaignError(f"{where}.conditions.{a}: JSBSim ships no aircraft {excerpt(a)} (no "
+                                f"aircraft/{a}/{a}.xml)")
+
+
+def _near_name(name: str, root: Path) -> str:
+    import difflib
+
+    near = difflib.get_close_matches(name, [p.name for p in root.iterdir() if p.is_dir()], n=1)
+    return f"; did you mean {near[0]!r}?" if near else ""
 
 
 def resolve_prior(e: "Ensemble", base_dir: Path | None) -> str:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import claims, envelope, error_budget, figures, jump_map, summary
+from . import claims, envelope, error_budget, figures, import_table, jump_map, summary
 from .ensemble import campaign_block
 from .provenance import write_provenance
 
@@ -257,6 +257,7 @@ def build_report(out_dir: str | Path) -> Path:
         parts.append(campaign_block(man))
     parts.append(jump_map.section(out, man))  # the campaign's jump_map: blocks (pss.campaign.jump_map)
     parts.append(error_budget.section(out, man))  # JSBSim originals against the prediction, the error budgets
+    parts.append(import_table.section(out, man))  # the campaign's import_table: block (pss.campaign.import_table)
 
     # --- the summary: what a researcher reads first
     parts.append("<h2 id=summary>Summary</h2>")
