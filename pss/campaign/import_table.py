@@ -153,8 +153,8 @@ def import_once(aircraft: str, folder: Path, timeout_s: float, generic: bool, h:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
     except subprocess.TimeoutExpired:
         return {**row, "outcome": "hung", "reason": f"killed after {timeout_s:g} s", "checks": "",
-                "import_s": float("nan"), "wall_s": time.perf_counter() - t0, "exit": None}
-    wall = time.perf_counter() - t0
+                "import_s": float("nan"), "wall_s": round(time.perf_counter() - t0, 2), "exit": None}
+    wall = round(time.perf_counter() - t0, 2)
     (folder / "stdout.txt").write_text(p.stdout)
     (folder / "stderr.txt").write_text(p.stderr)
     failed = [ln[:78].strip() for ln in p.stdout.splitlines() if ln.rstrip().endswith("  NO")]
