@@ -34,14 +34,14 @@ def section(out: Path, man: dict) -> str:
     df = pd.read_parquet(out / entry["table"])
     s = entry["summary"]
     csv = entry["table"].removesuffix(".parquet") + ".csv"
-    counts = "".join(f"<tr><td>{e(k)}</td><td>{n}</td></tr>" for k, n in s["counts"].items())
+    counts = "".join(f"<tr><td class=t>{e(k)}</td><td>{n}</td></tr>" for k, n in s["counts"].items())
     rows = []
     for r in df.itertuples():
         why = r.reason or r.checks
         imp = "" if r.import_s is None or (isinstance(r.import_s, float) and math.isnan(r.import_s)) \
             else f"{r.import_s:.2f}"
-        rows.append(f"<tr><td>{e(r.aircraft)}</td><td>{e(r.condition)}</td><td>{e(r.outcome)}</td>"
-                    f"<td>{e(str(why))}</td><td>{imp}</td></tr>")
+        rows.append(f"<tr><td class=t>{e(r.aircraft)}</td><td class=t>{e(r.condition)}</td><td class=t>"
+                    f"{e(r.outcome)}</td><td class=t style=\"max-width:50em\">{e(str(why))}</td><td>{imp}</td></tr>")
     return ("<h2 id=import-table>Import table: pss import-jsbsim on JSBSim's aircraft</h2><p class=note>Each "
             "aircraft imported by the command line in its own process at a cruise-like condition of its class "
             f"(killed after {entry['settings'].get('timeout_s', 0):g} s: hung). <b>imported</b>: exit 0, every "
