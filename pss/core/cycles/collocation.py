@@ -101,45 +101,77 @@ def _lagrange(nodes: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return L, D
 
 
+#: Per (ntst, ncol, n): the collocation block's sparsity (rows, columns) and the compressed-column
+#: patterns of the Jacobian (they do not depend on the interval widths, so every mesh of one size
+#: shares them).
+_PATTERNS: dict = {}
+
+
 class Mesh:
-    """A uniform collocation mesh of ``ntst`` intervals with ``ncol`` Gauss points each, for n states.
+    """A collocation mesh of ``ntst`` intervals with ``ncol`` Gauss points each, for n states.
+
+    The intervals' widths ``h`` (on the unit interval of tau = t / T) are uniform by default, or
+    given (``widths``, positive, normalised to sum to one): :meth:`adapted` gives the mesh that
+    equidistributes the collocation error of a solution, as AUTO's adaptation does.
 
     Attributes
     ----------
     nn : int
         Number of distinct nodes (``ntst * ncol``; node ``nn`` is node 0).
+    h : ndarray (ntst,)
+        The intervals' widths; ``t`` (ntst + 1,) the mesh points, from 0 to 1.
     tau : ndarray (nn,)
         The nodes' times on [0, 1).
     G : ndarray (ntst, ncol + 1)
         Node index of each interval's local node (the last one of the last interval is 0).
     """
 
-    def __init__(self, ntst: int, ncol: int, n: int):
+    def __init__(self, ntst: int, ncol: int, n: int, widths=None):
         if ntst < 2 or not 1 <= ncol <= 7:
             raise ValueError(f"collocation mesh needs ntst >= 2 and 1 <= ncol <= 7, got {ntst}, {ncol}")
         self.ntst, self.ncol, self.n = ntst, ncol, n
         self.nn = ntst * ncol
-        self.h = 1.0 / ntst
+        if widths is None:
+            self.h = np.full(ntst, 1.0 / ntst)
+            self.uniform = True
+        else:
+            h = np.asarray(widths, float)
+            if h.shape != (ntst,) or not np.all(h > 0):
+                raise ValueError(f"mesh widths must be {ntst} positive numbers")
+            self.h = h / h.sum()
+            self.uniform = False
+        if self.uniform:
+            self.t = np.arange(ntst + 1) / ntst
+        else:
+            self.t = np.concatenate([[0.0], np.cumsum(self.h)])
+            self.t[-1] = 1.0
         zg, wg = legendre.leggauss(ncol)
         self.z = (zg + 1) / 2  # Gauss points on [0, 1]
         self.w = wg / 2  # their weights
+        self.hw = self.h[:, None] * self.w[None, :]  # quadrature weights (ntst, ncol)
         s = np.linspace(0.0, 1.0, ncol + 1)
+        self.s = s
         self.L, self.D = _lagrange(s, self.z)
-        self.tau = (np.arange(self.nn) // ncol + (np.arange(self.nn) % ncol) / ncol) * self.h
+        if self.uniform:
+            self.tau = (np.arange(self.nn) // ncol + (np.arange(self.nn) % ncol) / ncol) * (1.0 / ntst)
+        else:
+            self.tau = (self.t[:-1, None] + s[None, :-1] * self.h[:, None]).ravel()
         self.G = (np.arange(ntst)[:, None] * ncol + np.arange(ncol + 1)[None, :]) % self.nn
-        # sparsity pattern of the collocation block: row (j, c, i), column (node G[j, k], l)
-        j, c, i, k, l = np.meshgrid(np.arange(ntst), np.arange(ncol), np.arange(n), np.arange(ncol + 1),
-                                    np.arange(n), indexing="ij")
-        self._rows = ((j * ncol + c) * n + i).ravel()
-        self._cols = (self.G[j, k] * n + l).ravel()
         self.size = self.nn * n + 2
-        self._csc = {}
+        key = (ntst, ncol, n)
+        if key not in _PATTERNS:
+            # sparsity pattern of the collocation block: row (j, c, i), column (node G[j, k], l)
+            j, c, i, k, l = np.meshgrid(np.arange(ntst), np.arange(ncol), np.arange(n), np.arange(ncol + 1),
+                                        np.arange(n), indexing="ij")
+            _PATTERNS[key] = (((j * ncol + c) * n + i).ravel(), (self.G[j, k] * n + l).ravel(), {})
+        self._rows, self._cols, self._csc = _PATTERNS[key]
         self._fine = {}
 
     def csc_pattern(self, closing: str) -> tuple:
         """The compressed-column pattern of the collocation Jacobian (see :meth:`System.assemble`)
         for a closing row ``closing`` ("arc": dense, "lam": one entry): (order, indices, indptr),
-        ``order`` taking the entries in assembly order to column order. Computed once per kind."""
+        ``order`` taking the entries in assembly order to column order. Computed once per kind and
+        mesh size."""
         hit = self._csc.get(closing)
         if hit is not None:
             return hit
@@ -166,12 +198,12 @@ class Mesh:
 
     def deriv_gauss(self, X: np.ndarray) -> np.ndarray:
         """d/dtau at the Gauss points (ntst, ncol, n)."""
-        return np.matmul(self.D, X[self.G]) / self.h
+        return np.matmul(self.D, X[self.G]) / self.h[:, None, None]
 
     def weight_gauss(self, Y: np.ndarray) -> np.ndarray:
         """The gradient with respect to the node values of int u . y dtau, y given at the Gauss
         points (ntst, ncol, n): an array (nn, n) (the adjoint of :meth:`at_gauss` with weights)."""
-        g = np.matmul(self.L.T, Y * (self.h * self.w)[None, :, None])
+        g = np.matmul(self.L.T, Y * self.hw[:, :, None])
         out = np.empty((self.nn, self.n))
         # each interval's first ncol nodes are distinct and cover every node once; its end node is
         # the next interval's first
@@ -182,15 +214,69 @@ class Mesh:
     def ip(self, U: np.ndarray, V: np.ndarray) -> float:
         """The L2 inner product int_0^1 u . v dtau of two node-value arrays (nn, n) (exact for the
         piecewise polynomials: Gauss quadrature of degree 2 ncol - 1)."""
-        return float(np.sum(self.at_gauss(U) * self.at_gauss(V) * (self.h * self.w)[None, :, None]))
+        return float(np.sum(self.at_gauss(U) * self.at_gauss(V) * self.hw[:, :, None]))
 
     def fine(self, X: np.ndarray, per: int = 4) -> np.ndarray:
         """The piecewise polynomial sampled at ``per * ncol`` equally spaced points per interval."""
         L = self._fine.get(per)
         if L is None:
             s = np.linspace(0.0, 1.0, per * self.ncol, endpoint=False)
-            L = self._fine[per] = _lagrange(np.linspace(0.0, 1.0, self.ncol + 1), s)[0]
+            L = self._fine[per] = _lagrange(self.s, s)[0]
         return np.matmul(L, X[self.G]).reshape(-1, self.n)
+
+    # --- the mesh's adaptation --------------------------------------------------------------
+    def evaluate(self, X: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """The piecewise polynomial with node values X (nn, n) at times ``tau`` (any, taken mod 1):
+        an array (len(tau), n)."""
+        tau = np.mod(np.asarray(tau, float), 1.0)
+        j = np.clip(np.searchsorted(self.t, tau, side="right") - 1, 0, self.ntst - 1)
+        s = (tau - self.t[j]) / self.h[j]
+        # Lagrange basis on the equally spaced local nodes, at each s (barycentric-free: small ncol)
+        L = np.ones((len(tau), self.ncol + 1))
+        for k in range(self.ncol + 1):
+            for q in range(self.ncol + 1):
+                if q != k:
+                    L[:, k] *= (s - self.s[q]) / (self.s[k] - self.s[q])
+        return np.einsum("mk,mkn->mn", L, X[self.G[j]])
+
+    def transfer(self, X: np.ndarray, other: "Mesh") -> np.ndarray:
+        """The node values on mesh ``other`` of the piecewise polynomial X (nn, n) on this mesh."""
+        return self.evaluate(X, other.tau)
+
+    def derivative_jumps(self, X: np.ndarray) -> np.ndarray:
+        """The (ncol+1)-th derivative of the solution estimated at each mesh point, as AUTO does: the
+        ncol-th derivative of each interval's polynomial is a constant, and the difference of the
+        neighbouring intervals' constants over their mean width estimates the next derivative at
+        the mesh point between them. Returns (ntst, n): row j at the point between interval j and
+        j + 1 (the last one between the last interval and the first: the orbit is periodic)."""
+        m = self.ncol
+        c = np.array([npoly.polyder(npoly.polyfromroots(np.delete(self.s, k)) / np.prod(self.s[k] - np.delete(self.s, k)), m)[0]
+                      for k in range(m + 1)])  # d^m L_k / ds^m (a constant)
+        dm = np.einsum("k,jkn->jn", c, X[self.G]) / self.h[:, None] ** m  # d^m u / dtau^m per interval
+        return (np.roll(dm, -1, axis=0) - dm) / (0.5 * (self.h + np.roll(self.h, -1)))[:, None]
+
+    def error_density(self, X: np.ndarray) -> np.ndarray:
+        """AUTO's equidistribution function per interval (ntst,): for interval j, sum over the states of
+        |u^(ncol+1)|^(1/(ncol+1)) at its two end points; the local error of interval j is of the
+        order of (h_j * density_j)^(ncol+1), so an equidistributing mesh has h_j * density_j equal."""
+        d = np.abs(self.derivative_jumps(X)) ** (1.0 / (self.ncol + 1))
+        return np.sum(d + np.roll(d, 1, axis=0), axis=1)
+
+    def indicator(self, X: np.ndarray) -> np.ndarray:
+        """h_j * density_j per interval (:meth:`error_density`): equal on an equidistributing mesh."""
+        return self.h * self.error_density(X)
+
+    def adapted(self, X: np.ndarray, ntst: int | None = None, floor: float = 0.02) -> "Mesh":
+        """The mesh of ``ntst`` intervals (default this one's) that equidistributes the error density
+        of the solution X on this mesh (AUTO's ``newmsh``: the mesh points at equal steps of the
+        cumulative integral of the piecewise constant density). ``floor`` (a fraction of the mean
+        density, added to it) bounds the widest interval where the solution is nearly linear."""
+        ntst = self.ntst if ntst is None else int(ntst)
+        dens = self.error_density(X)
+        dens = dens + floor * np.sum(dens * self.h) + 1e-300
+        cum = np.concatenate([[0.0], np.cumsum(dens * self.h)])
+        t_new = np.interp(np.linspace(0.0, cum[-1], ntst + 1), cum, self.t)
+        return Mesh(ntst, self.ncol, self.n, np.diff(t_new))
 
 
 @dataclass
@@ -248,11 +334,11 @@ class System:
         R[:-2] = (dXc - pt.T * Fg).ravel()
         # collocation block: D[c,k]/h delta_il - T L[c,k] J[j,c,i,l]
         Jg = J.reshape(m.ntst, m.ncol, n, n)
-        blk = (m.D[None, :, None, :, None] / m.h * np.eye(n)[None, None, :, None, :]
+        blk = (m.D[None, :, None, :, None] / m.h[:, None, None, None, None] * np.eye(n)[None, None, :, None, :]
                - pt.T * m.L[None, :, None, :, None] * Jg[:, :, :, None, :])
         vals = [blk.ravel(), -Fg.ravel(), -pt.T * Flam.T.ravel()]
         # phase condition: int u . v' = 0
-        R[-2] = float(np.sum(Xc * ref_dX * (m.h * m.w)[None, :, None]))
+        R[-2] = float(np.sum(Xc * ref_dX * m.hw[:, :, None]))
         vals.append(m.weight_gauss(ref_dX).ravel())
         # closing condition
         if closing[0] == "arc":
@@ -287,7 +373,7 @@ class System:
         F = self.field(Xc.reshape(-1, n).T, pt.lam)
         R = np.empty(m.size)
         R[:-2] = (m.deriv_gauss(pt.X) - pt.T * F.T.reshape(m.ntst, m.ncol, n)).ravel()
-        R[-2] = float(np.sum(Xc * ref_dX * (m.h * m.w)[None, :, None]))
+        R[-2] = float(np.sum(Xc * ref_dX * m.hw[:, :, None]))
         if closing[0] == "arc":
             _, u0, t, ds = closing
             R[-1] = float(self._arc_row(t) @ (u - u0)) - ds
@@ -391,7 +477,7 @@ def transition_matrices(mesh: Mesh, J: np.ndarray, T: float) -> np.ndarray:
     """
     m, n = mesh, mesh.n
     Jg = J.reshape(m.ntst, m.ncol, n, n)
-    blk = (m.D[None, :, None, :, None] / m.h * np.eye(n)[None, None, :, None, :]
+    blk = (m.D[None, :, None, :, None] / m.h[:, None, None, None, None] * np.eye(n)[None, None, :, None, :]
            - T * m.L[None, :, None, :, None] * Jg[:, :, :, None, :])  # (ntst, ncol, n, ncol+1, n)
     A = blk.reshape(m.ntst, m.ncol * n, (m.ncol + 1) * n)
     Y = np.linalg.solve(A[:, :, n:], -A[:, :, :n])  # interior and end nodes from the start node

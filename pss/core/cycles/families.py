@@ -62,6 +62,12 @@ NCOL = 4
 #: approach to a homoclinic orbit: da converges exponentially in T, so the last orbit's da is the
 #: homoclinic da to far better than the step).
 T_BLOWUP = 8.0
+#: Mesh adaptation: after each accepted step the mesh is moved to equidistribute the last orbit's
+#: collocation error (:meth:`Mesh.adapted`) where its largest interval indicator exceeds this
+#: multiple of their mean, and after a failed step where it exceeds ADAPT_RATIO_FAILED.
+ADAPT = True
+ADAPT_RATIO = 2.0
+ADAPT_RATIO_FAILED = 1.2
 #: The Floquet self-test: an orbit whose trivial multiplier is farther than this from 1 has
 #: multipliers too inaccurate to locate period-doubling or torus events by (they are skipped there).
 TRIVIAL_TOL = 1e-6
@@ -166,6 +172,8 @@ class Orbit:
     p_max: float
     x_min: np.ndarray | None = None  # (n,) the smallest value of each state along the orbit
     x_max: np.ndarray | None = None
+    mesh: Mesh | None = None  # the collocation mesh of X (each orbit carries its own)
+    flow_residual: float = float("nan")  # :func:`flow_residual`
 
     @property
     def floquet_max_abs(self) -> float:
@@ -195,6 +203,7 @@ class Family:
     events: list = dc_field(default_factory=list)
     steps: int = 0
     seconds: float = 0.0
+    remeshes: int = 0
 
 
 class _State:
@@ -208,8 +217,10 @@ class _State:
         self.t = sysm.tangent(lu, prev_t)
         x0 = self.pt.X[0]
         flow0 = sysm.field(x0[:, None], self.pt.lam)[:, 0]
-        mu, k = floquet(transition_matrices(sysm.mesh, Jg, T), flow0)
+        Mj = transition_matrices(sysm.mesh, Jg, T)
+        mu, k = floquet(Mj, flow0)
         self.trivial_dev = float(abs(mu[k] - 1))
+        self.flow_res = flow_residual(sysm.field, sysm.mesh, self.pt.X, self.pt.lam, Mj)
         self.mu = np.delete(mu, k)
         m = sysm.mesh
         dev = self.pt.X - np.mean(self.pt.X, axis=0)
@@ -223,7 +234,24 @@ class _State:
     def orbit(self) -> Orbit:
         x = self.mesh.fine(self.pt.X)  # the collocation polynomials, 16 samples per interval
         return Orbit(self.pt.lam, self.pt.T, self.pt.X, self.mu, self.trivial_dev, self.amp, self.stable,
-                     float(x[:, 0].min()), float(x[:, 0].max()), x.min(axis=0), x.max(axis=0))
+                     float(x[:, 0].min()), float(x[:, 0].max()), x.min(axis=0), x.max(axis=0), self.mesh,
+                     self.flow_res)
+
+
+def flow_residual(field: Field, mesh: Mesh, X: np.ndarray, lam: float, Mj: np.ndarray) -> float:
+    """The largest relative residual max_j |M_j f(x_j) - f(x_{j+1})| / |f(x_{j+1})| of the interval
+    transition matrices M_j carrying the vector field from one mesh point to the next.
+
+    Along an exact orbit the linearised flow carries f(x(t)) to f(x(t + s)) exactly (the trivial
+    multiplier's eigenvector is f(x(0))), so this is the interval-by-interval form of the trivial
+    multiplier's self-test, without the product: it estimates the relative collocation error of one
+    interval, where the trivial multiplier's distance from 1 is about that error times the largest
+    multiplier (the monodromy's norm) and so grows without bound toward a homoclinic orbit."""
+    pts = X[mesh.G[:, 0]]  # the mesh points t_0 ... t_{ntst-1}
+    F = field(pts.T, lam).T
+    Fn = np.roll(F, -1, axis=0)
+    r = np.linalg.norm(np.einsum("jab,jb->ja", Mj, F) - Fn, axis=1) / np.maximum(np.linalg.norm(Fn, axis=1), 1e-300)
+    return float(r.max())
 
 
 def _torus_test(mu: np.ndarray) -> float:
@@ -325,10 +353,39 @@ class _Continuation:
         return _State(self.sys, u, lu, Jg, T, s.t)
 
 
+def _remesh(field: Field, cont: _Continuation, s: _State, wT: float, force: bool = False):
+    """The state s moved onto the mesh that equidistributes its collocation error (AUTO's adaptation),
+    with its continuation: (s, cont) on the new mesh, or the given ones where the mesh is already
+    near equidistribution (the largest interval indicator below :data:`ADAPT_RATIO` times their
+    mean; ``force``: at a failed step, any non-uniformity) or the re-solve fails.
+
+    The orbit and its tangent are interpolated onto the new mesh and the orbit solved there on the
+    hyperplane through it normal to the tangent (the pseudo-arclength condition with a zero step), so
+    that the next step starts from a solution of the new mesh's equations with its factorisation."""
+    m = s.mesh
+    ind = m.indicator(s.pt.X)
+    ratio = float(ind.max() / ind.mean())
+    if ratio < (ADAPT_RATIO_FAILED if force else ADAPT_RATIO):
+        return s, cont
+    new_mesh = m.adapted(s.pt.X)
+    X = m.transfer(s.pt.X, new_mesh)
+    t = Tangent(m.transfer(s.t.X, new_mesh), s.t.T, s.t.lam)
+    t = Tangent(t.X, t.T, t.lam)
+    c2 = _Continuation(field, new_mesh, wT)
+    scale = 1.0 / np.sqrt(c2.sys.norm2(t))
+    t = Tangent(t.X * scale, t.T * scale, t.lam * scale)
+    u = Point(X, s.pt.T, s.pt.lam).vector()
+    out = c2.sys.newton(u, new_mesh.deriv_gauss(X), ("arc", u, t, 0.0))
+    if out is None:
+        return s, cont
+    u, lu, Jg, T, _ = out
+    return _State(c2.sys, u, lu, Jg, T, t), c2
+
+
 def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, lam_range: tuple,
                     hopf_lams=(), *, ntst: int | None = None, ncol: int = NCOL, ds0: float = DS0,
                     ds_max: float | None = None, max_steps: int = MAX_STEPS,
-                    time_budget: float = TIME_BUDGET_S) -> Family:
+                    time_budget: float = TIME_BUDGET_S, adapt: bool | None = None) -> Family:
     """Continue the family of periodic orbits born at the Hopf point (x_h, lam_h) of frequency omega.
 
     Parameters
@@ -349,6 +406,7 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
     """
     t0 = time.process_time()
     ntst = NTST if ntst is None else ntst
+    adapt = ADAPT if adapt is None else adapt
     ds_max = DS_MAX if ds_max is None else ds_max
     n = field.n
     mesh = Mesh(ntst, ncol, n)
@@ -375,6 +433,7 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
     ds = ds0
     amp_seen = 0.0
     history = []
+    remeshed = False
     while True:
         if fam.steps >= max_steps or time.process_time() - t0 > time_budget:
             last = history[-1] if history else None
@@ -384,6 +443,14 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
         new, it = cont.step(s, ds)
         fam.steps += 1
         if new is None or (isinstance(s, _State) and (_turned(cont.sys, s, new) or _collapsed(s, new, ds))):
+            if adapt and isinstance(s, _State) and not remeshed:
+                # the corrector struggles: adapt the mesh to the last orbit first, then the same step
+                s2, cont2 = _remesh(field, cont, s, wT, force=True)
+                remeshed = True
+                if s2 is not s:
+                    s, cont = s2, cont2
+                    fam.remeshes += 1
+                    continue
             ds /= 2
             if ds < DS_MIN:
                 last = history[-1] if history else None
@@ -432,8 +499,32 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
         # iterations counted as the chord's (about twice Newton's for the same contraction)
         ds = min(ds * (1.5 if it <= 7 else 1.0 if it <= 10 else 0.5), ds_max)
         s = new
+        remeshed = False
+        if adapt:
+            s2, cont2 = _remesh(field, cont, s, wT)
+            if s2 is not s:
+                s, cont = s2, cont2
+                fam.remeshes += 1
+                remeshed = True
+    _drop_flat_folds(fam)
     fam.seconds = time.process_time() - t0
     return fam
+
+
+#: At a homoclinic end, a fold whose da is within this (rad) of the end's is rounding, not a fold:
+#: da converges exponentially as the period grows and is flat there to rounding (on the adapted
+#: mesh the sign changes of the tangent's da-component at 6-8 Hopf periods lie 1e-16-1e-13 rad from
+#: the end's da and are not reproduced on a finer mesh).
+FLAT_FOLD_DA = 1e-10
+
+
+def _drop_flat_folds(fam: Family) -> None:
+    """Remove the folds of a family ending homoclinic that lie within :data:`FLAT_FOLD_DA` of the
+    end's da (the family is flat in da there to rounding)."""
+    end = fam.events[-1] if fam.events else None
+    if end is None or not end.reason.startswith("homoclinic"):
+        return
+    fam.events = [e for e in fam.events if not (e.kind == "fold" and abs(e.lam - end.lam) < FLAT_FOLD_DA)]
 
 
 def _turned(sysm: System, s: _State, new: _State, cos_min: float = 0.5) -> bool:
@@ -721,7 +812,8 @@ def stable_orbits_at(ac: AirplaneCycles, da: float, samples: int = 1) -> list:
     orbit at ``da`` is their linear interpolation on the collocation mesh (consecutive orbits share
     the phase of the integral phase condition) polished by Newton's method with da fixed (the
     interpolation where Newton fails). Returns a list of (n, m) arrays: the orbit at ``samples``
-    points per mesh interval, states (p, q, r, dalpha, beta) in rows; the period is not needed."""
+    points per interval of its own mesh (adapted: the samples are densest where the orbit moves
+    fastest), states (p, q, r, dalpha, beta) in rows; the period is not needed."""
     out = []
     seen = set()
     for st, fam in zip(ac.hopf, ac.families):
@@ -730,14 +822,17 @@ def stable_orbits_at(ac: AirplaneCycles, da: float, samples: int = 1) -> list:
         seen.add(id(fam))
         orbs = fam.orbits
         n = orbs[0].X.shape[1]
-        mesh = Mesh(orbs[0].X.shape[0] // NCOL, NCOL, n)
         for a, b in zip(orbs[:-1], orbs[1:]):
             if not (a.stable and b.stable and a.trivial_dev < TRIVIAL_TOL and b.trivial_dev < TRIVIAL_TOL):
                 continue
             if not min(a.lam, b.lam) <= da <= max(a.lam, b.lam) or a.lam == b.lam:
                 continue
+            # each orbit carries its mesh: the interpolation and the polish on a's (b's orbit moved
+            # onto it where the mesh was adapted between them)
+            mesh = a.mesh if a.mesh is not None else Mesh(a.X.shape[0] // NCOL, NCOL, n)
+            Xb = b.X if (b.mesh is None or b.mesh is a.mesh) else b.mesh.transfer(b.X, mesh)
             w = (da - a.lam) / (b.lam - a.lam)
-            X = (1 - w) * a.X + w * b.X
+            X = (1 - w) * a.X + w * Xb
             T = (1 - w) * a.T + w * b.T
             field = ac.field
             if field is not None:
