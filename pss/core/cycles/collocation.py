@@ -105,6 +105,8 @@ def _lagrange(nodes: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 #: patterns of the Jacobian (they do not depend on the interval widths, so every mesh of one size
 #: shares them).
 _PATTERNS: dict = {}
+#: Per ncol: the ncol-th derivatives of the Lagrange basis on the equally spaced local nodes.
+_DM: dict = {}
 
 
 class Mesh:
@@ -250,8 +252,11 @@ class Mesh:
         the mesh point between them. Returns (ntst, n): row j at the point between interval j and
         j + 1 (the last one between the last interval and the first: the orbit is periodic)."""
         m = self.ncol
-        c = np.array([npoly.polyder(npoly.polyfromroots(np.delete(self.s, k)) / np.prod(self.s[k] - np.delete(self.s, k)), m)[0]
-                      for k in range(m + 1)])  # d^m L_k / ds^m (a constant)
+        c = _DM.get(m)
+        if c is None:  # d^m L_k / ds^m (a constant), once per degree
+            c = _DM[m] = np.array([npoly.polyder(npoly.polyfromroots(np.delete(self.s, k))
+                                                 / np.prod(self.s[k] - np.delete(self.s, k)), m)[0]
+                                   for k in range(m + 1)])
         dm = np.einsum("k,jkn->jn", c, X[self.G]) / self.h[:, None] ** m  # d^m u / dtau^m per interval
         return (np.roll(dm, -1, axis=0) - dm) / (0.5 * (self.h + np.roll(self.h, -1)))[:, None]
 

@@ -220,7 +220,7 @@ class _State:
         Mj = transition_matrices(sysm.mesh, Jg, T)
         mu, k = floquet(Mj, flow0)
         self.trivial_dev = float(abs(mu[k] - 1))
-        self.flow_res = flow_residual(sysm.field, sysm.mesh, self.pt.X, self.pt.lam, Mj)
+        self._Mj, self._field = Mj, sysm.field  # for the flow residual of an orbit kept
         self.mu = np.delete(mu, k)
         m = sysm.mesh
         dev = self.pt.X - np.mean(self.pt.X, axis=0)
@@ -235,7 +235,7 @@ class _State:
         x = self.mesh.fine(self.pt.X)  # the collocation polynomials, 16 samples per interval
         return Orbit(self.pt.lam, self.pt.T, self.pt.X, self.mu, self.trivial_dev, self.amp, self.stable,
                      float(x[:, 0].min()), float(x[:, 0].max()), x.min(axis=0), x.max(axis=0), self.mesh,
-                     self.flow_res)
+                     flow_residual(self._field, self.mesh, self.pt.X, self.pt.lam, self._Mj))
 
 
 def flow_residual(field: Field, mesh: Mesh, X: np.ndarray, lam: float, Mj: np.ndarray) -> float:

@@ -1,0 +1,165 @@
+"""The adaptive collocation mesh (pss.core.cycles.collocation.Mesh.adapted) against exact references.
+
+- A planar oscillator near a saddle-node on an invariant circle (SNIC), whose periodic orbit and
+  multipliers are known in closed form: r' = k r (1 - r^2), theta' = lam - cos(theta) (lam > 1).
+  The orbit is the unit circle; theta' runs from lam - 1 (slow, near theta = 0) to lam + 1, so as
+  lam -> 1 the orbit spends most of its period near one point (as near a homoclinic orbit) and a
+  uniform mesh wastes its intervals. Exact: T = 2 pi / sqrt(lam^2 - 1), nontrivial multiplier
+  exp(-2 k T), trivial multiplier 1.
+- Airplane C (degree 9, de = 0): the family from the Hopf point at +36.44 deg ends homoclinic; its
+  end's da on the adapted mesh of 60 intervals must agree with that of 120 (mesh refinement), where
+  the uniform mesh of 60 does not.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import pss
+from pss.core.cycles.collocation import Field, Mesh, Point, System, floquet, transition_matrices, unpack
+from pss.core.cycles.families import airplane_field, continue_family
+from pss.core.interface import predictor_for
+
+K = 0.02  # radial rate: the nontrivial multiplier exp(-2 K T) stays of order 0.01-1
+
+
+def snic(X, lam):
+    x, y = X
+    r2 = x * x + y * y
+    g = K * (1 - r2)
+    w = lam - x / np.sqrt(r2)  # theta' = lam - cos(theta)
+    return np.array([x * g - y * w, y * g + x * w])
+
+
+FIELD = Field(snic, 2)
+
+
+def exact(lam: float, tau: np.ndarray):
+    """The exact orbit at times tau * T (theta(0) = 0) and its period T."""
+    s = math.sqrt(lam * lam - 1)
+    T = 2 * math.pi / s
+    th = 2 * np.arctan(math.sqrt((lam - 1) / (lam + 1)) * np.tan(s * tau * T / 2))
+    return np.stack([np.cos(th), np.sin(th)], axis=1), T
+
+
+def solve(mesh: Mesh, X: np.ndarray, T: float, lam: float):
+    """The collocation orbit at fixed lam from (X, T): (X, T, nontrivial multiplier, trivial's distance from 1)."""
+    out = System(FIELD, mesh).newton(Point(X, T, lam).vector(), mesh.deriv_gauss(X), ("lam", lam), tol=1e-12,
+                                     max_iter=20)
+    assert out is not None
+    u, _, Jg, T, _ = out
+    pt = unpack(mesh, u)
+    mu, k = floquet(transition_matrices(mesh, Jg, pt.T), FIELD(pt.X[0][:, None], lam)[:, 0])
+    return pt.X, pt.T, float(np.delete(mu, k)[0].real), float(abs(mu[k] - 1))
+
+
+def adapt_and_solve(mesh: Mesh, X: np.ndarray, T: float, lam: float, passes: int = 3):
+    """Adapt the mesh to the solution and solve again on it, ``passes`` times."""
+    for _ in range(passes):
+        new = mesh.adapted(X)
+        X, T, mu, dev = solve(new, mesh.transfer(X, new), T, lam)
+        mesh = new
+    return mesh, X, T, mu, dev
+
+
+LAM = 1.002  # T = 99.3; theta' from 0.002 to 2.002
+
+
+@pytest.fixture(scope="module")
+def snic_runs():
+    mesh = Mesh(20, 4, 2)
+    X0, T_ex = exact(LAM, mesh.tau)
+    uni = solve(mesh, X0, T_ex, LAM)
+    ada = adapt_and_solve(mesh, uni[0], uni[1], LAM)
+    return T_ex, mesh, uni, ada
+
+
+def test_adaptive_mesh_resolves_an_orbit_a_uniform_one_does_not(snic_runs):
+    """20 intervals of degree 4 at lam = 1.002. Measured: uniform period error 7e-4 relative,
+    multiplier 2e-2 relative, trivial multiplier 2e-2 from 1 (fails the 1e-6 self-test); adapted
+    2.6e-7, 9e-7 and 6e-10. The bounds below sit a factor 4-10 above the adapted mesh's measured
+    errors (the error of an equidistributed mesh of 20 intervals, O(h^(2 ncol)) at the mesh points)
+    and at least 100x below the uniform mesh's, so the test fails if adaptation does nothing."""
+    T_ex, _, (Xu, Tu, muu, devu), (mesh, Xa, Ta, mua, deva) = snic_runs
+    mu_ex = math.exp(-2 * K * T_ex)
+    assert abs(Tu - T_ex) / T_ex > 1e-4
+    assert devu > 1e-3
+    assert abs(Ta - T_ex) / T_ex < 1e-6
+    assert abs(mua - mu_ex) / mu_ex < 1e-5
+    assert deva < 1e-8
+    # the orbit is the unit circle: at the mesh points (superconvergent) measured 4e-8 adapted,
+    # 6e-3 uniform
+    r_a = np.abs(np.hypot(Xa[::4, 0], Xa[::4, 1]) - 1)
+    r_u = np.abs(np.hypot(Xu[::4, 0], Xu[::4, 1]) - 1)
+    assert r_a.max() < 2e-7 and r_u.max() > 1e-4
+    # the intervals are shortest where theta' is largest (theta = pi, the fast side): widths vary a lot
+    assert mesh.h.max() / mesh.h.min() > 10
+
+
+def test_adapted_mesh_equidistributes_the_error_indicator(snic_runs):
+    """After adaptation (and the re-solve on the new mesh) each interval's indicator h_j * density_j
+    is within 20 % of their mean (measured 0.88-1.09 at 20 intervals; the uniform mesh: up to 3.8x)."""
+    _, mesh0, (Xu, *_), (mesh, Xa, *_) = snic_runs
+    ind0 = mesh0.indicator(Xu)
+    ind = mesh.indicator(Xa)
+    assert ind0.max() / ind0.mean() > 2.5
+    assert 0.8 < ind.min() / ind.mean() and ind.max() / ind.mean() < 1.2
+
+
+def test_adapted_mesh_converges_at_the_collocation_order():
+    """Doubling the intervals of the adapted mesh (20 -> 40) reduces the period error by about
+    2^6-2^8 (measured 2.6e-7 -> 3.0e-9, x87): at least 30x here, against an exact period."""
+    errs = []
+    for ntst in (20, 40):
+        mesh = Mesh(ntst, 4, 2)
+        X0, T_ex = exact(LAM, mesh.tau)
+        X, T, _, _ = solve(mesh, X0, T_ex, LAM)
+        _, _, T, _, _ = adapt_and_solve(mesh, X, T, LAM)
+        errs.append(abs(T - T_ex) / T_ex)
+    assert errs[0] / errs[1] > 30
+
+
+def test_transfer_between_meshes_is_the_piecewise_polynomial():
+    """Moving node values to another mesh evaluates the same piecewise polynomial: a polynomial of
+    degree ncol in tau is reproduced exactly (to rounding) on any mesh."""
+    a = Mesh(7, 4, 1)
+    b = Mesh(7, 4, 1, widths=np.array([1, 2, 3, 1, 1, 5, 2.0]))
+    poly = lambda t: (t ** 4 - 0.3 * t ** 2 + t)[:, None]
+    X = poly(a.tau)
+    # (a's last interval ends at node 0, the periodic closure, where this polynomial is not periodic)
+    inside = b.tau < a.t[-2]
+    assert inside.sum() > 15
+    assert np.max(np.abs(a.transfer(X, b)[inside] - poly(b.tau)[inside])) < 1e-13
+
+
+# --- airplane C: a homoclinic end under mesh refinement ----------------------------------------
+def test_homoclinic_end_converges_on_the_adapted_mesh():
+    """C, degree 9, de = 0: the family from the Hopf point at +36.44 deg ends homoclinic at about
+    34.0973 deg. The adapted mesh of 60 intervals gives the end's da to within 1e-9 rad of the
+    adapted mesh of 120 (measured 9e-11 rad), the uniform mesh of 60 misses it by more than 1e-7 rad
+    (measured 2.4e-7 rad), and the uniform mesh's fold events at the end (da oscillating at its
+    error level) are not there on the adapted one."""
+    ap = pss.load_airplane("C")
+    da_range = (math.radians(-40), math.radians(40))
+    h = predictor_for(ap).bifurcations(0.0, 0.0, da_range, degree=9).hopf
+    k = int(np.argmax(h["da"]))
+    x = np.array([h[c][k] for c in ("p", "q", "r", "dalpha", "beta")])
+    field = airplane_field(ap, 0.0, 0.0, 9)
+
+    def fam(ntst, adapt):
+        return continue_family(field, x, h["da"][k], h["omega"][k], da_range, list(h["da"]), ntst=ntst, adapt=adapt)
+
+    ref, ada, uni = fam(120, True), fam(60, True), fam(60, False)
+    for f in (ref, ada, uni):
+        assert f.events[-1].reason.startswith("homoclinic")
+    assert abs(ada.events[-1].lam - ref.events[-1].lam) < 1e-9
+    assert abs(uni.events[-1].lam - ref.events[-1].lam) > 1e-7
+    assert not [e for e in ada.events if e.kind == "fold"]
+    assert [e for e in uni.events if e.kind == "fold"]
+    assert ada.remeshes > 0
+    # every orbit carries its mesh; the last ones' meshes are not uniform
+    assert all(o.mesh is not None and o.mesh.ntst == 60 for o in ada.orbits)
+    assert ada.orbits[-1].mesh.h.max() / ada.orbits[-1].mesh.h.min() > 2
