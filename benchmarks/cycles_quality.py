@@ -160,11 +160,17 @@ def main() -> None:
     p.add_argument("--save", metavar="FILE")
     p.add_argument("--compare", nargs=2, metavar=("A", "B"))
     p.add_argument("--ntst", type=int, help="mesh intervals (families.NTST) for a refinement reference")
+    p.add_argument("--ntst-max", type=int, help="largest mesh (families.NTST_MAX) the mesh may grow to")
+    p.add_argument("--flow-goal", type=float, help="families.FLOW_GOAL (when the mesh grows)")
     p.add_argument("--uniform", action="store_true", help="no mesh adaptation (families.ADAPT = False)")
     args = p.parse_args()
     import pss.core.cycles.families as fam_mod
     if args.ntst:
         fam_mod.NTST = args.ntst
+    if args.ntst_max:
+        fam_mod.NTST_MAX = args.ntst_max
+    if args.flow_goal:
+        fam_mod.FLOW_GOAL = args.flow_goal
     if args.uniform:
         fam_mod.ADAPT = False
     if args.compare:

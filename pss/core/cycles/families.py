@@ -29,12 +29,23 @@ onto the equilibrium); the corrector is a chord iteration on the previous point'
 refreshed where it contracts slowly, with a final Newton step. A step that takes the
 orbit through zero amplitude (onto the same family half a period later) is a return to a Hopf point.
 
-Limits. The mesh is uniform (no adaptation as in AUTO): near a homoclinic orbit the collocation
-error grows with the period and shows in the trivial multiplier's self-test; orbits failing it
-(:data:`TRIVIAL_TOL`) get no period-doubling or torus events, and their ``stable`` is not reliable.
-Rates that are not smooth in the state (tabulated derivatives, interpolated piecewise) break the
-high order of the collocation and the complex-step derivatives: their orbits fail the self-test
-sooner.
+Mesh. Each family starts on a uniform mesh of :data:`NTST` intervals; after each accepted step the
+mesh is adapted to the last orbit as in AUTO (:meth:`pss.core.cycles.collocation.Mesh.adapted`:
+interval widths equidistributing the (ncol+1)-th derivative estimated from the jumps of the
+ncol-th derivatives), where the error indicator is far from equidistributed, and it grows up to
+:data:`NTST_MAX` intervals as the orbit sharpens toward a homoclinic one; a failed step adapts
+first and retries. Each orbit carries its own mesh (quadrature, transition matrices, sampling).
+
+Limits. Near a homoclinic orbit the trivial multiplier's distance from 1 is about the largest
+multiplier times the relative collocation error of one interval (the monodromy's norm amplifies
+the error of the transition matrices; measured on C, degree 9: the ratio of the two is 1-15), so
+the self-test (:data:`TRIVIAL_TOL`) fails where the largest multiplier exceeds ~1e4-1e6 whatever
+the mesh, in double precision; :func:`flow_residual` is the same identity checked interval by
+interval, without the amplification (each orbit's ``flow_residual``). Orbits failing the self-test
+get no period-doubling or torus events, and their ``stable`` is not claimed (they are all unstable
+by a wide margin in the standard cases). Rates that are not smooth in the state (tabulated
+derivatives, interpolated piecewise) break the high order of the collocation and the complex-step
+derivatives: their orbits fail the self-test sooner.
 
 Units: states (p, q, r rad/s; dalpha, beta rad), da rad, time and period s.
 """
@@ -52,10 +63,8 @@ from ..model.appendix_a import rates5
 from .collocation import Field, Mesh, Point, System, Tangent, floquet, transition_matrices, unpack
 from ..model.stability import qr_factor
 
-#: Collocation mesh: intervals and Gauss points per interval (AUTO's defaults are 20 and 4). The
-#: mesh is uniform (not adapted), so its error grows as an orbit approaches a homoclinic one: on
-#: airplane C (degree 9) the trivial multiplier's distance from 1 is 2e-8 at 2x the Hopf period
-#: with 40 intervals and 2e-12 with 80; 60 is the compromise.
+#: Collocation mesh: intervals and Gauss points per interval at the start of a family (AUTO's
+#: defaults are 20 and 4); the mesh is adapted and may grow along the family (:data:`NTST_MAX`).
 NTST = 60
 NCOL = 4
 #: A family ends as homoclinic when its period exceeds this multiple of the Hopf period (the
@@ -67,6 +76,12 @@ T_BLOWUP = 8.0
 #: multiple of their mean, and after a failed step where it exceeds ADAPT_RATIO_FAILED.
 ADAPT = True
 ADAPT_RATIO = 2.0
+#: The mesh grows (in steps of 10 intervals, up to NTST_MAX) where the last orbit's flow residual
+#: (:func:`flow_residual`, the relative collocation error of one interval) exceeds FLOW_GOAL: to the
+#: intervals that bring it to FLOW_GOAL at the measured order h^6 (C, degree 9: 1.6e-10 with 60
+#: intervals, 2.0e-12 with 120). Orbits near a Hopf point are at 1e-13-1e-11 with 60.
+FLOW_GOAL = 1e-9
+NTST_MAX = 120
 ADAPT_RATIO_FAILED = 1.2
 #: The Floquet self-test: an orbit whose trivial multiplier is farther than this from 1 has
 #: multipliers too inaccurate to locate period-doubling or torus events by (they are skipped there).
@@ -231,6 +246,15 @@ class _State:
         self.g = {"fold": self.t.lam, "period_doubling": pd_test, "torus": _torus_test(self.mu)}
         self.trusted = self.trivial_dev < TRIVIAL_TOL
 
+    def moved(self, mesh: Mesh, u: np.ndarray, t: Tangent) -> "_State":
+        """This state on another mesh (node values ``u`` and tangent ``t`` interpolated onto it),
+        without a factorisation there: the next step's corrector starts with a fresh one (as AUTO
+        continues after its adaptation). Floquet data and test functions are this orbit's."""
+        new = object.__new__(_State)
+        new.__dict__.update(self.__dict__)
+        new.u, new.lu, new.mesh, new.pt, new.t = u, None, mesh, unpack(mesh, u), t
+        return new
+
     def orbit(self) -> Orbit:
         x = self.mesh.fine(self.pt.X)  # the collocation polynomials, 16 samples per interval
         return Orbit(self.pt.lam, self.pt.T, self.pt.X, self.mu, self.trivial_dev, self.amp, self.stable,
@@ -353,39 +377,40 @@ class _Continuation:
         return _State(self.sys, u, lu, Jg, T, s.t)
 
 
-def _remesh(field: Field, cont: _Continuation, s: _State, wT: float, force: bool = False):
+def _remesh(field: Field, cont: _Continuation, s: _State, wT: float, force: bool = False,
+            ntst_max: int | None = None):
     """The state s moved onto the mesh that equidistributes its collocation error (AUTO's adaptation),
     with its continuation: (s, cont) on the new mesh, or the given ones where the mesh is already
     near equidistribution (the largest interval indicator below :data:`ADAPT_RATIO` times their
     mean; ``force``: at a failed step, any non-uniformity) or the re-solve fails.
 
-    The orbit and its tangent are interpolated onto the new mesh and the orbit solved there on the
-    hyperplane through it normal to the tangent (the pseudo-arclength condition with a zero step), so
-    that the next step starts from a solution of the new mesh's equations with its factorisation."""
+    The orbit and its tangent are interpolated onto the new mesh (:meth:`_State.moved`); the next
+    step's corrector solves the new mesh's equations."""
     m = s.mesh
-    ind = m.indicator(s.pt.X)
+    ind = m.indicator(s.pt.X / max(s.amp, 1e-300))
     ratio = float(ind.max() / ind.mean())
-    if ratio < (ADAPT_RATIO_FAILED if force else ADAPT_RATIO):
+    want = m.ntst
+    if ntst_max is not None and ntst_max > m.ntst:
+        flow = flow_residual(s._field, m, s.pt.X, s.pt.lam, s._Mj)
+        if flow > FLOW_GOAL:  # the error of one interval goes as h^6 (measured): more intervals
+            want = int(min(ntst_max, 10 * np.ceil(m.ntst * (flow / FLOW_GOAL) ** (1 / 6) / 10)))
+    if want == m.ntst and ratio < (ADAPT_RATIO_FAILED if force else ADAPT_RATIO):
         return s, cont
-    new_mesh = m.adapted(s.pt.X)
+    new_mesh = m.adapted(s.pt.X, ntst=want)
     X = m.transfer(s.pt.X, new_mesh)
     t = Tangent(m.transfer(s.t.X, new_mesh), s.t.T, s.t.lam)
     t = Tangent(t.X, t.T, t.lam)
     c2 = _Continuation(field, new_mesh, wT)
     scale = 1.0 / np.sqrt(c2.sys.norm2(t))
     t = Tangent(t.X * scale, t.T * scale, t.lam * scale)
-    u = Point(X, s.pt.T, s.pt.lam).vector()
-    out = c2.sys.newton(u, new_mesh.deriv_gauss(X), ("arc", u, t, 0.0))
-    if out is None:
-        return s, cont
-    u, lu, Jg, T, _ = out
-    return _State(c2.sys, u, lu, Jg, T, t), c2
+    return s.moved(new_mesh, Point(X, s.pt.T, s.pt.lam).vector(), t), c2
 
 
 def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, lam_range: tuple,
                     hopf_lams=(), *, ntst: int | None = None, ncol: int = NCOL, ds0: float = DS0,
                     ds_max: float | None = None, max_steps: int = MAX_STEPS,
-                    time_budget: float = TIME_BUDGET_S, adapt: bool | None = None) -> Family:
+                    time_budget: float = TIME_BUDGET_S, adapt: bool | None = None,
+                    ntst_max: int | None = None) -> Family:
     """Continue the family of periodic orbits born at the Hopf point (x_h, lam_h) of frequency omega.
 
     Parameters
@@ -434,6 +459,7 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
     amp_seen = 0.0
     history = []
     remeshed = False
+    ntst_max = NTST_MAX if ntst_max is None else ntst_max
     while True:
         if fam.steps >= max_steps or time.process_time() - t0 > time_budget:
             last = history[-1] if history else None
@@ -445,7 +471,7 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
         if new is None or (isinstance(s, _State) and (_turned(cont.sys, s, new) or _collapsed(s, new, ds))):
             if adapt and isinstance(s, _State) and not remeshed:
                 # the corrector struggles: adapt the mesh to the last orbit first, then the same step
-                s2, cont2 = _remesh(field, cont, s, wT, force=True)
+                s2, cont2 = _remesh(field, cont, s, wT, True, ntst_max)
                 remeshed = True
                 if s2 is not s:
                     s, cont = s2, cont2
@@ -496,12 +522,15 @@ def continue_family(field: Field, x_h: np.ndarray, lam_h: float, omega: float, l
         if amp_seen > 20 * ds0 and new.amp < 0.5 * ds0 and isinstance(s, _State):
             fam.events.append(_hopf_end(s, new, hopf_lams))
             break
-        # iterations counted as the chord's (about twice Newton's for the same contraction)
-        ds = min(ds * (1.5 if it <= 7 else 1.0 if it <= 10 else 0.5), ds_max)
+        # iterations counted as the chord's (about twice Newton's for the same contraction); a step
+        # from an orbit just moved onto a new mesh counts Newton's (no factorisation to chord on):
+        # its length is kept
+        if getattr(s, "lu", True) is not None:
+            ds = min(ds * (1.5 if it <= 7 else 1.0 if it <= 10 else 0.5), ds_max)
         s = new
         remeshed = False
         if adapt:
-            s2, cont2 = _remesh(field, cont, s, wT)
+            s2, cont2 = _remesh(field, cont, s, wT, False, ntst_max)
             if s2 is not s:
                 s, cont = s2, cont2
                 fam.remeshes += 1

@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 import pss
 from pss.core.cycles.collocation import Field, Mesh, Point, System, floquet, transition_matrices, unpack
@@ -136,12 +137,11 @@ def test_transfer_between_meshes_is_the_piecewise_polynomial():
 
 
 # --- airplane C: a homoclinic end under mesh refinement ----------------------------------------
-def test_homoclinic_end_converges_on_the_adapted_mesh():
-    """C, degree 9, de = 0: the family from the Hopf point at +36.44 deg ends homoclinic at about
-    34.0973 deg. The adapted mesh of 60 intervals gives the end's da to within 1e-9 rad of the
-    adapted mesh of 120 (measured 9e-11 rad), the uniform mesh of 60 misses it by more than 1e-7 rad
-    (measured 2.4e-7 rad), and the uniform mesh's fold events at the end (da oscillating at its
-    error level) are not there on the adapted one."""
+@pytest.fixture(scope="module")
+def c_homoclinic():
+    """C, degree 9, de = 0: the family from the Hopf point at +36.44 deg (ends homoclinic at about
+    34.0973 deg) on the default adapted mesh (60 intervals, growing to at most 120), on a finer
+    adapted one (120 growing to 160: the reference) and on the uniform mesh of 60."""
     ap = pss.load_airplane("C")
     da_range = (math.radians(-40), math.radians(40))
     h = predictor_for(ap).bifurcations(0.0, 0.0, da_range, degree=9).hopf
@@ -149,10 +149,19 @@ def test_homoclinic_end_converges_on_the_adapted_mesh():
     x = np.array([h[c][k] for c in ("p", "q", "r", "dalpha", "beta")])
     field = airplane_field(ap, 0.0, 0.0, 9)
 
-    def fam(ntst, adapt):
-        return continue_family(field, x, h["da"][k], h["omega"][k], da_range, list(h["da"]), ntst=ntst, adapt=adapt)
+    def fam(**kw):
+        return continue_family(field, x, h["da"][k], h["omega"][k], da_range, list(h["da"]), **kw)
 
-    ref, ada, uni = fam(120, True), fam(60, True), fam(60, False)
+    return (field, 2 * math.pi / h["omega"][k], fam(), fam(ntst=120, ntst_max=160),
+            fam(ntst=60, adapt=False))
+
+
+def test_homoclinic_end_converges_on_the_adapted_mesh(c_homoclinic):
+    """The end's da on the default adapted mesh is within 1e-9 rad of the finer reference (measured
+    7e-13 rad), the uniform mesh of 60 misses it by more than 1e-7 rad (measured 2.4e-7 rad); the
+    uniform mesh's fold events at the end (da oscillating at its error level) are not there on the
+    adapted one."""
+    _, _, ada, ref, uni = c_homoclinic
     for f in (ref, ada, uni):
         assert f.events[-1].reason.startswith("homoclinic")
     assert abs(ada.events[-1].lam - ref.events[-1].lam) < 1e-9
@@ -160,6 +169,63 @@ def test_homoclinic_end_converges_on_the_adapted_mesh():
     assert not [e for e in ada.events if e.kind == "fold"]
     assert [e for e in uni.events if e.kind == "fold"]
     assert ada.remeshes > 0
-    # every orbit carries its mesh; the last ones' meshes are not uniform
-    assert all(o.mesh is not None and o.mesh.ntst == 60 for o in ada.orbits)
-    assert ada.orbits[-1].mesh.h.max() / ada.orbits[-1].mesh.h.min() > 2
+    # every orbit carries its mesh: the first ones uniform (60), the last ones grown and not uniform
+    assert ada.orbits[0].mesh.ntst == 60 and ada.orbits[0].mesh.uniform
+    last = ada.orbits[-1].mesh
+    assert 60 < last.ntst <= 120 and last.h.max() / last.h.min() > 2
+
+
+def _interval_closure(field, o) -> float:
+    """The largest distance (relative to the orbit's peak-to-peak amplitude) between a mesh point
+    integrated by solve_ivp (DOP853, rtol 1e-12) over its interval and the next mesh point."""
+    m = o.mesh
+    pts = o.X[m.G[:, 0]]
+    nxt = np.roll(pts, -1, axis=0)
+    amp = np.ptp(o.X, axis=0).max()
+    err = 0.0
+    for j in range(m.ntst):
+        sol = solve_ivp(lambda t, y: field(y[:, None], o.lam)[:, 0], (0.0, m.h[j] * o.T), pts[j], method="DOP853",
+                        rtol=1e-12, atol=1e-13)
+        err = max(err, float(np.linalg.norm(sol.y[:, -1] - nxt[j]) / amp))
+    return err
+
+
+def test_orbits_near_the_homoclinic_end_against_solve_ivp(c_homoclinic):
+    """The last orbits (period 6-8 times the Hopf period, largest multiplier 1e8-1e11): integrated
+    interval by interval by solve_ivp, each mesh point lands on the next within 1e-8 of the
+    amplitude on the adapted mesh (measured <= 7e-10), not on the uniform one (measured up to
+    1.9e-5). Over a whole period the integration cannot close to 1e-8 there (the largest multiplier
+    amplifies the start's error by 1e8 and more); it does for the orbits whose largest multiplier
+    is below 1e5 (measured <= 1e-9 on the adapted mesh)."""
+    field, T0, ada, _, uni = c_homoclinic
+    late_a = [o for o in ada.orbits if o.T > 6 * T0][-2:]
+    late_u = [o for o in uni.orbits if o.T > 6 * T0][-2:]
+    assert len(late_a) == 2 and len(late_u) == 2
+    assert max(_interval_closure(field, o) for o in late_a) < 1e-8
+    assert max(_interval_closure(field, o) for o in late_u) > 1e-7
+    checked = 0
+    for o in ada.orbits:
+        if o.floquet_max_abs < 1e5:
+            sol = solve_ivp(lambda t, y: field(y[:, None], o.lam)[:, 0], (0.0, o.T), o.X[0], method="DOP853",
+                            rtol=1e-12, atol=1e-13)
+            assert np.linalg.norm(sol.y[:, -1] - o.X[0]) / np.ptp(o.X, axis=0).max() < 1e-8
+            checked += 1
+    assert checked >= 10
+
+
+def test_flow_residual_bounds_the_trivial_multiplier(c_homoclinic):
+    """The trivial multiplier's distance from 1 is at most about the largest multiplier times the
+    flow residual (the relative error of one interval's transition matrix, amplified by the
+    monodromy's norm): below 10 times that product on every orbit of both meshes where it is above
+    rounding (measured ratios 3e-5 ... 4.6). So toward a homoclinic end, where the largest
+    multiplier reaches 1e8-1e16, the self-test fails on any mesh, while the flow residual, the same
+    identity checked interval by interval, measures the accuracy without the amplification."""
+    _, _, ada, _, uni = c_homoclinic
+    n = 0
+    for o in ada.orbits + uni.orbits:
+        if o.trivial_dev > 1e-12:
+            assert o.trivial_dev < 10 * o.floquet_max_abs * o.flow_residual, (o.T, o.trivial_dev)
+            n += 1
+    assert n >= 15
+    # the adapted (and grown) mesh keeps the flow residual far below the uniform one's at the end
+    assert ada.orbits[-1].flow_residual < 0.1 * uni.orbits[-1].flow_residual
