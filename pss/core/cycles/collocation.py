@@ -339,8 +339,7 @@ class System:
         R[:-2] = (dXc - pt.T * Fg).ravel()
         # collocation block: D[c,k]/h delta_il - T L[c,k] J[j,c,i,l]
         Jg = J.reshape(m.ntst, m.ncol, n, n)
-        blk = (m.D[None, :, None, :, None] / m.h[:, None, None, None, None] * np.eye(n)[None, None, :, None, :]
-               - pt.T * m.L[None, :, None, :, None] * Jg[:, :, :, None, :])
+        blk = _block(m, Jg, pt.T)
         vals = [blk.ravel(), -Fg.ravel(), -pt.T * Flam.T.ravel()]
         # phase condition: int u . v' = 0
         R[-2] = float(np.sum(Xc * ref_dX * m.hw[:, :, None]))
@@ -474,6 +473,20 @@ class System:
         return Tangent(t.X * s, t.T * s, t.lam * s)
 
 
+def _block(m: Mesh, Jg: np.ndarray, T: float) -> np.ndarray:
+    """The collocation block D[c,k]/h_j delta_il - T L[c,k] J[j,c,i,l], (ntst, ncol, n, ncol+1, n),
+    for the Jacobian of f at the Gauss points Jg (ntst, ncol, n, n)."""
+    n = m.n
+    if m.uniform:  # one scalar width: the identity part broadcasts from a small array
+        return (m.D[None, :, None, :, None] / m.h[0] * np.eye(n)[None, None, :, None, :]
+                - T * m.L[None, :, None, :, None] * Jg[:, :, :, None, :])
+    blk = (-T) * m.L[None, :, None, :, None] * Jg[:, :, :, None, :]
+    Dh = m.D[None, :, :] / m.h[:, None, None]  # (ntst, ncol, ncol+1)
+    for i in range(n):
+        blk[:, :, i, :, i] += Dh
+    return blk
+
+
 def transition_matrices(mesh: Mesh, J: np.ndarray, T: float) -> np.ndarray:
     """The transition matrix of each mesh interval, (ntst, n, n), from the linearised collocation
     equations (the condensation of the block-bidiagonal system: interior nodes eliminated).
@@ -482,8 +495,7 @@ def transition_matrices(mesh: Mesh, J: np.ndarray, T: float) -> np.ndarray:
     """
     m, n = mesh, mesh.n
     Jg = J.reshape(m.ntst, m.ncol, n, n)
-    blk = (m.D[None, :, None, :, None] / m.h[:, None, None, None, None] * np.eye(n)[None, None, :, None, :]
-           - T * m.L[None, :, None, :, None] * Jg[:, :, :, None, :])  # (ntst, ncol, n, ncol+1, n)
+    blk = _block(m, Jg, T)  # (ntst, ncol, n, ncol+1, n)
     A = blk.reshape(m.ntst, m.ncol * n, (m.ncol + 1) * n)
     Y = np.linalg.solve(A[:, :, n:], -A[:, :, :n])  # interior and end nodes from the start node
     return Y[:, -n:, :]

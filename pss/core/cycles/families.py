@@ -80,7 +80,7 @@ ADAPT_RATIO = 2.0
 #: (:func:`flow_residual`, the relative collocation error of one interval) exceeds FLOW_GOAL: to the
 #: intervals that bring it to FLOW_GOAL at the measured order h^6 (C, degree 9: 1.6e-10 with 60
 #: intervals, 2.0e-12 with 120). Orbits near a Hopf point are at 1e-13-1e-11 with 60.
-FLOW_GOAL = 1e-9
+FLOW_GOAL = 1e-8
 NTST_MAX = 120
 ADAPT_RATIO_FAILED = 1.2
 #: The Floquet self-test: an orbit whose trivial multiplier is farther than this from 1 has
