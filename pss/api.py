@@ -807,9 +807,9 @@ class Cycles:
     ``orbits`` (a new DataFrame on each access): one row per orbit in order along its family, columns
     family, hopf_da_deg, da_deg, period_s, p_min, p_max (rad/s), stable, floquet_max_abs (largest
     nontrivial multiplier's modulus), trivial_multiplier_dev (|mu_trivial - 1|: the self-test),
-    floquet_ok (that deviation below :data:`pss.core.cycles.families.TRIVIAL_TOL`: where it is not, the
-    mesh is too coarse for the orbit, near a homoclinic one, and its multipliers and ``stable``
-    are not to be trusted), alpha_min_deg, alpha_max_deg, beta_min_deg, beta_max_deg (the orbit's
+    floquet_ok (that deviation below :data:`pss.core.cycles.families.TRIVIAL_TOL`: where it is not,
+    near a homoclinic end, where the largest multiplier amplifies the collocation error, its
+    multipliers near the unit circle and ``stable`` are not claimed), alpha_min_deg, alpha_max_deg, beta_min_deg, beta_max_deg (the orbit's
     range of absolute incidence and of sideslip, deg).
     ``events``: family, kind (fold, period_doubling, torus, end), hopf_da_deg, da_deg, period_s,
     reason (for ``end``: range, hopf, homoclinic, budget or no_convergence). ``hopf``: one row per

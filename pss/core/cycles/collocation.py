@@ -8,6 +8,13 @@ nodes, and the equation holds exactly at the ``ncol`` Gauss-Legendre points of t
 Doedel, Keller & Kernevez 1991). Neighbouring intervals share their end node and the last node is
 the first (periodicity), so the unknowns are the ``ntst * ncol`` node values, T and lam.
 
+The intervals need not be equal: :meth:`Mesh.adapted` places them so that they equidistribute the
+collocation error of a solution, as AUTO does (Doedel et al. 1991; AUTO-07p's ``adapt``/``newmsh``):
+the ncol-th derivative of each interval's polynomial is a constant, the differences of neighbouring
+intervals' constants over their mean width estimate the (ncol+1)-th derivative at the mesh points,
+and the new mesh points divide the integral of |u^(ncol+1)|^(1/(ncol+1)) into equal parts; a
+solution moves to a new mesh by evaluating its piecewise polynomial there (:meth:`Mesh.transfer`).
+
 Two scalar equations close the system (Doedel et al. 1991):
 
 - the integral phase condition  int_0^1 u(tau) . v'(tau) dtau = 0, v a reference orbit (the
