@@ -840,8 +840,8 @@ def stable_orbits_at(ac: AirplaneCycles, da: float, samples: int = 1) -> list:
     Between two consecutive computed orbits of a family that are both stable and bracket ``da``, the
     orbit at ``da`` is their linear interpolation on the collocation mesh (consecutive orbits share
     the phase of the integral phase condition) polished by Newton's method with da fixed (the
-    interpolation where Newton fails). Returns a list of (n, m) arrays: the orbit at ``samples``
-    points per interval of its own mesh (adapted: the samples are densest where the orbit moves
+    interpolation where Newton fails). Returns a list of (n, m) arrays: the orbit at ``samples * ncol``
+    equally spaced points per interval of its own mesh (adapted: the samples are densest where the orbit moves
     fastest), states (p, q, r, dalpha, beta) in rows; the period is not needed."""
     out = []
     seen = set()

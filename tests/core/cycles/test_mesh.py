@@ -229,3 +229,36 @@ def test_flow_residual_bounds_the_trivial_multiplier(c_homoclinic):
     assert n >= 15
     # the adapted (and grown) mesh keeps the flow residual far below the uniform one's at the end
     assert ada.orbits[-1].flow_residual < 0.1 * uni.orbits[-1].flow_residual
+
+
+def test_stable_orbits_at_uses_each_orbits_own_mesh():
+    """The jump rule's stable orbit at a da between two computed orbits on different meshes: the
+    second one moved onto the first's mesh, interpolated and polished there. Reference: the
+    supercritical normal form r' = r (c - r^2) (r = sqrt(c) exactly at c = lam), theta' = 2: the
+    orbit returned at c = 0.1 has radius sqrt(0.1) at every sample (to 1e-9: the polished
+    collocation orbit of a circle, accurate to ~1e-12 at 60 intervals) whether or not the next
+    orbit's mesh was replaced by an adapted (non-uniform) one."""
+    from dataclasses import replace
+
+    from pss.core.cycles.families import AirplaneCycles, HopfStart, stable_orbits_at
+
+    def f(X, c):
+        x, y = X
+        g = c - (x * x + y * y)
+        return np.array([x * g - 2.0 * y, y * g + 2.0 * x])
+
+    field = Field(f, 2)
+    fam = continue_family(field, np.zeros(2), 0.0, 2.0, (-0.05, 0.3))
+    i = next(k for k, o in enumerate(fam.orbits[:-1]) if o.lam < 0.1 <= fam.orbits[k + 1].lam)
+    a, b = fam.orbits[i], fam.orbits[i + 1]
+    assert a.mesh is b.mesh  # the circle needs no adaptation
+    nt = b.mesh.ntst
+    other = Mesh(nt, b.mesh.ncol, 2, widths=1 + 0.8 * np.sin(2 * np.pi * (np.arange(nt) + 0.5) / nt))
+    assert not other.uniform and other.h.max() / other.h.min() > 5
+    moved = replace(b, X=b.mesh.transfer(b.X, other), mesh=other)
+    start = HopfStart(0.0, np.zeros(2), 2.0, 0, -1.0)
+    for orbs in ([a, b], [a, moved]):
+        ac = AirplaneCycles([start], [replace(fam, orbits=orbs)], "", field)
+        (X,) = stable_orbits_at(ac, 0.1, samples=2)
+        assert X.shape == (2, 2 * a.mesh.ncol * a.mesh.ntst)  # samples x ncol points per interval
+        assert np.max(np.abs(np.hypot(X[0], X[1]) - math.sqrt(0.1))) < 1e-9
