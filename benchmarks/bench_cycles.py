@@ -45,6 +45,13 @@ Figures (2 cores shared by eight sessions, heavily loaded; CPU s, one run each):
   orbit; pss 19.7 ms per orbit with continuation, Floquet multipliers and events: 8.6x. A shooting
   sample over whole families (``--every 16``) did not finish within 5 minutes of wall time: the
   variational integration over the long periods near the homoclinic ends costs seconds per orbit.
+- 2026-12-22, the adaptive mesh (AUTO's equidistribution, growing from 60 to at most 120 intervals
+  where an orbit's flow residual exceeds 1e-8): ``--no-shooting --baseline /work/main --repeat 3``
+  (load 2.7-3.0 on 2 cores): main 8.00, 8.01, 7.46 CPU s, this 8.99, 8.90, 8.63 (ratio 1.12, 1.11,
+  1.16; the same 830 orbits in number). The extra time is the larger meshes of the ~300 orbits near
+  homoclinic ends (a step costs about in proportion to the intervals); re-meshing itself is cheap
+  (an orbit is moved onto its new mesh by interpolation, not re-solved). What it buys:
+  ``benchmarks/cycles_quality.py``.
 """
 
 from __future__ import annotations
