@@ -253,9 +253,12 @@ class _State:
         new = object.__new__(_State)
         new.__dict__.update(self.__dict__)
         new.u, new.lu, new.mesh, new.pt, new.t = u, None, mesh, unpack(mesh, u), t
+        new._Mj = None  # the transition matrices were the old mesh's
         return new
 
     def orbit(self) -> Orbit:
+        if self._Mj is None:
+            raise RuntimeError("an orbit moved onto a new mesh has no Floquet data of its own")
         x = self.mesh.fine(self.pt.X)  # the collocation polynomials, 16 samples per interval
         return Orbit(self.pt.lam, self.pt.T, self.pt.X, self.mu, self.trivial_dev, self.amp, self.stable,
                      float(x[:, 0].min()), float(x[:, 0].max()), x.min(axis=0), x.max(axis=0), self.mesh,
@@ -390,7 +393,7 @@ def _remesh(field: Field, cont: _Continuation, s: _State, wT: float, force: bool
     ind = m.indicator(s.pt.X / max(s.amp, 1e-300))
     ratio = float(ind.max() / ind.mean())
     want = m.ntst
-    if ntst_max is not None and ntst_max > m.ntst:
+    if ntst_max is not None and ntst_max > m.ntst and s._Mj is not None:
         flow = flow_residual(s._field, m, s.pt.X, s.pt.lam, s._Mj)
         if flow > FLOW_GOAL:  # the error of one interval goes as h^6 (measured): more intervals
             want = int(min(ntst_max, 10 * np.ceil(m.ntst * (flow / FLOW_GOAL) ** (1 / 6) / 10)))
