@@ -5,10 +5,13 @@ where the family ends and why; and a comparison of two such runs (e.g. main's co
 Run:
     python benchmarks/cycles_quality.py --save FILE.json        # this checkout's code (or PYTHONPATH's)
     python benchmarks/cycles_quality.py --compare A.json B.json  # A the reference (e.g. main's)
+    python benchmarks/cycles_quality.py --ntst 160 --save REF.json   # a refined mesh, as a reference
+    (--uniform: no adaptation, as main; --ntst-max N, --flow-goal X: the mesh's growth)
 
 ``--save`` prints one line per family: case, Hopf da (deg), orbits, orbits failing the self-test
 (trivial multiplier farther than TRIVIAL_TOL from 1) and the period ratio T/T_Hopf at the first of
-them, fold / period-doubling / torus events, and the end (reason, da deg, T/T_Hopf). Only the API
+them, the orbits whose flow residual (computed here from the orbit's transition matrices) exceeds
+FLOW_TOL, fold / period-doubling / torus events, and the end (reason, da deg, T/T_Hopf). Only the API
 that main has is used (``airplane_cycles``, the ``Orbit`` and ``Event`` fields), so the same file
 runs against main's package with ``PYTHONPATH=/work/main``.
 
@@ -93,7 +96,7 @@ def run(path: str) -> None:
     fold_counts = [sum(e["kind"] == "fold" for e in f["events"]) for f in out]
     print(f"total: {len(out)} families, {tot['orbits']} orbits, {tot['failed']} failing the self-test, "
           f"{tot['flow']} with a flow residual above {FLOW_TOL:g}, {tot['folds']} fold events (per family max {max(fold_counts)}, histogram "
-          f"{dict(sorted(zip(*np.unique(fold_counts, return_counts=True))))}), {t_all:.2f} CPU s")
+          f"{ {int(k): int(v) for k, v in zip(*np.unique(fold_counts, return_counts=True))} }), {t_all:.2f} CPU s")
     with open(path, "w") as fh:
         json.dump([{k: v for k, v in f.items()} for f in out], fh, default=float)
 
