@@ -25,19 +25,20 @@ from importlib.util import find_spec
 _LAZY = {
     "AirplaneFileError": ".airplane_file",
     "branch_summary": ".api", "branches": ".api", "critical_boundary": ".api", "critical_controls": ".api",
-    "folds": ".api", "hopf": ".api", "bifurcations": ".api", "certify": ".api",
+    "folds": ".api", "hopf": ".api", "bifurcations": ".api", "certify": ".api", "CertifyResult": ".api",
     "certified_envelope": ".api", "cycles": ".api", "Cycles": ".api", "load_airplane": ".api", "phillips": ".api", "solve": ".api",
     "SolutionTable": ".results", "BranchTable": ".results", "FoldTable": ".results", "HopfTable": ".results",
     "Bifurcations": ".results", "CriticalControl": ".results", "CriticalControls": ".results",
     "predictor": ".predictors", "NotSupported": ".core.errors", "PssError": ".core.errors",
+    "ArgumentError": ".core.errors",
     "detect_jump": ".simulation", "import_jsbsim": ".jsbsim_bridge.importer", "simulate": ".simulation", "simulate_batch": ".simulation",
 }
 
 __all__ = ["load_airplane", "AirplaneFileError", "solve", "branches", "bifurcations", "folds", "hopf",
            "critical_controls", "critical_boundary", "phillips", "branch_summary", "simulate",
-           "simulate_batch", "detect_jump", "predictor", "certify", "certified_envelope", "cycles", "Cycles", "import_jsbsim",
+           "simulate_batch", "detect_jump", "predictor", "certify", "CertifyResult", "certified_envelope", "cycles", "Cycles", "import_jsbsim",
            "SolutionTable", "BranchTable", "FoldTable", "HopfTable", "Bifurcations", "CriticalControl",
-           "CriticalControls", "NotSupported", "PssError", "__version__"]
+           "CriticalControls", "NotSupported", "PssError", "ArgumentError", "__version__"]
 
 
 def _version() -> str:

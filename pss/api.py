@@ -24,7 +24,7 @@ import numpy as np
 from .airplane_file import load_airplane as _load
 from .core.model.airplane import Airplane
 from .core.cycles.families import TRIVIAL_TOL, airplane_field, first_lyapunov
-from .core.errors import NotSupported
+from .core.errors import ArgumentError, NotSupported
 from .core.interface import predictor_for
 from .core.model.pss_equations import classical_critical_aileron
 from .core.model.stability import DEFAULT_ATTRACTOR_GROWTH
@@ -69,28 +69,28 @@ def _check(*, growth=None, jacobian=None, points_per_branch=None, degree=None, *
     """No API parameter is ignored or allowed to be NaN."""
     for name, v in angles_deg.items():
         if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or not math.isfinite(v):
-            raise ValueError(f"{name} must be a finite number of degrees, got {v!r}")
+            raise ArgumentError(f"{name} must be a finite number of degrees, got {v!r}")
     if growth is not None and (isinstance(growth, bool) or not isinstance(growth, (int, float, np.floating))
                                or not math.isfinite(growth) or growth < 0):
-        raise ValueError(f"growth must be a finite number >= 0 (1/s), got {growth!r}")
+        raise ArgumentError(f"growth must be a finite number >= 0 (1/s), got {growth!r}")
     if jacobian is not None and jacobian not in ("exact", "eq17"):
-        raise ValueError(f"jacobian must be 'exact' or 'eq17', got {jacobian!r}")
+        raise ArgumentError(f"jacobian must be 'exact' or 'eq17', got {jacobian!r}")
     if points_per_branch is not None and (isinstance(points_per_branch, bool)
                                           or not isinstance(points_per_branch, (int, np.integer))
                                           or not 2 <= points_per_branch <= 100_000):
-        raise ValueError(f"points_per_branch must be a whole number in [2, 100000], got {points_per_branch!r}")
+        raise ArgumentError(f"points_per_branch must be a whole number in [2, 100000], got {points_per_branch!r}")
     if degree is not None and degree not in (5, 9):
-        raise ValueError(f"degree must be 5 or 9, got {degree!r}")
+        raise ArgumentError(f"degree must be 5 or 9, got {degree!r}")
 
 
 def _range(da_deg) -> tuple[float, float]:
     try:
         lo, hi = da_deg
     except (TypeError, ValueError):
-        raise ValueError(f"da_deg range must be (low, high) in degrees, got {da_deg!r}") from None
+        raise ArgumentError(f"da_deg range must be (low, high) in degrees, got {da_deg!r}") from None
     _check(da_low=lo, da_high=hi)
     if not lo < hi:
-        raise ValueError(f"da_deg range must be (low, high) with low < high, got {da_deg!r}")
+        raise ArgumentError(f"da_deg range must be (low, high) with low < high, got {da_deg!r}")
     return rad(lo), rad(hi)
 
 
@@ -276,7 +276,7 @@ def bifurcations(ap, de_deg=0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), degr
     many = not np.ndim(de_deg) == 0
     des = list(de_deg) if many else [de_deg]
     if many and not des:
-        raise ValueError("de_deg must be a number of degrees or a non-empty sequence of them, got []")
+        raise ArgumentError("de_deg must be a number of degrees or a non-empty sequence of them, got []")
     _check(degree=degree, dr_deg=dr_deg, **{f"de_deg[{i}]" if many else "de_deg": v for i, v in enumerate(des)})
     lo, hi = _range(da_deg)
     ap = load_airplane(ap)
@@ -640,11 +640,11 @@ def _deg_range(v, name):
     try:
         lo, hi = v
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number of degrees or a (low, high) range, got {v!r}") from None
+        raise ArgumentError(f"{name} must be a number of degrees or a (low, high) range, got {v!r}") from None
     _check(**{f"{name} low": lo, f"{name} high": hi})
     lo, hi = float(lo), float(hi)
     if not lo <= hi:
-        raise ValueError(f"{name} range must be (low, high) with low <= high, got {v!r}")
+        raise ArgumentError(f"{name} range must be (low, high) with low <= high, got {v!r}")
     return rad(lo), rad(hi)
 
 

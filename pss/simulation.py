@@ -27,6 +27,7 @@ from rich.progress import Progress
 from . import simulators
 from .api import load_airplane
 from .core.model.airplane import Airplane
+from .core.errors import ArgumentError
 from .core.model.inputs import Schedule
 from .core.simulate import integrate as _int
 from .core.simulate import jump as _jump
@@ -45,9 +46,9 @@ def _schedule(da_deg, de_deg, dr_deg, pulse_s, schedule) -> Schedule:
         return schedule
     for name, v in (("da_deg", da_deg), ("de_deg", de_deg), ("dr_deg", dr_deg)):
         if not (isinstance(v, (int, float)) and math.isfinite(v)):
-            raise ValueError(f"{name} must be a finite number of degrees, got {v!r}")
+            raise ArgumentError(f"{name} must be a finite number of degrees, got {v!r}")
     if pulse_s is not None and not (isinstance(pulse_s, (int, float)) and pulse_s > 0):
-        raise ValueError(f"pulse_s must be a positive duration in seconds, got {pulse_s!r}")
+        raise ArgumentError(f"pulse_s must be a positive duration in seconds, got {pulse_s!r}")
     return Schedule.from_deg(da_deg, de_deg, dr_deg, pulse_s)
 
 
@@ -266,7 +267,7 @@ def simulate_batch(ap, cases: Sequence, t_end: float = 10.0, model: str = "appen
     """
     ap = _airplane(ap)
     if not len(cases):
-        raise ValueError("simulate_batch: cases is empty; give at least one Schedule or dict")
+        raise ArgumentError("simulate_batch: cases is empty; give at least one Schedule or dict")
     scheds = []
     for i, c in enumerate(cases):
         if isinstance(c, Schedule):
@@ -274,13 +275,13 @@ def simulate_batch(ap, cases: Sequence, t_end: float = 10.0, model: str = "appen
         elif isinstance(c, dict):
             unknown = set(c) - {"da_deg", "de_deg", "dr_deg", "pulse_s"}
             if unknown:
-                raise ValueError(f"case {i}: unknown key(s) {sorted(unknown)}")
+                raise ArgumentError(f"case {i}: unknown key(s) {sorted(unknown)}")
             scheds.append(_schedule(c.get("da_deg", 0.0), c.get("de_deg", 0.0), c.get("dr_deg", 0.0),
                                     c.get("pulse_s"), None))
         else:
             raise TypeError(f"case {i}: expected a Schedule or a dict, got {type(c).__name__}")
     if model not in simulators.BATCHABLE:
-        raise ValueError(f"simulate_batch: model must be one of {simulators.BATCHABLE}, got {model!r}")
+        raise ArgumentError(f"simulate_batch: model must be one of {simulators.BATCHABLE}, got {model!r}")
     if progress:
         with Progress(transient=True) as bar:
             task = bar.add_task(f"{len(scheds)} runs of {ap.name}", total=1.0)
@@ -343,7 +344,7 @@ def detect_jump(run, ap=None, schedule: Schedule | None = None, degree: int = 9,
     tr, carried = _trajectory(run, ap)
     schedule = schedule if schedule is not None else carried
     if schedule is None:
-        raise ValueError("detect_jump needs the run's control schedule")
+        raise ArgumentError("detect_jump needs the run's control schedule")
     name_branches = kw.pop("name_branches", True)
     unknown = set(kw) - set(_jump.Rule.__dataclass_fields__)
     if unknown:
@@ -385,7 +386,7 @@ def critical_da_deg(ap, da_lo_deg: float, da_hi_deg: float, de_deg: float = 0.0,
     """
     ap = _airplane(ap)
     if not (isinstance(tol_deg, (int, float)) and math.isfinite(tol_deg) and tol_deg >= 1e-3):
-        raise ValueError(f"tol_deg must be at least 1e-3 deg (a smaller search never ends), got {tol_deg!r}")
+        raise ArgumentError(f"tol_deg must be at least 1e-3 deg (a smaller search never ends), got {tol_deg!r}")
     window = _jump.Window(t_end if window_s is None else float(window_s), window_bank_deg)
     sim = simulators.get(model)
     if not sim.batchable:  # same search, each point one run of the simulator

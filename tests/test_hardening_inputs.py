@@ -276,8 +276,11 @@ def test_cli_out_naming_a_file(tmp_path, capsys, monkeypatch):
     (lambda: pss.simulate_batch(T1, [{"da_deg": 5}] * 1000, t_end=600, dt_out=0.01), "too large"),
 ])
 def test_api_parameters_are_checked(call, msg):
-    with pytest.raises(ValueError, match=msg):
+    """Each is refused by name, as a pss.ArgumentError: a PssError (one ``except pss.PssError``
+    catches every refusal) and a ValueError (callers that caught that keep working)."""
+    with pytest.raises(pss.ArgumentError, match=msg) as e:
         call()
+    assert isinstance(e.value, pss.PssError) and isinstance(e.value, ValueError)
 
 
 # --- 6. divergence before the first output sample --------------------------------------------------------
@@ -312,6 +315,6 @@ def test_divergence_before_the_first_output_sample():
 def test_certify_refuses_a_non_finite_box_by_name(kw, msg):
     """A NaN box used to reach the core's polynomial check ("coefficients must be finite") instead of
     naming the argument."""
-    with pytest.raises(ValueError) as e:
+    with pytest.raises(pss.ArgumentError) as e:
         pss.certify("A", **kw)
     assert msg in str(e.value)

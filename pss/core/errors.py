@@ -16,3 +16,10 @@ class NotSupported(PssError, ValueError, NotImplementedError):
     """An optional capability (critical boundary, Phillips' rate, certificate, ...) that this
     predictor does not provide (a ValueError too: callers that caught the former
     ``LinearOnlyError`` as one keep working)."""
+
+
+class ArgumentError(PssError, ValueError):
+    """A bad argument to a public call (a degree that is not 5 or 9, a range with low >= high, a
+    NaN angle, ...); the message names the argument and its value. A ValueError too, so callers
+    that caught ValueError keep working, and a PssError, so one ``except pss.PssError`` catches
+    every refusal of pss."""

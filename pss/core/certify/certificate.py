@@ -58,7 +58,7 @@ from .stability_balls import StabilityBalls
 from ..polynomial.curve import NEAR_Q0_TOL
 from ..polynomial.solutions import basic_state, solve
 from ..model.stability import DEFAULT_ATTRACTOR_GROWTH
-from ..errors import NotSupported
+from ..errors import ArgumentError, NotSupported
 from ..model.pss_equations import polynomials
 
 LEVELS = ("basic", "unique")
@@ -255,7 +255,7 @@ def _as_range(v, name: str) -> tuple[float, float]:
         return x, x
     lo, hi = (float(x) for x in v)
     if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
-        raise ValueError(f"{name}: expected (low, high) with low <= high, got {v!r}")
+        raise ArgumentError(f"{name}: expected (low, high) with low <= high, got {v!r}")
     return lo, hi
 
 
@@ -274,9 +274,9 @@ def certify(ap: Airplane, da, de=0.0, dr=0.0, degree: int = 5, level: str = "bas
             f"({', '.join(ap.derivatives.alpha_dependent)}): the certificate needs the polynomial "
             "structure of Eqs. (15)-(16), which holds for linear aerodynamics only")
     if level not in LEVELS:
-        raise ValueError(f"level must be one of {LEVELS}, got {level!r}")
+        raise ArgumentError(f"level must be one of {LEVELS}, got {level!r}")
     if degree not in (5, 9):
-        raise ValueError(f"degree must be 5 (Eq. 16) or 9 (Eq. 15), got {degree!r}")
+        raise ArgumentError(f"degree must be 5 (Eq. 16) or 9 (Eq. 15), got {degree!r}")
     B = (_as_range(da, "da"), _as_range(de, "de"), _as_range(dr, "dr"))
     X = ((min(B[0][0], 0.0), max(B[0][1], 0.0)), B[1], B[2])
     cert = Certificate("undecided", level, degree, B, X)

@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from ..errors import ArgumentError
 
 CONTROLS = ("da", "de", "dr")
 SHAPES = ("constant", "step", "pulse", "ramp")
@@ -41,11 +42,11 @@ class Channel:
 
     def __post_init__(self):
         if self.control not in CONTROLS:
-            raise ValueError(f"control must be one of {CONTROLS}, got {self.control!r}")
+            raise ArgumentError(f"control must be one of {CONTROLS}, got {self.control!r}")
         if self.shape not in SHAPES:
-            raise ValueError(f"shape must be one of {SHAPES}, got {self.shape!r}")
+            raise ArgumentError(f"shape must be one of {SHAPES}, got {self.shape!r}")
         if self.shape in ("pulse", "ramp") and not self.duration > 0:
-            raise ValueError(f"a {self.shape} needs a positive duration, got {self.duration!r}")
+            raise ArgumentError(f"a {self.shape} needs a positive duration, got {self.duration!r}")
 
     def value(self, t):
         """Deflection (rad) at time(s) ``t``; vectorised over ``t``."""

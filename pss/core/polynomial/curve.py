@@ -39,6 +39,7 @@ from ..model.pss_equations import polynomials, pss_state, roll_residual
 from .roots import (_horner_columns, _hval, _pder, _poly_scale, _polyadd, _polyder, _polymul, _polysub,
                     _sign_changes, _sign_changes_many, fujiwara_bound, real_roots, real_roots_many)
 from ..model.stability import qr_factor
+from ..errors import ArgumentError
 
 
 #: A ninth-degree root is "near Q = 0" (one of the paper's four extra, divergent solutions) when
@@ -75,7 +76,7 @@ def _snap_to_nodes(breaks: np.ndarray, nodes: np.ndarray) -> np.ndarray:
 
 def _check_degree(degree: int) -> None:
     if degree not in (5, 9):
-        raise ValueError(f"degree must be 5 (Eq. 16) or 9 (Eq. 15), got {degree!r}")
+        raise ArgumentError(f"degree must be 5 (Eq. 16) or 9 (Eq. 15), got {degree!r}")
 
 
 def fold_polynomial(a0: np.ndarray, a1: np.ndarray, a2: np.ndarray, affine: bool) -> np.ndarray:

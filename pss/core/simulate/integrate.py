@@ -29,6 +29,7 @@ from scipy.integrate import DOP853, solve_ivp
 from ..model.airplane import Airplane
 from ..model.appendix_a import STATE7, rhs7
 from ..model.inputs import Schedule
+from ..errors import ArgumentError
 
 #: Simulator names understood by this module, and whether they carry the g/V terms.
 MODELS = {"appendix_a": True, "gravity_free": False}
@@ -52,7 +53,7 @@ def gravity_of(model: str) -> bool:
     try:
         return MODELS[model]
     except KeyError:
-        raise ValueError(f"model must be one of {tuple(MODELS)}, got {model!r}") from None
+        raise ArgumentError(f"model must be one of {tuple(MODELS)}, got {model!r}") from None
 
 
 def initial_state(ap: Airplane, n: int | None = None, **override: float) -> np.ndarray:
@@ -71,7 +72,7 @@ def initial_state(ap: Airplane, n: int | None = None, **override: float) -> np.n
         x = np.repeat(x[:, None], n, axis=1)
     for name, value in override.items():
         if name not in STATE7:
-            raise ValueError(f"unknown state {name!r}; expected one of {STATE7}")
+            raise ArgumentError(f"unknown state {name!r}; expected one of {STATE7}")
         x[STATE7.index(name)] = value
     return x
 
@@ -86,21 +87,21 @@ def check_tolerances(rtol, atol) -> None:
     """Solver tolerances must be finite and positive (a NaN tolerance never accepts a step)."""
     for name, v in (("rtol", rtol), ("atol", atol)):
         if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or not (0 < v < 1):
-            raise ValueError(f"{name} must be a number in (0, 1), got {v!r}")
+            raise ArgumentError(f"{name} must be a number in (0, 1), got {v!r}")
     if rtol < 1e-14:
-        raise ValueError(f"rtol must be at least 1e-14 (double precision), got {rtol!r}")
+        raise ArgumentError(f"rtol must be at least 1e-14 (double precision), got {rtol!r}")
 
 
 def output_grid(t_end: float, dt_out: float) -> np.ndarray:
     """Uniform output times 0, dt_out, ..., t_end (s); t_end must be a multiple of dt_out to 1e-9."""
     if not (np.isfinite(t_end) and np.isfinite(dt_out) and t_end > 0 and dt_out > 0):
-        raise ValueError(f"t_end and dt_out must be positive, got t_end={t_end!r}, dt_out={dt_out!r}")
+        raise ArgumentError(f"t_end and dt_out must be positive, got t_end={t_end!r}, dt_out={dt_out!r}")
     if t_end / dt_out > MAX_SAMPLES:
-        raise ValueError(f"t_end={t_end} s with dt_out={dt_out} s asks for {t_end / dt_out:.3g} output samples; "
+        raise ArgumentError(f"t_end={t_end} s with dt_out={dt_out} s asks for {t_end / dt_out:.3g} output samples; "
                          f"at most {MAX_SAMPLES:.0e}")
     n = int(round(t_end / dt_out))
     if abs(n * dt_out - t_end) > 1e-9 * max(1.0, t_end):
-        raise ValueError(f"t_end={t_end} s is not a whole number of dt_out={dt_out} s steps")
+        raise ArgumentError(f"t_end={t_end} s is not a whole number of dt_out={dt_out} s steps")
     return np.arange(n + 1) * dt_out
 
 
@@ -331,11 +332,11 @@ def integrate_batch(ap: Airplane, schedules: Sequence[Schedule], t_end: float = 
     check_tolerances(rtol, atol)
     n = len(schedules)
     if n == 0:
-        raise ValueError("integrate_batch needs at least one schedule, got none")
+        raise ArgumentError("integrate_batch needs at least one schedule, got none")
     t_out = output_grid(t_end, dt_out)
     nt = t_out.size
     if 7 * nt * n > MAX_BATCH_VALUES:
-        raise ValueError(f"{n} cases x {nt} output samples is too large for one batch "
+        raise ArgumentError(f"{n} cases x {nt} output samples is too large for one batch "
                          f"(7 x samples x cases must stay below {MAX_BATCH_VALUES:.0e}); split it or raise dt_out")
     T = float(t_out[-1])
     table = ControlTable(schedules)

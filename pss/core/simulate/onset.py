@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from typing import Generator, Sequence
+from ..errors import ArgumentError
 
 #: refusing grids with more points than this (a typo such as step = 0.001 deg over 60 deg)
 MAX_GRID = 2000
@@ -71,12 +72,12 @@ def scan_grid(lo: float, hi: float, step: float, extra: Sequence[float] = ()) ->
     :data:`MAX_GRID`."""
     lo, hi, step = float(lo), float(hi), float(step)
     if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi):
-        raise ValueError(f"onset scan: need 0 <= lo < hi (magnitudes), got lo={lo!r}, hi={hi!r}")
+        raise ArgumentError(f"onset scan: need 0 <= lo < hi (magnitudes), got lo={lo!r}, hi={hi!r}")
     if not (math.isfinite(step) and step > 0):
-        raise ValueError(f"onset scan: the grid step must be positive, got {step!r}")
+        raise ArgumentError(f"onset scan: the grid step must be positive, got {step!r}")
     n = math.ceil((hi - lo) / step - 1e-9)
     if n + 1 > MAX_GRID:
-        raise ValueError(f"onset scan: a step of {math.degrees(step):.4g} deg over "
+        raise ArgumentError(f"onset scan: a step of {math.degrees(step):.4g} deg over "
                          f"[{math.degrees(lo):.4g}, {math.degrees(hi):.4g}] deg gives {n + 1} points "
                          f"(limit {MAX_GRID}); use a coarser step")
     pts = {round(min(lo + k * step, hi), 12) for k in range(n + 1)} | {round(hi, 12)}
@@ -117,9 +118,9 @@ def onset_scan(lo: float, hi: float, step: float, tol: float, *, extra: Sequence
     """
     tol = float(tol)
     if not (math.isfinite(tol) and tol > 1e-9 * max(abs(float(hi)), 1e-3)):
-        raise ValueError(f"onset scan: the tolerance must be positive and not round to zero, got {tol!r}")
+        raise ArgumentError(f"onset scan: the tolerance must be positive and not round to zero, got {tol!r}")
     if int(per_round) < 1:
-        raise ValueError(f"onset scan: per_round must be at least 1, got {per_round!r}")
+        raise ArgumentError(f"onset scan: per_round must be at least 1, got {per_round!r}")
     verdict: dict[float, bool | None] = {}
     evaluations: list[tuple[float, bool | None]] = []
     departing: set[float] = set()
@@ -131,7 +132,7 @@ def onset_scan(lo: float, hi: float, step: float, tol: float, *, extra: Sequence
         got = yield points
         got = list(got)
         if len(got) != len(points):
-            raise ValueError(f"onset scan: asked {len(points)} verdicts, got {len(got)}")
+            raise ArgumentError(f"onset scan: asked {len(points)} verdicts, got {len(got)}")
         for p, v in zip(points, got):
             if isinstance(v, str) and v == DEPARTING:
                 departing.add(p)
