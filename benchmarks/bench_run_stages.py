@@ -1,6 +1,7 @@
 """Where the time of ``pss run`` goes: wall and CPU per stage, side by side with another version of the code.
 
 Run:  python benchmarks/bench_run_stages.py [--base DIR] [--repeats 2] [--workers 1] [--campaign FILE] [--keep DIR]
+          [--without-cycles]
 
 Each run is a fresh ``pss run --workers N --out <tmp>`` of the paper campaign in a child process (no
 profiler: cProfile inflates small-call code such as matplotlib and the integrators' right-hand sides
@@ -11,6 +12,14 @@ writes their wall and CPU seconds. ``--base DIR`` is another source tree (for ex
 machine, and the load average is printed beside each run because the machine may be shared.
 With ``--workers`` above 1 the simulations run in worker processes; the stage CPU seconds then count
 the parent only (the wall seconds stay right), and the total CPU line counts the children too.
+
+``--without-cycles`` adds a paired side "nocycles": the same code with the periodic orbits switched off
+(:func:`pss.core.cycles.families.cycles_cached` patched to return no family, so the critical controls
+carry no cycle of their own, the cycles tables are empty and the jump rule's references hold steady
+states only), run interleaved with the others: the difference of the whole command's CPU is what the
+cycles cost the campaign, their own computation together with the simulations of the candidates they
+add. Use it with ``--workers 1`` (the patch is made in the campaign's process; spawned workers would
+not see it, and the script refuses).
 """
 
 from __future__ import annotations
@@ -31,7 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
 STAGES = (
     ("pss.campaign.runner", "build_plan", "plan (predictor candidates)"),
     ("pss.campaign.runner", "_pss_artifacts", "predictor tables"),
-    ("pss.campaign.envelope", "write_envelopes", "certified envelope"),
+    ("pss.campaign.runner", "write_envelopes", "certified envelope"),
     ("pss.campaign.runner", "execute", "engine (simulations + store)"),
     ("pss.campaign.jobs", "run_simulation", "  one simulation + its verdict"),
     ("pss.campaign.jobs", "simulate", "    simulators"),
@@ -39,13 +48,27 @@ STAGES = (
     ("pss.campaign.store", "CaseStore.put", "  result store"),
     ("pss.campaign.runner", "agreement_table", "agreement table"),
     ("pss.campaign.runner", "write_recordings", "rerun recordings"),
-    ("pss.report", "build_report", "HTML report (figures)"),
+    ("pss.campaign.runner", "build_report", "HTML report (figures)"),
+    ("pss.core.cycles.families", "cycles_cached", "periodic orbits (every caller)"),
 )
 
 
-def child(out_json: str, out_dir: str, workers: int, campaign: str | None) -> None:
+def _cycles_off() -> None:
+    """Every family request answers "none" (the campaign of a pss without periodic orbits)."""
+    from pss.core.cycles import families
+
+    def no_cycles(ap, de, dr, da_range, degree, hopf_fn, time_budget=families.TIME_BUDGET_S):
+        return families.AirplaneCycles([], [], "periodic orbits switched off (bench_run_stages --without-cycles)")
+
+    families.cycles_cached = no_cycles
+
+
+def child(out_json: str, out_dir: str, workers: int, campaign: str | None, cycles: bool = True) -> None:
     """Run the campaign in this process with timers around :data:`STAGES`; write them to ``out_json``."""
     import importlib
+
+    if not cycles:
+        _cycles_off()
 
     w0, c0 = time.perf_counter(), time.process_time()
     times: dict[str, list[float]] = {}
@@ -79,25 +102,27 @@ def child(out_json: str, out_dir: str, workers: int, campaign: str | None) -> No
         Path(out_json).write_text(json.dumps(times))
 
 
-def run_once(src: Path, workers: int, campaign: str | None, tmp: Path, tag: str) -> dict:
+def run_once(src: Path, workers: int, campaign: str | None, tmp: Path, tag: str, cycles: bool = True) -> dict:
     out_json, out_dir = tmp / f"{tag}.json", tmp / f"{tag}_out"
     env = dict(os.environ, PYTHONPATH=str(src))
     load = os.getloadavg()
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     w = time.perf_counter()
-    cmd = [sys.executable, str(Path(__file__).resolve()), "--child", str(out_json), str(out_dir), str(workers)]
-    if campaign:
-        cmd.append(campaign)
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--child", str(out_json), str(out_dir), str(workers),
+           campaign or "", "1" if cycles else "0"]
     subprocess.run(cmd, cwd=src, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     wall = time.perf_counter() - w
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return {"wall": wall, "cpu": cpu, "load": load, "stages": json.loads(out_json.read_text()), "out": str(out_dir)}
+    man = out_dir / "manifest.json"
+    sims = json.loads(man.read_text()).get("stats", {}).get("sims_run") if man.exists() else None
+    return {"wall": wall, "cpu": cpu, "load": load, "stages": json.loads(out_json.read_text()), "out": str(out_dir),
+            "sims": sims}
 
 
 def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] == "--child":
-        child(sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5] if len(sys.argv) > 5 else None)
+        child(sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5] or None, sys.argv[6] == "1")
         return
     ap = argparse.ArgumentParser()
     ap.add_argument("--base", type=Path, default=None, help="another source tree, run interleaved (before)")
@@ -105,8 +130,13 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--campaign", default=None, help="campaign YAML (default: the paper campaign)")
     ap.add_argument("--keep", type=Path, default=None, help="keep the runs' outputs here (to compare tables)")
+    ap.add_argument("--without-cycles", action="store_true",
+                    help="also run this code with the periodic orbits switched off (paired; needs --workers 1)")
     args = ap.parse_args()
-    sides = ([("base", args.base.resolve())] if args.base else []) + [("this", ROOT)]
+    if args.without_cycles and args.workers != 1:
+        ap.error("--without-cycles needs --workers 1 (the patch is made in the campaign's own process)")
+    sides = ([("base", args.base.resolve())] if args.base else []) + [("this", ROOT)] + (
+        [("nocycles", ROOT)] if args.without_cycles else [])
     res: dict[str, list[dict]] = {name: [] for name, _ in sides}
     with tempfile.TemporaryDirectory(prefix="bench_run_stages_") as tmp:
         if args.keep:
@@ -114,9 +144,9 @@ def main() -> None:
             tmp = str(args.keep)
         for i in range(args.repeats):
             for name, src in sides:
-                r = run_once(src, args.workers, args.campaign, Path(tmp), f"{name}{i}")
+                r = run_once(src, args.workers, args.campaign, Path(tmp), f"{name}{i}", cycles=name != "nocycles")
                 res[name].append(r)
-                print(f"{name:5s} run {i + 1}: wall {r['wall']:6.1f} s, CPU {r['cpu']:6.1f} s "
+                print(f"{name:8s} run {i + 1}: wall {r['wall']:6.1f} s, CPU {r['cpu']:6.1f} s "
                       f"(load average before: {r['load'][0]:.2f} {r['load'][1]:.2f} {r['load'][2]:.2f})", flush=True)
     print(f"\npss run --workers {args.workers}, min over {args.repeats} interleaved runs:")
     print(f"{'':34s}" + "".join(f"{n + ' wall':>12s}{n + ' CPU':>11s}{'CPU %':>7s}" for n, _ in sides))
@@ -136,6 +166,11 @@ def main() -> None:
     line = "".join(f"{min(r['wall'] for r in res[n]):12.2f}{min(r['cpu'] for r in res[n]):11.2f}{'':7s}"
                    for n, _ in sides)
     print(f"{'whole command (process + children)':34s}{line}")
+    for name in res:
+        print(f"{name}: simulations run {sorted({r['sims'] for r in res[name] if r['sims'] is not None})}")
+    if args.without_cycles:
+        t, n = min(r["cpu"] for r in res["this"]), min(r["cpu"] for r in res["nocycles"])
+        print(f"cycles' share of the campaign's CPU (paired): 1 - {n:.2f} / {t:.2f} = {100 * (1 - n / t):.1f} %")
     if args.base:
         b, t = res["base"], res["this"]
         print(f"ratio base/this: wall {min(r['wall'] for r in b) / min(r['wall'] for r in t):.2f}x, "
