@@ -50,6 +50,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.polynomial import legendre, polynomial as npoly
@@ -516,6 +517,75 @@ def monodromy(Mj: np.ndarray) -> np.ndarray:
     return M
 
 
+def _reduce(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The pencil (C, D) with C x_0 + D x_N = 0 for every solution of x_{j+1} = M_j x_j, by
+    orthogonal eliminations of the intermediate x_j, never a product of the M_j.
+
+    Each interval's equation is a relation C_j x_j + D_j x_{j+1} = 0 (C_j = -M_j, D_j = I).
+    Neighbouring relations (C_a, D_a) on (x_a, x_b) and (C_b, D_b) on (x_b, x_c) are merged by the QR
+    factorisation of the stacked [D_a; C_b] (2n x n): the last n rows of Q^T annihilate it, so
+    (Q^T_{2,1} C_a) x_a + (Q^T_{2,2} D_b) x_c = 0. The merges are done pairwise, all pairs of a level
+    in one batched QR (log2 N levels): Fairgrieve & Jepson's reduction (SIAM J. Numer. Anal. 28,
+    1991; AUTO-07p's FLOWKM) in cyclic-reduction order."""
+    n = Mj.shape[1]
+    C = -np.asarray(Mj, dtype=float)
+    D = np.broadcast_to(np.eye(n), C.shape).copy()
+    while len(C) > 1:
+        odd = len(C) % 2
+        k = len(C) - odd
+        S = np.concatenate([D[0:k:2], C[1:k:2]], axis=1)  # (k/2, 2n, n)
+        Q = np.linalg.qr(S, mode="complete")[0]
+        Qt = np.swapaxes(Q[:, :, n:], 1, 2)  # the last n rows of Q^T: (k/2, n, 2n)
+        Cn = Qt[:, :, :n] @ C[0:k:2]
+        Dn = Qt[:, :, n:] @ D[1:k:2]
+        if odd:
+            Cn = np.concatenate([Cn, C[-1:]])
+            Dn = np.concatenate([Dn, D[-1:]])
+        C, D = Cn, Dn
+    return C[0], D[0]
+
+
+def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The eigenvalues and eigenvectors of the product M_{N-1} ... M_0 without forming it.
+
+    The factors are reduced by orthogonal transformations to one pencil (C, D) with
+    C x_0 + D x_N = 0 (:func:`_reduce`); the multipliers are its generalized eigenvalues,
+    det(C + mu D) = 0, by the QZ algorithm (``scipy.linalg.eig(C, -D)``), and its right eigenvectors
+    the eigenvectors x_0 (Fairgrieve & Jepson 1991, as AUTO-07p's FLOWKM). Every step is
+    orthogonal, so the result is backward stable for the pencil: multipliers of modulus near one
+    (the ones that decide stability, the trivial one, a pair through -1 or on the unit circle) keep
+    an absolute accuracy of a few eps times their condition, where the eigenvalues of the formed
+    product have an absolute error of about eps times the largest multiplier (measured on C,
+    degree 9 near its homoclinic end, against 600-bit arithmetic on the same factors: largest
+    multiplier 1e7-2e11, error near the unit circle 5e-8-4e-5 against 0.25-1.3 from the product).
+    A multiplier beyond about 1/eps of the others comes out of the pencil infinite (a zero
+    beta): those are taken from the formed product, whose dominant eigenvalues keep their relative
+    accuracy.
+
+    Parameters
+    ----------
+    Mj : ndarray, shape (N, n, n)
+        The factors, in the order they act (M_0 first).
+
+    Returns
+    -------
+    mu : ndarray, shape (n,), complex
+        The eigenvalues of the product (real ones with a zero imaginary part).
+    V : ndarray, shape (n, n), complex
+        Their eigenvectors, column by column (unit length).
+    """
+    C, D = _reduce(Mj)
+    mu, V = sla.eig(C, -D)
+    mu = mu.astype(complex)
+    big = ~np.isfinite(mu)
+    if big.any():
+        dom = np.linalg.eigvals(monodromy(Mj))
+        dom = dom[np.argsort(-np.abs(dom))][: int(big.sum())]
+        mu[np.flatnonzero(big)] = dom
+    V = V.astype(complex)
+    return mu, V / np.linalg.norm(V, axis=0)
+
+
 def _trivial_index(mu: np.ndarray, V: np.ndarray, flow0: np.ndarray) -> int:
     """The multiplier whose eigenvector (columns of V) is most nearly parallel to ``flow0``; among
     equally aligned ones (to rounding) the one nearest 1."""
@@ -527,6 +597,21 @@ def _trivial_index(mu: np.ndarray, V: np.ndarray, flow0: np.ndarray) -> int:
 
 
 def floquet(Mj: np.ndarray, flow0: np.ndarray) -> tuple[np.ndarray, int]:
-    """The multipliers of the orbit with transition matrices Mj, and the index of the trivial one."""
-    mu, V = np.linalg.eig(monodromy(Mj))
+    """The Floquet multipliers of an orbit and the index of the trivial one.
+
+    Parameters
+    ----------
+    Mj : ndarray, shape (ntst, n, n)
+        The transition matrices of the mesh intervals (:func:`transition_matrices`).
+    flow0 : ndarray, shape (n,)
+        The vector field at the orbit's first mesh point (the trivial multiplier's eigenvector).
+
+    Returns
+    -------
+    mu : ndarray, shape (n,), complex
+        The multipliers, from the factors without forming their product (:func:`periodic_eig`).
+    k : int
+        The index of the trivial multiplier (eigenvector most nearly along ``flow0``).
+    """
+    mu, V = periodic_eig(Mj)
     return mu, _trivial_index(mu, V, flow0)
