@@ -35,12 +35,15 @@ parameter.
 
 Floquet multipliers. The linearised collocation equations of one mesh interval relate its
 ``ncol + 1`` node values; eliminating the interior ones (a small, well-conditioned solve per
-interval) leaves x_end = M_j x_start, the interval's transition matrix, and the monodromy matrix is
-M = M_{ntst-1} ... M_0 (the condensation of the block-bidiagonal system, as AUTO does). Each M_j
-spans 1/ntst of the period, so it is close to the identity and well conditioned: the multipliers of
-modulus near one (the ones that decide stability) keep an absolute accuracy of a few machine epsilon
-times the largest multiplier. The trivial multiplier (eigenvector along the flow f(x(0))) is
-identified by that eigenvector and its distance from 1 is the self-test of each orbit.
+interval) leaves x_end = M_j x_start, the interval's transition matrix (the condensation of the
+block-bidiagonal system, as AUTO does). Each M_j spans 1/ntst of the period, so it is close to the
+identity and well conditioned, but their product, the monodromy matrix, is not: toward a homoclinic
+orbit its largest eigenvalue reaches 1e8-1e16, and the eigenvalues of the formed product near the
+unit circle (the ones that decide stability) carry an absolute error of about eps times it. So the
+product is not formed: the factors are reduced to one pencil by orthogonal eliminations and the
+multipliers are its generalized eigenvalues (:func:`periodic_eig`; Fairgrieve & Jepson 1991, as
+AUTO-07p's FLOWKM). The trivial multiplier (eigenvector along the flow f(x(0))) is identified by
+that eigenvector and its distance from 1 is the self-test of each orbit.
 
 Everything here is dimension-free: time in the units of f, the parameter ``lam`` whatever f takes.
 """
@@ -545,6 +548,13 @@ def _reduce(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return C[0], D[0]
 
 
+#: Multipliers of a larger modulus (and above the square root of the largest one) come from the
+#: formed product's dominant eigenvalues (:func:`periodic_eig`): the pencil's relative accuracy
+#: there, eps mu, is worse than the product's, eps mu_max / mu; 1e8 = 1/sqrt(eps), where the
+#: pencil's reaches sqrt(eps).
+BIG = 1e8
+
+
 def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The eigenvalues and eigenvectors of the product M_{N-1} ... M_0 without forming it.
 
@@ -557,10 +567,13 @@ def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     an absolute accuracy of a few eps times their condition, where the eigenvalues of the formed
     product have an absolute error of about eps times the largest multiplier (measured on C,
     degree 9 near its homoclinic end, against 600-bit arithmetic on the same factors: largest
-    multiplier 1e7-2e11, error near the unit circle 5e-8-4e-5 against 0.25-1.3 from the product).
-    A multiplier beyond about 1/eps of the others comes out of the pencil infinite (a zero
-    beta): those are taken from the formed product, whose dominant eigenvalues keep their relative
-    accuracy.
+    multiplier 1e7-2e11, error near the unit circle 5e-8-4e-5 against 0.25-1.3 from the product;
+    perturbing each factor's entries by one rounding moves those multipliers by 2e-8-3e-5: the
+    factors themselves determine them no better). The pencil resolves a large multiplier mu only to
+    a relative eps mu (through 1/mu) and a tiny one to an absolute eps: the multipliers above
+    :data:`BIG` and the square root of the largest (or infinite: a zero beta) are taken from the formed product instead, whose
+    dominant eigenvalues keep a relative accuracy of eps times the largest over each of them.
+    Multipliers below about eps carry no relative accuracy (they only enter as "inside the circle").
 
     Parameters
     ----------
@@ -577,11 +590,12 @@ def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     C, D = _reduce(Mj)
     mu, V = sla.eig(C, -D)
     mu = mu.astype(complex)
-    big = ~np.isfinite(mu)
+    big = ~(np.abs(mu) <= BIG)
     if big.any():
         dom = np.linalg.eigvals(monodromy(Mj))
-        dom = dom[np.argsort(-np.abs(dom))][: int(big.sum())]
-        mu[np.flatnonzero(big)] = dom
+        big = ~(np.abs(mu) <= max(BIG, np.sqrt(np.abs(dom).max())))
+        order = np.argsort(-np.abs(mu))[: int(big.sum())]  # the pencil's largest, largest first
+        mu[order] = dom[np.argsort(-np.abs(dom))][: len(order)]
     V = V.astype(complex)
     return mu, V / np.linalg.norm(V, axis=0)
 
