@@ -809,8 +809,11 @@ class Cycles:
     nontrivial multiplier's modulus), trivial_multiplier_dev (|mu_trivial - 1|: the self-test),
     floquet_ok (that deviation below :data:`pss.core.cycles.families.TRIVIAL_TOL`: where it is not,
     near a homoclinic end, where the largest multiplier amplifies the collocation error, its
-    multipliers near the unit circle and ``stable`` are not claimed), alpha_min_deg, alpha_max_deg, beta_min_deg, beta_max_deg (the orbit's
-    range of absolute incidence and of sideslip, deg).
+    multipliers near the unit circle and ``stable`` are not claimed), flow_residual (the same identity
+    checked interval by interval, max_j |M_j f(x_j) - f(x_{j+1})| / |f(x_{j+1})|: the relative
+    collocation error of one mesh interval, without the amplification; below ~1e-8 the orbit itself is
+    accurate even where floquet_ok is False), alpha_min_deg, alpha_max_deg, beta_min_deg, beta_max_deg
+    (the orbit's range of absolute incidence and of sideslip, deg).
     ``events``: family, kind (fold, period_doubling, torus, end), hopf_da_deg, da_deg, period_s,
     reason (for ``end``: range, hopf, homoclinic, budget or no_convergence). ``hopf``: one row per
     Hopf point (family, hopf_da_deg, p, omega, lyapunov1, criticality); two Hopf points joined by
@@ -872,7 +875,7 @@ class Cycles:
 
 
 _CYCLE_ORBIT_COLUMNS = ("family", "hopf_da_deg", "da_deg", "period_s", "p_min", "p_max", "stable",
-                        "floquet_max_abs", "trivial_multiplier_dev", "floquet_ok", "alpha_min_deg",
+                        "floquet_max_abs", "trivial_multiplier_dev", "floquet_ok", "flow_residual", "alpha_min_deg",
                         "alpha_max_deg", "beta_min_deg", "beta_max_deg")
 _CYCLE_EVENT_COLUMNS = ("family", "kind", "hopf_da_deg", "da_deg", "period_s", "reason")
 _CYCLE_HOPF_COLUMNS = ("family", "hopf_da_deg", "p", "omega", "lyapunov1", "criticality")
@@ -936,7 +939,7 @@ def cycles(ap, de_deg: float = 0.0, dr_deg: float = 0.0, da_deg=(-30.0, 30.0), d
         for o in fam.orbits:
             for k, v in zip(_CYCLE_ORBIT_COLUMNS, (i, hda, float(deg(o.lam)), o.T, o.p_min, o.p_max, o.stable,
                                                    o.floquet_max_abs, o.trivial_dev,
-                                                   o.trivial_dev < TRIVIAL_TOL,
+                                                   o.trivial_dev < TRIVIAL_TOL, o.flow_residual,
                                                    float(deg(ap.alpha0 + o.x_min[3])), float(deg(ap.alpha0 + o.x_max[3])),
                                                    float(deg(o.x_min[4])), float(deg(o.x_max[4])))):
                 orbits[k].append(v)

@@ -40,7 +40,10 @@ Limits. Near a homoclinic orbit the trivial multiplier's distance from 1 is abou
 multiplier times the relative collocation error of one interval (the monodromy's norm amplifies
 the error of the transition matrices; measured on C, degree 9: the ratio of the two is 1-15), so
 the self-test (:data:`TRIVIAL_TOL`) fails where the largest multiplier exceeds ~1e4-1e6 whatever
-the mesh, in double precision; :func:`flow_residual` is the same identity checked interval by
+the mesh. That is the discretisation's error, not rounding: the multipliers are computed without
+forming the monodromy product (:func:`pss.core.cycles.collocation.periodic_eig`), and the trivial
+one's distance from 1 equals that of the exact product of the same transition matrices (600-bit
+arithmetic, tests/core/cycles/test_floquet.py); :func:`flow_residual` is the same identity checked interval by
 interval, without the amplification (each orbit's ``flow_residual``). Orbits failing the self-test
 get no period-doubling or torus events, and their ``stable`` is not claimed (they are all unstable
 by a wide margin in the standard cases). Rates that are not smooth in the state (tabulated

@@ -200,7 +200,8 @@ def test_airplane_c_families_end_in_homoclinic_period_blowup(c_cycles):
 def test_api_columns_and_empty_result():
     res = pss.cycles("A", de_deg=0.0, da_deg=(-1.0, 1.0), degree=5)
     assert len(res.orbits) == 0 and "no Hopf point" in res.reason and "no Hopf point" in repr(res)
-    for col in ("family", "hopf_da_deg", "da_deg", "period_s", "p_min", "p_max", "stable", "floquet_max_abs"):
+    for col in ("family", "hopf_da_deg", "da_deg", "period_s", "p_min", "p_max", "stable", "floquet_max_abs",
+                "trivial_multiplier_dev", "floquet_ok", "flow_residual"):
         assert col in res.orbits.columns
     for col in ("family", "kind", "hopf_da_deg", "da_deg", "period_s"):
         assert col in res.events.columns
@@ -224,6 +225,9 @@ def test_family_between_two_hopf_points_ends_at_the_other():
     api = pss.cycles("C", de_deg=3.0, da_deg=(-5.0, 5.0), degree=5)
     assert list(api.hopf["family"]) == [0, 0] and set(api.orbits["family"]) == {0}
     assert len(api.orbits) == len(fam.orbits)
+    # each orbit's flow residual (the collocation error of one interval: 1e-13 ... 1e-9 on this short family)
+    assert np.array_equal(api.orbits["flow_residual"].to_numpy(), [o.flow_residual for o in fam.orbits])
+    assert (api.orbits["flow_residual"] < 1e-6).all()
 
 
 def test_period_doubling_has_a_multiplier_at_minus_one():
