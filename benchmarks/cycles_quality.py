@@ -6,6 +6,7 @@ Run:
     python benchmarks/cycles_quality.py --save FILE.json        # this checkout's code (or PYTHONPATH's)
     python benchmarks/cycles_quality.py --compare A.json B.json  # A the reference (e.g. main's)
     python benchmarks/cycles_quality.py --ntst 160 --save REF.json   # a refined mesh, as a reference
+    python benchmarks/cycles_quality.py --reference --save FILE.json  # + each orbit judged by 600-bit flint
     (--uniform: no adaptation, as main; --ntst-max N, --flow-goal X: the mesh's growth)
 
 ``--save`` prints one line per family: case, Hopf da (deg), orbits, orbits failing the self-test
@@ -44,19 +45,45 @@ DA = (math.radians(-40.0), math.radians(40.0))
 FLOW_TOL = 1e-8
 
 
-def _flow_residual(field, o) -> float:
-    """max_j |M_j f(x_j) - f(x_{j+1})| / |f(x_{j+1})| of the orbit's interval transition matrices
-    (computed here, so that main's orbits, without the attribute, get it too)."""
+def _transition(field, o) -> np.ndarray:
+    """The orbit's interval transition matrices (computed here from its nodes, mesh, da and period)."""
     from pss.core.cycles.collocation import Mesh, transition_matrices
     mesh = getattr(o, "mesh", None) or Mesh(o.X.shape[0] // 4, 4, o.X.shape[1])
     J = field.jac(mesh.at_gauss(o.X).reshape(-1, o.X.shape[1]).T, o.lam)[1]
-    Mj = transition_matrices(mesh, J, o.T)
+    return mesh, transition_matrices(mesh, J, o.T)
+
+
+def _flow_residual(field, o) -> float:
+    """max_j |M_j f(x_j) - f(x_{j+1})| / |f(x_{j+1})| of the orbit's interval transition matrices
+    (computed here, so that main's orbits, without the attribute, get it too)."""
+    mesh, Mj = _transition(field, o)
     F = field(o.X[mesh.G[:, 0]].T, o.lam).T
     Fn = np.roll(F, -1, axis=0)
     return float((np.linalg.norm(np.einsum("jab,jb->ja", Mj, F) - Fn, axis=1) / np.linalg.norm(Fn, axis=1)).max())
 
 
-def run(path: str) -> None:
+def _reference(field, o, prec: int = 600) -> dict:
+    """The multipliers of the exact product of the orbit's (double-precision) transition matrices, by
+    python-flint at ``prec`` bits: the trivial one (nearest 1) and the others' stability, to judge a
+    run's ``stable`` and ``trivial_dev`` by (what the factors determine, free of the method's rounding)."""
+    import flint
+    _, Mj = _transition(field, o)
+    old = flint.ctx.prec
+    flint.ctx.prec = prec
+    try:
+        P = flint.arb_mat(np.eye(Mj.shape[1]).tolist())
+        for M in Mj:
+            P = flint.arb_mat([[float(x) for x in row] for row in M]) * P
+        mu = np.array([complex(e) for e in flint.acb_mat(P).eig()])
+    finally:
+        flint.ctx.prec = old
+    k = int(np.argmin(np.abs(mu - 1)))
+    rest = np.abs(np.delete(mu, k))
+    return dict(ref_dev=float(abs(mu[k] - 1)), ref_stable=bool(np.all(rest < 1)),
+                ref_margin=float(np.min(np.abs(rest - 1))))
+
+
+def run(path: str, reference: bool = False) -> None:
     planes = {a: pss.load_airplane(a) for a in "ABCD"}
     out = []
     t_all = 0.0
@@ -75,7 +102,8 @@ def run(path: str) -> None:
             T0 = 2 * math.pi / fam.omega_h
             orbs = [dict(lam=o.lam, T=o.T, stable=bool(o.stable), dev=float(o.trivial_dev),
                          p_min=o.p_min, p_max=o.p_max, mu_max=o.floquet_max_abs,
-                         flow=_flow_residual(res.field, o)) for o in fam.orbits]
+                         flow=_flow_residual(res.field, o), **(_reference(res.field, o) if reference else {}))
+                    for o in fam.orbits]
             evs = [dict(kind=e.kind, lam=e.lam, T=e.T, reason=e.reason) for e in fam.events]
             bad = [o for o in orbs if not o["dev"] < TRIVIAL_TOL]
             folds = [e for e in evs if e["kind"] == "fold"]
@@ -93,6 +121,20 @@ def run(path: str) -> None:
             tot["failed"] += len(bad)
             tot["folds"] += len(folds)
             out.append(dict(case=f"{a}{d}{de:+.0f}", lam_h=fam.lam_h, T0=T0, orbits=orbs, events=evs))
+    if reference:
+        orbs = [o for f in out for o in f["orbits"]]
+        wrong = [o for o in orbs if o["stable"] != o["ref_stable"]]
+        wrong_ok = [o for o in wrong if o["dev"] < TRIVIAL_TOL]
+        rel = [abs(o["dev"] - o["ref_dev"]) / o["ref_dev"] for o in orbs if o["ref_dev"] > 1e-9]
+        print(f"against the 600-bit reference on the same transition matrices: {len(wrong)} orbits with a "
+              f"different stability ({len(wrong_ok)} of them passing the self-test), "
+              f"{sum(not o['ref_dev'] < TRIVIAL_TOL for o in orbs)} whose exact trivial multiplier is farther "
+              f"than TRIVIAL_TOL from 1; trivial distance from 1 against the reference's (where that is above "
+              f"1e-9): relative difference median {np.median(rel):.1e}, max {max(rel):.1e}", flush=True)
+        for o in wrong:
+            print(f"  stable {o['stable']} (reference {o['ref_stable']}, nearest nontrivial |mu| - 1 "
+                  f"{o['ref_margin']:.1e}) at da {math.degrees(o['lam']):+.5f} deg, T {o['T']:.3f} s, "
+                  f"mu_max {o['mu_max']:.1e}, dev {o['dev']:.1e} (reference {o['ref_dev']:.1e})")
     fold_counts = [sum(e["kind"] == "fold" for e in f["events"]) for f in out]
     print(f"total: {len(out)} families, {tot['orbits']} orbits, {tot['failed']} failing the self-test, "
           f"{tot['flow']} with a flow residual above {FLOW_TOL:g}, {tot['folds']} fold events (per family max {max(fold_counts)}, histogram "
@@ -166,6 +208,9 @@ def main() -> None:
     p.add_argument("--ntst-max", type=int, help="largest mesh (families.NTST_MAX) the mesh may grow to")
     p.add_argument("--flow-goal", type=float, help="families.FLOW_GOAL (when the mesh grows)")
     p.add_argument("--uniform", action="store_true", help="no mesh adaptation (families.ADAPT = False)")
+    p.add_argument("--reference", action="store_true",
+                   help="judge each orbit's stable and trivial multiplier by python-flint (600 bits) on the "
+                        "same transition matrices")
     args = p.parse_args()
     import pss.core.cycles.families as fam_mod
     if args.ntst:
@@ -179,7 +224,7 @@ def main() -> None:
     if args.compare:
         compare(*args.compare)
     else:
-        run(args.save or "/dev/null")
+        run(args.save or "/dev/null", args.reference)
 
 
 if __name__ == "__main__":

@@ -529,9 +529,17 @@ def _reduce(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     factorisation of the stacked [D_a; C_b] (2n x n): the last n rows of Q^T annihilate it, so
     (Q^T_{2,1} C_a) x_a + (Q^T_{2,2} D_b) x_c = 0. The merges are done pairwise, all pairs of a level
     in one batched QR (log2 N levels): Fairgrieve & Jepson's reduction (SIAM J. Numer. Anal. 28,
-    1991; AUTO-07p's FLOWKM) in cyclic-reduction order."""
+    1991; AUTO-07p's FLOWKM) in cyclic-reduction order. The first level multiplies neighbouring
+    factors instead (M_{2i+1} M_{2i}: two intervals of a mesh of 60-120, near the identity), which
+    halves the QR work; its rounding, eps |M_{2i+1}| |M_{2i}|, is of the size of a merge's backward
+    error (measured on C and B near their homoclinic ends: the multipliers near the unit circle
+    move by no more than their sensitivity to one rounding in each factor)."""
     n = Mj.shape[1]
-    C = -np.asarray(Mj, dtype=float)
+    Mj = np.asarray(Mj, dtype=float)
+    if len(Mj) >= 4:  # the first level as products of neighbouring pairs (see below)
+        k = len(Mj) - len(Mj) % 2
+        Mj = np.concatenate([Mj[1:k:2] @ Mj[0:k:2], Mj[k:]])
+    C = -Mj
     D = np.broadcast_to(np.eye(n), C.shape).copy()
     while len(C) > 1:
         odd = len(C) % 2
