@@ -573,11 +573,11 @@ def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     orthogonal, so the result is backward stable for the pencil: multipliers of modulus near one
     (the ones that decide stability, the trivial one, a pair through -1 or on the unit circle) keep
     an absolute accuracy of a few eps times their condition, where the eigenvalues of the formed
-    product have an absolute error of about eps times the largest multiplier (measured on C,
-    degree 9 near its homoclinic end, against 600-bit arithmetic on the same factors: largest
-    multiplier 1e7-2e11, error near the unit circle 5e-8-4e-5 against 0.25-1.3 from the product;
-    perturbing each factor's entries by one rounding moves those multipliers by 2e-8-3e-5: the
-    factors themselves determine them no better). The pencil resolves a large multiplier mu only to
+    product have an absolute error of about eps times the largest multiplier or more (measured on
+    C, degree 9 near its homoclinic end, against 600-bit arithmetic on the same factors: largest
+    multiplier 1.6e6-1.9e11, error near the unit circle 5e-10-1e-4 against 3e-3-1.3 from the
+    product; perturbing each factor's entries by one rounding moves those multipliers by
+    2e-9-3e-5: the factors themselves determine them no better than 0.2-3.5 times that). The pencil resolves a large multiplier mu only to
     a relative eps mu (through 1/mu) and a tiny one to an absolute eps: the multipliers above
     :data:`BIG` and the square root of the largest (or infinite: a zero beta) are taken from the formed product instead, whose
     dominant eigenvalues keep a relative accuracy of eps times the largest over each of them.
@@ -596,16 +596,35 @@ def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         Their eigenvectors, column by column (unit length).
     """
     C, D = _reduce(Mj)
-    mu, V = sla.eig(C, -D)
-    mu = mu.astype(complex)
+    mu, V = _qz(C, -D)
     big = ~(np.abs(mu) <= BIG)
     if big.any():
         dom = np.linalg.eigvals(monodromy(Mj))
         big = ~(np.abs(mu) <= max(BIG, np.sqrt(np.abs(dom).max())))
         order = np.argsort(-np.abs(mu))[: int(big.sum())]  # the pencil's largest, largest first
         mu[order] = dom[np.argsort(-np.abs(dom))][: len(order)]
-    V = V.astype(complex)
     return mu, V / np.linalg.norm(V, axis=0)
+
+
+def _qz(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The generalized eigenvalues alpha / beta of the real pencil (A, B) (infinite where beta = 0)
+    and their right eigenvectors, by LAPACK's dggev (what ``scipy.linalg.eig(A, B)`` calls, without
+    its checks: ~10 us instead of ~120 us at 5 x 5)."""
+    ar, ai, beta, _, vr, _, info = sla.lapack.dggev(A, B, compute_vl=0, compute_vr=1)
+    if info != 0:
+        return sla.eig(A, B)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mu = (ar + 1j * ai) / beta
+    V = vr.astype(complex)
+    j = 0
+    while j < len(ai):  # a complex pair: columns j, j+1 hold the real and imaginary parts
+        if ai[j] != 0 and j + 1 < len(ai):
+            V[:, j] = vr[:, j] + 1j * vr[:, j + 1]
+            V[:, j + 1] = vr[:, j] - 1j * vr[:, j + 1]
+            j += 2
+        else:
+            j += 1
+    return mu, V
 
 
 def _trivial_index(mu: np.ndarray, V: np.ndarray, flow0: np.ndarray) -> int:

@@ -129,14 +129,14 @@ def c_end():
 
 
 def test_c_homoclinic_orbits_against_high_precision(c_end):
-    """On C's orbits with a largest multiplier above 1e6 (measured 1.6e6 ... 1.9e11, seven of them):
+    """On C's orbits with a largest multiplier above 1e6 (measured 1.6e6 ... 1.9e11, six of them):
     the multipliers of modulus 1e-3 ... 1e3 within 1e-3 of the reference on the same factors
-    (measured 3e-11 ... 4e-5, growing with the largest multiplier) and within 10 times the change
+    (measured 5e-10 ... 1e-4, growing with the largest multiplier) and within 10 times the change
     of the reference when every entry of every factor is perturbed by one rounding (relative 2.2e-16
     at random, two draws: measured 2e-9 ... 3e-5, the error the double-precision factors leave in
-    any method; the reduction's error is 0.01 ... 1.6 times that). The product's eigenvalues there
-    are off by 1e-2 ... 1.3: at least 100 times the reduction's error on each orbit with a largest
-    multiplier above 1e7 (measured 3e4 ... 5e6 times). The trivial multiplier's distance from 1
+    any method; the reduction's error is 0.2 ... 3.5 times that). The product's eigenvalues there
+    are off by 3e-3 ... 1.3: at least 100 times the reduction's error on each orbit with a largest
+    multiplier above 1e7 (measured 1e4 ... 5e7 times). The trivial multiplier's distance from 1
     agrees with the reference's (within 1e-3 of it plus that error): it is the discretisation's,
     not rounding (the reference's own distance is 2e-5 ... 0.33), so near a homoclinic end the
     self-test still fails there (the flow residual is the figure without the amplification)."""
