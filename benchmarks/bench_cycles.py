@@ -52,6 +52,13 @@ Figures (2 cores shared by eight sessions, heavily loaded; CPU s, one run each):
   homoclinic ends (a step costs about in proportion to the intervals); re-meshing itself is cheap
   (an orbit is moved onto its new mesh by interpolation, not re-solved). What it buys:
   ``benchmarks/cycles_quality.py``.
+- 2026-12-22, Floquet multipliers by the orthogonal reduction of the transition matrices to one
+  pencil (``collocation.periodic_eig``) instead of the eigenvalues of their product:
+  ``--no-shooting --baseline DIR --repeat 3`` with DIR a copy of main at 2602596: main 8.91, 9.00,
+  8.95 CPU s, this 9.35, 9.58, 9.29 (ratio 1.05, 1.06, 1.04; the same 830 orbits). One multiplier
+  computation costs ~0.36 ms against ~0.12 ms for product + eig (N = 60: the batched QR merges
+  ~0.28 ms, the QZ 0.02 ms; ~0.5-0.9 ms at 120 intervals with a multiplier above 1e8, which also
+  forms the product for it), 1036 of them. What it buys: ``cycles_quality.py --reference``.
 """
 
 from __future__ import annotations
