@@ -217,7 +217,8 @@ def test_flow_residual_bounds_the_trivial_multiplier(c_homoclinic):
     """The trivial multiplier's distance from 1 is at most about the largest multiplier times the
     flow residual (the relative error of one interval's transition matrix, amplified by the
     monodromy's norm): below 10 times that product on every orbit of both meshes where it is above
-    rounding (measured ratios 3e-5 ... 4.6). So toward a homoclinic end, where the largest
+    rounding (measured ratios 1e-13 ... 0.14; 5e-13 ... 9.8 when the multipliers came from the formed
+    product, whose rounding added to it). So toward a homoclinic end, where the largest
     multiplier reaches 1e8-1e16, the self-test fails on any mesh, while the flow residual, the same
     identity checked interval by interval, measures the accuracy without the amplification."""
     _, _, ada, _, uni = c_homoclinic
