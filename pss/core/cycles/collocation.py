@@ -522,7 +522,7 @@ def monodromy(Mj: np.ndarray) -> np.ndarray:
 
 def _reduce(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The pencil (C, D) with C x_0 + D x_N = 0 for every solution of x_{j+1} = M_j x_j, by
-    orthogonal eliminations of the intermediate x_j, never a product of the M_j.
+    orthogonal eliminations of the intermediate x_j, never the product of the M_j over the period.
 
     Each interval's equation is a relation C_j x_j + D_j x_{j+1} = 0 (C_j = -M_j, D_j = I).
     Neighbouring relations (C_a, D_a) on (x_a, x_b) and (C_b, D_b) on (x_b, x_c) are merged by the QR
@@ -568,7 +568,7 @@ def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     The factors are reduced by orthogonal transformations to one pencil (C, D) with
     C x_0 + D x_N = 0 (:func:`_reduce`); the multipliers are its generalized eigenvalues,
-    det(C + mu D) = 0, by the QZ algorithm (``scipy.linalg.eig(C, -D)``), and its right eigenvectors
+    det(C + mu D) = 0, by the QZ algorithm (LAPACK's dggev on (C, -D)), and its right eigenvectors
     the eigenvectors x_0 (Fairgrieve & Jepson 1991, as AUTO-07p's FLOWKM). Every step is
     orthogonal, so the result is backward stable for the pencil: multipliers of modulus near one
     (the ones that decide stability, the trivial one, a pair through -1 or on the unit circle) keep
@@ -577,9 +577,10 @@ def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     C, degree 9 near its homoclinic end, against 600-bit arithmetic on the same factors: largest
     multiplier 1.6e6-1.9e11, error near the unit circle 5e-10-1e-4 against 3e-3-1.3 from the
     product; perturbing each factor's entries by one rounding moves those multipliers by
-    2e-9-3e-5: the factors themselves determine them no better than 0.2-3.5 times that). The pencil resolves a large multiplier mu only to
-    a relative eps mu (through 1/mu) and a tiny one to an absolute eps: the multipliers above
-    :data:`BIG` and the square root of the largest (or infinite: a zero beta) are taken from the formed product instead, whose
+    2e-9-3e-5, so the reduction's error is 0.2-3.5 times what the double-precision factors
+    determine at all). The pencil resolves a large multiplier mu only to a relative eps mu (through
+    1/mu) and a tiny one to an absolute eps: the multipliers above :data:`BIG` and the square root
+    of the largest (or infinite: a zero beta) are taken from the formed product instead, whose
     dominant eigenvalues keep a relative accuracy of eps times the largest over each of them.
     Multipliers below about eps carry no relative accuracy (they only enter as "inside the circle").
 
@@ -595,6 +596,8 @@ def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     V : ndarray, shape (n, n), complex
         Their eigenvectors, column by column (unit length).
     """
+    if not np.all(np.isfinite(Mj)):
+        raise np.linalg.LinAlgError("transition matrices with infs or NaNs")
     C, D = _reduce(Mj)
     mu, V = _qz(C, -D)
     big = ~(np.abs(mu) <= BIG)
