@@ -499,10 +499,22 @@ def _block(m: Mesh, Jg: np.ndarray, T: float) -> np.ndarray:
 
 
 def transition_matrices(mesh: Mesh, J: np.ndarray, T: float) -> np.ndarray:
-    """The transition matrix of each mesh interval, (ntst, n, n), from the linearised collocation
-    equations (the condensation of the block-bidiagonal system: interior nodes eliminated).
+    """The transition matrix of each mesh interval from the linearised collocation equations (the
+    condensation of the block-bidiagonal system: interior nodes eliminated).
 
-    ``J``: the Jacobian of f at the Gauss points (ntst*ncol, n, n), T the period.
+    Parameters
+    ----------
+    mesh : Mesh
+        The collocation mesh.
+    J : ndarray, shape (ntst * ncol, n, n)
+        The Jacobian of f at the Gauss points.
+    T : float
+        The period.
+
+    Returns
+    -------
+    ndarray, shape (ntst, n, n)
+        M_j, with x(t_{j+1}) = M_j x(t_j) for the linearised flow.
     """
     m, n = mesh, mesh.n
     Jg = J.reshape(m.ntst, m.ncol, n, n)
@@ -513,7 +525,19 @@ def transition_matrices(mesh: Mesh, J: np.ndarray, T: float) -> np.ndarray:
 
 
 def monodromy(Mj: np.ndarray) -> np.ndarray:
-    """The monodromy matrix M = M_{N-1} ... M_0 of the transition matrices Mj (N, n, n)."""
+    """The product M = M_{N-1} ... M_0 of the transition matrices (formed in double precision: its
+    eigenvalues near the unit circle lose about eps times its norm; :func:`periodic_eig` does not
+    form it).
+
+    Parameters
+    ----------
+    Mj : ndarray, shape (N, n, n)
+        The factors, in the order they act (M_0 first).
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+    """
     M = np.eye(Mj.shape[1])
     for j in range(len(Mj)):
         M = Mj[j] @ M
