@@ -35,12 +35,15 @@ parameter.
 
 Floquet multipliers. The linearised collocation equations of one mesh interval relate its
 ``ncol + 1`` node values; eliminating the interior ones (a small, well-conditioned solve per
-interval) leaves x_end = M_j x_start, the interval's transition matrix, and the monodromy matrix is
-M = M_{ntst-1} ... M_0 (the condensation of the block-bidiagonal system, as AUTO does). Each M_j
-spans 1/ntst of the period, so it is close to the identity and well conditioned: the multipliers of
-modulus near one (the ones that decide stability) keep an absolute accuracy of a few machine epsilon
-times the largest multiplier. The trivial multiplier (eigenvector along the flow f(x(0))) is
-identified by that eigenvector and its distance from 1 is the self-test of each orbit.
+interval) leaves x_end = M_j x_start, the interval's transition matrix (the condensation of the
+block-bidiagonal system, as AUTO does). Each M_j spans 1/ntst of the period, so it is close to the
+identity and well conditioned, but their product, the monodromy matrix, is not: toward a homoclinic
+orbit its largest eigenvalue reaches 1e8-1e16, and the eigenvalues of the formed product near the
+unit circle (the ones that decide stability) carry an absolute error of about eps times it. So the
+product is not formed: the factors are reduced to one pencil by orthogonal eliminations and the
+multipliers are its generalized eigenvalues (:func:`periodic_eig`; Fairgrieve & Jepson 1991, as
+AUTO-07p's FLOWKM). The trivial multiplier (eigenvector along the flow f(x(0))) is identified by
+that eigenvector and its distance from 1 is the self-test of each orbit.
 
 Everything here is dimension-free: time in the units of f, the parameter ``lam`` whatever f takes.
 """
@@ -50,6 +53,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.polynomial import legendre, polynomial as npoly
@@ -495,10 +499,22 @@ def _block(m: Mesh, Jg: np.ndarray, T: float) -> np.ndarray:
 
 
 def transition_matrices(mesh: Mesh, J: np.ndarray, T: float) -> np.ndarray:
-    """The transition matrix of each mesh interval, (ntst, n, n), from the linearised collocation
-    equations (the condensation of the block-bidiagonal system: interior nodes eliminated).
+    """The transition matrix of each mesh interval from the linearised collocation equations (the
+    condensation of the block-bidiagonal system: interior nodes eliminated).
 
-    ``J``: the Jacobian of f at the Gauss points (ntst*ncol, n, n), T the period.
+    Parameters
+    ----------
+    mesh : Mesh
+        The collocation mesh.
+    J : ndarray, shape (ntst * ncol, n, n)
+        The Jacobian of f at the Gauss points.
+    T : float
+        The period.
+
+    Returns
+    -------
+    ndarray, shape (ntst, n, n)
+        M_j, with x(t_{j+1}) = M_j x(t_j) for the linearised flow.
     """
     m, n = mesh, mesh.n
     Jg = J.reshape(m.ntst, m.ncol, n, n)
@@ -509,11 +525,133 @@ def transition_matrices(mesh: Mesh, J: np.ndarray, T: float) -> np.ndarray:
 
 
 def monodromy(Mj: np.ndarray) -> np.ndarray:
-    """The monodromy matrix M = M_{N-1} ... M_0 of the transition matrices Mj (N, n, n)."""
+    """The product M = M_{N-1} ... M_0 of the transition matrices (formed in double precision: its
+    eigenvalues near the unit circle lose about eps times its norm; :func:`periodic_eig` does not
+    form it).
+
+    Parameters
+    ----------
+    Mj : ndarray, shape (N, n, n)
+        The factors, in the order they act (M_0 first).
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+    """
     M = np.eye(Mj.shape[1])
     for j in range(len(Mj)):
         M = Mj[j] @ M
     return M
+
+
+def _reduce(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The pencil (C, D) with C x_0 + D x_N = 0 for every solution of x_{j+1} = M_j x_j, by
+    orthogonal eliminations of the intermediate x_j, never the product of the M_j over the period.
+
+    Each interval's equation is a relation C_j x_j + D_j x_{j+1} = 0 (C_j = -M_j, D_j = I).
+    Neighbouring relations (C_a, D_a) on (x_a, x_b) and (C_b, D_b) on (x_b, x_c) are merged by the QR
+    factorisation of the stacked [D_a; C_b] (2n x n): the last n rows of Q^T annihilate it, so
+    (Q^T_{2,1} C_a) x_a + (Q^T_{2,2} D_b) x_c = 0. The merges are done pairwise, all pairs of a level
+    in one batched QR (log2 N levels): Fairgrieve & Jepson's reduction (SIAM J. Numer. Anal. 28,
+    1991; AUTO-07p's FLOWKM) in cyclic-reduction order. The first level multiplies neighbouring
+    factors instead (M_{2i+1} M_{2i}: two intervals of a mesh of 60-120, near the identity), which
+    halves the QR work; its rounding, eps |M_{2i+1}| |M_{2i}|, is of the size of a merge's backward
+    error (measured on C and B near their homoclinic ends: the multipliers near the unit circle
+    move by no more than their sensitivity to one rounding in each factor)."""
+    n = Mj.shape[1]
+    Mj = np.asarray(Mj, dtype=float)
+    if len(Mj) >= 4:  # the first level as products of neighbouring pairs (see below)
+        k = len(Mj) - len(Mj) % 2
+        Mj = np.concatenate([Mj[1:k:2] @ Mj[0:k:2], Mj[k:]])
+    C = -Mj
+    D = np.broadcast_to(np.eye(n), C.shape).copy()
+    while len(C) > 1:
+        odd = len(C) % 2
+        k = len(C) - odd
+        S = np.concatenate([D[0:k:2], C[1:k:2]], axis=1)  # (k/2, 2n, n)
+        Q = np.linalg.qr(S, mode="complete")[0]
+        Qt = np.swapaxes(Q[:, :, n:], 1, 2)  # the last n rows of Q^T: (k/2, n, 2n)
+        Cn = Qt[:, :, :n] @ C[0:k:2]
+        Dn = Qt[:, :, n:] @ D[1:k:2]
+        if odd:
+            Cn = np.concatenate([Cn, C[-1:]])
+            Dn = np.concatenate([Dn, D[-1:]])
+        C, D = Cn, Dn
+    return C[0], D[0]
+
+
+#: Multipliers of a larger modulus (and above the square root of the largest one) come from the
+#: formed product's dominant eigenvalues (:func:`periodic_eig`): the pencil's relative accuracy
+#: there, eps mu, is worse than the product's, eps mu_max / mu; 1e8 = 1/sqrt(eps), where the
+#: pencil's reaches sqrt(eps).
+BIG = 1e8
+
+
+def periodic_eig(Mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The eigenvalues and eigenvectors of the product M_{N-1} ... M_0 without forming it.
+
+    The factors are reduced by orthogonal transformations to one pencil (C, D) with
+    C x_0 + D x_N = 0 (:func:`_reduce`); the multipliers are its generalized eigenvalues,
+    det(C + mu D) = 0, by the QZ algorithm (LAPACK's dggev on (C, -D)), and its right eigenvectors
+    the eigenvectors x_0 (Fairgrieve & Jepson 1991, as AUTO-07p's FLOWKM). Every step is
+    orthogonal, so the result is backward stable for the pencil: multipliers of modulus near one
+    (the ones that decide stability, the trivial one, a pair through -1 or on the unit circle) keep
+    an absolute accuracy of a few eps times their condition, where the eigenvalues of the formed
+    product have an absolute error of about eps times the largest multiplier or more (measured on
+    C, degree 9 near its homoclinic end, against 600-bit arithmetic on the same factors: largest
+    multiplier 1.6e6-1.9e11, error near the unit circle 5e-10-1e-4 against 3e-3-1.3 from the
+    product; perturbing each factor's entries by one rounding moves those multipliers by
+    2e-9-3e-5, so the reduction's error is 0.2-3.5 times what the double-precision factors
+    determine at all). The pencil resolves a large multiplier mu only to a relative eps mu (through
+    1/mu) and a tiny one to an absolute eps: the multipliers above :data:`BIG` and the square root
+    of the largest (or infinite: a zero beta) are taken from the formed product instead, whose
+    dominant eigenvalues keep a relative accuracy of eps times the largest over each of them.
+    Multipliers below about eps carry no relative accuracy (they only enter as "inside the circle").
+
+    Parameters
+    ----------
+    Mj : ndarray, shape (N, n, n)
+        The factors, in the order they act (M_0 first).
+
+    Returns
+    -------
+    mu : ndarray, shape (n,), complex
+        The eigenvalues of the product (real ones with a zero imaginary part).
+    V : ndarray, shape (n, n), complex
+        Their eigenvectors, column by column (unit length).
+    """
+    if not np.all(np.isfinite(Mj)):
+        raise np.linalg.LinAlgError("transition matrices with infs or NaNs")
+    C, D = _reduce(Mj)
+    mu, V = _qz(C, -D)
+    big = ~(np.abs(mu) <= BIG)
+    if big.any():
+        dom = np.linalg.eigvals(monodromy(Mj))
+        big = ~(np.abs(mu) <= max(BIG, np.sqrt(np.abs(dom).max())))
+        order = np.argsort(-np.abs(mu))[: int(big.sum())]  # the pencil's largest, largest first
+        mu[order] = dom[np.argsort(-np.abs(dom))][: len(order)]
+    return mu, V / np.linalg.norm(V, axis=0)
+
+
+def _qz(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The generalized eigenvalues alpha / beta of the real pencil (A, B) (infinite where beta = 0)
+    and their right eigenvectors, by LAPACK's dggev (what ``scipy.linalg.eig(A, B)`` calls, without
+    its checks: ~10 us instead of ~120 us at 5 x 5)."""
+    ar, ai, beta, _, vr, _, info = sla.lapack.dggev(A, B, compute_vl=0, compute_vr=1)
+    if info != 0:
+        return sla.eig(A, B)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mu = (ar + 1j * ai) / beta
+    V = vr.astype(complex)
+    j = 0
+    while j < len(ai):  # a complex pair: columns j, j+1 hold the real and imaginary parts
+        if ai[j] != 0 and j + 1 < len(ai):
+            V[:, j] = vr[:, j] + 1j * vr[:, j + 1]
+            V[:, j + 1] = vr[:, j] - 1j * vr[:, j + 1]
+            j += 2
+        else:
+            j += 1
+    return mu, V
 
 
 def _trivial_index(mu: np.ndarray, V: np.ndarray, flow0: np.ndarray) -> int:
@@ -527,6 +665,21 @@ def _trivial_index(mu: np.ndarray, V: np.ndarray, flow0: np.ndarray) -> int:
 
 
 def floquet(Mj: np.ndarray, flow0: np.ndarray) -> tuple[np.ndarray, int]:
-    """The multipliers of the orbit with transition matrices Mj, and the index of the trivial one."""
-    mu, V = np.linalg.eig(monodromy(Mj))
+    """The Floquet multipliers of an orbit and the index of the trivial one.
+
+    Parameters
+    ----------
+    Mj : ndarray, shape (ntst, n, n)
+        The transition matrices of the mesh intervals (:func:`transition_matrices`).
+    flow0 : ndarray, shape (n,)
+        The vector field at the orbit's first mesh point (the trivial multiplier's eigenvector).
+
+    Returns
+    -------
+    mu : ndarray, shape (n,), complex
+        The multipliers, from the factors without forming their product (:func:`periodic_eig`).
+    k : int
+        The index of the trivial multiplier (eigenvector most nearly along ``flow0``).
+    """
+    mu, V = periodic_eig(Mj)
     return mu, _trivial_index(mu, V, flow0)
