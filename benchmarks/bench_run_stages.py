@@ -18,8 +18,8 @@ the parent only (the wall seconds stay right), and the total CPU line counts the
 carry no cycle of their own, the cycles tables are empty and the jump rule's references hold steady
 states only), run interleaved with the others: the difference of the whole command's CPU is what the
 cycles cost the campaign, their own computation together with the simulations of the candidates they
-add. Use it with ``--workers 1`` (the patch is made in the campaign's process; spawned workers would
-not see it, and the script refuses).
+add. The patch is made by a ``sitecustomize`` on the children's path, so spawned workers have it too;
+both sides get that file (it imports the cycles module early, which every pss process imports anyway).
 """
 
 from __future__ import annotations
@@ -53,22 +53,21 @@ STAGES = (
 )
 
 
-def _cycles_off() -> None:
-    """Every family request answers "none" (the campaign of a pss without periodic orbits)."""
+#: the ``sitecustomize`` of --without-cycles: in every process of a run (main and spawned workers),
+#: PSS_BENCH_CYCLES=off makes every family request answer "none" (a pss without periodic orbits)
+HOOK = '''import os
+if os.environ.get("PSS_BENCH_CYCLES") in ("on", "off"):
     from pss.core.cycles import families
+    if os.environ["PSS_BENCH_CYCLES"] == "off":
+        def no_cycles(ap, de, dr, da_range, degree, hopf_fn, time_budget=families.TIME_BUDGET_S):
+            return families.AirplaneCycles([], [], "periodic orbits switched off (bench_run_stages)")
+        families.cycles_cached = no_cycles
+'''
 
-    def no_cycles(ap, de, dr, da_range, degree, hopf_fn, time_budget=families.TIME_BUDGET_S):
-        return families.AirplaneCycles([], [], "periodic orbits switched off (bench_run_stages --without-cycles)")
 
-    families.cycles_cached = no_cycles
-
-
-def child(out_json: str, out_dir: str, workers: int, campaign: str | None, cycles: bool = True) -> None:
+def child(out_json: str, out_dir: str, workers: int, campaign: str | None) -> None:
     """Run the campaign in this process with timers around :data:`STAGES`; write them to ``out_json``."""
     import importlib
-
-    if not cycles:
-        _cycles_off()
 
     w0, c0 = time.perf_counter(), time.process_time()
     times: dict[str, list[float]] = {}
@@ -102,14 +101,20 @@ def child(out_json: str, out_dir: str, workers: int, campaign: str | None, cycle
         Path(out_json).write_text(json.dumps(times))
 
 
-def run_once(src: Path, workers: int, campaign: str | None, tmp: Path, tag: str, cycles: bool = True) -> dict:
+def run_once(src: Path, workers: int, campaign: str | None, tmp: Path, tag: str, cycles: str = "") -> dict:
+    """One fresh run; ``cycles`` "on"/"off": with the --without-cycles hook (see :data:`HOOK`)."""
     out_json, out_dir = tmp / f"{tag}.json", tmp / f"{tag}_out"
     env = dict(os.environ, PYTHONPATH=str(src))
+    if cycles:
+        hook = tmp / "hook"
+        hook.mkdir(exist_ok=True)
+        (hook / "sitecustomize.py").write_text(HOOK)
+        env.update(PYTHONPATH=f"{hook}{os.pathsep}{src}", PSS_BENCH_CYCLES=cycles)
     load = os.getloadavg()
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     w = time.perf_counter()
     cmd = [sys.executable, str(Path(__file__).resolve()), "--child", str(out_json), str(out_dir), str(workers),
-           campaign or "", "1" if cycles else "0"]
+           campaign or ""]
     subprocess.run(cmd, cwd=src, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     wall = time.perf_counter() - w
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -122,7 +127,7 @@ def run_once(src: Path, workers: int, campaign: str | None, tmp: Path, tag: str,
 
 def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] == "--child":
-        child(sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5] or None, sys.argv[6] == "1")
+        child(sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5] or None)
         return
     ap = argparse.ArgumentParser()
     ap.add_argument("--base", type=Path, default=None, help="another source tree, run interleaved (before)")
@@ -131,10 +136,8 @@ def main() -> None:
     ap.add_argument("--campaign", default=None, help="campaign YAML (default: the paper campaign)")
     ap.add_argument("--keep", type=Path, default=None, help="keep the runs' outputs here (to compare tables)")
     ap.add_argument("--without-cycles", action="store_true",
-                    help="also run this code with the periodic orbits switched off (paired; needs --workers 1)")
+                    help="also run this code with the periodic orbits switched off (paired)")
     args = ap.parse_args()
-    if args.without_cycles and args.workers != 1:
-        ap.error("--without-cycles needs --workers 1 (the patch is made in the campaign's own process)")
     sides = ([("base", args.base.resolve())] if args.base else []) + [("this", ROOT)] + (
         [("nocycles", ROOT)] if args.without_cycles else [])
     res: dict[str, list[dict]] = {name: [] for name, _ in sides}
@@ -144,7 +147,7 @@ def main() -> None:
             tmp = str(args.keep)
         for i in range(args.repeats):
             for name, src in sides:
-                r = run_once(src, args.workers, args.campaign, Path(tmp), f"{name}{i}", cycles=name != "nocycles")
+                r = run_once(src, args.workers, args.campaign, Path(tmp), f"{name}{i}", cycles=("off" if name == "nocycles" else "on") if args.without_cycles else "")
                 res[name].append(r)
                 print(f"{name:8s} run {i + 1}: wall {r['wall']:6.1f} s, CPU {r['cpu']:6.1f} s "
                       f"(load average before: {r['load'][0]:.2f} {r['load'][1]:.2f} {r['load'][2]:.2f})", flush=True)
