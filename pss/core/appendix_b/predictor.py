@@ -254,17 +254,25 @@ def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -
     """
     st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
     h = 1e-30
-    names = ("beta", "dalpha", "p", "q", "r")  # Eq. (17) order
-    # the five complex steps in one evaluation of the equations, stacked on a leading axis
-    x = {n: np.broadcast_to(st[i].astype(complex), (5,) + st[0].shape).copy()
-         for i, n in enumerate(("p", "q", "r", "dalpha", "beta"))}
+    shape = st[0].shape
+    J = np.zeros(shape + (5, 5))
+    # the four complex steps that leave alpha real in one evaluation of the equations (stacked on a
+    # leading axis; alpha, hence every derivative at alpha, is evaluated once, real), the step in
+    # alpha in a second one
+    names = ("beta", "p", "q", "r")
+    x = {n: np.broadcast_to(st[i].astype(complex), (4,) + shape).copy()
+         for i, n in enumerate(("p", "q", "r")) }
+    x["beta"] = np.broadcast_to(st[4].astype(complex), (4,) + shape).copy()
     for j, n in enumerate(names):
         x[n][j] += 1j * h
-    pd_, qd, rd, ad, bd = (np.broadcast_to(v, (5,) + st[0].shape) for v in
-                           rates5(ap, x["p"], x["q"], x["r"], x["dalpha"], x["beta"], st[5], de, dr, qr))
-    J = np.zeros(st[0].shape + (5, 5))
-    for i, v in enumerate((bd, ad, pd_, qd, rd)):  # d(row eq)/d(state n)
-        J[..., i, :] = np.moveaxis(np.imag(v) / h, 0, -1)
+    f4 = [np.broadcast_to(v, (4,) + shape) for v in
+          rates5(ap, x["p"], x["q"], x["r"], st[3], x["beta"], st[5], de, dr, qr)]
+    fa = [np.broadcast_to(v, shape) for v in
+          rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)]
+    cols = [0, 2, 3, 4]  # Eq. (17) columns of beta, p, q, r; alpha is column 1
+    for i, k in enumerate((4, 3, 0, 1, 2)):  # rows beta, alpha, p, q, r of rates5's (p, q, r, alpha, beta)
+        J[..., i, cols] = np.moveaxis(np.imag(f4[k]) / h, 0, -1)
+        J[..., i, 1] = np.imag(fa[k]) / h
     return J
 
 
@@ -1064,17 +1072,16 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
     return BranchSetB(curve, (lo, hi), labels, pts, folds, hopf)
 
 
-def _orlando(J):
-    """Sign-faithful Delta_4 of the characteristic polynomial of each J (n, 5, 5), from the
-    eigenvalues: Orlando's formula Delta_{n-1} = (-1)^(n(n-1)/2) prod_{i<j} (l_i + l_j) (n = 5:
-    the sign factor is +1), which equals :func:`pss.core.model.stability.hurwitz_det` (.., 4) exactly in
-    exact arithmetic and is cheaper for a scan over many vertices. NaN where J is not finite."""
+def _delta4(J):
+    """Delta_4 (the fourth Hurwitz determinant of the characteristic polynomial) of each J
+    (n, 5, 5): zero where a pair of eigenvalues is +-i omega; NaN where J is not finite. From the
+    Faddeev-LeVerrier coefficients (:func:`pss.core.model.stability.charpoly`), as the Newton
+    refinement of :func:`_hopf` evaluates it: a scan over many vertices costs a tenth of one by
+    eigenvalues (Orlando's formula), and a sign change of the one function is what Newton refines."""
     ok = np.all(np.isfinite(J), axis=(-2, -1))
     out = np.full(J.shape[:-2], np.nan)
     if np.any(ok):
-        lam = np.linalg.eigvals(J[ok])
-        i, j = np.triu_indices(5, 1)
-        out[ok] = np.prod(lam[:, i] + lam[:, j], axis=1).real
+        out[ok] = hurwitz_det(charpoly(J[ok]), 4)
     return out
 
 
@@ -1113,7 +1120,7 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
               for k in ("p", "q", "r", "dalpha", "beta", "da")}
         with np.errstate(all="ignore"):
             J = jacobian(ap, st["p"], st["q"], st["r"], st["dalpha"], st["beta"], st["da"], de, dr, qr)
-            hs = np.split(_orlando(J), np.cumsum([len(idx) for _, _, idx in parts])[:-1])
+            hs = np.split(_delta4(J), np.cumsum([len(idx) for _, _, idx in parts])[:-1])
     for (s, li, idx), h in zip(parts, hs if parts else []):
         ln = curve.lines[li]
         j = np.flatnonzero(np.sign(h[:-1]) * np.sign(h[1:]) < 0)

@@ -24,7 +24,6 @@ from pss.airplane_file import load_airplane
 from pss.core.appendix_b import predictor as B
 from pss.core.appendix_b import rows as R
 from pss.core.model.appendix_a import rates5
-from pss.core.predictor import charpoly, hurwitz_det
 
 DATA = Path(__file__).resolve().parents[2] / "data"
 NL = DATA / "nonlinear_fighter.yaml"
@@ -61,13 +60,19 @@ def test_row_polynomial_is_reduce_pa_H_up_to_a_factor_per_row(name, qr):
     assert np.all(np.abs(ratio / ratio[:, :1] - 1) < 1e-9)
 
 
-def test_orlando_formula_equals_the_hurwitz_determinant():
-    """Delta_4 from the eigenvalues (Orlando) equals the core's Hurwitz determinant (exact identity;
-    1e-9 relative: both are sums/products of ~1e-15-accurate numbers of modest range)."""
+def test_delta4_scan_equals_orlandos_formula():
+    """The Hopf scan's Delta_4 (Faddeev-LeVerrier coefficients, Hurwitz determinant) equals Orlando's
+    formula from the eigenvalues, Delta_4 = prod_{i<j} (l_i + l_j) for n = 5 (an exact identity;
+    1e-9 relative: both are sums/products of ~1e-15-accurate numbers of modest range); NaN where
+    J is not finite."""
     J = np.random.default_rng(3).normal(size=(300, 5, 5))
-    a, b = B._orlando(J), hurwitz_det(charpoly(J), 4)
+    lam = np.linalg.eigvals(J)
+    i, j = np.triu_indices(5, 1)
+    a, b = np.prod(lam[:, i] + lam[:, j], axis=1).real, B._delta4(J)
     assert np.all(np.sign(a) == np.sign(b))
-    assert np.max(np.abs(a - b) / (np.abs(b) + 1e-12)) < 1e-9
+    assert np.max(np.abs(a - b) / (np.abs(a) + 1e-12)) < 1e-9
+    J[7, 2, 3] = np.nan
+    assert np.isnan(B._delta4(J)[7]) and np.all(np.isfinite(np.delete(B._delta4(J), 7)))
 
 
 def test_solutions_beyond_six_rad_s_of_a_polynomial_airplane_are_found(fast):
