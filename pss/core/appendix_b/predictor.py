@@ -520,7 +520,12 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
         curve.complete, curve.reason = False, budget.reason
         warnings.warn(f"{ap.name}, de = {de:.6g} rad, dr = {dr:.6g} rad, degree {degree}: {budget.reason}",
                       RuntimeWarning, stacklevel=3)
-    for pp, aa, closed, red_ in lines:
+    # every line's vertices in one batch for the checks and polishes below (split back per line after)
+    states, goods = [], []
+    if lines:
+        nv = [len(ln[0]) for ln in lines]
+        pp, aa = np.concatenate([ln[0] for ln in lines]), np.concatenate([ln[1] for ln in lines])
+        red_ = {k: np.concatenate([ln[3][k] for ln in lines]) for k in ("q", "r", "beta", "da")}
         state = dict(p=pp, dalpha=aa, q=red_["q"], r=red_["r"], beta=red_["beta"], da=red_["da"])
         # keep only vertices that solve all five equations (drops roots through poles of da)
         with np.errstate(all="ignore"):
@@ -554,8 +559,12 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
             for name, col in (("p", 0), ("q", 1), ("r", 2), ("dalpha", 3), ("beta", 4), ("da", 5)):
                 state[name] = np.array(state[name], float, copy=True)
                 state[name][lost[ok]] = X[ok, col]
-            pp, aa = state["p"], state["dalpha"]
             good[lost[ok]] = True
+        cuts = np.cumsum(nv)[:-1]
+        states = [dict(zip(state, v)) for v in zip(*(np.split(x, cuts) for x in state.values()))]
+        goods = np.split(good, cuts)
+    for ln, state, good in zip(lines, states, goods):
+        closed, pp = ln[2], state["p"]
         good &= np.abs(pp) <= pmax
         # vertices within 1e-4 rad/s of p = 0 can fail only by the 0/0 of the factor p of D (the
         # curve crosses p = 0 at the trim point): they are dropped without cutting the line
@@ -603,19 +612,22 @@ def _insert_hidden_folds(curve: Curve) -> None:
             fin = np.all(np.isfinite(J), axis=(1, 2))
             d = np.full(len(J), np.nan)
             d[fin] = np.linalg.det(J[fin])
-        return d
+        return d, J
 
     # at a vertex on a table breakpoint det J jumps: each edge takes the one-sided value of its own
     # side (the derivatives of the interval below, evaluated just below the breakpoint, for an edge
     # that leaves the vertex downwards in alpha), so that a corner's jump does not cancel a fold's
     # sign change on the edge next to it
     bps = _breakpoints(ap) - ap.alpha0
-    up = dets(st["dalpha"])
+    up, Jv = dets(st["dalpha"])
+    # the exact Jacobian at every vertex is kept with its line (ln["J"]): the Hopf scan needs it too
+    for ln, Jl in zip(curve.lines, np.split(Jv, np.cumsum(n)[:-1])):
+        ln["J"] = Jl
     down = up.copy()
     on = np.isin(st["dalpha"], bps)
     if np.any(on):
         below = st["dalpha"] - 1e-12 * (1.0 + np.abs(st["dalpha"]))
-        down[on] = dets(np.where(on, below, st["dalpha"]))[on]
+        down[on] = dets(np.where(on, below, st["dalpha"]))[0][on]
     cands, d0, d1 = [], [], []  # (line, k): a sign change of det J on the edge (k, k + 1)
     off = np.concatenate([[0], np.cumsum(n)[:-1]])
     for li in range(len(curve.lines)):
@@ -662,9 +674,21 @@ def _insert_hidden_folds(curve: Curve) -> None:
         ln = curve.lines[li]
         pos = np.array([k for k, _ in ins]) + 1
         cs = [c for _, c in ins]
-        vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs])
+        vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs],
+                    J=Jf[cs])
         for name, v in vals.items():
-            ln[name] = np.insert(ln[name], pos, v)
+            ln[name] = np.insert(ln[name], pos, v, axis=0)
+
+
+def _vertex_jacobians(curve: Curve, li: int) -> np.ndarray:
+    """The exact Jacobian (Eq. 17 order) at every vertex of line ``li`` (n, 5, 5): the one the trace
+    keeps with the line, else computed (a Curve built by hand)."""
+    ln = curve.lines[li]
+    if "J" not in ln or len(ln["J"]) != len(ln["p"]):
+        with np.errstate(all="ignore"):
+            ln["J"] = jacobian(curve.ap, ln["p"], ln["q"], ln["r"], ln["dalpha"], ln["beta"], ln["da"],
+                               curve.de, curve.dr, curve.qr)
+    return ln["J"]
 
 
 def _breakpoints(ap: Airplane) -> np.ndarray:
@@ -774,6 +798,8 @@ def _find_folds(curve: Curve) -> None:
             ln["p"][kk], ln["dalpha"][kk] = p, a
             for name in ("q", "r", "beta", "da"):
                 ln[name][kk] = red[name][c]
+            if "J" in ln:
+                ln["J"][kk] = J[c]
 
 
 def _segment(curve: Curve) -> None:
@@ -1115,11 +1141,9 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
         idx = idx[max(w_[0] - 1, 0):w_[-1] + 2]
         if len(idx) >= 2:
             parts.append((s, li, idx))
-    if parts:  # Delta_4 at every vertex of every part in one batch
-        st = {k: np.concatenate([curve.lines[li][k][idx] for _, li, idx in parts])
-              for k in ("p", "q", "r", "dalpha", "beta", "da")}
+    if parts:  # Delta_4 at every vertex of every part in one batch (the Jacobians kept by the trace)
+        J = np.concatenate([_vertex_jacobians(curve, li)[idx] for _, li, idx in parts])
         with np.errstate(all="ignore"):
-            J = jacobian(ap, st["p"], st["q"], st["r"], st["dalpha"], st["beta"], st["da"], de, dr, qr)
             hs = np.split(_delta4(J), np.cumsum([len(idx) for _, _, idx in parts])[:-1])
     for (s, li, idx), h in zip(parts, hs if parts else []):
         ln = curve.lines[li]
