@@ -382,9 +382,14 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
         pt = p[e] + t * (p[e + 1] - p[e])
         zz = np.empty(len(at), complex)
         keep = np.empty(len(at), bool)
+        # one row per distinct alpha (two lines often ask for the same one: with dr = 0 every line
+        # off p = 0 has its mirror image p -> -p, whose new vertices lie on the same rows)
+        ua, inv = np.unique(at, return_inverse=True)
+        zu, realu = zip(*(rows.roots(ua[c0:c0 + CHUNK]) for c0 in range(0, len(ua), CHUNK)))
+        zu, realu = np.concatenate(zu), np.concatenate(realu)
         for c0 in range(0, len(at), CHUNK):
             sl = slice(c0, c0 + CHUNK)
-            z, real = rows.roots(at[sl])
+            z, real = zu[inv[sl]], realu[inv[sl]]
             dist = np.abs(_chart(z) - _chart(pt[sl] + 0j)[:, None])
             o = np.argsort(dist, axis=1)
             j, r = np.arange(len(o)), o[:, 0]
