@@ -437,7 +437,7 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
     ok = np.ones(len(p), bool)
     done = np.zeros(len(p), bool)
     last = np.full(len(p), np.inf)
-    for _ in range(iters):
+    for it in range(iters):
         act = np.flatnonzero(ok & ~done)
         if not len(act):
             break
@@ -460,6 +460,12 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
         size = np.abs(dp[g]) / (1 + np.abs(p[act[g]])) + np.abs(dq[g])
         # converged, or stalled at rounding (the step no longer shrinks once below 1e-11)
         done[act[g]] = (size < tol) | ((size < 1e-11) & (size >= last[act[g]]))
+        if converged and it >= 4:
+            # Newton that converges contracts by orders of magnitude per step by now (the forward
+            # differences make the rate linear with ratio ~1e-7); a start whose step has not shrunk
+            # by half cannot meet ``tol`` within ``iters`` and is dropped now (e.g. a start at a
+            # sign change of det J or Delta_4 across a table breakpoint, where they jump)
+            ok[act[g][(size > 1e-9) & (size > 0.5 * last[act[g]])]] = False
         last[act[g]] = size
     if converged:
         ok &= done
