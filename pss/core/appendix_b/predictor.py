@@ -612,9 +612,10 @@ def _insert_hidden_folds(curve: Curve) -> None:
     n = [len(ln["p"]) for ln in curve.lines]
     st = {k: np.concatenate([ln[k] for ln in curve.lines]) for k in ("p", "q", "r", "dalpha", "beta", "da")}
 
-    def dets(dalpha):
+    def dets(dalpha, sel=slice(None)):
         with np.errstate(all="ignore"):
-            J = jacobian(ap, st["p"], st["q"], st["r"], dalpha, st["beta"], st["da"], de, dr, qr)
+            J = jacobian(ap, st["p"][sel], st["q"][sel], st["r"][sel], dalpha, st["beta"][sel], st["da"][sel],
+                         de, dr, qr)
             fin = np.all(np.isfinite(J), axis=(1, 2))
             d = np.full(len(J), np.nan)
             d[fin] = np.linalg.det(J[fin])
@@ -633,7 +634,7 @@ def _insert_hidden_folds(curve: Curve) -> None:
     on = np.isin(st["dalpha"], bps)
     if np.any(on):
         below = st["dalpha"] - 1e-12 * (1.0 + np.abs(st["dalpha"]))
-        down[on] = dets(np.where(on, below, st["dalpha"]))[0][on]
+        down[on] = dets(below[on], on)[0]
     cands, d0, d1 = [], [], []  # (line, k): a sign change of det J on the edge (k, k + 1)
     off = np.concatenate([[0], np.cumsum(n)[:-1]])
     for li in range(len(curve.lines)):
