@@ -133,18 +133,23 @@ def _systems(ap, als, de, dr, qr, four, check=True):
     return A0, A1, b0, b1, qr * c[0]
 
 
-def row_coefficients(ap, als, de, dr, qr, four=True, check=True):
+def row_coefficients(ap, als, de, dr, qr, four=True, check=True, even=False):
     """Coefficients (n, m) of H(S u) in u = p / S, low to high, one row per alpha in ``als``.
 
     ``four``: the 4x4 route (aileron in (B1)-(B4)); else the paper's 3x3 route (H = (B9)).
     H is reduce_pa's H up to a positive factor per row (the FFT scale and, with the q r term,
-    the division by p done on the coefficients).
+    the division by p done on the coefficients). ``even``: H is known to be even in p (the
+    structure of :func:`row_structure`, fixed by a first batch): only the nodes 0..N_NODES/4 are
+    evaluated, the others follow by symmetry (half the work).
     """
     als = np.asarray(als, float)
     A0, A1, b0, b1, cqr = _systems(ap, als, de, dr, qr, four, check)
-    # real coefficients: K(conj z) = conj K(z), so only the nodes with Im >= 0 are evaluated
+    # real coefficients: K(conj z) = conj K(z), so only the nodes with Im >= 0 are evaluated;
+    # with H even also K(-z) = s K(z) (s = -1 with the q r term, where K = p H), so only the
+    # first quarter of the circle: K(z_{5-j}) = s conj K(z_j) (z_{5-j} = -conj z_j, N_NODES = 10)
     half = N_NODES // 2 + 1
-    nodes = P_SCALE * np.exp(2j * np.pi * np.arange(half) / N_NODES)
+    quarter = even and N_NODES == 10
+    nodes = P_SCALE * np.exp(2j * np.pi * np.arange(3 if quarter else half) / N_NODES)
     Ag = A0[:, None] + nodes[None, :, None, None] * A1[:, None]
     bg = b0[:, None] + nodes[None, :, None] * b1[:, None]
     k = Ag.shape[-1]
@@ -167,6 +172,9 @@ def row_coefficients(ap, als, de, dr, qr, four=True, check=True):
             K, shift = GD * D + cqr[:, None] * N[..., 0] * N[..., 1], 1  # G D^2; H = G D^2 / p
     else:
         K, shift = np.einsum("...j,...j->...", Ag[..., 3, :], N) + bg[..., 3] * D, 0
+    if quarter:
+        sgn = -1.0 if (four and qr != 0.0) else 1.0
+        K = np.concatenate([K, sgn * np.conj(K[:, 2::-1])], axis=1)  # nodes 3, 4, 5 from 2, 1, 0
     a = np.fft.irfft(K, n=N_NODES, axis=-1)  # = Re fft(K on all nodes) / N_NODES, K Hermitian
     a = np.roll(a[:, ::-1], 1, axis=-1)
     return a[:, shift:] if shift else a
@@ -232,7 +240,7 @@ class _Rows:
 
     def roots(self, als):
         coef = row_coefficients(self.ap, np.asarray(als, float), self.de, self.dr, self.qr, self.four,
-                                check=self.z is None)
+                                check=self.z is None, even=self.z is not None and self.structure[1])
         if self.z is None:
             self.structure = row_structure(coef)
             self.big = float(np.abs(coef).max())
