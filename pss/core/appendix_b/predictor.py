@@ -458,8 +458,10 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
         p[act[g]] -= dp[g]
         a[act[g]] -= dq[g]
         size = np.abs(dp[g]) / (1 + np.abs(p[act[g]])) + np.abs(dq[g])
-        # converged, or stalled at rounding (the step no longer shrinks once below 1e-11)
-        done[act[g]] = (size < tol) | ((size < 1e-11) & (size >= last[act[g]]))
+        # converged, or stalled at rounding (the step no longer shrinks once below 1e-11), or
+        # converged with this step: below 1e-11 after contracting by 1e-3 or more, the next one
+        # would be below ~1e-18 (quadratic, or linear with ratio ~1e-7), under rounding
+        done[act[g]] = (size < tol) | ((size < 1e-11) & ((size >= last[act[g]]) | (size < 1e-3 * last[act[g]])))
         if converged and it >= 4:
             # Newton that converges contracts by orders of magnitude per step by now (the forward
             # differences make the rate linear with ratio ~1e-7); a start whose step has not shrunk
