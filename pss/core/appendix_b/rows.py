@@ -484,7 +484,10 @@ def _join(rows):
     nodes = np.flatnonzero(real.ravel())
     deg = (up[nodes] >= 0).astype(int) + (down[nodes] >= 0) + (turn[nodes] >= 0)
     lines = []
-    for start in np.concatenate([nodes[deg <= 1], nodes[deg > 1]]):
+    # the walk on plain Python lists (element-wise indexing of numpy arrays is several times slower)
+    links = list(zip(up.tolist(), down.tolist(), turn.tolist()))
+    seen = seen.tolist()
+    for start in np.concatenate([nodes[deg <= 1], nodes[deg > 1]]).tolist():
         if seen[start]:
             continue
         chain = [start]
@@ -492,7 +495,7 @@ def _join(rows):
         prev, cur, closed = -1, start, False
         while True:
             nx = -1
-            for m in (up[cur], down[cur], turn[cur]):
+            for m in links[cur]:
                 if m >= 0 and m != prev and (not seen[m] or (m == start and len(chain) > 2)):
                     nx = m
                     break
