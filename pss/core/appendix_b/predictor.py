@@ -939,20 +939,37 @@ def _crossings_many(curve: Curve, targets: np.ndarray, segments=None) -> list[li
     ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
     targets = np.asarray(targets, float)
     T, P0, A0, S = [], [], [], []
+    fold_at = {(f["line"], f["index"]) for f in curve.folds}
     for s in (range(len(curve.segments)) if segments is None else segments):
         li, idx = _seg_indices(curve, s)
         ln = curve.lines[li]
         v, p, a = ln["da"][idx], ln["p"][idx], ln["dalpha"][idx]
         if len(v) < 2:
             continue
+        ends = [(li, int(idx[0])) in fold_at, (li, int(idx[-1])) in fold_at]
         if v[-1] < v[0]:
             v, p, a = v[::-1], p[::-1], a[::-1]
+            ends = ends[::-1]
         t = np.flatnonzero((targets >= v[0]) & (targets <= v[-1]))
         if not len(t):
             continue
         j = np.clip(np.searchsorted(v, targets[t], side="right") - 1, 0, len(v) - 2)
         with np.errstate(all="ignore"):
             w = np.where(v[j + 1] != v[j], (targets[t] - v[j]) / (v[j + 1] - v[j]), 0.0)
+        # near a fold end of the segment, da - da_fold grows like the square of the distance along
+        # the curve: there the start is interpolated in u = sqrt(|da - da_fold|), about linear in
+        # that distance (linear in da it would lie too near the fold, where Newton on
+        # (H, da - target) is singular and jumps to the other branch); the fold end nearer in da
+        # to the target, where both ends are folds
+        if ends[0] or ends[1]:
+            tt = targets[t]
+            near0 = np.abs(tt - v[0]) <= np.abs(tt - v[-1])
+            use0 = ends[0] & (near0 | (not ends[1]))
+            vf = np.where(use0, v[0], v[-1])
+            with np.errstate(all="ignore"):
+                uj, uk, ut = (np.sqrt(np.abs(x - vf)) for x in (v[j], v[j + 1], tt))
+                wu = np.where(uk != uj, (ut - uj) / (uk - uj), w)
+            w = np.clip(np.where(np.isfinite(wu), wu, w), 0.0, 1.0)
         T.append(t)
         P0.append(p[j] + w * (p[j + 1] - p[j]))
         A0.append(a[j] + w * (a[j + 1] - a[j]))
