@@ -26,7 +26,7 @@ z_*: 0.01; moments: 0.1). Each call (:func:`check_case`) traces the airplane at 
 
 Run the full sweep (about 25 keys x 3 airplanes x 2 degrees x ~6 values = 900 calls at the
 default levels; ``--levels fine`` multiplies the values by 4):
-    python benchmarks/sweep_appendix_b.py [--levels ci|default|fine] [--limit N] [--seed S] [--grid N] [--out FILE.csv]
+    python benchmarks/sweep_appendix_b.py [--levels ci|default|fine] [--limit N] [--seed S] [--grid N] [--part K/N] [--out FILE.csv]
 tests/core/appendix_b/test_appendix_b_property.py runs a seeded sample of at most 60 of these calls in CI.
 """
 
@@ -274,6 +274,8 @@ def main(argv=None):
     ap_.add_argument("--grid", type=int, default=len(DA_GRID_DEG),
                      help="da values of the solution-count check per call (evenly spread over +-37 deg)")
     ap_.add_argument("--yp-sweep", action="store_true", help="only the smooth y_p sweep of nonlinear_fighter")
+    ap_.add_argument("--part", default="1/1", metavar="K/N",
+                     help="run only the K-th of N interleaved shares of the calls (for N processes)")
     a = ap_.parse_args(argv)
     if a.yp_sweep:
         for r in yp_sweep():
@@ -284,6 +286,8 @@ def main(argv=None):
     if a.limit:  # a seeded random order (a run cut short still covers every airplane and degree)
         idx = np.random.default_rng(a.seed).permutation(len(cs))[: a.limit]
         cs = [cs[i] for i in idx]
+    k, n_parts = (int(x) for x in a.part.split("/"))
+    cs = cs[k - 1::n_parts]
     rows = []
     t0 = time.time()
     for n, c in enumerate(cs):
@@ -291,7 +295,8 @@ def main(argv=None):
         rows.append(r)
         status = "ok" if not r["failures"] else "FAIL " + "; ".join(r["failures"])[:300]
         counts = f"counts equal {r.get('grid_counts_equal', 0)}/{r.get('grid_checked', 0)}"
-        print(f"{n + 1}/{len(cs)} {c} cpu {r['cpu_s']:.2f} s {counts} {status}", flush=True)
+        print(f"{n + 1}/{len(cs)} {c} cpu {r['cpu_s']:.2f} s mem {r.get('peak_mem_above_import_mb', 0):.1f} MB "
+              f"{counts} {status}", flush=True)
     cpu = np.array([r["cpu_s"] for r in rows])
     nf = sum(bool(r["failures"]) for r in rows)
     eq = sum(r.get("grid_counts_equal", 0) for r in rows)
