@@ -254,17 +254,25 @@ def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -
     """
     st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
     h = 1e-30
-    names = ("beta", "dalpha", "p", "q", "r")  # Eq. (17) order
-    # the five complex steps in one evaluation of the equations, stacked on a leading axis
-    x = {n: np.broadcast_to(st[i].astype(complex), (5,) + st[0].shape).copy()
-         for i, n in enumerate(("p", "q", "r", "dalpha", "beta"))}
+    shape = st[0].shape
+    J = np.zeros(shape + (5, 5))
+    # the four complex steps that leave alpha real in one evaluation of the equations (stacked on a
+    # leading axis; alpha, hence every derivative at alpha, is evaluated once, real), the step in
+    # alpha in a second one
+    names = ("beta", "p", "q", "r")
+    x = {n: np.broadcast_to(st[i].astype(complex), (4,) + shape).copy()
+         for i, n in enumerate(("p", "q", "r")) }
+    x["beta"] = np.broadcast_to(st[4].astype(complex), (4,) + shape).copy()
     for j, n in enumerate(names):
         x[n][j] += 1j * h
-    pd_, qd, rd, ad, bd = (np.broadcast_to(v, (5,) + st[0].shape) for v in
-                           rates5(ap, x["p"], x["q"], x["r"], x["dalpha"], x["beta"], st[5], de, dr, qr))
-    J = np.zeros(st[0].shape + (5, 5))
-    for i, v in enumerate((bd, ad, pd_, qd, rd)):  # d(row eq)/d(state n)
-        J[..., i, :] = np.moveaxis(np.imag(v) / h, 0, -1)
+    f4 = [np.broadcast_to(v, (4,) + shape) for v in
+          rates5(ap, x["p"], x["q"], x["r"], st[3], x["beta"], st[5], de, dr, qr)]
+    fa = [np.broadcast_to(v, shape) for v in
+          rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)]
+    cols = [0, 2, 3, 4]  # Eq. (17) columns of beta, p, q, r; alpha is column 1
+    for i, k in enumerate((4, 3, 0, 1, 2)):  # rows beta, alpha, p, q, r of rates5's (p, q, r, alpha, beta)
+        J[..., i, cols] = np.moveaxis(np.imag(f4[k]) / h, 0, -1)
+        J[..., i, 1] = np.imag(fa[k]) / h
     return J
 
 
@@ -429,7 +437,7 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
     ok = np.ones(len(p), bool)
     done = np.zeros(len(p), bool)
     last = np.full(len(p), np.inf)
-    for _ in range(iters):
+    for it in range(iters):
         act = np.flatnonzero(ok & ~done)
         if not len(act):
             break
@@ -450,8 +458,16 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
         p[act[g]] -= dp[g]
         a[act[g]] -= dq[g]
         size = np.abs(dp[g]) / (1 + np.abs(p[act[g]])) + np.abs(dq[g])
-        # converged, or stalled at rounding (the step no longer shrinks once below 1e-11)
-        done[act[g]] = (size < tol) | ((size < 1e-11) & (size >= last[act[g]]))
+        # converged, or stalled at rounding (the step no longer shrinks once below 1e-11), or
+        # converged with this step: below 1e-11 after contracting by 1e-3 or more, the next one
+        # would be below ~1e-18 (quadratic, or linear with ratio ~1e-7), under rounding
+        done[act[g]] = (size < tol) | ((size < 1e-11) & ((size >= last[act[g]]) | (size < 1e-3 * last[act[g]])))
+        if converged and it >= 4:
+            # Newton that converges contracts by orders of magnitude per step by now (the forward
+            # differences make the rate linear with ratio ~1e-7); a start whose step has not shrunk
+            # by half cannot meet ``tol`` within ``iters`` and is dropped now (e.g. a start at a
+            # sign change of det J or Delta_4 across a table breakpoint, where they jump)
+            ok[act[g][(size > 1e-9) & (size > 0.5 * last[act[g]])]] = False
         last[act[g]] = size
     if converged:
         ok &= done
@@ -512,7 +528,12 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
         curve.complete, curve.reason = False, budget.reason
         warnings.warn(f"{ap.name}, de = {de:.6g} rad, dr = {dr:.6g} rad, degree {degree}: {budget.reason}",
                       RuntimeWarning, stacklevel=3)
-    for pp, aa, closed, red_ in lines:
+    # every line's vertices in one batch for the checks and polishes below (split back per line after)
+    states, goods = [], []
+    if lines:
+        nv = [len(ln[0]) for ln in lines]
+        pp, aa = np.concatenate([ln[0] for ln in lines]), np.concatenate([ln[1] for ln in lines])
+        red_ = {k: np.concatenate([ln[3][k] for ln in lines]) for k in ("q", "r", "beta", "da")}
         state = dict(p=pp, dalpha=aa, q=red_["q"], r=red_["r"], beta=red_["beta"], da=red_["da"])
         # keep only vertices that solve all five equations (drops roots through poles of da)
         with np.errstate(all="ignore"):
@@ -546,8 +567,12 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
             for name, col in (("p", 0), ("q", 1), ("r", 2), ("dalpha", 3), ("beta", 4), ("da", 5)):
                 state[name] = np.array(state[name], float, copy=True)
                 state[name][lost[ok]] = X[ok, col]
-            pp, aa = state["p"], state["dalpha"]
             good[lost[ok]] = True
+        cuts = np.cumsum(nv)[:-1]
+        states = [dict(zip(state, v)) for v in zip(*(np.split(x, cuts) for x in state.values()))]
+        goods = np.split(good, cuts)
+    for ln, state, good in zip(lines, states, goods):
+        closed, pp = ln[2], state["p"]
         good &= np.abs(pp) <= pmax
         # vertices within 1e-4 rad/s of p = 0 can fail only by the 0/0 of the factor p of D (the
         # curve crosses p = 0 at the trim point): they are dropped without cutting the line
@@ -589,25 +614,29 @@ def _insert_hidden_folds(curve: Curve) -> None:
     n = [len(ln["p"]) for ln in curve.lines]
     st = {k: np.concatenate([ln[k] for ln in curve.lines]) for k in ("p", "q", "r", "dalpha", "beta", "da")}
 
-    def dets(dalpha):
+    def dets(dalpha, sel=slice(None)):
         with np.errstate(all="ignore"):
-            J = jacobian(ap, st["p"], st["q"], st["r"], dalpha, st["beta"], st["da"], de, dr, qr)
+            J = jacobian(ap, st["p"][sel], st["q"][sel], st["r"][sel], dalpha, st["beta"][sel], st["da"][sel],
+                         de, dr, qr)
             fin = np.all(np.isfinite(J), axis=(1, 2))
             d = np.full(len(J), np.nan)
             d[fin] = np.linalg.det(J[fin])
-        return d
+        return d, J
 
     # at a vertex on a table breakpoint det J jumps: each edge takes the one-sided value of its own
     # side (the derivatives of the interval below, evaluated just below the breakpoint, for an edge
     # that leaves the vertex downwards in alpha), so that a corner's jump does not cancel a fold's
     # sign change on the edge next to it
     bps = _breakpoints(ap) - ap.alpha0
-    up = dets(st["dalpha"])
+    up, Jv = dets(st["dalpha"])
+    # the exact Jacobian at every vertex is kept with its line (ln["J"]): the Hopf scan needs it too
+    for ln, Jl in zip(curve.lines, np.split(Jv, np.cumsum(n)[:-1])):
+        ln["J"] = Jl
     down = up.copy()
     on = np.isin(st["dalpha"], bps)
     if np.any(on):
         below = st["dalpha"] - 1e-12 * (1.0 + np.abs(st["dalpha"]))
-        down[on] = dets(np.where(on, below, st["dalpha"]))[on]
+        down[on] = dets(below[on], on)[0]
     cands, d0, d1 = [], [], []  # (line, k): a sign change of det J on the edge (k, k + 1)
     off = np.concatenate([[0], np.cumsum(n)[:-1]])
     for li in range(len(curve.lines)):
@@ -654,9 +683,21 @@ def _insert_hidden_folds(curve: Curve) -> None:
         ln = curve.lines[li]
         pos = np.array([k for k, _ in ins]) + 1
         cs = [c for _, c in ins]
-        vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs])
+        vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs],
+                    J=Jf[cs])
         for name, v in vals.items():
-            ln[name] = np.insert(ln[name], pos, v)
+            ln[name] = np.insert(ln[name], pos, v, axis=0)
+
+
+def _vertex_jacobians(curve: Curve, li: int) -> np.ndarray:
+    """The exact Jacobian (Eq. 17 order) at every vertex of line ``li`` (n, 5, 5): the one the trace
+    keeps with the line, else computed (a Curve built by hand)."""
+    ln = curve.lines[li]
+    if "J" not in ln or len(ln["J"]) != len(ln["p"]):
+        with np.errstate(all="ignore"):
+            ln["J"] = jacobian(curve.ap, ln["p"], ln["q"], ln["r"], ln["dalpha"], ln["beta"], ln["da"],
+                               curve.de, curve.dr, curve.qr)
+    return ln["J"]
 
 
 def _breakpoints(ap: Airplane) -> np.ndarray:
@@ -766,6 +807,8 @@ def _find_folds(curve: Curve) -> None:
             ln["p"][kk], ln["dalpha"][kk] = p, a
             for name in ("q", "r", "beta", "da"):
                 ln[name][kk] = red[name][c]
+            if "J" in ln:
+                ln["J"][kk] = J[c]
 
 
 def _segment(curve: Curve) -> None:
@@ -896,20 +939,37 @@ def _crossings_many(curve: Curve, targets: np.ndarray, segments=None) -> list[li
     ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
     targets = np.asarray(targets, float)
     T, P0, A0, S = [], [], [], []
+    fold_at = {(f["line"], f["index"]) for f in curve.folds}
     for s in (range(len(curve.segments)) if segments is None else segments):
         li, idx = _seg_indices(curve, s)
         ln = curve.lines[li]
         v, p, a = ln["da"][idx], ln["p"][idx], ln["dalpha"][idx]
         if len(v) < 2:
             continue
+        ends = [(li, int(idx[0])) in fold_at, (li, int(idx[-1])) in fold_at]
         if v[-1] < v[0]:
             v, p, a = v[::-1], p[::-1], a[::-1]
+            ends = ends[::-1]
         t = np.flatnonzero((targets >= v[0]) & (targets <= v[-1]))
         if not len(t):
             continue
         j = np.clip(np.searchsorted(v, targets[t], side="right") - 1, 0, len(v) - 2)
         with np.errstate(all="ignore"):
             w = np.where(v[j + 1] != v[j], (targets[t] - v[j]) / (v[j + 1] - v[j]), 0.0)
+        # near a fold end of the segment, da - da_fold grows like the square of the distance along
+        # the curve: there the start is interpolated in u = sqrt(|da - da_fold|), about linear in
+        # that distance (linear in da it would lie too near the fold, where Newton on
+        # (H, da - target) is singular and jumps to the other branch); the fold end nearer in da
+        # to the target, where both ends are folds
+        if ends[0] or ends[1]:
+            tt = targets[t]
+            near0 = np.abs(tt - v[0]) <= np.abs(tt - v[-1])
+            use0 = ends[0] & (near0 | (not ends[1]))
+            vf = np.where(use0, v[0], v[-1])
+            with np.errstate(all="ignore"):
+                uj, uk, ut = (np.sqrt(np.abs(x - vf)) for x in (v[j], v[j + 1], tt))
+                wu = np.where(uk != uj, (ut - uj) / (uk - uj), w)
+            w = np.clip(np.where(np.isfinite(wu), wu, w), 0.0, 1.0)
         T.append(t)
         P0.append(p[j] + w * (p[j + 1] - p[j]))
         A0.append(a[j] + w * (a[j + 1] - a[j]))
@@ -1064,17 +1124,16 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
     return BranchSetB(curve, (lo, hi), labels, pts, folds, hopf)
 
 
-def _orlando(J):
-    """Sign-faithful Delta_4 of the characteristic polynomial of each J (n, 5, 5), from the
-    eigenvalues: Orlando's formula Delta_{n-1} = (-1)^(n(n-1)/2) prod_{i<j} (l_i + l_j) (n = 5:
-    the sign factor is +1), which equals :func:`pss.core.model.stability.hurwitz_det` (.., 4) exactly in
-    exact arithmetic and is cheaper for a scan over many vertices. NaN where J is not finite."""
+def _delta4(J):
+    """Delta_4 (the fourth Hurwitz determinant of the characteristic polynomial) of each J
+    (n, 5, 5): zero where a pair of eigenvalues is +-i omega; NaN where J is not finite. From the
+    Faddeev-LeVerrier coefficients (:func:`pss.core.model.stability.charpoly`), as the Newton
+    refinement of :func:`_hopf` evaluates it: a scan over many vertices costs a tenth of one by
+    eigenvalues (Orlando's formula), and a sign change of the one function is what Newton refines."""
     ok = np.all(np.isfinite(J), axis=(-2, -1))
     out = np.full(J.shape[:-2], np.nan)
     if np.any(ok):
-        lam = np.linalg.eigvals(J[ok])
-        i, j = np.triu_indices(5, 1)
-        out[ok] = np.prod(lam[:, i] + lam[:, j], axis=1).real
+        out[ok] = hurwitz_det(charpoly(J[ok]), 4)
     return out
 
 
@@ -1108,12 +1167,10 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
         idx = idx[max(w_[0] - 1, 0):w_[-1] + 2]
         if len(idx) >= 2:
             parts.append((s, li, idx))
-    if parts:  # Delta_4 at every vertex of every part in one batch
-        st = {k: np.concatenate([curve.lines[li][k][idx] for _, li, idx in parts])
-              for k in ("p", "q", "r", "dalpha", "beta", "da")}
+    if parts:  # Delta_4 at every vertex of every part in one batch (the Jacobians kept by the trace)
+        J = np.concatenate([_vertex_jacobians(curve, li)[idx] for _, li, idx in parts])
         with np.errstate(all="ignore"):
-            J = jacobian(ap, st["p"], st["q"], st["r"], st["dalpha"], st["beta"], st["da"], de, dr, qr)
-            hs = np.split(_orlando(J), np.cumsum([len(idx) for _, _, idx in parts])[:-1])
+            hs = np.split(_delta4(J), np.cumsum([len(idx) for _, _, idx in parts])[:-1])
     for (s, li, idx), h in zip(parts, hs if parts else []):
         ln = curve.lines[li]
         j = np.flatnonzero(np.sign(h[:-1]) * np.sign(h[1:]) < 0)

@@ -133,18 +133,23 @@ def _systems(ap, als, de, dr, qr, four, check=True):
     return A0, A1, b0, b1, qr * c[0]
 
 
-def row_coefficients(ap, als, de, dr, qr, four=True, check=True):
+def row_coefficients(ap, als, de, dr, qr, four=True, check=True, even=False):
     """Coefficients (n, m) of H(S u) in u = p / S, low to high, one row per alpha in ``als``.
 
     ``four``: the 4x4 route (aileron in (B1)-(B4)); else the paper's 3x3 route (H = (B9)).
     H is reduce_pa's H up to a positive factor per row (the FFT scale and, with the q r term,
-    the division by p done on the coefficients).
+    the division by p done on the coefficients). ``even``: H is known to be even in p (the
+    structure of :func:`row_structure`, fixed by a first batch): only the nodes 0..N_NODES/4 are
+    evaluated, the others follow by symmetry (half the work).
     """
     als = np.asarray(als, float)
     A0, A1, b0, b1, cqr = _systems(ap, als, de, dr, qr, four, check)
-    # real coefficients: K(conj z) = conj K(z), so only the nodes with Im >= 0 are evaluated
+    # real coefficients: K(conj z) = conj K(z), so only the nodes with Im >= 0 are evaluated;
+    # with H even also K(-z) = s K(z) (s = -1 with the q r term, where K = p H), so only the
+    # first quarter of the circle: K(z_{5-j}) = s conj K(z_j) (z_{5-j} = -conj z_j, N_NODES = 10)
     half = N_NODES // 2 + 1
-    nodes = P_SCALE * np.exp(2j * np.pi * np.arange(half) / N_NODES)
+    quarter = even and N_NODES == 10
+    nodes = P_SCALE * np.exp(2j * np.pi * np.arange(3 if quarter else half) / N_NODES)
     Ag = A0[:, None] + nodes[None, :, None, None] * A1[:, None]
     bg = b0[:, None] + nodes[None, :, None] * b1[:, None]
     k = Ag.shape[-1]
@@ -167,6 +172,9 @@ def row_coefficients(ap, als, de, dr, qr, four=True, check=True):
             K, shift = GD * D + cqr[:, None] * N[..., 0] * N[..., 1], 1  # G D^2; H = G D^2 / p
     else:
         K, shift = np.einsum("...j,...j->...", Ag[..., 3, :], N) + bg[..., 3] * D, 0
+    if quarter:
+        sgn = -1.0 if (four and qr != 0.0) else 1.0
+        K = np.concatenate([K, sgn * np.conj(K[:, 2::-1])], axis=1)  # nodes 3, 4, 5 from 2, 1, 0
     a = np.fft.irfft(K, n=N_NODES, axis=-1)  # = Re fft(K on all nodes) / N_NODES, K Hermitian
     a = np.roll(a[:, ::-1], 1, axis=-1)
     return a[:, shift:] if shift else a
@@ -232,7 +240,7 @@ class _Rows:
 
     def roots(self, als):
         coef = row_coefficients(self.ap, np.asarray(als, float), self.de, self.dr, self.qr, self.four,
-                                check=self.z is None)
+                                check=self.z is None, even=self.z is not None and self.structure[1])
         if self.z is None:
             self.structure = row_structure(coef)
             self.big = float(np.abs(coef).max())
@@ -382,9 +390,14 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
         pt = p[e] + t * (p[e + 1] - p[e])
         zz = np.empty(len(at), complex)
         keep = np.empty(len(at), bool)
+        # one row per distinct alpha (two lines often ask for the same one: with dr = 0 every line
+        # off p = 0 has its mirror image p -> -p, whose new vertices lie on the same rows)
+        ua, inv = np.unique(at, return_inverse=True)
+        zu, realu = zip(*(rows.roots(ua[c0:c0 + CHUNK]) for c0 in range(0, len(ua), CHUNK)))
+        zu, realu = np.concatenate(zu), np.concatenate(realu)
         for c0 in range(0, len(at), CHUNK):
             sl = slice(c0, c0 + CHUNK)
-            z, real = rows.roots(at[sl])
+            z, real = zu[inv[sl]], realu[inv[sl]]
             dist = np.abs(_chart(z) - _chart(pt[sl] + 0j)[:, None])
             o = np.argsort(dist, axis=1)
             j, r = np.arange(len(o)), o[:, 0]
@@ -471,7 +484,10 @@ def _join(rows):
     nodes = np.flatnonzero(real.ravel())
     deg = (up[nodes] >= 0).astype(int) + (down[nodes] >= 0) + (turn[nodes] >= 0)
     lines = []
-    for start in np.concatenate([nodes[deg <= 1], nodes[deg > 1]]):
+    # the walk on plain Python lists (element-wise indexing of numpy arrays is several times slower)
+    links = list(zip(up.tolist(), down.tolist(), turn.tolist()))
+    seen = seen.tolist()
+    for start in np.concatenate([nodes[deg <= 1], nodes[deg > 1]]).tolist():
         if seen[start]:
             continue
         chain = [start]
@@ -479,7 +495,7 @@ def _join(rows):
         prev, cur, closed = -1, start, False
         while True:
             nx = -1
-            for m in (up[cur], down[cur], turn[cur]):
+            for m in links[cur]:
                 if m >= 0 and m != prev and (not seen[m] or (m == start and len(chain) > 2)):
                     nx = m
                     break
