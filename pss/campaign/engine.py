@@ -25,7 +25,7 @@ from typing import Sequence
 from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn,
                            TimeRemainingColumn)
 
-from .jobs import job_key, onset_steps, run_job
+from .jobs import _interned, job_key, onset_steps, reference_cycles_of, run_job
 from .store import CaseStore
 
 
@@ -172,7 +172,7 @@ def execute(jobs: Sequence[tuple[str, dict, object]], store: CaseStore, *,
         def submit(key, spec, ap):
             specs[key] = (spec, ap)
             waiters.setdefault(key, [])
-            inflight[ex.submit(run_job, (key, spec, ap))] = key
+            inflight[ex.submit(run_job, (key, spec, ap, reference_cycles_of(spec, _interned(ap))))] = key
 
         def advance(skey, value):
             gen, spec, ap = gens[skey]

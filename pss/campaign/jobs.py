@@ -38,6 +38,9 @@ from .. import simulation
 from ..core.simulate import jump
 from ..core.model.inputs import Schedule
 from ..core.simulate.onset import DEPARTING, onset_scan
+from ..core.cycles.families import reference_cycles
+from ..core.errors import NotSupported
+from ..core.interface import predictor_for
 
 JOB_FORMAT = 3  # bump when the meaning of a job or of its result changes
 #: Whose PSS states a verdict uses (:func:`judge`).
@@ -129,21 +132,65 @@ def simulate(ap, schedule, t_end: float, model: str, dt_out: float):
     return simulation.run(ap, schedule, t_end, model, dt_out)
 
 
-def judge(trajectory, schedule, window, ap, references: str = "file"):
+def judge(trajectory, schedule, window, ap, references: str = "file", cycles: tuple = ()):
     """The one verdict (:func:`pss.core.simulate.jump.verdict`) with the predictor's references.
 
     ``references`` "file": the airplane file's predictor (degree 9: the exact equilibria of the
     gravity-free model, whatever the campaign's PSS degree); "full": the full model of the JSBSim
     aircraft the file was imported from (its basic state, and its stable states as destinations; one
     predictor per airplane and process). Branch names are those of the file's diagrams, which the full
-    model's states do not lie on, so the full model's references name none."""
+    model's states do not lie on, so the full model's references name none.
+
+    ``cycles``: :class:`pss.core.cycles.families.ReferenceCycles` computed by the process that planned
+    the run (:func:`reference_cycles_of`), used for the stable periodic orbits where they cover the
+    controls (the predictor's own otherwise): the same orbits, without computing their families again."""
     if references == "full":
         # JSBSim's full model is loaded only for the runs that ask for it
         from ..jsbsim_bridge.full_model_budget import full_model_references
         from ..jsbsim_bridge.full_model_predictor import FullModelPredictor
 
         return jump.verdict(trajectory, schedule, window, full_model_references(ap, FullModelPredictor.shared(ap)))
+    if cycles:
+        return jump.verdict(trajectory, schedule, window, jump.References(ap, cycles_fn=_shipped(cycles)))
     return jump.verdict(trajectory, schedule, window, jump.References(ap))
+
+
+def _shipped(cycles: tuple):
+    """A References ``cycles_fn`` that answers from ``cycles`` where one covers the controls, else as
+    the airplane's predictor does (:meth:`~pss.core.interface.Predictor.stable_cycles`)."""
+    def fn(ap, da, de, dr, degree):
+        for rc in cycles:
+            if rc.covers(da, de, dr, degree):
+                return rc.at(ap, da)
+        try:
+            return predictor_for(ap).stable_cycles(da, de, dr, degree=degree)
+        except NotSupported:
+            return []
+    return fn
+
+
+#: The degree of the references :func:`judge` uses (:class:`pss.core.simulate.jump.References`' default).
+REFERENCE_DEGREE = 9
+
+
+def reference_cycles_of(spec: dict, ap) -> tuple:
+    """The stable-orbit references a ``sim`` spec's verdict will ask for, computed here (memoised per
+    airplane and setting, so once per campaign in the process that plans it) to go with the job to a
+    worker: one :class:`pss.core.cycles.families.ReferenceCycles` per distinct setting of its schedule.
+    Empty for the full model's references and for airplanes whose predictor has no periodic orbits."""
+    if spec.get("kind") != "sim" or spec.get("references", "file") != "file":
+        return ()
+    sched = Schedule.from_deg(spec["da_deg"], spec["de_deg"], spec["dr_deg"], spec["pulse_s"])
+    bps = sched.breakpoints()
+    da, de, dr = sched.controls(np.array([0.0, (bps[-1] if bps else 0.0) + 1.0]))
+    pred = predictor_for(ap)
+    out = []
+    for a, e, r in sorted({(float(a), float(e), float(r)) for a, e, r in zip(da, de, dr)}):
+        try:
+            out.append(reference_cycles(pred, a, e, r, REFERENCE_DEGREE))
+        except NotSupported:
+            return ()
+    return tuple(out)
 
 
 def _checked(sim, t_end: float, dt_out: float) -> tuple[object, dict]:
@@ -166,7 +213,7 @@ def _checked(sim, t_end: float, dt_out: float) -> tuple[object, dict]:
     return replace(sim, trajectory=tr), fail
 
 
-def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
+def run_simulation(spec: dict, ap, cycles: tuple = ()) -> tuple[dict, pd.DataFrame | None]:
     """Run one ``sim`` spec. Returns (result, time history or None). Never raises for a failed run.
 
     The result's verdict fields are read off :class:`pss.core.simulate.jump.Verdict`: ``jumped`` (a jump
@@ -176,7 +223,8 @@ def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
     ``bank_at_onset_deg``, ``basic_exists`` and ``note`` (the verdict's reason). A run that is
     unresolved at ``t_end_s`` is run again up to :data:`pss.core.simulate.jump.EXTEND` times as long
     (:func:`pss.core.simulate.jump.extend_until_resolved`); ``judged_to_s`` is the length of the run judged
-    and stored."""
+    and stored. ``cycles``: the verdict's stable-orbit references computed by the planning process
+    (:func:`reference_cycles_of`; empty: the predictor's own)."""
     res = {"status": "ok", "reason": "", "t_fail_s": math.nan, "jumped": None, "verdict": "",
            "onset_s": math.nan, "left_s": math.nan, "arrived": "", "destination": "",
            "branch": "", "bank_at_onset_deg": math.nan, "basic_exists": None, "note": ""}
@@ -211,7 +259,9 @@ def run_simulation(spec: dict, ap) -> tuple[dict, pd.DataFrame | None]:
         if not fail and len(sim.trajectory.t) < 2:
             return None
         refs = spec.get("references", "file")
-        # judge's four-argument form for the file's references (the form stand-ins of judge take)
+        # judge with the file's references (stand-ins of judge take its four arguments and keywords)
+        if refs == "file" and cycles:
+            return judge(sim.trajectory, sched, window, ap, cycles=cycles)
         return judge(sim.trajectory, sched, window, ap) if refs == "file" else \
             judge(sim.trajectory, sched, window, ap, refs)
 
@@ -347,9 +397,12 @@ def _interned(ap):
     return kept
 
 
-def run_job(job: tuple[str, dict, object]) -> tuple[str, dict, dict[str, pd.DataFrame]]:
-    """Worker entry point (process pool or Dask): (key, sim spec, airplane) -> (key, result, histories)."""
-    key, spec, ap = job
+def run_job(job: tuple) -> tuple[str, dict, dict[str, pd.DataFrame]]:
+    """Worker entry point (process pool or Dask): (key, sim spec, airplane[, reference cycles]) ->
+    (key, result, histories). The reference cycles (:func:`reference_cycles_of`, computed once by the
+    planning process) spare each worker computing the same families of periodic orbits again."""
+    key, spec, ap, *more = job
+    cycles = more[0] if more else ()
     ap = _interned(ap)
     t0 = time.perf_counter()
     if spec["kind"] != "sim":
@@ -359,6 +412,6 @@ def run_job(job: tuple[str, dict, object]) -> tuple[str, dict, dict[str, pd.Data
                            f"run was planned with ({spec.get('code')}): the source changed during the run, or "
                            "a Dask worker has another pss version installed. Finished cases are kept; start "
                            "the run again (with the same pss on every worker).")
-    res, df = run_simulation(spec, ap)
+    res, df = run_simulation(spec, ap, cycles)
     res["wall_s"] = time.perf_counter() - t0
     return key, res, ({} if df is None else {"case": df})

@@ -215,7 +215,7 @@ def test_onset_bisection_finds_a_planted_threshold(monkeypatch, threshold, hint)
     def sim(ap_, schedule, *a, **k):
         return planted_run(ap_, t)
 
-    def det(trajectory, schedule, window, ap_):
+    def det(trajectory, schedule, window, ap_, **kw):  # kw: the shipped reference cycles
         return planted_verdict(abs(planted_da_deg(schedule)) >= threshold)
 
     monkeypatch.setattr(jobs, "simulate", sim)

@@ -120,7 +120,7 @@ def test_engine_runs_a_scan_round_as_one_batch(tmp_path, monkeypatch):
         calls.append(planted_da_deg(schedule))
         return planted_run(ap_, t)
 
-    def det(trajectory, schedule, window, ap_):
+    def det(trajectory, schedule, window, ap_, **kw):  # kw: the shipped reference cycles
         return planted_verdict(abs(planted_da_deg(schedule)) >= 7.0)
 
     monkeypatch.setattr(jobs, "simulate", sim)

@@ -180,6 +180,19 @@ class Mesh:
         self._rows, self._cols, self._csc = _PATTERNS[key]
         self._fine = {}
 
+    def __getstate__(self) -> dict:
+        # the sparsity pattern and the sampling matrices are shared per mesh size: not pickled (an orbit
+        # handed to another process carries its widths and nodes only), rebuilt there on unpickling
+        return {k: v for k, v in self.__dict__.items() if k not in ("_rows", "_cols", "_csc", "_fine")}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._fine = {}
+        key = (self.ntst, self.ncol, self.n)
+        if key not in _PATTERNS:
+            Mesh(self.ntst, self.ncol, self.n)  # builds the pattern of this size
+        self._rows, self._cols, self._csc = _PATTERNS[key]
+
     def csc_pattern(self, closing: str) -> tuple:
         """The compressed-column pattern of the collocation Jacobian (see :meth:`System.assemble`)
         for a closing row ``closing`` ("arc": dense, "lam": one entry): (order, indices, indptr),

@@ -879,6 +879,71 @@ def stable_orbits_at(ac: AirplaneCycles, da: float, samples: int = 1) -> list:
     return out
 
 
+@dataclass
+class ReferenceCycles:
+    """The stable-orbit references of one setting for the controls da in [lo, hi] (rad), as a process
+    that computed the families hands them to another (a campaign's workers): the families of
+    :func:`reference_range` cut to the consecutive orbits whose da spans meet [lo, hi], without the
+    vector field (rebuilt from the airplane on first use), so that the other process need not compute
+    them again. :meth:`at` gives what :func:`predictor_stable_cycles` gives there, to rounding."""
+
+    de: float
+    dr: float
+    degree: int
+    span: tuple
+    lo: float
+    hi: float
+    cycles: AirplaneCycles
+
+    def covers(self, da: float, de: float, dr: float, degree: int) -> bool:
+        """Whether :meth:`at` answers for these controls (rad) and degree."""
+        return (int(degree) == self.degree and float(de) == self.de and float(dr) == self.dr
+                and self.lo <= float(da) <= self.hi and reference_range(float(da)) == self.span)
+
+    def at(self, ap: Airplane, da: float) -> list:
+        """The stable periodic orbits at ``da`` (rad): :func:`stable_orbits_at` of the cut families."""
+        if self.cycles.field is None and self.cycles.families:
+            self.cycles.field = airplane_field(ap, self.de, self.dr, self.degree)
+        return stable_orbits_at(self.cycles, da)
+
+
+def _cut(ac: AirplaneCycles, lo: float, hi: float) -> AirplaneCycles:
+    """``ac``'s families reduced to the runs of consecutive orbits whose pairs meet [lo, hi] (each run
+    a family of its own beside its Hopf point, in the original order), without the vector field."""
+    hopf, fams, seen = [], [], set()
+    for st, fam in zip(ac.hopf, ac.families):
+        if id(fam) in seen or not fam.orbits:
+            continue
+        seen.add(id(fam))
+        orbs, run = fam.orbits, []
+        for i in range(len(orbs) - 1):
+            a, b = orbs[i].lam, orbs[i + 1].lam
+            if min(a, b) <= hi and max(a, b) >= lo:
+                run = run or [i]
+                run.append(i + 1)
+                continue
+            if run:
+                hopf.append(st)
+                fams.append(Family(fam.lam_h, fam.omega_h, [orbs[j] for j in run]))
+                run = []
+        if run:
+            hopf.append(st)
+            fams.append(Family(fam.lam_h, fam.omega_h, [orbs[j] for j in run]))
+    return AirplaneCycles(hopf, fams, ac.reason, None)
+
+
+def reference_cycles(pred, da: float, de: float, dr: float, degree: int = 9,
+                     da_hi: float | None = None) -> ReferenceCycles:
+    """The references of :func:`predictor_stable_cycles` at the controls (rad), for ``da`` or, with
+    ``da_hi``, every aileron from ``da`` to ``da_hi`` that shares ``da``'s :func:`reference_range`, as
+    a :class:`ReferenceCycles` to hand to another process (the families are computed here, once, and
+    memoised as for the predictor itself; the cut keeps only the orbits around those ailerons)."""
+    span = reference_range(float(da))
+    lo, hi = sorted((float(da), float(da if da_hi is None else da_hi)))
+    ac = predictor_cycles(pred, de, dr, span, degree, REFERENCE_TIME_BUDGET_S)
+    return ReferenceCycles(float(de), float(dr), int(degree), span, lo, hi, _cut(ac, lo, hi))
+
+
 #: The jump rule's references take the families of one side up to a multiple of this (rad) past |da|.
 CYCLE_SPAN = np.radians(15.0)
 #: CPU seconds per family for the jump rule's references (every run that leaves the basic state asks
