@@ -901,10 +901,17 @@ class ReferenceCycles:
                 and self.lo <= float(da) <= self.hi and reference_range(float(da)) == self.span)
 
     def at(self, ap: Airplane, da: float) -> list:
-        """The stable periodic orbits at ``da`` (rad): :func:`stable_orbits_at` of the cut families."""
-        if self.cycles.field is None and self.cycles.families:
-            self.cycles.field = airplane_field(ap, self.de, self.dr, self.degree)
-        return stable_orbits_at(self.cycles, da)
+        """The stable periodic orbits at ``da`` (rad): :func:`stable_orbits_at` of the cut families
+        with the vector field of ``ap`` at this setting (built on first use; never pickled)."""
+        live = self.__dict__.get("_live")
+        if live is None:
+            c = self.cycles
+            field = airplane_field(ap, self.de, self.dr, self.degree) if c.families else None
+            live = self.__dict__["_live"] = AirplaneCycles(c.hopf, c.families, c.reason, field)
+        return stable_orbits_at(live, da)
+
+    def __getstate__(self) -> dict:
+        return {k: v for k, v in self.__dict__.items() if k != "_live"}
 
 
 def _cut(ac: AirplaneCycles, lo: float, hi: float) -> AirplaneCycles:
