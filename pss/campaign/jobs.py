@@ -182,7 +182,7 @@ def reference_cycles_of(spec: dict, ap) -> tuple:
         return ()
     sched = Schedule.from_deg(spec["da_deg"], spec["de_deg"], spec["dr_deg"], spec["pulse_s"])
     bps = sched.breakpoints()
-    da, de, dr = sched.controls(np.array([0.0, (bps[-1] if bps else 0.0) + 1.0]))
+    da, de, dr = jump.settings(sched, np.array([0.0, (bps[-1] if bps else 0.0) + 1.0]))  # as the verdict asks
     pred = predictor_for(ap)
     out = []
     for a, e, r in sorted({(float(a), float(e), float(r)) for a, e, r in zip(da, de, dr)}):

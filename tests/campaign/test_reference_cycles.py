@@ -26,7 +26,8 @@ def test_shipped_references_are_the_predictors_orbits():
     """Exactly equal (0.0): the cut families hold the same consecutive orbits, and the polish uses the
     same vector field rebuilt from the airplane, so the arithmetic is the same."""
     ap, refs = _shipped(6.0, pulse_s=1.0)
-    assert np.allclose([np.degrees(r.lo) for r in refs], [0.0, 6.0], rtol=0, atol=1e-12)  # the pulse's two settings
+    assert np.allclose([np.degrees(r.lo) for r in refs], [0.0, 6.0], rtol=0, atol=1e-6)  # the pulse's two settings
+    # (as the verdict asks for them: rounded to 1e-8 rad, 5.7e-7 deg)
     pred = predictor_for(load_airplane("B_xv"))  # another airplane object: its own computation
     n = 0
     for r in refs:
@@ -41,12 +42,20 @@ def test_shipped_references_are_the_predictors_orbits():
 
 
 def test_a_worker_with_shipped_references_computes_no_family(monkeypatch):
+    """The verdict of a real run asks for exactly the settings that were shipped (the references'
+    rounding of the controls included): a worker computes no family."""
+    from pss.core.model.inputs import Schedule
+    from pss.core.simulate import integrate, jump
+
     ap, refs = _shipped(6.0)
     asked = []
     monkeypatch.setattr(families, "airplane_cycles", lambda *a, **k: asked.append(a) or None)
+    sched = Schedule.from_deg(6.0, 2.0, 0.0)
+    tr = integrate.integrate(ap, sched, 10.0, "appendix_a", 0.05)
+    called = []
     fn = jobs._shipped(refs)
-    got = fn(ap, refs[0].lo, refs[0].de, refs[0].dr, jobs.REFERENCE_DEGREE)
-    assert len(got) >= 1 and not asked
+    jump.verdict(tr, sched, jump.Window(), jump.References(ap, cycles_fn=lambda *a: called.append(a) or fn(*a)))
+    assert called and not asked  # the run left the basic state and asked; nothing was computed
     assert not refs[0].covers(refs[0].lo + 1e-3, refs[0].de, refs[0].dr, jobs.REFERENCE_DEGREE)
 
 

@@ -532,14 +532,21 @@ def _name_of(ap, target: dict, de, dr, degree, reach, core=None) -> str:
     return ""
 
 
+def settings(schedule: Schedule, t: np.ndarray) -> np.ndarray:
+    """The controls (da, de, dr) (3, nt) (rad) at times ``t`` as the references are asked for them:
+    rounded to 1e-8 rad, so that controls that close share one predictor call."""
+    t = np.asarray(t, dtype=float)
+    da, de, dr = schedule.controls(t)
+    return np.round(np.stack([np.broadcast_to(da, t.shape), np.broadcast_to(de, t.shape),
+                              np.broadcast_to(dr, t.shape)]), 8)
+
+
 def _references(ap, schedule: Schedule, t: np.ndarray, degree: int, basic_fn, solve_fn, ghost: bool,
                 fold_basic_fn=None):
     """Per output time: the basic reference (3, nt) (branch I, or beyond its fold the fold state,
     or NaN), the missing mask (nt,), the setting index (nt,), and per distinct setting the
     controls and its targets (non-basic stable or attractor PSS solutions)."""
-    da, de, dr = schedule.controls(t)
-    u = np.round(np.stack([np.broadcast_to(da, t.shape), np.broadcast_to(de, t.shape),
-                           np.broadcast_to(dr, t.shape)]), 8)  # 1e-8 rad apart: one predictor call
+    u = settings(schedule, t)
     if np.all(u == u[:, :1]):  # constant controls (every step of an onset scan): no sort
         uniq, inv = u[:, :1], np.zeros(t.size, dtype=int)
     else:
