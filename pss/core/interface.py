@@ -51,8 +51,7 @@ import numpy as np
 from .model.airplane import Airplane
 from .predictor import PolynomialPredictor
 
-#: The optional capabilities a predictor may lack (:meth:`Predictor.supports`).
-CAPABILITIES = ("critical_boundary", "phillips_rates", "certify", "jacobian_eq17")
+from .capabilities import CAPABILITIES, RefusesPolynomialCapabilities  # noqa: F401  (the interface's names)
 
 
 @runtime_checkable

@@ -32,6 +32,7 @@ import numpy as np
 
 from ..core.appendix_b import predictor as appendix_b
 from ..core.polynomial import solutions as core_solutions
+from ..core.capabilities import RefusesPolynomialCapabilities
 from ..core.errors import NotSupported
 from ..core.labels import label_points
 from ..core.model.stability import DEFAULT_ATTRACTOR_GROWTH, classify
@@ -253,7 +254,7 @@ class CriticalControls(Mapping):
         return pd.DataFrame([self.to_dict()])
 
 
-class FullModelPredictor:
+class FullModelPredictor(RefusesPolynomialCapabilities):
     """PSS predictor of a JSBSim aircraft from JSBSim's own forces and moments (see the module docstring).
 
     A :class:`pss.core.interface.Predictor`: ``solve`` returns a :class:`Solutions` (a
@@ -577,12 +578,6 @@ class FullModelPredictor:
         """Only the degree asked for: the full model has no polynomial whose degree would add branches."""
         return (degree,)
 
-    @staticmethod
-    def supports(capability: str) -> bool:
-        """None of the predictor interface's optional capabilities (critical boundary, Phillips' rates,
-        certificate, Eq. (17) Jacobian) is provided by the full model."""
-        return False
-
     def _refuse(self, what: str) -> NotSupported:
         return NotSupported(f"{self!r}: {what} needs the polynomial structure of linear aerodynamics "
                             "(Eqs. 11, 15-16); the full model has none")
@@ -596,18 +591,6 @@ class FullModelPredictor:
     def stable_cycles(self, da: float, de: float, dr: float = 0.0, *, degree: int = 5) -> list:
         """Not provided yet (see :meth:`cycles`)."""
         return self.cycles(de, dr, (da, da), degree=degree)
-
-    def critical_boundary(self, de_range, dr: float = 0.0, da_range=(-math.pi / 2, math.pi / 2), n: int = 4001):
-        """Not provided (see :meth:`supports`)."""
-        raise self._refuse("the critical boundary")
-
-    def phillips_rates(self):
-        """Not provided (see :meth:`supports`)."""
-        raise self._refuse("Phillips' critical rates (Eq. 11)")
-
-    def certify(self, *args, **kw):
-        """Not provided (see :meth:`supports`)."""
-        raise self._refuse("certify")
 
     def critical_controls(self, de: float, dr: float = 0.0, da_range=(-math.radians(45.0), math.radians(45.0)), *,
                           degree: int = 5, growth: float = DEFAULT_ATTRACTOR_GROWTH,

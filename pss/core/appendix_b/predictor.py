@@ -84,6 +84,7 @@ from ..polynomial.bifurcations import hopf_table
 from ..cycles.families import AirplaneCycles, hopf_controls, predictor_cycles, predictor_stable_cycles
 from ..polynomial.curve import _check_degree
 from ..polynomial.folds import FOLD_EIG_TOL
+from ..capabilities import RefusesPolynomialCapabilities
 from ..errors import NotSupported
 from ..labels import LABEL_DA, label_points
 from ..polynomial.roots import fujiwara_bound
@@ -1350,7 +1351,7 @@ def _labels(ap: Airplane, de: float, dr: float, degree: int) -> dict:
     return branches(ap, de, dr, (-LABEL_DA, LABEL_DA), degree).labels
 
 
-class AppendixBPredictor:
+class AppendixBPredictor(RefusesPolynomialCapabilities):
     """The :class:`pss.core.interface.Predictor` of an airplane with alpha-dependent derivatives.
 
     Wraps this module's functions (radians, rad/s). ``degree`` 9 includes the q r term of (B5), 5
@@ -1370,10 +1371,6 @@ class AppendixBPredictor:
 
     def __repr__(self) -> str:
         return f"AppendixBPredictor({self.airplane.name!r})"
-
-    def supports(self, capability: str) -> bool:
-        """None of the optional capabilities (they need the polynomial structure of Eqs. 15-16)."""
-        return False
 
     def _refuse(self, what: str) -> NotSupported:
         ap = self.airplane
@@ -1432,14 +1429,3 @@ class AppendixBPredictor:
         """Only the degree asked for: there is no Q whose roots would add branches."""
         return (degree,)
 
-    def critical_boundary(self, de_range, dr: float = 0.0, da_range=(-math.pi / 2, math.pi / 2), n: int = 4001):
-        """Not provided: the boundary is explicit in p only for the fifth-degree polynomial."""
-        raise self._refuse("critical_boundary")
-
-    def phillips_rates(self):
-        """Not provided: Q (Eq. 11) needs constant derivatives (see ``trim_linear``)."""
-        raise self._refuse("Phillips' critical rates (Eq. 11)")
-
-    def certify(self, *args, **kw):
-        """Not provided: the proof needs the polynomial structure of Eqs. (15)-(16)."""
-        raise self._refuse("certify (the proof needs the polynomial structure of Eqs. 15-16)")
