@@ -279,7 +279,8 @@ def full_model_references(ap, pr: FullModelPredictor) -> jump.References:
     pss.core.simulate.jump.References
     """
     return jump.References(ap, basic_fn=lambda ap_, da, de, dr, degree: pr.basic_state(da, de, dr),
-                           solve_fn=lambda ap_, da, de, dr, degree: pr.solve(da, de, dr), name_branches=False)
+                           solve_fn=lambda ap_, da, de, dr, degree: pr.solve(da, de, dr), name_branches=False,
+                           fold_key=("full model", pr))
 
 
 class NativeRuns:

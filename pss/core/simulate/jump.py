@@ -219,11 +219,15 @@ class References:
         the gravity-free equations at the controls (states along each); default the predictor's
         :meth:`~pss.core.interface.Predictor.stable_cycles` when the predictor answers ``solve``
         (none with stand-ins for both ``basic_fn`` and ``solve_fn``); ``cycles=False``: none.
+    fold_key : hashable naming what ``basic_fn`` computes, for the memo of fold states (one per
+        airplane, setting and side): default the function object itself (or, for the predictor's own
+        basic states, the predictor); give one (e.g. the predictor object a lambda wraps) so that the
+        references of many runs share it.
     """
 
     def __init__(self, ap: Airplane | None, degree: int = 9, *, basic_fn: Callable | None = None,
                  solve_fn: Callable | None = None, name_branches: bool = True,
-                 cycles_fn: Callable | None = None, cycles: bool = True):
+                 cycles_fn: Callable | None = None, cycles: bool = True, fold_key=None):
         self.airplane = ap
         self.degree = degree
         self.name_branches = name_branches
@@ -257,6 +261,11 @@ class References:
         else:
             self.basic_fn = self.fold_fn = basic_fn
         self.solve_fn = solve_fn
+        # what the fold bisection's basic states are, for the memo of fold states: the airplane's own
+        # predictor (a function of the airplane alone), or the stated key, or the function object
+        # itself (held by the memo's key, so that its id cannot be reused by another function)
+        self.fold_key = fold_key if fold_key is not None else (
+            "predictor" if self.fold_fn is not basic_fn else self.fold_fn)
 
     @property
     def alpha0(self) -> float:
@@ -542,7 +551,7 @@ def settings(schedule: Schedule, t: np.ndarray) -> np.ndarray:
 
 
 def _references(ap, schedule: Schedule, t: np.ndarray, degree: int, basic_fn, solve_fn, ghost: bool,
-                fold_basic_fn=None):
+                fold_basic_fn=None, fold_key=None):
     """Per output time: the basic reference (3, nt) (branch I, or beyond its fold the fold state,
     or NaN), the missing mask (nt,), the setting index (nt,), and per distinct setting the
     controls and its targets (non-basic stable or attractor PSS solutions)."""
@@ -563,7 +572,8 @@ def _references(ap, schedule: Schedule, t: np.ndarray, degree: int, basic_fn, so
             miss[k] = True
             if ghost:
                 fb = fold_basic_fn or basic_fn
-                key = (id(ap), round(e, 10), round(r, 10), degree, math.copysign(1.0, a), id(fb))
+                key = (id(ap), round(e, 10), round(r, 10), degree, math.copysign(1.0, a),
+                       fb if fold_key is None else fold_key)  # an object, not its id: never reused
                 x = _cached(_FOLD_CACHE, key, ap, lambda: fold_state(ap, a, e, r, degree, fb))
         if x is not None:
             refs[:, k] = (x[0], x[3], x[4])
@@ -686,7 +696,8 @@ def verdict(trajectory, schedule: Schedule, window: Window, references: Referenc
     stretches = [(a, min(b, n_ok)) for a, b in _stretches(schedule, t) if a < n_ok]
 
     ref, missing, inv, uniq, miss_u, targets = _references(ap, schedule, t, degree, references.basic_fn,
-                                                          solve_fn, rule.fold_ghost, references.fold_fn)
+                                                          solve_fn, rule.fold_ghost, references.fold_fn,
+                                                          getattr(references, "fold_key", None))
     s = x[[0, 3, 4]].copy()
     s[:, n_ok:] = np.nan
     m = np.full_like(s, np.nan)
