@@ -201,15 +201,25 @@ def case_outcome(res: dict) -> str:
     return "no_verdict" if j is None else ("jump" if bool(j) else "no_jump")
 
 
+#: A branch-table row whose largest real part is within this (1/s) of zero is a fold's own end point
+#: (its zero eigenvalue comes out as +-1e-15 by rounding), not a loss of the attractor.
+FOLD_END_EIG = 1e-9
+
+
 def basic_loss_da_deg(branches: pd.DataFrame | None, side: int) -> float:
     """The first aileron (signed like ``side``, deg) at which the basic branch I stops being an
     attractor, from the sampled branch table (rows of branch ``I`` with ``attractor``); NaN when it stays
-    one over the whole table, or without a table. To the table's sampling step, not refined."""
+    one over the whole table, or without a table. To the table's sampling step, not refined. The row at a
+    fold itself (largest real part within :data:`FOLD_END_EIG` of zero) is the fold, its own candidate,
+    and does not count: its sign is rounding's."""
     if branches is None or not len(branches) or "attractor" not in branches:
         return math.nan
     sel = branches["basic"].astype(bool) if "basic" in branches else branches["branch"].astype(str) == "I"
     b = branches[sel & (branches["da_deg"] * side >= 0)]
-    lost = b[~b["attractor"].astype(bool)]
+    lost = ~b["attractor"].astype(bool)
+    if "max_real_eig" in b:
+        lost &= ~(b["max_real_eig"].abs() <= FOLD_END_EIG)
+    lost = b[lost]
     if not len(lost):
         return math.nan
     return float(side * (lost["da_deg"] * side).min())

@@ -67,6 +67,13 @@ def test_band_width_and_basic_loss():
     assert basic_loss_da_deg(b, -1) == -2.0
     assert math.isnan(basic_loss_da_deg(b[b["da_deg"] < 2.0].iloc[1:], +1))
     assert math.isnan(basic_loss_da_deg(None, +1))
+    # the row at a fold: its zero eigenvalue is +-1e-15 by rounding, the fold is its own candidate (the
+    # f15 import's basic fold at 51.7522 deg flipped between runs on this sign)
+    f = pd.DataFrame({"branch": ["I"] * 3, "basic": [True] * 3, "da_deg": [51.0, 51.75, 51.7522],
+                      "attractor": [True, True, False], "max_real_eig": [-0.25, -7e-3, 1.9e-15]})
+    assert math.isnan(basic_loss_da_deg(f, +1))
+    f.loc[2, "max_real_eig"] = 2e-3  # a real loss of stability at that sample still counts
+    assert basic_loss_da_deg(f, +1) == 51.7522
 
 
 def test_outcome_words_say_one_thing():
