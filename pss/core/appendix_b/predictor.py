@@ -463,12 +463,19 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
         # converged with this step: below 1e-11 after contracting by 1e-3 or more, the next one
         # would be below ~1e-18 (quadratic, or linear with ratio ~1e-7), under rounding
         done[act[g]] = (size < tol) | ((size < 1e-11) & ((size >= last[act[g]]) | (size < 1e-3 * last[act[g]])))
-        if converged and it >= 4:
+        if it >= 4:
             # Newton that converges contracts by orders of magnitude per step by now (the forward
             # differences make the rate linear with ratio ~1e-7); a start whose step has not shrunk
-            # by half cannot meet ``tol`` within ``iters`` and is dropped now (e.g. a start at a
-            # sign change of det J or Delta_4 across a table breakpoint, where they jump)
-            ok[act[g][(size > 1e-9) & (size > 0.5 * last[act[g]])]] = False
+            # by half cannot meet ``tol`` within ``iters`` (e.g. a start at a sign change of det J
+            # or Delta_4 across a table breakpoint, where they jump, and Newton oscillates between
+            # the two sides; or a crossing next to p = 0, where the reduction's 1/p loss of digits
+            # leaves steps of rounding noise): with ``converged`` it is dropped now, else it stops
+            # where it is (the callers verify the point, or polish it on the five equations)
+            stuck = act[g][(size > 1e-9) & (size > 0.5 * last[act[g]])]
+            if converged:
+                ok[stuck] = False
+            else:
+                done[stuck] = True
         last[act[g]] = size
     if converged:
         ok &= done
