@@ -406,16 +406,23 @@ class Curve:
     segments: list = field(default_factory=list)
     folds: list = field(default_factory=list)
     corners: list = field(default_factory=list)
-    basic_segment: int | None = None
     #: False where the tracer's work budget (:class:`pss.core.appendix_b.rows.Budget`) was reached
     #: (the curve is then coarser than asked and may miss a branch), or a row of constant alpha
     #: lies wholly on the solution set (not traced); ``reason`` says which.
     complete: bool = True
     reason: str = ""
+    #: The solutions at da = 0 (:func:`_crossings_many`'s list), once computed (:func:`_zero_crossings`).
+    zero: list | None = field(default=None, repr=False, compare=False)
 
     @property
     def qr(self) -> float:
         return qr_factor(self.degree)
+
+    @property
+    def basic_segment(self) -> int | None:
+        """The segment through the solution of smallest |p| at da = 0 (None if there is none)."""
+        sol0 = _zero_crossings(self)
+        return min(sol0, key=lambda s: abs(s["x"][0]))["segment"] if sol0 else None
 
     @property
     def fold_links(self) -> list:
@@ -692,7 +699,8 @@ def _insert_hidden_folds(curve: Curve) -> None:
         pos = np.array([k for k, _ in ins]) + 1
         cs = [c for _, c in ins]
         vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs],
-                    J=Jf[cs])
+                    J=Jf[cs], verified=np.ones(len(cs), bool))
+        ln.setdefault("verified", np.zeros(len(ln["p"]), bool))
         for name, v in vals.items():
             ln[name] = np.insert(ln[name], pos, v, axis=0)
 
@@ -762,7 +770,13 @@ def _find_folds(curve: Curve) -> None:
         return
     P0 = np.array([curve.lines[li]["p"][k] for li, k in cands])
     A0 = np.array([curve.lines[li]["dalpha"][k] for li, k in cands])
-    P, A, OK = _newton2v(_fold_fun(ap, de, dr, qr), P0, A0)
+    # a candidate that is a fold inserted by _insert_hidden_folds is refined and verified already
+    # (Newton converged there, zero eigenvalue, inside its edge): it is taken as it is, and the
+    # checks below pass it unchanged; the others are refined by Newton from the extremal vertex
+    done = np.array([bool(curve.lines[li].get("verified", np.zeros(k + 1, bool))[k]) for li, k in cands])
+    P, A, OK = P0.copy(), A0.copy(), np.ones(len(cands), bool)
+    if not done.all():
+        P[~done], A[~done], OK[~done] = _newton2v(_fold_fun(ap, de, dr, qr), P0[~done], A0[~done])
     red, J = _state_jac(ap, de, dr, qr, P, A)
     fin = np.all(np.isfinite(J), axis=(-2, -1))
     lam = np.full((len(P), 5), np.inf)
@@ -839,11 +853,8 @@ def _segment(curve: Curve) -> None:
             curve.segments.append((li, a, b + 1))
     for f in curve.folds + curve.corners:
         f["seg_a"], f["seg_b"] = _segments_at(curve, f["line"], f["index"])
-    # basic segment: the one through the solution of smallest |p| at da = 0
-    sol0 = _crossings(curve, 0.0)
-    if sol0:
-        best = min(sol0, key=lambda s: abs(s["x"][0]))
-        curve.basic_segment = best["segment"]
+    # the basic segment (the one through the solution of smallest |p| at da = 0) is found when first
+    # asked for (Curve.basic_segment), with the crossings its caller computes anyway where it can
 
 
 def _seg_indices(curve, s):
@@ -867,7 +878,27 @@ def _segments_at(curve, li, k):
 
 def _crossings(curve: Curve, target: float, segments=None) -> list[dict]:
     """Every solution at da = target on the traced curve (or on ``segments``), refined and polished."""
+    if float(target) == 0.0 and segments is None:
+        return _zero_crossings(curve)
     return _crossings_many(curve, np.array([float(target)]), segments)[0]
+
+
+def _zero_crossings(curve: Curve) -> list[dict]:
+    """The solutions at da = 0 on the whole curve, computed once and kept with it (``Curve.zero``)."""
+    if curve.zero is None:
+        curve.zero = _crossings_many(curve, np.zeros(1))[0]
+    return curve.zero
+
+
+def _crossings_and_zero(curve: Curve, targets) -> list[list[dict]]:
+    """:func:`_crossings_many` at ``targets`` on the whole curve, with the solutions at da = 0 found in
+    the same batch where the curve has not got them yet (one Newton pass instead of two)."""
+    targets = np.asarray(targets, float)
+    if curve.zero is not None:
+        return _crossings_many(curve, targets)
+    out = _crossings_many(curve, np.append(targets, 0.0))
+    curve.zero = out[-1]
+    return out[:-1]
 
 
 def _scaled_residuals(ap, X, da, de, dr, qr):
@@ -1091,7 +1122,7 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
                              ("beta", red["beta"][i]), ("da", f["da"])):
                     cols[k].append(np.array([v]))
     # the exact solutions at the ends of the range, as the core gives them
-    for target, sols in zip((lo, hi), _crossings_many(curve, np.array([lo, hi], float))):
+    for target, sols in zip((lo, hi), _crossings_and_zero(curve, [lo, hi])):
         for s_ in sols:
             x = s_["x"]
             cols["segment"].append(np.array([s_["segment"]]))
@@ -1328,8 +1359,9 @@ def solve_grid(ap: Airplane, da, de, dr: float = 0.0, degree: int = 9,
     cols = {k: [] for k in ("i_da", "i_de", "x", "basic")}
     for k, de_k in enumerate(de):
         curve = trace(ap, float(de_k), dr, degree, da_max=dmax)
+        at = _crossings_and_zero(curve, da)  # the basic segment's da = 0 crossings in the same batch
         basic = curve.basic_segment if curve.basic_segment is not None else -99
-        for i, sols in enumerate(_crossings_many(curve, da)):
+        for i, sols in enumerate(at):
             for s in sols:
                 cols["i_da"].append(i)
                 cols["i_de"].append(k)
