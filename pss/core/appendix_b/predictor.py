@@ -915,6 +915,7 @@ def _polish_many(ap, X, da, de, dr, qr, iters=8):
     perm = [2, 3, 4, 1, 0]  # Eq. (17) order (beta, alpha, p, q, r) -> (p, q, r, dalpha, beta)
     X = np.array(X, float)
     act = np.all(np.isfinite(X), axis=1)
+    last = np.full(len(X), np.inf)
     for _ in range(iters):
         i = np.flatnonzero(act)
         if not len(i):
@@ -930,9 +931,22 @@ def _polish_many(ap, X, da, de, dr, qr, iters=8):
             step[okJ] = np.linalg.solve(J[okJ], f[okJ][:, :, None])[:, :, 0]
         okS = okJ & np.all(np.isfinite(step), axis=1)
         X[i[okS]] = x[okS] - step[okS]
-        small = np.max(np.abs(step), axis=1) < 1e-15 * (1 + np.max(np.abs(X[i]), axis=1))
+        small, last[i] = _polished(step, X[i], last[i])
         act[i[~okS | small]] = False
     return X
+
+
+def _polished(step, X, last):
+    """(done, size) of Newton steps on the five equations with their exact Jacobian, per point:
+    done where the step is below 1e-15 relative (to 1 + |x|), or below 1e-11 and no smaller than the
+    one before (stalled: Newton converges quadratically, so steps that stop shrinking are rounding
+    noise, and polishing on only moves the point by rounding). A point converging to a state near
+    zero (the trim point) keeps shrinking its steps and is polished to 1e-15 as before: its scaled
+    residual is measured against an absolute floor of 1e-13 (:func:`scaled_residual`)."""
+    size = np.max(np.abs(step), axis=1) / (1 + np.max(np.abs(X), axis=1))
+    with np.errstate(invalid="ignore"):
+        done = (size < 1e-15) | ((size < 1e-11) & (size >= last))
+    return done, size
 
 
 def _polish_on_rows(ap, X, de, dr, qr, iters=8):
@@ -942,6 +956,7 @@ def _polish_on_rows(ap, X, de, dr, qr, iters=8):
     act = np.all(np.isfinite(X), axis=1)
     free = [0, 1, 2, 4, 5]  # p, q, r, beta, da
     h = 1e-30
+    last = np.full(len(X), np.inf)
     for _ in range(iters):
         i = np.flatnonzero(act)
         if not len(i):
@@ -962,7 +977,7 @@ def _polish_on_rows(ap, X, de, dr, qr, iters=8):
             step[okJ] = np.linalg.solve(J[okJ], f[okJ][:, :, None])[:, :, 0]
         okS = okJ & np.all(np.isfinite(step), axis=1)
         X[np.ix_(i[okS], free)] = x[okS][:, free] - step[okS]
-        small = np.max(np.abs(step), axis=1) < 1e-15 * (1 + np.max(np.abs(X[i]), axis=1))
+        small, last[i] = _polished(step, X[i], last[i])
         act[i[~okS | small]] = False
     return X
 
