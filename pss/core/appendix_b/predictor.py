@@ -432,7 +432,7 @@ class Curve:
         return [(f["da"], f["seg_a"], f["seg_b"]) for f in self.folds + self.corners if f["seg_b"] >= 0]
 
 
-def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False):
+def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False, patience=4):
     """Newton on a 2-vector function of (p, dalpha) with a forward-difference Jacobian, for many
     starts at once: ``fun(P, A)`` maps arrays to a (2, n) array (``fun(P, A, I)`` with
     ``with_index``: I the index of the start each entry belongs to).
@@ -440,6 +440,8 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
     Returns (p, a, ok); ok is False where a step was non-finite or larger than 0.5 rad/s in p or
     0.2 rad in dalpha (Newton left the neighbourhood of its start), and with ``converged`` also
     where it had not converged (to ``tol``, or stalled at rounding) within ``iters`` steps.
+    From step ``patience`` on, a start whose step has not halved stops (is dropped, with
+    ``converged``): below.
     """
     p, a = np.array(p, float).ravel(), np.array(a, float).ravel()
     ok = np.ones(len(p), bool)
@@ -470,7 +472,7 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
         # converged with this step: below 1e-11 after contracting by 1e-3 or more, the next one
         # would be below ~1e-18 (quadratic, or linear with ratio ~1e-7), under rounding
         done[act[g]] = (size < tol) | ((size < 1e-11) & ((size >= last[act[g]]) | (size < 1e-3 * last[act[g]])))
-        if it >= 4:
+        if it >= patience:
             # Newton that converges contracts by orders of magnitude per step by now (the forward
             # differences make the rate linear with ratio ~1e-7); a start whose step has not shrunk
             # by half cannot meet ``tol`` within ``iters`` (e.g. a start at a sign change of det J
@@ -776,7 +778,11 @@ def _find_folds(curve: Curve) -> None:
     done = np.array([bool(curve.lines[li].get("verified", np.zeros(k + 1, bool))[k]) for li, k in cands])
     P, A, OK = P0.copy(), A0.copy(), np.ones(len(cands), bool)
     if not done.all():
-        P[~done], A[~done], OK[~done] = _newton2v(_fold_fun(ap, de, dr, qr), P0[~done], A0[~done])
+        # the candidates left are mostly corners (a table breakpoint on the arc: det J jumps and
+        # Newton oscillates across it from its first step); a fold converges from its extremal
+        # vertex by orders of magnitude per step, so a start not halving its step by the third
+        # stops there (it is then verified, or not, as any other)
+        P[~done], A[~done], OK[~done] = _newton2v(_fold_fun(ap, de, dr, qr), P0[~done], A0[~done], patience=2)
     red, J = _state_jac(ap, de, dr, qr, P, A)
     fin = np.all(np.isfinite(J), axis=(-2, -1))
     lam = np.full((len(P), 5), np.inf)
@@ -1038,7 +1044,9 @@ def _crossings_many(curve: Curve, targets: np.ndarray, segments=None) -> list[li
         red = reduce_pa(ap, p, a, de, dr, qr)
         return np.array([red["H"], red["da"] - tg[i]])
 
-    P, A, ok = _newton2v(g, P0, A0, iters=12, tol=1e-13, with_index=True)  # polish finishes
+    # polish finishes: a start that stops halving its step (from the third; e.g. next to p = 0,
+    # where the reduction loses digits like 1/p) is handed to it as it is
+    P, A, ok = _newton2v(g, P0, A0, iters=12, tol=1e-13, with_index=True, patience=2)
     P, A = np.where(ok, P, P0), np.where(ok, A, A0)
     red = reduce_pa(ap, P, A, de, dr, qr)
     X = np.column_stack([P, red["q"], red["r"], A, red["beta"]])
