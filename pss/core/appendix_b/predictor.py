@@ -646,14 +646,16 @@ def _insert_hidden_folds(curve: Curve) -> None:
     # sign change on the edge next to it
     bps = _breakpoints(ap) - ap.alpha0
     up, Jv = dets(st["dalpha"])
-    # the exact Jacobian at every vertex is kept with its line (ln["J"]): the Hopf scan needs it too
-    for ln, Jl in zip(curve.lines, np.split(Jv, np.cumsum(n)[:-1])):
-        ln["J"] = Jl
     down = up.copy()
+    Jb = Jv.copy()
     on = np.isin(st["dalpha"], bps)
     if np.any(on):
         below = st["dalpha"] - 1e-12 * (1.0 + np.abs(st["dalpha"]))
-        down[on] = dets(below[on], on)[0]
+        down[on], Jb[on] = dets(below[on], on)
+    # the exact Jacobian at every vertex is kept with its line (ln["J"]), and its one-sided value
+    # below a table breakpoint (ln["J_below"], = J elsewhere): the Hopf scan needs them too
+    for ln, Jl, Jbl in zip(curve.lines, np.split(Jv, np.cumsum(n)[:-1]), np.split(Jb, np.cumsum(n)[:-1])):
+        ln["J"], ln["J_below"] = Jl, Jbl
     cands, d0, d1 = [], [], []  # (line, k): a sign change of det J on the edge (k, k + 1)
     off = np.concatenate([[0], np.cumsum(n)[:-1]])
     for li in range(len(curve.lines)):
@@ -701,20 +703,24 @@ def _insert_hidden_folds(curve: Curve) -> None:
         pos = np.array([k for k, _ in ins]) + 1
         cs = [c for _, c in ins]
         vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs],
-                    J=Jf[cs], verified=np.ones(len(cs), bool))
+                    J=Jf[cs], J_below=Jf[cs], verified=np.ones(len(cs), bool))
         ln.setdefault("verified", np.zeros(len(ln["p"]), bool))
         for name, v in vals.items():
             ln[name] = np.insert(ln[name], pos, v, axis=0)
 
 
-def _vertex_jacobians(curve: Curve, li: int) -> np.ndarray:
+def _vertex_jacobians(curve: Curve, li: int, below: bool = False) -> np.ndarray:
     """The exact Jacobian (Eq. 17 order) at every vertex of line ``li`` (n, 5, 5): the one the trace
-    keeps with the line, else computed (a Curve built by hand)."""
+    keeps with the line, else computed (a Curve built by hand). ``below``: at a vertex on a table
+    breakpoint, the one-sided Jacobian of the interval below it (the trace's ``J_below``; the
+    Jacobian itself elsewhere, and where the trace did not keep it)."""
     ln = curve.lines[li]
     if "J" not in ln or len(ln["J"]) != len(ln["p"]):
         with np.errstate(all="ignore"):
             ln["J"] = jacobian(curve.ap, ln["p"], ln["q"], ln["r"], ln["dalpha"], ln["beta"], ln["da"],
                                curve.de, curve.dr, curve.qr)
+    if below and "J_below" in ln and len(ln["J_below"]) == len(ln["p"]):
+        return ln["J_below"]
     return ln["J"]
 
 
@@ -837,6 +843,8 @@ def _find_folds(curve: Curve) -> None:
                 ln[name][kk] = red[name][c]
             if "J" in ln:
                 ln["J"][kk] = J[c]
+            if "J_below" in ln:
+                ln["J_below"][kk] = J[c]
 
 
 def _segment(curve: Curve) -> None:
@@ -1231,13 +1239,45 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
             parts.append((s, li, idx))
     if parts:  # Delta_4 at every vertex of every part in one batch (the Jacobians kept by the trace)
         J = np.concatenate([_vertex_jacobians(curve, li)[idx] for _, li, idx in parts])
+        Jb = np.concatenate([_vertex_jacobians(curve, li, below=True)[idx] for _, li, idx in parts])
+        # at a vertex on a table breakpoint Delta_4 jumps (as det J does): each edge takes the
+        # one-sided value of its own side (an edge leaving the vertex downwards in alpha, the
+        # interval below), so that the jump is no sign change of an edge (no Hopf point there)
+        jump = np.flatnonzero(np.any(Jb != J, axis=(1, 2)))
         with np.errstate(all="ignore"):
-            hs = np.split(_delta4(J), np.cumsum([len(idx) for _, _, idx in parts])[:-1])
-    for (s, li, idx), h in zip(parts, hs if parts else []):
+            h_up = _delta4(J)
+            h_dn = h_up.copy()
+            if len(jump):
+                h_dn[jump] = _delta4(Jb[jump])
+        cuts = np.cumsum([len(idx) for _, _, idx in parts])[:-1]
+        hs = list(zip(np.split(h_up, cuts), np.split(h_dn, cuts)))
+    for (s, li, idx), (hu, hd) in zip(parts, hs if parts else []):
         ln = curve.lines[li]
-        j = np.flatnonzero(np.sign(h[:-1]) * np.sign(h[1:]) < 0)
+        rising = ln["dalpha"][idx[1:]] >= ln["dalpha"][idx[:-1]]
+        h0, h1 = np.where(rising, hu[:-1], hd[:-1]), np.where(rising, hd[1:], hu[1:])
+        j = np.flatnonzero(np.sign(h0) * np.sign(h1) < 0)
+        if len(j):
+            # Delta_4 is proportional to the product of the sums of pairs of eigenvalues (Orlando), so
+            # it also vanishes where two of them add to zero off the axis (two complex pairs
+            # a +- ib and -a +- ib, or a real pair +-mu): no Hopf point. At a Hopf point a pair
+            # crosses the axis, so the number of eigenvalues with a positive real part differs
+            # between the edge's ends (by 2, or by 1 or 3 with a fold on the edge too); an edge
+            # where it does not is not refined (were a Hopf point on it, a second zero of Delta_4
+            # on the same edge would cancel its sign change)
+            Jl, Jb_ = _vertex_jacobians(curve, li), _vertex_jacobians(curve, li, below=True)
+            ja, jb = idx[j], idx[j + 1]
+            Ja = np.where(rising[j][:, None, None], Jl[ja], Jb_[ja])
+            Jz = np.where(rising[j][:, None, None], Jb_[jb], Jl[jb])
+            with np.errstate(all="ignore"):
+                fin = np.all(np.isfinite(Ja), axis=(1, 2)) & np.all(np.isfinite(Jz), axis=(1, 2))
+                n_a = np.full(len(j), -1)
+                n_z = np.full(len(j), -1)
+                if np.any(fin):
+                    n_a[fin] = np.sum(np.linalg.eigvals(Ja[fin]).real > 0, axis=1)
+                    n_z[fin] = np.sum(np.linalg.eigvals(Jz[fin]).real > 0, axis=1)
+            j = j[~fin | (n_a != n_z)]
         i0, i1 = idx[j], idx[j + 1]
-        w = h[j] / (h[j] - h[j + 1])
+        w = h0[j] / (h0[j] - h1[j])
         P0.append(ln["p"][i0] + w * (ln["p"][i1] - ln["p"][i0]))
         A0.append(ln["dalpha"][i0] + w * (ln["dalpha"][i1] - ln["dalpha"][i0]))
         S.append(np.full(len(j), s))
