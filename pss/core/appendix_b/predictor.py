@@ -413,6 +413,10 @@ class Curve:
     reason: str = ""
     #: The solutions at da = 0 (:func:`_crossings_many`'s list), once computed (:func:`_zero_crossings`).
     zero: list | None = field(default=None, repr=False, compare=False)
+    #: Newton results (p, dalpha, ok) from the extremal vertices of da, by (line, vertex index before
+    #: the hidden folds were inserted): computed in :func:`_insert_hidden_folds`'s batch, used and
+    #: emptied by :func:`_find_folds`.
+    fold_newton: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def qr(self) -> float:
@@ -441,14 +445,19 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False,
     0.2 rad in dalpha (Newton left the neighbourhood of its start), and with ``converged`` also
     where it had not converged (to ``tol``, or stalled at rounding) within ``iters`` steps.
     From step ``patience`` on, a start whose step has not halved stops (is dropped, with
-    ``converged``): below.
+    ``converged``): below. ``iters``, ``converged`` and ``patience`` may be arrays, one value per
+    start (starts of different searches share one batch; each start's arithmetic is its own).
     """
     p, a = np.array(p, float).ravel(), np.array(a, float).ravel()
-    ok = np.ones(len(p), bool)
-    done = np.zeros(len(p), bool)
-    last = np.full(len(p), np.inf)
-    for it in range(iters):
-        act = np.flatnonzero(ok & ~done)
+    n = len(p)
+    iters = np.broadcast_to(np.asarray(iters, int), (n,))
+    converged = np.broadcast_to(np.asarray(converged, bool), (n,))
+    patience = np.broadcast_to(np.asarray(patience, int), (n,))
+    ok = np.ones(n, bool)
+    done = np.zeros(n, bool)
+    last = np.full(n, np.inf)
+    for it in range(int(iters.max()) if n else 0):
+        act = np.flatnonzero(ok & ~done & (iters > it))
         if not len(act):
             break
         pa, aa = p[act], a[act]
@@ -472,7 +481,7 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False,
         # converged with this step: below 1e-11 after contracting by 1e-3 or more, the next one
         # would be below ~1e-18 (quadratic, or linear with ratio ~1e-7), under rounding
         done[act[g]] = (size < tol) | ((size < 1e-11) & ((size >= last[act[g]]) | (size < 1e-3 * last[act[g]])))
-        if it >= patience:
+        if np.any(it >= patience[act[g]]):
             # Newton that converges contracts by orders of magnitude per step by now (the forward
             # differences make the rate linear with ratio ~1e-7); a start whose step has not shrunk
             # by half cannot meet ``tol`` within ``iters`` (e.g. a start at a sign change of det J
@@ -480,14 +489,11 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False,
             # the two sides; or a crossing next to p = 0, where the reduction's 1/p loss of digits
             # leaves steps of rounding noise): with ``converged`` it is dropped now, else it stops
             # where it is (the callers verify the point, or polish it on the five equations)
-            stuck = act[g][(size > 1e-9) & (size > 0.5 * last[act[g]])]
-            if converged:
-                ok[stuck] = False
-            else:
-                done[stuck] = True
+            stuck = act[g][(it >= patience[act[g]]) & (size > 1e-9) & (size > 0.5 * last[act[g]])]
+            ok[stuck[converged[stuck]]] = False
+            done[stuck[~converged[stuck]]] = True
         last[act[g]] = size
-    if converged:
-        ok &= done
+    ok[converged] &= done[converged]
     return p, a, ok
 
 
@@ -666,14 +672,27 @@ def _insert_hidden_folds(curve: Curve) -> None:
             cands.append((li, int(k)))
             d0.append(a_[k])
             d1.append(b_[k])
+    # the extrema of da among the vertices (the candidates of _find_folds, which are not moved by
+    # the insertions below) are refined in the same Newton batch, each with its own options
+    ext = _extremum_candidates(curve)
+    ie = np.array([off[li] + k for li, k in ext], int)
     if not cands:
+        if len(ie):
+            Pe, Ae, oke = _newton2v(_fold_fun(ap, de, dr, qr), st["p"][ie], st["dalpha"][ie], **_EXTREMUM_NEWTON)
+            curve.fold_newton = {c: (Pe[j], Ae[j], oke[j]) for j, c in enumerate(ext)}
         return
     i0 = np.array([off[li] + k for li, k in cands])
     d0, d1 = np.array(d0), np.array(d1)
     w = d0 / (d0 - d1)
     P0 = st["p"][i0] + w * (st["p"][i0 + 1] - st["p"][i0])
     A0 = st["dalpha"][i0] + w * (st["dalpha"][i0 + 1] - st["dalpha"][i0])
-    P, A, ok = _newton2v(_fold_fun(ap, de, dr, qr), P0, A0, iters=12, converged=True)
+    m = len(cands)
+    opt = {k: np.concatenate([np.full(m, _SIGN_CHANGE_NEWTON[k]), np.full(len(ie), _EXTREMUM_NEWTON[k])])
+           for k in _SIGN_CHANGE_NEWTON}
+    P, A, ok = _newton2v(_fold_fun(ap, de, dr, qr), np.concatenate([P0, st["p"][ie]]),
+                         np.concatenate([A0, st["dalpha"][ie]]), **opt)
+    curve.fold_newton = {c: (P[m + j], A[m + j], ok[m + j]) for j, c in enumerate(ext)}
+    P, A, ok = P[:m], A[:m], ok[:m]
     red, Jf = _state_jac(ap, de, dr, qr, P, A)
     fin = np.all(np.isfinite(Jf), axis=(-2, -1))
     lam = np.full((len(P), 5), np.inf)
@@ -701,6 +720,7 @@ def _insert_hidden_folds(curve: Curve) -> None:
     for li, ins in new.items():
         ln = curve.lines[li]
         pos = np.array([k for k, _ in ins]) + 1
+        ln["orig"] = np.insert(np.arange(len(ln["p"])), pos, -1)  # vertex -> its index before
         cs = [c for _, c in ins]
         vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs],
                     J=Jf[cs], J_below=Jf[cs], verified=np.ones(len(cs), bool))
@@ -754,6 +774,28 @@ def _first_of_same_state(X, mask=None):
     return keep
 
 
+#: Newton options of a fold refinement from an extremal vertex of da. The candidates are mostly
+#: folds (converging by orders of magnitude per step) or corners (a table breakpoint on the arc:
+#: det J jumps and Newton oscillates across it from its first step), so a start not halving its
+#: step from the third stops there (it is then verified, or not, as any other).
+_EXTREMUM_NEWTON = dict(iters=30, converged=False, patience=2)
+#: ... and of a fold refinement from a sign change of det J on an edge (:func:`_insert_hidden_folds`).
+_SIGN_CHANGE_NEWTON = dict(iters=12, converged=True, patience=4)
+
+
+def _extremum_candidates(curve: Curve) -> list:
+    """(line, vertex index) of every extremum of da among the vertices of each line (a loop's
+    first vertex included where da turns across its closing point): the fold candidates."""
+    cands = []
+    for li, ln in enumerate(curve.lines):
+        d = np.diff(ln["da"])
+        n = len(d) + 1
+        cands += [(li, int(k)) for k in np.flatnonzero(d[:-1] * d[1:] < 0) + 1]
+        if ln["closed"] and n > 3 and d[-1] * d[0] < 0:
+            cands.append((li, 0))
+    return cands
+
+
 def _find_folds(curve: Curve) -> None:
     """Folds: extrema of da along each line, refined by Newton on (H, det J) = 0 and VERIFIED.
 
@@ -767,28 +809,30 @@ def _find_folds(curve: Curve) -> None:
     """
     ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
     bps = _breakpoints(ap)
-    cands = []  # (line, vertex index)
-    for li, ln in enumerate(curve.lines):
-        d = np.diff(ln["da"])
-        n = len(d) + 1
-        cands += [(li, int(k)) for k in np.flatnonzero(d[:-1] * d[1:] < 0) + 1]
-        if ln["closed"] and n > 3 and d[-1] * d[0] < 0:
-            cands.append((li, 0))
+    cands = _extremum_candidates(curve)
     if not cands:
         return
     P0 = np.array([curve.lines[li]["p"][k] for li, k in cands])
     A0 = np.array([curve.lines[li]["dalpha"][k] for li, k in cands])
     # a candidate that is a fold inserted by _insert_hidden_folds is refined and verified already
     # (Newton converged there, zero eigenvalue, inside its edge): it is taken as it is, and the
-    # checks below pass it unchanged; the others are refined by Newton from the extremal vertex
-    done = np.array([bool(curve.lines[li].get("verified", np.zeros(k + 1, bool))[k]) for li, k in cands])
+    # checks below pass it unchanged; a vertex of the line before the insertions was refined by
+    # Newton from it in _insert_hidden_folds's batch (Curve.fold_newton); the others (an extremum
+    # that only the insertions made) are refined here
     P, A, OK = P0.copy(), A0.copy(), np.ones(len(cands), bool)
-    if not done.all():
-        # the candidates left are mostly corners (a table breakpoint on the arc: det J jumps and
-        # Newton oscillates across it from its first step); a fold converges from its extremal
-        # vertex by orders of magnitude per step, so a start not halving its step by the third
-        # stops there (it is then verified, or not, as any other)
-        P[~done], A[~done], OK[~done] = _newton2v(_fold_fun(ap, de, dr, qr), P0[~done], A0[~done], patience=2)
+    todo = []
+    for c, (li, k) in enumerate(cands):
+        ln = curve.lines[li]
+        if "verified" in ln and ln["verified"][k]:
+            continue
+        ko = int(ln["orig"][k]) if "orig" in ln else k
+        if (li, ko) in curve.fold_newton:
+            P[c], A[c], OK[c] = curve.fold_newton[(li, ko)]
+        else:
+            todo.append(c)
+    curve.fold_newton = {}
+    if todo:
+        P[todo], A[todo], OK[todo] = _newton2v(_fold_fun(ap, de, dr, qr), P0[todo], A0[todo], **_EXTREMUM_NEWTON)
     red, J = _state_jac(ap, de, dr, qr, P, A)
     fin = np.all(np.isfinite(J), axis=(-2, -1))
     lam = np.full((len(P), 5), np.inf)
