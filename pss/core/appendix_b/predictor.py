@@ -76,7 +76,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.airplane import ALPHA_FUNCTIONS, AlphaTable, Airplane, Derivatives
+from ..model.airplane import ALPHA_FUNCTIONS, AlphaPoly, AlphaTable, Airplane, Derivatives
 from .rows import Budget, trace_rows
 from ..model.appendix_a import rates5, residual_scale5
 from .equations import B1, B2, B3, B4, B5, _UNKNOWNS, _affine_system, pss_residuals  # noqa: F401
@@ -275,6 +275,54 @@ def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -
         J[..., i, cols] = np.moveaxis(np.imag(f4[k]) / h, 0, -1)
         J[..., i, 1] = np.imag(fa[k]) / h
     return J
+
+
+#: The signs of the mirror image (p, r, beta, da) -> -(p, r, beta, da) on Eq. (17)'s states
+#: (beta, alpha, p, q, r): the Jacobian at the image of a state is S J S.
+MIRROR_SIGNS = np.array([-1.0, 1.0, -1.0, 1.0, -1.0])
+
+
+def mirror_symmetric(ap: Airplane, dr: float) -> bool:
+    """True when (A1)-(A5) map onto themselves under the mirror image (p, r, beta, da) ->
+    -(p, r, beta, da), q and alpha kept: then p-dot, r-dot and beta-dot change sign and q-dot and
+    alpha-dot do not, term by term (p q, p r, q r, p beta and every derivative term), except the
+    rudder's (dr must be 0) and the roll and yaw moments due to pitch rate, L_q q and N_q q (both
+    must vanish at every alpha). The PSS diagram is then odd in (p, da)."""
+    if dr != 0.0:
+        return False
+    for v in (ap.derivatives.L_q, ap.derivatives.N_q):
+        vals = v.coeffs if isinstance(v, AlphaPoly) else v.values if isinstance(v, AlphaTable) else (v,)
+        if any(float(x) != 0.0 for x in vals):
+            return False
+    return True
+
+
+def _mirror_classes(ap: Airplane, dr: float, st: dict):
+    """Vertices that are exact mirror images of each other, for computing a vertex function once per
+    pair: (canon, inverse, flip) with vertex i the image (where flip[i]) of vertex canon[inverse[i]],
+    or that vertex itself; None where the equations are not mirror-symmetric (:func:`mirror_symmetric`).
+
+    A pair is two vertices on one row (the same dalpha) with p of opposite sign and q equal, r,
+    beta and da opposite, all exactly (the tracer's roots in p are +-sqrt(w) on even rows, and
+    everything computed from them is exact in the sign); anything else is its own class. Every
+    operation of the equations is exact under a change of sign, so a function evaluated at the
+    image equals the image of its value bit for bit (the Jacobian: S J S, :data:`MIRROR_SIGNS`)."""
+    if not mirror_symmetric(ap, dr) or not len(st["p"]):
+        return None
+    p = st["p"]
+    key = st["dalpha"] + 1j * np.abs(p)
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    inverse = inverse.ravel()
+    c = first[inverse]
+    flip = (p != p[c]) & (p == -p[c]) & (st["q"] == st["q"][c]) & (st["r"] == -st["r"][c]) \
+        & (st["beta"] == -st["beta"][c]) & (st["da"] == -st["da"][c])
+    alone = (c != np.arange(len(p))) & ~flip  # same key but not an exact image: its own class
+    if np.any(alone):
+        canon = np.concatenate([first, np.flatnonzero(alone)])
+        inverse = inverse.copy()
+        inverse[alone] = len(first) + np.arange(int(alone.sum()))
+        return canon, inverse, flip
+    return first, inverse, flip
 
 
 def _state5_jacobian(ap, x, da, de, dr, qr):
@@ -558,12 +606,19 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
         pp, aa = np.concatenate([ln[0] for ln in lines]), np.concatenate([ln[1] for ln in lines])
         red_ = {k: np.concatenate([ln[3][k] for ln in lines]) for k in ("q", "r", "beta", "da")}
         state = dict(p=pp, dalpha=aa, q=red_["q"], r=red_["r"], beta=red_["beta"], da=red_["da"])
-        # keep only vertices that solve all five equations (drops roots through poles of da)
+        # keep only vertices that solve all five equations (drops roots through poles of da); the
+        # residual of a vertex is its mirror image's, bit for bit (computed once per pair)
+        mirror = _mirror_classes(ap, dr, state)
+        take = mirror[0] if mirror is not None else slice(None)
         with np.errstate(all="ignore"):
-            f = np.abs(np.array(rates5(ap, pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"], de, dr, qr)))
-            s = np.array(residual_scale5(ap, pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"], de, dr, qr))
+            args = (pp[take], red_["q"][take], red_["r"][take], aa[take], red_["beta"][take], red_["da"][take])
+            f = np.abs(np.array(rates5(ap, *args, de, dr, qr)))
+            s = np.array(residual_scale5(ap, *args, de, dr, qr))
             res = np.max(f / s, axis=0)
-            fin = np.all(np.isfinite(f), axis=0) & (np.abs(red_["da"]) <= DA_MAX)
+            fin = np.all(np.isfinite(f), axis=0)
+            if mirror is not None:
+                res, fin = res[mirror[1]], fin[mirror[1]]
+            fin &= np.abs(red_["da"]) <= DA_MAX
         good = fin & (res < VERTEX_TOL)
         # a row root loses digits near a double root of its row (two arcs close in p) and near
         # p = 0 (D has the factor p: (q, r, beta, da) lose digits like 1/p): such a vertex is
@@ -637,13 +692,31 @@ def _insert_hidden_folds(curve: Curve) -> None:
     n = [len(ln["p"]) for ln in curve.lines]
     st = {k: np.concatenate([ln[k] for ln in curve.lines]) for k in ("p", "q", "r", "dalpha", "beta", "da")}
 
-    def dets(dalpha, sel=slice(None)):
+    mirror = _mirror_classes(ap, dr, st)
+
+    def dets(sel=None, below=False):
+        """det J and J at the vertices ``sel`` (boolean; all by default), with alpha just below the
+        vertex's with ``below``; computed once per mirror pair (:func:`_mirror_classes`)."""
+        idx = np.arange(len(st["p"])) if sel is None else np.flatnonzero(sel)
+        if mirror is not None:  # the pairs' first vertices, then the images by S J S
+            canon, inverse, flip = mirror
+            ci, back = np.unique(inverse[idx], return_inverse=True)
+            take = canon[ci]
+        else:
+            take = idx
+        a_ = st["dalpha"][take]
+        if below:
+            a_ = a_ - 1e-12 * (1.0 + np.abs(a_))
         with np.errstate(all="ignore"):
-            J = jacobian(ap, st["p"][sel], st["q"][sel], st["r"][sel], dalpha, st["beta"][sel], st["da"][sel],
+            J = jacobian(ap, st["p"][take], st["q"][take], st["r"][take], a_, st["beta"][take], st["da"][take],
                          de, dr, qr)
             fin = np.all(np.isfinite(J), axis=(1, 2))
             d = np.full(len(J), np.nan)
             d[fin] = np.linalg.det(J[fin])
+        if mirror is not None:
+            J, d = J[back], d[back]
+            f_ = flip[idx]
+            J[f_] *= np.outer(MIRROR_SIGNS, MIRROR_SIGNS)
         return d, J
 
     # at a vertex on a table breakpoint det J jumps: each edge takes the one-sided value of its own
@@ -651,13 +724,12 @@ def _insert_hidden_folds(curve: Curve) -> None:
     # that leaves the vertex downwards in alpha), so that a corner's jump does not cancel a fold's
     # sign change on the edge next to it
     bps = _breakpoints(ap) - ap.alpha0
-    up, Jv = dets(st["dalpha"])
+    up, Jv = dets()
     down = up.copy()
     Jb = Jv.copy()
     on = np.isin(st["dalpha"], bps)
     if np.any(on):
-        below = st["dalpha"] - 1e-12 * (1.0 + np.abs(st["dalpha"]))
-        down[on], Jb[on] = dets(below[on], on)
+        down[on], Jb[on] = dets(on, below=True)
     # the exact Jacobian at every vertex is kept with its line (ln["J"]), and its one-sided value
     # below a table breakpoint (ln["J_below"], = J elsewhere): the Hopf scan needs them too
     for ln, Jl, Jbl in zip(curve.lines, np.split(Jv, np.cumsum(n)[:-1]), np.split(Jb, np.cumsum(n)[:-1])):
