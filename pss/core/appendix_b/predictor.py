@@ -1360,8 +1360,15 @@ def _hopf(curve: Curve, lo: float, hi: float) -> dict:
         # one-sided value of its own side (an edge leaving the vertex downwards in alpha, the
         # interval below), so that the jump is no sign change of an edge (no Hopf point there)
         jump = np.flatnonzero(np.any(Jb != J, axis=(1, 2)))
+        # once per mirror pair of vertices (Delta_4 of S J S is Delta_4 of J, bit for bit)
+        st = {k: np.concatenate([curve.lines[li][k][idx] for _, li, idx in parts])
+              for k in ("p", "q", "r", "dalpha", "beta", "da")}
+        mirror = _mirror_classes(ap, dr, st)
         with np.errstate(all="ignore"):
-            h_up = _delta4(J)
+            if mirror is not None:
+                h_up = _delta4(J[mirror[0]])[mirror[1]]
+            else:
+                h_up = _delta4(J)
             h_dn = h_up.copy()
             if len(jump):
                 h_dn[jump] = _delta4(Jb[jump])

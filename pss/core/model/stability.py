@@ -136,7 +136,9 @@ def charpoly(J: np.ndarray) -> np.ndarray:
     """
     J = np.asarray(J, dtype=float)
     n = J.shape[-1]
-    ent = [[J[..., i, j] if np.any(J[..., i, j]) else 0.0 for j in range(n)] for i in range(n)]
+    # the structural zeros, in one pass over the batch (not one reduction per entry)
+    live = np.any(J != 0, axis=tuple(range(J.ndim - 2))) if J.ndim > 2 else J != 0
+    ent = [[J[..., i, j] if live[i, j] else 0.0 for j in range(n)] for i in range(n)]
     return charpoly_sparse(ent, J.shape[:-2])
 
 
