@@ -851,8 +851,11 @@ def _first_of_same_state(X, mask=None):
 #: det J jumps and Newton oscillates across it from its first step), so a start not halving its
 #: step from the third stops there (it is then verified, or not, as any other).
 _EXTREMUM_NEWTON = dict(iters=30, converged=False, patience=2)
-#: ... and of a fold refinement from a sign change of det J on an edge (:func:`_insert_hidden_folds`).
-_SIGN_CHANGE_NEWTON = dict(iters=12, converged=True, patience=4)
+#: ... and of a fold refinement from a sign change of det J on an edge (:func:`_insert_hidden_folds`):
+#: converged, and dropped from the third step if its step has not halved (a simple fold converges
+#: from the interpolated sign change as fast as from an extremal vertex; a sign change through a
+#: pole of det J, or its jump at a breakpoint off the rows, makes Newton oscillate from the first).
+_SIGN_CHANGE_NEWTON = dict(iters=12, converged=True, patience=2)
 
 
 def _extremum_candidates(curve: Curve) -> list:
