@@ -48,13 +48,15 @@ q r coefficient by a mixed difference in the same evaluation of the equations).
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from .equations import _UNKNOWNS, _affine_system
 
-#: Nodes on the circle for the coefficient interpolation (> the degree bound 9 of G D^2).
+#: Coefficients per row (> the degree bound 9 of G D^2).
 N_NODES = 10
-#: Radius (rad/s) of the interpolation circle and scale of the sphere chart.
+#: Scale (rad/s) of the row polynomials' variable u = p / P_SCALE and of the sphere chart.
 P_SCALE = 4.0
 #: Smallest band (rad of alpha) that is subdivided further.
 W_MIN = 2e-7
@@ -80,6 +82,12 @@ CHUNK = 20_000
 #: (361, 3000), peaked at ~100 MB of allocations and 3 s of CPU).
 MAX_ROWS = 100_000
 MAX_VERTICES = 200_000
+#: A vertex whose square system has |D| / (product of its row norms) at most this gets its state
+#: from the tracer's ``reduce`` (reduce_pa) instead of its row's system: reduce_pa's own handling
+#: of a singular-but-consistent point applies below 1e-6 of the same ratio
+#: (pss.core.appendix_b.predictor.SINGULAR_RCOND); the factor 100 covers the rounding between the
+#: two evaluations of the system, and Cramer's rule above this loses at most ~4 digits.
+STATE_RCOND = 1e-4
 
 
 class Budget:
@@ -133,51 +141,130 @@ def _systems(ap, als, de, dr, qr, four, check=True):
     return A0, A1, b0, b1, qr * c[0]
 
 
-def row_coefficients(ap, als, de, dr, qr, four=True, check=True, even=False):
+def maximal_minors(E):
+    """The k + 1 maximal minors of a k x (k + 1) matrix whose entries are polynomials in p:
+    ``E[i][j]`` is entry (i, j), a list of coefficient arrays (low to high, one shape: the batch;
+    None for a coefficient zero in the whole batch); m[j] is the determinant of E without its
+    column j, a polynomial of the same kind.
+
+    Laplace expansion row by row over all column subsets (the minors of the first r rows from those
+    of the first r - 1). Each coefficient of a minor is a sum of signed products of entry
+    coefficients (no division, no pivot: exact structure, and no breakdown where the matrix is
+    singular); zero coefficients cost nothing, so the sparse Appendix-B systems (a few p terms)
+    take about a hundred array products.
+
+    Parameters
+    ----------
+    E : k sequences of k + 1 polynomials (lists of real arrays of one shape, or None), k >= 1.
+
+    Returns
+    -------
+    list of k + 1 polynomials: the minors, column j deleted for the j-th.
+    """
+    k = len(E)
+    m = {(c,): E[0][c] for c in range(k + 1)}
+    for r in range(1, k):
+        nxt = {}
+        for s in itertools.combinations(range(k + 1), r + 1):
+            # expansion along row r of the rows 0..r, columns s: sign (-1)^(r + t) for column s[t]
+            acc = {}
+            for t, c in enumerate(s):
+                neg = (r + t) % 2
+                sub = m[s[:t] + s[t + 1:]]
+                for i, x in enumerate(E[r][c]):
+                    if x is None:
+                        continue
+                    for j, y in enumerate(sub):
+                        if y is None:
+                            continue
+                        v = acc.get(i + j)
+                        if v is None:
+                            acc[i + j] = -(x * y) if neg else x * y
+                        elif neg:
+                            v -= x * y
+                        else:
+                            v += x * y
+            nxt[s] = [acc.get(i) for i in range(max(acc) + 1)] if acc else []
+        m = nxt
+    return [m[tuple(c for c in range(k + 1) if c != j)] for j in range(k + 1)]
+
+
+def _pmul(a, b):
+    """Product of two polynomials as in :func:`maximal_minors` (lists of arrays or None)."""
+    out = [None] * (len(a) + len(b) - 1) if a and b else []
+    for i, x in enumerate(a):
+        if x is None:
+            continue
+        for j, y in enumerate(b):
+            if y is not None:
+                out[i + j] = x * y if out[i + j] is None else out[i + j] + x * y
+    return out
+
+
+def _padd(a, b, sign=1.0):
+    """a + sign b for polynomials as in :func:`maximal_minors`."""
+    out = list(a) + [None] * (len(b) - len(a))
+    for i, y in enumerate(b):
+        if y is not None:
+            out[i] = (y if sign > 0 else -y) if out[i] is None else (out[i] + y if sign > 0 else out[i] - y)
+    return out
+
+
+def _bordered(sy):
+    """The rows' systems (A0, A1, b0, b1, c_qr) of :func:`_systems` entry by entry: E0, E1
+    (k + 1, k + 1, n) contiguous, [A | b] of the equations 0..k at p = 0 and its p coefficient
+    (entry (i, j) of row n at [i, j, n]), and c_qr (n,)."""
+    A0, A1, b0, b1, cqr = sy
+    k = A0.shape[-1]
+    E0 = np.ascontiguousarray(np.concatenate([A0[:, : k + 1], b0[:, : k + 1, None]], axis=-1).transpose(1, 2, 0))
+    E1 = np.ascontiguousarray(np.concatenate([A1[:, : k + 1], b1[:, : k + 1, None]], axis=-1).transpose(1, 2, 0))
+    return E0, E1, np.ascontiguousarray(cqr)
+
+
+def row_coefficients(ap, als, de, dr, qr, four=True, check=True, even=False, systems=None):
     """Coefficients (n, m) of H(S u) in u = p / S, low to high, one row per alpha in ``als``.
 
     ``four``: the 4x4 route (aileron in (B1)-(B4)); else the paper's 3x3 route (H = (B9)).
-    H is reduce_pa's H up to a positive factor per row (the FFT scale and, with the q r term,
-    the division by p done on the coefficients). ``even``: H is known to be even in p (the
-    structure of :func:`row_structure`, fixed by a first batch): only the nodes 0..N_NODES/4 are
-    evaluated, the others follow by symmetry (half the work).
+    H is reduce_pa's H up to a positive factor per row (S with the q r term, whose H is
+    K / p = G D^2 / p: the coefficients are those of K(S u) shifted by one). ``even`` (H known to
+    be even in p) is accepted for the tracer's calls and changes nothing. ``systems``: the rows'
+    systems of :func:`_systems` if already computed (``als``, ``check`` are then not used).
+
+    The polynomials themselves, in real arithmetic: every entry of [A | b] is affine in p, so the
+    determinant D, the Cramer numerators N_i (D x = N) of the square system, and G D (the equation
+    left over times D: the determinant of the bordered (k+1) x (k+1) system) are signed maximal
+    minors of [A | b] (:func:`maximal_minors`), polynomials of degree <= k + 1 whose coefficients
+    are sums of products of the entries' (Cramer's rule in closed form: no special case where
+    the system is singular). Against exact rational arithmetic on the same systems the
+    coefficients are within ~1e-15 of their row's largest (the former circle-and-FFT evaluation:
+    ~2e-15).
     """
-    als = np.asarray(als, float)
-    A0, A1, b0, b1, cqr = _systems(ap, als, de, dr, qr, four, check)
-    # real coefficients: K(conj z) = conj K(z), so only the nodes with Im >= 0 are evaluated;
-    # with H even also K(-z) = s K(z) (s = -1 with the q r term, where K = p H), so only the
-    # first quarter of the circle: K(z_{5-j}) = s conj K(z_j) (z_{5-j} = -conj z_j, N_NODES = 10)
-    half = N_NODES // 2 + 1
-    quarter = even and N_NODES == 10
-    nodes = P_SCALE * np.exp(2j * np.pi * np.arange(3 if quarter else half) / N_NODES)
-    Ag = A0[:, None] + nodes[None, :, None, None] * A1[:, None]
-    bg = b0[:, None] + nodes[None, :, None] * b1[:, None]
-    k = Ag.shape[-1]
-    with np.errstate(all="ignore"):
-        M = Ag[..., :k, :]
-        D = np.linalg.det(M)
-        try:
-            N = np.linalg.solve(M, -bg[..., :k, None])[..., 0] * D[..., None]  # Cramer numerators
-        except np.linalg.LinAlgError:  # a node where the system is singular: Cramer's rule itself
-            N = np.empty(M.shape[:-1], complex)
-            for i in range(k):
-                Mi = M.copy()
-                Mi[..., :, i] = -bg[..., :k]
-                N[..., i] = np.linalg.det(Mi)
-    if four:
-        GD = np.einsum("...j,...j->...", Ag[..., 4, :], N) + bg[..., 4] * D
-        if qr == 0.0:
-            K, shift = GD, 0
-        else:
-            K, shift = GD * D + cqr[:, None] * N[..., 0] * N[..., 1], 1  # G D^2; H = G D^2 / p
-    else:
-        K, shift = np.einsum("...j,...j->...", Ag[..., 3, :], N) + bg[..., 3] * D, 0
-    if quarter:
-        sgn = -1.0 if (four and qr != 0.0) else 1.0
-        K = np.concatenate([K, sgn * np.conj(K[:, 2::-1])], axis=1)  # nodes 3, 4, 5 from 2, 1, 0
-    a = np.fft.irfft(K, n=N_NODES, axis=-1)  # = Re fft(K on all nodes) / N_NODES, K Hermitian
-    a = np.roll(a[:, ::-1], 1, axis=-1)
-    return a[:, shift:] if shift else a
+    if systems is None:
+        systems = _bordered(_systems(ap, np.asarray(als, float), de, dr, qr, four, check))
+    E0, E1, cqr = systems
+    k = E0.shape[0] - 1
+    n = E0.shape[-1]
+    # [A | b] entry by entry: E[i][j] = [constant, p coefficient], each (n,) (None where zero)
+    nz0, nz1 = np.any(E0 != 0.0, axis=-1), np.any(E1 != 0.0, axis=-1)
+    E = [[[E0[i, j] if nz0[i, j] else None, E1[i, j] if nz1[i, j] else None] for j in range(k + 1)]
+         for i in range(k + 1)]
+    m = maximal_minors(E[:k])
+    D = m[k]
+    # N_i = det(square system with column i replaced by -b) = -(-1)^(k-1-i) m_i
+    N = [m[i] if (k - i) % 2 == 0 else _padd([], m[i], -1.0) for i in range(k)]
+    # the bordered determinant by its last row: G D = sum_j (-1)^(k+j) E[k, j] m_j
+    K = []
+    for j in range(k + 1):
+        K = _padd(K, _pmul(E[k][j], m[j]), 1.0 if (k + j) % 2 == 0 else -1.0)
+    shift = 0
+    if four and qr != 0.0:  # G D^2, then H = G D^2 / p (K has the factor p: D has)
+        K = _padd(_pmul(K, D), [None if x is None else cqr * x for x in _pmul(N[0], N[1])])
+        shift = 1
+    a = np.zeros((n, N_NODES - shift))
+    for i, x in enumerate(K[shift:]):
+        if x is not None:
+            a[:, i] = x * P_SCALE ** (i + shift)  # in u = p / S
+    return a
 
 
 def row_structure(coef):
@@ -231,16 +318,21 @@ def _chart(z):
 
 
 class _Rows:
-    """Rows alpha_k with their roots (n, d) and real flags."""
+    """Rows alpha_k with their roots (n, d), real flags and affine systems (those of
+    :func:`_systems` as :func:`_bordered` arranges them, kept for the states of the vertices on
+    them: :func:`_vertex_states`)."""
 
     def __init__(self, ap, de, dr, qr, four):
         self.ap, self.de, self.dr, self.qr, self.four = ap, de, dr, qr, four
         self.al = np.zeros(0)
         self.z = None
+        self.sys = None
 
     def roots(self, als):
-        coef = row_coefficients(self.ap, np.asarray(als, float), self.de, self.dr, self.qr, self.four,
-                                check=self.z is None, even=self.z is not None and self.structure[1])
+        """(roots (n, d), real flags (n, d), systems) of the rows alpha - alpha0 = ``als``."""
+        als = np.asarray(als, float)
+        sy = _bordered(_systems(self.ap, als, self.de, self.dr, self.qr, self.four, check=self.z is None))
+        coef = row_coefficients(self.ap, als, self.de, self.dr, self.qr, self.four, systems=sy)
         if self.z is None:
             self.structure = row_structure(coef)
             self.big = float(np.abs(coef).max())
@@ -250,30 +342,78 @@ class _Rows:
         # and sideslip solves them for every p); its roots mean nothing and that straight branch
         # is not traced: recorded, and the trace reports itself incomplete
         zero = np.abs(coef).max(axis=1) <= 1e-13 * self.big
-        self.degenerate += [float(a) for a in np.asarray(als, float)[zero]]
+        self.degenerate += [float(a) for a in als[zero]]
         z, self.even = row_roots(coef, self.structure)
         real = _is_real(z)
-        return np.where(real, z.real + 0j, z), real
+        return np.where(real, z.real + 0j, z), real, sy
 
     def add(self, als):
         """Append rows; returns their indices."""
         als = np.asarray(als, float)
         parts = [self.roots(als[c:c + CHUNK]) for c in range(0, max(len(als), 1), CHUNK)]
         z, real = np.concatenate([x[0] for x in parts]), np.concatenate([x[1] for x in parts])
+        sy = tuple(np.concatenate([x[2][i] for x in parts], axis=-1) for i in range(3))
         n0 = len(self.al)
         if self.z is None:
-            self.al, self.z, self.real = np.asarray(als, float), z, real
+            self.al, self.z, self.real, self.sys = als, z, real, sy
         else:
             if z.shape[1] != self.z.shape[1]:  # degree of another row set (should not happen)
                 raise RuntimeError("appendix_b rows: inconsistent polynomial degree between rows")
             self.al = np.concatenate([self.al, als])
             self.z = np.concatenate([self.z, z])
             self.real = np.concatenate([self.real, real])
+            self.sys = tuple(np.concatenate([u, v], axis=-1) for u, v in zip(self.sys, sy))
         return np.arange(n0, len(self.al))
 
     def sort(self):
         o = np.argsort(self.al, kind="stable")
         self.al, self.z, self.real = self.al[o], self.z[o], self.real[o]
+        self.sys = tuple(x[..., o] for x in self.sys)
+
+
+def _vertex_states(sy, idx, p, a, qr, four, reduce):
+    """reduce_pa's dict (H, G, D, q, r, beta, da) at the vertices (p, a), each on the row idx of
+    the systems ``sy`` (:func:`_bordered` systems of those rows, at alpha - alpha0 = a).
+
+    The same computation as :func:`pss.core.appendix_b.predictor.reduce_pa` on the system it
+    would evaluate (the affine system at p, here from the row's A0 + p A1, b0 + p b1, without
+    evaluating the equations again): the square system by Cramer's rule in closed form
+    (:func:`maximal_minors`), G from (B5)'s coefficients with the q r term, H = G D (qr = 0) or
+    G D^2 / p, p = 0 read as 1e-12. Where the square system is singular or nearly
+    (|D| / product of its row norms <= :data:`STATE_RCOND`), and on the 3x3 route, the state is
+    ``reduce``'s own (reduce_pa's singular-but-consistent handling applies there)."""
+    if not four:
+        with np.errstate(all="ignore"):
+            return dict(reduce(p, a))
+    E0, E1, cqr = sy
+    pe = np.where(p == 0.0, 1e-12, p)
+    nz0, nz1 = np.any(E0 != 0.0, axis=-1), np.any(E1 != 0.0, axis=-1)
+    zero = np.zeros(len(p))
+
+    def entry(i, j):  # entry (i, j) of [A | b] at the vertices (a fresh array or the zeros)
+        if nz0[i, j]:
+            return E0[i, j][idx] + pe * E1[i, j][idx] if nz1[i, j] else E0[i, j][idx]
+        return pe * E1[i, j][idx] if nz1[i, j] else zero
+
+    E = [[entry(i, j) for j in range(5)] for i in range(5)]
+    m = maximal_minors([[[E[i][j] if (nz0[i, j] or nz1[i, j]) else None] for j in range(5)] for i in range(4)])
+    m = [np.zeros(len(p)) if (not x or x[0] is None) else x[0] for x in m]
+    D = m[4]
+    with np.errstate(all="ignore"):
+        x = [m[i] / D if i % 2 == 0 else -m[i] / D for i in range(4)]  # Cramer: x_i = (-1)^i m_i / D
+        q, r = x[0], x[1]
+        G = E[4][0] * x[0] + E[4][1] * x[1] + E[4][2] * x[2] + E[4][3] * x[3] + E[4][4] + qr * cqr[idx] * q * r
+        H = G * D if qr == 0 else G * D * D / pe
+        norms = [np.sqrt(E[i][0] ** 2 + E[i][1] ** 2 + E[i][2] ** 2 + E[i][3] ** 2) for i in range(4)]
+        rc = np.abs(D) / (norms[0] * norms[1] * norms[2] * norms[3])
+    out = dict(H=H, G=G, D=D, q=q, r=r, beta=x[2], da=x[3])
+    bad = np.flatnonzero(~(rc > STATE_RCOND))
+    if len(bad):
+        with np.errstate(all="ignore"):
+            own = reduce(p[bad], a[bad])
+        for key in out:
+            out[key][bad] = own[key]
+    return out
 
 
 def _match(zk, zl):
@@ -363,8 +503,7 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
     n = np.array([len(l[0]) for l in lines])
     p, a = np.concatenate([l[0] for l in lines]), np.concatenate([l[1] for l in lines])
     line = np.repeat(np.arange(len(lines)), n)
-    with np.errstate(all="ignore"):
-        red = dict(reduce(p, a))
+    red = _vertex_states(rows.sys, np.concatenate([l[3] for l in lines]), p, a, rows.qr, rows.four, reduce)
     da = red["da"]
     for _ in range(passes):
         dp, dd = np.abs(np.diff(p)), np.abs(np.diff(da))
@@ -393,8 +532,9 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
         # one row per distinct alpha (two lines often ask for the same one: with dr = 0 every line
         # off p = 0 has its mirror image p -> -p, whose new vertices lie on the same rows)
         ua, inv = np.unique(at, return_inverse=True)
-        zu, realu = zip(*(rows.roots(ua[c0:c0 + CHUNK]) for c0 in range(0, len(ua), CHUNK)))
-        zu, realu = np.concatenate(zu), np.concatenate(realu)
+        parts = [rows.roots(ua[c0:c0 + CHUNK]) for c0 in range(0, len(ua), CHUNK)]
+        zu, realu = np.concatenate([x[0] for x in parts]), np.concatenate([x[1] for x in parts])
+        syu = tuple(np.concatenate([x[2][i] for x in parts], axis=-1) for i in range(3))
         for c0 in range(0, len(at), CHUNK):
             sl = slice(c0, c0 + CHUNK)
             z, real = zu[inv[sl]], realu[inv[sl]]
@@ -404,8 +544,7 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
             zz[sl] = z[j, r]
             clear = dist[j, r] < 0.5 * dist[j, o[:, 1]] if z.shape[1] > 1 else np.ones(len(o), bool)
             keep[sl] = real[j, r] & clear
-        with np.errstate(all="ignore"):
-            red_new = reduce(zz.real[keep], at[keep])
+        red_new = _vertex_states(syu, inv[keep], zz.real[keep], at[keep], rows.qr, rows.four, reduce)
         pos = np.concatenate([np.arange(len(p)).astype(float), e[keep] + t[keep]])
         o = np.argsort(pos, kind="stable")
         p = np.concatenate([p, zz.real[keep]])[o]
@@ -421,7 +560,8 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
 
 def _join(rows):
     """Chains of real roots across rows: continuations between rows, and joins across a
-    turning point in alpha (two real roots of one row that have no continuation on one side)."""
+    turning point in alpha (two real roots of one row that have no continuation on one side).
+    Returns lines (p, dalpha, closed, row index of each vertex)."""
     al, z, real = rows.al, rows.z, rows.real
     n, d = z.shape
     if n < 2:
@@ -508,9 +648,8 @@ def _join(rows):
             seen[nx] = True
             prev, cur = cur, nx
         c = np.array(chain)
-        p, a = zr[c], alr[c]
         if closed:
-            p, a = np.append(p, p[0]), np.append(a, a[0])
-        if len(p) >= 2:
-            lines.append((p, a, closed))
+            c = np.append(c, c[0])
+        if len(c) >= 2:
+            lines.append((zr[c], alr[c], closed, c // d))
     return lines

@@ -217,15 +217,116 @@ def test_f16_hopf_points_pair_up_and_survive_one_ulp(f16):
     assert np.all(bs.hopf["omega"] > 0)
 
 
-def test_row_coefficients_by_cramer_equal_those_by_solve(nl, monkeypatch):
-    """Where a node's system is singular the numerators come from Cramer's rule (determinants)
-    instead of a solve: both give the same coefficients (to 1e-12 of the largest; rounding)."""
-    als = np.linspace(-0.5, 0.5, 5)
-    a = R.row_coefficients(nl, als, 0.01, 0.0, 1.0)
+def _exact_row_coefficients(sy, r, qr):
+    """Coefficients (in u = p / P_SCALE) of row r's polynomial from its float systems, in exact
+    rational arithmetic (python-flint fmpq): K(p) = G D (qr = 0) or G D^2 (then / p) at 11 integer
+    p by exact determinants (Cramer's rule), interpolated exactly."""
+    from fractions import Fraction
 
-    def singular(*args, **kw):
-        raise np.linalg.LinAlgError("singular")
+    import flint
 
-    monkeypatch.setattr(np.linalg, "solve", singular)
-    b = R.row_coefficients(nl, als, 0.01, 0.0, 1.0)
-    assert np.max(np.abs(a - b)) < 1e-12 * np.max(np.abs(a))
+    def Q(x):
+        return flint.fmpq(*Fraction(float(x)).as_integer_ratio())
+
+    A0, A1, b0, b1, c = (x[r] for x in sy)
+    k = A0.shape[-1]
+    xs, ys = list(range(-5, 6)), []
+    for x in xs:
+        A = [[Q(A0[i, j]) + x * Q(A1[i, j]) for j in range(k)] for i in range(5)]
+        b = [Q(b0[i]) + x * Q(b1[i]) for i in range(5)]
+        D = flint.fmpq_mat([row[:] for row in A[:k]]).det()
+        N = [flint.fmpq_mat([[(-b[i] if j == col else A[i][j]) for j in range(k)] for i in range(k)]).det()
+             for col in range(k)]
+        GD = sum((A[k][j] * N[j] for j in range(k)), flint.fmpq(0)) + b[k] * D
+        ys.append(GD * D + Q(c) * N[0] * N[1] if qr else GD)
+    X, poly = flint.fmpq_poly([0, 1]), flint.fmpq_poly([0])
+    for i, xi in enumerate(xs):
+        L = flint.fmpq_poly([1])
+        for j, xj in enumerate(xs):
+            if j != i:
+                L = L * (X - xj) / (xi - xj)
+        poly += ys[i] * L
+    co = [float(poly[i] * flint.fmpq(int(R.P_SCALE)) ** i) for i in range(R.N_NODES)]
+    if qr:
+        assert poly[0] == 0  # D has the factor p
+        co = co[1:]
+    return np.array(co)
+
+
+@pytest.mark.parametrize("name,qr,y_da", [(str(NL), 1.0, 0.0), (str(NL), 0.0, 0.0), (str(NL), 1.0, -0.005),
+                                          (str(TABLE), 1.0, 0.0)])
+def test_row_coefficients_equal_exact_rational_arithmetic(name, qr, y_da):
+    """The closed-form row polynomials (Laplace expansion of [A | b] in real arithmetic) against
+    the same polynomials from the same float systems in exact rational arithmetic: within 2e-15 of
+    the row's largest coefficient (measured: 2.4e-16 at most; the coefficients are sums of a few
+    dozen products, each rounded once, and the row's largest bounds the terms of each sum). The
+    rows include alpha = alpha0 (dalpha = 0), where D and the right-hand sides vanish together at
+    de = 0, and y_da = -0.005 adds the node of issue 22 (a singular-but-consistent 4x4 system)."""
+    ap = load_airplane(name)
+    ap = replace(ap, derivatives=replace(ap.derivatives, y_da=y_da)) if y_da else ap
+    als = np.array([-1.2, math.radians(-0.2806) - ap.alpha0, -0.05, 0.0, 0.1, 0.33, 0.7])
+    for de in (0.0, 0.03):
+        sy = R._systems(ap, als, de, 0.0, qr, True)
+        coef = R.row_coefficients(ap, als, de, 0.0, qr)
+        for r in range(len(als)):
+            ex = _exact_row_coefficients(sy, r, qr)
+            assert np.max(np.abs(coef[r] - ex)) <= 2e-15 * np.max(np.abs(ex)), (de, als[r])
+
+
+def test_maximal_minors_are_determinants():
+    """maximal_minors on polynomial entries (degree 0 and 1, some structurally zero) evaluated at
+    sample points equals numpy's LU determinant of the evaluated matrices without one column
+    (1e-13 relative to the product of the row norms, Hadamard's bound: both are rounding-accurate
+    for these random, well-scaled matrices), and is exactly 0 for a matrix with two equal rows."""
+    rng = np.random.default_rng(7)
+    for k in (1, 2, 3, 4):
+        n = 40
+        C0, C1 = rng.normal(size=(k, k + 1, n)), rng.normal(size=(k, k + 1, n))
+        C1[:, ::2] = 0.0  # every other column constant in p
+        E = [[[C0[i, j], C1[i, j] if C1[i, j].any() else None] for j in range(k + 1)] for i in range(k)]
+        m = R.maximal_minors(E)
+        for p in (-1.7, 0.3, 2.0):
+            M = np.moveaxis(C0 + p * C1, -1, 0)
+            for j in range(k + 1):
+                got = sum(c * p ** i for i, c in enumerate(m[j]) if c is not None)
+                Mj = np.delete(M, j, axis=-1)
+                ref = np.linalg.det(Mj)
+                bound = np.prod(np.linalg.norm(Mj, axis=-1), axis=-1)
+                assert np.all(np.abs(got - ref) <= 1e-13 * bound)
+    S = rng.normal(size=(4, 5, 3))
+    S[1] = S[0]  # the 2x2 minors of rows 0, 1 are x y - y x = 0 exactly, hence all
+    m = R.maximal_minors([[[S[i, j]] for j in range(5)] for i in range(4)])
+    assert all(np.all(x[0] == 0.0) for x in m)
+
+
+@pytest.mark.parametrize("name,qr", [(str(NL), 1.0), (str(NL), 0.0), (str(TABLE), 1.0)])
+def test_vertex_states_equal_reduce_pa(name, qr):
+    """The vertex states from the rows' systems equal reduce_pa's (an independent evaluation of the
+    equations at each point and an LU solve) at points on rows: (q, r, beta, da) to 1e-12 in
+    |x| / (1 + |x|) (rounding, amplified by at most 1 / STATE_RCOND = 1e4 in Cramer's rule) and D
+    to 1e-13 relative; where the square system is singular or nearly (p = 0: D has the factor p;
+    p = 1e-9) the state is reduce_pa's own, bit for bit."""
+    ap = load_airplane(name)
+    als = np.array([-0.7, -0.1, 0.0, 0.05, 0.4])
+    de = 0.02 if qr else 0.0
+    sy = R._bordered(R._systems(ap, als, de, 0.0, qr, True))
+    idx = np.repeat(np.arange(len(als)), 6)
+    p = np.tile([-4.0, -0.8, 0.0, 1e-9, 0.6, 3.0], len(als))
+    a = als[idx]
+
+    asked = []
+
+    def reduce(pp, aa):
+        asked.append(len(pp))
+        return B.reduce_pa(ap, pp, aa, de, 0.0, qr)
+
+    got = R._vertex_states(sy, idx, p, a, qr, True, reduce)
+    assert 2 * len(als) <= sum(asked) < len(p) / 2  # p = 0 and 1e-9 of every row, few others
+    ref = reduce(p, a)
+    assert set(got) == set(ref)
+    for key in ("q", "r", "beta", "da"):
+        assert np.all(np.abs(got[key] - ref[key]) <= 1e-12 * (1 + np.abs(ref[key]))), key
+    assert np.all(np.abs(got["D"] - ref["D"]) <= 1e-13 * np.abs(ref["D"]) + 1e-300)
+    small = np.abs(p) < 1e-6
+    for key in ref:
+        assert np.array_equal(got[key][small], ref[key][small], equal_nan=True), key
