@@ -354,8 +354,10 @@ class _Rows:
         z, real = np.concatenate([x[0] for x in parts]), np.concatenate([x[1] for x in parts])
         sy = tuple(np.concatenate([x[2][i] for x in parts], axis=-1) for i in range(3))
         n0 = len(self.al)
+        w = _chart(z)
+        sep = _nearest_other(w)
         if self.z is None:
-            self.al, self.z, self.real, self.sys = als, z, real, sy
+            self.al, self.z, self.real, self.sys, self.w, self.sep = als, z, real, sy, w, sep
         else:
             if z.shape[1] != self.z.shape[1]:  # degree of another row set (should not happen)
                 raise RuntimeError("appendix_b rows: inconsistent polynomial degree between rows")
@@ -363,12 +365,16 @@ class _Rows:
             self.z = np.concatenate([self.z, z])
             self.real = np.concatenate([self.real, real])
             self.sys = tuple(np.concatenate([u, v], axis=-1) for u, v in zip(self.sys, sy))
+            self.w = np.concatenate([self.w, w])
+            self.sep = np.concatenate([self.sep, sep])
         return np.arange(n0, len(self.al))
 
     def sort(self):
+        """Sort the rows by alpha; returns the permutation (new row i is old row o[i])."""
         o = np.argsort(self.al, kind="stable")
-        self.al, self.z, self.real = self.al[o], self.z[o], self.real[o]
+        self.al, self.z, self.real, self.w, self.sep = self.al[o], self.z[o], self.real[o], self.w[o], self.sep[o]
         self.sys = tuple(x[..., o] for x in self.sys)
+        return o
 
 
 def _vertex_states(sy, idx, p, a, qr, four, reduce):
@@ -416,22 +422,25 @@ def _vertex_states(sy, idx, p, a, qr, four, reduce):
     return out
 
 
-def _match(zk, zl):
+def _nearest_other(w):
+    """Distance (n, d) from each root of a row to the nearest other root of that row, in the chart."""
+    eye = np.eye(w.shape[1], dtype=bool)[None]
+    return np.where(eye, np.inf, np.abs(w[:, :, None] - w[:, None, :])).min(axis=2, initial=np.inf)
+
+
+def _match(wk, wl, sk, sl):
     """Mutual nearest-neighbour matching of the roots of two rows (n, d) each, in the chart.
 
+    ``wk``, ``wl``: the roots in the chart (:func:`_chart`); ``sk``, ``sl``: their distances to
+    the nearest other root of their row (:func:`_nearest_other`).
     Returns f (n, d) (index in row l of root i of row k), ok (n, d) (unambiguous), bij (n,).
     """
-    wk, wl = _chart(zk), _chart(zl)
     Dm = np.abs(wk[:, :, None] - wl[:, None, :])
     f = np.argmin(Dm, axis=2)
     g = np.argmin(Dm, axis=1)
-    bij = np.all(np.take_along_axis(g, f, axis=1) == np.arange(zk.shape[1])[None, :], axis=1)
+    bij = np.all(np.take_along_axis(g, f, axis=1) == np.arange(wk.shape[1])[None, :], axis=1)
     disp = np.take_along_axis(Dm, f[:, :, None], axis=2)[..., 0]
-    d = zk.shape[1]
-    eye = np.eye(d, dtype=bool)[None]
-    Sk = np.where(eye, np.inf, np.abs(wk[:, :, None] - wk[:, None, :])).min(axis=2)
-    Sl = np.where(eye, np.inf, np.abs(wl[:, :, None] - wl[:, None, :])).min(axis=2)
-    sep = np.minimum(Sk, np.take_along_axis(Sl, f, axis=1))
+    sep = np.minimum(sk, np.take_along_axis(sl, f, axis=1))
     wf = np.take_along_axis(wl, f, axis=1)
     relevant = (np.abs(wk.imag) <= 3 * disp) | (np.abs(wf.imag) <= 3 * disp)
     ok = ~relevant | (disp < sep / 3.0)
@@ -440,10 +449,11 @@ def _match(zk, zl):
 
 def _band_ok(rows, k, l):
     """Acceptance of the bands (row k[i], row l[i]) (module docstring): a bijection, every
-    relevant root unambiguous, real roots continue to real roots."""
-    f, ok, bij = _match(rows.z[k], rows.z[l])
+    relevant root unambiguous, real roots continue to real roots. Returns (accepted, f, bij) of
+    :func:`_match`."""
+    f, ok, bij = _match(rows.w[k], rows.w[l], rows.sep[k], rows.sep[l])
     rl = np.take_along_axis(rows.real[l], f, axis=1)
-    return bij & np.all(ok & (rows.real[k] == rl), axis=1)
+    return bij & np.all(ok & (rows.real[k] == rl), axis=1), f, bij
 
 
 def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim, reduce, budget=None):
@@ -468,8 +478,11 @@ def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim
     if rows.z.shape[1] == 0:
         return []
     k, l = np.arange(len(init) - 1), np.arange(1, len(init))
+    tested = []  # (k, l, f, bij) of every band tested: the final ones are _join's matchings
     for _ in range(MAX_PASSES):
-        bad = ~_band_ok(rows, k, l) & (rows.al[l] - rows.al[k] > W_MIN)
+        accepted, f, bij = _band_ok(rows, k, l)
+        tested.append((k, l, f, bij))
+        bad = ~accepted & (rows.al[l] - rows.al[k] > W_MIN)
         if not np.any(bad):
             break
         k, l = k[bad], l[bad]
@@ -484,8 +497,19 @@ def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim
         budget.fail(f"appendix_b tracer: the row dalpha = {rows.degenerate[0]:.6g} rad lies wholly on the "
                     "solution set (its polynomial in p vanishes identically); that straight branch and "
                     "its crossings are not traced")
-    rows.sort()
-    lines = _join(rows)
+    o = rows.sort()
+    rank = np.empty(len(o), int)
+    rank[o] = np.arange(len(o))
+    # the matching of each pair of neighbouring rows is that of the band they formed when tested
+    # (the same computation on the same roots); a band never tested (the last pass cut short) is
+    # matched in _join
+    n, d = rows.z.shape
+    f_all, bij_all = np.full((max(n - 1, 0), d), -1), np.zeros(max(n - 1, 0), bool)
+    for k, l, f, bij in tested:
+        rk, rl = rank[k], rank[l]
+        final = rl == rk + 1
+        f_all[rk[final]], bij_all[rk[final]] = f[final], bij[final]
+    lines = _join(rows, f_all, bij_all)
     return _densify(rows, lines, h_p, h_da, da_lim, reduce, budget)
 
 
@@ -558,15 +582,20 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
     return [(p_, a_, l[2], {k: R[k][i] for k in R}) for i, (p_, a_, l) in enumerate(zip(P, A, lines))]
 
 
-def _join(rows):
+def _join(rows, f=None, bij=None):
     """Chains of real roots across rows: continuations between rows, and joins across a
     turning point in alpha (two real roots of one row that have no continuation on one side).
-    Returns lines (p, dalpha, closed, row index of each vertex)."""
+    ``f``, ``bij``: the matching of each row with the next (:func:`_match`) where known (rows of
+    f that are -1 are matched here). Returns lines (p, dalpha, closed, row index of each vertex)."""
     al, z, real = rows.al, rows.z, rows.real
     n, d = z.shape
     if n < 2:
         return []
-    f, ok, bij = _match(z[:-1], z[1:])
+    if f is None:
+        f, bij = np.full((n - 1, d), -1), np.zeros(n - 1, bool)
+    todo = np.flatnonzero(f[:, 0] < 0) if d else np.zeros(0, int)
+    if len(todo):
+        f[todo], _, bij[todo] = _match(rows.w[todo], rows.w[todo + 1], rows.sep[todo], rows.sep[todo + 1])
     up = np.full(n * d, -1)
     down = np.full(n * d, -1)
     turn = np.full(n * d, -1)
