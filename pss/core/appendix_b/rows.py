@@ -649,34 +649,61 @@ def _join(rows, f=None, bij=None):
                 if abs(rank[int(a_)] - rank[int(b_)]) == 1:
                     turn[a_], turn[b_] = b_, a_
     zr, alr = z.ravel().real, np.repeat(al, d)
-    seen = np.zeros(n * d, bool)
+    # every real root has at most two links (up, down, or a turn where one of those is missing):
+    # the lines are the paths and cycles of that graph. Its vertical chains (maximal runs of up
+    # links) by pointer jumping along down: head and position of every root
+    head = np.where(down >= 0, down, np.arange(n * d))
+    pos = (down >= 0).astype(np.int64)
+    while True:
+        nxt = head[head]
+        if np.array_equal(nxt, head):
+            break
+        pos = pos + pos[head]
+        head = nxt
     nodes = np.flatnonzero(real.ravel())
-    deg = (up[nodes] >= 0).astype(int) + (down[nodes] >= 0) + (turn[nodes] >= 0)
-    lines = []
-    # the walk on plain Python lists (element-wise indexing of numpy arrays is several times slower)
-    links = list(zip(up.tolist(), down.tolist(), turn.tolist()))
-    seen = seen.tolist()
-    for start in np.concatenate([nodes[deg <= 1], nodes[deg > 1]]).tolist():
-        if seen[start]:
-            continue
-        chain = [start]
-        seen[start] = True
-        prev, cur, closed = -1, start, False
+    order = nodes[np.lexsort((pos[nodes], head[nodes]))]
+    cuts = np.flatnonzero(np.diff(head[order])) + 1
+    chains = np.split(order, cuts)
+    chain_of = np.full(n * d, -1)
+    chain_of[order] = np.repeat(np.arange(len(chains)), np.diff(np.concatenate([[0], cuts, [len(order)]])))
+    seen = np.zeros(len(chains), bool)
+
+    def walk(start, step):
+        """The nodes from ``start`` along its chain in direction ``step`` (+1 up, -1 down), then
+        across turns through the chains they reach; stops at an end without a turn, or before
+        ``start`` (a cycle: closed)."""
+        segs, node, prev, first = [], start, -1, True
         while True:
-            nx = -1
-            for m in links[cur]:
-                if m >= 0 and m != prev and (not seen[m] or (m == start and len(chain) > 2)):
-                    nx = m
-                    break
-            if nx < 0:
-                break
-            if nx == start:
-                closed = True
-                break
-            chain.append(nx)
-            seen[nx] = True
-            prev, cur = cur, nx
-        c = np.array(chain)
+            c = int(chain_of[node])
+            arr, i = chains[c], int(pos[node])
+            seg = arr[i:] if step > 0 else arr[i::-1]
+            if not first and c == chain_of[start]:  # back in the start's chain: a cycle
+                j = int(pos[start])
+                segs.append(arr[i:j] if step > 0 else arr[i:j:-1])
+                return segs, True
+            seen[c] = True
+            segs.append(seg)
+            first = False
+            end = int(seg[-1])
+            prev = int(seg[-2]) if len(seg) > 1 else prev
+            t = int(turn[end])
+            if t < 0 or t == prev:
+                return segs, False
+            if t == start:
+                return segs, True
+            prev, node = end, t
+            step = 1 if pos[t] == 0 else -1
+
+    lines = []
+    # the walk of every line from its first end (in root order), then the loops (from their first
+    # root, the bottom of a chain: upward): the order and orientation of a walk node by node
+    deg = (up[nodes] >= 0).astype(int) + (down[nodes] >= 0) + (turn[nodes] >= 0)
+    bottoms = np.array([int(x[0]) for x in chains], int)
+    for start in np.concatenate([nodes[deg <= 1], np.sort(bottoms)]).tolist():
+        if seen[chain_of[start]]:
+            continue
+        segs, closed = walk(start, 1 if up[start] >= 0 else -1)
+        c = np.concatenate(segs)
         if closed:
             c = np.append(c, c[0])
         if len(c) >= 2:
