@@ -548,7 +548,8 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
         if not budget.charge(total, "vertices"):
             break
         e = np.repeat(np.arange(len(m)), m)
-        t = (np.concatenate([np.arange(1, k + 1) for k in m[m > 0]]) / np.repeat(m[m > 0] + 1, m[m > 0]))
+        # t = 1/(m+1), ..., m/(m+1) on each edge with m new vertices
+        t = (np.arange(total) - np.repeat(np.cumsum(m) - m, m) + 1) / np.repeat(m + 1, m)
         at = a[e] + t * (a[e + 1] - a[e])
         pt = p[e] + t * (p[e + 1] - p[e])
         zz = np.empty(len(at), complex)
@@ -559,15 +560,21 @@ def _densify(rows, lines, h_p, h_da, da_lim, reduce, budget, passes=4, cap=256):
         parts = [rows.roots(ua[c0:c0 + CHUNK]) for c0 in range(0, len(ua), CHUNK)]
         zu, realu = np.concatenate([x[0] for x in parts]), np.concatenate([x[1] for x in parts])
         syu = tuple(np.concatenate([x[2][i] for x in parts], axis=-1) for i in range(3))
+        wu = _chart(zu)
         for c0 in range(0, len(at), CHUNK):
             sl = slice(c0, c0 + CHUNK)
-            z, real = zu[inv[sl]], realu[inv[sl]]
-            dist = np.abs(_chart(z) - _chart(pt[sl] + 0j)[:, None])
-            o = np.argsort(dist, axis=1)
-            j, r = np.arange(len(o)), o[:, 0]
-            zz[sl] = z[j, r]
-            clear = dist[j, r] < 0.5 * dist[j, o[:, 1]] if z.shape[1] > 1 else np.ones(len(o), bool)
-            keep[sl] = real[j, r] & clear
+            iu = inv[sl]
+            dist = np.abs(wu[iu] - _chart(pt[sl] + 0j)[:, None])
+            j = np.arange(len(dist))
+            r = np.argmin(dist, axis=1)  # the nearest root (the first of equals)
+            zz[sl] = zu[iu, r]
+            if dist.shape[1] > 1:  # clearly the nearest: the next nearest at least twice as far
+                d1 = dist[j, r]
+                dist[j, r] = np.inf
+                clear = d1 < 0.5 * dist.min(axis=1)
+            else:
+                clear = np.ones(len(dist), bool)
+            keep[sl] = realu[iu, r] & clear
         red_new = _vertex_states(syu, inv[keep], zz.real[keep], at[keep], rows.qr, rows.four, reduce)
         pos = np.concatenate([np.arange(len(p)).astype(float), e[keep] + t[keep]])
         o = np.argsort(pos, kind="stable")
