@@ -48,6 +48,7 @@ q r coefficient by a mixed difference in the same evaluation of the equations).
 
 from __future__ import annotations
 
+import functools
 import itertools
 
 import numpy as np
@@ -161,8 +162,33 @@ def maximal_minors(E):
     -------
     list of k + 1 polynomials: the minors, column j deleted for the j-th.
     """
-    k = len(E)
-    m = {(c,): E[0][c] for c in range(k + 1)}
+    pattern = tuple(tuple(tuple(x is not None for x in e) for e in row) for row in E)
+    keys, n_slots, ops, outs = _minors_plan(pattern)
+    vals = [E[i][j][g] for i, j, g in keys] + [None] * (n_slots - len(keys))
+    for kind, d, x, y in ops:
+        if kind == 0:
+            vals[d] = vals[x] * vals[y]
+        elif kind == 1:
+            vals[d] = -(vals[x] * vals[y])
+        elif kind == 2:
+            vals[d] += vals[x] * vals[y]  # in place: vals[d] is an array made by this plan
+        else:
+            vals[d] -= vals[x] * vals[y]
+    return [[None if i is None else vals[i] for i in out] for out in outs]
+
+
+@functools.lru_cache(maxsize=256)
+def _minors_plan(pattern):
+    """The operations of :func:`maximal_minors` for one structure (``pattern[i][j][g]``: whether
+    coefficient g of entry (i, j) is present), so that a batch runs them without the bookkeeping:
+    (input slots (i, j, g), number of slots, ops (kind, destination, x, y) with kind 0: d = x y,
+    1: d = -x y, 2: d += x y, 3: d -= x y, and the output slots of each minor per degree)."""
+    k = len(pattern)
+    keys = [(i, j, g) for i in range(k) for j in range(k + 1) for g, on in enumerate(pattern[i][j]) if on]
+    slot = {key: n for n, key in enumerate(keys)}
+    entry = [[[slot.get((i, j, g)) for g in range(len(pattern[i][j]))] for j in range(k + 1)] for i in range(k)]
+    m = {(c,): entry[0][c] for c in range(k + 1)}
+    ops, n_slots = [], len(keys)
     for r in range(1, k):
         nxt = {}
         for s in itertools.combinations(range(k + 1), r + 1):
@@ -171,7 +197,7 @@ def maximal_minors(E):
             for t, c in enumerate(s):
                 neg = (r + t) % 2
                 sub = m[s[:t] + s[t + 1:]]
-                for i, x in enumerate(E[r][c]):
+                for i, x in enumerate(entry[r][c]):
                     if x is None:
                         continue
                     for j, y in enumerate(sub):
@@ -179,14 +205,14 @@ def maximal_minors(E):
                             continue
                         v = acc.get(i + j)
                         if v is None:
-                            acc[i + j] = -(x * y) if neg else x * y
-                        elif neg:
-                            v -= x * y
+                            acc[i + j] = n_slots
+                            ops.append((1 if neg else 0, n_slots, x, y))
+                            n_slots += 1
                         else:
-                            v += x * y
+                            ops.append((3 if neg else 2, v, x, y))
             nxt[s] = [acc.get(i) for i in range(max(acc) + 1)] if acc else []
         m = nxt
-    return [m[tuple(c for c in range(k + 1) if c != j)] for j in range(k + 1)]
+    return keys, n_slots, tuple(ops), [m[tuple(c for c in range(k + 1) if c != j)] for j in range(k + 1)]
 
 
 def _pmul(a, b):
