@@ -330,3 +330,32 @@ def test_vertex_states_equal_reduce_pa(name, qr):
     small = np.abs(p) < 1e-6
     for key in ref:
         assert np.array_equal(got[key][small], ref[key][small], equal_nan=True), key
+
+
+def test_join_walks_a_loop_and_a_line():
+    """_join on synthetic rows with a known answer: the circle p^2 + a^2 = 1 (two real roots per
+    row inside, a conjugate pair outside, a double root at the rows a = +-1) and the line p = 3.
+    Expected: one closed line through every real root of the circle exactly once, with neighbours
+    on the same or adjacent rows, and one open line p = 3 over every row in alpha order."""
+    al = np.concatenate([np.linspace(-1.5, 1.5, 61), [-1.0 + 1e-7, 1.0 - 1e-7]])
+    al = np.sort(al)
+    c = np.sqrt((1.0 - al**2).astype(complex))
+    z = np.column_stack([c, -c, np.full(len(al), 3.0 + 0j)])
+    real = R._is_real(z)
+    z = np.where(real, z.real + 0j, z)
+    w = R._chart(z)
+    rows = type("Rows", (), dict(al=al, z=z, real=real, w=w, sep=R._nearest_other(w)))()
+    lines = R._join(rows)
+    assert len(lines) == 2
+    loop = [ln for ln in lines if ln[2]]
+    line = [ln for ln in lines if not ln[2]]
+    assert len(loop) == 1 and len(line) == 1
+    p, a, _, k = loop[0]
+    inside = np.abs(al) <= 1.0
+    assert len(p) - 1 == real[:, :2].sum() == 2 * inside.sum()  # every circle root once (+ closing)
+    assert np.allclose(p**2 + a**2, 1.0, atol=1e-12)
+    assert np.all(np.abs(np.diff(k)) <= 1)
+    assert np.array_equal(np.bincount(k[:-1], minlength=len(al)), 2 * inside)  # both roots of each row
+    assert np.all(np.abs(np.diff(a)) <= np.max(np.diff(al)) + 1e-15)
+    p, a, _, k = line[0]
+    assert np.all(p == 3.0) and np.array_equal(k, np.arange(len(al)))
