@@ -644,26 +644,44 @@ def _join(rows, f=None, bij=None):
     # cross): each root is carried to the next row along its line's slope before the nearest root
     # is taken, so two arcs crossing at a node continue straight through it (the nearest root
     # alone would send both to the same side); greedy by distance, in Python
-    for k in np.flatnonzero(~bij):
-        pred = z[k].copy()
-        prev = down[k * d + np.arange(d)]
-        has = real[k] & (prev >= 0)
-        if k > 0 and np.any(has):
-            w = (al[k + 1] - al[k]) / (al[k] - al[k - 1])
-            pred[has] = z[k, has] + w * (z[k, has] - z.ravel()[prev[has]])
-        Dm = np.abs(_chart(pred)[:, None] - _chart(z[k + 1])[None, :])
+    wz = rows.w
+
+    def distances(ks):
+        """Distances (len(ks), d, d) in the chart from the roots of row k carried along their
+        lines' slopes (where row k - 1 gives a slope) to the roots of row k + 1."""
+        pred = z[ks].copy()
+        prev = down[ks[:, None] * d + np.arange(d)]
+        has = real[ks] & (prev >= 0) & (ks > 0)[:, None]
+        with np.errstate(all="ignore"):
+            w = np.broadcast_to(((al[ks + 1] - al[ks]) / (al[ks] - al[ks - 1]))[:, None], pred.shape)
+        pred[has] = z[ks][has] + w[has] * (z[ks][has] - z.ravel()[prev[has]])
+        return np.abs(_chart(pred)[:, :, None] - wz[ks + 1][:, None, :])
+
+    def pair(k, Dm):
         # the candidates of root i: the roots of the next row at its nearest distance (to
         # rounding: a double root, e.g. p = 0 twice on the row through the trim point, offers
         # both copies); real to real only (a real root nearest a complex one turns, below)
         cand = (Dm <= Dm.min(axis=1, keepdims=True) * (1 + 1e-9) + 1e-15) & real[k][:, None] & real[k + 1][None, :]
         used_i, used_j = set(), set()
         ii, jj = np.nonzero(cand)
-        for i, j in zip(ii[np.argsort(Dm[ii, jj], kind="stable")], jj[np.argsort(Dm[ii, jj], kind="stable")]):
+        o = np.argsort(Dm[ii, jj], kind="stable")
+        for i, j in zip(ii[o].tolist(), jj[o].tolist()):
             if i not in used_i and j not in used_j:
                 used_i.add(i)
                 used_j.add(j)
                 up[k * d + i] = (k + 1) * d + j
                 down[(k + 1) * d + j] = k * d + i
+
+    # bands after a clean one read only the clean links: batched; a band after another unclean
+    # one reads that one's links: in order
+    nb = np.flatnonzero(~bij)
+    after = np.isin(nb - 1, nb)
+    first = nb[~after]
+    if len(first):
+        for k, Dm in zip(first.tolist(), distances(first)):
+            pair(k, Dm)
+    for k in nb[after].tolist():
+        pair(k, distances(np.array([k]))[0])
     # real roots without a continuation on one side pair up with their neighbour in p
     # (two arcs of the curve cannot cross, so the pairs are adjacent)
     for side in (up, down):
@@ -672,8 +690,9 @@ def _join(rows, f=None, bij=None):
             loose = loose[loose // d < n - 1]
         else:
             loose = loose[loose // d > 0]
-        for k in np.unique(loose // d):
-            ids = loose[loose // d == k]
+        kl = loose // d
+        for ids in np.split(loose, np.flatnonzero(np.diff(kl)) + 1) if len(loose) else ():
+            k = ids[0] // d
             ids = [i for i in ids[np.argsort(z.ravel()[ids].real)] if turn[i] < 0]
             # adjacent among ALL real roots of the row, not only among the loose ones: a root of
             # another line between the two would have to cross one of them
