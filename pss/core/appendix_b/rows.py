@@ -7,11 +7,15 @@ of :func:`pss.core.appendix_b.predictor.reduce_pa` is, on each row alpha = const
 D (the 4x4 determinant) and the Cramer numerators N_i have degree <= 4, G D has degree <= 5 and
 G D^2 (q r term) degree <= 9. Its coefficients are computed exactly to rounding, all rows at
 once: the system is built by :func:`pss.core.appendix_b.predictor._affine_system` at p = 0 and p = 1
-(checked affine at a third p), evaluated at :data:`N_NODES` points S e^(2 pi i j / N_NODES) of
-a circle (complex 4x4 solves) and interpolated by one FFT (perfectly conditioned on the circle;
-N_NODES > 9 = the degree bound, so there is no aliasing). Every real root of every row is then
-an eigenvalue of the companion matrix (batched over all rows; in w = p^2 when H is even in p,
-which it is for dr = 0: the diagram's odd symmetry p -> -p is then exact in the roots).
+(checked affine at a third p); D, the N_i and G D are then signed minors of [A | b], whose
+entries are affine in p, expanded as polynomials in real arithmetic (:func:`maximal_minors`:
+Cramer's rule in closed form, sums of products of the entries' coefficients, the structural
+zeros skipped; within ~3e-16 of the row's largest coefficient of exact rational arithmetic on
+the same systems). Every real root of every row is then an eigenvalue of the companion matrix
+(batched over all rows; in w = p^2 when H is even in p, which it is for dr = 0: the diagram's
+odd symmetry p -> -p is then exact in the roots). The rows' systems are kept: the state
+(q, r, beta, da) at a vertex is the solution of its row's system at its p
+(:func:`_vertex_states`), not a second evaluation of the equations.
 
 Joining rows (why no branch is missed between rows). All roots, complex ones included, are
 matched between neighbouring rows by mutual nearest neighbours in w = z / (S + |z|) (a chart of
@@ -66,8 +70,9 @@ MAX_PASSES = 40
 SPLIT = 8
 #: Coefficients below this fraction of the largest (over all rows) are structurally zero.
 STRUCT_TOL = 1e-11
-#: A coefficient below this fraction of its row's largest is rounding of the FFT interpolation
-#: (a few ulps of the largest: N_NODES terms of that size are summed), hence zero.
+#: A coefficient below this fraction of its row's largest is rounding, hence zero (the error of
+#: a coefficient, a sum of products of the entries' coefficients, measured against exact
+#: rational arithmetic: ~1 ulp of the row's largest).
 ROW_ROUNDING = 64 * np.finfo(float).eps
 #: Narrowest sub-edge (rad of alpha) that :func:`_densify` creates. The density it adds serves the
 #: starts of Newton refinements (crossings, folds, Hopf points), which converge from far coarser
@@ -254,7 +259,8 @@ def row_coefficients(ap, als, de, dr, qr, four=True, check=True, even=False, sys
     H is reduce_pa's H up to a positive factor per row (S with the q r term, whose H is
     K / p = G D^2 / p: the coefficients are those of K(S u) shifted by one). ``even`` (H known to
     be even in p) is accepted for the tracer's calls and changes nothing. ``systems``: the rows'
-    systems of :func:`_systems` if already computed (``als``, ``check`` are then not used).
+    systems (:func:`_systems` as :func:`_bordered` arranges them) if already computed (``als``,
+    ``check`` are then not used).
 
     The polynomials themselves, in real arithmetic: every entry of [A | b] is affine in p, so the
     determinant D, the Cramer numerators N_i (D x = N) of the square system, and G D (the equation
@@ -262,8 +268,19 @@ def row_coefficients(ap, als, de, dr, qr, four=True, check=True, even=False, sys
     minors of [A | b] (:func:`maximal_minors`), polynomials of degree <= k + 1 whose coefficients
     are sums of products of the entries' (Cramer's rule in closed form: no special case where
     the system is singular). Against exact rational arithmetic on the same systems the
-    coefficients are within ~1e-15 of their row's largest (the former circle-and-FFT evaluation:
-    ~2e-15).
+    coefficients are within ~3e-16 of their row's largest (a complex LU at 10 nodes of a circle
+    and an FFT: ~2e-15).
+
+    Parameters
+    ----------
+    ap : Airplane
+    als : array (n,) of alpha - alpha0 (rad), one per row.
+    de, dr : float, controls (rad); qr : float, the q r term's factor (0 or 1).
+    four, check, even, systems : see above.
+
+    Returns
+    -------
+    array (n, N_NODES - 1 if the q r term is on else N_NODES): the coefficients in u, low to high.
     """
     if systems is None:
         systems = _bordered(_systems(ap, np.asarray(als, float), de, dr, qr, four, check))
@@ -312,7 +329,7 @@ def row_roots(coef, structure=None):
     """
     n, even = row_structure(coef) if structure is None else structure
     coef = coef[:, : n + 1]
-    # a coefficient at the rounding level of its row's interpolation is zero: at a row through a
+    # a coefficient at the rounding level of its row's largest is zero: at a row through a
     # double root (the trim point, p = 0 twice on the row alpha = alpha0) the rounding of the
     # constant term would otherwise make the pair +-i 1e-6 instead of the real double root
     coef = np.where(np.abs(coef) <= ROW_ROUNDING * np.abs(coef).max(axis=1, keepdims=True), 0.0, coef)
