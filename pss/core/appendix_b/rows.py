@@ -275,7 +275,8 @@ def row_coefficients(ap, als, de, dr, qr, four=True, check=True, even=False, sys
     ----------
     ap : Airplane
     als : array (n,) of alpha - alpha0 (rad), one per row.
-    de, dr : float, controls (rad); qr : float, the q r term's factor (0 or 1).
+    de, dr : float, controls (rad).
+    qr : float, the q r term's factor (0 or 1).
     four, check, even, systems : see above.
 
     Returns
