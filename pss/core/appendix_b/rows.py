@@ -341,14 +341,44 @@ def row_roots(coef, structure=None):
     lead = c[:, -1].copy()
     tiny = 1e-14 * np.abs(c).max(axis=1) + 1e-300
     lead = np.where(np.abs(lead) < tiny, np.where(lead < 0, -tiny, tiny), lead)
-    C = np.zeros((len(c), m, m))
-    C[:, 1:, :-1] = np.eye(m - 1)
-    C[:, :, -1] = -c[:, :m] / lead[:, None]
-    ev = np.linalg.eigvals(C)
+    ev = np.empty((len(c), m), complex)
+    rest = np.ones(len(c), bool)
+    if m == 2:  # the quadratic formula where the two roots are well apart, else the companion
+        ev[:], apart = _quadratic_roots(c[:, 0], c[:, 1], lead)
+        rest = ~apart
+    if np.any(rest):
+        C = np.zeros((int(rest.sum()), m, m))
+        C[:, 1:, :-1] = np.eye(m - 1)
+        C[:, :, -1] = -c[rest, :m] / lead[rest, None]
+        ev[rest] = np.linalg.eigvals(C)
     if even:
         s = np.sqrt(ev.astype(complex))
         ev = np.concatenate([s, -s], axis=1)
     return ev * P_SCALE, even
+
+
+#: The quadratic formula serves a row whose discriminant exceeds this fraction of its terms
+#: (c1^2 + 4 |c0 c2|); below, the roots are within ~1e-4 of a double root relative to their
+#: size and come from the companion matrix's eigenvalues, as every other degree.
+QUADRATIC_APART = 1e-8
+
+
+def _quadratic_roots(c0, c1, c2):
+    """Roots (n, 2) of c0 + c1 w + c2 w^2 by the quadratic formula in its cancellation-free form
+    (q = -(c1 + sign(c1) sqrt(disc)) / 2, roots q / c2 and c0 / q; a conjugate pair where
+    disc < 0), and the rows where it applies (the roots well apart: :data:`QUADRATIC_APART`).
+    Each root then has a relative error of a few ulps (no subtraction of nearly equal terms)."""
+    with np.errstate(all="ignore"):
+        disc = c1 * c1 - 4.0 * c0 * c2
+        apart = np.abs(disc) > QUADRATIC_APART * (c1 * c1 + 4.0 * np.abs(c0 * c2))
+        sq = np.sqrt(np.abs(disc))
+        q = -0.5 * (c1 + np.copysign(sq, c1))
+        re = -c1 / (2.0 * c2)
+        im = sq / (2.0 * np.abs(c2))
+        w = np.where((disc > 0)[:, None], np.column_stack([q / c2, c0 / q]) + 0j,
+                     np.column_stack([re + 1j * im, re - 1j * im]))
+    apart &= np.all(np.isfinite(w), axis=1)
+    return w, apart
 
 
 def _is_real(z):

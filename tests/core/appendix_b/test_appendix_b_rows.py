@@ -359,3 +359,28 @@ def test_join_walks_a_loop_and_a_line():
     assert np.all(np.abs(np.diff(a)) <= np.max(np.diff(al)) + 1e-15)
     p, a, _, k = line[0]
     assert np.all(p == 3.0) and np.array_equal(k, np.arange(len(al)))
+
+
+def test_quadratic_roots_equal_exact_roots_where_apart_and_defer_near_double_roots():
+    """The quadratic formula of row_roots against python-flint's certified roots of the same
+    float coefficients (as exact rationals): where it applies (the roots apart), each root within
+    4 ulps relative of the exact one (its cancellation-free form rounds a handful of times);
+    near a double root (and for a row through one, c1^2 = 4 c0 c2 exactly) it defers to the
+    companion matrix."""
+    from fractions import Fraction
+
+    import flint
+
+    rng = np.random.default_rng(5)
+    c = rng.normal(size=(400, 3)) * 10.0 ** rng.uniform(-6, 6, size=(400, 3))
+    c[:5] = [[1.0, -2.0, 1.0], [4.0, 4.0, 1.0], [1e-300, 1.0, 1.0], [1.0, 1e-8, 1.0], [2.0, -3.0, 1.0]]
+    w, apart = R._quadratic_roots(c[:, 0], c[:, 1], c[:, 2])
+    assert not apart[0] and not apart[1] and apart[4] and apart.sum() > 350
+    for (c0, c1, c2), ws, ok in zip(c, w, apart):
+        if not ok:
+            continue
+        poly = flint.fmpq_poly([flint.fmpq(*Fraction(float(x)).as_integer_ratio()) for x in (c0, c1, c2)])
+        exact = [complex(float(r.real.mid()), float(r.imag.mid())) for r, _ in poly.complex_roots()]
+        for x in ws:
+            e = min(exact, key=lambda y: abs(y - x))
+            assert abs(x - e) <= 4 * np.finfo(float).eps * abs(e), (c0, c1, c2, x, e)
