@@ -367,7 +367,9 @@ def _quadratic_roots(c0, c1, c2):
     """Roots (n, 2) of c0 + c1 w + c2 w^2 by the quadratic formula in its cancellation-free form
     (q = -(c1 + sign(c1) sqrt(disc)) / 2, roots q / c2 and c0 / q; a conjugate pair where
     disc < 0), and the rows where it applies (the roots well apart: :data:`QUADRATIC_APART`).
-    Each root then has a relative error of a few ulps (no subtraction of nearly equal terms)."""
+    Each root then has a relative error of a few ulps (no subtraction of nearly equal terms). In
+    the order of LAPACK's eigenvalues of the companion matrix (dlanv2: the root nearer zero
+    first, of a pair the one with Im > 0 first), so that the rows' roots keep their order."""
     with np.errstate(all="ignore"):
         disc = c1 * c1 - 4.0 * c0 * c2
         apart = np.abs(disc) > QUADRATIC_APART * (c1 * c1 + 4.0 * np.abs(c0 * c2))
@@ -375,7 +377,7 @@ def _quadratic_roots(c0, c1, c2):
         q = -0.5 * (c1 + np.copysign(sq, c1))
         re = -c1 / (2.0 * c2)
         im = sq / (2.0 * np.abs(c2))
-        w = np.where((disc > 0)[:, None], np.column_stack([q / c2, c0 / q]) + 0j,
+        w = np.where((disc > 0)[:, None], np.column_stack([c0 / q, q / c2]) + 0j,
                      np.column_stack([re + 1j * im, re - 1j * im]))
     apart &= np.all(np.isfinite(w), axis=1)
     return w, apart
