@@ -12,8 +12,9 @@ entries are affine in p, expanded as polynomials in real arithmetic (:func:`maxi
 Cramer's rule in closed form, sums of products of the entries' coefficients, the structural
 zeros skipped; within ~3e-16 of the row's largest coefficient of exact rational arithmetic on
 the same systems). Every real root of every row is then an eigenvalue of the companion matrix
-(batched over all rows; in w = p^2 when H is even in p, which it is for dr = 0: the diagram's
-odd symmetry p -> -p is then exact in the roots). The rows' systems are kept: the state
+(batched over all rows; a quadratic by its cancellation-free formula where its roots are apart;
+in w = p^2 when H is even in p, which it is for dr = 0: the diagram's odd symmetry p -> -p is
+then exact in the roots). The rows' systems are kept: the state
 (q, r, beta, da) at a vertex is the solution of its row's system at its p
 (:func:`_vertex_states`), not a second evaluation of the equations.
 
@@ -258,7 +259,7 @@ def row_coefficients(ap, als, de, dr, qr, four=True, check=True, even=False, sys
     ``four``: the 4x4 route (aileron in (B1)-(B4)); else the paper's 3x3 route (H = (B9)).
     H is reduce_pa's H up to a positive factor per row (S with the q r term, whose H is
     K / p = G D^2 / p: the coefficients are those of K(S u) shifted by one). ``even`` (H known to
-    be even in p) is accepted for the tracer's calls and changes nothing. ``systems``: the rows'
+    be even in p) is accepted and changes nothing (no evaluation to save). ``systems``: the rows'
     systems (:func:`_systems` as :func:`_bordered` arranges them) if already computed (``als``,
     ``check`` are then not used).
 

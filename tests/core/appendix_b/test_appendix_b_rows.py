@@ -306,6 +306,9 @@ def test_vertex_states_equal_reduce_pa(name, qr):
     |x| / (1 + |x|) (rounding, amplified by at most 1 / STATE_RCOND = 1e4 in Cramer's rule) and D
     to 1e-13 relative; where the square system is singular or nearly (p = 0: D has the factor p;
     p = 1e-9) the state is reduce_pa's own, bit for bit."""
+    # every point where reduce_pa takes its least-squares state is handed to reduce_pa itself,
+    # with a margin for the rounding between the two evaluations of the system
+    assert R.STATE_RCOND >= 100 * B.SINGULAR_RCOND
     ap = load_airplane(name)
     als = np.array([-0.7, -0.1, 0.0, 0.05, 0.4])
     de = 0.02 if qr else 0.0
