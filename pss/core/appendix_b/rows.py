@@ -533,6 +533,39 @@ def _band_ok(rows, k, l):
     return bij & np.all(ok & (rows.real[k] == rl), axis=1), f, bij
 
 
+def initial_rows(alo: float, ahi: float, n_rows: int, breaks) -> np.ndarray:
+    """The first rows of a trace (dalpha, rad, sorted): ``n_rows`` evenly over [alo, ahi], alpha0's
+    (dalpha = 0) and every table breakpoint inside, one row per alpha (none within 1e-9 rad of another).
+
+    A breakpoint is a row exactly: an even row (or alpha0's) within 1e-9 rad of it gives way to it,
+    since the tracer's one-sided treatment of det J and Delta_4 at a kink finds the vertices on a
+    breakpoint by equality. JSBSim tables have breakpoints at whole degrees, where the even grid of
+    0.5 deg falls too, to within an ulp.
+
+    Parameters
+    ----------
+    alo, ahi : float
+        The range of dalpha (rad).
+    n_rows : int
+        Even rows over the range.
+    breaks : array_like
+        Table breakpoints as dalpha (rad); those outside (alo, ahi) are ignored.
+
+    Returns
+    -------
+    numpy.ndarray
+        The rows' dalpha (rad), increasing.
+    """
+    breaks = np.asarray(breaks, float)
+    inner = np.unique(breaks[(breaks > alo) & (breaks < ahi)])
+    grid = np.sort(np.concatenate([np.linspace(alo, ahi, n_rows), [0.0]]))
+    grid = grid[np.concatenate([[True], np.diff(grid) > 1e-9])]
+    if len(inner):
+        grid = grid[np.abs(grid[:, None] - inner[None, :]).min(axis=1) > 1e-9]
+    init = np.sort(np.concatenate([grid, inner]))
+    return init[np.concatenate([[True], np.diff(init) > 1e-9])]
+
+
 def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim, reduce, budget=None):
     """Lines of the curve H = 0 over alpha - alpha0 in [alo, ahi] (rad): list of (p, dalpha, closed,
     reduce's dict at the vertices).
@@ -548,9 +581,7 @@ def trace_rows(ap, de, dr, qr, four, alo, ahi, breaks, n_rows, h_p, h_da, da_lim
     budget = Budget() if budget is None else budget
     rows = _Rows(ap, de, dr, qr, four)
     breaks = np.asarray(breaks, float)
-    init = np.concatenate([np.linspace(alo, ahi, n_rows), [0.0], breaks[(breaks > alo) & (breaks < ahi)]])
-    init = np.sort(init)
-    init = init[np.concatenate([[True], np.diff(init) > 1e-9])]  # one row per alpha
+    init = initial_rows(alo, ahi, n_rows, breaks)
     rows.add(init)
     if rows.z.shape[1] == 0:
         return []
@@ -718,6 +749,25 @@ def _join(rows, f=None, bij=None):
         o = np.argsort(Dm[ii, jj], kind="stable")
         for i, j in zip(ii[o].tolist(), jj[o].tolist()):
             if i not in used_i and j not in used_j:
+                used_i.add(i)
+                used_j.add(j)
+                up[k * d + i] = (k + 1) * d + j
+                down[(k + 1) * d + j] = k * d + i
+        # a multiple root of row k (copies of one root: p = 0 twice on the row through the trim
+        # point, where the basic branch touches the row) splits into as many roots on the next
+        # row, all its copies nearest to the same one: a copy left without a continuation takes
+        # the nearest real root of the next row left free, if that is about as near as the copy
+        # that took the nearest (else the copy turns, below)
+        for i in np.flatnonzero(real[k]).tolist():
+            if i in used_i:
+                continue
+            twins = [t for t in used_i if abs(z[k, t] - z[k, i]) <= 1e-12 * (1.0 + abs(z[k, i]))]
+            free = [j for j in np.flatnonzero(real[k + 1]).tolist() if j not in used_j]
+            if not twins or not free:
+                continue
+            j = min(free, key=lambda j: Dm[i, j])
+            near = min(Dm[t, (up[k * d + t] - (k + 1) * d)] for t in twins)
+            if Dm[i, j] <= 4.0 * near + 1e-15:
                 used_i.add(i)
                 used_j.add(j)
                 up[k * d + i] = (k + 1) * d + j

@@ -394,3 +394,73 @@ def test_quadratic_roots_equal_exact_roots_where_apart_and_defer_near_double_roo
         for x in ws:
             e = min(exact, key=lambda y: abs(y - x))
             assert abs(x - e) <= 4 * np.finfo(float).eps * abs(e), (c0, c1, c2, x, e)
+
+
+def test_initial_rows_hold_every_table_breakpoint_exactly():
+    """Breakpoints at whole degrees (as JSBSim's tables have them) fall on the even 0.5-deg grid to
+    within an ulp; each must be a row itself (the one-sided det J and Delta_4 at a kink find the
+    vertices on a breakpoint by equality), one row per alpha. Exact identities."""
+    alpha0 = math.radians(3.7)
+    lo, hi = np.radians(B.ALPHA_RANGE_DEG) - alpha0
+    breaks = np.radians(np.arange(-10.0, 41.0, 1.0)) - alpha0
+    grid = np.linspace(lo, hi, B.DEFAULT_GRID[0])
+    near = np.abs(grid[:, None] - breaks[None, :]).min(axis=0)
+    assert np.any((near > 0) & (near < 1e-12))  # the collision this guards against does occur here
+    rows = R.initial_rows(lo, hi, B.DEFAULT_GRID[0], breaks)
+    assert np.all(np.isin(breaks, rows))
+    assert np.all(np.diff(rows) > 1e-9)
+    assert rows[0] == lo and rows[-1] == hi and 0.0 in rows
+
+
+def test_f16_lines_cross_each_breakpoint_at_a_vertex(f16, tmp_path):
+    """A line is a chain of row roots between consecutive rows, so where it crosses a table
+    breakpoint (a row) it has a vertex exactly on it; an edge straddling a breakpoint means the
+    breakpoint was not a row (before: the 0.5-deg grid row an ulp away took its place). The
+    airplane goes through its file (breakpoints in whole degrees, as a user's import reads them)."""
+    from pss.airplane_file import airplane_to_dict, write_airplane_file
+
+    f16 = load_airplane(write_airplane_file(airplane_to_dict(f16), tmp_path / "f16.yaml"))
+    bps = B._breakpoints(f16) - f16.alpha0
+    grid = R.initial_rows(*(np.radians(B.ALPHA_RANGE_DEG) - f16.alpha0), B.DEFAULT_GRID[0], [])
+    near = np.abs(grid[:, None] - bps[None, :]).min(axis=0)
+    assert np.any((near > 0) & (near < 1e-12))  # the 0.5-deg grid falls an ulp off a breakpoint
+    for de_deg in (-3.0, 0.0):
+        curve = B.trace(f16, math.radians(de_deg), 0.0, 9)
+        for ln in curve.lines:
+            a = ln["dalpha"]
+            lo, hi = np.minimum(a[:-1], a[1:]), np.maximum(a[:-1], a[1:])
+            straddle = (lo[:, None] < bps[None, :]) & (bps[None, :] < hi[:, None])
+            assert not np.any(straddle), (de_deg, bps[np.any(straddle, axis=0)])
+
+
+@pytest.mark.parametrize("kind, key, value, degree", [
+    ("linear", "L_q", -0.05, 5), ("linear", "L_q", 0.1, 9), ("linear", "N_q", 0.05, 5),
+    ("linear", "N_q", -0.1, 9), ("poly", "L_q", 0.2, 9), ("poly", "N_q", 0.2, 5)])
+def test_the_trim_state_is_branch_one_with_a_roll_or_yaw_moment_due_to_pitch_rate(kind, key, value, degree):
+    """With L_q or N_q not zero the diagram is not odd, and at de = 0 the basic branch touches the
+    row through the trim alpha at the trim point, a double root of that row that splits into two
+    roots on the row above. Both copies must continue (one each way), or the line is cut there:
+    the trim state went missing at da = 0 and with it branch I (20 of the sweep's 144 L_q / N_q
+    calls), and the basic solution for da in about (-3e-4, 0) rad.
+    Expected values: the trim point is an exact equilibrium at zero controls (every term vanishes);
+    for the linear airplane, the polynomial method (pss.core.predictor.solve, independent) at
+    da = +-1e-4 rad, to 1e-9 relative (both are refined to rounding)."""
+    from pss.core import predictor as pr
+
+    ap = load_airplane(DATA / ("fighter_test.yaml" if kind == "linear" else "nonlinear_fighter.yaml"))
+    ap = ap.with_derivatives(**{key: value})
+    sol = B.solve(ap, 0.0, 0.0, 0.0, degree)
+    X = np.column_stack([sol.p, sol.q, sol.r, sol.dalpha, sol.beta])
+    trim = np.flatnonzero(np.all(np.abs(X) < 1e-12, axis=1))
+    assert len(trim) == 1 and sol.basic[trim[0]], X
+    for da in (-1e-4, 1e-4):
+        got = B.solve(ap, da, 0.0, 0.0, degree)
+        near = np.abs(got.p) < 0.05
+        assert np.count_nonzero(near & got.basic) == 1, (da, got.p, got.basic)
+        if kind == "linear":
+            ref = pr.solve(ap, da, 0.0, 0.0, degree)
+            Xr = np.column_stack([ref.p, ref.q, ref.r, ref.dalpha, ref.beta])
+            Xg = np.column_stack([got.p, got.q, got.r, got.dalpha, got.beta])
+            Xr, Xg = Xr[np.abs(Xr[:, 3]) < 1.38], Xg[np.abs(Xg[:, 3]) < 1.38]
+            assert len(Xr) == len(Xg)
+            assert np.max(np.abs(Xr - Xg) / (1 + np.abs(Xr))) < 1e-9
