@@ -117,28 +117,49 @@ def airplane_field(ap: Airplane, de: float, dr: float, degree: int = 5) -> Field
 
 
 # --- the first Lyapunov coefficient ----------------------------------------------------------
-def _d2(field: Field, x, lam, u, h):
-    """D^2 f(x)[u, u] by the central second difference (u may be complex: the analytic extension)."""
-    return (field(x[:, None] + h * u[:, None], lam)[:, 0] - 2 * field(x[:, None] + 0j, lam)[:, 0]
-            + field(x[:, None] - h * u[:, None], lam)[:, 0]) / h ** 2
+class _Stencil:
+    """The difference quotients of :func:`first_lyapunov`, with every evaluation of the field they
+    need made in one vectorised call (the field is evaluated column by column, so each value is the
+    one a call of its own gives): ``d2(u)`` is D^2 f(x)[u, u] by the central second difference,
+    ``d3(u)`` D^3 f(x)[u, u, u] by the central third difference (u may be complex: the analytic
+    extension), ``B(u, v)`` and ``C_uuv(u, v)`` the symmetric bilinear and trilinear forms by
+    polarisation. Use: ask for the quotients once to record their points, :meth:`evaluate`, then ask
+    again for the values."""
 
+    def __init__(self, field: Field, x, lam, h):
+        self.field, self.x, self.lam, self.h = field, x, lam, h
+        self.cols, self.index, self.values = [], {}, None
 
-def _d3(field: Field, x, lam, u, h):
-    """D^3 f(x)[u, u, u] by the central third difference."""
-    def F(s):
-        return field(x[:, None] + s * h * u[:, None], lam)[:, 0]
+    def _F(self, u, s):
+        """f(x + s h u) (s = 1 and -1 as x +- h u, the second difference's points)."""
+        key = (s, u.tobytes())
+        if self.values is None:
+            if key not in self.index:
+                self.index[key] = len(self.cols)
+                if s == 0:
+                    col = self.x + 0j
+                elif s in (1, -1):
+                    col = self.x + s * (self.h * u) if s == 1 else self.x - self.h * u
+                else:
+                    col = self.x + s * self.h * u
+                self.cols.append(col)
+            return np.zeros(len(self.x), complex)
+        return self.values[:, self.index[key]]
 
-    return (F(2) - 2 * F(1) + 2 * F(-1) - F(-2)) / (2 * h ** 3)
+    def evaluate(self):
+        self.values = self.field(np.column_stack(self.cols), self.lam)
 
+    def d2(self, u):
+        return (self._F(u, 1) - 2 * self._F(u, 0) + self._F(u, -1)) / self.h ** 2
 
-def _B(field, x, lam, u, v, h):
-    """The symmetric bilinear form B(u, v) = D^2 f(x)[u, v] by polarisation."""
-    return (_d2(field, x, lam, u + v, h) - _d2(field, x, lam, u - v, h)) / 4
+    def d3(self, u):
+        return (self._F(u, 2) - 2 * self._F(u, 1.0) + 2 * self._F(u, -1.0) - self._F(u, -2)) / (2 * self.h ** 3)
 
+    def B(self, u, v):
+        return (self.d2(u + v) - self.d2(u - v)) / 4
 
-def _C_uuv(field, x, lam, u, v, h):
-    """The trilinear form C(u, u, v) = D^3 f(x)[u, u, v] by polarisation."""
-    return (_d3(field, x, lam, u + v, h) - _d3(field, x, lam, u - v, h) - 2 * _d3(field, x, lam, v, h)) / 6
+    def C_uuv(self, u, v):
+        return (self.d3(u + v) - self.d3(u - v) - 2 * self.d3(v)) / 6
 
 
 def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: float = 1e-3) -> float:
@@ -152,7 +173,8 @@ def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: fl
     with A q = i omega q, A^T p = -i omega p, <p, q> = pbar . q = 1. l1 < 0: supercritical (stable
     small cycles where the equilibrium is unstable), l1 > 0: subcritical. Units 1/s per (state
     unit)^2 for |q| = 1. The derivatives are central differences of step ``h`` times |q| = 1
-    (exact for quadratic rates, such as those of linear aerodynamics, up to rounding ~eps/h^2).
+    (exact for quadratic rates, such as those of linear aerodynamics, up to rounding ~eps/h^2);
+    their 36 evaluations of the field are made in two vectorised calls (:class:`_Stencil`).
     """
     x0 = np.asarray(x0, float)
     n = len(x0)
@@ -165,12 +187,22 @@ def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: fl
     p = W[:, kp]
     p = p / np.conj(np.vdot(p, q))
     qb = np.conj(q)
-    Bqqb = _B(field, x0, lam, q, qb, h).real  # real for real f
-    Bqq = _B(field, x0, lam, q, q, h)
+    first = _Stencil(field, x0, lam, h)
+    for _ in range(2):  # record the points, evaluate them, then read the quotients
+        Bqqb = first.B(q, qb).real  # real for real f
+        Bqq = first.B(q, q)
+        C = first.C_uuv(q, qb)  # C(q, q, qbar)
+        if first.values is None:
+            first.evaluate()
     a = np.linalg.solve(A, Bqqb)
     b = np.linalg.solve(2j * omega * np.eye(n) - A, Bqq)
-    C = _C_uuv(field, x0, lam, q, qb, h)  # C(q, q, qbar)
-    val = np.vdot(p, C) - 2 * np.vdot(p, _B(field, x0, lam, q, a + 0j, h)) + np.vdot(p, _B(field, x0, lam, qb, b, h))
+    second = _Stencil(field, x0, lam, h)
+    for _ in range(2):
+        Ba = second.B(q, a + 0j)
+        Bb = second.B(qb, b)
+        if second.values is None:
+            second.evaluate()
+    val = np.vdot(p, C) - 2 * np.vdot(p, Ba) + np.vdot(p, Bb)
     return float(val.real / (2 * omega))
 
 
