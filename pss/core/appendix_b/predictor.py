@@ -465,6 +465,14 @@ class Curve:
     #: the hidden folds were inserted): computed in :func:`_insert_hidden_folds`'s batch, used and
     #: emptied by :func:`_find_folds`.
     fold_newton: dict = field(default_factory=dict, repr=False, compare=False)
+    #: The aileron bound (rad) of the traced region: vertices are dense, and Hopf points found, where
+    #: |da| <= da_lim.
+    da_lim: float = DA_REGION
+    #: Every Hopf point with |da| <= da_lim, as rows of :func:`pss.core.polynomial.bifurcations.hopf_table`
+    #: in the order of their segments (:func:`_hopf_rows`); None until computed.
+    hopf_rows: list | None = field(default=None, repr=False, compare=False)
+    #: The Hopf refinements of the trace's Newton batch, before their segments are known.
+    hopf_raw: list = field(default_factory=list, repr=False, compare=False)
 
     @property
     def qr(self) -> float:
@@ -584,7 +592,7 @@ def trace(ap: Airplane, de: float, dr: float = 0.0, degree: int = 9, box=None,
 def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
     qr = 0.0 if degree == 5 else 1.0
     pmax, alo, ahi = box
-    curve = Curve(ap, de, dr, degree, box, grid)
+    curve = Curve(ap, de, dr, degree, box, grid, da_lim=da_lim)
 
     def red(p, a):
         return reduce_pa(ap, p, a, de, dr, qr)
@@ -673,6 +681,7 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
     _insert_hidden_folds(curve)
     _find_folds(curve)
     _segment(curve)
+    _hopf_rows(curve)
     return curve
 
 
@@ -688,6 +697,7 @@ def _insert_hidden_folds(curve: Curve) -> None:
     """
     ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
     if not curve.lines:
+        curve.hopf_raw = []
         return
     n = [len(ln["p"]) for ln in curve.lines]
     st = {k: np.concatenate([ln[k] for ln in curve.lines]) for k in ("p", "q", "r", "dalpha", "beta", "da")}
@@ -745,26 +755,27 @@ def _insert_hidden_folds(curve: Curve) -> None:
             d0.append(a_[k])
             d1.append(b_[k])
     # the extrema of da among the vertices (the candidates of _find_folds, which are not moved by
-    # the insertions below) are refined in the same Newton batch, each with its own options
+    # the insertions below) and the Hopf points (:func:`_hopf_starts`) are refined in the same
+    # Newton batch, each start with its own options (one pass of the batch's evaluations, not three)
     ext = _extremum_candidates(curve)
     ie = np.array([off[li] + k for li, k in ext], int)
-    if not cands:
-        if len(ie):
-            Pe, Ae, oke = _newton2v(_fold_fun(ap, de, dr, qr), st["p"][ie], st["dalpha"][ie], **_EXTREMUM_NEWTON)
-            curve.fold_newton = {c: (Pe[j], Ae[j], oke[j]) for j, c in enumerate(ext)}
-        return
-    i0 = np.array([off[li] + k for li, k in cands])
-    d0, d1 = np.array(d0), np.array(d1)
+    hP0, hA0, hline, hk = _hopf_starts(curve, st, n, Jv, Jb, mirror)
+    i0 = np.array([off[li] + k for li, k in cands], int)
+    d0, d1 = np.array(d0, float), np.array(d1, float)
     w = d0 / (d0 - d1)
     P0 = st["p"][i0] + w * (st["p"][i0 + 1] - st["p"][i0])
     A0 = st["dalpha"][i0] + w * (st["dalpha"][i0 + 1] - st["dalpha"][i0])
-    m = len(cands)
-    opt = {k: np.concatenate([np.full(m, _SIGN_CHANGE_NEWTON[k]), np.full(len(ie), _EXTREMUM_NEWTON[k])])
-           for k in _SIGN_CHANGE_NEWTON}
-    P, A, ok = _newton2v(_fold_fun(ap, de, dr, qr), np.concatenate([P0, st["p"][ie]]),
-                         np.concatenate([A0, st["dalpha"][ie]]), **opt)
+    m, me, mh = len(cands), len(ie), len(hP0)
+    opt = {k: np.concatenate([np.full(m, _SIGN_CHANGE_NEWTON[k]), np.full(me, _EXTREMUM_NEWTON[k]),
+                              np.full(mh, _HOPF_NEWTON[k])]) for k in _SIGN_CHANGE_NEWTON}
+    is_hopf = np.concatenate([np.zeros(m + me, bool), np.ones(mh, bool)])
+    P, A, ok = _newton2v(_fold_hopf_fun(ap, de, dr, qr, is_hopf), np.concatenate([P0, st["p"][ie], hP0]),
+                         np.concatenate([A0, st["dalpha"][ie], hA0]), with_index=True, **opt)
     curve.fold_newton = {c: (P[m + j], A[m + j], ok[m + j]) for j, c in enumerate(ext)}
+    curve.hopf_raw = _hopf_verified(curve, P[m + me:], A[m + me:], ok[m + me:], hline, hk, pre_insertion=True)
     P, A, ok = P[:m], A[:m], ok[:m]
+    if not m:
+        return
     red, Jf = _state_jac(ap, de, dr, qr, P, A)
     fin = np.all(np.isfinite(Jf), axis=(-2, -1))
     lam = np.full((len(P), 5), np.inf)
@@ -1326,106 +1337,182 @@ def _delta4(J):
     return out
 
 
-def _hopf(curve: Curve, lo: float, hi: float) -> dict:
-    """Hopf points: a complex pair crosses the imaginary axis (Hurwitz determinant Delta_4 = 0).
+#: Newton options of a Hopf refinement from a sign change of Delta_4: a start at a simple sign
+#: change converges in ~5 steps; one that has not in 12 has left the curve (e.g. a sign change of
+#: Delta_4 through a pole, next to a pole of da).
+_HOPF_NEWTON = dict(iters=12, converged=True, patience=4)
 
-    Sign changes of Delta_4 between curve vertices, refined by Newton on (H, Delta_4) = 0, kept
-    when the eigenvalue nearest the imaginary axis is a complex pair on it (as the core does).
-    """
-    ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
 
-    def fun(p, a):
+def _fold_hopf_fun(ap, de, dr, qr, is_hopf):
+    """The Newton function of the trace's batch: (H, det J) at a fold start, (H, Delta_4) at a Hopf
+    start (``is_hopf`` by start index), from one reduction and one exact Jacobian per point."""
+    def fun(p, a, i):
         red, J = _state_jac(ap, de, dr, qr, p, a)
+        ok = np.all(np.isfinite(J), axis=(-2, -1))
+        h = is_hopf[i]
+        second = np.full(len(p), np.nan)
         with np.errstate(all="ignore"):
-            return np.array([red["H"], hurwitz_det(charpoly(J), 4)])
+            if np.any(ok & ~h):
+                second[ok & ~h] = np.linalg.det(J[ok & ~h])
+            if np.any(h):
+                second[h] = hurwitz_det(charpoly(J[h]), 4)
+        return np.array([red["H"], second])
+    return fun
 
-    P0, A0, S = [], [], []
-    parts = []  # (segment, line, vertex indices) of the parts scanned
-    for s in range(len(curve.segments)):
-        li, idx = _seg_indices(curve, s)
-        ln = curve.lines[li]
-        # only the part of the segment in [lo, hi] (and one vertex beyond each end) can hold a
-        # reported Hopf point: da is monotone on a segment
-        inr = (ln["da"][idx] >= lo) & (ln["da"][idx] <= hi)
-        if not np.any(inr):
-            v = ln["da"][idx]
-            if not (min(v[0], v[-1]) < lo and max(v[0], v[-1]) > hi):
-                continue
-            inr[:] = True  # the range lies between two vertices: keep the whole segment
-        w_ = np.flatnonzero(inr)
-        idx = idx[max(w_[0] - 1, 0):w_[-1] + 2]
-        if len(idx) >= 2:
-            parts.append((s, li, idx))
-    if parts:  # Delta_4 at every vertex of every part in one batch (the Jacobians kept by the trace)
-        J = np.concatenate([_vertex_jacobians(curve, li)[idx] for _, li, idx in parts])
-        Jb = np.concatenate([_vertex_jacobians(curve, li, below=True)[idx] for _, li, idx in parts])
-        # at a vertex on a table breakpoint Delta_4 jumps (as det J does): each edge takes the
-        # one-sided value of its own side (an edge leaving the vertex downwards in alpha, the
-        # interval below), so that the jump is no sign change of an edge (no Hopf point there)
-        jump = np.flatnonzero(np.any(Jb != J, axis=(1, 2)))
-        # once per mirror pair of vertices (Delta_4 of S J S is Delta_4 of J, bit for bit)
-        st = {k: np.concatenate([curve.lines[li][k][idx] for _, li, idx in parts])
-              for k in ("p", "q", "r", "dalpha", "beta", "da")}
-        mirror = _mirror_classes(ap, dr, st)
-        with np.errstate(all="ignore"):
-            if mirror is not None:
-                h_up = _delta4(J[mirror[0]])[mirror[1]]
-            else:
-                h_up = _delta4(J)
-            h_dn = h_up.copy()
-            if len(jump):
-                h_dn[jump] = _delta4(Jb[jump])
-        cuts = np.cumsum([len(idx) for _, _, idx in parts])[:-1]
-        hs = list(zip(np.split(h_up, cuts), np.split(h_dn, cuts)))
-    for (s, li, idx), (hu, hd) in zip(parts, hs if parts else []):
-        ln = curve.lines[li]
-        rising = ln["dalpha"][idx[1:]] >= ln["dalpha"][idx[:-1]]
-        h0, h1 = np.where(rising, hu[:-1], hd[:-1]), np.where(rising, hd[1:], hu[1:])
-        j = np.flatnonzero(np.sign(h0) * np.sign(h1) < 0)
-        if len(j):
-            # Delta_4 is proportional to the product of the sums of pairs of eigenvalues (Orlando), so
-            # it also vanishes where two of them add to zero off the axis (two complex pairs
-            # a +- ib and -a +- ib, or a real pair +-mu): no Hopf point. At a Hopf point a pair
-            # crosses the axis, so the number of eigenvalues with a positive real part differs
-            # between the edge's ends (by 2, or by 1 or 3 with a fold on the edge too); an edge
-            # where it does not is not refined (were a Hopf point on it, a second zero of Delta_4
-            # on the same edge would cancel its sign change)
-            Jl, Jb_ = _vertex_jacobians(curve, li), _vertex_jacobians(curve, li, below=True)
-            ja, jb = idx[j], idx[j + 1]
-            Ja = np.where(rising[j][:, None, None], Jl[ja], Jb_[ja])
-            Jz = np.where(rising[j][:, None, None], Jb_[jb], Jl[jb])
+
+def _hopf_starts(curve: Curve, st: dict, n: list, J: np.ndarray, Jb: np.ndarray, mirror):
+    """Starts of the Hopf refinements over the traced region: (P0, A0, line, k) of every edge (k, k + 1)
+    of a line that reaches into |da| <= curve.da_lim and on which Delta_4 changes sign.
+
+    ``st``: the lines' vertices concatenated (``n`` per line), ``J`` / ``Jb`` their exact Jacobians
+    and the one-sided ones below a table breakpoint, ``mirror``: :func:`_mirror_classes` of ``st``.
+    At a vertex on a breakpoint Delta_4 jumps (as det J does): each edge takes the one-sided value of
+    its own side, so that the jump is no sign change. Delta_4 is proportional to the product of the
+    sums of pairs of eigenvalues (Orlando), so it also vanishes where two of them add to zero off the
+    axis (two complex pairs a +- ib and -a +- ib, or a real pair +-mu): no Hopf point. At a Hopf
+    point a pair crosses the axis, so the number of eigenvalues with a positive real part differs
+    between the edge's ends (by 2, or by 1 or 3 with a fold on the edge too); an edge where it does
+    not is not refined (were a Hopf point on it, a second zero of Delta_4 on the same edge would
+    cancel its sign change). Start: linear interpolation of Delta_4 on the edge."""
+    empty = (np.zeros(0), np.zeros(0), np.zeros(0, int), np.zeros(0, int))
+    p, a, da = st["p"], st["dalpha"], st["da"]
+    line = np.repeat(np.arange(len(n)), n)
+    i = np.flatnonzero(line[:-1] == line[1:])
+    with np.errstate(invalid="ignore"):
+        near = (np.minimum(da[i], da[i + 1]) <= curve.da_lim) & (np.maximum(da[i], da[i + 1]) >= -curve.da_lim)
+    i = i[near]
+    if not len(i):
+        return empty
+    v = np.unique(np.concatenate([i, i + 1]))
+    hu = np.full(len(p), np.nan)
+    with np.errstate(all="ignore"):
+        if mirror is not None:  # once per mirror pair (Delta_4 of S J S is Delta_4 of J, bit for bit)
+            canon, inverse, _ = mirror
+            cls, back = np.unique(inverse[v], return_inverse=True)
+            hu[v] = _delta4(J[canon[cls]])[back.ravel()]
+        else:
+            hu[v] = _delta4(J[v])
+        hd = hu.copy()
+        jump = v[np.any(Jb[v] != J[v], axis=(1, 2))]
+        if len(jump):
+            hd[jump] = _delta4(Jb[jump])
+    rising = a[i + 1] >= a[i]
+    h0, h1 = np.where(rising, hu[i], hd[i]), np.where(rising, hd[i + 1], hu[i + 1])
+    j = np.flatnonzero(np.sign(h0) * np.sign(h1) < 0)
+    if not len(j):
+        return empty
+    Ja = np.where(rising[j][:, None, None], J[i[j]], Jb[i[j]])
+    Jz = np.where(rising[j][:, None, None], Jb[i[j] + 1], J[i[j] + 1])
+    with np.errstate(all="ignore"):
+        fin = np.all(np.isfinite(Ja), axis=(1, 2)) & np.all(np.isfinite(Jz), axis=(1, 2))
+        n_a = np.full(len(j), -1)
+        n_z = np.full(len(j), -1)
+        if np.any(fin):
+            n_a[fin] = np.sum(np.linalg.eigvals(Ja[fin]).real > 0, axis=1)
+            n_z[fin] = np.sum(np.linalg.eigvals(Jz[fin]).real > 0, axis=1)
+    j = j[~fin | (n_a != n_z)]
+    e = i[j]
+    w = h0[j] / (h0[j] - h1[j])
+    off = np.concatenate([[0], np.cumsum(n)[:-1]])
+    return (p[e] + w * (p[e + 1] - p[e]), a[e] + w * (a[e + 1] - a[e]), line[e], e - off[line[e]])
+
+
+def _hopf_verified(curve: Curve, P, A, ok, line, k, pre_insertion: bool) -> list:
+    """The Hopf refinements that converged to a Hopf point (exact Jacobian finite, |da| <= da_lim, a
+    pair of eigenvalues on the imaginary axis, as the core requires), with the edge they came from."""
+    if not len(P):
+        return []
+    ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
+    red, Jh = _state_jac(ap, de, dr, qr, P, A)
+    ok = ok & np.all(np.isfinite(Jh), axis=(1, 2))
+    with np.errstate(invalid="ignore"):
+        ok &= np.abs(red["da"]) <= curve.da_lim
+    out = []
+    for c in np.flatnonzero(ok):
+        omega = hopf_frequency(np.linalg.eigvals(Jh[c]))
+        if omega is not None:
+            out.append(dict(p=float(P[c]), dalpha=float(A[c]), da=float(red["da"][c]), omega=omega, q=red["q"][c],
+                            r=red["r"][c], beta=red["beta"][c], line=int(line[c]), k=int(k[c]), pre=pre_insertion))
+    return out
+
+
+def _hopf_rows(curve: Curve) -> None:
+    """Each Hopf point of the trace (``curve.hopf_raw``) on its segment: ``curve.hopf_rows``, ordered
+    by segment and along it, and each point once (:func:`_first_of_same_state`).
+
+    A point refined from the edge (k, k + 1) of a line before the hidden folds were inserted lies on
+    the sub-edge where Delta_4 changes sign once those are in (one-sided at a breakpoint, as the
+    scan); the segment is the one holding that edge."""
+    placed = []
+    for h in curve.hopf_raw:
+        ln = curve.lines[h["line"]]
+        k0, k1 = h["k"], h["k"] + 1
+        if h["pre"] and "orig" in ln:
+            k0, k1 = (int(np.flatnonzero(ln["orig"] == x)[0]) for x in (k0, k1))
+        e = k0
+        if k1 > k0 + 1:  # folds inserted on the edge: the sub-edge with the sign change
+            idx = np.arange(k0, k1 + 1)
             with np.errstate(all="ignore"):
-                fin = np.all(np.isfinite(Ja), axis=(1, 2)) & np.all(np.isfinite(Jz), axis=(1, 2))
-                n_a = np.full(len(j), -1)
-                n_z = np.full(len(j), -1)
-                if np.any(fin):
-                    n_a[fin] = np.sum(np.linalg.eigvals(Ja[fin]).real > 0, axis=1)
-                    n_z[fin] = np.sum(np.linalg.eigvals(Jz[fin]).real > 0, axis=1)
-            j = j[~fin | (n_a != n_z)]
-        i0, i1 = idx[j], idx[j + 1]
-        w = h0[j] / (h0[j] - h1[j])
-        P0.append(ln["p"][i0] + w * (ln["p"][i1] - ln["p"][i0]))
-        A0.append(ln["dalpha"][i0] + w * (ln["dalpha"][i1] - ln["dalpha"][i0]))
-        S.append(np.full(len(j), s))
+                hu = _delta4(_vertex_jacobians(curve, h["line"])[idx])
+                hd = _delta4(_vertex_jacobians(curve, h["line"], below=True)[idx])
+            rising = ln["dalpha"][idx[1:]] >= ln["dalpha"][idx[:-1]]
+            h0, h1 = np.where(rising, hu[:-1], hd[:-1]), np.where(rising, hd[1:], hu[1:])
+            sc = np.flatnonzero(np.sign(h0) * np.sign(h1) < 0)
+            if len(sc):
+                e = k0 + int(sc[0])
+            else:  # the sub-edge whose bounding box (p, dalpha) is nearest the point
+                lo_p, hi_p = np.minimum(ln["p"][idx[:-1]], ln["p"][idx[1:]]), np.maximum(ln["p"][idx[:-1]], ln["p"][idx[1:]])
+                e = k0 + int(np.argmin(np.maximum(lo_p - h["p"], 0) + np.maximum(h["p"] - hi_p, 0)))
+        seg = _segment_of_edge(curve, h["line"], e)
+        if seg is not None:
+            placed.append((seg, h))
+    placed.sort(key=lambda x: x[0])
     rows = []
-    if P0 and sum(len(x) for x in P0):
-        P0, A0, S = (np.concatenate(x) for x in (P0, A0, S))
-        # a start at a simple sign change converges in ~5 steps; one that has not in 12 has left
-        # the curve (e.g. a sign change of Delta_4 through a pole near a pole of da)
-        P, A, ok = _newton2v(fun, P0, A0, iters=12, converged=True)
-        red, Jh = _state_jac(ap, de, dr, qr, P, A)
-        ok &= np.all(np.isfinite(Jh), axis=(1, 2))
-        with np.errstate(invalid="ignore"):
-            ok &= (red["da"] >= lo) & (red["da"] <= hi)
-        omegas = {}
-        for c in np.flatnonzero(ok):
-            omegas[c] = hopf_frequency(np.linalg.eigvals(Jh[c]))
-            ok[c] = omegas[c] is not None
-        # the same point seen from two segments (or two starts) comes once
-        for c in np.flatnonzero(_first_of_same_state(np.column_stack([P, A, red["da"]]), ok)):
-            rows.append((float(P[c]), float(red["da"][c]), int(S[c]), omegas[c], red["q"][c], red["r"][c],
-                         red["beta"][c], float(A[c])))
-    return hopf_table(rows)
+    if placed:
+        X = np.array([[h["p"], h["dalpha"], h["da"]] for _, h in placed])
+        for c in np.flatnonzero(_first_of_same_state(X)):
+            (s_, _), h = placed[c]
+            rows.append((h["p"], h["da"], s_, h["omega"], h["q"], h["r"], h["beta"], h["dalpha"]))
+    curve.hopf_rows = rows
+
+
+def _segment_of_edge(curve: Curve, li: int, e: int):
+    """(segment, position along it) of the edge (e, e + 1) of line ``li``; None if no segment holds it."""
+    ln = curve.lines[li]
+    n = len(ln["p"])
+    a, b = (e % (n - 1), (e + 1) % (n - 1)) if ln["closed"] else (e, e + 1)
+    for s_, (l2, _, _) in enumerate(curve.segments):
+        if l2 != li:
+            continue
+        idx = _seg_indices(curve, s_)[1]
+        j = np.flatnonzero((idx[:-1] == a) & (idx[1:] == b))
+        if len(j):
+            return s_, int(j[0])
+    return None
+
+
+def _hopf(curve: Curve, lo: float, hi: float) -> dict:
+    """Hopf points with lo <= da <= hi: a complex pair crosses the imaginary axis (Hurwitz
+    determinant Delta_4 = 0).
+
+    Sign changes of Delta_4 between curve vertices (:func:`_hopf_starts`), refined by Newton on
+    (H, Delta_4) = 0 in the trace's batch, kept when the eigenvalue nearest the imaginary axis is a
+    complex pair on it (as the core does), once over the traced region (``curve.hopf_rows``): here
+    the range's. A curve built by hand gets its Hopf points here, the same way.
+    """
+    if curve.hopf_rows is None:
+        ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
+        n = [len(ln["p"]) for ln in curve.lines]
+        if curve.lines:
+            st = {k: np.concatenate([ln[k] for ln in curve.lines]) for k in ("p", "q", "r", "dalpha", "beta", "da")}
+            J = np.concatenate([_vertex_jacobians(curve, li) for li in range(len(curve.lines))])
+            Jb = np.concatenate([_vertex_jacobians(curve, li, below=True) for li in range(len(curve.lines))])
+            P0, A0, line, k = _hopf_starts(curve, st, n, J, Jb, _mirror_classes(ap, dr, st))
+            is_hopf = np.ones(len(P0), bool)
+            P, A, ok = _newton2v(_fold_hopf_fun(ap, de, dr, qr, is_hopf), P0, A0, with_index=True, **_HOPF_NEWTON)
+            curve.hopf_raw = _hopf_verified(curve, P, A, ok, line, k, pre_insertion=False)
+        _hopf_rows(curve)
+    return hopf_table([r for r in curve.hopf_rows if lo <= r[1] <= hi])
 
 
 # --- critical controls (same dicts as pss.core.predictor.critical_controls) --------------------
