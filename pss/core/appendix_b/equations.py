@@ -11,6 +11,8 @@ The coefficients are exact: (B1)-(B5) without the q r term are affine in (q, r, 
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..model.airplane import Airplane
@@ -57,17 +59,13 @@ def B5(ap, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
 _UNKNOWNS = ("q", "r", "beta", "da")
 
 
-def _affine_system(ap: Airplane, p, dalpha, de, dr, unknowns, da=0.0, with_qr=False):
-    """Coefficients of (B1)-(B5) (q r term dropped) in ``unknowns``, for fixed (p, dalpha).
-
-    Returns (A, b) with A (..., 5, k) and b (..., 5): residual = A @ x + b. Exact: complex
-    evaluation of affine functions (module docstring). ``with_qr``: also the coefficient c (...)
-    of q r in (B5) (residual of (B5) = A[..., 4, :] @ x + b[..., 4] + qr c q r), by the mixed
-    difference f(1, 1) - f(1, 0) - f(0, 1) + f(0, 0) in (q, r), in the same evaluation.
-    """
-    p, dalpha = np.broadcast_arrays(np.asarray(p, float), np.asarray(dalpha, float))
+@functools.lru_cache(maxsize=256)
+def _unit_inputs(unknowns: tuple, with_qr: bool, nd: int, da: float) -> tuple:
+    """The (q, r, beta, da) inputs of :func:`_affine_system`'s one evaluation, (m,) + (1,) * nd
+    complex each (read-only, shared): entry 0 the base point (da = ``da``, the others 0), entry
+    j + 1 a unit imaginary step in ``unknowns[j]``, and with ``with_qr`` three more entries with
+    (q, r) = (1, 1), (1, 0), (0, 1)."""
     k = len(unknowns)
-    nd = p.ndim
     m = k + 1 + (3 if with_qr else 0)
     vals = {}
     for n in _UNKNOWNS:
@@ -78,16 +76,57 @@ def _affine_system(ap: Airplane, p, dalpha, de, dr, unknowns, da=0.0, with_qr=Fa
     if with_qr:  # (q, r) = (1, 1), (1, 0), (0, 1) after the k + 1 entries; (0, 0) is entry 0
         vals["q"][k + 1 : k + 3] += 1.0
         vals["r"][[k + 1, k + 3]] += 1.0
-    res = pss_residuals(ap, p[None], vals["q"], vals["r"], dalpha[None], vals["beta"], vals["da"],
-                        de, dr, 1.0 if with_qr else 0.0)
+    for v in vals.values():
+        v.flags.writeable = False
+    return vals["q"], vals["r"], vals["beta"], vals["da"]
+
+
+def _affine_system(ap: Airplane, p, dalpha, de, dr, unknowns, da=0.0, with_qr=False):
+    """Coefficients of (B1)-(B5) (q r term dropped) in ``unknowns``, for fixed (p, dalpha).
+
+    Parameters
+    ----------
+    ap : Airplane
+    p, dalpha : float or array
+        Roll rate (rad/s) and alpha - alpha0 (rad); broadcast together to the batch shape S.
+    de, dr : float
+        Elevator and rudder, rad.
+    unknowns : tuple of str
+        k names out of ``("q", "r", "beta", "da")``, the columns of A in this order.
+    da : float or array
+        The aileron (rad) where it is not an unknown.
+    with_qr : bool
+        Also return the coefficient of q r in (B5).
+
+    Returns
+    -------
+    A : ndarray, S + (5, k)
+    b : ndarray, S + (5,)
+        residual = A @ x + b, rows (B1)-(B5). Exact: complex evaluation of affine functions
+        (module docstring).
+    c : ndarray, S
+        Only with ``with_qr``: the coefficient of q r in (B5) (residual of (B5) = A[..., 4, :] @ x
+        + b[..., 4] + qr c q r), by the mixed difference f(1, 1) - f(1, 0) - f(0, 1) + f(0, 0) in
+        (q, r), in the same evaluation.
+    """
+    p, dalpha = np.broadcast_arrays(np.asarray(p, float), np.asarray(dalpha, float))
+    k = len(unknowns)
+    nd = p.ndim
+    m = k + 1 + (3 if with_qr else 0)
+    if isinstance(da, (float, int)):
+        q, r, beta, da_ = _unit_inputs(tuple(unknowns), bool(with_qr), nd, float(da))
+    else:
+        q, r, beta, da_ = _unit_inputs.__wrapped__(tuple(unknowns), bool(with_qr), nd, da)
+    res = pss_residuals(ap, p[None], q, r, dalpha[None], beta, da_, de, dr, 1.0 if with_qr else 0.0)
+    # A and b filled in place, one assignment per residual and part (the transposed imaginary
+    # parts of the k unit steps at once; one assignment per coefficient was most of the time)
     A = np.empty(p.shape + (5, k))
     b = np.empty(p.shape + (5,))
-    for i, x in enumerate(res):  # filled in place (np.stack of views was a third of the time)
-        x = np.broadcast_to(np.asarray(x), (m,) + p.shape)
+    tr = tuple(range(1, nd + 1)) + (0,)
+    for i, x in enumerate(res):
         b[..., i] = x[0].real
-        for j in range(k):
-            A[..., i, j] = x[j + 1].imag
+        A[..., i, :] = x[1 : k + 1].imag.transpose(tr)
     if not with_qr:
         return A, b
-    f = np.broadcast_to(np.asarray(res[4]), (m,) + p.shape).real
+    f = res[4].real
     return A, b, f[k + 1] - f[k + 2] - f[k + 3] + f[0]

@@ -225,49 +225,103 @@ class Derivatives:
         return tuple(k for k, v in self.as_dict().items() if isinstance(v, ALPHA_FUNCTIONS))
 
     @cached_property
-    def _split(self) -> tuple[dict, tuple, tuple]:
-        """(the numbers by name, the (name, function) pairs of the alpha-dependent derivatives, and
-        the tables grouped by their breakpoints: (names, anchor, base (m, n + 1), slope (m, n + 1),
-        breakpoints) per group, the interval arrays of :meth:`AlphaTable._extended` stacked)."""
+    def _split(self) -> tuple:
+        """How :meth:`at` evaluates the derivatives: (the numbers by name; the alpha-dependent
+        derivatives that are neither a plain AlphaPoly nor a plain AlphaTable, as (name, function)
+        pairs; the plain polynomials stacked: (names, their coefficients (m, L) high to low, padded
+        with leading zeros to the longest, L), or ``None``; and the plain tables grouped by their
+        breakpoints, per group (names, anchor, base and slope stacked (2, m, n + 1), the
+        breakpoints with the last one moved up by one ulp)).
+
+        The stacked forms run the same IEEE operations as :meth:`AlphaPoly.__call__` and
+        :meth:`AlphaTable.__call__` (a leading zero coefficient gives y = 0 * alpha + 0 = +0 and
+        then y alpha + c = c exactly, as the first step 0 * alpha + c does; the moved last
+        breakpoint makes one ``searchsorted`` give the interval that the table's clip/where picks,
+        alpha[-1] itself in the last interval).
+        """
         d = self.as_dict()
+        numbers = {k: v for k, v in d.items() if not isinstance(v, ALPHA_FUNCTIONS)}
+        others = tuple((k, v) for k, v in d.items()
+                       if isinstance(v, ALPHA_FUNCTIONS) and type(v) not in (AlphaPoly, AlphaTable))
+        polys = [(k, v) for k, v in d.items() if type(v) is AlphaPoly]  # a subclass keeps its own __call__
+        stacked_polys = None
+        if polys:
+            L = max(len(v.coeffs) for _, v in polys)
+            C = np.zeros((len(polys), L))
+            for i, (_, v) in enumerate(polys):
+                C[i, L - len(v.coeffs):] = v.coeffs[::-1]
+            stacked_polys = (tuple(k for k, _ in polys), C, L)
         groups = {}
         for k, v in d.items():
-            if type(v) is AlphaTable:  # a subclass keeps its own __call__
+            if type(v) is AlphaTable:
                 groups.setdefault(v.alpha, []).append((k, v))
-        stacked = []
+        tables = []
         for tabs in groups.values():
             ext = [t._extended for _, t in tabs]
-            stacked.append((tuple(k for k, _ in tabs), ext[0][0], np.array([e[1] for e in ext]),
-                            np.array([e[2] for e in ext]), ext[0][3]))
-        return ({k: v for k, v in d.items() if not isinstance(v, ALPHA_FUNCTIONS)},
-                tuple((k, v) for k, v in d.items() if isinstance(v, ALPHA_FUNCTIONS)), tuple(stacked))
+            a = ext[0][3]
+            search = a.copy()
+            search[-1] = np.nextafter(a[-1], np.inf)
+            tables.append((tuple(k for k, _ in tabs), ext[0][0],
+                           np.array([[e[1] for e in ext], [e[2] for e in ext]]), search))
+        return numbers, others, stacked_polys, tuple(tables)
 
     def at(self, alpha) -> "Derivatives":
         """Every derivative evaluated at the absolute angle of attack ``alpha`` (rad, broadcasts).
 
-        Numbers are returned as they are (the same float objects).
+        Parameters
+        ----------
+        alpha : float, complex or array
+            Absolute angle of attack, rad (complex for complex-step derivatives).
+
+        Returns
+        -------
+        Derivatives
+            ``self`` for a linear airplane; else a new instance whose numbers are the same float
+            objects and whose alpha-dependent derivatives are their values at ``alpha`` (arrays
+            of alpha's shape, or numpy scalars for a 0-d array), bit-identical to calling each
+            :class:`AlphaPoly` / :class:`AlphaTable` itself.
         """
         if self.is_linear:
             return self
-        numbers, funcs, tables = self._split
+        numbers, others, polys, tables = self._split
         # the fields set directly (every one of them, as __init__ would: the equations evaluate
         # this once per call, and the keyword __init__ of ~35 fields was most of its cost)
         out = object.__new__(Derivatives)
-        out.__dict__.update(numbers)
-        if type(alpha) is float or type(alpha) is np.float64 or not tables:
-            out.__dict__.update({k: f(alpha) for k, f in funcs})
+        dct = out.__dict__
+        dct.update(numbers)
+        if type(alpha) is float or type(alpha) is np.float64:
+            # one real alpha (the integrators' case): each function's scalar path
+            dct.update({k: f(alpha) for k, f in self._functions})
             return out
-        out.__dict__.update({k: f(alpha) for k, f in funcs if type(f) is not AlphaTable})
-        for names, anchor, base, slope, a in tables:
-            # AlphaTable.__call__ for every table of these breakpoints at once (the same operations)
+        if others:
+            dct.update({k: f(alpha) for k, f in others})
+        if polys is not None:
+            # Horner of every polynomial at once, in AlphaPoly.__call__'s operations; its first step
+            # 0 * alpha + c is c exactly (c + 0j for complex alpha), so it starts at c alpha
+            names, C, L = polys
+            alpha = np.asarray(alpha)
+            cols = C.T.reshape((L, len(names)) + (1,) * alpha.ndim)
+            if L == 1:
+                y = 0.0 * alpha + cols[0]
+            else:
+                y = cols[0] * alpha + cols[1]
+                for c in cols[2:]:
+                    y = y * alpha + c
+            dct.update(zip(names, y))
+        if tables:
             x = np.real(alpha)
-            e = np.clip(np.searchsorted(a, x, side="right"), 1, len(a) - 1)
-            e = np.where(x < a[0], 0, np.where(x > a[-1], len(a), e))
-            y = base[:, e] + slope[:, e] * (alpha - anchor[e])
-            for i, k in enumerate(names):
-                v = y[i]
-                out.__dict__[k] = v[()] if isinstance(v, np.ndarray) and v.ndim == 0 else v
+            for names, anchor, bs, search in tables:
+                # AlphaTable.__call__ for every table of these breakpoints at once (the same operations)
+                e = np.searchsorted(search, x, side="right")
+                g = bs.take(e, axis=2)
+                y = g[0] + g[1] * (alpha - anchor.take(e))
+                dct.update(zip(names, y))
         return out
+
+    @cached_property
+    def _functions(self) -> tuple:
+        """The (name, function) pairs of the alpha-dependent derivatives."""
+        return tuple((k, v) for k, v in self.as_dict().items() if isinstance(v, ALPHA_FUNCTIONS))
 
     def slopes_at(self, alpha) -> "Derivatives":
         """d/dalpha of every derivative at ``alpha`` (rad): 0.0 for numbers."""
@@ -339,18 +393,29 @@ class Airplane:
         d = self.derivatives.at(self.alpha0)
         return replace(self, derivatives=Derivatives(**{k: float(v) for k, v in d.as_dict().items()}))
 
-    # Inertia ratios of Appendix A / Eq. (17)
-    @property
+    # Inertia ratios of Appendix A / Eq. (17), computed once per airplane (the equations read them
+    # on every evaluation)
+    @cached_property
     def Jx(self) -> float:
         return (self.Iz - self.Iy) / self.Ix
 
-    @property
+    @cached_property
     def Jy(self) -> float:
         return (self.Iz - self.Ix) / self.Iy
 
-    @property
+    @cached_property
     def Jz(self) -> float:
         return (self.Iy - self.Ix) / self.Iz
+
+    @cached_property
+    def cos_alpha0(self) -> np.float64:
+        """``np.cos(alpha0)``, computed once (the kinematic term of (A5) reads it on every evaluation)."""
+        return np.cos(self.alpha0)
+
+    @cached_property
+    def sin_alpha0(self) -> np.float64:
+        """``np.sin(alpha0)``, computed once (the kinematic term of (A5))."""
+        return np.sin(self.alpha0)
 
     @property
     def g_over_V(self) -> float:

@@ -130,7 +130,7 @@ def beta_dot(ap: Airplane, p, r, beta, dalpha, da, dr, gravity=0.0, d=None):
     paper's arithmetic bit-identical.
     """
     d = derivatives_at(ap, dalpha) if d is None else d
-    return (-r * np.cos(ap.alpha0) + p * (np.sin(ap.alpha0) + dalpha) + d.y_beta * beta
+    return (-r * ap.cos_alpha0 + p * (ap.sin_alpha0 + dalpha) + d.y_beta * beta
             + d.y_da * da + d.y_dr * dr + gravity + d.y_p * p + d.y_r * r)
 
 
