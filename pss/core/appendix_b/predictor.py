@@ -125,10 +125,30 @@ POLISH_TRIGGER = 1e-10
 
 
 def _solve_batch(A, rhs):
-    """Batched linear solves; singular matrices give NaN instead of an exception."""
+    """Batched linear solves; singular matrices give NaN instead of an exception.
+
+    Parameters
+    ----------
+    A : ndarray, S + (k, k)
+    rhs : ndarray, S + (k,)
+
+    Returns
+    -------
+    x : ndarray, S + (k,)
+        The solutions; NaN where the determinant is zero or not finite.
+    det : ndarray, S
+        The determinants.
+    """
     with np.errstate(all="ignore"):
         det = np.linalg.det(A)
-    ok = np.isfinite(det) & (np.abs(det) > 0)
+    ok = np.isfinite(det) & (det != 0)
+    if ok.all():
+        # the common case: every matrix regular, solved as it is (each one by its own LU, so the
+        # same numbers as the guarded path below)
+        try:
+            return np.linalg.solve(A, rhs[..., None])[..., 0], det
+        except np.linalg.LinAlgError:
+            pass
     Asafe = np.where(ok[..., None, None], A, np.eye(A.shape[-1]))
     x = np.linalg.solve(Asafe, rhs[..., None])[..., 0]
     x[~ok] = np.nan
@@ -153,7 +173,8 @@ def _consistent_state(A, b, x, D):
     k = A.shape[-1]
     Ak = A[..., :k, :]
     with np.errstate(all="ignore"):
-        rc = np.abs(D) / np.prod(np.linalg.norm(Ak, axis=-1), axis=-1)
+        # the row norms as np.linalg.norm(Ak, axis=-1) computes them, without its generic overhead
+        rc = np.abs(D) / np.prod(np.sqrt(np.add.reduce(Ak * Ak, axis=-1)), axis=-1)
     bad = ~(rc > SINGULAR_RCOND)
     if not np.any(bad):
         return x
@@ -246,43 +267,72 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
     return dict(H=H, G=G, D=D, q=q, r=r, beta=beta, da=da)
 
 
+#: Complex step of :func:`jacobian` (exact derivatives to rounding: no subtraction).
+_CSTEP = 1e-30
+#: Row order of rates5's outputs (p, q, r, dalpha, beta) in Eq. (17)'s order (beta, alpha, p, q, r).
+_EQ17_ROWS = (4, 3, 0, 1, 2)
+
+
+def _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17: bool) -> np.ndarray:
+    """Exact Jacobian of rates5 by complex steps, (..., 5, 5), in Eq. (17)'s order (beta, alpha, p,
+    q, r) for rows and columns if ``eq17``, else in rates5's state order (p, q, r, dalpha, beta).
+
+    Two evaluations of the equations: one with the steps in beta, p, q, r stacked on a leading axis
+    (alpha real, so every derivative at alpha is evaluated once, real), one with the step in alpha.
+    Each row of J is written from its rate directly (the rows permuted on assignment, the columns
+    in three parts: p, q, r | beta | alpha), then J is transposed to S + (5, 5) in one copy.
+    """
+    st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
+    h = _CSTEP
+    shape = st[0].shape
+    nd = len(shape)
+    # the stacked states: X[j] is (p, q, r, beta)[j] on every slice, with +i h on slice j
+    X = np.empty((4, 4) + shape, complex)
+    X.imag[...] = 0.0
+    for j, v in enumerate((st[0], st[1], st[2], st[4])):
+        X.real[j] = v
+    diag = np.arange(4)
+    X[diag, diag] += 1j * h
+    f4 = rates5(ap, X[0], X[1], X[2], st[3], X[3], st[5], de, dr, qr)
+    fa = rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)
+    rows = _EQ17_ROWS if eq17 else (0, 1, 2, 3, 4)
+    pqr, col_a, col_b = (slice(2, 5), 1, 0) if eq17 else (slice(0, 3), 3, 4)
+    Jt = np.empty((5, 5) + shape)  # (row, column) + S, each part written contiguously
+    for i, k in enumerate(rows):
+        fi = f4[k].imag
+        np.divide(fi[:3], h, out=Jt[i, pqr])
+        np.divide(fi[3], h, out=Jt[i, col_b, ...])
+        np.divide(fa[k].imag, h, out=Jt[i, col_a, ...])
+    return np.ascontiguousarray(Jt.transpose(tuple(range(2, 2 + nd)) + (0, 1)))
+
+
 def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -> np.ndarray:
     """Exact Jacobian of the gravity-free (A1)-(A5), states ordered (beta, alpha, p, q, r) as Eq. (17).
 
     Complex-step differentiation of :func:`pss.core.model.appendix_a.rates5` (step 1e-30 i): exact to
     rounding, with every alpha-derivative term (dL_beta/dalpha beta, dM_alpha/dalpha dalpha, ...).
-    Arguments broadcast; returns (..., 5, 5).
+
+    Parameters
+    ----------
+    ap : Airplane
+    p, q, r, dalpha, beta, da : float or array
+        State (rad/s, rad) and aileron (rad); broadcast together to the batch shape S.
+    de, dr : float
+        Elevator and rudder, rad.
+    qr : float
+        Factor of the -Jx q r term of (A1) (0: degree 5).
+
+    Returns
+    -------
+    ndarray, S + (5, 5)
+        J[..., i, j] = d rate_i / d state_j in Eq. (17)'s order; NaN where the state is NaN.
     """
-    st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
-    h = 1e-30
-    shape = st[0].shape
-    J = np.zeros(shape + (5, 5))
-    # the four complex steps that leave alpha real in one evaluation of the equations (stacked on a
-    # leading axis; alpha, hence every derivative at alpha, is evaluated once, real), the step in
-    # alpha in a second one
-    names = ("beta", "p", "q", "r")
-    x = {n: np.broadcast_to(st[i].astype(complex), (4,) + shape).copy()
-         for i, n in enumerate(("p", "q", "r")) }
-    x["beta"] = np.broadcast_to(st[4].astype(complex), (4,) + shape).copy()
-    for j, n in enumerate(names):
-        x[n][j] += 1j * h
-    f4 = [np.broadcast_to(v, (4,) + shape) for v in
-          rates5(ap, x["p"], x["q"], x["r"], st[3], x["beta"], st[5], de, dr, qr)]
-    fa = [np.broadcast_to(v, shape) for v in
-          rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)]
-    cols = [0, 2, 3, 4]  # Eq. (17) columns of beta, p, q, r; alpha is column 1
-    for i, k in enumerate((4, 3, 0, 1, 2)):  # rows beta, alpha, p, q, r of rates5's (p, q, r, alpha, beta)
-        J[..., i, cols] = np.moveaxis(np.imag(f4[k]) / h, 0, -1)
-        J[..., i, 1] = np.imag(fa[k]) / h
-    return J
+    return _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17=True)
 
 
 def _state5_jacobian(ap, x, da, de, dr, qr):
     """Jacobian of rates5 in the state order (p, q, r, dalpha, beta) (for Newton polishing)."""
-    J = jacobian(ap, x[0], x[1], x[2], x[3], x[4], da, de, dr, qr)
-    # Eq. (17) order (beta, alpha, p, q, r) -> (p, q, r, dalpha, beta), rows and columns
-    perm = [2, 3, 4, 1, 0]
-    return J[np.ix_(perm, perm)]
+    return _complex_step_jacobian(ap, x[0], x[1], x[2], x[3], x[4], da, de, dr, qr, eq17=False)
 
 
 def polish(ap: Airplane, x, da, de, dr, qr: float = 1.0, iters: int = 8):

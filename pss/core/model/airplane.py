@@ -229,7 +229,7 @@ class Derivatives:
         """How :meth:`at` evaluates the derivatives: (the numbers by name; the alpha-dependent
         derivatives that are neither a plain AlphaPoly nor a plain AlphaTable, as (name, function)
         pairs; the plain polynomials stacked: (names, their coefficients (m, L) high to low, padded
-        with leading zeros to the longest, L), or ``None``; and the plain tables grouped by their
+        with leading zeros to the longest, L, the (name, polynomial) pairs), or ``None``; and the plain tables grouped by their
         breakpoints, per group (names, anchor, base and slope stacked (2, m, n + 1), the
         breakpoints with the last one moved up by one ulp)).
 
@@ -250,7 +250,7 @@ class Derivatives:
             C = np.zeros((len(polys), L))
             for i, (_, v) in enumerate(polys):
                 C[i, L - len(v.coeffs):] = v.coeffs[::-1]
-            stacked_polys = (tuple(k for k, _ in polys), C, L)
+            stacked_polys = (tuple(k for k, _ in polys), C, L, tuple(polys))
         groups = {}
         for k, v in d.items():
             if type(v) is AlphaTable:
@@ -296,18 +296,20 @@ class Derivatives:
         if others:
             dct.update({k: f(alpha) for k, f in others})
         if polys is not None:
-            # Horner of every polynomial at once, in AlphaPoly.__call__'s operations; its first step
-            # 0 * alpha + c is c exactly (c + 0j for complex alpha), so it starts at c alpha
-            names, C, L = polys
-            alpha = np.asarray(alpha)
-            cols = C.T.reshape((L, len(names)) + (1,) * alpha.ndim)
-            if L == 1:
-                y = 0.0 * alpha + cols[0]
+            names, C, L, funcs = polys
+            if np.ndim(alpha) == 0:  # a numpy scalar: each polynomial itself (numpy's scalar arithmetic)
+                dct.update({k: f(alpha) for k, f in funcs})
             else:
-                y = cols[0] * alpha + cols[1]
-                for c in cols[2:]:
-                    y = y * alpha + c
-            dct.update(zip(names, y))
+                # Horner of every polynomial at once, in AlphaPoly.__call__'s operations; its first
+                # step 0 * alpha + c is c exactly (c + 0j for complex alpha), so it starts at c alpha
+                cols = C.T.reshape((L, len(names)) + (1,) * np.ndim(alpha))
+                if L == 1:
+                    y = 0.0 * alpha + cols[0]
+                else:
+                    y = cols[0] * alpha + cols[1]
+                    for c in cols[2:]:
+                        y = y * alpha + c
+                dct.update(zip(names, y))
         if tables:
             x = np.real(alpha)
             for names, anchor, bs, search in tables:
