@@ -169,6 +169,40 @@ class AlphaTable:
 ALPHA_FUNCTIONS = (AlphaPoly, AlphaTable)
 
 
+class _Absent:
+    """A term known to be zero in a sum of the equations: ``c * x`` and ``x * c`` are ABSENT, and
+    ``x + ABSENT``, ``ABSENT + x`` and ``x - ABSENT`` are ``x`` itself, with no arithmetic (numpy
+    defers to it: ``__array_ufunc__ = None``). Any other use raises ``TypeError``.
+
+    :meth:`Derivatives._terms_at` gives it for the derivatives of an alpha-dependent airplane that
+    are the number 0, so that :func:`pss.core.model.appendix_a.rates5` skips their terms: x + 0 * y
+    is x but for the sign of a zero x and for a non-finite y.
+    """
+
+    __slots__ = ()
+    __array_ufunc__ = None
+
+    def __mul__(self, other):
+        return self
+
+    __rmul__ = __mul__
+
+    def __add__(self, other):
+        return other
+
+    __radd__ = __add__
+
+    def __rsub__(self, other):
+        return other
+
+    def __repr__(self) -> str:
+        return "ABSENT"
+
+
+#: The absent term (:class:`_Absent`).
+ABSENT = _Absent()
+
+
 @dataclass(frozen=True)
 class Derivatives:
     """Dimensional stability and control derivatives; a derivative not given is 0.
@@ -319,6 +353,18 @@ class Derivatives:
                 y = g[0] + g[1] * (alpha - anchor.take(e))
                 dct.update(zip(names, y))
         return out
+
+    def _terms_at(self, alpha) -> "Derivatives":
+        """:meth:`at`, with every derivative that is the number 0 replaced by :data:`ABSENT` (the
+        equations then skip its term). For the equations of an alpha-dependent airplane only: the
+        result is not a set of numbers."""
+        out = self.at(alpha)
+        out.__dict__.update(self._absent)
+        return out
+
+    @cached_property
+    def _absent(self) -> dict:
+        return {k: ABSENT for k, v in self._split[0].items() if v == 0}
 
     @cached_property
     def _functions(self) -> tuple:

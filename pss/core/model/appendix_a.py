@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .airplane import Airplane
+from .airplane import ABSENT, Airplane
 
 #: Order of the seven states of the Appendix A integrator.
 STATE7 = ("p", "q", "r", "dalpha", "beta", "phi", "theta")
@@ -144,20 +144,50 @@ def theta_dot(q, r, phi):
     return q * np.cos(phi) - r * np.sin(phi)
 
 
+def _term(x):
+    """A control that is the number 0 as an absent term (:data:`ABSENT`), else itself."""
+    return ABSENT if isinstance(x, (float, int)) and x == 0 else x
+
+
 def rates5(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
     """Gravity-free rotational equations (A1)-(A5): (p-dot, q-dot, r-dot, dalpha-dot, beta-dot).
 
     Their zeros are the pseudosteady states. ``qr=0`` drops the -Jx q r term (fifth-degree PSS).
     The derivatives at alpha are evaluated once and passed to each equation (``d``).
+
+    A linear airplane runs every term of every equation: the paper's arithmetic, bit for bit. For an
+    alpha-dependent airplane the terms known to be zero (a derivative that is the number 0, a
+    control ``da``, ``de`` or ``dr`` that is the number 0, the gravity terms) are skipped rather
+    than added as 0 * x (:data:`pss.core.model.airplane.ABSENT`): the same values but for the sign
+    of a zero and for non-finite states, with fewer array operations.
+
+    Parameters
+    ----------
+    ap : Airplane
+    p, q, r, dalpha, beta : float, complex or array
+        State (rad/s, rad), broadcasting together.
+    da, de, dr : float or array
+        Controls, rad.
+    qr : float
+        Factor of the -Jx q r term of (A1).
+
+    Returns
+    -------
+    tuple of 5
+        (p-dot, q-dot, r-dot, dalpha-dot, beta-dot), rad/s^2 and rad/s, of the broadcast shape.
     """
-    d = derivatives_at(ap, dalpha)
-    ad = alpha_dot(ap, p, q, beta, dalpha, de, d=d)
+    if ap.is_linear:
+        d, g = ap.derivatives, 0.0
+    else:
+        d, g = ap.derivatives._terms_at(ap.alpha0 + dalpha), ABSENT
+        da, de, dr = _term(da), _term(de), _term(dr)
+    ad = alpha_dot(ap, p, q, beta, dalpha, de, g, d=d)
     return (
         p_dot(ap, p, q, r, beta, da, dr, qr, dalpha, d=d),
         q_dot(ap, p, q, r, dalpha, ad, de, d=d),
         r_dot(ap, p, q, r, beta, da, dr, dalpha, d=d),
         ad,
-        beta_dot(ap, p, r, beta, dalpha, da, dr, d=d),
+        beta_dot(ap, p, r, beta, dalpha, da, dr, g, d=d),
     )
 
 
