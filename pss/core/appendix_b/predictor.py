@@ -271,39 +271,53 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
 _CSTEP = 1e-30
 #: Row order of rates5's outputs (p, q, r, dalpha, beta) in Eq. (17)'s order (beta, alpha, p, q, r).
 _EQ17_ROWS = (4, 3, 0, 1, 2)
+#: Batches of up to this many points take :func:`jacobian`'s five complex steps in one evaluation of
+#: the equations (the derivatives at alpha evaluated on the whole stack, complex); larger ones in
+#: two (the four steps that leave alpha real, with the derivatives at the real alpha, and the step
+#: in alpha), which moves less memory. Both give the same numbers, but for the sign of a zero: an
+#: alpha function at a complex alpha with imaginary part 0 has its real value and imaginary part 0.
+_ONE_EVALUATION_MAX = 256
 
 
 def _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17: bool) -> np.ndarray:
     """Exact Jacobian of rates5 by complex steps, (..., 5, 5), in Eq. (17)'s order (beta, alpha, p,
     q, r) for rows and columns if ``eq17``, else in rates5's state order (p, q, r, dalpha, beta).
 
-    Two evaluations of the equations: one with the steps in beta, p, q, r stacked on a leading axis
-    (alpha real, so every derivative at alpha is evaluated once, real), one with the step in alpha.
-    Each row of J is written from its rate directly (the rows permuted on assignment, the columns
-    in three parts: p, q, r | beta | alpha), then J is transposed to S + (5, 5) in one copy.
+    The steps are stacked on a leading axis, one slice per column of J (one evaluation, or two
+    above :data:`_ONE_EVALUATION_MAX` points); each row of J is written from its rate directly
+    (rows permuted on assignment), then J is transposed to S + (5, 5) in one copy.
     """
     st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
     h = _CSTEP
     shape = st[0].shape
-    nd = len(shape)
-    # the stacked states: X[j] is (p, q, r, beta)[j] on every slice, with +i h on slice j
-    X = np.empty((4, 4) + shape, complex)
-    X.imag[...] = 0.0
-    for j, v in enumerate((st[0], st[1], st[2], st[4])):
-        X.real[j] = v
-    diag = np.arange(4)
-    X[diag, diag] += 1j * h
-    f4 = rates5(ap, X[0], X[1], X[2], st[3], X[3], st[5], de, dr, qr)
-    fa = rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)
+    cols = (2, 3, 4, 1, 0) if eq17 else (0, 1, 2, 3, 4)  # J's columns of p, q, r, dalpha, beta
     rows = _EQ17_ROWS if eq17 else (0, 1, 2, 3, 4)
-    pqr, col_a, col_b = (slice(2, 5), 1, 0) if eq17 else (slice(0, 3), 3, 4)
-    Jt = np.empty((5, 5) + shape)  # (row, column) + S, each part written contiguously
-    for i, k in enumerate(rows):
-        fi = f4[k].imag
-        np.divide(fi[:3], h, out=Jt[i, pqr])
-        np.divide(fi[3], h, out=Jt[i, col_b, ...])
-        np.divide(fa[k].imag, h, out=Jt[i, col_a, ...])
-    return np.ascontiguousarray(Jt.transpose(tuple(range(2, 2 + nd)) + (0, 1)))
+    Jt = np.empty((5, 5) + shape)  # (row, column) + S
+    if st[0].size <= _ONE_EVALUATION_MAX:
+        # X[v]: state v on every slice, with +i h on the slice of its column
+        X = np.empty((5, 5) + shape, complex)
+        X.imag[...] = 0.0
+        for v in range(5):
+            X.real[v] = st[v]
+        X[np.arange(5), cols] += 1j * h
+        f = rates5(ap, X[0], X[1], X[2], X[3], X[4], st[5], de, dr, qr)
+        for i, k in enumerate(rows):
+            np.divide(f[k].imag, h, out=Jt[i])
+    else:
+        # slices p, q, r, beta (alpha real), then the step in alpha
+        X = np.empty((4, 4) + shape, complex)
+        X.imag[...] = 0.0
+        for j, v in enumerate((0, 1, 2, 4)):
+            X.real[j] = st[v]
+        X[np.arange(4), np.arange(4)] += 1j * h
+        f4 = rates5(ap, X[0], X[1], X[2], st[3], X[3], st[5], de, dr, qr)
+        fa = rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)
+        for i, k in enumerate(rows):
+            fi = f4[k].imag
+            np.divide(fi[:3], h, out=Jt[i, cols[0] : cols[0] + 3])
+            np.divide(fi[3], h, out=Jt[i, cols[4], ...])
+            np.divide(fa[k].imag, h, out=Jt[i, cols[3], ...])
+    return np.ascontiguousarray(Jt.transpose(tuple(range(2, 2 + len(shape))) + (0, 1)))
 
 
 def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -> np.ndarray:
