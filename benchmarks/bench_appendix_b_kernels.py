@@ -6,6 +6,7 @@ Newton step evaluates 3..200 points at once), where numpy's per-call overhead do
 - ``derivatives_at``: :meth:`pss.core.model.airplane.Airplane.derivatives_at` (every derivative at alpha);
 - ``rates5``: :func:`pss.core.model.appendix_a.rates5`, real and complex states;
 - ``affine``: :func:`pss.core.appendix_b.equations._affine_system` (4 unknowns, with the q r coefficient);
+  ``affine_rows`` the same as the row tracer calls it (p = 0, 1, -2.5 against n rows of alpha);
 - ``jacobian``: :func:`pss.core.appendix_b.predictor.jacobian` (complex step, Eq. (17) order);
 - ``reduce_pa``: :func:`pss.core.appendix_b.predictor.reduce_pa` with and without the q r term;
 - ``polish``: :func:`pss.core.appendix_b.predictor.polish` (one point, Newton on (A1)-(A5)).
@@ -46,7 +47,8 @@ from pss.airplane_file import load_airplane
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"
 DEFAULT_AIRPLANES = (str(DATA / "nonlinear_fighter.yaml"), str(DATA / "table_fighter.yaml"), "A")
-KERNELS = ("derivatives_at", "rates5", "rates5c", "affine", "jacobian", "reduce_pa", "reduce_pa0", "polish")
+KERNELS = ("derivatives_at", "rates5", "rates5c", "affine", "affine_rows", "jacobian", "reduce_pa", "reduce_pa0",
+           "polish")
 
 
 def load_base(commit: str, where: Path):
@@ -91,11 +93,13 @@ def calls(ap, mods, n):
     de, dr = 0.02, 0.01
     ca = a + 1e-30j
     x0 = np.array([p[0], q[0], r[0], a[0], beta[0]])
+    ps = np.array([0.0, 1.0, -2.5])[:, None]  # the row tracer's call: 3 values of p against n rows
     return {
         "derivatives_at": lambda: ap.derivatives_at(a),
         "rates5": lambda: A.rates5(ap, p, q, r, a, beta, da, de, dr),
         "rates5c": lambda: A.rates5(ap, p, q, r, ca, beta, da, de, dr),
         "affine": lambda: Eq._affine_system(ap, p, a, de, dr, Eq._UNKNOWNS, with_qr=True),
+        "affine_rows": lambda: Eq._affine_system(ap, ps, a[None, :], de, dr, Eq._UNKNOWNS, with_qr=True),
         "jacobian": lambda: Pr.jacobian(ap, p, q, r, a, beta, da, de, dr, 1.0),
         "reduce_pa": lambda: Pr.reduce_pa(ap, p, a, de, dr, 1.0),
         "reduce_pa0": lambda: Pr.reduce_pa(ap, p, a, de, dr, 0.0),

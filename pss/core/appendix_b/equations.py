@@ -109,19 +109,23 @@ def _affine_system(ap: Airplane, p, dalpha, de, dr, unknowns, da=0.0, with_qr=Fa
         + b[..., 4] + qr c q r), by the mixed difference f(1, 1) - f(1, 0) - f(0, 1) + f(0, 0) in
         (q, r), in the same evaluation.
     """
-    p, dalpha = np.broadcast_arrays(np.asarray(p, float), np.asarray(dalpha, float))
+    p, dalpha = np.asarray(p, float), np.asarray(dalpha, float)
+    shape = np.broadcast_shapes(p.shape, dalpha.shape)
     k = len(unknowns)
-    nd = p.ndim
+    nd = len(shape)
     m = k + 1 + (3 if with_qr else 0)
     if isinstance(da, (float, int)):
         q, r, beta, da_ = _unit_inputs(tuple(unknowns), bool(with_qr), nd, float(da))
     else:
         q, r, beta, da_ = _unit_inputs.__wrapped__(tuple(unknowns), bool(with_qr), nd, da)
-    res = pss_residuals(ap, p[None], q, r, dalpha[None], beta, da_, de, dr, 1.0 if with_qr else 0.0)
+    # p and dalpha keep their own shapes (with a leading axis for the entries): the derivatives
+    # at alpha are evaluated once per alpha, not once per (p, alpha) (rows of constant alpha)
+    p_, a_ = (v.reshape((1,) * (nd - v.ndim + 1) + v.shape) for v in (p, dalpha))
+    res = pss_residuals(ap, p_, q, r, a_, beta, da_, de, dr, 1.0 if with_qr else 0.0)
     # A and b filled in place, one assignment per residual and part (the transposed imaginary
     # parts of the k unit steps at once; one assignment per coefficient was most of the time)
-    A = np.empty(p.shape + (5, k))
-    b = np.empty(p.shape + (5,))
+    A = np.empty(shape + (5, k))
+    b = np.empty(shape + (5,))
     tr = tuple(range(1, nd + 1)) + (0,)
     for i, x in enumerate(res):
         b[..., i] = x[0].real
@@ -129,4 +133,5 @@ def _affine_system(ap: Airplane, p, dalpha, de, dr, unknowns, da=0.0, with_qr=Fa
     if not with_qr:
         return A, b
     f = res[4].real
-    return A, b, f[k + 1] - f[k + 2] - f[k + 3] + f[0]
+    c = f[k + 1] - f[k + 2] - f[k + 3] + f[0]
+    return A, b, (c if c.shape == shape else np.broadcast_to(c, shape).copy())
