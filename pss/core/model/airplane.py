@@ -334,15 +334,11 @@ class Derivatives:
             if np.ndim(alpha) == 0:  # a numpy scalar: each polynomial itself (numpy's scalar arithmetic)
                 dct.update({k: f(alpha) for k, f in funcs})
             else:
-                # Horner of every polynomial at once, in AlphaPoly.__call__'s operations; its first
-                # step 0 * alpha + c is c exactly (c + 0j for complex alpha), so it starts at c alpha
+                # Horner of every polynomial at once, in AlphaPoly.__call__'s operations
                 cols = C.T.reshape((L, len(names)) + (1,) * np.ndim(alpha))
-                if L == 1:
-                    y = 0.0 * alpha + cols[0]
-                else:
-                    y = cols[0] * alpha + cols[1]
-                    for c in cols[2:]:
-                        y = y * alpha + c
+                y = 0.0 * alpha + cols[0]
+                for c in cols[1:]:
+                    y = y * alpha + c
                 dct.update(zip(names, y))
         if tables:
             x = np.real(alpha)
