@@ -239,8 +239,23 @@ def aileron_in_b1_b4(ap: Airplane) -> bool:
 def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) -> dict:
     """For fixed (p, dalpha) and (de, dr): the state (q, r, beta, da) and the curve function H.
 
-    Returns a dict of arrays: H (pole-free, zero exactly on the solution set), G (the residual of
-    the equation left over), D (the determinant), q, r, beta, da.
+    Parameters
+    ----------
+    ap : Airplane
+    p, dalpha : float or array
+        Roll rate (rad/s) and alpha - alpha0 (rad), broadcasting together; p = 0 is taken as 1e-12.
+    de, dr : float
+        Elevator and rudder, rad.
+    qr : float
+        Factor of the q r term of (B5) (0: degree 5).
+
+    Returns
+    -------
+    dict of arrays
+        H (pole-free, zero exactly on the solution set), G (the residual of the equation left
+        over), D (the determinant), q, r, beta, da. Where the square system is singular or
+        nearly: the least-squares state of :func:`_consistent_state` on the 3x3 route and on the
+        4x4 route without the q r term; NaN on the 4x4 route with it (a node of the curve).
     """
     p = np.asarray(p, float)
     p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
@@ -350,7 +365,25 @@ def _state5_jacobian(ap, x, da, de, dr, qr):
 
 
 def polish(ap: Airplane, x, da, de, dr, qr: float = 1.0, iters: int = 8):
-    """Newton on all five equations (A1)-(A5) = 0 at fixed controls from x = (p, q, r, dalpha, beta)."""
+    """Newton on all five equations (A1)-(A5) = 0 at fixed controls from x = (p, q, r, dalpha, beta).
+
+    Parameters
+    ----------
+    ap : Airplane
+    x : array of 5
+        Start (p, q, r, dalpha, beta), rad/s and rad.
+    da, de, dr : float
+        Controls, rad.
+    qr : float
+        Factor of the -Jx q r term of (A1).
+    iters : int
+        Most Newton steps; fewer when a step is below 1e-15 of the state or not finite.
+
+    Returns
+    -------
+    ndarray of 5
+        The polished state.
+    """
     x = np.array(x, float)
     for _ in range(iters):
         f = np.array(rates5(ap, *x, da, de, dr, qr), float)
