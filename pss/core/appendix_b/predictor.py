@@ -253,9 +253,10 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
     -------
     dict of arrays
         H (pole-free, zero exactly on the solution set), G (the residual of the equation left
-        over), D (the determinant), q, r, beta, da. Where the square system is singular or
-        nearly: the least-squares state of :func:`_consistent_state` on the 3x3 route and on the
-        4x4 route without the q r term; NaN on the 4x4 route with it (a node of the curve).
+        over), D (the determinant), q, r, beta, da. On the 3x3 route and on the 4x4 route
+        without the q r term, the state where the square system is singular or nearly is the
+        least-squares one of :func:`_consistent_state`; on the 4x4 route with the q r term it is
+        NaN where the square system is singular (a node of the curve).
     """
     p = np.asarray(p, float)
     p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
