@@ -34,6 +34,12 @@ kinematic terms keep the (A5) form -r cos alpha0 + p (sin alpha0 + dalpha), not 
 -r cos alpha + p sin alpha, so that constant derivatives give exactly the Appendix A model.
 Every argument may be complex (complex-step derivatives in :mod:`pss.core.appendix_b.predictor`).
 
+Speed without a change of arithmetic. A linear airplane runs every term of every equation, always
+(the paper's airplanes give bit-identical results). For an alpha-dependent airplane,
+:func:`rates5` (the Appendix-B predictor's one evaluation of (B1)-(B5)) skips the terms known to
+be zero, a derivative that is the number 0 or a control that is 0 (:data:`~pss.core.model.airplane.ABSENT`),
+instead of adding 0 * x: the same values but for the sign of a zero.
+
 References: Schy & Hannah (1977), Appendices A and B; reading notes in ``shared/reference``.
 """
 
