@@ -263,9 +263,9 @@ class Derivatives:
         """How :meth:`at` evaluates the derivatives: (the numbers by name; the alpha-dependent
         derivatives that are neither a plain AlphaPoly nor a plain AlphaTable, as (name, function)
         pairs; the plain polynomials stacked: (names, their coefficients (m, L) high to low, padded
-        with leading zeros to the longest, L, the (name, polynomial) pairs), or ``None``; and the plain tables grouped by their
-        breakpoints, per group (names, anchor, base and slope stacked (2, m, n + 1), the
-        breakpoints with the last one moved up by one ulp)).
+        with leading zeros to the longest, L, the (name, polynomial) pairs), or ``None``; and the
+        plain tables grouped by their breakpoints, per group (names, anchor, base and slope
+        stacked (2, m, n + 1), the breakpoints with the last one moved up by one ulp)).
 
         The stacked forms run the same IEEE operations as :meth:`AlphaPoly.__call__` and
         :meth:`AlphaTable.__call__` (a leading zero coefficient gives y = 0 * alpha + 0 = +0 and

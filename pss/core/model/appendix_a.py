@@ -235,7 +235,7 @@ def residual_scale5(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float =
           + a(d.M_de * de))
     sr = (a(ap.Jz * p * q) + a(d.N_beta * beta) + a(d.N_p * p) + a(d.N_q * q) + a(d.N_r * r)
           + a(d.N_da * da) + a(d.N_dr * dr))
-    sb = (a(r * np.cos(ap.alpha0)) + a(p * (np.sin(ap.alpha0) + dalpha)) + a(d.y_beta * beta)
+    sb = (a(r * ap.cos_alpha0) + a(p * (ap.sin_alpha0 + dalpha)) + a(d.y_beta * beta)
           + a(d.y_da * da) + a(d.y_dr * dr) + a(d.y_p * p) + a(d.y_r * r))
     tiny = 1e-300
     return (sp + tiny, sq + tiny, sr + tiny, sa + tiny, sb + tiny)
