@@ -259,8 +259,14 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
         NaN where the square system is singular (a node of the curve).
     """
     p = np.asarray(p, float)
-    p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
     dalpha = np.asarray(dalpha, float)
+    shape = np.broadcast_shapes(p.shape, dalpha.shape)
+    size = math.prod(shape)
+    if size > _CHUNK:  # in chunks (every point is independent: the same numbers)
+        ps, als = (np.broadcast_to(v, shape).reshape(-1) for v in (p, dalpha))
+        parts = [reduce_pa(ap, ps[i : i + _CHUNK], als[i : i + _CHUNK], de, dr, qr) for i in range(0, size, _CHUNK)]
+        return {k: np.concatenate([part[k] for part in parts]).reshape(shape) for k in parts[0]}
+    p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
     if aileron_in_b1_b4(ap):
         A, b, c_qr = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS, with_qr=True)
         x, D = _solve_batch(A[..., :4, :], -b[..., :4])
@@ -293,6 +299,9 @@ _EQ17_ROWS = (4, 3, 0, 1, 2)
 #: in alpha), which moves less memory. Both give the same numbers, but for the sign of a zero: an
 #: alpha function at a complex alpha with imaginary part 0 has its real value and imaginary part 0.
 _ONE_EVALUATION_MAX = 256
+#: :func:`jacobian` and :func:`reduce_pa` take larger batches in chunks of this many points (their
+#: temporaries then stay in the cache; every point is computed on its own, so the same numbers).
+_CHUNK = 2048
 
 
 def _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17: bool) -> np.ndarray:
@@ -306,6 +315,12 @@ def _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17: bool
     st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
     h = _CSTEP
     shape = st[0].shape
+    if st[0].size > _CHUNK:  # in chunks (every point is independent: the same numbers)
+        flat = [v.reshape(-1) for v in st]
+        J = np.empty((st[0].size, 5, 5))
+        for i in range(0, st[0].size, _CHUNK):
+            J[i : i + _CHUNK] = _complex_step_jacobian(ap, *(v[i : i + _CHUNK] for v in flat), de, dr, qr, eq17)
+        return J.reshape(shape + (5, 5))
     cols = (2, 3, 4, 1, 0) if eq17 else (0, 1, 2, 3, 4)  # J's columns of p, q, r, dalpha, beta
     rows = _EQ17_ROWS if eq17 else (0, 1, 2, 3, 4)
     Jt = np.empty((5, 5) + shape)  # (row, column) + S

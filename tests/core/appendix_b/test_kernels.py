@@ -86,3 +86,28 @@ def test_affine_system_unbroadcast_inputs_are_the_broadcast_ones(file, unknowns)
         for g, r in zip(got, ref):
             assert g.shape == r.shape == (3, 23) + r.shape[2:]
             assert np.array_equal(g, r)
+
+
+@pytest.mark.parametrize("file", FILES)
+def test_chunked_batches_are_the_points_own(file):
+    """Above _CHUNK points jacobian and reduce_pa work in chunks: each point's numbers are the
+    ones of a smaller batch (the two-evaluation path of jacobian, 300 points at a time)."""
+    ap = load_airplane(file)
+    rng = np.random.default_rng(9)
+    n = 2 * B._CHUNK + 700
+    st = _states(n, rng)
+    with np.errstate(all="ignore"):
+        for qr in (1.0, 0.0):
+            big = B.reduce_pa(ap, st[0], st[3], 0.02, 0.0, qr)
+            small = [B.reduce_pa(ap, st[0][i:i + 300], st[3][i:i + 300], 0.02, 0.0, qr) for i in range(0, n, 300)]
+            for k, v in big.items():
+                assert v.shape == (n,)
+                assert np.concatenate([s[k] for s in small]).tobytes() == v.tobytes(), k
+        Jb = B.jacobian(ap, *st, 0.02, 0.01, 1.0)
+        Js = np.concatenate([B.jacobian(ap, *(v[i:i + 300] for v in st), 0.02, 0.01, 1.0) for i in range(0, n, 300)])
+    assert Jb.shape == (n, 5, 5) and Jb.tobytes() == Js.tobytes()
+    # a batch of two dimensions keeps its shape
+    P2, A2 = st[0][: 3 * 800].reshape(3, 800), st[3][: 3 * 800].reshape(3, 800)
+    red2 = B.reduce_pa(ap, P2, A2, 0.02, 0.0, 1.0)
+    assert red2["H"].shape == (3, 800)
+    assert red2["H"].tobytes() == B.reduce_pa(ap, P2.reshape(-1), A2.reshape(-1), 0.02, 0.0, 1.0)["H"].tobytes()
