@@ -312,19 +312,20 @@ def _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17: bool
     above :data:`_ONE_EVALUATION_MAX` points); each row of J is written from its rate directly
     (rows permuted on assignment), then J is transposed to S + (5, 5) in one copy.
     """
-    st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
+    st = [np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)]
     h = _CSTEP
-    shape = st[0].shape
-    if st[0].size > _CHUNK:  # in chunks (every point is independent: the same numbers)
-        flat = [v.reshape(-1) for v in st]
-        J = np.empty((st[0].size, 5, 5))
-        for i in range(0, st[0].size, _CHUNK):
+    shape = np.broadcast_shapes(*(v.shape for v in st))
+    size = math.prod(shape)
+    if size > _CHUNK:  # in chunks (every point is independent: the same numbers)
+        flat = [np.broadcast_to(v, shape).reshape(-1) for v in st]
+        J = np.empty((size, 5, 5))
+        for i in range(0, size, _CHUNK):
             J[i : i + _CHUNK] = _complex_step_jacobian(ap, *(v[i : i + _CHUNK] for v in flat), de, dr, qr, eq17)
         return J.reshape(shape + (5, 5))
     cols = (2, 3, 4, 1, 0) if eq17 else (0, 1, 2, 3, 4)  # J's columns of p, q, r, dalpha, beta
     rows = _EQ17_ROWS if eq17 else (0, 1, 2, 3, 4)
     Jt = np.empty((5, 5) + shape)  # (row, column) + S
-    if st[0].size <= _ONE_EVALUATION_MAX:
+    if size <= _ONE_EVALUATION_MAX:
         # X[v]: state v on every slice, with +i h on the slice of its column
         X = np.empty((5, 5) + shape, complex)
         X.imag[...] = 0.0
