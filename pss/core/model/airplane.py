@@ -198,6 +198,9 @@ class _Absent:
     def __repr__(self) -> str:
         return "ABSENT"
 
+    def __reduce__(self):
+        return "ABSENT"  # pickled as the module's one instance
+
 
 #: The absent term (:class:`_Absent`).
 ABSENT = _Absent()

@@ -138,3 +138,13 @@ def test_derivatives_of_the_equations_keep_their_numbers():
     d = ap.derivatives_at(np.linspace(-0.3, 0.3, 5))
     assert not any(v is ABSENT for v in d.as_dict().values())
     assert d.L_q == 0.0 and isinstance(d.L_q, float)
+
+
+def test_absent_pickles_as_itself():
+    import pickle
+
+    ap = load_airplane("tests/data/nonlinear_fighter.yaml")
+    AA.rates5(ap, 1.0, 0.1, 0.2, 0.05, 0.01, 0.0, 0.0, 0.0)  # the cached evaluation plan
+    ap2 = pickle.loads(pickle.dumps(ap))
+    assert pickle.loads(pickle.dumps(ABSENT)) is ABSENT
+    assert ap2.derivatives._absent["L_q"] is ABSENT
