@@ -268,13 +268,16 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
         return {k: np.concatenate([part[k] for part in parts]).reshape(shape) for k in parts[0]}
     p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
     if aileron_in_b1_b4(ap):
-        A, b, c_qr = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS, with_qr=True)
+        # the q r coefficient of (B5) only where the q r term is there
+        A, b, *c_qr = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS, with_qr=qr != 0)
         x, D = _solve_batch(A[..., :4, :], -b[..., :4])
         if qr == 0:  # (B5) is then affine too: the state of a singular-but-consistent point
             x = _consistent_state(A, b, x, D)
         q, r, beta, da = (x[..., i] for i in range(4))
         # (B5) at the state, from its coefficients (the q r term's included): no second evaluation
-        G = np.einsum("...j,...j->...", A[..., 4, :], x) + b[..., 4] + qr * c_qr * q * r
+        G = np.einsum("...j,...j->...", A[..., 4, :], x) + b[..., 4]
+        if qr != 0:
+            G = G + qr * c_qr[0] * q * r
         H = G * D if qr == 0 else G * D * D / p
     else:
         A, b = _affine_system(ap, p, dalpha, de, dr, ("q", "r", "beta"))
