@@ -125,10 +125,30 @@ POLISH_TRIGGER = 1e-10
 
 
 def _solve_batch(A, rhs):
-    """Batched linear solves; singular matrices give NaN instead of an exception."""
+    """Batched linear solves; singular matrices give NaN instead of an exception.
+
+    Parameters
+    ----------
+    A : ndarray, S + (k, k)
+    rhs : ndarray, S + (k,)
+
+    Returns
+    -------
+    x : ndarray, S + (k,)
+        The solutions; NaN where the determinant is zero or not finite.
+    det : ndarray, S
+        The determinants.
+    """
     with np.errstate(all="ignore"):
         det = np.linalg.det(A)
-    ok = np.isfinite(det) & (np.abs(det) > 0)
+    ok = np.isfinite(det) & (det != 0)
+    if ok.all():
+        # the common case: every matrix regular, solved as it is (each one by its own LU, so the
+        # same numbers as the guarded path below)
+        try:
+            return np.linalg.solve(A, rhs[..., None])[..., 0], det
+        except np.linalg.LinAlgError:
+            pass
     Asafe = np.where(ok[..., None, None], A, np.eye(A.shape[-1]))
     x = np.linalg.solve(Asafe, rhs[..., None])[..., 0]
     x[~ok] = np.nan
@@ -153,7 +173,8 @@ def _consistent_state(A, b, x, D):
     k = A.shape[-1]
     Ak = A[..., :k, :]
     with np.errstate(all="ignore"):
-        rc = np.abs(D) / np.prod(np.linalg.norm(Ak, axis=-1), axis=-1)
+        # the row norms as np.linalg.norm(Ak, axis=-1) computes them, without its generic overhead
+        rc = np.abs(D) / np.prod(np.sqrt(np.add.reduce(Ak * Ak, axis=-1)), axis=-1)
     bad = ~(rc > SINGULAR_RCOND)
     if not np.any(bad):
         return x
@@ -218,20 +239,45 @@ def aileron_in_b1_b4(ap: Airplane) -> bool:
 def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) -> dict:
     """For fixed (p, dalpha) and (de, dr): the state (q, r, beta, da) and the curve function H.
 
-    Returns a dict of arrays: H (pole-free, zero exactly on the solution set), G (the residual of
-    the equation left over), D (the determinant), q, r, beta, da.
+    Parameters
+    ----------
+    ap : Airplane
+    p, dalpha : float or array
+        Roll rate (rad/s) and alpha - alpha0 (rad), broadcasting together; p = 0 is taken as 1e-12.
+    de, dr : float
+        Elevator and rudder, rad.
+    qr : float
+        Factor of the q r term of (B5) (0: degree 5).
+
+    Returns
+    -------
+    dict of arrays
+        H (pole-free, zero exactly on the solution set), G (the residual of the equation left
+        over), D (the determinant), q, r, beta, da. On the 3x3 route and on the 4x4 route
+        without the q r term, the state where the square system is singular or nearly is the
+        least-squares one of :func:`_consistent_state`; on the 4x4 route with the q r term it is
+        NaN where the square system is singular (a node of the curve).
     """
     p = np.asarray(p, float)
-    p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
     dalpha = np.asarray(dalpha, float)
+    shape = np.broadcast_shapes(p.shape, dalpha.shape)
+    size = math.prod(shape)
+    if size > _CHUNK:  # in chunks (every point is independent: the same numbers)
+        ps, als = (np.broadcast_to(v, shape).reshape(-1) for v in (p, dalpha))
+        parts = [reduce_pa(ap, ps[i : i + _CHUNK], als[i : i + _CHUNK], de, dr, qr) for i in range(0, size, _CHUNK)]
+        return {k: np.concatenate([part[k] for part in parts]).reshape(shape) for k in parts[0]}
+    p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
     if aileron_in_b1_b4(ap):
-        A, b, c_qr = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS, with_qr=True)
+        # the q r coefficient of (B5) only where the q r term is there
+        A, b, *c_qr = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS, with_qr=qr != 0)
         x, D = _solve_batch(A[..., :4, :], -b[..., :4])
         if qr == 0:  # (B5) is then affine too: the state of a singular-but-consistent point
             x = _consistent_state(A, b, x, D)
         q, r, beta, da = (x[..., i] for i in range(4))
         # (B5) at the state, from its coefficients (the q r term's included): no second evaluation
-        G = np.einsum("...j,...j->...", A[..., 4, :], x) + b[..., 4] + qr * c_qr * q * r
+        G = np.einsum("...j,...j->...", A[..., 4, :], x) + b[..., 4]
+        if qr != 0:
+            G = G + qr * c_qr[0] * q * r
         H = G * D if qr == 0 else G * D * D / p
     else:
         A, b = _affine_system(ap, p, dalpha, de, dr, ("q", "r", "beta"))
@@ -246,35 +292,91 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
     return dict(H=H, G=G, D=D, q=q, r=r, beta=beta, da=da)
 
 
+#: Complex step of :func:`jacobian` (exact derivatives to rounding: no subtraction).
+_CSTEP = 1e-30
+#: Row order of rates5's outputs (p, q, r, dalpha, beta) in Eq. (17)'s order (beta, alpha, p, q, r).
+_EQ17_ROWS = (4, 3, 0, 1, 2)
+#: Batches of up to this many points take :func:`jacobian`'s five complex steps in one evaluation of
+#: the equations (the derivatives at alpha evaluated on the whole stack, complex); larger ones in
+#: two (the four steps that leave alpha real, with the derivatives at the real alpha, and the step
+#: in alpha), which moves less memory. Both give the same numbers, but for the sign of a zero: an
+#: alpha function at a complex alpha with imaginary part 0 has its real value and imaginary part 0.
+_ONE_EVALUATION_MAX = 256
+#: :func:`jacobian` and :func:`reduce_pa` take larger batches in chunks of this many points (their
+#: temporaries then stay in the cache; every point is computed on its own, so the same numbers).
+_CHUNK = 2048
+
+
+def _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17: bool) -> np.ndarray:
+    """Exact Jacobian of rates5 by complex steps, (..., 5, 5), in Eq. (17)'s order (beta, alpha, p,
+    q, r) for rows and columns if ``eq17``, else in rates5's state order (p, q, r, dalpha, beta).
+
+    The steps are stacked on a leading axis, one slice per column of J (one evaluation, or two
+    above :data:`_ONE_EVALUATION_MAX` points); each row of J is written from its rate directly
+    (rows permuted on assignment), then J is transposed to S + (5, 5) in one copy.
+    """
+    st = [np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)]
+    h = _CSTEP
+    shape = np.broadcast_shapes(*(v.shape for v in st))
+    size = math.prod(shape)
+    if size > _CHUNK:  # in chunks (every point is independent: the same numbers)
+        flat = [np.broadcast_to(v, shape).reshape(-1) for v in st]
+        J = np.empty((size, 5, 5))
+        for i in range(0, size, _CHUNK):
+            J[i : i + _CHUNK] = _complex_step_jacobian(ap, *(v[i : i + _CHUNK] for v in flat), de, dr, qr, eq17)
+        return J.reshape(shape + (5, 5))
+    cols = (2, 3, 4, 1, 0) if eq17 else (0, 1, 2, 3, 4)  # J's columns of p, q, r, dalpha, beta
+    rows = _EQ17_ROWS if eq17 else (0, 1, 2, 3, 4)
+    Jt = np.empty((5, 5) + shape)  # (row, column) + S
+    if size <= _ONE_EVALUATION_MAX:
+        # X[v]: state v on every slice, with +i h on the slice of its column
+        X = np.empty((5, 5) + shape, complex)
+        X.imag[...] = 0.0
+        for v in range(5):
+            X.real[v] = st[v]
+        X[np.arange(5), cols] += 1j * h
+        f = rates5(ap, X[0], X[1], X[2], X[3], X[4], st[5], de, dr, qr)
+        for i, k in enumerate(rows):
+            np.divide(f[k].imag, h, out=Jt[i])
+    else:
+        # slices p, q, r, beta (alpha real), then the step in alpha
+        X = np.empty((4, 4) + shape, complex)
+        X.imag[...] = 0.0
+        for j, v in enumerate((0, 1, 2, 4)):
+            X.real[j] = st[v]
+        X[np.arange(4), np.arange(4)] += 1j * h
+        f4 = rates5(ap, X[0], X[1], X[2], st[3], X[3], st[5], de, dr, qr)
+        fa = rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)
+        for i, k in enumerate(rows):
+            fi = f4[k].imag
+            np.divide(fi[:3], h, out=Jt[i, cols[0] : cols[0] + 3])
+            np.divide(fi[3], h, out=Jt[i, cols[4], ...])
+            np.divide(fa[k].imag, h, out=Jt[i, cols[3], ...])
+    return np.ascontiguousarray(Jt.transpose(tuple(range(2, 2 + len(shape))) + (0, 1)))
+
+
 def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -> np.ndarray:
     """Exact Jacobian of the gravity-free (A1)-(A5), states ordered (beta, alpha, p, q, r) as Eq. (17).
 
     Complex-step differentiation of :func:`pss.core.model.appendix_a.rates5` (step 1e-30 i): exact to
     rounding, with every alpha-derivative term (dL_beta/dalpha beta, dM_alpha/dalpha dalpha, ...).
-    Arguments broadcast; returns (..., 5, 5).
+
+    Parameters
+    ----------
+    ap : Airplane
+    p, q, r, dalpha, beta, da : float or array
+        State (rad/s, rad) and aileron (rad); broadcast together to the batch shape S.
+    de, dr : float
+        Elevator and rudder, rad.
+    qr : float
+        Factor of the -Jx q r term of (A1) (0: degree 5).
+
+    Returns
+    -------
+    ndarray, S + (5, 5)
+        J[..., i, j] = d rate_i / d state_j in Eq. (17)'s order; NaN where the state is NaN.
     """
-    st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
-    h = 1e-30
-    shape = st[0].shape
-    J = np.zeros(shape + (5, 5))
-    # the four complex steps that leave alpha real in one evaluation of the equations (stacked on a
-    # leading axis; alpha, hence every derivative at alpha, is evaluated once, real), the step in
-    # alpha in a second one
-    names = ("beta", "p", "q", "r")
-    x = {n: np.broadcast_to(st[i].astype(complex), (4,) + shape).copy()
-         for i, n in enumerate(("p", "q", "r")) }
-    x["beta"] = np.broadcast_to(st[4].astype(complex), (4,) + shape).copy()
-    for j, n in enumerate(names):
-        x[n][j] += 1j * h
-    f4 = [np.broadcast_to(v, (4,) + shape) for v in
-          rates5(ap, x["p"], x["q"], x["r"], st[3], x["beta"], st[5], de, dr, qr)]
-    fa = [np.broadcast_to(v, shape) for v in
-          rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)]
-    cols = [0, 2, 3, 4]  # Eq. (17) columns of beta, p, q, r; alpha is column 1
-    for i, k in enumerate((4, 3, 0, 1, 2)):  # rows beta, alpha, p, q, r of rates5's (p, q, r, alpha, beta)
-        J[..., i, cols] = np.moveaxis(np.imag(f4[k]) / h, 0, -1)
-        J[..., i, 1] = np.imag(fa[k]) / h
-    return J
+    return _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17=True)
 
 
 #: The signs of the mirror image (p, r, beta, da) -> -(p, r, beta, da) on Eq. (17)'s states
@@ -327,14 +429,29 @@ def _mirror_classes(ap: Airplane, dr: float, st: dict):
 
 def _state5_jacobian(ap, x, da, de, dr, qr):
     """Jacobian of rates5 in the state order (p, q, r, dalpha, beta) (for Newton polishing)."""
-    J = jacobian(ap, x[0], x[1], x[2], x[3], x[4], da, de, dr, qr)
-    # Eq. (17) order (beta, alpha, p, q, r) -> (p, q, r, dalpha, beta), rows and columns
-    perm = [2, 3, 4, 1, 0]
-    return J[np.ix_(perm, perm)]
+    return _complex_step_jacobian(ap, x[0], x[1], x[2], x[3], x[4], da, de, dr, qr, eq17=False)
 
 
 def polish(ap: Airplane, x, da, de, dr, qr: float = 1.0, iters: int = 8):
-    """Newton on all five equations (A1)-(A5) = 0 at fixed controls from x = (p, q, r, dalpha, beta)."""
+    """Newton on all five equations (A1)-(A5) = 0 at fixed controls from x = (p, q, r, dalpha, beta).
+
+    Parameters
+    ----------
+    ap : Airplane
+    x : array of 5
+        Start (p, q, r, dalpha, beta), rad/s and rad.
+    da, de, dr : float
+        Controls, rad.
+    qr : float
+        Factor of the -Jx q r term of (A1).
+    iters : int
+        Most Newton steps; fewer when a step is below 1e-15 of the state or not finite.
+
+    Returns
+    -------
+    ndarray of 5
+        The polished state.
+    """
     x = np.array(x, float)
     for _ in range(iters):
         f = np.array(rates5(ap, *x, da, de, dr, qr), float)

@@ -34,6 +34,12 @@ kinematic terms keep the (A5) form -r cos alpha0 + p (sin alpha0 + dalpha), not 
 -r cos alpha + p sin alpha, so that constant derivatives give exactly the Appendix A model.
 Every argument may be complex (complex-step derivatives in :mod:`pss.core.appendix_b.predictor`).
 
+Speed without a change of arithmetic. A linear airplane runs every term of every equation, always
+(the paper's airplanes give bit-identical results). For an alpha-dependent airplane,
+:func:`rates5` (the Appendix-B predictor's one evaluation of (B1)-(B5)) skips the terms known to
+be zero, a derivative that is the number 0 or a control that is 0 (:data:`~pss.core.model.airplane.ABSENT`),
+instead of adding 0 * x: the same values but for the sign of a zero.
+
 References: Schy & Hannah (1977), Appendices A and B; reading notes in ``shared/reference``.
 """
 
@@ -41,7 +47,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .airplane import Airplane
+from .airplane import ABSENT, Airplane
 
 #: Order of the seven states of the Appendix A integrator.
 STATE7 = ("p", "q", "r", "dalpha", "beta", "phi", "theta")
@@ -130,7 +136,7 @@ def beta_dot(ap: Airplane, p, r, beta, dalpha, da, dr, gravity=0.0, d=None):
     paper's arithmetic bit-identical.
     """
     d = derivatives_at(ap, dalpha) if d is None else d
-    return (-r * np.cos(ap.alpha0) + p * (np.sin(ap.alpha0) + dalpha) + d.y_beta * beta
+    return (-r * ap.cos_alpha0 + p * (ap.sin_alpha0 + dalpha) + d.y_beta * beta
             + d.y_da * da + d.y_dr * dr + gravity + d.y_p * p + d.y_r * r)
 
 
@@ -144,20 +150,50 @@ def theta_dot(q, r, phi):
     return q * np.cos(phi) - r * np.sin(phi)
 
 
+def _term(x):
+    """A control that is the number 0 as an absent term (:data:`ABSENT`), else itself."""
+    return ABSENT if isinstance(x, (float, int)) and x == 0 else x
+
+
 def rates5(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0):
     """Gravity-free rotational equations (A1)-(A5): (p-dot, q-dot, r-dot, dalpha-dot, beta-dot).
 
     Their zeros are the pseudosteady states. ``qr=0`` drops the -Jx q r term (fifth-degree PSS).
     The derivatives at alpha are evaluated once and passed to each equation (``d``).
+
+    A linear airplane runs every term of every equation: the paper's arithmetic, bit for bit. For an
+    alpha-dependent airplane the terms known to be zero (a derivative that is the number 0, a
+    control ``da``, ``de`` or ``dr`` that is the number 0, the gravity terms) are skipped rather
+    than added as 0 * x (:data:`pss.core.model.airplane.ABSENT`): the same values but for the sign
+    of a zero and for non-finite states, with fewer array operations.
+
+    Parameters
+    ----------
+    ap : Airplane
+    p, q, r, dalpha, beta : float, complex or array
+        State (rad/s, rad), broadcasting together.
+    da, de, dr : float or array
+        Controls, rad.
+    qr : float
+        Factor of the -Jx q r term of (A1).
+
+    Returns
+    -------
+    tuple of 5
+        (p-dot, q-dot, r-dot, dalpha-dot, beta-dot), rad/s^2 and rad/s, of the broadcast shape.
     """
-    d = derivatives_at(ap, dalpha)
-    ad = alpha_dot(ap, p, q, beta, dalpha, de, d=d)
+    if ap.is_linear:
+        d, g = ap.derivatives, 0.0
+    else:
+        d, g = ap.derivatives._terms_at(ap.alpha0 + dalpha), ABSENT
+        da, de, dr = _term(da), _term(de), _term(dr)
+    ad = alpha_dot(ap, p, q, beta, dalpha, de, g, d=d)
     return (
         p_dot(ap, p, q, r, beta, da, dr, qr, dalpha, d=d),
         q_dot(ap, p, q, r, dalpha, ad, de, d=d),
         r_dot(ap, p, q, r, beta, da, dr, dalpha, d=d),
         ad,
-        beta_dot(ap, p, r, beta, dalpha, da, dr, d=d),
+        beta_dot(ap, p, r, beta, dalpha, da, dr, g, d=d),
     )
 
 
@@ -199,7 +235,7 @@ def residual_scale5(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float =
           + a(d.M_de * de))
     sr = (a(ap.Jz * p * q) + a(d.N_beta * beta) + a(d.N_p * p) + a(d.N_q * q) + a(d.N_r * r)
           + a(d.N_da * da) + a(d.N_dr * dr))
-    sb = (a(r * np.cos(ap.alpha0)) + a(p * (np.sin(ap.alpha0) + dalpha)) + a(d.y_beta * beta)
+    sb = (a(r * ap.cos_alpha0) + a(p * (ap.sin_alpha0 + dalpha)) + a(d.y_beta * beta)
           + a(d.y_da * da) + a(d.y_dr * dr) + a(d.y_p * p) + a(d.y_r * r))
     tiny = 1e-300
     return (sp + tiny, sq + tiny, sr + tiny, sa + tiny, sb + tiny)
