@@ -347,9 +347,6 @@ def row_roots(coef, structure=None):
     if m == 2:  # the quadratic formula where the two roots are well apart, else the companion
         ev[:], apart = _quadratic_roots(c[:, 0], c[:, 1], lead)
         rest = ~apart
-    elif m == 3:  # the cubic's closed form, polished, where its roots are well apart and check out
-        ev[:], apart = _cubic_roots(c[:, 0], c[:, 1], c[:, 2], c[:, 3])
-        rest = ~apart
     if np.any(rest):
         C = np.zeros((int(rest.sum()), m, m))
         C[:, 1:, :-1] = np.eye(m - 1)
@@ -385,64 +382,6 @@ def _quadratic_roots(c0, c1, c2):
                      np.column_stack([re + 1j * im, re - 1j * im]))
     apart &= np.all(np.isfinite(w), axis=1)
     return w, apart
-
-
-#: The cubic's closed form serves a row whose roots are apart by more than this fraction of their
-#: sizes (and whose leading coefficient is not below 1e-8 of the row's largest); elsewhere (near
-#: a double root: a turning point or a node) the companion matrix's eigenvalues, as other degrees.
-CUBIC_APART = 1e-6
-
-
-def _cubic_roots(c0, c1, c2, c3):
-    """Roots (n, 3) of c0 + c1 w + c2 w^2 + c3 w^3, and the rows where they are used.
-
-    The trigonometric form where the three roots are real (R^2 < Q^3), Cardano's with the
-    cancellation-free sign choice elsewhere (one real root and a conjugate pair; Press et al.,
-    Numerical Recipes, 5.6), then two Newton steps on the polynomial itself (the pair's root with
-    Im > 0 polished, its conjugate taken, so the pair stays exactly conjugate and the real roots
-    exactly real). A row is served only if every root then solves the polynomial to 1e-13 of
-    the sum of its terms' sizes (a backward error at rounding level, as the companion
-    eigenvalues'), the roots are apart (:data:`CUBIC_APART`) and the leading coefficient is not
-    negligible; the other rows go to the companion matrix. Ten times faster than LAPACK's
-    eigenvalues of the 3 x 3 companion matrices (2 us a row), which the f16's rows in w = p^2 are.
-    The order of the roots in a row is the formula's; nothing downstream depends on it (rows are
-    matched by nearest roots)."""
-    with np.errstate(all="ignore"):
-        a, b, c = c2 / c3, c1 / c3, c0 / c3
-        Q = (a * a - 3.0 * b) / 9.0
-        R = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0
-        Q3 = Q * Q * Q
-        three = R * R < Q3
-        sQ = np.sqrt(np.where(three, Q, 0.0))
-        th = np.arccos(np.clip(R / np.sqrt(np.where(three, Q3, 1.0)), -1.0, 1.0))
-        a3 = a / 3.0
-        real3 = np.column_stack([-2.0 * sQ * np.cos(th / 3.0) - a3,
-                                 -2.0 * sQ * np.cos((th + 2.0 * np.pi) / 3.0) - a3,
-                                 -2.0 * sQ * np.cos((th - 2.0 * np.pi) / 3.0) - a3])
-        A = -np.copysign(np.cbrt(np.abs(R) + np.sqrt(np.maximum(R * R - Q3, 0.0))), R)
-        B = np.where(A != 0.0, Q / np.where(A != 0.0, A, 1.0), 0.0)
-        x1 = (A + B) - a3
-        xp = (-0.5 * (A + B) - a3) + 1j * (0.5 * np.sqrt(3.0) * np.abs(A - B))
-        w = np.where(three[:, None], real3 + 0j, np.column_stack([x1 + 0j, xp, np.conj(xp)]))
-
-        def poly(z):
-            return ((c3[:, None] * z + c2[:, None]) * z + c1[:, None]) * z + c0[:, None]
-
-        for _ in range(2):
-            d = (3.0 * c3[:, None] * w + 2.0 * c2[:, None]) * w + c1[:, None]
-            step = poly(w) / d
-            w = np.where(np.isfinite(step), w - step, w)
-            w[~three, 0] = w[~three, 0].real
-            w[~three, 2] = np.conj(w[~three, 1])
-            w[three] = w[three].real
-        aw = np.abs(w)
-        size = ((np.abs(c3)[:, None] * aw + np.abs(c2)[:, None]) * aw + np.abs(c1)[:, None]) * aw + np.abs(c0)[:, None]
-        ok = np.all(np.abs(poly(w)) <= 1e-13 * size, axis=1) & np.all(np.isfinite(w), axis=1)
-        sep = np.minimum(np.minimum(np.abs(w[:, 0] - w[:, 1]), np.abs(w[:, 0] - w[:, 2])), np.abs(w[:, 1] - w[:, 2]))
-        ok &= sep > CUBIC_APART * aw.max(axis=1)
-        big = np.maximum(np.maximum(np.abs(c0), np.abs(c1)), np.maximum(np.abs(c2), np.abs(c3)))
-        ok &= np.abs(c3) >= 1e-8 * big
-    return w, ok
 
 
 def _is_real(z):

@@ -464,35 +464,3 @@ def test_the_trim_state_is_branch_one_with_a_roll_or_yaw_moment_due_to_pitch_rat
             Xr, Xg = Xr[np.abs(Xr[:, 3]) < 1.38], Xg[np.abs(Xg[:, 3]) < 1.38]
             assert len(Xr) == len(Xg)
             assert np.max(np.abs(Xr - Xg) / (1 + np.abs(Xr))) < 1e-9
-
-
-def test_cubic_roots_equal_exact_roots_to_their_condition_where_apart():
-    """The cubic's closed form of row_roots (the f16's rows in w = p^2) against python-flint's
-    certified roots of the same float coefficients (as exact rationals): where it applies, each
-    root within 8 eps times its condition number (kappa = sum |c_k| |w|^k / (|w| |P'(w)|), the
-    relative change of the root per relative change of the coefficients: the error of any
-    backward-stable root finder, the companion eigenvalues' included, is of that size); near a
-    double root (and for rows through one) it defers to the companion matrix."""
-    from fractions import Fraction
-
-    import flint
-
-    rng = np.random.default_rng(7)
-    c = rng.normal(size=(300, 4)) * 10.0 ** rng.uniform(-4, 4, size=(300, 4))
-    c[:4] = [[-1.0, 3.0, -3.0, 1.0], [0.0, 1.0, -2.0, 1.0], [-6.0, 11.0, -6.0, 1.0], [1.0, 0.0, 0.0, 1e-12]]
-    w, ok = R._cubic_roots(c[:, 0], c[:, 1], c[:, 2], c[:, 3])
-    assert not ok[0] and not ok[1] and ok[2] and not ok[3] and ok.sum() > 250
-    eps = np.finfo(float).eps
-    for cs, ws, served in zip(c, w, ok):
-        if not served:
-            continue
-        poly = flint.fmpq_poly([flint.fmpq(*Fraction(float(x)).as_integer_ratio()) for x in cs])
-        exact = [complex(float(r.real.mid()), float(r.imag.mid())) for r, _ in poly.complex_roots()]
-        for x in ws:
-            e = min(exact, key=lambda y: abs(y - x))
-            dP = abs(cs[1] + 2 * cs[2] * e + 3 * cs[3] * e * e)
-            kappa = sum(abs(ck) * abs(e) ** k for k, ck in enumerate(cs)) / (abs(e) * dP)
-            assert abs(x - e) <= 8 * eps * kappa * abs(e) + 1e-300, (cs, x, e, kappa)
-        # conjugate pairs exactly conjugate, real roots exactly real (the rows' real flags)
-        im = np.sort(ws.imag)
-        assert im[0] == -im[2] and im[1] == 0.0
