@@ -90,7 +90,7 @@ from ..labels import LABEL_DA, label_points
 from ..polynomial.roots import fujiwara_bound
 from ..model.pss_equations import polynomials
 from ..polynomial.solutions import Solutions
-from ..model.stability import DEFAULT_ATTRACTOR_GROWTH, charpoly, classify, hopf_frequency, hurwitz_det, qr_factor
+from ..model.stability import DEFAULT_ATTRACTOR_GROWTH, charpoly, classify, hopf_frequency, qr_factor
 
 #: Angle-of-attack range searched, absolute alpha in degrees: a stated PHYSICAL range, not derived.
 #: Nothing in (B1)-(B5) bounds alpha by itself: tables hold their end values beyond their range
@@ -876,7 +876,7 @@ def _insert_hidden_folds(curve: Curve) -> None:
     # Newton batch, each start with its own options (one pass of the batch's evaluations, not three)
     ext = _extremum_candidates(curve)
     ie = np.array([off[li] + k for li, k in ext], int)
-    hP0, hA0, hline, hk = _hopf_starts(curve, st, n, Jv, Jb, mirror)
+    hP0, hA0, hline, hk = _hopf_starts(curve, st, n, Jv, Jb, mirror, on)
     i0 = np.array([off[li] + k for li, k in cands], int)
     d0, d1 = np.array(d0, float), np.array(d1, float)
     w = d0 / (d0 - d1)
@@ -1444,13 +1444,17 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
 def _delta4(J):
     """Delta_4 (the fourth Hurwitz determinant of the characteristic polynomial) of each J
     (n, 5, 5): zero where a pair of eigenvalues is +-i omega; NaN where J is not finite. From the
-    Faddeev-LeVerrier coefficients (:func:`pss.core.model.stability.charpoly`), as the Newton
-    refinement of :func:`_hopf` evaluates it: a scan over many vertices costs a tenth of one by
-    eigenvalues (Orlando's formula), and a sign change of the one function is what Newton refines."""
+    Faddeev-LeVerrier coefficients (:func:`pss.core.model.stability.charpoly`), in the closed form
+    of the degree-5 Hurwitz matrix's 4 x 4 minor that :func:`pss.core.model.stability.hurwitz_stable`
+    uses (Delta_2 (a3 a4 - a2 a5) - (a1 a4 - a5)^2, Delta_2 = a1 a2 - a3; the determinant itself up to
+    rounding), as both the scan and the Newton refinement evaluate it: a scan over many vertices
+    costs a tenth of one by eigenvalues (Orlando's formula), and a sign change of the one function
+    is what Newton refines."""
     ok = np.all(np.isfinite(J), axis=(-2, -1))
     out = np.full(J.shape[:-2], np.nan)
     if np.any(ok):
-        out[ok] = hurwitz_det(charpoly(J[ok]), 4)
+        a1, a2, a3, a4, a5 = np.moveaxis(charpoly(J[ok])[..., 1:6], -1, 0)
+        out[ok] = (a1 * a2 - a3) * (a3 * a4 - a2 * a5) - (a1 * a4 - a5) ** 2
     return out
 
 
@@ -1472,17 +1476,18 @@ def _fold_hopf_fun(ap, de, dr, qr, is_hopf):
             if np.any(ok & ~h):
                 second[ok & ~h] = np.linalg.det(J[ok & ~h])
             if np.any(h):
-                second[h] = hurwitz_det(charpoly(J[h]), 4)
+                second[h] = _delta4(J[h])
         return np.array([red["H"], second])
     return fun
 
 
-def _hopf_starts(curve: Curve, st: dict, n: list, J: np.ndarray, Jb: np.ndarray, mirror):
+def _hopf_starts(curve: Curve, st: dict, n: list, J: np.ndarray, Jb: np.ndarray, mirror, on=None):
     """Starts of the Hopf refinements over the traced region: (P0, A0, line, k) of every edge (k, k + 1)
     of a line that reaches into |da| <= curve.da_lim and on which Delta_4 changes sign.
 
     ``st``: the lines' vertices concatenated (``n`` per line), ``J`` / ``Jb`` their exact Jacobians
-    and the one-sided ones below a table breakpoint, ``mirror``: :func:`_mirror_classes` of ``st``.
+    and the one-sided ones below a table breakpoint (``on``: the vertices where they may differ; all
+    by default), ``mirror``: :func:`_mirror_classes` of ``st``.
     At a vertex on a breakpoint Delta_4 jumps (as det J does): each edge takes the one-sided value of
     its own side, so that the jump is no sign change. Delta_4 is proportional to the product of the
     sums of pairs of eigenvalues (Orlando), so it also vanishes where two of them add to zero off the
@@ -1500,7 +1505,9 @@ def _hopf_starts(curve: Curve, st: dict, n: list, J: np.ndarray, Jb: np.ndarray,
     i = i[near]
     if not len(i):
         return empty
-    v = np.unique(np.concatenate([i, i + 1]))
+    used = np.zeros(len(p), bool)
+    used[i] = used[i + 1] = True
+    v = np.flatnonzero(used)
     hu = np.full(len(p), np.nan)
     with np.errstate(all="ignore"):
         if mirror is not None:  # once per mirror pair (Delta_4 of S J S is Delta_4 of J, bit for bit)
@@ -1510,7 +1517,8 @@ def _hopf_starts(curve: Curve, st: dict, n: list, J: np.ndarray, Jb: np.ndarray,
         else:
             hu[v] = _delta4(J[v])
         hd = hu.copy()
-        jump = v[np.any(Jb[v] != J[v], axis=(1, 2))]
+        jump = v if on is None else v[on[v]]
+        jump = jump[np.any(Jb[jump] != J[jump], axis=(1, 2))]
         if len(jump):
             hd[jump] = _delta4(Jb[jump])
     rising = a[i + 1] >= a[i]
