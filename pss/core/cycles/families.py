@@ -117,49 +117,25 @@ def airplane_field(ap: Airplane, de: float, dr: float, degree: int = 5) -> Field
 
 
 # --- the first Lyapunov coefficient ----------------------------------------------------------
-class _Stencil:
-    """The difference quotients of :func:`first_lyapunov`, with every evaluation of the field they
-    need made in one vectorised call (the field is evaluated column by column, so each value is the
-    one a call of its own gives): ``d2(u)`` is D^2 f(x)[u, u] by the central second difference,
-    ``d3(u)`` D^3 f(x)[u, u, u] by the central third difference (u may be complex: the analytic
-    extension), ``B(u, v)`` and ``C_uuv(u, v)`` the symmetric bilinear and trilinear forms by
-    polarisation. Use: ask for the quotients once to record their points, :meth:`evaluate`, then ask
-    again for the values."""
-
-    def __init__(self, field: Field, x, lam, h):
-        self.field, self.x, self.lam, self.h = field, x, lam, h
-        self.cols, self.index, self.values = [], {}, None
-
-    def _F(self, u, s):
-        """f(x + s h u) (s = 1 and -1 as x +- h u, the second difference's points)."""
-        key = (s, u.tobytes())
-        if self.values is None:
-            if key not in self.index:
-                self.index[key] = len(self.cols)
-                if s == 0:
-                    col = self.x + 0j
-                elif s in (1, -1):
-                    col = self.x + s * (self.h * u) if s == 1 else self.x - self.h * u
-                else:
-                    col = self.x + s * self.h * u
-                self.cols.append(col)
-            return np.zeros(len(self.x), complex)
-        return self.values[:, self.index[key]]
-
-    def evaluate(self):
-        self.values = self.field(np.column_stack(self.cols), self.lam)
-
-    def d2(self, u):
-        return (self._F(u, 1) - 2 * self._F(u, 0) + self._F(u, -1)) / self.h ** 2
-
-    def d3(self, u):
-        return (self._F(u, 2) - 2 * self._F(u, 1.0) + 2 * self._F(u, -1.0) - self._F(u, -2)) / (2 * self.h ** 3)
-
-    def B(self, u, v):
-        return (self.d2(u + v) - self.d2(u - v)) / 4
-
-    def C_uuv(self, u, v):
-        return (self.d3(u + v) - self.d3(u - v) - 2 * self.d3(v)) / 6
+def _quotients(field: Field, x, lam, h, d2_dirs, d3_dirs):
+    """The central difference quotients D^2 f(x)[u, u] (second difference) for each u of
+    ``d2_dirs`` and D^3 f(x)[u, u, u] (third difference) for each of ``d3_dirs``, step ``h`` (u may
+    be complex: the analytic extension), from one vectorised evaluation of the field: every point
+    x + s h u once (the field is evaluated column by column, so each value is what an evaluation
+    of its own gives; a third difference's points at s = +-1 are its direction's second-difference
+    points, or evaluated with them)."""
+    X = x[:, None]
+    U = np.column_stack(d2_dirs + d3_dirs)
+    V = np.column_stack(d3_dirs) if d3_dirs else np.zeros((len(x), 0), complex)
+    cols = np.concatenate([X + 0j, X + h * U, X - h * U, X + (2 * h) * V, X - (2 * h) * V], axis=1)
+    F = field(cols, lam)
+    m, k = len(d2_dirs) + len(d3_dirs), len(d3_dirs)
+    F0, Fp, Fm = F[:, 0], F[:, 1:1 + m], F[:, 1 + m:1 + 2 * m]
+    F2p, F2m = F[:, 1 + 2 * m:1 + 2 * m + k], F[:, 1 + 2 * m + k:]
+    d2 = [(Fp[:, j] - 2 * F0 + Fm[:, j]) / h ** 2 for j in range(len(d2_dirs))]
+    d3 = [(F2p[:, j] - 2 * Fp[:, len(d2_dirs) + j] + 2 * Fm[:, len(d2_dirs) + j] - F2m[:, j]) / (2 * h ** 3)
+          for j in range(k)]
+    return d2, d3
 
 
 def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: float = 1e-3) -> float:
@@ -173,8 +149,10 @@ def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: fl
     with A q = i omega q, A^T p = -i omega p, <p, q> = pbar . q = 1. l1 < 0: supercritical (stable
     small cycles where the equilibrium is unstable), l1 > 0: subcritical. Units 1/s per (state
     unit)^2 for |q| = 1. The derivatives are central differences of step ``h`` times |q| = 1
-    (exact for quadratic rates, such as those of linear aerodynamics, up to rounding ~eps/h^2);
-    their 36 evaluations of the field are made in two vectorised calls (:class:`_Stencil`).
+    (exact for quadratic rates, such as those of linear aerodynamics, up to rounding ~eps/h^2):
+    B(u, v) = (D^2 f [u + v] - D^2 f [u - v]) / 4 and C(u, u, v) = (D^3 f [u + v] - D^3 f [u - v]
+    - 2 D^3 f [v]) / 6 by polarisation, their evaluations of the field in two vectorised calls
+    (:func:`_quotients`).
     """
     x0 = np.asarray(x0, float)
     n = len(x0)
@@ -187,22 +165,15 @@ def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: fl
     p = W[:, kp]
     p = p / np.conj(np.vdot(p, q))
     qb = np.conj(q)
-    first = _Stencil(field, x0, lam, h)
-    for _ in range(2):  # record the points, evaluate them, then read the quotients
-        Bqqb = first.B(q, qb).real  # real for real f
-        Bqq = first.B(q, q)
-        C = first.C_uuv(q, qb)  # C(q, q, qbar)
-        if first.values is None:
-            first.evaluate()
+    (s1, s2, s3, s4), (t1, t2, t3) = _quotients(field, x0, lam, h, [q + qb, q - qb, q + q, q - q],
+                                                [q + qb, q - qb, qb])
+    Bqqb = ((s1 - s2) / 4).real  # B(q, qbar), real for real f
+    Bqq = (s3 - s4) / 4  # B(q, q)
+    C = (t1 - t2 - 2 * t3) / 6  # C(q, q, qbar)
     a = np.linalg.solve(A, Bqqb)
     b = np.linalg.solve(2j * omega * np.eye(n) - A, Bqq)
-    second = _Stencil(field, x0, lam, h)
-    for _ in range(2):
-        Ba = second.B(q, a + 0j)
-        Bb = second.B(qb, b)
-        if second.values is None:
-            second.evaluate()
-    val = np.vdot(p, C) - 2 * np.vdot(p, Ba) + np.vdot(p, Bb)
+    (r1, r2, r3, r4), _ = _quotients(field, x0, lam, h, [q + (a + 0j), q - (a + 0j), qb + b, qb - b], [])
+    val = np.vdot(p, C) - 2 * np.vdot(p, (r1 - r2) / 4) + np.vdot(p, (r3 - r4) / 4)
     return float(val.real / (2 * omega))
 
 
