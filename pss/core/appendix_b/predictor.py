@@ -1371,9 +1371,13 @@ class BranchSetB:
 
 def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], degree: int = 9,
              points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH, box=None,
-             grid=DEFAULT_GRID) -> BranchSetB:
+             grid=DEFAULT_GRID, stability: bool = True) -> BranchSetB:
     """Every branch inside ``box`` (default: every real p, |alpha| <= 90 deg) for aileron in ``da_range`` (rad), sampled, with stability, folds
     and Hopf points (a :class:`BranchSetB`, the fields of the core's ``BranchSet``).
+
+    ``stability=False`` leaves the samples' stability out (no ``stable``, ``attractor``,
+    ``max_real_eig`` in ``points``): what the predictor's ``bifurcations`` needs (folds, Hopf points
+    and labels) does not use it.
     """
     lo, hi = da_range
     curve = trace(ap, de, dr, degree, box, grid, da_max=max(abs(lo), abs(hi)))
@@ -1414,13 +1418,14 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
     else:
         pts = {k: np.zeros(0) for k in cols}
     X = np.column_stack([pts["p"], pts["q"], pts["r"], pts["dalpha"], pts["beta"]])
-    if len(X):
-        J = jacobian(ap, X[:, 0], X[:, 1], X[:, 2], X[:, 3], X[:, 4], pts["da"], de, dr, curve.qr)
-        stable, attractor, max_re = classify(np.linalg.eigvals(J), growth)
-    else:
-        stable = attractor = np.zeros(0, bool)
-        max_re = np.zeros(0)
-    pts.update(stable=stable, attractor=attractor, max_real_eig=max_re)
+    if stability:
+        if len(X):
+            J = jacobian(ap, X[:, 0], X[:, 1], X[:, 2], X[:, 3], X[:, 4], pts["da"], de, dr, curve.qr)
+            stable, attractor, max_re = classify(np.linalg.eigvals(J), growth)
+        else:
+            stable = attractor = np.zeros(0, bool)
+            max_re = np.zeros(0)
+        pts.update(stable=stable, attractor=attractor, max_real_eig=max_re)
     pts["segment"] = pts["segment"].astype(int)
     if degree == 9:
         pts["near_q0"] = np.zeros(len(X), bool)
@@ -1836,8 +1841,9 @@ class AppendixBPredictor(RefusesPolynomialCapabilities):
         return branches(self.airplane, de, dr, da_range, degree, points_per_branch, growth)
 
     def bifurcations(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> BranchSetB:
-        """Folds and Hopf points in ``da_range`` (rad): those of :func:`branches` (a few points per branch)."""
-        return branches(self.airplane, de, dr, da_range, degree, 20)
+        """Folds and Hopf points in ``da_range`` (rad): those of :func:`branches` (a few points per branch,
+        without their stability, which ``.folds``, ``.hopf`` and ``.labels`` do not need)."""
+        return branches(self.airplane, de, dr, da_range, degree, 20, stability=False)
 
     def bifurcations_many(self, des, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> list:
         """:meth:`bifurcations` for each elevator value (rad), in order."""
