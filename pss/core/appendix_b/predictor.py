@@ -76,7 +76,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.airplane import ALPHA_FUNCTIONS, AlphaTable, Airplane, Derivatives
+from ..model.airplane import ALPHA_FUNCTIONS, AlphaPoly, AlphaTable, Airplane, Derivatives
 from .rows import Budget, trace_rows
 from ..model.appendix_a import rates5, residual_scale5
 from .equations import B1, B2, B3, B4, B5, _UNKNOWNS, _affine_system, pss_residuals  # noqa: F401
@@ -90,7 +90,7 @@ from ..labels import LABEL_DA, label_points
 from ..polynomial.roots import fujiwara_bound
 from ..model.pss_equations import polynomials
 from ..polynomial.solutions import Solutions
-from ..model.stability import DEFAULT_ATTRACTOR_GROWTH, charpoly, classify, hopf_frequency, hurwitz_det, qr_factor
+from ..model.stability import DEFAULT_ATTRACTOR_GROWTH, charpoly, classify, hopf_frequency, qr_factor
 
 #: Angle-of-attack range searched, absolute alpha in degrees: a stated PHYSICAL range, not derived.
 #: Nothing in (B1)-(B5) bounds alpha by itself: tables hold their end values beyond their range
@@ -125,10 +125,30 @@ POLISH_TRIGGER = 1e-10
 
 
 def _solve_batch(A, rhs):
-    """Batched linear solves; singular matrices give NaN instead of an exception."""
+    """Batched linear solves; singular matrices give NaN instead of an exception.
+
+    Parameters
+    ----------
+    A : ndarray, S + (k, k)
+    rhs : ndarray, S + (k,)
+
+    Returns
+    -------
+    x : ndarray, S + (k,)
+        The solutions; NaN where the determinant is zero or not finite.
+    det : ndarray, S
+        The determinants.
+    """
     with np.errstate(all="ignore"):
         det = np.linalg.det(A)
-    ok = np.isfinite(det) & (np.abs(det) > 0)
+    ok = np.isfinite(det) & (det != 0)
+    if ok.all():
+        # the common case: every matrix regular, solved as it is (each one by its own LU, so the
+        # same numbers as the guarded path below)
+        try:
+            return np.linalg.solve(A, rhs[..., None])[..., 0], det
+        except np.linalg.LinAlgError:
+            pass
     Asafe = np.where(ok[..., None, None], A, np.eye(A.shape[-1]))
     x = np.linalg.solve(Asafe, rhs[..., None])[..., 0]
     x[~ok] = np.nan
@@ -153,7 +173,8 @@ def _consistent_state(A, b, x, D):
     k = A.shape[-1]
     Ak = A[..., :k, :]
     with np.errstate(all="ignore"):
-        rc = np.abs(D) / np.prod(np.linalg.norm(Ak, axis=-1), axis=-1)
+        # the row norms as np.linalg.norm(Ak, axis=-1) computes them, without its generic overhead
+        rc = np.abs(D) / np.prod(np.sqrt(np.add.reduce(Ak * Ak, axis=-1)), axis=-1)
     bad = ~(rc > SINGULAR_RCOND)
     if not np.any(bad):
         return x
@@ -218,20 +239,45 @@ def aileron_in_b1_b4(ap: Airplane) -> bool:
 def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) -> dict:
     """For fixed (p, dalpha) and (de, dr): the state (q, r, beta, da) and the curve function H.
 
-    Returns a dict of arrays: H (pole-free, zero exactly on the solution set), G (the residual of
-    the equation left over), D (the determinant), q, r, beta, da.
+    Parameters
+    ----------
+    ap : Airplane
+    p, dalpha : float or array
+        Roll rate (rad/s) and alpha - alpha0 (rad), broadcasting together; p = 0 is taken as 1e-12.
+    de, dr : float
+        Elevator and rudder, rad.
+    qr : float
+        Factor of the q r term of (B5) (0: degree 5).
+
+    Returns
+    -------
+    dict of arrays
+        H (pole-free, zero exactly on the solution set), G (the residual of the equation left
+        over), D (the determinant), q, r, beta, da. On the 3x3 route and on the 4x4 route
+        without the q r term, the state where the square system is singular or nearly is the
+        least-squares one of :func:`_consistent_state`; on the 4x4 route with the q r term it is
+        NaN where the square system is singular (a node of the curve).
     """
     p = np.asarray(p, float)
-    p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
     dalpha = np.asarray(dalpha, float)
+    shape = np.broadcast_shapes(p.shape, dalpha.shape)
+    size = math.prod(shape)
+    if size > _CHUNK:  # in chunks (every point is independent: the same numbers)
+        ps, als = (np.broadcast_to(v, shape).reshape(-1) for v in (p, dalpha))
+        parts = [reduce_pa(ap, ps[i : i + _CHUNK], als[i : i + _CHUNK], de, dr, qr) for i in range(0, size, _CHUNK)]
+        return {k: np.concatenate([part[k] for part in parts]).reshape(shape) for k in parts[0]}
+    p = np.where(p == 0.0, 1e-12, p)  # H is smooth there; this avoids 0/0 in G D^2/p
     if aileron_in_b1_b4(ap):
-        A, b, c_qr = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS, with_qr=True)
+        # the q r coefficient of (B5) only where the q r term is there
+        A, b, *c_qr = _affine_system(ap, p, dalpha, de, dr, _UNKNOWNS, with_qr=qr != 0)
         x, D = _solve_batch(A[..., :4, :], -b[..., :4])
         if qr == 0:  # (B5) is then affine too: the state of a singular-but-consistent point
             x = _consistent_state(A, b, x, D)
         q, r, beta, da = (x[..., i] for i in range(4))
         # (B5) at the state, from its coefficients (the q r term's included): no second evaluation
-        G = np.einsum("...j,...j->...", A[..., 4, :], x) + b[..., 4] + qr * c_qr * q * r
+        G = np.einsum("...j,...j->...", A[..., 4, :], x) + b[..., 4]
+        if qr != 0:
+            G = G + qr * c_qr[0] * q * r
         H = G * D if qr == 0 else G * D * D / p
     else:
         A, b = _affine_system(ap, p, dalpha, de, dr, ("q", "r", "beta"))
@@ -246,47 +292,166 @@ def reduce_pa(ap: Airplane, p, dalpha, de: float, dr: float, qr: float = 1.0) ->
     return dict(H=H, G=G, D=D, q=q, r=r, beta=beta, da=da)
 
 
+#: Complex step of :func:`jacobian` (exact derivatives to rounding: no subtraction).
+_CSTEP = 1e-30
+#: Row order of rates5's outputs (p, q, r, dalpha, beta) in Eq. (17)'s order (beta, alpha, p, q, r).
+_EQ17_ROWS = (4, 3, 0, 1, 2)
+#: Batches of up to this many points take :func:`jacobian`'s five complex steps in one evaluation of
+#: the equations (the derivatives at alpha evaluated on the whole stack, complex); larger ones in
+#: two (the four steps that leave alpha real, with the derivatives at the real alpha, and the step
+#: in alpha), which moves less memory. Both give the same numbers, but for the sign of a zero: an
+#: alpha function at a complex alpha with imaginary part 0 has its real value and imaginary part 0.
+_ONE_EVALUATION_MAX = 256
+#: :func:`jacobian` and :func:`reduce_pa` take larger batches in chunks of this many points (their
+#: temporaries then stay in the cache; every point is computed on its own, so the same numbers).
+_CHUNK = 2048
+
+
+def _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17: bool) -> np.ndarray:
+    """Exact Jacobian of rates5 by complex steps, (..., 5, 5), in Eq. (17)'s order (beta, alpha, p,
+    q, r) for rows and columns if ``eq17``, else in rates5's state order (p, q, r, dalpha, beta).
+
+    The steps are stacked on a leading axis, one slice per column of J (one evaluation, or two
+    above :data:`_ONE_EVALUATION_MAX` points); each row of J is written from its rate directly
+    (rows permuted on assignment), then J is transposed to S + (5, 5) in one copy.
+    """
+    st = [np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)]
+    h = _CSTEP
+    shape = np.broadcast_shapes(*(v.shape for v in st))
+    size = math.prod(shape)
+    if size > _CHUNK:  # in chunks (every point is independent: the same numbers)
+        flat = [np.broadcast_to(v, shape).reshape(-1) for v in st]
+        J = np.empty((size, 5, 5))
+        for i in range(0, size, _CHUNK):
+            J[i : i + _CHUNK] = _complex_step_jacobian(ap, *(v[i : i + _CHUNK] for v in flat), de, dr, qr, eq17)
+        return J.reshape(shape + (5, 5))
+    cols = (2, 3, 4, 1, 0) if eq17 else (0, 1, 2, 3, 4)  # J's columns of p, q, r, dalpha, beta
+    rows = _EQ17_ROWS if eq17 else (0, 1, 2, 3, 4)
+    Jt = np.empty((5, 5) + shape)  # (row, column) + S
+    if size <= _ONE_EVALUATION_MAX:
+        # X[v]: state v on every slice, with +i h on the slice of its column
+        X = np.empty((5, 5) + shape, complex)
+        X.imag[...] = 0.0
+        for v in range(5):
+            X.real[v] = st[v]
+        X[np.arange(5), cols] += 1j * h
+        f = rates5(ap, X[0], X[1], X[2], X[3], X[4], st[5], de, dr, qr)
+        for i, k in enumerate(rows):
+            np.divide(f[k].imag, h, out=Jt[i])
+    else:
+        # slices p, q, r, beta (alpha real), then the step in alpha
+        X = np.empty((4, 4) + shape, complex)
+        X.imag[...] = 0.0
+        for j, v in enumerate((0, 1, 2, 4)):
+            X.real[j] = st[v]
+        X[np.arange(4), np.arange(4)] += 1j * h
+        f4 = rates5(ap, X[0], X[1], X[2], st[3], X[3], st[5], de, dr, qr)
+        fa = rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)
+        for i, k in enumerate(rows):
+            fi = f4[k].imag
+            np.divide(fi[:3], h, out=Jt[i, cols[0] : cols[0] + 3])
+            np.divide(fi[3], h, out=Jt[i, cols[4], ...])
+            np.divide(fa[k].imag, h, out=Jt[i, cols[3], ...])
+    return np.ascontiguousarray(Jt.transpose(tuple(range(2, 2 + len(shape))) + (0, 1)))
+
+
 def jacobian(ap: Airplane, p, q, r, dalpha, beta, da, de, dr, qr: float = 1.0) -> np.ndarray:
     """Exact Jacobian of the gravity-free (A1)-(A5), states ordered (beta, alpha, p, q, r) as Eq. (17).
 
     Complex-step differentiation of :func:`pss.core.model.appendix_a.rates5` (step 1e-30 i): exact to
     rounding, with every alpha-derivative term (dL_beta/dalpha beta, dM_alpha/dalpha dalpha, ...).
-    Arguments broadcast; returns (..., 5, 5).
+
+    Parameters
+    ----------
+    ap : Airplane
+    p, q, r, dalpha, beta, da : float or array
+        State (rad/s, rad) and aileron (rad); broadcast together to the batch shape S.
+    de, dr : float
+        Elevator and rudder, rad.
+    qr : float
+        Factor of the -Jx q r term of (A1) (0: degree 5).
+
+    Returns
+    -------
+    ndarray, S + (5, 5)
+        J[..., i, j] = d rate_i / d state_j in Eq. (17)'s order; NaN where the state is NaN.
     """
-    st = np.broadcast_arrays(*(np.asarray(v, float) for v in (p, q, r, dalpha, beta, da)))
-    h = 1e-30
-    shape = st[0].shape
-    J = np.zeros(shape + (5, 5))
-    # the four complex steps that leave alpha real in one evaluation of the equations (stacked on a
-    # leading axis; alpha, hence every derivative at alpha, is evaluated once, real), the step in
-    # alpha in a second one
-    names = ("beta", "p", "q", "r")
-    x = {n: np.broadcast_to(st[i].astype(complex), (4,) + shape).copy()
-         for i, n in enumerate(("p", "q", "r")) }
-    x["beta"] = np.broadcast_to(st[4].astype(complex), (4,) + shape).copy()
-    for j, n in enumerate(names):
-        x[n][j] += 1j * h
-    f4 = [np.broadcast_to(v, (4,) + shape) for v in
-          rates5(ap, x["p"], x["q"], x["r"], st[3], x["beta"], st[5], de, dr, qr)]
-    fa = [np.broadcast_to(v, shape) for v in
-          rates5(ap, st[0], st[1], st[2], st[3] + 1j * h, st[4], st[5], de, dr, qr)]
-    cols = [0, 2, 3, 4]  # Eq. (17) columns of beta, p, q, r; alpha is column 1
-    for i, k in enumerate((4, 3, 0, 1, 2)):  # rows beta, alpha, p, q, r of rates5's (p, q, r, alpha, beta)
-        J[..., i, cols] = np.moveaxis(np.imag(f4[k]) / h, 0, -1)
-        J[..., i, 1] = np.imag(fa[k]) / h
-    return J
+    return _complex_step_jacobian(ap, p, q, r, dalpha, beta, da, de, dr, qr, eq17=True)
+
+
+#: The signs of the mirror image (p, r, beta, da) -> -(p, r, beta, da) on Eq. (17)'s states
+#: (beta, alpha, p, q, r): the Jacobian at the image of a state is S J S.
+MIRROR_SIGNS = np.array([-1.0, 1.0, -1.0, 1.0, -1.0])
+
+
+def mirror_symmetric(ap: Airplane, dr: float) -> bool:
+    """True when (A1)-(A5) map onto themselves under the mirror image (p, r, beta, da) ->
+    -(p, r, beta, da), q and alpha kept: then p-dot, r-dot and beta-dot change sign and q-dot and
+    alpha-dot do not, term by term (p q, p r, q r, p beta and every derivative term), except the
+    rudder's (dr must be 0) and the roll and yaw moments due to pitch rate, L_q q and N_q q (both
+    must vanish at every alpha). The PSS diagram is then odd in (p, da)."""
+    if dr != 0.0:
+        return False
+    for v in (ap.derivatives.L_q, ap.derivatives.N_q):
+        vals = v.coeffs if isinstance(v, AlphaPoly) else v.values if isinstance(v, AlphaTable) else (v,)
+        if any(float(x) != 0.0 for x in vals):
+            return False
+    return True
+
+
+def _mirror_classes(ap: Airplane, dr: float, st: dict):
+    """Vertices that are exact mirror images of each other, for computing a vertex function once per
+    pair: (canon, inverse, flip) with vertex i the image (where flip[i]) of vertex canon[inverse[i]],
+    or that vertex itself; None where the equations are not mirror-symmetric (:func:`mirror_symmetric`).
+
+    A pair is two vertices on one row (the same dalpha) with p of opposite sign and q equal, r,
+    beta and da opposite, all exactly (the tracer's roots in p are +-sqrt(w) on even rows, and
+    everything computed from them is exact in the sign); anything else is its own class. Every
+    operation of the equations is exact under a change of sign, so a function evaluated at the
+    image equals the image of its value bit for bit (the Jacobian: S J S, :data:`MIRROR_SIGNS`)."""
+    if not mirror_symmetric(ap, dr) or not len(st["p"]):
+        return None
+    p = st["p"]
+    key = st["dalpha"] + 1j * np.abs(p)
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    inverse = inverse.ravel()
+    c = first[inverse]
+    flip = (p != p[c]) & (p == -p[c]) & (st["q"] == st["q"][c]) & (st["r"] == -st["r"][c]) \
+        & (st["beta"] == -st["beta"][c]) & (st["da"] == -st["da"][c])
+    alone = (c != np.arange(len(p))) & ~flip  # same key but not an exact image: its own class
+    if np.any(alone):
+        canon = np.concatenate([first, np.flatnonzero(alone)])
+        inverse = inverse.copy()
+        inverse[alone] = len(first) + np.arange(int(alone.sum()))
+        return canon, inverse, flip
+    return first, inverse, flip
 
 
 def _state5_jacobian(ap, x, da, de, dr, qr):
     """Jacobian of rates5 in the state order (p, q, r, dalpha, beta) (for Newton polishing)."""
-    J = jacobian(ap, x[0], x[1], x[2], x[3], x[4], da, de, dr, qr)
-    # Eq. (17) order (beta, alpha, p, q, r) -> (p, q, r, dalpha, beta), rows and columns
-    perm = [2, 3, 4, 1, 0]
-    return J[np.ix_(perm, perm)]
+    return _complex_step_jacobian(ap, x[0], x[1], x[2], x[3], x[4], da, de, dr, qr, eq17=False)
 
 
 def polish(ap: Airplane, x, da, de, dr, qr: float = 1.0, iters: int = 8):
-    """Newton on all five equations (A1)-(A5) = 0 at fixed controls from x = (p, q, r, dalpha, beta)."""
+    """Newton on all five equations (A1)-(A5) = 0 at fixed controls from x = (p, q, r, dalpha, beta).
+
+    Parameters
+    ----------
+    ap : Airplane
+    x : array of 5
+        Start (p, q, r, dalpha, beta), rad/s and rad.
+    da, de, dr : float
+        Controls, rad.
+    qr : float
+        Factor of the -Jx q r term of (A1).
+    iters : int
+        Most Newton steps; fewer when a step is below 1e-15 of the state or not finite.
+
+    Returns
+    -------
+    ndarray of 5
+        The polished state.
+    """
     x = np.array(x, float)
     for _ in range(iters):
         f = np.array(rates5(ap, *x, da, de, dr, qr), float)
@@ -406,16 +571,35 @@ class Curve:
     segments: list = field(default_factory=list)
     folds: list = field(default_factory=list)
     corners: list = field(default_factory=list)
-    basic_segment: int | None = None
     #: False where the tracer's work budget (:class:`pss.core.appendix_b.rows.Budget`) was reached
     #: (the curve is then coarser than asked and may miss a branch), or a row of constant alpha
     #: lies wholly on the solution set (not traced); ``reason`` says which.
     complete: bool = True
     reason: str = ""
+    #: The solutions at da = 0 (:func:`_crossings_many`'s list), once computed (:func:`_zero_crossings`).
+    zero: list | None = field(default=None, repr=False, compare=False)
+    #: Newton results (p, dalpha, ok) from the extremal vertices of da, by (line, vertex index before
+    #: the hidden folds were inserted): computed in :func:`_insert_hidden_folds`'s batch, used and
+    #: emptied by :func:`_find_folds`.
+    fold_newton: dict = field(default_factory=dict, repr=False, compare=False)
+    #: The aileron bound (rad) of the traced region: vertices are dense, and Hopf points found, where
+    #: |da| <= da_lim.
+    da_lim: float = DA_REGION
+    #: Every Hopf point with |da| <= da_lim, as rows of :func:`pss.core.polynomial.bifurcations.hopf_table`
+    #: in the order of their segments (:func:`_hopf_rows`); None until computed.
+    hopf_rows: list | None = field(default=None, repr=False, compare=False)
+    #: The Hopf refinements of the trace's Newton batch, before their segments are known.
+    hopf_raw: list = field(default_factory=list, repr=False, compare=False)
 
     @property
     def qr(self) -> float:
         return qr_factor(self.degree)
+
+    @property
+    def basic_segment(self) -> int | None:
+        """The segment through the solution of smallest |p| at da = 0 (None if there is none)."""
+        sol0 = _zero_crossings(self)
+        return min(sol0, key=lambda s: abs(s["x"][0]))["segment"] if sol0 else None
 
     @property
     def fold_links(self) -> list:
@@ -425,7 +609,7 @@ class Curve:
         return [(f["da"], f["seg_a"], f["seg_b"]) for f in self.folds + self.corners if f["seg_b"] >= 0]
 
 
-def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False):
+def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False, patience=4):
     """Newton on a 2-vector function of (p, dalpha) with a forward-difference Jacobian, for many
     starts at once: ``fun(P, A)`` maps arrays to a (2, n) array (``fun(P, A, I)`` with
     ``with_index``: I the index of the start each entry belongs to).
@@ -433,13 +617,20 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
     Returns (p, a, ok); ok is False where a step was non-finite or larger than 0.5 rad/s in p or
     0.2 rad in dalpha (Newton left the neighbourhood of its start), and with ``converged`` also
     where it had not converged (to ``tol``, or stalled at rounding) within ``iters`` steps.
+    From step ``patience`` on, a start whose step has not halved stops (is dropped, with
+    ``converged``): below. ``iters``, ``converged`` and ``patience`` may be arrays, one value per
+    start (starts of different searches share one batch; each start's arithmetic is its own).
     """
     p, a = np.array(p, float).ravel(), np.array(a, float).ravel()
-    ok = np.ones(len(p), bool)
-    done = np.zeros(len(p), bool)
-    last = np.full(len(p), np.inf)
-    for it in range(iters):
-        act = np.flatnonzero(ok & ~done)
+    n = len(p)
+    iters = np.broadcast_to(np.asarray(iters, int), (n,))
+    converged = np.broadcast_to(np.asarray(converged, bool), (n,))
+    patience = np.broadcast_to(np.asarray(patience, int), (n,))
+    ok = np.ones(n, bool)
+    done = np.zeros(n, bool)
+    last = np.full(n, np.inf)
+    for it in range(int(iters.max()) if n else 0):
+        act = np.flatnonzero(ok & ~done & (iters > it))
         if not len(act):
             break
         pa, aa = p[act], a[act]
@@ -463,15 +654,19 @@ def _newton2v(fun, p, a, iters=30, tol=1e-15, with_index=False, converged=False)
         # converged with this step: below 1e-11 after contracting by 1e-3 or more, the next one
         # would be below ~1e-18 (quadratic, or linear with ratio ~1e-7), under rounding
         done[act[g]] = (size < tol) | ((size < 1e-11) & ((size >= last[act[g]]) | (size < 1e-3 * last[act[g]])))
-        if converged and it >= 4:
+        if np.any(it >= patience[act[g]]):
             # Newton that converges contracts by orders of magnitude per step by now (the forward
             # differences make the rate linear with ratio ~1e-7); a start whose step has not shrunk
-            # by half cannot meet ``tol`` within ``iters`` and is dropped now (e.g. a start at a
-            # sign change of det J or Delta_4 across a table breakpoint, where they jump)
-            ok[act[g][(size > 1e-9) & (size > 0.5 * last[act[g]])]] = False
+            # by half cannot meet ``tol`` within ``iters`` (e.g. a start at a sign change of det J
+            # or Delta_4 across a table breakpoint, where they jump, and Newton oscillates between
+            # the two sides; or a crossing next to p = 0, where the reduction's 1/p loss of digits
+            # leaves steps of rounding noise): with ``converged`` it is dropped now, else it stops
+            # where it is (the callers verify the point, or polish it on the five equations)
+            stuck = act[g][(it >= patience[act[g]]) & (size > 1e-9) & (size > 0.5 * last[act[g]])]
+            ok[stuck[converged[stuck]]] = False
+            done[stuck[~converged[stuck]]] = True
         last[act[g]] = size
-    if converged:
-        ok &= done
+    ok[converged] &= done[converged]
     return p, a, ok
 
 
@@ -514,7 +709,7 @@ def trace(ap: Airplane, de: float, dr: float = 0.0, degree: int = 9, box=None,
 def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
     qr = 0.0 if degree == 5 else 1.0
     pmax, alo, ahi = box
-    curve = Curve(ap, de, dr, degree, box, grid)
+    curve = Curve(ap, de, dr, degree, box, grid, da_lim=da_lim)
 
     def red(p, a):
         return reduce_pa(ap, p, a, de, dr, qr)
@@ -536,12 +731,19 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
         pp, aa = np.concatenate([ln[0] for ln in lines]), np.concatenate([ln[1] for ln in lines])
         red_ = {k: np.concatenate([ln[3][k] for ln in lines]) for k in ("q", "r", "beta", "da")}
         state = dict(p=pp, dalpha=aa, q=red_["q"], r=red_["r"], beta=red_["beta"], da=red_["da"])
-        # keep only vertices that solve all five equations (drops roots through poles of da)
+        # keep only vertices that solve all five equations (drops roots through poles of da); the
+        # residual of a vertex is its mirror image's, bit for bit (computed once per pair)
+        mirror = _mirror_classes(ap, dr, state)
+        take = mirror[0] if mirror is not None else slice(None)
         with np.errstate(all="ignore"):
-            f = np.abs(np.array(rates5(ap, pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"], de, dr, qr)))
-            s = np.array(residual_scale5(ap, pp, red_["q"], red_["r"], aa, red_["beta"], red_["da"], de, dr, qr))
+            args = (pp[take], red_["q"][take], red_["r"][take], aa[take], red_["beta"][take], red_["da"][take])
+            f = np.abs(np.array(rates5(ap, *args, de, dr, qr)))
+            s = np.array(residual_scale5(ap, *args, de, dr, qr))
             res = np.max(f / s, axis=0)
-            fin = np.all(np.isfinite(f), axis=0) & (np.abs(red_["da"]) <= DA_MAX)
+            fin = np.all(np.isfinite(f), axis=0)
+            if mirror is not None:
+                res, fin = res[mirror[1]], fin[mirror[1]]
+            fin &= np.abs(red_["da"]) <= DA_MAX
         good = fin & (res < VERTEX_TOL)
         # a row root loses digits near a double root of its row (two arcs close in p) and near
         # p = 0 (D has the factor p: (q, r, beta, da) lose digits like 1/p): such a vertex is
@@ -596,6 +798,7 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
     _insert_hidden_folds(curve)
     _find_folds(curve)
     _segment(curve)
+    _hopf_rows(curve)
     return curve
 
 
@@ -611,17 +814,36 @@ def _insert_hidden_folds(curve: Curve) -> None:
     """
     ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
     if not curve.lines:
+        curve.hopf_raw = []
         return
     n = [len(ln["p"]) for ln in curve.lines]
     st = {k: np.concatenate([ln[k] for ln in curve.lines]) for k in ("p", "q", "r", "dalpha", "beta", "da")}
 
-    def dets(dalpha, sel=slice(None)):
+    mirror = _mirror_classes(ap, dr, st)
+
+    def dets(sel=None, below=False):
+        """det J and J at the vertices ``sel`` (boolean; all by default), with alpha just below the
+        vertex's with ``below``; computed once per mirror pair (:func:`_mirror_classes`)."""
+        idx = np.arange(len(st["p"])) if sel is None else np.flatnonzero(sel)
+        if mirror is not None:  # the pairs' first vertices, then the images by S J S
+            canon, inverse, flip = mirror
+            ci, back = np.unique(inverse[idx], return_inverse=True)
+            take = canon[ci]
+        else:
+            take = idx
+        a_ = st["dalpha"][take]
+        if below:
+            a_ = a_ - 1e-12 * (1.0 + np.abs(a_))
         with np.errstate(all="ignore"):
-            J = jacobian(ap, st["p"][sel], st["q"][sel], st["r"][sel], dalpha, st["beta"][sel], st["da"][sel],
+            J = jacobian(ap, st["p"][take], st["q"][take], st["r"][take], a_, st["beta"][take], st["da"][take],
                          de, dr, qr)
             fin = np.all(np.isfinite(J), axis=(1, 2))
             d = np.full(len(J), np.nan)
             d[fin] = np.linalg.det(J[fin])
+        if mirror is not None:
+            J, d = J[back], d[back]
+            f_ = flip[idx]
+            J[f_] *= np.outer(MIRROR_SIGNS, MIRROR_SIGNS)
         return d, J
 
     # at a vertex on a table breakpoint det J jumps: each edge takes the one-sided value of its own
@@ -629,15 +851,16 @@ def _insert_hidden_folds(curve: Curve) -> None:
     # that leaves the vertex downwards in alpha), so that a corner's jump does not cancel a fold's
     # sign change on the edge next to it
     bps = _breakpoints(ap) - ap.alpha0
-    up, Jv = dets(st["dalpha"])
-    # the exact Jacobian at every vertex is kept with its line (ln["J"]): the Hopf scan needs it too
-    for ln, Jl in zip(curve.lines, np.split(Jv, np.cumsum(n)[:-1])):
-        ln["J"] = Jl
+    up, Jv = dets()
     down = up.copy()
+    Jb = Jv.copy()
     on = np.isin(st["dalpha"], bps)
     if np.any(on):
-        below = st["dalpha"] - 1e-12 * (1.0 + np.abs(st["dalpha"]))
-        down[on] = dets(below[on], on)[0]
+        down[on], Jb[on] = dets(on, below=True)
+    # the exact Jacobian at every vertex is kept with its line (ln["J"]), and its one-sided value
+    # below a table breakpoint (ln["J_below"], = J elsewhere): the Hopf scan needs them too
+    for ln, Jl, Jbl in zip(curve.lines, np.split(Jv, np.cumsum(n)[:-1]), np.split(Jb, np.cumsum(n)[:-1])):
+        ln["J"], ln["J_below"] = Jl, Jbl
     cands, d0, d1 = [], [], []  # (line, k): a sign change of det J on the edge (k, k + 1)
     off = np.concatenate([[0], np.cumsum(n)[:-1]])
     for li in range(len(curve.lines)):
@@ -648,14 +871,28 @@ def _insert_hidden_folds(curve: Curve) -> None:
             cands.append((li, int(k)))
             d0.append(a_[k])
             d1.append(b_[k])
-    if not cands:
-        return
-    i0 = np.array([off[li] + k for li, k in cands])
-    d0, d1 = np.array(d0), np.array(d1)
+    # the extrema of da among the vertices (the candidates of _find_folds, which are not moved by
+    # the insertions below) and the Hopf points (:func:`_hopf_starts`) are refined in the same
+    # Newton batch, each start with its own options (one pass of the batch's evaluations, not three)
+    ext = _extremum_candidates(curve)
+    ie = np.array([off[li] + k for li, k in ext], int)
+    hP0, hA0, hline, hk = _hopf_starts(curve, st, n, Jv, Jb, mirror, on)
+    i0 = np.array([off[li] + k for li, k in cands], int)
+    d0, d1 = np.array(d0, float), np.array(d1, float)
     w = d0 / (d0 - d1)
     P0 = st["p"][i0] + w * (st["p"][i0 + 1] - st["p"][i0])
     A0 = st["dalpha"][i0] + w * (st["dalpha"][i0 + 1] - st["dalpha"][i0])
-    P, A, ok = _newton2v(_fold_fun(ap, de, dr, qr), P0, A0, iters=12, converged=True)
+    m, me, mh = len(cands), len(ie), len(hP0)
+    opt = {k: np.concatenate([np.full(m, _SIGN_CHANGE_NEWTON[k]), np.full(me, _EXTREMUM_NEWTON[k]),
+                              np.full(mh, _HOPF_NEWTON[k])]) for k in _SIGN_CHANGE_NEWTON}
+    is_hopf = np.concatenate([np.zeros(m + me, bool), np.ones(mh, bool)])
+    P, A, ok = _newton2v(_fold_hopf_fun(ap, de, dr, qr, is_hopf), np.concatenate([P0, st["p"][ie], hP0]),
+                         np.concatenate([A0, st["dalpha"][ie], hA0]), with_index=True, **opt)
+    curve.fold_newton = {c: (P[m + j], A[m + j], ok[m + j]) for j, c in enumerate(ext)}
+    curve.hopf_raw = _hopf_verified(curve, P[m + me:], A[m + me:], ok[m + me:], hline, hk, pre_insertion=True)
+    P, A, ok = P[:m], A[:m], ok[:m]
+    if not m:
+        return
     red, Jf = _state_jac(ap, de, dr, qr, P, A)
     fin = np.all(np.isfinite(Jf), axis=(-2, -1))
     lam = np.full((len(P), 5), np.inf)
@@ -683,21 +920,27 @@ def _insert_hidden_folds(curve: Curve) -> None:
     for li, ins in new.items():
         ln = curve.lines[li]
         pos = np.array([k for k, _ in ins]) + 1
+        ln["orig"] = np.insert(np.arange(len(ln["p"])), pos, -1)  # vertex -> its index before
         cs = [c for _, c in ins]
         vals = dict(p=P[cs], dalpha=A[cs], q=red["q"][cs], r=red["r"][cs], beta=red["beta"][cs], da=red["da"][cs],
-                    J=Jf[cs])
+                    J=Jf[cs], J_below=Jf[cs], verified=np.ones(len(cs), bool))
+        ln.setdefault("verified", np.zeros(len(ln["p"]), bool))
         for name, v in vals.items():
             ln[name] = np.insert(ln[name], pos, v, axis=0)
 
 
-def _vertex_jacobians(curve: Curve, li: int) -> np.ndarray:
+def _vertex_jacobians(curve: Curve, li: int, below: bool = False) -> np.ndarray:
     """The exact Jacobian (Eq. 17 order) at every vertex of line ``li`` (n, 5, 5): the one the trace
-    keeps with the line, else computed (a Curve built by hand)."""
+    keeps with the line, else computed (a Curve built by hand). ``below``: at a vertex on a table
+    breakpoint, the one-sided Jacobian of the interval below it (the trace's ``J_below``; the
+    Jacobian itself elsewhere, and where the trace did not keep it)."""
     ln = curve.lines[li]
     if "J" not in ln or len(ln["J"]) != len(ln["p"]):
         with np.errstate(all="ignore"):
             ln["J"] = jacobian(curve.ap, ln["p"], ln["q"], ln["r"], ln["dalpha"], ln["beta"], ln["da"],
                                curve.de, curve.dr, curve.qr)
+    if below and "J_below" in ln and len(ln["J_below"]) == len(ln["p"]):
+        return ln["J_below"]
     return ln["J"]
 
 
@@ -731,6 +974,31 @@ def _first_of_same_state(X, mask=None):
     return keep
 
 
+#: Newton options of a fold refinement from an extremal vertex of da. The candidates are mostly
+#: folds (converging by orders of magnitude per step) or corners (a table breakpoint on the arc:
+#: det J jumps and Newton oscillates across it from its first step), so a start not halving its
+#: step from the third stops there (it is then verified, or not, as any other).
+_EXTREMUM_NEWTON = dict(iters=30, converged=False, patience=2)
+#: ... and of a fold refinement from a sign change of det J on an edge (:func:`_insert_hidden_folds`):
+#: converged, and dropped from the third step if its step has not halved (a simple fold converges
+#: from the interpolated sign change as fast as from an extremal vertex; a sign change through a
+#: pole of det J, or its jump at a breakpoint off the rows, makes Newton oscillate from the first).
+_SIGN_CHANGE_NEWTON = dict(iters=12, converged=True, patience=2)
+
+
+def _extremum_candidates(curve: Curve) -> list:
+    """(line, vertex index) of every extremum of da among the vertices of each line (a loop's
+    first vertex included where da turns across its closing point): the fold candidates."""
+    cands = []
+    for li, ln in enumerate(curve.lines):
+        d = np.diff(ln["da"])
+        n = len(d) + 1
+        cands += [(li, int(k)) for k in np.flatnonzero(d[:-1] * d[1:] < 0) + 1]
+        if ln["closed"] and n > 3 and d[-1] * d[0] < 0:
+            cands.append((li, 0))
+    return cands
+
+
 def _find_folds(curve: Curve) -> None:
     """Folds: extrema of da along each line, refined by Newton on (H, det J) = 0 and VERIFIED.
 
@@ -744,18 +1012,30 @@ def _find_folds(curve: Curve) -> None:
     """
     ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
     bps = _breakpoints(ap)
-    cands = []  # (line, vertex index)
-    for li, ln in enumerate(curve.lines):
-        d = np.diff(ln["da"])
-        n = len(d) + 1
-        cands += [(li, int(k)) for k in np.flatnonzero(d[:-1] * d[1:] < 0) + 1]
-        if ln["closed"] and n > 3 and d[-1] * d[0] < 0:
-            cands.append((li, 0))
+    cands = _extremum_candidates(curve)
     if not cands:
         return
     P0 = np.array([curve.lines[li]["p"][k] for li, k in cands])
     A0 = np.array([curve.lines[li]["dalpha"][k] for li, k in cands])
-    P, A, OK = _newton2v(_fold_fun(ap, de, dr, qr), P0, A0)
+    # a candidate that is a fold inserted by _insert_hidden_folds is refined and verified already
+    # (Newton converged there, zero eigenvalue, inside its edge): it is taken as it is, and the
+    # checks below pass it unchanged; a vertex of the line before the insertions was refined by
+    # Newton from it in _insert_hidden_folds's batch (Curve.fold_newton); the others (an extremum
+    # that only the insertions made) are refined here
+    P, A, OK = P0.copy(), A0.copy(), np.ones(len(cands), bool)
+    todo = []
+    for c, (li, k) in enumerate(cands):
+        ln = curve.lines[li]
+        if "verified" in ln and ln["verified"][k]:
+            continue
+        ko = int(ln["orig"][k]) if "orig" in ln else k
+        if (li, ko) in curve.fold_newton:
+            P[c], A[c], OK[c] = curve.fold_newton[(li, ko)]
+        else:
+            todo.append(c)
+    curve.fold_newton = {}
+    if todo:
+        P[todo], A[todo], OK[todo] = _newton2v(_fold_fun(ap, de, dr, qr), P0[todo], A0[todo], **_EXTREMUM_NEWTON)
     red, J = _state_jac(ap, de, dr, qr, P, A)
     fin = np.all(np.isfinite(J), axis=(-2, -1))
     lam = np.full((len(P), 5), np.inf)
@@ -810,6 +1090,8 @@ def _find_folds(curve: Curve) -> None:
                 ln[name][kk] = red[name][c]
             if "J" in ln:
                 ln["J"][kk] = J[c]
+            if "J_below" in ln:
+                ln["J_below"][kk] = J[c]
 
 
 def _segment(curve: Curve) -> None:
@@ -832,11 +1114,8 @@ def _segment(curve: Curve) -> None:
             curve.segments.append((li, a, b + 1))
     for f in curve.folds + curve.corners:
         f["seg_a"], f["seg_b"] = _segments_at(curve, f["line"], f["index"])
-    # basic segment: the one through the solution of smallest |p| at da = 0
-    sol0 = _crossings(curve, 0.0)
-    if sol0:
-        best = min(sol0, key=lambda s: abs(s["x"][0]))
-        curve.basic_segment = best["segment"]
+    # the basic segment (the one through the solution of smallest |p| at da = 0) is found when first
+    # asked for (Curve.basic_segment), with the crossings its caller computes anyway where it can
 
 
 def _seg_indices(curve, s):
@@ -860,7 +1139,27 @@ def _segments_at(curve, li, k):
 
 def _crossings(curve: Curve, target: float, segments=None) -> list[dict]:
     """Every solution at da = target on the traced curve (or on ``segments``), refined and polished."""
+    if float(target) == 0.0 and segments is None:
+        return _zero_crossings(curve)
     return _crossings_many(curve, np.array([float(target)]), segments)[0]
+
+
+def _zero_crossings(curve: Curve) -> list[dict]:
+    """The solutions at da = 0 on the whole curve, computed once and kept with it (``Curve.zero``)."""
+    if curve.zero is None:
+        curve.zero = _crossings_many(curve, np.zeros(1))[0]
+    return curve.zero
+
+
+def _crossings_and_zero(curve: Curve, targets) -> list[list[dict]]:
+    """:func:`_crossings_many` at ``targets`` on the whole curve, with the solutions at da = 0 found in
+    the same batch where the curve has not got them yet (one Newton pass instead of two)."""
+    targets = np.asarray(targets, float)
+    if curve.zero is not None:
+        return _crossings_many(curve, targets)
+    out = _crossings_many(curve, np.append(targets, 0.0))
+    curve.zero = out[-1]
+    return out[:-1]
 
 
 def _scaled_residuals(ap, X, da, de, dr, qr):
@@ -877,6 +1176,7 @@ def _polish_many(ap, X, da, de, dr, qr, iters=8):
     perm = [2, 3, 4, 1, 0]  # Eq. (17) order (beta, alpha, p, q, r) -> (p, q, r, dalpha, beta)
     X = np.array(X, float)
     act = np.all(np.isfinite(X), axis=1)
+    last = np.full(len(X), np.inf)
     for _ in range(iters):
         i = np.flatnonzero(act)
         if not len(i):
@@ -892,9 +1192,22 @@ def _polish_many(ap, X, da, de, dr, qr, iters=8):
             step[okJ] = np.linalg.solve(J[okJ], f[okJ][:, :, None])[:, :, 0]
         okS = okJ & np.all(np.isfinite(step), axis=1)
         X[i[okS]] = x[okS] - step[okS]
-        small = np.max(np.abs(step), axis=1) < 1e-15 * (1 + np.max(np.abs(X[i]), axis=1))
+        small, last[i] = _polished(step, X[i], last[i])
         act[i[~okS | small]] = False
     return X
+
+
+def _polished(step, X, last):
+    """(done, size) of Newton steps on the five equations with their exact Jacobian, per point:
+    done where the step is below 1e-15 relative (to 1 + |x|), or below 1e-11 and no smaller than the
+    one before (stalled: Newton converges quadratically, so steps that stop shrinking are rounding
+    noise, and polishing on only moves the point by rounding). A point converging to a state near
+    zero (the trim point) keeps shrinking its steps and is polished to 1e-15 as before: its scaled
+    residual is measured against an absolute floor of 1e-13 (:func:`scaled_residual`)."""
+    size = np.max(np.abs(step), axis=1) / (1 + np.max(np.abs(X), axis=1))
+    with np.errstate(invalid="ignore"):
+        done = (size < 1e-15) | ((size < 1e-11) & (size >= last))
+    return done, size
 
 
 def _polish_on_rows(ap, X, de, dr, qr, iters=8):
@@ -904,6 +1217,7 @@ def _polish_on_rows(ap, X, de, dr, qr, iters=8):
     act = np.all(np.isfinite(X), axis=1)
     free = [0, 1, 2, 4, 5]  # p, q, r, beta, da
     h = 1e-30
+    last = np.full(len(X), np.inf)
     for _ in range(iters):
         i = np.flatnonzero(act)
         if not len(i):
@@ -924,7 +1238,7 @@ def _polish_on_rows(ap, X, de, dr, qr, iters=8):
             step[okJ] = np.linalg.solve(J[okJ], f[okJ][:, :, None])[:, :, 0]
         okS = okJ & np.all(np.isfinite(step), axis=1)
         X[np.ix_(i[okS], free)] = x[okS][:, free] - step[okS]
-        small = np.max(np.abs(step), axis=1) < 1e-15 * (1 + np.max(np.abs(X[i]), axis=1))
+        small, last[i] = _polished(step, X[i], last[i])
         act[i[~okS | small]] = False
     return X
 
@@ -985,7 +1299,9 @@ def _crossings_many(curve: Curve, targets: np.ndarray, segments=None) -> list[li
         red = reduce_pa(ap, p, a, de, dr, qr)
         return np.array([red["H"], red["da"] - tg[i]])
 
-    P, A, ok = _newton2v(g, P0, A0, iters=12, tol=1e-13, with_index=True)  # polish finishes
+    # polish finishes: a start that stops halving its step (from the third; e.g. next to p = 0,
+    # where the reduction loses digits like 1/p) is handed to it as it is
+    P, A, ok = _newton2v(g, P0, A0, iters=12, tol=1e-13, with_index=True, patience=2)
     P, A = np.where(ok, P, P0), np.where(ok, A, A0)
     red = reduce_pa(ap, P, A, de, dr, qr)
     X = np.column_stack([P, red["q"], red["r"], A, red["beta"]])
@@ -1055,9 +1371,13 @@ class BranchSetB:
 
 def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], degree: int = 9,
              points_per_branch: int = 200, growth: float = DEFAULT_ATTRACTOR_GROWTH, box=None,
-             grid=DEFAULT_GRID) -> BranchSetB:
+             grid=DEFAULT_GRID, stability: bool = True) -> BranchSetB:
     """Every branch inside ``box`` (default: every real p, |alpha| <= 90 deg) for aileron in ``da_range`` (rad), sampled, with stability, folds
     and Hopf points (a :class:`BranchSetB`, the fields of the core's ``BranchSet``).
+
+    ``stability=False`` leaves the samples' stability out (no ``stable``, ``attractor``,
+    ``max_real_eig`` in ``points``): what the predictor's ``bifurcations`` needs (folds, Hopf points
+    and labels) does not use it.
     """
     lo, hi = da_range
     curve = trace(ap, de, dr, degree, box, grid, da_max=max(abs(lo), abs(hi)))
@@ -1084,7 +1404,7 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
                              ("beta", red["beta"][i]), ("da", f["da"])):
                     cols[k].append(np.array([v]))
     # the exact solutions at the ends of the range, as the core gives them
-    for target, sols in zip((lo, hi), _crossings_many(curve, np.array([lo, hi], float))):
+    for target, sols in zip((lo, hi), _crossings_and_zero(curve, [lo, hi])):
         for s_ in sols:
             x = s_["x"]
             cols["segment"].append(np.array([s_["segment"]]))
@@ -1098,13 +1418,14 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
     else:
         pts = {k: np.zeros(0) for k in cols}
     X = np.column_stack([pts["p"], pts["q"], pts["r"], pts["dalpha"], pts["beta"]])
-    if len(X):
-        J = jacobian(ap, X[:, 0], X[:, 1], X[:, 2], X[:, 3], X[:, 4], pts["da"], de, dr, curve.qr)
-        stable, attractor, max_re = classify(np.linalg.eigvals(J), growth)
-    else:
-        stable = attractor = np.zeros(0, bool)
-        max_re = np.zeros(0)
-    pts.update(stable=stable, attractor=attractor, max_real_eig=max_re)
+    if stability:
+        if len(X):
+            J = jacobian(ap, X[:, 0], X[:, 1], X[:, 2], X[:, 3], X[:, 4], pts["da"], de, dr, curve.qr)
+            stable, attractor, max_re = classify(np.linalg.eigvals(J), growth)
+        else:
+            stable = attractor = np.zeros(0, bool)
+            max_re = np.zeros(0)
+        pts.update(stable=stable, attractor=attractor, max_real_eig=max_re)
     pts["segment"] = pts["segment"].astype(int)
     if degree == 9:
         pts["near_q0"] = np.zeros(len(X), bool)
@@ -1128,77 +1449,200 @@ def branches(ap: Airplane, de: float, dr: float, da_range: tuple[float, float], 
 def _delta4(J):
     """Delta_4 (the fourth Hurwitz determinant of the characteristic polynomial) of each J
     (n, 5, 5): zero where a pair of eigenvalues is +-i omega; NaN where J is not finite. From the
-    Faddeev-LeVerrier coefficients (:func:`pss.core.model.stability.charpoly`), as the Newton
-    refinement of :func:`_hopf` evaluates it: a scan over many vertices costs a tenth of one by
-    eigenvalues (Orlando's formula), and a sign change of the one function is what Newton refines."""
+    Faddeev-LeVerrier coefficients (:func:`pss.core.model.stability.charpoly`), in the closed form
+    of the degree-5 Hurwitz matrix's 4 x 4 minor that :func:`pss.core.model.stability.hurwitz_stable`
+    uses (Delta_2 (a3 a4 - a2 a5) - (a1 a4 - a5)^2, Delta_2 = a1 a2 - a3; the determinant itself up to
+    rounding), as both the scan and the Newton refinement evaluate it: a scan over many vertices
+    costs a tenth of one by eigenvalues (Orlando's formula), and a sign change of the one function
+    is what Newton refines."""
     ok = np.all(np.isfinite(J), axis=(-2, -1))
     out = np.full(J.shape[:-2], np.nan)
     if np.any(ok):
-        out[ok] = hurwitz_det(charpoly(J[ok]), 4)
+        a1, a2, a3, a4, a5 = np.moveaxis(charpoly(J[ok])[..., 1:6], -1, 0)
+        out[ok] = (a1 * a2 - a3) * (a3 * a4 - a2 * a5) - (a1 * a4 - a5) ** 2
     return out
 
 
-def _hopf(curve: Curve, lo: float, hi: float) -> dict:
-    """Hopf points: a complex pair crosses the imaginary axis (Hurwitz determinant Delta_4 = 0).
+#: Newton options of a Hopf refinement from a sign change of Delta_4: a start at a simple sign
+#: change converges in ~5 steps; one that has not in 12 has left the curve (e.g. a sign change of
+#: Delta_4 through a pole, next to a pole of da).
+_HOPF_NEWTON = dict(iters=12, converged=True, patience=4)
 
-    Sign changes of Delta_4 between curve vertices, refined by Newton on (H, Delta_4) = 0, kept
-    when the eigenvalue nearest the imaginary axis is a complex pair on it (as the core does).
-    """
-    ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
 
-    def fun(p, a):
+def _fold_hopf_fun(ap, de, dr, qr, is_hopf):
+    """The Newton function of the trace's batch: (H, det J) at a fold start, (H, Delta_4) at a Hopf
+    start (``is_hopf`` by start index), from one reduction and one exact Jacobian per point."""
+    def fun(p, a, i):
         red, J = _state_jac(ap, de, dr, qr, p, a)
+        ok = np.all(np.isfinite(J), axis=(-2, -1))
+        h = is_hopf[i]
+        second = np.full(len(p), np.nan)
         with np.errstate(all="ignore"):
-            return np.array([red["H"], hurwitz_det(charpoly(J), 4)])
+            if np.any(ok & ~h):
+                second[ok & ~h] = np.linalg.det(J[ok & ~h])
+            if np.any(h):
+                second[h] = _delta4(J[h])
+        return np.array([red["H"], second])
+    return fun
 
-    P0, A0, S = [], [], []
-    parts = []  # (segment, line, vertex indices) of the parts scanned
-    for s in range(len(curve.segments)):
-        li, idx = _seg_indices(curve, s)
-        ln = curve.lines[li]
-        # only the part of the segment in [lo, hi] (and one vertex beyond each end) can hold a
-        # reported Hopf point: da is monotone on a segment
-        inr = (ln["da"][idx] >= lo) & (ln["da"][idx] <= hi)
-        if not np.any(inr):
-            v = ln["da"][idx]
-            if not (min(v[0], v[-1]) < lo and max(v[0], v[-1]) > hi):
-                continue
-            inr[:] = True  # the range lies between two vertices: keep the whole segment
-        w_ = np.flatnonzero(inr)
-        idx = idx[max(w_[0] - 1, 0):w_[-1] + 2]
-        if len(idx) >= 2:
-            parts.append((s, li, idx))
-    if parts:  # Delta_4 at every vertex of every part in one batch (the Jacobians kept by the trace)
-        J = np.concatenate([_vertex_jacobians(curve, li)[idx] for _, li, idx in parts])
-        with np.errstate(all="ignore"):
-            hs = np.split(_delta4(J), np.cumsum([len(idx) for _, _, idx in parts])[:-1])
-    for (s, li, idx), h in zip(parts, hs if parts else []):
-        ln = curve.lines[li]
-        j = np.flatnonzero(np.sign(h[:-1]) * np.sign(h[1:]) < 0)
-        i0, i1 = idx[j], idx[j + 1]
-        w = h[j] / (h[j] - h[j + 1])
-        P0.append(ln["p"][i0] + w * (ln["p"][i1] - ln["p"][i0]))
-        A0.append(ln["dalpha"][i0] + w * (ln["dalpha"][i1] - ln["dalpha"][i0]))
-        S.append(np.full(len(j), s))
+
+def _hopf_starts(curve: Curve, st: dict, n: list, J: np.ndarray, Jb: np.ndarray, mirror, on=None):
+    """Starts of the Hopf refinements over the traced region: (P0, A0, line, k) of every edge (k, k + 1)
+    of a line that reaches into |da| <= curve.da_lim and on which Delta_4 changes sign.
+
+    ``st``: the lines' vertices concatenated (``n`` per line), ``J`` / ``Jb`` their exact Jacobians
+    and the one-sided ones below a table breakpoint (``on``: the vertices where they may differ; all
+    by default), ``mirror``: :func:`_mirror_classes` of ``st``.
+    At a vertex on a breakpoint Delta_4 jumps (as det J does): each edge takes the one-sided value of
+    its own side, so that the jump is no sign change. Delta_4 is proportional to the product of the
+    sums of pairs of eigenvalues (Orlando), so it also vanishes where two of them add to zero off the
+    axis (two complex pairs a +- ib and -a +- ib, or a real pair +-mu): no Hopf point. At a Hopf
+    point a pair crosses the axis, so the number of eigenvalues with a positive real part differs
+    between the edge's ends (by 2, or by 1 or 3 with a fold on the edge too); an edge where it does
+    not is not refined (were a Hopf point on it, a second zero of Delta_4 on the same edge would
+    cancel its sign change). Start: linear interpolation of Delta_4 on the edge."""
+    empty = (np.zeros(0), np.zeros(0), np.zeros(0, int), np.zeros(0, int))
+    p, a, da = st["p"], st["dalpha"], st["da"]
+    line = np.repeat(np.arange(len(n)), n)
+    i = np.flatnonzero(line[:-1] == line[1:])
+    with np.errstate(invalid="ignore"):
+        near = (np.minimum(da[i], da[i + 1]) <= curve.da_lim) & (np.maximum(da[i], da[i + 1]) >= -curve.da_lim)
+    i = i[near]
+    if not len(i):
+        return empty
+    used = np.zeros(len(p), bool)
+    used[i] = used[i + 1] = True
+    v = np.flatnonzero(used)
+    hu = np.full(len(p), np.nan)
+    with np.errstate(all="ignore"):
+        if mirror is not None:  # once per mirror pair (Delta_4 of S J S is Delta_4 of J, bit for bit)
+            canon, inverse, _ = mirror
+            cls, back = np.unique(inverse[v], return_inverse=True)
+            hu[v] = _delta4(J[canon[cls]])[back.ravel()]
+        else:
+            hu[v] = _delta4(J[v])
+        hd = hu.copy()
+        jump = v if on is None else v[on[v]]
+        jump = jump[np.any(Jb[jump] != J[jump], axis=(1, 2))]
+        if len(jump):
+            hd[jump] = _delta4(Jb[jump])
+    rising = a[i + 1] >= a[i]
+    h0, h1 = np.where(rising, hu[i], hd[i]), np.where(rising, hd[i + 1], hu[i + 1])
+    j = np.flatnonzero(np.sign(h0) * np.sign(h1) < 0)
+    if not len(j):
+        return empty
+    Ja = np.where(rising[j][:, None, None], J[i[j]], Jb[i[j]])
+    Jz = np.where(rising[j][:, None, None], Jb[i[j] + 1], J[i[j] + 1])
+    with np.errstate(all="ignore"):
+        fin = np.all(np.isfinite(Ja), axis=(1, 2)) & np.all(np.isfinite(Jz), axis=(1, 2))
+        n_a = np.full(len(j), -1)
+        n_z = np.full(len(j), -1)
+        if np.any(fin):
+            n_a[fin] = np.sum(np.linalg.eigvals(Ja[fin]).real > 0, axis=1)
+            n_z[fin] = np.sum(np.linalg.eigvals(Jz[fin]).real > 0, axis=1)
+    j = j[~fin | (n_a != n_z)]
+    e = i[j]
+    w = h0[j] / (h0[j] - h1[j])
+    off = np.concatenate([[0], np.cumsum(n)[:-1]])
+    return (p[e] + w * (p[e + 1] - p[e]), a[e] + w * (a[e + 1] - a[e]), line[e], e - off[line[e]])
+
+
+def _hopf_verified(curve: Curve, P, A, ok, line, k, pre_insertion: bool) -> list:
+    """The Hopf refinements that converged to a Hopf point (exact Jacobian finite, |da| <= da_lim, a
+    pair of eigenvalues on the imaginary axis, as the core requires), with the edge they came from."""
+    if not len(P):
+        return []
+    ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
+    red, Jh = _state_jac(ap, de, dr, qr, P, A)
+    ok = ok & np.all(np.isfinite(Jh), axis=(1, 2))
+    with np.errstate(invalid="ignore"):
+        ok &= np.abs(red["da"]) <= curve.da_lim
+    out = []
+    for c in np.flatnonzero(ok):
+        omega = hopf_frequency(np.linalg.eigvals(Jh[c]))
+        if omega is not None:
+            out.append(dict(p=float(P[c]), dalpha=float(A[c]), da=float(red["da"][c]), omega=omega, q=red["q"][c],
+                            r=red["r"][c], beta=red["beta"][c], line=int(line[c]), k=int(k[c]), pre=pre_insertion))
+    return out
+
+
+def _hopf_rows(curve: Curve) -> None:
+    """Each Hopf point of the trace (``curve.hopf_raw``) on its segment: ``curve.hopf_rows``, ordered
+    by segment and along it, and each point once (:func:`_first_of_same_state`).
+
+    A point refined from the edge (k, k + 1) of a line before the hidden folds were inserted lies on
+    the sub-edge where Delta_4 changes sign once those are in (one-sided at a breakpoint, as the
+    scan); the segment is the one holding that edge."""
+    placed = []
+    for h in curve.hopf_raw:
+        ln = curve.lines[h["line"]]
+        k0, k1 = h["k"], h["k"] + 1
+        if h["pre"] and "orig" in ln:
+            k0, k1 = (int(np.flatnonzero(ln["orig"] == x)[0]) for x in (k0, k1))
+        e = k0
+        if k1 > k0 + 1:  # folds inserted on the edge: the sub-edge with the sign change
+            idx = np.arange(k0, k1 + 1)
+            with np.errstate(all="ignore"):
+                hu = _delta4(_vertex_jacobians(curve, h["line"])[idx])
+                hd = _delta4(_vertex_jacobians(curve, h["line"], below=True)[idx])
+            rising = ln["dalpha"][idx[1:]] >= ln["dalpha"][idx[:-1]]
+            h0, h1 = np.where(rising, hu[:-1], hd[:-1]), np.where(rising, hd[1:], hu[1:])
+            sc = np.flatnonzero(np.sign(h0) * np.sign(h1) < 0)
+            if len(sc):
+                e = k0 + int(sc[0])
+            else:  # the sub-edge whose bounding box (p, dalpha) is nearest the point
+                lo_p, hi_p = np.minimum(ln["p"][idx[:-1]], ln["p"][idx[1:]]), np.maximum(ln["p"][idx[:-1]], ln["p"][idx[1:]])
+                e = k0 + int(np.argmin(np.maximum(lo_p - h["p"], 0) + np.maximum(h["p"] - hi_p, 0)))
+        seg = _segment_of_edge(curve, h["line"], e)
+        if seg is not None:
+            placed.append((seg, h))
+    placed.sort(key=lambda x: x[0])
     rows = []
-    if P0 and sum(len(x) for x in P0):
-        P0, A0, S = (np.concatenate(x) for x in (P0, A0, S))
-        # a start at a simple sign change converges in ~5 steps; one that has not in 12 has left
-        # the curve (e.g. a sign change of Delta_4 through a pole near a pole of da)
-        P, A, ok = _newton2v(fun, P0, A0, iters=12, converged=True)
-        red, Jh = _state_jac(ap, de, dr, qr, P, A)
-        ok &= np.all(np.isfinite(Jh), axis=(1, 2))
-        with np.errstate(invalid="ignore"):
-            ok &= (red["da"] >= lo) & (red["da"] <= hi)
-        omegas = {}
-        for c in np.flatnonzero(ok):
-            omegas[c] = hopf_frequency(np.linalg.eigvals(Jh[c]))
-            ok[c] = omegas[c] is not None
-        # the same point seen from two segments (or two starts) comes once
-        for c in np.flatnonzero(_first_of_same_state(np.column_stack([P, A, red["da"]]), ok)):
-            rows.append((float(P[c]), float(red["da"][c]), int(S[c]), omegas[c], red["q"][c], red["r"][c],
-                         red["beta"][c], float(A[c])))
-    return hopf_table(rows)
+    if placed:
+        X = np.array([[h["p"], h["dalpha"], h["da"]] for _, h in placed])
+        for c in np.flatnonzero(_first_of_same_state(X)):
+            (s_, _), h = placed[c]
+            rows.append((h["p"], h["da"], s_, h["omega"], h["q"], h["r"], h["beta"], h["dalpha"]))
+    curve.hopf_rows = rows
+
+
+def _segment_of_edge(curve: Curve, li: int, e: int):
+    """(segment, position along it) of the edge (e, e + 1) of line ``li``; None if no segment holds it."""
+    ln = curve.lines[li]
+    n = len(ln["p"])
+    a, b = (e % (n - 1), (e + 1) % (n - 1)) if ln["closed"] else (e, e + 1)
+    for s_, (l2, _, _) in enumerate(curve.segments):
+        if l2 != li:
+            continue
+        idx = _seg_indices(curve, s_)[1]
+        j = np.flatnonzero((idx[:-1] == a) & (idx[1:] == b))
+        if len(j):
+            return s_, int(j[0])
+    return None
+
+
+def _hopf(curve: Curve, lo: float, hi: float) -> dict:
+    """Hopf points with lo <= da <= hi: a complex pair crosses the imaginary axis (Hurwitz
+    determinant Delta_4 = 0).
+
+    Sign changes of Delta_4 between curve vertices (:func:`_hopf_starts`), refined by Newton on
+    (H, Delta_4) = 0 in the trace's batch, kept when the eigenvalue nearest the imaginary axis is a
+    complex pair on it (as the core does), once over the traced region (``curve.hopf_rows``): here
+    the range's. A curve built by hand gets its Hopf points here, the same way.
+    """
+    if curve.hopf_rows is None:
+        ap, de, dr, qr = curve.ap, curve.de, curve.dr, curve.qr
+        n = [len(ln["p"]) for ln in curve.lines]
+        if curve.lines:
+            st = {k: np.concatenate([ln[k] for ln in curve.lines]) for k in ("p", "q", "r", "dalpha", "beta", "da")}
+            J = np.concatenate([_vertex_jacobians(curve, li) for li in range(len(curve.lines))])
+            Jb = np.concatenate([_vertex_jacobians(curve, li, below=True) for li in range(len(curve.lines))])
+            P0, A0, line, k = _hopf_starts(curve, st, n, J, Jb, _mirror_classes(ap, dr, st))
+            is_hopf = np.ones(len(P0), bool)
+            P, A, ok = _newton2v(_fold_hopf_fun(ap, de, dr, qr, is_hopf), P0, A0, with_index=True, **_HOPF_NEWTON)
+            curve.hopf_raw = _hopf_verified(curve, P, A, ok, line, k, pre_insertion=False)
+        _hopf_rows(curve)
+    return hopf_table([r for r in curve.hopf_rows if lo <= r[1] <= hi])
 
 
 # --- critical controls (same dicts as pss.core.predictor.critical_controls) --------------------
@@ -1321,8 +1765,9 @@ def solve_grid(ap: Airplane, da, de, dr: float = 0.0, degree: int = 9,
     cols = {k: [] for k in ("i_da", "i_de", "x", "basic")}
     for k, de_k in enumerate(de):
         curve = trace(ap, float(de_k), dr, degree, da_max=dmax)
+        at = _crossings_and_zero(curve, da)  # the basic segment's da = 0 crossings in the same batch
         basic = curve.basic_segment if curve.basic_segment is not None else -99
-        for i, sols in enumerate(_crossings_many(curve, da)):
+        for i, sols in enumerate(at):
             for s in sols:
                 cols["i_da"].append(i)
                 cols["i_de"].append(k)
@@ -1396,8 +1841,9 @@ class AppendixBPredictor(RefusesPolynomialCapabilities):
         return branches(self.airplane, de, dr, da_range, degree, points_per_branch, growth)
 
     def bifurcations(self, de: float, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> BranchSetB:
-        """Folds and Hopf points in ``da_range`` (rad): those of :func:`branches` (a few points per branch)."""
-        return branches(self.airplane, de, dr, da_range, degree, 20)
+        """Folds and Hopf points in ``da_range`` (rad): those of :func:`branches` (a few points per branch,
+        without their stability, which ``.folds``, ``.hopf`` and ``.labels`` do not need)."""
+        return branches(self.airplane, de, dr, da_range, degree, 20, stability=False)
 
     def bifurcations_many(self, des, dr: float, da_range: tuple[float, float], *, degree: int = 5) -> list:
         """:meth:`bifurcations` for each elevator value (rad), in order."""

@@ -117,28 +117,25 @@ def airplane_field(ap: Airplane, de: float, dr: float, degree: int = 5) -> Field
 
 
 # --- the first Lyapunov coefficient ----------------------------------------------------------
-def _d2(field: Field, x, lam, u, h):
-    """D^2 f(x)[u, u] by the central second difference (u may be complex: the analytic extension)."""
-    return (field(x[:, None] + h * u[:, None], lam)[:, 0] - 2 * field(x[:, None] + 0j, lam)[:, 0]
-            + field(x[:, None] - h * u[:, None], lam)[:, 0]) / h ** 2
-
-
-def _d3(field: Field, x, lam, u, h):
-    """D^3 f(x)[u, u, u] by the central third difference."""
-    def F(s):
-        return field(x[:, None] + s * h * u[:, None], lam)[:, 0]
-
-    return (F(2) - 2 * F(1) + 2 * F(-1) - F(-2)) / (2 * h ** 3)
-
-
-def _B(field, x, lam, u, v, h):
-    """The symmetric bilinear form B(u, v) = D^2 f(x)[u, v] by polarisation."""
-    return (_d2(field, x, lam, u + v, h) - _d2(field, x, lam, u - v, h)) / 4
-
-
-def _C_uuv(field, x, lam, u, v, h):
-    """The trilinear form C(u, u, v) = D^3 f(x)[u, u, v] by polarisation."""
-    return (_d3(field, x, lam, u + v, h) - _d3(field, x, lam, u - v, h) - 2 * _d3(field, x, lam, v, h)) / 6
+def _quotients(field: Field, x, lam, h, d2_dirs, d3_dirs):
+    """The central difference quotients D^2 f(x)[u, u] (second difference) for each u of
+    ``d2_dirs`` and D^3 f(x)[u, u, u] (third difference) for each of ``d3_dirs``, step ``h`` (u may
+    be complex: the analytic extension), from one vectorised evaluation of the field: every point
+    x + s h u once (the field is evaluated column by column, so each value is what an evaluation
+    of its own gives; a third difference's points at s = +-1 are its direction's second-difference
+    points, or evaluated with them)."""
+    X = x[:, None]
+    U = np.column_stack(d2_dirs + d3_dirs)
+    V = np.column_stack(d3_dirs) if d3_dirs else np.zeros((len(x), 0), complex)
+    cols = np.concatenate([X + 0j, X + h * U, X - h * U, X + (2 * h) * V, X - (2 * h) * V], axis=1)
+    F = field(cols, lam)
+    m, k = len(d2_dirs) + len(d3_dirs), len(d3_dirs)
+    F0, Fp, Fm = F[:, 0], F[:, 1:1 + m], F[:, 1 + m:1 + 2 * m]
+    F2p, F2m = F[:, 1 + 2 * m:1 + 2 * m + k], F[:, 1 + 2 * m + k:]
+    d2 = [(Fp[:, j] - 2 * F0 + Fm[:, j]) / h ** 2 for j in range(len(d2_dirs))]
+    d3 = [(F2p[:, j] - 2 * Fp[:, len(d2_dirs) + j] + 2 * Fm[:, len(d2_dirs) + j] - F2m[:, j]) / (2 * h ** 3)
+          for j in range(k)]
+    return d2, d3
 
 
 def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: float = 1e-3) -> float:
@@ -152,7 +149,10 @@ def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: fl
     with A q = i omega q, A^T p = -i omega p, <p, q> = pbar . q = 1. l1 < 0: supercritical (stable
     small cycles where the equilibrium is unstable), l1 > 0: subcritical. Units 1/s per (state
     unit)^2 for |q| = 1. The derivatives are central differences of step ``h`` times |q| = 1
-    (exact for quadratic rates, such as those of linear aerodynamics, up to rounding ~eps/h^2).
+    (exact for quadratic rates, such as those of linear aerodynamics, up to rounding ~eps/h^2):
+    B(u, v) = (D^2 f [u + v] - D^2 f [u - v]) / 4 and C(u, u, v) = (D^3 f [u + v] - D^3 f [u - v]
+    - 2 D^3 f [v]) / 6 by polarisation, their evaluations of the field in two vectorised calls
+    (:func:`_quotients`).
     """
     x0 = np.asarray(x0, float)
     n = len(x0)
@@ -165,12 +165,15 @@ def first_lyapunov(field: Field, x0: np.ndarray, lam: float, omega: float, h: fl
     p = W[:, kp]
     p = p / np.conj(np.vdot(p, q))
     qb = np.conj(q)
-    Bqqb = _B(field, x0, lam, q, qb, h).real  # real for real f
-    Bqq = _B(field, x0, lam, q, q, h)
+    (s1, s2, s3, s4), (t1, t2, t3) = _quotients(field, x0, lam, h, [q + qb, q - qb, q + q, q - q],
+                                                [q + qb, q - qb, qb])
+    Bqqb = ((s1 - s2) / 4).real  # B(q, qbar), real for real f
+    Bqq = (s3 - s4) / 4  # B(q, q)
+    C = (t1 - t2 - 2 * t3) / 6  # C(q, q, qbar)
     a = np.linalg.solve(A, Bqqb)
     b = np.linalg.solve(2j * omega * np.eye(n) - A, Bqq)
-    C = _C_uuv(field, x0, lam, q, qb, h)  # C(q, q, qbar)
-    val = np.vdot(p, C) - 2 * np.vdot(p, _B(field, x0, lam, q, a + 0j, h)) + np.vdot(p, _B(field, x0, lam, qb, b, h))
+    (r1, r2, r3, r4), _ = _quotients(field, x0, lam, h, [q + (a + 0j), q - (a + 0j), qb + b, qb - b], [])
+    val = np.vdot(p, C) - 2 * np.vdot(p, (r1 - r2) / 4) + np.vdot(p, (r3 - r4) / 4)
     return float(val.real / (2 * omega))
 
 
