@@ -802,6 +802,18 @@ def _trace(ap, de, dr, degree, box, grid, da_lim=DA_REGION) -> Curve:
     return curve
 
 
+def _sign_changes(dalpha, up, down, i):
+    """The edges (i, i + 1) (vertex indices ``i``) over which a vertex function changes sign, each end
+    taking its one-sided value: ``up`` the vertex's own, ``down`` the one just below a table
+    breakpoint (equal to ``up`` elsewhere), so that an edge that leaves a vertex downwards in alpha
+    reads the interval below (at a breakpoint det J and Delta_4 jump, and a jump at a vertex is no
+    sign change of an edge). Returns (the edges' positions in ``i`` with a sign change, the values at
+    the lower-index ends, at the higher-index ends, whether each edge rises in alpha)."""
+    rising = dalpha[i + 1] >= dalpha[i]
+    h0, h1 = np.where(rising, up[i], down[i]), np.where(rising, down[i + 1], up[i + 1])
+    return np.flatnonzero(np.sign(h0) * np.sign(h1) < 0), h0, h1, rising
+
+
 def _insert_hidden_folds(curve: Curve) -> None:
     """Folds between two vertices that show no extremum of da: det J changes sign on the edge.
 
@@ -861,16 +873,13 @@ def _insert_hidden_folds(curve: Curve) -> None:
     # below a table breakpoint (ln["J_below"], = J elsewhere): the Hopf scan needs them too
     for ln, Jl, Jbl in zip(curve.lines, np.split(Jv, np.cumsum(n)[:-1]), np.split(Jb, np.cumsum(n)[:-1])):
         ln["J"], ln["J_below"] = Jl, Jbl
-    cands, d0, d1 = [], [], []  # (line, k): a sign change of det J on the edge (k, k + 1)
+    # (line, k): a sign change of det J on the edge (k, k + 1), and det J at its two ends
     off = np.concatenate([[0], np.cumsum(n)[:-1]])
-    for li in range(len(curve.lines)):
-        i = off[li] + np.arange(n[li] - 1)
-        rising = st["dalpha"][i + 1] >= st["dalpha"][i]
-        a_, b_ = np.where(rising, up[i], down[i]), np.where(rising, down[i + 1], up[i + 1])
-        for k in np.flatnonzero(np.sign(a_) * np.sign(b_) < 0):
-            cands.append((li, int(k)))
-            d0.append(a_[k])
-            d1.append(b_[k])
+    line = np.repeat(np.arange(len(n)), n)
+    edges = np.flatnonzero(line[:-1] == line[1:])
+    j, d0, d1, _ = _sign_changes(st["dalpha"], up, down, edges)
+    cands = [(int(line[e]), int(e - off[line[e]])) for e in edges[j]]
+    d0, d1 = d0[j], d1[j]
     # the extrema of da among the vertices (the candidates of _find_folds, which are not moved by
     # the insertions below) and the Hopf points (:func:`_hopf_starts`) are refined in the same
     # Newton batch, each start with its own options (one pass of the batch's evaluations, not three)
@@ -878,7 +887,6 @@ def _insert_hidden_folds(curve: Curve) -> None:
     ie = np.array([off[li] + k for li, k in ext], int)
     hP0, hA0, hline, hk = _hopf_starts(curve, st, n, Jv, Jb, mirror, on)
     i0 = np.array([off[li] + k for li, k in cands], int)
-    d0, d1 = np.array(d0, float), np.array(d1, float)
     w = d0 / (d0 - d1)
     P0 = st["p"][i0] + w * (st["p"][i0 + 1] - st["p"][i0])
     A0 = st["dalpha"][i0] + w * (st["dalpha"][i0 + 1] - st["dalpha"][i0])
@@ -1526,9 +1534,7 @@ def _hopf_starts(curve: Curve, st: dict, n: list, J: np.ndarray, Jb: np.ndarray,
         jump = jump[np.any(Jb[jump] != J[jump], axis=(1, 2))]
         if len(jump):
             hd[jump] = _delta4(Jb[jump])
-    rising = a[i + 1] >= a[i]
-    h0, h1 = np.where(rising, hu[i], hd[i]), np.where(rising, hd[i + 1], hu[i + 1])
-    j = np.flatnonzero(np.sign(h0) * np.sign(h1) < 0)
+    j, h0, h1, rising = _sign_changes(a, hu, hd, i)
     if not len(j):
         return empty
     Ja = np.where(rising[j][:, None, None], J[i[j]], Jb[i[j]])
@@ -1585,9 +1591,7 @@ def _hopf_rows(curve: Curve) -> None:
             with np.errstate(all="ignore"):
                 hu = _delta4(_vertex_jacobians(curve, h["line"])[idx])
                 hd = _delta4(_vertex_jacobians(curve, h["line"], below=True)[idx])
-            rising = ln["dalpha"][idx[1:]] >= ln["dalpha"][idx[:-1]]
-            h0, h1 = np.where(rising, hu[:-1], hd[:-1]), np.where(rising, hd[1:], hu[1:])
-            sc = np.flatnonzero(np.sign(h0) * np.sign(h1) < 0)
+            sc = _sign_changes(ln["dalpha"][idx], hu, hd, np.arange(len(idx) - 1))[0]
             if len(sc):
                 e = k0 + int(sc[0])
             else:  # the sub-edge whose bounding box (p, dalpha) is nearest the point
