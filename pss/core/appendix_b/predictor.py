@@ -679,17 +679,6 @@ def _state_jac(ap, de, dr, qr, p, a):
     return red, J
 
 
-def _fold_fun(ap, de, dr, qr):
-    def fun(p, a):  # Newton is invariant to the scaling of each equation
-        red, J = _state_jac(ap, de, dr, qr, p, a)
-        ok = np.all(np.isfinite(J), axis=(-2, -1))
-        det = np.full(len(p), np.nan)
-        if np.any(ok):
-            det[ok] = np.linalg.det(J[ok])
-        return np.array([red["H"], det])
-    return fun
-
-
 def trace(ap: Airplane, de: float, dr: float = 0.0, degree: int = 9, box=None,
           grid=DEFAULT_GRID, da_max: float = DA_REGION) -> Curve:
     """Trace the whole solution set over da for fixed (de, dr) (see module docstring).
@@ -1043,7 +1032,8 @@ def _find_folds(curve: Curve) -> None:
             todo.append(c)
     curve.fold_newton = {}
     if todo:
-        P[todo], A[todo], OK[todo] = _newton2v(_fold_fun(ap, de, dr, qr), P0[todo], A0[todo], **_EXTREMUM_NEWTON)
+        P[todo], A[todo], OK[todo] = _newton2v(_fold_hopf_fun(ap, de, dr, qr, np.zeros(len(todo), bool)),
+                                               P0[todo], A0[todo], with_index=True, **_EXTREMUM_NEWTON)
     red, J = _state_jac(ap, de, dr, qr, P, A)
     fin = np.all(np.isfinite(J), axis=(-2, -1))
     lam = np.full((len(P), 5), np.inf)
