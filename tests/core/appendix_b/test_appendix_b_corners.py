@@ -8,6 +8,7 @@ equations (A1)-(A5) with alpha held at the breakpoint and (p, q, r, beta, da) fr
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -39,8 +40,10 @@ def test_basic_branch_ending_at_a_breakpoint_is_a_corner_and_its_critical_ailero
         # solve the same five equations to rounding, the corner as a root of that row's polynomial)
         x0 = [c["p"], curve.lines[c["line"]]["q"][c["index"]], curve.lines[c["line"]]["r"][c["index"]],
               curve.lines[c["line"]]["beta"][c["index"]], c["da"]]
-        x = fsolve(lambda v: np.array(rates5(ap, v[0], v[1], v[2], bp, v[3], v[4], 0.0, 0.0, 1.0), float),
-                   np.array(x0) * (1 + 1e-6), xtol=1e-14)
+        with warnings.catch_warnings():  # fsolve says so when it reaches rounding before xtol
+            warnings.filterwarnings("ignore", "xtol=", RuntimeWarning)
+            x = fsolve(lambda v: np.array(rates5(ap, v[0], v[1], v[2], bp, v[3], v[4], 0.0, 0.0, 1.0), float),
+                       np.array(x0) * (1 + 1e-6), xtol=1e-14)
         assert x[4] == pytest.approx(row["basic_fold_da"], abs=1e-9)
         assert np.sign(row["basic_fold_da"]) == row["side"]
     # not a fold: no zero eigenvalue there, and the folds table does not hold it
